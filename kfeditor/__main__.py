@@ -1,0 +1,5 @@
+import sys
+
+from kfeditor.cli import main
+
+sys.exit(main())

@@ -1,0 +1,101 @@
+"""Command-line front door (SPEC section 4).  The GUI is one subcommand.
+
+Exit codes: 0 success, 2 bad input (scene file, option), 1 internal error.
+Bad input never prints a traceback; it prints one line per problem naming
+the file and the JSON location.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from kfeditor.core.errors import SceneError, UsageError
+
+SUBCOMMANDS = ("check", "dump", "render", "export", "edit")
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # argparse exits 2 already; keep its message short
+        self.print_usage(sys.stderr)
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="kfeditor", description="2D keyframe animation editor")
+    sub = p.add_subparsers(dest="command", parser_class=_Parser)
+
+    c = sub.add_parser("check", help="validate a scene file")
+    c.add_argument("scene")
+
+    d = sub.add_parser("dump", help="write the motion trace as JSON")
+    d.add_argument("scene")
+    d.add_argument("--frames", type=int, default=None, help="override animation.frames (>= 2)")
+    d.add_argument("-o", "--output", default=None, help="output file (default stdout)")
+
+    r = sub.add_parser("render", help="headless render to .png/.gif/.mp4 or a PNG directory")
+    r.add_argument("scene")
+    r.add_argument("-o", "--output", required=True)
+    g = r.add_mutually_exclusive_group()
+    g.add_argument("--time", type=float, default=None)
+    g.add_argument("--frame", type=int, default=None)
+    r.add_argument("--size", default="800x600", help="WxH (default 800x600)")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+
+    e = sub.add_parser("export", help="export the path as SVG or the animation as Lottie")
+    e.add_argument("scene")
+    e.add_argument("-o", "--output", required=True)
+    e.add_argument("--format", choices=("svg", "lottie"), default=None)
+    e.add_argument("--orient", action="store_true", help="Lottie: orient the object along the path")
+    e.add_argument("--report", default=None, help="Lottie: write the deviation report (JSON) here")
+
+    ed = sub.add_parser("edit", help="open the editor (same as giving just SCENE)")
+    ed.add_argument("scene", nargs="?")
+    return p
+
+
+def _run(argv: list[str]) -> int:
+    # `kfeditor [SCENE]` opens the editor; route it through the `edit` subcommand.
+    if not argv or (argv[0] not in SUBCOMMANDS and not argv[0].startswith("-")):
+        argv = ["edit", *argv]
+    args = build_parser().parse_args(argv)
+    if args.command is None:
+        args = build_parser().parse_args(["edit"])
+    if args.command == "check":
+        from kfeditor.core.commands import check_command
+        return check_command(args)
+    if args.command == "dump":
+        from kfeditor.core.commands import dump_command
+        return dump_command(args)
+    if args.command == "render":
+        from kfeditor.render.command import render_command
+        return render_command(args)
+    if args.command == "export":
+        from kfeditor.export.command import export_command
+        return export_command(args)
+    from kfeditor.ui.app import run_editor
+    return run_editor(args.scene)
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    try:
+        return _run(argv)
+    except (SceneError, UsageError) as exc:
+        print(str(exc), file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        return 130
+    except SystemExit as exc:  # argparse
+        return exc.code if isinstance(exc.code, int) else 2
+    except BrokenPipeError:
+        return 0
+    except Exception as exc:  # an internal error: say so, keep it short, exit 1
+        import traceback
+        print(f"kfeditor: internal error: {type(exc).__name__}: {exc}", file=sys.stderr)
+        if "--debug" in argv or __import__("os").environ.get("KFEDITOR_DEBUG"):
+            traceback.print_exc()
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,22 @@
+"""The result of an edit: applied, or refused with a reason a person can read."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class EditResult:
+    """``ok`` says whether the edit was applied.  ``reason`` explains a refusal
+    (or notes what happened, e.g. "stopped at the last valid position").
+    ``index`` is the control point the edit created or moved, when any."""
+
+    ok: bool
+    reason: str = ""
+    index: int | None = None
+
+    def __bool__(self) -> bool:
+        return self.ok
+
+    @staticmethod
+    def refused(reason: str) -> "EditResult":
+        return EditResult(False, reason, None)

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Runs the editor (the built-in default scene, or the scene file given), doing all set-up first.
+# Extra arguments go to kfeditor (e.g. tools/run.sh walk.json, tools/run.sh dump walk.json).
+source "$(dirname "${BASH_SOURCE[0]}")/_env.sh"
+ensure_venv test
+ensure_gl_libs
+if [ -z "${DISPLAY:-}" ] && [ -z "${WAYLAND_DISPLAY:-}" ] && [ "$#" = 0 ]; then
+    echo "no display found: running the editor on a virtual screen (xvfb-run); set DISPLAY to see it" >&2
+    exec xvfb-run -a -s "-screen 0 1600x1000x24" "$VENV/bin/kfeditor" "$@"
+fi
+exec "$VENV/bin/kfeditor" "$@"
