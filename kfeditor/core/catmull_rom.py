@@ -1,0 +1,120 @@
+"""Catmull-Rom segments as cubic polynomials: pure array functions.
+
+Every function here takes and returns numpy arrays and never mutates its
+input.  The classes in :mod:`kfeditor.core.path` and
+:mod:`kfeditor.core.speed` are thin, validating wrappers over these.
+
+A segment is stored in the power basis: ``C[k] = (a, b, c, d)``, each a
+2-vector, with ``p(u) = a + b u + c u^2 + d u^3`` for ``u`` in ``[0, 1]``.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def _safe_div(num: np.ndarray, den: np.ndarray) -> np.ndarray:
+    """``num / den[..., None]`` with 0 wherever ``den == 0``.
+
+    A zero knot interval only happens for coincident control points with
+    ``alpha > 0``; the limit of the corresponding term of the tangent is 0
+    (its magnitude is ``|chord|^(1 - alpha)``), so 0 is the continuous choice
+    and keeps evaluation finite.
+    """
+    den = den[..., None]
+    out = np.zeros(np.broadcast_shapes(num.shape, den.shape))
+    np.divide(num, den, out=out, where=den != 0)
+    return out
+
+
+def segment_coefficients(points, alpha: float = 0.0) -> np.ndarray:
+    """Power-basis coefficients of every segment of a Catmull-Rom path.
+
+    ``points``: ``(n, 2)`` control points, ``n >= 4`` for any segment to
+    exist (virtual keyframes included).  ``alpha`` in ``[0, 1]``: 0 uniform,
+    0.5 centripetal, 1 chordal (knot intervals ``|P[k+1]-P[k]|^alpha``).
+    Returns ``(n - 3, 4, 2)`` float64; segment ``k`` runs from ``P[k+1]``
+    (``u = 0``) to ``P[k+2]`` (``u = 1``) and equals the Barry-Goldman
+    non-uniform Catmull-Rom curve reparametrized to ``[0, 1]``.
+    """
+    P = np.asarray(points, dtype=np.float64)
+    if len(P) < 4:
+        return np.zeros((0, 4, 2))
+    P0, P1, P2, P3 = P[:-3], P[1:-2], P[2:-1], P[3:]
+    if alpha == 0.0:
+        # Classic uniform Catmull-Rom: tangents (P2 - P0) / 2 and (P3 - P1) / 2.
+        M1 = (P2 - P0) * 0.5
+        M2 = (P3 - P1) * 0.5
+    else:
+        chords = np.linalg.norm(np.diff(P, axis=0), axis=1)
+        dt = chords ** float(alpha)
+        d0, d1, d2 = dt[:-2], dt[1:-1], dt[2:]
+        m1 = _safe_div(P1 - P0, d0) - _safe_div(P2 - P0, d0 + d1) + _safe_div(P2 - P1, d1)
+        m2 = _safe_div(P2 - P1, d1) - _safe_div(P3 - P1, d1 + d2) + _safe_div(P3 - P2, d2)
+        # Tangents with respect to u in [0, 1] (the knot span of this segment is d1).
+        M1 = m1 * d1[:, None]
+        M2 = m2 * d1[:, None]
+    C = np.empty((len(P1), 4, 2))
+    C[:, 0] = P1
+    C[:, 1] = M1
+    C[:, 2] = 3.0 * (P2 - P1) - 2.0 * M1 - M2
+    C[:, 3] = 2.0 * (P1 - P2) + M1 + M2
+    return C
+
+
+def bezier_from_coefficients(C: np.ndarray) -> np.ndarray:
+    """Exact cubic Bezier control points ``(S, 4, 2)`` of power-basis segments."""
+    C = np.asarray(C, dtype=np.float64)
+    B = np.empty_like(C)
+    a, b, c, d = C[:, 0], C[:, 1], C[:, 2], C[:, 3]
+    B[:, 0] = a
+    B[:, 1] = a + b / 3.0
+    B[:, 2] = a + (2.0 * b + c) / 3.0
+    B[:, 3] = a + b + c + d
+    return B
+
+
+def evaluate(C: np.ndarray, u) -> np.ndarray:
+    """Positions: ``C`` is ``(N, 4, 2)`` (one segment per query) or ``(4, 2)``;
+    ``u`` is ``(N,)``.  Returns ``(N, 2)``."""
+    u = np.asarray(u, dtype=np.float64)[..., None]
+    return ((C[..., 3, :] * u + C[..., 2, :]) * u + C[..., 1, :]) * u + C[..., 0, :]
+
+
+def derivative(C: np.ndarray, u) -> np.ndarray:
+    """``dp/du``, same shapes as :func:`evaluate`."""
+    u = np.asarray(u, dtype=np.float64)[..., None]
+    return (3.0 * C[..., 3, :] * u + 2.0 * C[..., 2, :]) * u + C[..., 1, :]
+
+
+def subdivision_counts(points, px_per_unit: float, cap: int = 512) -> np.ndarray:
+    """Line segments to draw each path segment with (the original design's
+    rule): ``(|K0K1| + 4 |K1K2| + |K2K3|) / 6`` measured in screen pixels.
+
+    The neighbour terms matter because a short segment between far
+    neighbours can loop out and needs more lines than its own chord says.
+    Each count is at least 1 and at most ``cap`` so a huge zoom cannot
+    allocate millions of vertices.  Returns ``(n - 3,)`` int64.
+    """
+    P = np.asarray(points, dtype=np.float64)
+    if len(P) < 4:
+        return np.zeros(0, dtype=np.int64)
+    ch = np.linalg.norm(np.diff(P, axis=0), axis=1) * float(px_per_unit)
+    est = (ch[:-2] + 4.0 * ch[1:-1] + ch[2:]) / 6.0
+    est = np.nan_to_num(est, nan=1.0, posinf=float(cap))
+    return np.clip(np.ceil(est), 1, cap).astype(np.int64)
+
+
+def polyline(C: np.ndarray, counts: np.ndarray) -> np.ndarray:
+    """Concatenated polyline through all segments: segment ``k`` is sampled
+    at ``counts[k] + 1`` uniform ``u`` (shared end points written once).
+    Returns ``(sum(counts) + 1, 2)``, or ``(0, 2)`` with no segment."""
+    S = len(C)
+    if S == 0:
+        return np.zeros((0, 2))
+    counts = np.asarray(counts, dtype=np.int64)
+    seg = np.repeat(np.arange(S), counts)
+    starts = np.cumsum(counts) - counts
+    u = (np.arange(int(counts.sum())) - np.repeat(starts, counts)) / np.repeat(counts, counts)
+    pts = evaluate(C[seg], u)
+    end = evaluate(C[-1], np.array([1.0]))
+    return np.concatenate([pts, end])

@@ -1,0 +1,346 @@
+"""The motion path: a Catmull-Rom spline through 2D keyframes.
+
+:class:`Path` is a thin, validating, revision-stamped wrapper over the array
+functions of :mod:`kfeditor.core.catmull_rom` and the arc-length table of
+:mod:`kfeditor.core.arclength`.  Derived data (segment coefficients, the
+arc-length table) is rebuilt lazily when ``built_for != revision``; moving
+one keyframe rebuilds only the (at most four) segments that use it.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from kfeditor.core import catmull_rom as cr
+from kfeditor.core.arclength import ArcTable
+from kfeditor.core.defaults import DEFAULT_PATH_POINTS
+from kfeditor.core.edits import EditResult
+
+COORD_LIMIT = 1e7
+"""SPEC: every coordinate lies within [-1e7, 1e7]."""
+
+
+def _as_point(xy) -> np.ndarray | None:
+    try:
+        p = np.asarray(xy, dtype=np.float64).reshape(2)
+    except (TypeError, ValueError):
+        return None
+    if not np.all(np.isfinite(p)) or np.any(np.abs(p) > COORD_LIMIT):
+        return None
+    return p
+
+
+def project_on_chords(A: np.ndarray, B: np.ndarray, p: np.ndarray):
+    """Project ``p`` on every line ``A[i] B[i]``; keep projections that fall
+    inside the segment (parameter in ``[0, 1]``).  Returns the index of the
+    closest remaining chord and its distance, or ``(None, inf)``."""
+    d = B - A
+    dd = np.einsum("ij,ij->i", d, d)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        lam = np.einsum("ij,ij->i", p - A, d) / dd
+    inside = (dd > 0) & (lam >= 0.0) & (lam <= 1.0)
+    if not inside.any():
+        return None, math.inf
+    foot = A + lam[:, None] * d
+    dist = np.linalg.norm(foot - p, axis=1)
+    dist[~inside] = np.inf
+    i = int(np.argmin(dist))
+    return i, float(dist[i])
+
+
+class Path:
+    """Control points ``P`` ``(n, 2)`` (``n == 0`` or ``n >= 3``) and ``alpha``.
+
+    ``P[0]``/``P[n-1]`` are virtual keyframes.  Accuracy: positions from
+    :meth:`position_at_distance` are within ``1e-10 * length`` (relative
+    tolerance of the arc table, see :mod:`kfeditor.core.arclength`).
+    """
+
+    def __init__(self, points=(), alpha: float = 0.0):
+        P = np.array(points, dtype=np.float64).reshape(-1, 2)
+        if len(P) not in (0,) and len(P) < 3:
+            raise ValueError(f"a path has 0 or at least 3 control points, not {len(P)}")
+        if not np.all(np.isfinite(P)):
+            raise ValueError("path points must be finite")
+        alpha = float(alpha)
+        if not (0.0 <= alpha <= 1.0):
+            raise ValueError(f"alpha must be in [0, 1], not {alpha}")
+        self._P = P
+        self._alpha = alpha
+        self.revision = 0
+        self._built_for = -1
+        self._C = None
+        self._table = None
+        self._dirty: tuple[int, int] | None = None  # segment range awaiting an incremental rebuild
+        self.full_rebuilds = 0
+        self.partial_rebuilds = 0
+
+    # -- plain properties ----------------------------------------------------
+    @property
+    def points(self) -> np.ndarray:
+        v = self._P.view()
+        v.flags.writeable = False
+        return v
+
+    @property
+    def alpha(self) -> float:
+        return self._alpha
+
+    @property
+    def n_points(self) -> int:
+        return len(self._P)
+
+    @property
+    def n_keyframes(self) -> int:
+        return max(len(self._P) - 2, 0)
+
+    @property
+    def n_segments(self) -> int:
+        return max(len(self._P) - 3, 0)
+
+    @property
+    def keyframes(self) -> np.ndarray:
+        """The interpolated keyframes ``P[1..n-2]``."""
+        return self.points[1:-1] if len(self._P) else self.points
+
+    def copy(self) -> "Path":
+        return Path(self._P.copy(), self._alpha)
+
+    # -- derived data ----------------------------------------------------------
+    def _ensure(self):
+        if self._built_for == self.revision:
+            return
+        if self._table is not None and self._dirty is not None:
+            lo, hi = self._dirty
+            C = self._C.copy()
+            C[lo:hi] = cr.segment_coefficients(self._P[lo:hi + 3], self._alpha)
+            self._C = C
+            self._table.update_segments(C, lo, hi)
+            self.partial_rebuilds += 1
+        else:
+            self._C = cr.segment_coefficients(self._P, self._alpha)
+            self._table = ArcTable(self._C) if len(self._C) else None
+            self.full_rebuilds += 1
+        self._dirty = None
+        self._built_for = self.revision
+
+    def _changed(self, segments: tuple[int, int] | None = None):
+        """Record an edit.  ``segments``: the range of segments it touched,
+        when the segment count did not change (then only those rebuild);
+        None means everything is stale."""
+        if segments is not None and self._table is not None and len(self._C) == self.n_segments:
+            lo, hi = max(segments[0], 0), min(segments[1], self.n_segments)
+            if self._dirty is not None:
+                lo, hi = min(lo, self._dirty[0]), max(hi, self._dirty[1])
+            self._dirty = (lo, hi)
+        else:
+            self._dirty = None
+            self._table = None
+            self._C = None
+        self.revision += 1
+
+    @property
+    def coefficients(self) -> np.ndarray:
+        """``(S, 4, 2)`` power-basis coefficients (see :mod:`catmull_rom`)."""
+        self._ensure()
+        return self._C
+
+    @property
+    def length(self) -> float:
+        """Exact arc length in scene units (0 for empty / one keyframe)."""
+        self._ensure()
+        return self._table.length if self._table is not None else 0.0
+
+    @property
+    def segment_lengths(self) -> np.ndarray:
+        self._ensure()
+        return self._table.segment_lengths.copy() if self._table is not None else np.zeros(0)
+
+    @property
+    def cumulative_lengths(self) -> np.ndarray:
+        self._ensure()
+        return self._table.cumulative.copy() if self._table is not None else np.zeros(1)
+
+    @property
+    def arc_table(self) -> ArcTable | None:
+        self._ensure()
+        return self._table
+
+    def evaluate(self, k, u) -> np.ndarray:
+        """Positions on segment(s) ``k`` at parameters ``u``; ``(N, 2)``."""
+        C = self.coefficients
+        k = np.broadcast_to(np.asarray(k, dtype=np.int64), np.shape(np.atleast_1d(u)))
+        return cr.evaluate(C[k], np.atleast_1d(np.asarray(u, dtype=np.float64)))
+
+    def derivative(self, k, u) -> np.ndarray:
+        C = self.coefficients
+        k = np.broadcast_to(np.asarray(k, dtype=np.int64), np.shape(np.atleast_1d(u)))
+        return cr.derivative(C[k], np.atleast_1d(np.asarray(u, dtype=np.float64)))
+
+    def bezier_segments(self) -> np.ndarray:
+        """``(S, 4, 2)`` exact cubic Bezier control points of every segment."""
+        return cr.bezier_from_coefficients(self.coefficients)
+
+    def subdivision_counts(self, px_per_unit: float, cap: int = 512) -> np.ndarray:
+        return cr.subdivision_counts(self._P, px_per_unit, cap)
+
+    def polyline(self, px_per_unit: float, cap: int = 512) -> np.ndarray:
+        """Drawing polyline with the adaptive subdivision; a one-keyframe path
+        gives its single point, an empty one ``(0, 2)``."""
+        if self.n_segments == 0:
+            return self._P[1:2].copy() if len(self._P) else np.zeros((0, 2))
+        return cr.polyline(self.coefficients, self.subdivision_counts(px_per_unit, cap))
+
+    # -- arc-length queries --------------------------------------------------------
+    def position_at_arclength(self, s) -> np.ndarray:
+        """``(N,)`` arc lengths (scene units, clipped to ``[0, length]``) ->
+        ``(N, 2)``.  Empty path: NaN; one keyframe: that point."""
+        s = np.atleast_1d(np.asarray(s, dtype=np.float64))
+        if len(self._P) == 0:
+            return np.full((len(s), 2), np.nan)
+        self._ensure()
+        if self._table is None or self._table.length == 0.0:
+            return np.broadcast_to(self._P[1], (len(s), 2)).copy()
+        out = self._table.positions(s)
+        # The ends are exact, not fitted.
+        out[s <= 0.0] = self._P[1]
+        out[s >= self._table.length] = self._P[-2]
+        return out
+
+    def position_at_distance(self, d) -> np.ndarray:
+        """``(N,)`` normalized distances in ``[0, 1]`` -> ``(N, 2)``."""
+        d = np.atleast_1d(np.asarray(d, dtype=np.float64))
+        return self.position_at_arclength(d * self.length)
+
+    def angle_at_distance(self, d) -> np.ndarray:
+        """Heading ``atan2(dy, dx)`` of the path tangent, radians.  One
+        keyframe: 0; empty path: NaN."""
+        d = np.atleast_1d(np.asarray(d, dtype=np.float64))
+        if len(self._P) == 0:
+            return np.full(len(d), np.nan)
+        self._ensure()
+        if self._table is None or self._table.length == 0.0:
+            return np.zeros(len(d))
+        t = self._table.tangents(d * self._table.length)
+        return np.arctan2(t[:, 1], t[:, 0])
+
+    # -- hit testing ----------------------------------------------------------
+    def nearest_point_index(self, xy, radius: float) -> int | None:
+        """Index of the control point (virtual ones included) nearest to
+        ``xy`` within ``radius`` scene units, or None."""
+        if len(self._P) == 0:
+            return None
+        dist = np.linalg.norm(self._P - np.asarray(xy, dtype=np.float64), axis=1)
+        i = int(np.argmin(dist))
+        return i if dist[i] <= radius else None
+
+    # -- edits ------------------------------------------------------------------
+    def _replace(self, P: np.ndarray, segments=None):
+        self._P = P
+        self._changed(segments)
+
+    def set_points(self, points, alpha: float | None = None) -> EditResult:
+        """Replace everything (undo, load).  Validates first."""
+        try:
+            new = Path(points, self._alpha if alpha is None else alpha)
+        except ValueError as exc:
+            return EditResult.refused(str(exc))
+        if np.any(np.abs(new._P) > COORD_LIMIT):
+            return EditResult.refused("coordinates must lie within [-1e7, 1e7]")
+        self._P, self._alpha = new._P, new._alpha
+        self._changed(None)
+        return EditResult(True)
+
+    def set_alpha(self, alpha: float) -> EditResult:
+        alpha = float(alpha)
+        if not (0.0 <= alpha <= 1.0):
+            return EditResult.refused(f"alpha must be in [0, 1], not {alpha}")
+        self._alpha = alpha
+        self._changed(None)
+        return EditResult(True)
+
+    def _grow(self, p: np.ndarray, at_start: bool) -> EditResult:
+        n = len(self._P)
+        if n == 0:
+            self._replace(np.array([p, p, p]))
+            return EditResult(True, "", 1)
+        if n == 3:
+            k = self._P[1]
+            a, b = (p, k) if at_start else (k, p)
+            if np.array_equal(a, b):
+                return EditResult.refused("the new keyframe is on top of the only keyframe")
+            # Two keyframes: place the virtual ones by reflection.
+            self._replace(np.array([2 * a - b, a, b, 2 * b - a]))
+            return EditResult(True, "", 1 if at_start else 2)
+        i = 1 if at_start else n - 1
+        self._replace(np.insert(self._P, i, p, axis=0))
+        return EditResult(True, "", i)
+
+    def insert_start(self, xy) -> EditResult:
+        """A new first keyframe (``P[1]``); the virtual start stays put."""
+        p = _as_point(xy)
+        if p is None:
+            return EditResult.refused("the point must be finite and within [-1e7, 1e7]")
+        return self._grow(p, at_start=True)
+
+    def insert_end(self, xy) -> EditResult:
+        """A new last keyframe (``P[n-2]``); the virtual end stays put."""
+        p = _as_point(xy)
+        if p is None:
+            return EditResult.refused("the point must be finite and within [-1e7, 1e7]")
+        return self._grow(p, at_start=False)
+
+    def insert_nearest(self, xy) -> EditResult:
+        """Insert into the middle of the nearest segment: project ``xy`` on the
+        chord of each segment, drop chords whose projection falls outside,
+        insert into the closest remaining one; refuse when none remains."""
+        p = _as_point(xy)
+        if p is None:
+            return EditResult.refused("the point must be finite and within [-1e7, 1e7]")
+        if self.n_keyframes < 2:
+            return EditResult.refused("inserting into a segment needs at least two keyframes")
+        K = self._P[1:-1]
+        i, _ = project_on_chords(K[:-1], K[1:], p)
+        if i is None:
+            return EditResult.refused("the point is beside every segment; insert at the start or end instead")
+        idx = i + 2  # between keyframe P[i+1] and P[i+2]
+        self._replace(np.insert(self._P, idx, p, axis=0))
+        return EditResult(True, "", idx)
+
+    def move(self, i: int, xy) -> EditResult:
+        """Move control point ``i`` (virtual ones too)."""
+        p = _as_point(xy)
+        if p is None:
+            return EditResult.refused("the point must be finite and within [-1e7, 1e7]")
+        n = len(self._P)
+        if not (0 <= i < n):
+            return EditResult.refused(f"there is no control point {i}")
+        P = self._P.copy()
+        P[i] = p
+        # Segment k uses P[k..k+3]: moving P[i] touches segments i-3 .. i.
+        self._replace(P, (i - 3, i + 1) if n > 3 else None)
+        return EditResult(True, "", i)
+
+    def remove(self, i: int) -> EditResult:
+        """Remove interpolated keyframe ``i``; virtual keyframes stay."""
+        n = len(self._P)
+        if not (0 <= i < n):
+            return EditResult.refused(f"there is no control point {i}")
+        if i == 0 or i == n - 1:
+            return EditResult.refused("virtual keyframes cannot be removed (drag them instead)")
+        if n == 3:
+            self._replace(np.zeros((0, 2)))
+        else:
+            self._replace(np.delete(self._P, i, axis=0))
+        return EditResult(True, "", None)
+
+    def clear(self) -> EditResult:
+        self._replace(np.zeros((0, 2)))
+        return EditResult(True)
+
+    def reset(self) -> EditResult:
+        self._P = np.array(DEFAULT_PATH_POINTS, dtype=np.float64)
+        self._alpha = 0.0
+        self._changed(None)
+        return EditResult(True)

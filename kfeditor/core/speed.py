@@ -1,0 +1,482 @@
+"""The speed curve: normalized time -> normalized distance, kept monotonic.
+
+Control points ``S[0..m-1]`` of ``(time, distance)``; ``S[0]``/``S[m-1]``
+are virtual, ``S[1] == (0, 0)`` and ``S[m-2] == (1, 1)`` are fixed.  The
+curve is the uniform Catmull-Rom spline through them (as a path with
+``alpha = 0``).
+
+Validity is decided exactly: on each segment the derivatives ``x'(u)`` and
+``y'(u)`` are quadratics; ``x`` must be strictly increasing and ``y``
+non-decreasing on ``[0, 1]``.  A float test with a safety margin decides
+the clear cases; anything near the boundary is decided in exact rational
+arithmetic (:class:`fractions.Fraction` of the float inputs), so
+"touches zero at one point" (an ease-in-out) is valid and "dips below
+zero by 1e-17" is not.
+"""
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import numpy as np
+
+from kfeditor.core import catmull_rom as cr
+from kfeditor.core.defaults import DEFAULT_SPEED_POINTS
+from kfeditor.core.edits import EditResult
+from kfeditor.core.errors import Problem
+from kfeditor.core.path import COORD_LIMIT, _as_point, project_on_chords
+
+_CHUNK = 1 << 15   # queries per vectorized chunk (fits the CPU cache)
+_TABLE = 64        # inverse-table intervals per segment
+
+# -- exact validity ---------------------------------------------------------------
+
+
+def _quad_nonneg(A, B, C) -> bool:
+    """Is ``A u^2 + B u + C >= 0`` for every ``u`` in ``[0, 1]``?  Works on
+    floats or Fractions; exact for Fractions."""
+    if C < 0 or A + B + C < 0:
+        return False
+    if A > 0:
+        # Interior minimum at u* = -B / (2A) when it lies in (0, 1).
+        if 0 < -B < 2 * A:
+            return 4 * A * C - B * B >= 0
+    return True
+
+
+def _deriv_quadratic(p0, p1, p2, p3):
+    """Coefficients ``(A, B, C)`` of ``dq/du = A u^2 + B u + C`` for one
+    coordinate of the uniform Catmull-Rom segment ``p1 -> p2``."""
+    m1 = (p2 - p0) / 2
+    m2 = (p3 - p1) / 2
+    c = 3 * (p2 - p1) - 2 * m1 - m2
+    d = 2 * (p1 - p2) + m1 + m2
+    return 3 * d, 2 * c, m1
+
+
+def _coord_ok(vals, strict: bool) -> bool:
+    """Monotonicity of one coordinate of one segment, exactly."""
+    A, B, C = _deriv_quadratic(*vals)
+    scale = max(abs(A), abs(B), abs(C), 1e-300)
+    margin = 1e-9 * scale
+    # Clear cases in floats (fast): well inside or well outside.
+    if C > margin and A + B + C > margin and (A <= 0 or not (0 < -B < 2 * A) or 4 * A * C - B * B > margin * scale * 8):
+        return True
+    if C < -margin or A + B + C < -margin:
+        return False
+    F = [Fraction(v) for v in vals]
+    A, B, C = _deriv_quadratic(*F)
+    if not _quad_nonneg(A, B, C):
+        return False
+    if strict and A == 0 and B == 0 and C == 0:
+        return False  # constant time: not strictly increasing
+    return True
+
+
+def segment_valid(S: np.ndarray, k: int) -> bool:
+    """Is segment ``k`` (``S[k+1] -> S[k+2]``) monotone as SPEC requires?"""
+    q = S[k:k + 4]
+    xs = [float(v) for v in q[:, 0]]
+    ys = [float(v) for v in q[:, 1]]
+    return _coord_ok(xs, strict=True) and _coord_ok(ys, strict=False)
+
+
+def invalid_segments(S: np.ndarray, ks=None) -> list[int]:
+    """Indices of the segments (all, or those in ``ks``) that break monotonicity."""
+    n = max(len(S) - 3, 0)
+    ks = range(n) if ks is None else [k for k in ks if 0 <= k < n]
+    return [k for k in ks if not segment_valid(S, k)]
+
+
+def problems(points) -> list[Problem]:
+    """Every reason ``points`` is not a valid speed curve; empty if valid.
+    Locations are relative (``"[3]"``); the scene loader prefixes them."""
+    try:
+        S = np.asarray(points, dtype=np.float64)
+    except (TypeError, ValueError):
+        return [Problem("", "speed points must be [time, distance] pairs of numbers")]
+    if S.ndim != 2 or S.shape[1] != 2:
+        return [Problem("", "speed points must be [time, distance] pairs")]
+    m = len(S)
+    if m < 4:
+        return [Problem("", f"a speed curve needs at least 4 points (2 virtual + (0, 0) + (1, 1)), got {m}")]
+    out = []
+    if not np.all(np.isfinite(S)):
+        return [Problem("", "speed points must be finite")]
+    if not (S[1, 0] == 0.0 and S[1, 1] == 0.0):
+        out.append(Problem("[1]", f"must be [0, 0] (the fixed start), not {_fmt(S[1])}"))
+    if not (S[m - 2, 0] == 1.0 and S[m - 2, 1] == 1.0):
+        out.append(Problem(f"[{m - 2}]", f"must be [1, 1] (the fixed end), not {_fmt(S[m - 2])}"))
+    if out:
+        return out
+    for k in invalid_segments(S):
+        out.append(Problem(f"[{k + 1}]", _segment_reason(S, k)))
+    return out
+
+
+def _fmt(p) -> str:
+    return f"[{p[0]:.6g}, {p[1]:.6g}]"
+
+
+def _segment_reason(S: np.ndarray, k: int) -> str:
+    a, b = S[k + 1], S[k + 2]
+    where = f"the curve from {_fmt(a)} to {_fmt(b)}"
+    if not _coord_ok([float(v) for v in S[k:k + 4, 0]], strict=True):
+        if b[0] <= a[0]:
+            return f"{where} goes back in time (times must increase)"
+        return f"{where} folds back in time between its points"
+    if b[1] < a[1]:
+        return f"{where} goes down (distance must not decrease)"
+    return f"{where} overshoots: its distance goes down between the points"
+
+
+# -- the class -------------------------------------------------------------------------
+
+
+class SpeedCurve:
+    """A valid speed curve (construction raises ``ValueError`` otherwise).
+
+    :meth:`distance` (scalar) keeps a cursor of the last segment found, so
+    increasing times cost amortized O(1); :meth:`distance_at` is the
+    vectorized form.  Both solve ``x(u) = t`` with a safeguarded Newton
+    iteration (bisection fallback) to ``|du| <= 4e-16``, so distances are
+    within about 1e-15 of the exact value.
+    """
+
+    def __init__(self, points=DEFAULT_SPEED_POINTS):
+        S = np.array(points, dtype=np.float64)
+        probs = problems(S)
+        if probs:
+            raise ValueError("; ".join(p.format() for p in probs))
+        self._S = S
+        self.revision = 0
+        self._cursor = 0
+        self._built_for = -1
+
+    # -- properties ------------------------------------------------------------------
+    @property
+    def points(self) -> np.ndarray:
+        v = self._S.view()
+        v.flags.writeable = False
+        return v
+
+    @property
+    def n_points(self) -> int:
+        return len(self._S)
+
+    @property
+    def n_segments(self) -> int:
+        return len(self._S) - 3
+
+    def copy(self) -> "SpeedCurve":
+        return SpeedCurve(self._S.copy())
+
+    def _ensure(self):
+        if self._built_for == self.revision:
+            return
+        S = self._S
+        self._C = cr.segment_coefficients(S, 0.0)           # (K, 4, 2)
+        self._T = S[1:-1, 0].copy()                          # segment start/end times
+        self._cx = [np.ascontiguousarray(self._C[:, j, 0]) for j in range(4)]
+        self._cy = [np.ascontiguousarray(self._C[:, j, 1]) for j in range(4)]
+        self._c2 = 2.0 * self._cx[2]
+        self._d3 = 3.0 * self._cx[3]
+        self._inv_dt = 1.0 / np.diff(self._T)
+        self._cursor = 0
+        self._built_for = self.revision
+
+    @property
+    def coefficients(self) -> np.ndarray:
+        self._ensure()
+        return self._C
+
+    def evaluate(self, k, u) -> np.ndarray:
+        C = self.coefficients
+        u = np.atleast_1d(np.asarray(u, dtype=np.float64))
+        k = np.broadcast_to(np.asarray(k, dtype=np.int64), u.shape)
+        return cr.evaluate(C[k], u)
+
+    def subdivision_counts(self, px_per_unit: float, cap: int = 512) -> np.ndarray:
+        return cr.subdivision_counts(self._S, px_per_unit, cap)
+
+    def polyline(self, px_per_unit: float, cap: int = 512) -> np.ndarray:
+        return cr.polyline(self.coefficients, self.subdivision_counts(px_per_unit, cap))
+
+    def nearest_point_index(self, xy, radius, scale=(1.0, 1.0)) -> int | None:
+        """Nearest control point within ``radius`` after scaling both axes by
+        ``scale`` (pixels per unit), i.e. a radius in screen pixels."""
+        d = (self._S - np.asarray(xy, dtype=np.float64)) * np.asarray(scale, dtype=np.float64)
+        dist = np.hypot(d[:, 0], d[:, 1])
+        i = int(np.argmin(dist))
+        return i if dist[i] <= radius else None
+
+    # -- time -> distance ----------------------------------------------------------------
+    def _segment_of(self, t: float) -> int:
+        T = self._T
+        k = self._cursor
+        last = len(T) - 2
+        if T[k] <= t < T[k + 1] or (k == last and t >= T[k]):
+            return k
+        if k < last and T[k + 1] <= t < (T[k + 2] if k + 2 <= last else math.inf):
+            self._cursor = k + 1
+            return k + 1
+        k = int(np.searchsorted(T, t, "right")) - 1
+        k = min(max(k, 0), last)
+        self._cursor = k
+        return k
+
+    def distance(self, t: float) -> float:
+        """Normalized distance at normalized time ``t`` (clipped to [0, 1])."""
+        self._ensure()
+        t = min(max(float(t), 0.0), 1.0)
+        if t <= 0.0:
+            return 0.0
+        if t >= 1.0:
+            return 1.0
+        k = self._segment_of(t)
+        a, b, c, d = (float(self._C[k, j, 0]) for j in range(4))
+        t0, t1 = self._T[k], self._T[k + 1]
+        u = (t - t0) / (t1 - t0)
+        lo, hi = 0.0, 1.0
+        for _ in range(100):
+            f = ((d * u + c) * u + b) * u + a - t
+            if f == 0.0:
+                break
+            if f < 0:
+                lo = u
+            else:
+                hi = u
+            fp = (3 * d * u + 2 * c) * u + b
+            un = u - f / fp if fp > 0 else -1.0
+            if not (lo < un < hi):
+                un = 0.5 * (lo + hi)
+            if abs(un - u) <= 4e-16:
+                u = un
+                break
+            u = un
+        ya, yb, yc, yd = (float(self._C[k, j, 1]) for j in range(4))
+        return min(max(((yd * u + yc) * u + yb) * u + ya, 0.0), 1.0)
+
+    def distance_at(self, ts) -> np.ndarray:
+        """Vectorized :meth:`distance`: ``(N,)`` times -> ``(N,)`` distances.
+
+        Per query: the segment by comparison with the knot times, a first
+        guess of ``u`` from a per-segment table of ``x(u)``'s inverse
+        (linear interpolation, error ~1e-5), two Newton steps (error
+        ~1e-16), and a safeguarded Newton/bisection for the rare queries
+        where those did not converge (near a zero of ``x'``).  Works in
+        chunks that stay in the CPU cache.
+        """
+        self._ensure()
+        t_all = np.clip(np.atleast_1d(np.asarray(ts, dtype=np.float64)), 0.0, 1.0)
+        out = np.empty(len(t_all))
+        for lo in range(0, len(t_all), _CHUNK):
+            out[lo:lo + _CHUNK] = self._distance_chunk(t_all[lo:lo + _CHUNK])
+        out[t_all >= 1.0] = 1.0
+        out[t_all <= 0.0] = 0.0
+        return out
+
+    def _inverse_table(self):
+        """``u`` at ``_TABLE + 1`` equally spaced times of every segment."""
+        if getattr(self, "_inv_for", -1) == self.revision:
+            return self._inv
+        K = self.n_segments
+        tau = np.linspace(0.0, 1.0, _TABLE + 1)
+        T = self._T
+        u = np.empty((K, _TABLE + 1))
+        for k in range(K):
+            target = T[k] + tau * (T[k + 1] - T[k])
+            u[k] = self._solve_safeguarded(np.full(len(tau), k), target, tau.copy())
+        u[:, 0], u[:, -1] = 0.0, 1.0
+        self._inv = u.ravel()
+        self._inv_for = self.revision
+        return self._inv
+
+    def _solve_safeguarded(self, k, t, u):
+        """Newton with a bisection bracket on ``x_k(u) = t``; any start ``u``."""
+        a, b, c, d = (col[k] for col in self._cx)
+        lo = np.zeros_like(u)
+        hi = np.ones_like(u)
+        for _ in range(200):
+            f = ((d * u + c) * u + b) * u + a - t
+            neg = f < 0
+            lo = np.where(neg, u, lo)
+            hi = np.where(neg | (f == 0), hi, u)
+            fp = (3.0 * d * u + 2.0 * c) * u + b
+            with np.errstate(divide="ignore", invalid="ignore"):
+                un = u - f / fp
+            un = np.where((un > lo) & (un < hi), un, 0.5 * (lo + hi))
+            un = np.where(f == 0, u, un)
+            step = np.abs(un - u)
+            u = un
+            if np.all(step <= 4e-16):
+                break
+        return u
+
+    def _distance_chunk(self, t):
+        T = self._T
+        K = len(T) - 1
+        if K <= 16:
+            k = np.zeros(len(t), dtype=np.int64)
+            for j in range(1, K):
+                k += t >= T[j]
+        else:
+            k = np.clip(np.searchsorted(T, t, "right") - 1, 0, K - 1)
+        inv = self._inverse_table()
+        idt = self._inv_dt[k]
+        tau = (t - T[k]) * idt
+        np.clip(tau, 0.0, 1.0, out=tau)
+        x = tau * _TABLE
+        j = np.minimum(x.astype(np.int64), _TABLE - 1)
+        x -= j
+        j += k * (_TABLE + 1)
+        u0 = inv[j]
+        u = u0 + x * (inv[j + 1] - u0)
+        a, b, c, d = (col[k] for col in self._cx)
+        b2, d3 = self._c2[k], self._d3[k]
+        for _ in range(2):
+            f = ((d * u + c) * u + b) * u + a
+            f -= t
+            fp = (d3 * u + b2) * u + b
+            with np.errstate(divide="ignore", invalid="ignore"):
+                step = f / fp
+            u -= step
+        # Newton converges quadratically where x' is not tiny: after a last
+        # step of size e the error is about |x''/2x'| e^2 < 1e-3 e^2 / dt ...
+        # so |step| <= 1e-7 with x' > 1e-3 dt leaves < 1e-11 in u.  Elsewhere
+        # (or if a step left [0, 1]) redo those queries the careful way.
+        bad = ~((np.abs(step) <= 1e-7) & (u >= 0.0) & (u <= 1.0) & (np.abs(fp) * idt > 1e-3))
+        if bad.any():
+            u[bad] = self._solve_safeguarded(k[bad], t[bad], np.clip(np.nan_to_num(u[bad], nan=0.5), 0, 1))
+        ya, yb, yc, yd = (col[k] for col in self._cy)
+        y = ((yd * u + yc) * u + yb) * u + ya
+        np.clip(y, 0.0, 1.0, out=y)
+        return y
+
+    # -- edits -----------------------------------------------------------------------------
+    def _try(self, S: np.ndarray, affected: range, index: int | None, what: str) -> EditResult:
+        """Apply ``S`` if the segments it changed stay monotone."""
+        bad = invalid_segments(S, affected)
+        if bad:
+            return EditResult.refused(f"{what} refused: {_segment_reason(S, bad[0])}")
+        self._S = S
+        self.revision += 1
+        return EditResult(True, "", index)
+
+    def _fixed(self, i: int) -> bool:
+        return i in (1, len(self._S) - 2)
+
+    def insert_at(self, i: int, xy) -> EditResult:
+        """Insert a control point before index ``i`` (``2 <= i <= m-2``)."""
+        p = _as_point(xy)
+        if p is None:
+            return EditResult.refused("the point must be finite")
+        m = len(self._S)
+        if not (2 <= i <= m - 2):
+            return EditResult.refused("points go between (0, 0) and (1, 1)")
+        S = np.insert(self._S, i, p, axis=0)
+        return self._try(S, range(i - 3, i + 1), i, "insert")
+
+    def insert_start(self, xy) -> EditResult:
+        """Insert right after the fixed start (0, 0)."""
+        return self.insert_at(2, xy)
+
+    def insert_end(self, xy) -> EditResult:
+        """Insert right before the fixed end (1, 1)."""
+        return self.insert_at(len(self._S) - 2, xy)
+
+    def insert_nearest(self, xy) -> EditResult:
+        """Insert into the segment whose chord is nearest (projection inside)."""
+        p = _as_point(xy)
+        if p is None:
+            return EditResult.refused("the point must be finite")
+        K = self._S[1:-1]
+        i, _ = project_on_chords(K[:-1], K[1:], p)
+        if i is None:
+            return EditResult.refused("the point is beside every segment; insert at the start or end instead")
+        return self.insert_at(i + 2, p)
+
+    def move(self, i: int, xy) -> EditResult:
+        """Move point ``i`` (virtual ones too; not the fixed (0,0) / (1,1))."""
+        p = _as_point(xy)
+        if p is None:
+            return EditResult.refused("the point must be finite")
+        m = len(self._S)
+        if not (0 <= i < m):
+            return EditResult.refused(f"there is no point {i}")
+        if self._fixed(i):
+            return EditResult.refused("(0, 0) and (1, 1) are fixed")
+        S = self._S.copy()
+        S[i] = p
+        return self._try(S, range(i - 3, i + 1), i, "move")
+
+    def drag(self, i: int, xy) -> EditResult:
+        """Move point ``i`` toward ``xy`` as far as the curve stays valid: the
+        nearest allowed position on the straight way from the current
+        (valid) position to ``xy``.  ``reason`` says when it stopped short."""
+        p = _as_point(xy)
+        if p is None:
+            return EditResult.refused("the point must be finite")
+        m = len(self._S)
+        if not (0 <= i < m):
+            return EditResult.refused(f"there is no point {i}")
+        if self._fixed(i):
+            return EditResult.refused("(0, 0) and (1, 1) are fixed")
+        full = self.move(i, p)
+        if full.ok:
+            return full
+        start = self._S[i].copy()
+        S = self._S.copy()
+        affected = range(i - 3, i + 1)
+        lo, hi = 0.0, 1.0  # lo: known valid fraction of the way
+        for _ in range(48):
+            mid = 0.5 * (lo + hi)
+            S[i] = start + mid * (p - start)
+            if invalid_segments(S, affected):
+                hi = mid
+            else:
+                lo = mid
+        if lo == 0.0:
+            return EditResult(False, full.reason, i)
+        S[i] = start + lo * (p - start)
+        self._S = S
+        self.revision += 1
+        return EditResult(True, "stopped at the last valid position: " + full.reason.split(": ", 1)[-1], i)
+
+    def remove(self, i: int) -> EditResult:
+        m = len(self._S)
+        if not (0 <= i < m):
+            return EditResult.refused(f"there is no point {i}")
+        if self._fixed(i):
+            return EditResult.refused("(0, 0) and (1, 1) cannot be removed")
+        if i in (0, m - 1):
+            return EditResult.refused("virtual points cannot be removed (drag them instead)")
+        S = np.delete(self._S, i, axis=0)
+        return self._try(S, range(i - 3, i), None, "remove")
+
+    def clear(self) -> EditResult:
+        """Remove every point between (0, 0) and (1, 1); keep the virtual
+        points when the result is valid, else use the default ones."""
+        S = np.array([self._S[0], self._S[1], self._S[-2], self._S[-1]])
+        if invalid_segments(S):
+            S = np.array(DEFAULT_SPEED_POINTS, dtype=np.float64)
+        self._S = S
+        self.revision += 1
+        return EditResult(True)
+
+    def reset(self) -> EditResult:
+        self._S = np.array(DEFAULT_SPEED_POINTS, dtype=np.float64)
+        self.revision += 1
+        return EditResult(True)
+
+    def set_points(self, points) -> EditResult:
+        try:
+            S = np.array(points, dtype=np.float64)
+        except (TypeError, ValueError):
+            return EditResult.refused("speed points must be [time, distance] pairs")
+        probs = problems(S)
+        if probs:
+            return EditResult.refused("; ".join(p.format() for p in probs))
+        self._S = S
+        self.revision += 1
+        return EditResult(True)

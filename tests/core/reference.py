@@ -1,0 +1,66 @@
+"""Independent reference computations for the core tests: dense composite
+Gauss-Legendre quadrature and bisection, written without the code under
+test's tables (only the segment polynomials, themselves checked against
+the closed-form Catmull-Rom matrix)."""
+import numpy as np
+
+_X, _W = np.polynomial.legendre.leggauss(16)
+_X = (_X + 1) / 2
+_W = _W / 2
+
+
+def seg_speed(C, u):
+    u = np.asarray(u, dtype=float)[..., None]
+    d = (3 * C[3] * u + 2 * C[2]) * u + C[1]
+    return np.hypot(d[..., 0], d[..., 1])
+
+
+def _kinks(C):
+    """Parameters where the speed has a minimum (roots of p'.p''), where a
+    cusp makes |p'| non-smooth: the quadrature is split there."""
+    b, c, d = C[1], C[2], C[3]
+    # p' = b + 2c u + 3d u^2, p'' = 2c + 6d u; p'.p'' as a cubic in u.
+    q = np.zeros(4)
+    for k in range(2):
+        q += np.convolve([3 * d[k], 2 * c[k], b[k]], [6 * d[k], 2 * c[k]])
+    if not np.any(q):
+        return []
+    r = np.roots(np.trim_zeros(q, "f"))
+    return sorted(float(x.real) for x in r if abs(x.imag) < 1e-9 and 0 < x.real < 1)
+
+
+def arc(C, u0, u1, pieces=256):
+    """Arc length of one segment over [u0, u1], composite 16-point GL, split
+    at the speed minima."""
+    cuts = [u0] + [k for k in _kinks(C) if u0 < k < u1] + [u1]
+    if len(cuts) > 2:
+        return sum(_arc(C, a, b, pieces) for a, b in zip(cuts[:-1], cuts[1:]))
+    return _arc(C, u0, u1, pieces)
+
+
+def _arc(C, u0, u1, pieces):
+    e = np.linspace(u0, u1, pieces + 1)
+    h = np.diff(e)
+    nodes = e[:-1, None] + h[:, None] * _X
+    return float((seg_speed(C, nodes) @ _W * h).sum())
+
+
+def seg_lengths(C, pieces=256):
+    return np.array([arc(C[k], 0.0, 1.0, pieces) for k in range(len(C))])
+
+
+def point_at_arclength(C, lengths, s, pieces=64):
+    """Exact-ish position at arc length s by bisection on the dense quadrature."""
+    cum = np.concatenate([[0.0], np.cumsum(lengths)])
+    k = int(np.clip(np.searchsorted(cum, s, "right") - 1, 0, len(C) - 1))
+    target = s - cum[k]
+    lo, hi = 0.0, 1.0
+    for _ in range(60):
+        mid = (lo + hi) / 2
+        if arc(C[k], 0.0, mid, pieces) < target:
+            lo = mid
+        else:
+            hi = mid
+    u = (lo + hi) / 2
+    c = C[k]
+    return ((c[3] * u + c[2]) * u + c[1]) * u + c[0]
