@@ -34,118 +34,130 @@ DEG = 7                      # polynomial degree of x(sigma), y(sigma) per row
 _NODES = (1.0 - np.cos(np.pi * np.arange(DEG + 1) / DEG)) / 2.0         # Chebyshev-Lobatto in [0, 1]
 _TESTS = (1.0 - np.cos(np.pi * (np.arange(DEG) + 0.5) / DEG)) / 2.0     # one between each pair of nodes
 _POWERS = np.arange(DEG + 1)
-_GL_X, _GL_W = np.polynomial.legendre.leggauss(5)
-_GL_X = (_GL_X + 1.0) / 2.0
-_GL_W = _GL_W / 2.0
+_NQ = 16                     # speed sampled at _NQ + 1 Chebyshev-Lobatto points per row
+
+
+def _integration_matrix(n: int, targets: np.ndarray) -> np.ndarray:
+    """``W`` with ``W @ f(x) ~= integral_0^target f`` for the degree-``n``
+    interpolant of ``f`` at the ``n + 1`` Chebyshev-Lobatto points of [0, 1]
+    (spectral integration, exact for polynomials of degree ``n``)."""
+    from numpy.polynomial import chebyshev as ch
+    x = -np.cos(np.pi * np.arange(n + 1) / n)         # on [-1, 1], the order of _SAMPLE_U
+    V = ch.chebvander(x, n)                           # values = V @ coefs
+    inv = np.linalg.inv(V)                            # coefs = inv @ values
+    W = np.empty((len(targets), n + 1))
+    for i in range(n + 1):
+        c = ch.chebint(inv[:, i], lbnd=-1.0)          # basis i's antiderivative from -1
+        W[:, i] = ch.chebval(2.0 * targets - 1.0, c) / 2.0   # d(tau) = dx / 2
+    return W
+
+
+_SAMPLE_U = (1.0 - np.cos(np.pi * np.arange(_NQ + 1) / _NQ)) / 2.0
+_TARGETS = np.concatenate([_NODES, _TESTS])
+_W_FINE_T = _integration_matrix(_NQ, _TARGETS)                  # (targets, _NQ+1)
+# Every other point of the 17 is the 9-point Chebyshev-Lobatto set: a coarser
+# rule for free, whose disagreement bounds the quadrature error.
+_W_COARSE_T = np.zeros_like(_W_FINE_T)
+_W_COARSE_T[:, ::2] = _integration_matrix(_NQ // 2, _TARGETS)
 MAX_DEPTH = 36               # a row is never split below 2**-36 of its segment
 DEFAULT_RELATIVE_TOL = 1e-10
 _CHUNK = 1 << 15             # queries per vectorized chunk (fits the CPU cache)
 
 
-def _speed(Cd: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """|p'(u)|.  ``Cd``: ``(R, 3, 2)`` derivative coefficients (b, 2c, 3d)
-    per row; ``u``: ``(R, Q)``.  Returns ``(R, Q)``."""
-    vx = (Cd[:, 2, 0, None] * u + Cd[:, 1, 0, None]) * u + Cd[:, 0, 0, None]
-    vy = (Cd[:, 2, 1, None] * u + Cd[:, 1, 1, None]) * u + Cd[:, 0, 1, None]
-    vx *= vx
-    vy *= vy
-    vx += vy
-    return np.sqrt(vx, out=vx)
+def _fit_rows(C: np.ndarray, seg: np.ndarray, ua: np.ndarray, ub: np.ndarray):
+    """Fit candidate rows.  Returns ``(length, coef, err)``: row arc length
+    ``(R,)``, polynomial coefficients ``(2 * (DEG+1), R)`` in sigma (x
+    coefficients then y, lowest degree first) and the error estimate
+    ``(R,)`` in scene units.
 
+    Arc lengths come from the speed sampled at 17 Chebyshev-Lobatto points
+    of the row, integrated spectrally; the 9-point rule on every other
+    sample bounds the quadrature error.  The error estimate is the larger
+    of that bound and the misfit against the exact cubic at a test point
+    between every pair of nodes.
 
-def _interval_lengths(Cd: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    """Gauss-Legendre (5 points) arc length of ``[lo, hi]``; ``lo``/``hi`` ``(R, Q)``."""
-    h = hi - lo
-    R, Q = lo.shape
-    u = (lo[..., None] + h[..., None] * _GL_X).reshape(R, Q * 5)
-    sp = _speed(Cd, u).reshape(R, Q, 5)
-    return (sp @ _GL_W) * h
-
-
-def _cubic(Cs: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """Positions ``(R, Q, 2)`` of per-row cubics ``Cs`` ``(R, 4, 2)`` at ``u`` ``(R, Q)``."""
-    out = np.empty(u.shape + (2,))
-    for c in (0, 1):
-        out[..., c] = ((Cs[:, 3, c, None] * u + Cs[:, 2, c, None]) * u + Cs[:, 1, c, None]) * u + Cs[:, 0, c, None]
-    return out
+    Arrays are laid out point-major, ``(points, R)``, so every step is a
+    contiguous vector operation over the rows.
+    """
+    a0, a1, a2, a3 = (np.ascontiguousarray(C[seg, j, 0]) for j in range(4))
+    b0, b1, b2, b3 = (np.ascontiguousarray(C[seg, j, 1]) for j in range(4))
+    w = ub - ua
+    # Speed |p'(u)| at the sample points.
+    u = ua + w * _SAMPLE_U[:, None]                      # (_NQ+1, R)
+    vx = (3.0 * a3 * u + 2.0 * a2) * u + a1
+    vy = (3.0 * b3 * u + 2.0 * b2) * u + b1
+    sp = np.sqrt(vx * vx + vy * vy)
+    s_all = (_W_FINE_T @ sp) * w                         # arc length ua -> nodes, tests
+    quad_err = np.abs(s_all - (_W_COARSE_T @ sp) * w).max(axis=0)
+    n = DEG + 1
+    s_nodes = s_all[:n]
+    s_nodes[0] = 0.0
+    length = s_nodes[-1].copy()
+    safe = np.where(length > 0, length, 1.0)
+    sig_nodes = s_nodes / safe
+    sig_tests = s_all[n:] / safe
+    # Exact positions at the nodes and tests.
+    u_pts = ua + w * _TARGETS[:, None]                   # (2 DEG + 1, R)
+    px = ((a3 * u_pts + a2) * u_pts + a1) * u_pts + a0
+    py = ((b3 * u_pts + b2) * u_pts + b1) * u_pts + b0
+    gaps = np.diff(sig_nodes, axis=0).min(axis=0)
+    ok_fit = (length > 0) & (gaps > 1e-7)
+    xs = np.where(ok_fit, sig_nodes, _NODES[:, None])
+    coef = np.empty((2 * n, len(seg)))
+    coef[:n] = _interpolate_monomial(xs, px[:n])
+    coef[n:] = _interpolate_monomial(xs, py[:n])
+    bad = ~ok_fit
+    if bad.any():
+        # No length, or nodes squeezed together by a near-zero speed: the
+        # straight line between the ends; the error estimate decides.
+        coef[:, bad] = 0.0
+        coef[0, bad] = px[0, bad]
+        coef[1, bad] = px[n - 1, bad] - px[0, bad]
+        coef[n, bad] = py[0, bad]
+        coef[n + 1, bad] = py[n - 1, bad] - py[0, bad]
+    ex = _horner(coef[:n], sig_tests) - px[n:]
+    ey = _horner(coef[n:], sig_tests) - py[n:]
+    err = np.maximum(np.sqrt(ex * ex + ey * ey).max(axis=0), quad_err)
+    err = np.where(np.isfinite(err), err, np.inf)
+    return length, coef, err
 
 
 def _horner(coef: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """Evaluate ``(R, D+1, 2)`` monomial coefficients at ``x`` ``(R, Q)`` -> ``(R, Q, 2)``."""
-    acc = np.broadcast_to(coef[:, None, -1, :], x.shape + (2,)).copy()
-    for j in range(coef.shape[1] - 2, -1, -1):
-        acc *= x[..., None]
-        acc += coef[:, None, j, :]
+    """Evaluate ``(D+1, R)`` monomial coefficients at ``x`` ``(Q, R)``."""
+    acc = np.broadcast_to(coef[-1], x.shape).copy()
+    for j in range(len(coef) - 2, -1, -1):
+        acc *= x
+        acc += coef[j]
     return acc
 
 
 def _interpolate_monomial(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """Interpolating polynomials through ``(x[r, j], y[r, j])``, all rows at
-    once: Newton divided differences, then expanded to monomial
-    coefficients ``(R, D+1, 2)`` (lowest degree first).  ``x`` ``(R, D+1)``
-    strictly increasing per row, ``y`` ``(R, D+1, 2)``."""
-    n = x.shape[1]
+    """Interpolating polynomials through ``(x[j, r], y[j, r])`` for all rows
+    ``r`` at once: Newton divided differences, expanded to monomial
+    coefficients ``(D+1, R)`` (lowest degree first).  ``x`` strictly
+    increasing along axis 0."""
+    n = len(x)
+    if x.shape[1] <= 48:
+        # Few rows (an edit's rebuild): one batched solve beats n^2 tiny
+        # vector operations.
+        V = x.T[:, :, None] ** np.arange(n)
+        return np.linalg.solve(V, y.T[:, :, None])[:, :, 0].T
     dd = y.copy()
     for level in range(1, n):
-        dx = (x[:, level:] - x[:, :-level])[..., None]
-        dd[:, level:] = (dd[:, level:] - dd[:, level - 1:-1]) / dx
-    # Expand p(x) = dd0 + (x - x0)(dd1 + (x - x1)(dd2 + ...)) from the inside out.
+        for i in range(n - 1, level - 1, -1):
+            dd[i] -= dd[i - 1]
+            dd[i] /= x[i] - x[i - level]
+    # p = dd0 + (x - x0)(dd1 + (x - x1)(dd2 + ...)), expanded from the inside.
     coef = np.zeros_like(y)
-    coef[:, 0] = dd[:, n - 1]
+    coef[0] = dd[n - 1]
     for k in range(n - 2, -1, -1):
-        xk = x[:, k, None]
-        # coef <- coef * (x - xk) + dd[k]
-        shifted = np.zeros_like(coef)
-        shifted[:, 1:] = coef[:, :-1]
-        coef = shifted - xk[:, :, None] * coef
-        coef[:, 0] += dd[:, k]
+        xk = x[k]
+        for j in range(n - 1 - k, 0, -1):
+            coef[j] *= -xk
+            coef[j] += coef[j - 1]
+        coef[0] *= -xk
+        coef[0] += dd[k]
     return coef
-
-
-def _fit_rows(C: np.ndarray, seg: np.ndarray, ua: np.ndarray, ub: np.ndarray):
-    """Fit candidate rows.  Returns ``(length, coef, err)``: row arc length
-    ``(R,)``, polynomial coefficients ``(R, DEG+1, 2)`` in sigma (lowest
-    degree first) and the error estimate ``(R,)`` in scene units.
-
-    The error estimate compares the fit with the exact cubic at a test
-    point between every pair of nodes.  The test points' arc lengths come
-    from integrating [node, test] while the nodes' come from [node, test] +
-    [test, next node], so a quadrature that is not converged (near a cusp)
-    shows up as a misfit too.
-    """
-    Cs = C[seg]                                          # (R, 4, 2)
-    Cd = np.stack([Cs[:, 1], 2.0 * Cs[:, 2], 3.0 * Cs[:, 3]], axis=1)
-    w = (ub - ua)[:, None]
-    nodes = ua[:, None] + w * _NODES                     # (R, DEG+1)
-    tests = ua[:, None] + w * _TESTS                     # (R, DEG)
-    first = _interval_lengths(Cd, nodes[:, :-1], tests)
-    second = _interval_lengths(Cd, tests, nodes[:, 1:])
-    pieces = first + second
-    s_nodes = np.zeros((len(seg), DEG + 1))
-    np.cumsum(pieces, axis=1, out=s_nodes[:, 1:])
-    length = s_nodes[:, -1].copy()
-    s_tests = s_nodes[:, :-1] + first
-    safe_len = np.where(length > 0, length, 1.0)
-    sig_nodes = s_nodes / safe_len[:, None]
-    sig_tests = s_tests / safe_len[:, None]
-    p_nodes = _cubic(Cs, nodes)                          # (R, DEG+1, 2)
-    p_tests = _cubic(Cs, tests)
-    gaps = np.diff(sig_nodes, axis=1).min(axis=1)
-    ok_fit = (length > 0) & (gaps > 1e-7)
-    coef = _interpolate_monomial(np.where(ok_fit[:, None], sig_nodes, _NODES), p_nodes)
-    # Rows that cannot be fitted (no length, or nodes squeezed together by a
-    # near-zero speed) get the straight line between their ends; their
-    # error estimate below decides whether that is good enough.
-    bad = ~ok_fit
-    if bad.any():
-        coef[bad] = 0.0
-        coef[bad, 0] = p_nodes[bad, 0]
-        coef[bad, 1] = p_nodes[bad, -1] - p_nodes[bad, 0]
-    fitted = _horner(coef, sig_tests)
-    diff = fitted - p_tests
-    err = np.sqrt((diff * diff).sum(axis=2)).max(axis=1)
-    err = np.where(np.isfinite(err), err, np.inf)
-    return length, coef, err
 
 
 def build_rows(C: np.ndarray, segments: np.ndarray, tol: float | None, rel_tol: float = DEFAULT_RELATIVE_TOL):
@@ -170,8 +182,9 @@ def build_rows(C: np.ndarray, segments: np.ndarray, tol: float | None, rel_tol: 
         # Below this, differences are floating-point noise of the coordinates.
         floor = 64 * np.finfo(float).eps * max(scale, 1e-300)
         accept = (err <= max(tol, floor)) | (depth >= MAX_DEPTH)
-        for key, arr in (("seg", seg), ("ua", ua), ("ub", ub), ("length", length), ("coef", coef)):
+        for key, arr in (("seg", seg), ("ua", ua), ("ub", ub), ("length", length)):
             done[key].append(arr[accept])
+        done["coef"].append(coef[:, accept])
         rej = ~accept
         if not rej.any():
             break
@@ -189,10 +202,11 @@ def build_rows(C: np.ndarray, segments: np.ndarray, tol: float | None, rel_tol: 
         ua = ua_r[idx] + j * w_r[idx]
         ub = np.where(j == pieces[idx] - 1, ub[rej][idx], ua + w_r[idx])
         depth += int(levels.max()) if len(levels) else 1
-    rows = {k: np.concatenate(v) if v else np.zeros((0,) if k != "coef" else (0, DEG + 1, 2))
+    rows = {k: np.concatenate(v, axis=-1) if v else np.zeros((2 * (DEG + 1), 0) if k == "coef" else 0)
             for k, v in done.items()}
     order = np.lexsort((rows["ua"], rows["seg"]))
-    rows = {k: v[order] for k, v in rows.items()}
+    rows = {k: v[..., order] for k, v in rows.items()}
+    rows["coef"] = np.ascontiguousarray(rows["coef"])
     return rows, float(tol or 0.0)
 
 
@@ -231,21 +245,23 @@ class ArcTable:
         # is each row's start in global arc length.
         self.row_s0 = np.cumsum(rows["length"]) - rows["length"]
         self.row_inv = np.where(rows["length"] > 0, 1.0 / np.where(rows["length"] > 0, rows["length"], 1.0), 0.0)
-        # Coefficients as contiguous 1-D columns: cheap gathers per query.
-        self.cx = [np.ascontiguousarray(rows["coef"][:, j, 0]) for j in range(DEG + 1)]
-        self.cy = [np.ascontiguousarray(rows["coef"][:, j, 1]) for j in range(DEG + 1)]
-        # Bucket grid over [0, L]: bucket b covers [b h, (b+1) h).
+        # Coefficients (2 (DEG+1), R): every row of it is a contiguous 1-D
+        # column, so per-query gathers are cheap.
+        self.cx = rows["coef"][:DEG + 1]
+        self.cy = rows["coef"][DEG + 1:]
+        # Bucket grid over [0, L]: bucket b covers [b h, (b+1) h).  bucket_row[b]
+        # is the row holding the bucket's start: the number of rows starting
+        # at or before b h, minus one, counted with bincount (O(R + B)).
         B = max(64, 2 * R)
         self.bucket_h = self.length / B if self.length > 0 else 1.0
         self.bucket_inv = 1.0 / self.bucket_h
-        edges = np.arange(B + 1) * self.bucket_h
-        nxt = np.append(self.row_s0[1:], np.inf) if R else np.zeros(0)
-        self.row_next = nxt
+        self.row_next = np.append(self.row_s0[1:], np.inf) if R else np.zeros(0)
         if R:
-            first = np.clip(np.searchsorted(self.row_s0, edges[:-1], "right") - 1, 0, R - 1)
-            last = np.clip(np.searchsorted(self.row_s0, edges[1:], "right") - 1, 0, R - 1)
-            self.bucket_row = first
-            self.bucket_crowded = (last - first) > 1
+            first_bucket = np.clip(np.ceil(self.row_s0 * self.bucket_inv), 0, B).astype(np.int64)
+            starts = np.cumsum(np.bincount(first_bucket, minlength=B + 1))
+            first = np.clip(starts - 1, 0, R - 1)
+            self.bucket_row = first[:B]
+            self.bucket_crowded = (first[1:] - first[:B]) > 1
             self.any_crowded = bool(self.bucket_crowded.any())
         else:
             self.bucket_row = np.zeros(B, dtype=np.int64)
@@ -258,7 +274,13 @@ class ArcTable:
         self.C = C
         new_rows, _ = build_rows(C, np.arange(lo, hi), self.tol, self.rel_tol)
         a, b = self.seg_row_start[lo], self.seg_row_start[hi]
-        rows = {k: np.concatenate([v[:a], new_rows[k], v[b:]]) for k, v in self.rows.items()}
+        if len(new_rows["seg"]) == b - a:
+            # Same number of rows (the usual small drag): overwrite in place.
+            for k, v in self.rows.items():
+                v[..., a:b] = new_rows[k]
+            rows = self.rows
+        else:
+            rows = {k: np.concatenate([v[..., :a], new_rows[k], v[..., b:]], axis=-1) for k, v in self.rows.items()}
         self._set_rows(rows)
 
     # -- queries ------------------------------------------------------------
@@ -268,7 +290,10 @@ class ArcTable:
         b = (s * self.bucket_inv).astype(np.int64)
         np.clip(b, 0, len(self.bucket_row) - 1, out=b)
         r = self.bucket_row[b]
+        # The bucket's row, or the next one; rounding at a bucket edge may
+        # also put s just before the bucket's row.
         r += s >= self.row_next[r]
+        r -= s < self.row_s0[r]
         if self.any_crowded:
             m = self.bucket_crowded[b]
             if m.any():

@@ -143,6 +143,8 @@ class SpeedCurve:
     within about 1e-15 of the exact value.
     """
 
+    problems = staticmethod(problems)
+
     def __init__(self, points=DEFAULT_SPEED_POINTS):
         S = np.array(points, dtype=np.float64)
         probs = problems(S)

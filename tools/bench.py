@@ -1,0 +1,223 @@
+#!/usr/bin/env python3
+"""kfeditor benchmarks: medians and ratios measured in one run.
+
+    .venv/bin/python tools/bench.py            # core (issue 2) + render + ui where available
+    .venv/bin/python tools/bench.py core       # one section: core | render | ui
+
+Times are medians of repeated runs; every speed target is a ratio to a
+baseline measured in the same run (machines here are noisy), so the table
+says "x baseline" as well as milliseconds.  No timed unit tests exist: this
+script is how the targets in the issues are checked.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from kfeditor.core import catmull_rom as cr  # noqa: E402
+from kfeditor.core.defaults import DEMO_SPEED_POINTS  # noqa: E402
+from kfeditor.core.path import Path as KPath  # noqa: E402
+from kfeditor.core.speed import SpeedCurve  # noqa: E402
+
+
+def median_time(fn, repeat=7, warmup=1):
+    for _ in range(warmup):
+        fn()
+    ts = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t0)
+    return float(np.median(ts))
+
+
+def walk(n, seed=1, turn=0.35):
+    """A hand-drawn-like path: a random walk with smooth turns, steps of 10-40 units."""
+    rng = np.random.default_rng(seed)
+    ang = np.cumsum(rng.normal(0, turn, n))
+    step = rng.uniform(10, 40, n)
+    return np.cumsum(np.stack([np.cos(ang) * step, np.sin(ang) * step], 1), 0)
+
+
+class Table:
+    def __init__(self, title):
+        self.title = title
+        self.rows = []
+
+    def add(self, what, ms, ratio="", target="", ok=None):
+        self.rows.append((what, ms, ratio, target, "" if ok is None else ("ok" if ok else "MISSED")))
+
+    def print(self):
+        print(f"\n## {self.title}\n")
+        print(f"| {'measurement':<62} | {'median':>12} | {'ratio':>10} | {'target':<14} | {'':<6} |")
+        print(f"|{'-' * 64}|{'-' * 14}|{'-' * 12}|{'-' * 16}|{'-' * 8}|")
+        for what, ms, ratio, target, ok in self.rows:
+            print(f"| {what:<62} | {ms:>12} | {ratio:>10} | {target:<14} | {ok:<6} |")
+
+
+def fmt_ms(sec):
+    return f"{sec * 1e3:.3f} ms" if sec >= 1e-4 else f"{sec * 1e6:.2f} us"
+
+
+# -- reference for accuracy ----------------------------------------------------------
+
+_GX, _GW = np.polynomial.legendre.leggauss(20)
+_GX = (_GX + 1) / 2
+_GW = _GW / 2
+
+
+def _ref_arc(c, u0, u1, pieces=64):
+    e = np.linspace(u0, u1, pieces + 1)
+    h = np.diff(e)
+    u = e[:-1, None] + h[:, None] * _GX
+    d = cr.derivative(c, u.ravel())
+    sp = np.hypot(d[:, 0], d[:, 1]).reshape(u.shape)
+    return float((sp @ _GW * h).sum())
+
+
+def reference_positions(P, s_queries):
+    """High-precision positions at arc lengths: composite 20-point
+    Gauss-Legendre (64 pieces per segment, converged to ~1e-15 for smooth
+    segments) and 60 bisection steps, independent of kfeditor's tables."""
+    C = cr.segment_coefficients(P, 0.0)
+    lengths = np.array([_ref_arc(C[k], 0, 1) for k in range(len(C))])
+    cum = np.concatenate([[0], np.cumsum(lengths)])
+    out = []
+    for s in s_queries:
+        k = int(np.clip(np.searchsorted(cum, s, "right") - 1, 0, len(C) - 1))
+        target = s - cum[k]
+        lo, hi = 0.0, 1.0
+        for _ in range(55):
+            mid = (lo + hi) / 2
+            if _ref_arc(C[k], 0, mid, 16) < target:
+                lo = mid
+            else:
+                hi = mid
+        out.append(cr.evaluate(C[k], np.array([(lo + hi) / 2]))[0])
+    return np.array(out), float(cum[-1])
+
+
+# -- sections ----------------------------------------------------------------------------
+
+
+def bench_core(quick=False):
+    tab = Table("core (issue 2)")
+    N = 1_000_000
+    rng = np.random.default_rng(0)
+    a, b, c = rng.random(N), rng.random(N), rng.random(N)
+    base = median_time(lambda: a * b + c, repeat=15)
+    tab.add("baseline: numpy a*b+c, 1,000,000 float64", fmt_ms(base), "1.0x")
+
+    P = walk(1002)
+    path = KPath(P)
+    speed = SpeedCurve(DEMO_SPEED_POINTS)
+    _ = path.length
+    times = rng.random(N)
+    times_sorted = np.linspace(0, 1, N)
+
+    def sample(t):
+        return path.position_at_distance(speed.distance_at(t))
+
+    t_sample = median_time(lambda: sample(times))
+    tab.add("scene.sample 1M random times, 1,000-keyframe path", fmt_ms(t_sample),
+            f"{t_sample / base:.1f}x", "<= 75x (aim 25x)", t_sample / base <= 75)
+    t_sample_s = median_time(lambda: sample(times_sorted))
+    tab.add("scene.sample 1M increasing times (playback order)", fmt_ms(t_sample_s),
+            f"{t_sample_s / base:.1f}x", "<= 75x (aim 25x)", t_sample_s / base <= 75)
+    t_dist = median_time(lambda: speed.distance_at(times))
+    tab.add("scene.distance_at 1M random times (demo speed curve)", fmt_ms(t_dist),
+            f"{t_dist / base:.1f}x", "<= 70x", t_dist / base <= 70)
+    tab.add("  per position", f"{t_sample / N * 1e9:.1f} ns", "", "~100 ns")
+
+    # Scalar cursor: playback-style increasing queries.
+    ts = np.linspace(0, 1, 20001)
+    t_scalar = median_time(lambda: [speed.distance(x) for x in ts], repeat=3) / len(ts)
+    tab.add("speed.distance scalar with cursor, increasing t (per call)", fmt_ms(t_scalar))
+
+    # Incremental edit on a 10,000-keyframe path.
+    big = KPath(walk(10_002, seed=2))
+    t_full = median_time(lambda: KPath(big.points.copy()).length, repeat=5)
+    tab.add("full rebuild from scratch, 10,000 keyframes", fmt_ms(t_full), "", "<= 50 ms", t_full <= 0.050)
+    _ = big.length
+    moves = []
+    for i in range(25):
+        k = 1000 + 300 * i
+        xy = big.points[k] + [3.0, -2.0]
+        t0 = time.perf_counter()
+        big.move(k, xy)
+        _ = big.position_at_distance(np.array([0.5]))
+        moves.append(time.perf_counter() - t0)
+    t_move = float(np.median(moves))
+    tab.add("move 1 keyframe of 10,000 + next query up to date", fmt_ms(t_move), "", "<= 2 ms", t_move <= 0.002)
+    curvy = KPath(walk(10_002, seed=3, turn=0.8))
+    t_curvy = median_time(lambda: KPath(curvy.points.copy()).length, repeat=3)
+    tab.add("  full rebuild, 10,000 keyframes, very curvy walk (turn 0.8 rad)", fmt_ms(t_curvy))
+
+    # Accuracy and the peer (splines package).
+    n_small = 22 if not quick else 12
+    Ps = walk(n_small, seed=5)
+    ps = KPath(Ps)
+    nq = 200 if not quick else 50
+    sq = np.sort(rng.uniform(0, ps.length, nq))
+    ref, Lref = reference_positions(Ps, sq)
+    ours = ps.position_at_arclength(sq)
+    err_ours = float(np.linalg.norm(ours - ref, axis=1).max() / Lref)
+    t_ours_q = median_time(lambda: ps.position_at_arclength(sq)) / nq
+    tab.add(f"kfeditor max position error / path length ({n_small - 2} keyframes)", f"{err_ours:.2e}", "",
+            "<= 1e-6 (aim 1e-9)", err_ours <= 1e-6)
+    tab.add("kfeditor time per query (200 queries, small batch)", fmt_ms(t_ours_q))
+    try:
+        import splines
+
+        def peer():
+            curve = splines.CatmullRom(Ps[1:-1], alpha=0,
+                                       endconditions=[list((Ps[2] - Ps[0]) / 2), list((Ps[-1] - Ps[-3]) / 2)])
+            return splines.UnitSpeedAdapter(curve)
+        t0 = time.perf_counter()
+        adapter = peer()
+        t_peer_build = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        theirs = np.array([adapter.evaluate(float(x)) for x in sq])
+        t_peer_q = (time.perf_counter() - t0) / nq
+        err_peer = float(np.linalg.norm(theirs - ref, axis=1).max() / Lref)
+        tab.add("splines.UnitSpeedAdapter(CatmullRom) max error / length", f"{err_peer:.2e}")
+        tab.add("splines time per query", fmt_ms(t_peer_q), f"{t_peer_q / t_ours_q:.0f}x ours")
+        tab.add("splines build (segment lengths)", fmt_ms(t_peer_build))
+    except ImportError as exc:
+        tab.add(f"splines peer skipped ({exc})", "-")
+    tab.print()
+    return tab
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("section", nargs="?", default="all", choices=["all", "core", "render", "ui"])
+    ap.add_argument("--quick", action="store_true", help="fewer repetitions (smoke run)")
+    args = ap.parse_args(argv)
+    if args.section in ("all", "core"):
+        bench_core(args.quick)
+    if args.section in ("all", "render"):
+        try:
+            from tools.bench_render import bench_render
+        except ImportError:
+            bench_render = None
+        if bench_render:
+            bench_render(args.quick)
+    if args.section in ("all", "ui"):
+        try:
+            from tools.bench_ui import bench_ui
+        except ImportError:
+            bench_ui = None
+        if bench_ui:
+            bench_ui(args.quick)
+
+
+if __name__ == "__main__":
+    main()
