@@ -1,0 +1,63 @@
+"""`kfeditor check` and `kfeditor dump` (SPEC section 4).
+
+``check SCENE``
+    Prints ``ok`` on stdout and exits 0 for a valid scene.  For an invalid
+    one it prints its report on stdout, one line per problem
+    (``FILE: LOCATION: message``), plus a one-line summary on stderr naming
+    the file and the first location, and exits 2.
+
+``dump SCENE [--frames N] [-o FILE]``
+    Writes the motion trace (SPEC section 3) to stdout or, atomically, to
+    FILE.  Bad input (the scene, ``--frames`` outside [2, 10_000_000], an
+    unwritable FILE) raises SceneError / UsageError, which ``cli.main`` turns
+    into a message on stderr and exit 2; FILE is then neither created nor
+    changed.
+"""
+from __future__ import annotations
+
+import os
+import sys
+
+from kfeditor.core.errors import SceneError, UsageError
+from kfeditor.core.scene import MAX_FRAMES, MIN_FRAMES, atomic_write, load_scene
+
+
+def check_command(args) -> int:
+    try:
+        load_scene(args.scene)
+    except SceneError as exc:
+        print(str(exc), flush=True)
+        first = exc.problems[0].location if exc.problems else ""
+        n = len(exc.problems)
+        where = f", first at {first}" if first else ""
+        print(f"kfeditor check: {args.scene}: invalid scene ({n} problem{'s' if n != 1 else ''}{where})",
+              file=sys.stderr)
+        return 2
+    print("ok")
+    return 0
+
+
+def dump_command(args) -> int:
+    frames = args.frames
+    if frames is not None and not (MIN_FRAMES <= frames <= MAX_FRAMES):
+        raise UsageError(f"kfeditor dump: --frames must be an integer in [{MIN_FRAMES}, {MAX_FRAMES}], "
+                         f"not {frames}")
+    output = args.output
+    if output not in (None, "-") and os.path.isdir(output):
+        raise UsageError(f"{output}: is a directory; -o needs a file name")
+    scene = load_scene(args.scene)
+    if output in (None, "-"):
+        try:
+            scene.write_trace(sys.stdout, frames)
+            sys.stdout.flush()
+        except BrokenPipeError:  # `kfeditor dump x | head`: not an error
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+            os.close(devnull)
+        return 0
+    try:
+        with atomic_write(output) as f:
+            scene.write_trace(f, frames)
+    except OSError as exc:
+        raise UsageError(f"{output}: cannot write: {exc.strerror or exc}") from None
+    return 0
