@@ -117,6 +117,8 @@ def _describe(value) -> str:
         return "an object"
     if isinstance(value, (list, tuple)):
         return f"an array of {len(value)}"
+    if isinstance(value, _Refused):
+        return f"the number {value.text} (numbers must be finite)"
     return f"a Python {type(value).__name__}"
 
 
