@@ -1,0 +1,248 @@
+"""The open document: a scene, where it lives on disk, its undo history,
+whether it has unsaved changes, and the recovery file.
+
+No imgui here, so the rules (what counts as dirty, when the recovery file
+is due) are testable without a window.
+"""
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path as FsPath
+
+import numpy as np
+
+from kfeditor.core.history import History
+from kfeditor.core.scene import Scene
+
+RECOVERY_DELAY_S = 3.0
+"""Seconds of unsaved changes after which the recovery file is written."""
+MAX_RECENT = 10
+
+
+@dataclass(frozen=True)
+class SceneState:
+    """An immutable snapshot of everything the user can edit."""
+
+    path_points: np.ndarray
+    alpha: float
+    speed_points: np.ndarray
+    frames: int
+    fps: float
+    loop: str
+
+    @staticmethod
+    def capture(scene: Scene) -> "SceneState":
+        pp = np.array(scene.path.points, dtype=np.float64)
+        sp = np.array(scene.speed.points, dtype=np.float64)
+        pp.flags.writeable = False
+        sp.flags.writeable = False
+        return SceneState(pp, float(scene.path.alpha), sp, int(scene.frames), float(scene.fps), str(scene.loop))
+
+    def restore(self, scene: Scene) -> None:
+        """Put this state back into ``scene`` in place (the scene object and
+        its revision counters live on, so caches keyed on them stay right)."""
+        r = scene.path.set_points(self.path_points, alpha=self.alpha)
+        if r is not None and not r.ok:
+            raise RuntimeError(f"undo could not restore the path: {r.reason}")
+        r = scene.speed.set_points(self.speed_points)
+        if r is not None and not r.ok:
+            raise RuntimeError(f"undo could not restore the speed curve: {r.reason}")
+        scene.frames = self.frames
+        scene.fps = self.fps
+        scene.loop = self.loop
+
+
+def fingerprint(scene: Scene) -> tuple:
+    """Changes whenever anything editable changes (cheap: no array work)."""
+    return (scene.revision, scene.path.revision, scene.speed.revision, scene.path.alpha,
+            scene.frames, scene.fps, scene.loop)
+
+
+def user_data_dir() -> FsPath:
+    """``$KFEDITOR_DATA_DIR``, else ``$XDG_DATA_HOME/kfeditor``, else
+    ``~/.local/share/kfeditor``."""
+    explicit = os.environ.get("KFEDITOR_DATA_DIR")
+    if explicit:
+        return FsPath(explicit)
+    base = os.environ.get("XDG_DATA_HOME") or os.path.join(os.path.expanduser("~"), ".local", "share")
+    return FsPath(base) / "kfeditor"
+
+
+def _atomic_write_json(path: FsPath, data) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=str(path.parent))
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            json.dump(data, f, indent=1)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
+class RecoveryStore:
+    """``recovery.json`` in the user data folder: the last unsaved scene and
+    the file it came from."""
+
+    def __init__(self, folder: FsPath | None = None):
+        self.folder = FsPath(folder) if folder else user_data_dir()
+        self.file = self.folder / "recovery.json"
+
+    def write(self, scene: Scene, source: str | None) -> None:
+        _atomic_write_json(self.file, {"format": "kfeditor-recovery", "version": 1, "source": source,
+                                       "written_at": time.time(), "scene": scene.to_dict()})
+
+    def read(self) -> tuple[Scene, str | None, float] | None:
+        """The recovered scene, its source file and when it was written, or
+        ``None`` if there is no usable recovery file."""
+        try:
+            with open(self.file, encoding="utf-8") as f:
+                data = json.load(f)
+            scene = Scene.from_dict(data["scene"], source=str(self.file))
+            return scene, data.get("source"), float(data.get("written_at", 0.0))
+        except (OSError, ValueError, KeyError, TypeError):
+            return None
+
+    def exists(self) -> bool:
+        return self.file.exists()
+
+    def clear(self) -> None:
+        try:
+            self.file.unlink()
+        except FileNotFoundError:
+            pass
+
+
+class RecentFiles:
+    """Most recently opened / saved scene files, newest first."""
+
+    def __init__(self, folder: FsPath | None = None):
+        self.file = (FsPath(folder) if folder else user_data_dir()) / "recent.json"
+        try:
+            with open(self.file, encoding="utf-8") as f:
+                self.items = [str(x) for x in json.load(f)][:MAX_RECENT]
+        except (OSError, ValueError, TypeError):
+            self.items = []
+
+    def add(self, filename: str) -> None:
+        filename = os.path.abspath(filename)
+        self.items = [filename] + [x for x in self.items if x != filename]
+        del self.items[MAX_RECENT:]
+        try:
+            _atomic_write_json(self.file, self.items)
+        except OSError:
+            pass  # a read-only home must not break saving the scene itself
+
+
+class Document:
+    """The scene being edited plus its file name and undo history.
+
+    Every change to the scene goes through the editor's windows, which
+    mutate ``scene`` directly during a gesture; :meth:`commit` then records
+    one undo step.  ``dirty`` compares the history position with the one
+    that was last saved, so undoing back to the saved state is clean.
+    """
+
+    def __init__(self, scene: Scene, filename: str | None = None):
+        self.scene = scene
+        self.filename = filename
+        self.history: History[SceneState] = History(SceneState.capture(scene), "open")
+        self.saved_id: int | None = self.history.current_id
+        self._committed = fingerprint(scene)
+        self.last_change_time: float | None = None   # monotonic time of the latest unsaved change
+        self.recovery_written_for: int | None = None  # history id the recovery file holds
+        self.generation = 0                           # bumps when a different scene object is loaded
+
+    # -- state ---------------------------------------------------------------
+    @property
+    def uncommitted(self) -> bool:
+        return fingerprint(self.scene) != self._committed
+
+    @property
+    def dirty(self) -> bool:
+        return self.uncommitted or self.history.current_id != self.saved_id
+
+    @property
+    def display_name(self) -> str:
+        return os.path.basename(self.filename) if self.filename else "untitled"
+
+    # -- history -------------------------------------------------------------
+    def commit(self, label: str = "edit") -> bool:
+        """Record the scene as one undo step if it changed since the last one."""
+        if not self.uncommitted:
+            return False
+        self.history.commit(SceneState.capture(self.scene), label)
+        self._committed = fingerprint(self.scene)
+        self._touch()
+        return True
+
+    def undo(self) -> bool:
+        self.commit("edit")          # a half-finished gesture becomes a step, then goes away
+        state = self.history.undo()
+        if state is None:
+            return False
+        self._restore(state)
+        return True
+
+    def redo(self) -> bool:
+        if self.uncommitted:         # new edits since the last step: there is nothing to redo
+            self.commit("edit")
+            return False
+        state = self.history.redo()
+        if state is None:
+            return False
+        self._restore(state)
+        return True
+
+    def _restore(self, state: SceneState) -> None:
+        state.restore(self.scene)
+        self._committed = fingerprint(self.scene)
+        self._touch()
+
+    def _touch(self) -> None:
+        self.last_change_time = time.monotonic() if self.dirty else None
+
+    # -- files ---------------------------------------------------------------
+    def replace(self, scene: Scene, filename: str | None, dirty: bool = False) -> None:
+        """Start over on another scene (New, Open, recovery)."""
+        self.scene = scene
+        self.filename = filename
+        self.history.reset(SceneState.capture(scene), "open")
+        self.saved_id = None if dirty else self.history.current_id
+        self._committed = fingerprint(scene)
+        self.last_change_time = time.monotonic() if dirty else None
+        self.recovery_written_for = None
+        self.generation += 1
+
+    def save(self, filename: str | None = None) -> str:
+        filename = filename or self.filename
+        if not filename:
+            raise ValueError("no file name")
+        self.commit("edit")
+        self.scene.save(filename)
+        self.filename = filename
+        self.saved_id = self.history.current_id
+        self.last_change_time = None
+        return filename
+
+    def recovery_due(self, now: float | None = None) -> bool:
+        """Unsaved, committed changes that have rested ``RECOVERY_DELAY_S``
+        seconds and are not in the recovery file yet."""
+        if not self.dirty or self.last_change_time is None:
+            return False
+        if self.recovery_written_for == self.history.current_id:
+            return False
+        now = time.monotonic() if now is None else now
+        return now - self.last_change_time >= RECOVERY_DELAY_S
+
+    def mark_recovery_written(self) -> None:
+        self.recovery_written_for = self.history.current_id

@@ -1,0 +1,79 @@
+"""Every ImGui label (window, menu, button, popup) that code or tests refer
+to, in one place.  Tests drive the app with the test engine through these
+names, so renaming a button here renames it everywhere.
+
+``##`` suffixes keep an ImGui ID stable when the visible text is shared by
+two windows (both toolbars have a "Clear" button).
+"""
+
+APP_TITLE = "kfeditor"
+
+# -- dockable windows ------------------------------------------------------
+KEYFRAMES_WINDOW = "Keyframes"
+SPEED_WINDOW = "Speed Curve"
+DOCK_MAIN = "MainDockSpace"
+DOCK_RIGHT = "SpeedSpace"
+
+# -- canvases (invisible buttons that take the mouse) ----------------------
+KEYFRAMES_CANVAS = "##keyframes_canvas"
+SPEED_CANVAS = "##speed_canvas"
+
+# -- menus -----------------------------------------------------------------
+MENU_FILE = "File"
+MENU_NEW = "New"
+MENU_OPEN = "Open..."
+MENU_SAVE = "Save"
+MENU_SAVE_AS = "Save As..."
+MENU_RECENT = "Recent"
+MENU_QUIT = "Quit"
+MENU_EDIT = "Edit"
+MENU_UNDO = "Undo"
+MENU_REDO = "Redo"
+MENU_CLEAR_PATH = "Clear Keyframes"
+MENU_RESET_PATH = "Reset Keyframes"
+MENU_CLEAR_SPEED = "Clear Speed Curve"
+MENU_RESET_SPEED = "Reset Speed Curve"
+MENU_VIEW = "View"
+MENU_FIT_ALL = "Fit Both Views"
+MENU_FIT_PATH = "Fit Keyframes"
+MENU_FIT_SPEED = "Fit Speed Curve"
+MENU_RESTORE_LAYOUT = "Restore Default Layout"
+
+# -- toolbars (the window suffix keeps IDs unique per window) --------------
+MODE_START = "Start"
+MODE_END = "End"
+MODE_NEAREST = "Nearest"
+INSERT_MODES = (MODE_START, MODE_END, MODE_NEAREST)
+BTN_CLEAR = "Clear"
+BTN_RESET = "Reset"
+BTN_FIT = "Fit"
+ALPHA_COMBO = "##alpha"
+BTN_PLAY = "Play"
+BTN_PAUSE = "Pause"
+BTN_PLAY_PAUSE = "##play_pause"
+BTN_STOP = "Stop"
+LOOP_COMBO = "##loop"
+FRAMES_INPUT = "##frames"
+
+# -- popups and dialogs ----------------------------------------------------
+POPUP_UNSAVED = "Unsaved changes"
+BTN_SAVE = "Save"
+BTN_DISCARD = "Discard"
+BTN_CANCEL = "Cancel"
+POPUP_ERROR = "Could not open the file"
+POPUP_EXCEPTION = "Something went wrong"
+POPUP_RECOVERY = "Recover unsaved work?"
+BTN_RESTORE = "Restore"
+BTN_OK = "OK"
+
+FILE_DIALOG_OPEN = "Open Scene"
+FILE_DIALOG_SAVE = "Save Scene As"
+FD_PATH_INPUT = "##fd_dir"
+FD_NAME_INPUT = "File name"
+FD_UP = "Up"
+FD_OK_OPEN = "Open"
+FD_OK_SAVE = "Save##fd"
+FD_CANCEL = "Cancel##fd"
+FD_SHOW_ALL = "All files"
+FD_LIST = "##fd_list"
+MAIN_MENU_BAR = "##MainMenuBar"  # hello_imgui draws its menu bar with BeginMainMenuBar

@@ -1,0 +1,456 @@
+"""The two editor windows.
+
+Keyframes window: the motion path.  Click to place a keyframe (where it goes
+depends on the insert mode on the toolbar, or on a modifier: Shift = at the
+start, Ctrl = at the end, Alt = into the nearest segment), drag a keyframe
+(virtual ones too) to move it, right-click it or press Delete to remove the
+selected one; wheel zooms about the cursor, middle or right drag pans.  The
+blue teapot shows the animated object at the current time.
+
+Speed Curve window: time (x) against normalized distance (y) on
+[0, 1] x [0, 1].  The same mouse and keyboard editing, but every edit is
+checked: a refused edit says why in the status line, and a dragged point
+stops at the last position that keeps the curve valid.  The vertical line
+is the current time: drag it (or drag anywhere in the strip under the time
+axis) to scrub.  The toolbar has play / pause / stop, the loop mode and the
+number of frames per timeline.
+
+Both windows share the gesture rule of the editor: the scene is edited
+live while the mouse is down, and the app records one undo step when the
+gesture ends (no item active any more).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from imgui_bundle import imgui
+
+from kfeditor.core.defaults import LOOP_MODES
+from kfeditor.render import style
+from kfeditor.ui import labels as L
+from kfeditor.ui.canvas import Canvas, rgba32
+from kfeditor.ui.painter import Painter, hud
+
+HIT_RADIUS_PX = 10.0
+TEAPOT_HIT_RADIUS_PX = 15.0
+TIMELINE_GRAB_PX = 6.0
+SPEED_MARGIN_PX = 56.0
+
+MODE_KEYS = {L.MODE_START: "start", L.MODE_END: "end", L.MODE_NEAREST: "nearest"}
+MODE_TIPS = {
+    L.MODE_START: "Click inserts a keyframe before the first one (shortcut: Shift+click)",
+    L.MODE_END: "Click inserts a keyframe after the last one (shortcut: Ctrl+click)",
+    L.MODE_NEAREST: "Click inserts into the nearest segment (shortcut: Alt+click)",
+}
+ALPHAS = (("uniform (0)", 0.0), ("centripetal (0.5)", 0.5), ("chordal (1)", 1.0))
+LOOP_NAMES = {"once": "once", "loop": "loop", "pingpong": "ping-pong"}
+
+
+class CurveWindow:
+    """What both windows share: toolbar insert mode, selection, hover,
+    the drag gesture, the status line."""
+
+    title = ""
+    kind = ""
+    canvas_id = ""
+    hit_radius_px = HIT_RADIUS_PX
+
+    def __init__(self, app, use_renderer=True):
+        self.app = app
+        self.canvas = Canvas(self.canvas_id, uniform=(self.kind == "path"))
+        self.painter = Painter(self.kind, use_renderer=use_renderer)
+        self.insert_mode = L.MODE_END if self.kind == "path" else L.MODE_NEAREST
+        self.selected: int | None = None
+        self.hover: int | None = None
+        self.drag: tuple[int, np.ndarray] | None = None   # (index, grab offset in world units)
+        self.status = ""
+        self.status_is_error = False
+        self._hover_key = None
+        self._hud_cache = (None, None)
+
+    # -- what the subclass provides -------------------------------------------
+    def curve(self):
+        raise NotImplementedError
+
+    def fit(self) -> None:
+        raise NotImplementedError
+
+    def move_point(self, i, xy):
+        return self.curve().move(i, xy)
+
+    def marker_radius(self, i) -> float:
+        return self.hit_radius_px
+
+    # -- helpers ---------------------------------------------------------------
+    def say(self, text: str, error: bool = False) -> None:
+        self.status, self.status_is_error = text, error
+
+    def reset_interaction(self) -> None:
+        self.selected = self.hover = None
+        self.drag = None
+        self._hover_key = None
+
+    def hit_test(self, screen_local) -> int | None:
+        """Index of the control point under ``screen_local`` (pixels from
+        the canvas corner), nearest first; measured in pixels so a stretched
+        speed view hits as it looks."""
+        P = self.curve().points
+        if len(P) == 0:
+            return None
+        S = self.canvas.view.world_to_screen(P)
+        d2 = np.einsum("ij,ij->i", S - screen_local, S - screen_local)
+        i = int(np.argmin(d2))
+        return i if d2[i] <= self.marker_radius(i) ** 2 else None
+
+    def insert(self, xy, mode: str):
+        c = self.curve()
+        return {"start": c.insert_start, "end": c.insert_end, "nearest": c.insert_nearest}[mode](xy)
+
+    def mode_for_click(self) -> str:
+        io = imgui.get_io()
+        if io.key_shift:
+            return "start"
+        if io.key_ctrl:
+            return "end"
+        if io.key_alt:
+            return "nearest"
+        return MODE_KEYS[self.insert_mode]
+
+    def remove(self, i) -> None:
+        r = self.curve().remove(i)
+        if r.ok:
+            self.app.note_edit(f"remove {self.noun}")
+            self.selected = None
+            self.hover = None
+            self._hover_key = None
+            self.say(f"removed {self.noun} {i}")
+        else:
+            self.say(f"cannot remove: {r.reason}", error=True)
+
+    def clear(self) -> None:
+        r = self.curve().clear()
+        self.reset_interaction()
+        self.app.note_edit(f"clear {self.kind}")
+        self.app.commit_now()
+        self.say("cleared" if r.ok else r.reason, error=not r.ok)
+
+    def reset(self) -> None:
+        r = self.curve().reset()
+        self.reset_interaction()
+        self.app.note_edit(f"reset {self.kind}")
+        self.app.commit_now()
+        self.say("reset to the default" if r.ok else r.reason, error=not r.ok)
+
+    noun = "point"
+
+    # -- the frame -----------------------------------------------------------
+    def toolbar_edit_tools(self) -> None:
+        for name in L.INSERT_MODES:
+            if imgui.radio_button(f"{name}##{self.kind}", self.insert_mode == name):
+                self.insert_mode = name
+            imgui.set_item_tooltip(MODE_TIPS[name])
+            imgui.same_line()
+        imgui.text_disabled("|")
+        imgui.same_line()
+        if imgui.button(f"{L.BTN_CLEAR}##{self.kind}"):
+            self.clear()
+        imgui.set_item_tooltip(f"Remove every {self.noun}")
+        imgui.same_line()
+        if imgui.button(f"{L.BTN_RESET}##{self.kind}"):
+            self.reset()
+        imgui.set_item_tooltip("Back to the default")
+        imgui.same_line()
+        if imgui.button(f"{L.BTN_FIT}##{self.kind}"):
+            self.fit()
+        imgui.set_item_tooltip("Fit the view (Home)")
+
+    def gui(self) -> None:
+        self.toolbar()
+        avail = imgui.get_content_region_avail()
+        status_h = imgui.get_frame_height_with_spacing()
+        self.canvas.begin(avail.x, max(avail.y - status_h, 16.0))
+        if self.canvas.needs_fit:
+            self.fit()
+            self.canvas.needs_fit = False
+        self.handle_input()
+        self.paint()
+        self.status_line()
+
+    def handle_input(self) -> None:
+        cv = self.canvas
+        focused = imgui.is_window_focused(imgui.FocusedFlags_.root_and_child_windows)
+        io = imgui.get_io()
+        if cv.hovered and (cv.mouse_moved or self._hover_key != self.app.scene_key()):
+            self.hover = self.hit_test(cv.mouse_local)
+            self._hover_key = self.app.scene_key()
+        elif not cv.hovered:
+            self.hover = None
+        if self.handle_press_special():
+            pass
+        elif cv.left_pressed:
+            i = self.hit_test(cv.mouse_local)
+            if i is not None:
+                self.selected = i
+                self.drag = (i, self.curve().points[i] - cv.mouse_world)
+                self.app.note_edit(f"move {self.noun}")
+                self.say(f"{self.noun} {i}: drag to move, right-click or Delete to remove")
+            else:
+                mode = self.mode_for_click()
+                r = self.insert(cv.mouse_world, mode)
+                if r.ok:
+                    self.selected = r.index
+                    self.drag = (r.index, np.zeros(2)) if r.index is not None else None
+                    self.app.note_edit(f"insert {self.noun} ({mode})")
+                    self.say(f"inserted {self.noun} {r.index} ({mode})")
+                else:
+                    self.selected = None
+                    self.say(f"cannot insert ({mode}): {r.reason}", error=True)
+        if self.drag is not None:
+            if cv.left_down:
+                i, off = self.drag
+                if cv.mouse_moved:
+                    self.drag_to(i, cv.mouse_world + off)
+            else:
+                self.drag = None
+        self.handle_drag_special()
+        if cv.right_clicked:
+            i = self.hit_test(cv.mouse_local)
+            if i is not None:
+                self.remove(i)
+        if focused and not io.want_text_input and self.selected is not None and (
+                imgui.is_key_pressed(imgui.Key.delete) or imgui.is_key_pressed(imgui.Key.backspace)):
+            if self.selected < len(self.curve().points):
+                self.remove(self.selected)
+        if focused and not io.want_text_input:
+            if imgui.is_key_pressed(imgui.Key.home):
+                self.fit()
+            if imgui.is_key_pressed(imgui.Key.escape):
+                self.selected = None
+        if self.selected is not None and self.selected >= len(self.curve().points):
+            self.selected = None
+
+    def drag_to(self, i, xy) -> None:
+        r = self.move_point(i, xy)
+        if not r.ok:
+            self.say(f"cannot move: {r.reason}", error=True)
+
+    def handle_press_special(self) -> bool:
+        return False
+
+    def handle_drag_special(self) -> None:
+        pass
+
+    def paint_scene(self) -> None:
+        app = self.app
+        hover = self.hover if self.hover != self.selected else None
+        self.painter.paint(self.canvas, app.scene, app.time, app.scene_key(), self.selected, hover)
+
+    def status_line(self) -> None:
+        text = self.status or self.hint
+        if self.status:
+            col = imgui.ImVec4(0.80, 0.12, 0.12, 1.0) if self.status_is_error else imgui.ImVec4(0.35, 0.35, 0.38, 1.0)
+            imgui.text_colored(col, text)
+        else:
+            imgui.text_disabled(text)
+        if self.canvas.hovered:
+            w = self.canvas.mouse_world
+            s = f"({w[0]:.3f}, {w[1]:.3f})" if self.kind == "speed" else f"({w[0]:.1f}, {w[1]:.1f})"
+            x = imgui.get_window_width() - imgui.calc_text_size(s).x - 16
+            if x > imgui.calc_text_size(text).x + 40:     # only where it does not cover the message
+                imgui.same_line(x)
+                imgui.text_disabled(s)
+
+    hint = ""
+
+
+class KeyframesWindow(CurveWindow):
+    title = L.KEYFRAMES_WINDOW
+    kind = "path"
+    canvas_id = L.KEYFRAMES_CANVAS
+    noun = "keyframe"
+    hint = "click: insert · Shift/Ctrl/Alt+click: at start/end/nearest · drag: move · right-click, Del: remove · wheel: zoom · right/middle drag: pan"
+
+    def curve(self):
+        return self.app.scene.path
+
+    def marker_radius(self, i) -> float:
+        n = len(self.curve().points)
+        return HIT_RADIUS_PX if i in (0, n - 1) else TEAPOT_HIT_RADIUS_PX
+
+    def fit(self) -> None:
+        self.canvas.fit_points(self.curve().points, margin_px=style.FIT_MARGIN_PX + 10, min_extent=200.0)
+
+    def toolbar(self) -> None:
+        self.toolbar_edit_tools()
+        imgui.same_line()
+        imgui.text_disabled("|")
+        imgui.same_line()
+        path = self.curve()
+        current = next((n for n, a in ALPHAS if a == path.alpha), f"alpha {path.alpha:g}")
+        imgui.set_next_item_width(imgui.calc_text_size("centripetal (0.5)").x + 30)
+        if imgui.begin_combo(L.ALPHA_COMBO, current):
+            for name, a in ALPHAS:
+                if imgui.selectable(name, a == path.alpha)[0] and a != path.alpha:
+                    path.set_alpha(a)
+                    self.app.note_edit("change alpha")
+                    self.app.commit_now()
+            imgui.end_combo()
+        imgui.set_item_tooltip("Catmull-Rom knot spacing (alpha)")
+
+    def paint(self) -> None:
+        self.paint_scene()
+        dl = imgui.get_window_draw_list()
+        dl.push_clip_rect(imgui.ImVec2(*self.canvas.rect[:2]), imgui.ImVec2(*self.canvas.rect[2:]), True)
+        hud(dl, self.canvas, self.hud_lines())
+        dl.pop_clip_rect()
+
+    def hud_lines(self) -> list[str]:
+        path = self.curve()
+        key = (path.revision, self.canvas.view.px_per_unit)
+        if self._hud_cache[0] != key:
+            drawn = int(np.sum(path.subdivision_counts(self.canvas.view.px_per_unit))) if path.n_segments else 0
+            self._hud_cache = (key, drawn)
+        drawn = self._hud_cache[1]
+        return [f"path length {path.length:.1f}", f"keyframes {path.n_keyframes}   drawn segments {drawn}"]
+
+
+class SpeedWindow(CurveWindow):
+    title = L.SPEED_WINDOW
+    kind = "speed"
+    canvas_id = L.SPEED_CANVAS
+    noun = "point"
+    hint = "click: insert · drag: move · right-click, Del: remove · drag the blue line or under the time axis: scrub · Space: play"
+
+    def __init__(self, app, use_renderer=True):
+        super().__init__(app, use_renderer)
+        self.scrubbing = False
+
+    def curve(self):
+        return self.app.scene.speed
+
+    def fit(self) -> None:
+        self.canvas.fit_box(0.0, 0.0, 1.0, 1.0, margin_px=SPEED_MARGIN_PX)
+
+    def move_point(self, i, xy):
+        return self.curve().drag(i, xy)
+
+    def drag_to(self, i, xy) -> None:
+        r = self.curve().drag(i, xy)
+        if not r.ok and i in (1, len(self.curve().points) - 2):
+            self.say(f"cannot move: {r.reason}", error=True)           # the fixed (0, 0) / (1, 1)
+        elif not r.ok or r.reason:
+            # stuck at (or stopped on the way to) the last valid position
+            why = r.reason.replace("move refused: ", "")
+            self.say(why if "stopped" in why else f"stopped at the last valid position: {why}", error=True)
+        else:
+            p = self.curve().points[i]
+            self.say(f"point {i} at time {p[0]:.3f}, distance {p[1]:.3f}")
+
+    def insert(self, xy, mode):
+        r = super().insert(xy, mode)
+        return r
+
+    def timeline_x(self) -> float:
+        return float(self.canvas.to_screen((self.app.time, 0.0))[0])
+
+    def in_scrub_zone(self) -> bool:
+        cv = self.canvas
+        m = cv.mouse_local + cv.origin
+        axis_y = cv.to_screen((0.0, 0.0))[1]
+        if m[1] > axis_y + 2.0:
+            return True
+        return abs(m[0] - self.timeline_x()) <= TIMELINE_GRAB_PX
+
+    def handle_press_special(self) -> bool:
+        cv = self.canvas
+        if cv.left_pressed and self.hit_test(cv.mouse_local) is None and self.in_scrub_zone():
+            self.scrubbing = True
+            self.app.scrub(float(cv.mouse_world[0]))
+            return True
+        return False
+
+    def handle_drag_special(self) -> None:
+        if self.scrubbing:
+            if self.canvas.left_down:
+                self.app.scrub(float(self.canvas.mouse_world[0]))
+            else:
+                self.scrubbing = False
+
+    def toolbar(self) -> None:
+        app = self.app
+        pb = app.playback
+        label = (L.BTN_PAUSE if pb.playing else L.BTN_PLAY) + L.BTN_PLAY_PAUSE
+        if imgui.button(label, imgui.ImVec2(imgui.calc_text_size("Pause").x + 16, 0)):
+            app.toggle_play()
+        imgui.set_item_tooltip("Play / pause (Space)")
+        imgui.same_line()
+        if imgui.button(L.BTN_STOP):
+            app.stop()
+        imgui.set_item_tooltip("Stop and go back to frame 0")
+        imgui.same_line()
+        scene = app.scene
+        imgui.text("Loop")
+        imgui.same_line()
+        imgui.set_next_item_width(imgui.calc_text_size("ping-pong").x + 36)
+        if imgui.begin_combo(L.LOOP_COMBO, LOOP_NAMES.get(scene.loop, scene.loop)):
+            for mode in LOOP_MODES:
+                if imgui.selectable(LOOP_NAMES[mode], mode == scene.loop)[0] and mode != scene.loop:
+                    scene.loop = mode
+                    app.note_edit("loop mode")
+                    app.commit_now()
+            imgui.end_combo()
+        imgui.same_line()
+        imgui.text("Frames")
+        imgui.same_line()
+        imgui.set_next_item_width(imgui.calc_text_size("0000000").x + 2 * imgui.get_frame_height() + 24)
+        changed, n = imgui.input_int(L.FRAMES_INPUT, int(scene.frames), 1, 10)
+        if changed:
+            n = int(min(max(n, 2), 10_000_000))
+            if n != scene.frames:
+                scene.frames = n
+                app.note_edit("frames")
+        imgui.set_item_tooltip(f"Frames per timeline: fewer frames, faster motion (shown at {scene.fps:g} fps)")
+        imgui.same_line()
+        imgui.text_disabled(f"frame {pb.frame}/{pb.frames - 1} @ {scene.fps:g} fps")
+        self.toolbar_edit_tools()
+
+    def paint(self) -> None:
+        app = self.app
+        cv = self.canvas
+        self.paint_scene()
+        dl = imgui.get_window_draw_list()
+        dl.push_clip_rect(imgui.ImVec2(*cv.rect[:2]), imgui.ImVec2(*cv.rect[2:]), True)
+        self.axes(dl)
+        # the timeline: current time, full height of the unit box
+        x = self.timeline_x()
+        top, bottom = cv.to_screen((0.0, 1.0))[1], cv.to_screen((0.0, 0.0))[1]
+        strong = self.scrubbing or (cv.hovered and self.hover is None and self.in_scrub_zone())
+        dl.add_line(imgui.ImVec2(x, top - 6), imgui.ImVec2(x, bottom + 20), rgba32(style.OBJECT_COLOR, 0.95 if strong else 0.7),
+                    3.0 if strong else 2.0)
+        dl.add_triangle_filled(imgui.ImVec2(x - 6, bottom + 26), imgui.ImVec2(x + 6, bottom + 26),
+                               imgui.ImVec2(x, bottom + 18), rgba32(style.OBJECT_COLOR))
+        sp = self.curve()
+        t = app.time
+        hud(dl, cv, [f"time {t:.3f}   distance {sp.distance(t):.3f}", f"segments {sp.n_segments}"], corner="top-right")
+        dl.pop_clip_rect()
+
+    def axes(self, dl) -> None:
+        """Tick labels along both unit-box edges and the axis names."""
+        cv = self.canvas
+        col = rgba32((0.2, 0.2, 0.22, 1.0))
+        step = 0.1 if cv.view.scale[0] > 400 else (0.25 if cv.view.scale[0] > 160 else 0.5)
+        for v in np.arange(0.0, 1.0 + 1e-9, step):
+            p = cv.to_screen((v, 0.0))
+            s = f"{v:g}"
+            dl.add_text(imgui.ImVec2(p[0] - imgui.calc_text_size(s).x / 2, p[1] + 4), col, s)
+        step_y = 0.1 if cv.view.scale[1] > 400 else (0.25 if cv.view.scale[1] > 160 else 0.5)
+        for v in np.arange(0.0, 1.0 + 1e-9, step_y):
+            p = cv.to_screen((0.0, v))
+            s = f"{v:g}"
+            sz = imgui.calc_text_size(s)
+            dl.add_text(imgui.ImVec2(p[0] - sz.x - 6, p[1] - sz.y / 2), col, s)
+        p = cv.to_screen((1.0, 0.0))
+        dl.add_text(imgui.ImVec2(p[0] - imgui.calc_text_size("time").x, p[1] + 4 + imgui.get_text_line_height()), col, "time")
+        p = cv.to_screen((0.0, 1.0))
+        dl.add_text(imgui.ImVec2(p[0] + 6, p[1] - imgui.get_text_line_height() - 4), col, "distance")
