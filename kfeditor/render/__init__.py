@@ -1,0 +1,28 @@
+"""kfeditor.render: the one drawing code path for the editor canvases, the
+``kfeditor render`` command and the golden-image tests.
+
+PyOpenGL (GL 3.3 core) + glfw for the offscreen context.  Never imports
+imgui_bundle: the editor hands us its current GL context and shows the
+texture we return.
+
+Modules
+-------
+``style``     every colour and pixel size in one place.
+``teapot``    the Utah teapot: data loader and numpy tessellation (no GL).
+``geometry``  wide-line triangulation, grid steps, view fitting (no GL).
+``gl``        small GL helpers: shader programs, buffers, framebuffers, state save/restore.
+``renderer``  ``CanvasRenderer``: retained VBO cache + draw into a multisampled FBO.
+``context``   ``OffscreenContext``: a hidden glfw window for headless use.
+``headless``  ``render_frame`` / ``render_frames``: scene -> RGBA arrays.
+``command``   ``kfeditor render`` (PNG / GIF / MP4 / PNG directory).
+"""
+import os as _os
+
+import OpenGL as _OpenGL
+
+# PyOpenGL checks glGetError after every call unless told not to; that costs
+# more than the drawing itself for our small per-frame work (about 1 ms of a
+# 3 ms frame on llvmpipe).  Shader, link and framebuffer status are checked
+# explicitly anyway.  KFEDITOR_GL_DEBUG=1 turns the per-call checks back on.
+# (Only effective when set before OpenGL.GL is first imported.)
+_OpenGL.ERROR_CHECKING = bool(_os.environ.get("KFEDITOR_GL_DEBUG"))

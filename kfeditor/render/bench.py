@@ -1,0 +1,117 @@
+"""Render benchmarks (called by ``tools/bench.py``; run under xvfb-run).
+
+``bench_png_sequence`` measures, in one process and one GL context:
+
+* ``clear_s``   baseline: clear an 800x600 RGBA8 framebuffer and read it back
+                (``glReadPixels``), median per frame;
+* ``draw_s``    one frame of the scene through ``CanvasRenderer`` (4x MSAA
+                draw + resolve + read-back), median per frame;
+* ``encode_s``  PNG encoding of that frame (the PNG-sequence compression level);
+
+and the ratios ``draw_s / clear_s`` and ``(draw_s + encode_s) / clear_s``.
+"""
+from __future__ import annotations
+
+import io
+import statistics
+import time
+
+import numpy as np
+
+
+def scene_with_keyframes(n, seed=1):
+    """A scene whose path has ``n`` interpolated keyframes on a wandering curve."""
+    from kfeditor.core.path import Path
+    from kfeditor.core.scene import Scene
+
+    rng = np.random.default_rng(seed)
+    k = np.arange(n + 2, dtype=np.float64)
+    pts = np.stack([k * 40.0, 150.0 * np.sin(k * 0.45) + rng.normal(0, 20, n + 2)], axis=1)
+    scene = Scene.default()
+    scene.path.set_points(pts)
+    return scene
+
+
+def bench_png_sequence(n_keyframes=100, size=(800, 600), frames=40, warmup=5):
+    from OpenGL import GL
+    from PIL import Image
+
+    from kfeditor.render import command, headless
+    from kfeditor.render.gl import TextureTarget
+
+    scene = scene_with_keyframes(n_keyframes)
+    w, h = size
+    r = headless._renderer()
+    fb = TextureTarget(w, h)
+
+    def clear_once():
+        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, fb.fbo)
+        GL.glViewport(0, 0, w, h)
+        GL.glClearColor(0.5, 0.5, 0.5, 1.0)
+        GL.glClear(GL.GL_COLOR_BUFFER_BIT)
+        return fb.read()
+
+    view = headless.fit_view(scene, w, h)
+    times = np.linspace(0, 1, frames + warmup)
+    clear, draw, enc = [], [], []
+    for i, t in enumerate(times):
+        t0 = time.perf_counter()
+        clear_once()
+        t1 = time.perf_counter()
+        r.render(scene, view, w, h, time=float(t))
+        img = r.read_pixels()
+        t2 = time.perf_counter()
+        buf = io.BytesIO()
+        Image.fromarray(img, "RGBA").convert("RGB").save(buf, format="PNG",
+                                                         compress_level=command.SEQ_COMPRESS_LEVEL)
+        t3 = time.perf_counter()
+        if i >= warmup:
+            clear.append(t1 - t0)
+            draw.append(t2 - t1)
+            enc.append(t3 - t2)
+    fb.delete()
+    c, d, e = (statistics.median(x) for x in (clear, draw, enc))
+    return {"keyframes": n_keyframes, "size": f"{w}x{h}", "frames": frames,
+            "clear_s": c, "draw_s": d, "encode_s": e,
+            "draw_ratio": d / c, "draw_encode_ratio": (d + e) / c,
+            "rebuilds": r.rebuild_count}
+
+
+def bench_animation(kind, n_keyframes=100, size=(800, 600), frames=60):
+    """Time split of a whole ``.gif`` / ``.mp4`` / PNG-directory render."""
+    import os
+    import tempfile
+
+    from kfeditor.render import command
+
+    scene = scene_with_keyframes(n_keyframes)
+    scene.frames = frames
+    with tempfile.TemporaryDirectory() as d:
+        out = os.path.join(d, "out." + kind if kind != "dir" else "frames")
+        t0 = time.perf_counter()
+        stats = command.render_to(scene, out, kind, size)
+        stats["total_s"] = time.perf_counter() - t0
+    stats["kind"] = kind
+    return stats
+
+
+def main():
+    from kfeditor.render.headless import _renderer
+    from OpenGL import GL
+
+    _renderer()
+    print(f"GL: {GL.glGetString(GL.GL_RENDERER).decode()}")
+    r = bench_png_sequence()
+    print("PNG sequence, {keyframes} keyframes, {size}: clear+readback {c:.2f} ms, "
+          "draw+readback {d:.2f} ms ({dr:.2f}x), PNG encode {e:.2f} ms, draw+encode {der:.2f}x".format(
+              c=r["clear_s"] * 1e3, d=r["draw_s"] * 1e3, e=r["encode_s"] * 1e3,
+              dr=r["draw_ratio"], der=r["draw_encode_ratio"], **r))
+    for kind in ("gif", "mp4", "dir"):
+        s = bench_animation(kind)
+        print(f"{kind}: {s['frames']} frames, total {s['total_s']:.2f} s, draw {s['draw_s']:.2f} s, "
+              f"encode {s['encode_s']:.2f} s (for dir: time waiting on the encoder threads), "
+              f"per frame {s['total_s'] / s['frames'] * 1e3:.1f} ms")
+
+
+if __name__ == "__main__":
+    main()

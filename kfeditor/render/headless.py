@@ -1,0 +1,77 @@
+"""Scene -> RGBA images without an editor: one process-wide hidden context
+and one path renderer, reused across calls (``kfeditor render``, goldens)."""
+from __future__ import annotations
+
+import atexit
+
+import numpy as np
+
+from kfeditor.core.view import Ortho2D
+from kfeditor.render import style
+from kfeditor.render.geometry import bounds_of
+
+_state = {"ctx": None, "renderer": None}
+
+
+def _renderer():
+    if _state["renderer"] is None:
+        from kfeditor.render.context import OffscreenContext
+        from kfeditor.render.renderer import CanvasRenderer
+        if _state["ctx"] is None:
+            _state["ctx"] = OffscreenContext()
+            atexit.register(shutdown)
+        _state["ctx"].make_current()
+        _state["renderer"] = CanvasRenderer(kind="path")
+    else:
+        _state["ctx"].make_current()
+    return _state["renderer"]
+
+
+def shutdown():
+    """Free the shared renderer and context (registered with atexit)."""
+    r, ctx = _state["renderer"], _state["ctx"]
+    _state["renderer"] = _state["ctx"] = None
+    if ctx is not None:
+        ctx.make_current()
+        if r is not None:
+            r.release()
+        ctx.close()
+
+
+def fit_view(scene, width, height, margin_px=style.FIT_MARGIN_PX):
+    """An ``Ortho2D`` of ``width x height`` showing the whole path (the curve,
+    which may overshoot its control points, and the virtual keyframes) with
+    ``margin_px`` pixels of margin; an empty or one-point path gets a 100-unit
+    box around it (the origin for an empty path)."""
+    view = Ortho2D(width, height)
+    pts = np.asarray(scene.path.points, dtype=np.float64).reshape(-1, 2)
+    view.fit_points(pts, margin_px=margin_px)
+    if len(pts) >= 4:
+        line = scene.path.polyline(view.px_per_unit)
+        b = bounds_of(np.vstack([pts, line]))
+        if b is not None:
+            view.fit_points(np.array([[b[0], b[1]], [b[2], b[3]]]), margin_px=margin_px)
+    return view
+
+
+def render_frame(scene, width=800, height=600, time=0.0, view=None, selected=None, hover=None):
+    """Render ``scene`` at normalized ``time`` (None: no animated object) into a
+    ``(height, width, 4)`` uint8 RGBA array, top row first.  ``view`` defaults
+    to ``fit_view(scene, width, height)``."""
+    r = _renderer()
+    view = view if view is not None else fit_view(scene, width, height)
+    r.render(scene, view, width, height, time=time, selected=selected, hover=hover)
+    return r.read_pixels()
+
+
+def render_frames(scene, times=None, width=800, height=600, view=None):
+    """Yield one ``(H, W, 4)`` uint8 frame per time in ``times`` (default the
+    scene's frame times ``k / (frames - 1)``), all with the same fitted view.
+    A generator, so long animations are never all in memory."""
+    times = scene.frame_times() if times is None else np.asarray(times, dtype=np.float64).reshape(-1)
+    view = view if view is not None else fit_view(scene, width, height)
+    r = _renderer()
+    for t in times:
+        _state["ctx"].make_current()
+        r.render(scene, view, width, height, time=float(t))
+        yield r.read_pixels()

@@ -1,0 +1,103 @@
+"""The scenes, sizes and times of the golden-image tests, shared by
+tests/render/test_goldens.py and tools/update_goldens.py (which regenerates
+tests/goldens/*.png on purpose; the tests never write goldens)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENES = ROOT / "assets" / "scenes"
+GOLDENS = ROOT / "tests" / "goldens"
+
+# Speed curves, one of each kind (all valid per SPEC section 1).
+LINEAR = [[-0.25, -0.25], [0.0, 0.0], [1.0, 1.0], [1.25, 1.25]]
+EASE_IN_OUT = [[-0.2, 1.0], [0.0, 0.0], [1.0, 1.0], [1.2, 0.0]]
+DEMO = [[-0.3, 0.0], [0.0, 0.0], [0.35, 0.3], [0.65, 0.7], [1.0, 1.0], [1.3, 1.0]]
+EASE_IN = [[-0.3, 0.0], [0.0, 0.0], [1.0, 1.0], [1.3, 1.9]]
+EASE_OUT = [[-0.3, -0.9], [0.0, 0.0], [1.0, 1.0], [1.3, 1.0]]
+SLOW_MIDDLE = [[-0.3, -0.45], [0.0, 0.0], [0.4, 0.45], [0.6, 0.55], [1.0, 1.0], [1.3, 1.45]]
+SPEED_CURVES = {"linear": LINEAR, "ease_in_out": EASE_IN_OUT, "demo": DEMO, "ease_in": EASE_IN,
+                "ease_out": EASE_OUT, "slow_middle": SLOW_MIDDLE}
+
+
+def _scene_file(name):
+    from kfeditor.core.scene import load_scene
+    return load_scene(str(SCENES / f"{name}.json"))
+
+
+def _thousand():
+    from kfeditor.core.scene import Scene
+    k = np.arange(1002, dtype=np.float64)
+    a = k / 1001 * 6 * np.pi
+    r = 40 + 0.25 * k
+    scene = Scene.default()
+    scene.path.set_points(np.stack([r * np.cos(a), r * np.sin(a)], axis=1))
+    return scene
+
+
+def _with_speed(scene, points):
+    result = scene.speed.set_points(points)
+    assert result.ok, result.reason          # a refused curve would silently test the old one
+    return scene
+
+
+def path_cases():
+    """``name -> (scene factory, (w, h), time or None)`` for path renders."""
+    return {
+        "path_empty": (lambda: _scene_file("empty"), (320, 240), 0.0),
+        "path_one_keyframe": (lambda: _scene_file("one-keyframe"), (320, 240), 0.5),
+        "path_demo_t0": (lambda: _scene_file("demo"), (480, 320), 0.0),
+        "path_demo_t04": (lambda: _scene_file("demo"), (480, 320), 0.4),
+        "path_loop": (lambda: _scene_file("loop"), (480, 320), 0.55),
+        "path_cusp": (lambda: _scene_file("cusp"), (320, 240), 0.5),
+        "path_ease_in_out": (lambda: _scene_file("ease-in-out"), (480, 320), 0.25),
+        "path_1000_keyframes": (_thousand, (480, 480), 0.3),
+        # Same path and time, different speed curves: the blue teapot moves.
+        **{f"path_speed_{k}": (lambda v=v: _with_speed(_scene_file("demo"), v), (320, 240), 0.3)
+           for k, v in SPEED_CURVES.items()},
+    }
+
+
+def speed_cases():
+    """``name -> (speed points, (w, h), time)`` for Speed Curve window renders."""
+    return {f"speed_{k}": (v, (400, 260), 0.3) for k, v in SPEED_CURVES.items()}
+
+
+def speed_view(w, h):
+    from kfeditor.core.view import Ortho2D
+    v = Ortho2D(w, h)
+    v.fit(-0.35, -0.15, 1.35, 1.15, margin_px=12, uniform=False)
+    return v
+
+
+def render_case(name):
+    """Render one case with the production renderer: ``(H, W, 4)`` uint8."""
+    from kfeditor.render import headless
+    pc, sc = path_cases(), speed_cases()
+    if name in pc:
+        factory, (w, h), t = pc[name]
+        return headless.render_frame(factory(), w, h, time=t)
+    points, (w, h), t = sc[name]
+    from kfeditor.core.scene import Scene
+    scene = _with_speed(Scene.default(), points)
+    r = speed_renderer()
+    r.render(scene, speed_view(w, h), w, h, time=t)
+    return r.read_pixels()
+
+
+_speed = {}
+
+
+def speed_renderer():
+    from kfeditor.render import headless
+    from kfeditor.render.renderer import CanvasRenderer
+    headless._renderer()                 # the shared context, made current
+    if "r" not in _speed:
+        _speed["r"] = CanvasRenderer(kind="speed")
+    return _speed["r"]
+
+
+def all_cases():
+    return sorted(path_cases()) + sorted(speed_cases())
