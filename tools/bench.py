@@ -203,21 +203,23 @@ def main(argv=None):
     args = ap.parse_args(argv)
     if args.section in ("all", "core"):
         bench_core(args.quick)
+    # The GL sections run in their own process (a GL context and, without a
+    # display, a virtual screen from xvfb-run), each printing its own table.
     if args.section in ("all", "render"):
-        try:
-            from tools.bench_render import bench_render
-        except ImportError:
-            bench_render = None
-        if bench_render:
-            bench_render(args.quick)
+        _run_gl([sys.executable, "-m", "kfeditor.render.bench"])
     if args.section in ("all", "ui"):
-        try:
-            from tools.bench_ui import bench_ui
-        except ImportError:
-            bench_ui = None
-        if bench_ui:
-            bench_ui(args.quick)
+        _run_gl([sys.executable, str(ROOT / "tools" / "bench_ui.py")] + (["--frames", "40", "--warmup", "10"] if args.quick else []))
 
+
+def _run_gl(cmd):
+    import os
+    import shutil
+    import subprocess
+    env = dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1", PYTHONPATH=str(ROOT))
+    if not env.get("DISPLAY") and shutil.which("xvfb-run"):
+        cmd = ["xvfb-run", "-a", "-s", "-screen 0 1600x1000x24"] + cmd
+    sys.stdout.flush()
+    subprocess.run(cmd, cwd=ROOT, env=env, check=False)
 
 if __name__ == "__main__":
     main()
