@@ -46,7 +46,12 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("-o", "--output", required=True)
     e.add_argument("--format", choices=("svg", "lottie"), default=None)
     e.add_argument("--orient", action="store_true", help="Lottie: orient the object along the path")
-    e.add_argument("--report", default=None, help="Lottie: write the deviation report (JSON) here")
+    e.add_argument("--report", default=None,
+                   help="write the deviation report (JSON) here (Lottie: motion vs trace; SVG: Beziers vs path)")
+    e.add_argument("--size", default=None, help="Lottie: composition WxH in px (default 800x600)")
+    e.add_argument("--motion", choices=("frames", "bezier"), default="frames",
+                   help="Lottie: one keyframe per frame (exact in any player, the default) or "
+                        "spatial Bezier keys at segment joins (compact; players approximate arc length)")
 
     ed = sub.add_parser("edit", help="open the editor (same as giving just SCENE)")
     ed.add_argument("scene", nargs="?")

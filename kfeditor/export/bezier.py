@@ -1,0 +1,138 @@
+"""Pure array helpers for cubic Beziers (no Path, no scene).
+
+Control points are ``(..., 4, 2)`` arrays ``[B0, B1, B2, B3]``; ``u`` is the
+Bezier parameter in ``[0, 1]``.  Everything is float64 and vectorized.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+# 16-point Gauss-Legendre rule on [0, 1]: exact for polynomials of degree 31.
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
+_GL_X = 0.5 * (_GL_X + 1.0)
+_GL_W = 0.5 * _GL_W
+
+
+def cubic_points(ctrl, u):
+    """Points of cubic Beziers.  ``ctrl (S, 4, 2)``, ``u (M,)`` ->
+    ``(S, M, 2)``.  Bernstein form (stable for ``u`` in ``[0, 1]``)."""
+    c = np.asarray(ctrl, dtype=np.float64)
+    u = np.asarray(u, dtype=np.float64)[None, :, None]
+    v = 1.0 - u
+    return (v * v * v * c[:, None, 0] + 3.0 * v * v * u * c[:, None, 1]
+            + 3.0 * v * u * u * c[:, None, 2] + u * u * u * c[:, None, 3])
+
+
+def cubic_derivatives(ctrl, u):
+    """d/du of :func:`cubic_points`, same shapes."""
+    c = np.asarray(ctrl, dtype=np.float64)
+    u = np.asarray(u, dtype=np.float64)[None, :, None]
+    v = 1.0 - u
+    d0, d1, d2 = (c[:, None, 1] - c[:, None, 0]), (c[:, None, 2] - c[:, None, 1]), (c[:, None, 3] - c[:, None, 2])
+    return 3.0 * (v * v * d0 + 2.0 * v * u * d1 + u * u * d2)
+
+
+def cubic_lengths(ctrl, pieces: int = 64):
+    """Arc length of each cubic ``(S, 4, 2) -> (S,)``: Gauss-Legendre
+    (16 points) on ``pieces`` equal parameter intervals.  Relative error
+    well below 1e-12 for the smooth curves here; a cusp (speed -> 0 at an
+    interior point) converges more slowly but still far below 1e-9."""
+    c = np.asarray(ctrl, dtype=np.float64)
+    if c.shape[0] == 0:
+        return np.zeros(0)
+    edges = np.linspace(0.0, 1.0, pieces + 1)
+    u = (edges[:-1, None] + (edges[1:] - edges[:-1])[:, None] * _GL_X[None, :]).ravel()
+    w = np.tile(_GL_W / pieces, pieces)
+    speed = np.linalg.norm(cubic_derivatives(c, u), axis=-1)
+    return speed @ w
+
+
+def solve_ease(x1, y1, x2, y2, x):
+    """The CSS/Lottie easing curve: the cubic Bezier from (0, 0) through
+    ``(x1, y1)``, ``(x2, y2)`` to (1, 1); returns ``y`` where its ``x``
+    equals ``x`` (array in ``[0, 1]``).  ``x1, x2`` must lie in ``[0, 1]``
+    (then ``x(u)`` is monotonic).  Solved by bisection to ~1e-15."""
+    x = np.clip(np.asarray(x, dtype=np.float64), 0.0, 1.0)
+    lo = np.zeros_like(x)
+    hi = np.ones_like(x)
+
+    def bx(u):
+        v = 1.0 - u
+        return 3.0 * v * v * u * x1 + 3.0 * v * u * u * x2 + u * u * u
+
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        below = bx(mid) < x
+        lo = np.where(below, mid, lo)
+        hi = np.where(below, hi, mid)
+    u = 0.5 * (lo + hi)
+    v = 1.0 - u
+    return 3.0 * v * v * u * y1 + 3.0 * v * u * u * y2 + u * u * u
+
+
+def split(ctrl, ua: float, ub: float):
+    """The piece ``ua <= u <= ub`` of one cubic ``ctrl (4, 2)`` as its own
+    cubic ``(4, 2)`` (exact: blossoming / de Casteljau)."""
+    c = np.asarray(ctrl, dtype=np.float64)
+
+    def blossom(a, b, d):
+        p = c.copy()
+        for level, t in enumerate((a, b, d)):
+            p = p[:-1] + t * (p[1:] - p[:-1])
+        return p[0]
+
+    return np.array([blossom(ua, ua, ua), blossom(ua, ua, ub), blossom(ua, ub, ub), blossom(ub, ub, ub)])
+
+
+def params_at_length_fraction(ctrl, frac, samples: int = 2048):
+    """Parameters ``u (M,)`` at arc-length fractions ``frac (M,)`` along ONE
+    cubic ``ctrl (4, 2)``: a dense cumulative-length table (``samples``
+    Gauss-integrated pieces) then Newton steps, accurate to ~1e-12 of the
+    curve length.  A zero-length curve gives ``u = frac``."""
+    c = np.asarray(ctrl, dtype=np.float64)[None]
+    frac = np.clip(np.asarray(frac, dtype=np.float64), 0.0, 1.0)
+    edges = np.linspace(0.0, 1.0, samples + 1)
+    u = (edges[:-1, None] + (1.0 / samples) * _GL_X[None, :]).ravel()
+    speed = np.linalg.norm(cubic_derivatives(c, u)[0], axis=-1).reshape(samples, -1)
+    piece = speed @ (_GL_W / samples)
+    cum = np.concatenate([[0.0], np.cumsum(piece)])
+    total = cum[-1]
+    if total <= 0.0:
+        return frac.copy()
+    target = frac * total
+    k = np.clip(np.searchsorted(cum, target, side="right") - 1, 0, samples - 1)
+    a, b = edges[k], edges[k + 1]
+    w = np.where(piece[k] > 0, (target - cum[k]) / np.where(piece[k] > 0, piece[k], 1.0), 0.0)
+    uu = a + np.clip(w, 0.0, 1.0) * (b - a)
+    for _ in range(3):
+        h = uu - a
+        nodes = a[:, None] + h[:, None] * _GL_X[None, :]
+        sp = np.linalg.norm(cubic_derivatives(c, nodes.ravel())[0], axis=-1).reshape(nodes.shape)
+        s_uu = cum[k] + (sp @ _GL_W) * h
+        sp_uu = np.linalg.norm(cubic_derivatives(c, uu)[0], axis=-1)
+        ok = sp_uu > 1e-300
+        uu = np.where(ok, uu - (s_uu - target) / np.where(ok, sp_uu, 1.0), uu)
+        uu = np.clip(uu, a, b)
+    uu[frac <= 0.0] = 0.0
+    uu[frac >= 1.0] = 1.0
+    return uu
+
+
+def points_at_length_fraction(ctrl, frac, samples: int = 2048):
+    """Points at arc-length fractions ``frac (M,)`` along ONE cubic
+    ``ctrl (4, 2)``, the way Lottie players move along a spatial Bezier
+    (constant speed along the curve); see :func:`params_at_length_fraction`."""
+    c = np.asarray(ctrl, dtype=np.float64)
+    return cubic_points(c[None], params_at_length_fraction(c, frac, samples))[0]
+
+
+def solve_monotone(values, target, lo: float = 0.0, hi: float = 1.0, iterations: int = 64):
+    """Smallest ``u`` in ``[lo, hi]`` with ``values(u) >= target`` for a
+    non-decreasing scalar function (bisection, ~1e-19 in ``u``)."""
+    for _ in range(iterations):
+        mid = 0.5 * (lo + hi)
+        if values(mid) < target:
+            lo = mid
+        else:
+            hi = mid
+    return hi

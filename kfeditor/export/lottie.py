@@ -1,0 +1,453 @@
+"""The animation as Lottie JSON (bodymovin 5.x): one shape layer, the teapot,
+moving along the path with the speed curve's timing.
+
+Two motion encodings:
+
+``frames`` (default): one position keyframe per animation frame, frame
+``k`` at composition frame ``k`` holding kfeditor's trace position for
+``t = k / (N - 1)``, linear interpolation between consecutive frames.
+Every integer frame a player shows is exactly the trace (up to float
+rounding of the fit transform) in ANY player, whatever the path or speed
+curve; between frames (players rendering faster than ``fps``) the object
+moves on the chord.  ``--orient`` adds rotation keyframes from the trace
+angle the same way (unwrapped, so interpolation never spins the long way
+round).  Size grows with the frame count (~120 bytes a frame, ~250 with
+``--orient``); refused above ``MAX_FRAME_KEYS`` frames.
+
+``bezier``: keys only where a path segment or a speed-curve segment ends
+(and every ``BEZIER_PIECE_PX`` px of travel): each piece is the exact
+sub-Bezier of the path (spatial tangents) timed by the exact sub-Bezier of
+the speed curve (the easing), which is the kfeditor motion exactly IF the
+player moves along spatial Beziers at exactly constant speed.  Players
+approximate that arc length (rlottie errs by ~0.4 % of a piece's length,
+hence the piece limit), so the result is player-dependent (rlottie: under
+1 px at 800x600 in the tests).
+Size grows with the path and speed-curve complexity, not with the frame
+count.  ``--orient`` uses Lottie's auto-orient (``ao``).
+
+Coordinates: scene units, y up, are mapped into the composition (``w x h``
+pixels, y down) by a *fit transform*::
+
+    X = w / 2 + scale * (x - cx)        Y = h / 2 - scale * (y - cy)
+
+where ``(cx, cy)`` is the centre of the bounding box of the path (all its
+Bezier control points, which contain the curve, and the virtual
+keyframes), and ``scale`` (px per scene unit) makes that box fit inside the
+composition less a margin of the teapot's radius plus 8 px.  A one-keyframe
+path gets ``scale = 1``.  Rotation: Lottie's ``r`` is degrees clockwise on
+screen, so ``r = -degrees(angle)``.
+
+The layer's anchor is the silhouette's area centroid, so the animated
+position is where the object's centroid is drawn, at any rotation.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from kfeditor.core.catmull_rom import bezier_from_coefficients
+from kfeditor.export import teapot
+from kfeditor.export.bezier import (cubic_derivatives, cubic_points, params_at_length_fraction,
+                                    solve_ease, solve_monotone, split)
+
+LOTTIE_VERSION = "5.7.4"
+MAX_FRAME_KEYS = 1_000_000          # one keyframe per frame: keep files sane
+MOTIONS = ("frames", "bezier")
+BEZIER_PIECE_PX = 64.0              # longest piece of spatial Bezier (rlottie's arc length is approximate)
+MARGIN_PX = 8.0
+
+_LINEAR_IN = {"x": [1.0], "y": [1.0]}
+_LINEAR_OUT = {"x": [0.0], "y": [0.0]}
+
+
+@dataclass(frozen=True)
+class Fit:
+    """Scene units (y up) -> composition pixels (y down)."""
+
+    width: int
+    height: int
+    scale: float          # px per scene unit
+    cx: float             # scene point drawn at the composition centre
+    cy: float
+
+    def to_px(self, xy):
+        p = np.asarray(xy, dtype=np.float64)
+        return np.stack([self.width / 2 + self.scale * (p[..., 0] - self.cx),
+                         self.height / 2 - self.scale * (p[..., 1] - self.cy)], axis=-1)
+
+    def to_scene(self, XY):
+        p = np.asarray(XY, dtype=np.float64)
+        return np.stack([self.cx + (p[..., 0] - self.width / 2) / self.scale,
+                         self.cy - (p[..., 1] - self.height / 2) / self.scale], axis=-1)
+
+    def as_dict(self):
+        return {"width": self.width, "height": self.height, "scale": self.scale,
+                "center": [self.cx, self.cy],
+                "x_px": "width/2 + scale*(x - center[0])",
+                "y_px": "height/2 - scale*(y - center[1])"}
+
+
+def shape_scale(width: int, height: int) -> float:
+    """Pixels per teapot unit (the body is 2 units wide)."""
+    return max(4.0, 0.04 * min(width, height))
+
+
+def shape_radius_px(shape: str, width: int, height: int) -> float:
+    """Largest distance from the anchor to the shape, in px."""
+    k = shape_scale(width, height)
+    if shape == "dot":
+        return k
+    x0, y0, x1, y1 = teapot.bounds()
+    cx, cy = teapot.CENTROID
+    return k * max(math.hypot(x - cx, y - cy) for x in (x0, x1) for y in (y0, y1))
+
+
+def fit_transform(bounds, width: int, height: int, margin: float) -> Fit:
+    """The fit of ``bounds = (xmin, ymin, xmax, ymax)`` (scene units) into a
+    ``width x height`` composition, ``margin`` px on every side."""
+    xmin, ymin, xmax, ymax = (float(b) for b in bounds)
+    bw, bh = xmax - xmin, ymax - ymin
+    room_w, room_h = max(width - 2 * margin, 1.0), max(height - 2 * margin, 1.0)
+    cands = [r / b for r, b in ((room_w, bw), (room_h, bh)) if b > 0]
+    scale = min(cands) if cands else 1.0
+    return Fit(int(width), int(height), float(scale), 0.5 * (xmin + xmax), 0.5 * (ymin + ymax))
+
+
+def path_bounds(path):
+    """Bounding box (scene units) of the virtual keyframes and every Bezier
+    control point of the path (which contain the curve)."""
+    pts = [np.asarray(path.points, dtype=np.float64).reshape(-1, 2)]
+    if path.n_segments > 0:
+        pts.append(np.asarray(path.bezier_segments(), dtype=np.float64).reshape(-1, 2))
+    p = np.concatenate(pts)
+    return (*p.min(axis=0), *p.max(axis=0))
+
+
+# -- shapes ---------------------------------------------------------------
+
+def _static(v):
+    return {"a": 0, "k": v}
+
+
+def _group(name, contours, colour, rule, k):
+    items = []
+    for j, c in enumerate(contours):
+        items.append({"ty": "sh", "nm": f"{name} outline {j}", "ind": j, "ks": _static({
+            "c": True,
+            "v": [[k * x, k * y] for x, y in c["v"]],
+            "i": [[k * x, k * y] for x, y in c["i"]],
+            "o": [[k * x, k * y] for x, y in c["o"]],
+        })})
+    items.append({"ty": "fl", "nm": f"{name} fill", "c": _static([*colour, 1.0]),
+                  "o": _static(100), "r": rule})
+    items.append({"ty": "tr", "nm": "transform", "p": _static([0, 0]), "a": _static([0, 0]),
+                  "s": _static([100, 100]), "r": _static(0), "o": _static(100),
+                  "sk": _static(0), "sa": _static(0)})
+    return {"ty": "gr", "nm": name, "np": len(items) - 1, "it": items}
+
+
+def shape_items(shape: str, k: float):
+    """Lottie shape items (top first) and the anchor ``(x, y)`` in layer px."""
+    if shape == "dot":
+        return [_group("dot", [teapot.ellipse(0.0, 0.0, 1.0, 1.0)], teapot.BLUE, 1, k)], (0.0, 0.0)
+    if shape != "teapot":
+        raise ValueError(f"unknown shape {shape!r}")
+    groups = [_group(n, cs, col, rule, k) for n, cs, col, rule in reversed(teapot.PIECES)]
+    cx, cy = teapot.CENTROID
+    return groups, (k * cx, k * cy)
+
+
+# -- motion ---------------------------------------------------------------
+
+def _frame_keys(values):
+    """One linear keyframe per frame; ``values (N, D)``.  Constant values
+    become a static property."""
+    v = np.asarray(values, dtype=np.float64)
+    if len(v) == 1 or np.all(v == v[0]):
+        return _static([float(x) for x in v[0]])
+    keys = []
+    last = len(v) - 1
+    for f, row in enumerate(v.tolist()):
+        key = {"t": f, "s": row}
+        if f != last:
+            key["i"] = _LINEAR_IN
+            key["o"] = _LINEAR_OUT
+        keys.append(key)
+    return {"a": 1, "k": keys}
+
+
+def _ease_pieces(q, ua, ub, max_dd, depth=0):
+    """Pieces of the speed-curve Bezier ``q`` (time, distance) on
+    ``[ua, ub]`` as ``(ta, tb, da, db, x1, y1, x2, y2)`` with the easing
+    controls normalized to the piece; split further while an easing
+    control's x leaves ``[0, 1]`` (players require it there) or the piece
+    covers more than ``max_dd`` of the normalized distance."""
+    sub = split(q, ua, ub)
+    ta, tb, da, db = sub[0, 0], sub[3, 0], sub[0, 1], sub[3, 1]
+    if not tb > ta:
+        return []
+    x1, x2 = (sub[1, 0] - ta) / (tb - ta), (sub[2, 0] - ta) / (tb - ta)
+    bad_ease = not (-1e-12 <= x1 <= 1 + 1e-12 and -1e-12 <= x2 <= 1 + 1e-12)
+    if depth < 30 and (bad_ease or db - da > max_dd):
+        um = 0.5 * (ua + ub)
+        return _ease_pieces(q, ua, um, max_dd, depth + 1) + _ease_pieces(q, um, ub, max_dd, depth + 1)
+    if db > da:
+        y1, y2 = (sub[1, 1] - da) / (db - da), (sub[2, 1] - da) / (db - da)
+    else:
+        y1 = y2 = 0.0
+    return [(ta, tb, da, db, min(max(x1, 0.0), 1.0), y1, min(max(x2, 0.0), 1.0), y2)]
+
+
+def _bezier_motion(scene, fit: Fit, max_piece_px: float = BEZIER_PIECE_PX, tail: bool = False):
+    """Position keys at the joins of path segments and speed-curve segments
+    (and wherever a piece would be longer than ``max_piece_px`` on screen):
+    between two keys the object moves along the exact sub-Bezier of one
+    path segment (spatial tangents ``to``/``ti``) at the timing of the exact
+    sub-Bezier of one speed segment (the easing ``o``/``i``).  For a player
+    that moves along spatial Beziers at exact constant speed this is the
+    trace at every instant; real players approximate that arc length (the
+    error grows with the piece's length, hence ``max_piece_px``).  A piece
+    of constant distance (not possible with a valid speed curve, kept for
+    robustness) is a hold key.  ``tail`` adds 0.01 px straight
+    spatial pieces along the heading before frame 0 (from frame -1) and
+    after frame N-1 (to frame N), never shown, because rlottie's
+    auto-orient has no direction exactly at the first and last key."""
+    path, n = scene.path, int(scene.frames)
+    L = float(path.length)
+    cum = np.asarray(path.cumulative_lengths, dtype=np.float64)
+    seg_len = np.asarray(path.segment_lengths, dtype=np.float64)
+    ctrl = np.asarray(path.bezier_segments(), dtype=np.float64)
+    Q = bezier_from_coefficients(np.asarray(scene.speed.coefficients, dtype=np.float64))
+    joins = cum[1:-1] / L
+    max_dd = max_piece_px / (L * fit.scale)
+    pieces = []
+    for q in Q:
+        def y_of(u, q=q):
+            v = 1.0 - u
+            return v * v * v * q[0, 1] + 3 * v * v * u * q[1, 1] + 3 * v * u * u * q[2, 1] + u * u * u * q[3, 1]
+        us = [0.0] + [solve_monotone(y_of, c) for c in joins[(joins > q[0, 1]) & (joins < q[3, 1])]] + [1.0]
+        for ua, ub in zip(us[:-1], us[1:]):
+            if ub > ua:
+                pieces.extend(_ease_pieces(q, ua, ub, max_dd))
+
+    def locate(d):
+        return int(np.clip(np.searchsorted(cum, d * L, side="right") - 1, 0, len(seg_len) - 1))
+
+    keys = []
+    start = None
+    for ta, tb, da, db, x1, y1, x2, y2 in pieces:
+        i = locate(0.5 * (da + db))
+        sa, sb = da * L, db * L
+        if seg_len[i] > 0:
+            fr = np.clip((np.array([sa, sb]) - cum[i]) / seg_len[i], 0.0, 1.0)
+            ua, ub = params_at_length_fraction(ctrl[i], fr)
+        else:
+            ua = ub = 0.0
+        sub = fit.to_px(split(ctrl[i], ua, ub))
+        if start is None:
+            start = sub[0]
+        key = {"t": float(ta * (n - 1)), "s": [float(start[0]), float(start[1]), 0.0]}
+        if db > da:
+            key.update({"i": {"x": [float(x2)], "y": [float(y2)]}, "o": {"x": [float(x1)], "y": [float(y1)]},
+                        "to": [float(sub[1, 0] - start[0]), float(sub[1, 1] - start[1]), 0.0],
+                        "ti": [float(sub[2, 0] - sub[3, 0]), float(sub[2, 1] - sub[3, 1]), 0.0]})
+        else:
+            key["h"] = 1
+        keys.append(key)
+        start = sub[3]
+    last = {"t": float(n - 1), "s": [float(start[0]), float(start[1]), 0.0]}
+    keys.append(last)
+    if tail:
+        heading = -float(scene.angle_at([0.0])[0])
+        step = 0.01 * np.array([math.cos(heading), math.sin(heading)])
+        first = keys[0]["s"]
+        keys.insert(0, {"t": -1.0, "s": [first[0] - float(step[0]), first[1] - float(step[1]), 0.0],
+                        "i": {"x": [1.0], "y": [1.0]}, "o": {"x": [0.0], "y": [0.0]},
+                        "to": [float(step[0] / 3), float(step[1] / 3), 0.0],
+                        "ti": [float(-step[0] / 3), float(-step[1] / 3), 0.0]})
+        heading = -float(scene.angle_at([1.0])[0])   # radians on screen (y down)
+        step = 0.01 * np.array([math.cos(heading), math.sin(heading)])
+        # a (straight) spatial key: players auto-orient along path keys
+        last.update({"i": {"x": [1.0], "y": [1.0]}, "o": {"x": [0.0], "y": [0.0]},
+                     "to": [float(step[0] / 3), float(step[1] / 3), 0.0],
+                     "ti": [float(-step[0] / 3), float(-step[1] / 3), 0.0]})
+        keys.append({"t": float(n), "s": [float(start[0] + step[0]), float(start[1] + step[1]), 0.0]})
+    return {"a": 1, "k": keys}
+
+
+def build_lottie(scene, *, width: int = 800, height: int = 600, orient: bool = False,
+                 shape: str = "teapot", name: str = "kfeditor", motion: str = "frames"):
+    """The Lottie document (a dict) for ``scene`` and the :class:`Fit` used.
+
+    ``shape`` is ``"teapot"`` (the product) or ``"dot"`` (a disc, for
+    tests).  ``motion`` is ``"frames"`` (one key per frame, exact at every
+    frame in any player) or ``"bezier"`` (keys only at segment joins, see
+    :func:`_bezier_motion`; orientation then uses Lottie's auto-orient).
+    An empty path gives a composition with no layers."""
+    if motion not in MOTIONS:
+        raise ValueError(f"unknown motion encoding {motion!r}")
+    frames = int(scene.frames)
+    if motion == "frames" and frames > MAX_FRAME_KEYS:
+        from kfeditor.core.errors import UsageError
+        raise UsageError(f"Lottie export with one keyframe per frame: animation.frames = {frames} "
+                         f"is more than {MAX_FRAME_KEYS}; use --motion bezier")
+    path = scene.path
+    fps = float(scene.fps)
+    doc = {"v": LOTTIE_VERSION, "fr": fps, "ip": 0, "op": frames, "w": int(width), "h": int(height),
+           "nm": name, "ddd": 0, "assets": [], "layers": [], "markers": [],
+           "meta": {"g": "kfeditor"}}
+    margin = shape_radius_px(shape, width, height) + MARGIN_PX
+    if path.n_points == 0:
+        return doc, fit_transform((0, 0, 0, 0), width, height, margin)
+    fit = fit_transform(path_bounds(path), width, height, margin)
+    k = shape_scale(width, height)
+    items, anchor = shape_items(shape, k)
+    auto_orient = 0
+    if motion == "bezier" and path.length > 0:
+        p = _bezier_motion(scene, fit, tail=orient)
+        r = _static(0)
+        auto_orient = int(orient)
+    else:
+        times = scene.frame_times()
+        pos = fit.to_px(scene.sample(times))
+        p = _frame_keys(np.concatenate([pos, np.zeros((len(pos), 1))], axis=1))
+        if orient:
+            rot = -np.degrees(np.unwrap(np.asarray(scene.angle_at(times), dtype=np.float64)))
+            r = _frame_keys(rot[:, None])
+        else:
+            r = _static(0)
+    ks = {"o": _static(100), "r": r, "p": p,
+          "a": _static([anchor[0], anchor[1], 0.0]), "s": _static([100, 100, 100])}
+    doc["layers"].append({"ddd": 0, "ind": 1, "ty": 4, "nm": shape, "sr": 1, "ks": ks, "ao": auto_orient,
+                          "shapes": items, "ip": 0, "op": frames, "st": 0, "bm": 0})
+    return doc, fit
+
+
+# -- a player-style evaluator ---------------------------------------------
+
+def _ease_value(e, key):
+    v = e[key]
+    return float(v[0] if isinstance(v, (list, tuple)) else v)
+
+
+def evaluate_property(prop, frames, tangents: bool = False):
+    """Value of an animatable Lottie property at ``frames`` (array of frame
+    numbers), as a player computes it: before the first key its value,
+    after the last key its value; between keys ``a`` and ``b`` the progress
+    ``x = (f - t_a) / (t_b - t_a)`` goes through the easing Bezier
+    (``o`` of ``a``, ``i`` of ``a``) unless ``a`` is a hold key
+    (``h == 1``); a position with spatial tangents ``to``/``ti`` moves along
+    that Bezier at (exact) constant speed, otherwise along the straight line.
+    Returns ``(M, D)``; with ``tangents`` also ``(M, 2)`` directions of
+    motion (what auto-orient follows), NaN where there is none (static,
+    hold, outside the keys).  Written independently of :func:`build_lottie`;
+    vectorized over keys (a million frame keys evaluate in seconds)."""
+    f = np.asarray(frames, dtype=np.float64)
+    if not prop.get("a"):
+        k = np.atleast_1d(np.asarray(prop["k"], dtype=np.float64))
+        out = np.repeat(k[None, :], len(f), axis=0)
+        return (out, np.full((len(f), 2), np.nan)) if tangents else out
+    keys = prop["k"]
+    K = len(keys)
+    t = np.array([float(kf["t"]) for kf in keys])
+    s = np.array([np.atleast_1d(np.asarray(kf["s"], dtype=np.float64)) for kf in keys])
+    D = s.shape[1]
+    hold = np.array([kf.get("h") == 1 for kf in keys])
+    ease = np.zeros((K, 4))
+    ease[:, 2:] = 1.0
+    spatial = np.zeros(K, dtype=bool)
+    to = np.zeros((K, 2))
+    ti = np.zeros((K, 2))
+    for j, kf in enumerate(keys[:-1]):
+        if hold[j]:
+            continue
+        ease[j] = (_ease_value(kf["o"], "x"), _ease_value(kf["o"], "y"),
+                   _ease_value(kf["i"], "x"), _ease_value(kf["i"], "y"))
+        if D >= 2 and ("to" in kf or "ti" in kf):
+            to[j] = np.asarray(kf.get("to", [0.0, 0.0]), dtype=np.float64)[:2]
+            ti[j] = np.asarray(kf.get("ti", [0.0, 0.0]), dtype=np.float64)[:2]
+            spatial[j] = bool(np.any(to[j] != 0) or np.any(ti[j] != 0))
+    out = np.empty((len(f), D))
+    tan = np.full((len(f), 2), np.nan)
+    seg = np.searchsorted(t, f, side="right") - 1
+    out[seg < 0] = s[0]
+    out[seg >= K - 1] = s[-1]
+    inner = np.nonzero((seg >= 0) & (seg < K - 1))[0]
+    a = seg[inner]
+    x = (f[inner] - t[a]) / (t[a + 1] - t[a])
+    e = ease[a]
+    # controls on the diagonal give y == x exactly (linear keys): skip the solve
+    y = x.copy()
+    curved = (e[:, 0] != e[:, 1]) | (e[:, 2] != e[:, 3])
+    if curved.any():
+        c = e[curved]
+        y[curved] = solve_ease(c[:, 0], c[:, 1], c[:, 2], c[:, 3], x[curved])
+    y = np.where(hold[a], 0.0, y)
+    out[inner] = s[a] + y[:, None] * (s[a + 1] - s[a])
+    if D >= 2:
+        moving = ~hold[a]
+        tan[inner[moving]] = s[a + 1, :2][moving] - s[a, :2][moving]
+    for j in np.unique(a[spatial[a]]):
+        rows = np.nonzero(a == j)[0]
+        ctrl = np.stack([s[j, :2], s[j, :2] + to[j], s[j + 1, :2] + ti[j], s[j + 1, :2]])
+        u = params_at_length_fraction(ctrl, y[rows])
+        out[inner[rows], :2] = cubic_points(ctrl[None], u)[0]
+        tan[inner[rows]] = cubic_derivatives(ctrl[None], u)[0]
+    tan[~(np.linalg.norm(tan, axis=1) > 0)] = np.nan
+    return (out, tan) if tangents else out
+
+
+def deviation_report(doc, fit: Fit, scene, orient: bool, chunk: int = 1 << 20):
+    """Largest distance between the Lottie motion (the written keyframes
+    evaluated by :func:`evaluate_property` at every frame ``0 .. N-1``) and
+    kfeditor's trace (``scene.sample`` at the frame times), in scene units
+    and in composition px; with ``orient`` also the largest angle error
+    (rotation keys, or auto-orient's direction of motion where defined).
+    Works through the frames in blocks of ``chunk`` (bounded memory)."""
+    frames = int(scene.frames)
+    rep = {"format": "kfeditor-lottie-report", "version": 1, "frames": frames,
+           "fps": float(scene.fps), "fit": fit.as_dict()}
+    if not doc["layers"]:
+        rep.update({"encoding": "none", "max_deviation": 0.0, "max_deviation_px": 0.0,
+                    "worst_frame": None, "note": "empty path: no object"})
+        return rep
+    layer = doc["layers"][0]
+    ks = layer["ks"]
+    rep["encoding"] = ("spatial Bezier keys at segment joins" if any("to" in k for k in ks["p"].get("k", ())
+                       if isinstance(k, dict)) else "one linear keyframe per frame")
+    worst_units = worst_px = worst_deg = 0.0
+    worst_frame = 0
+    undefined = 0
+    for start in range(0, frames, chunk):
+        f = np.arange(start, min(start + chunk, frames), dtype=np.float64)
+        times = f / (frames - 1)
+        got, tan = evaluate_property(ks["p"], f, tangents=True)
+        got_px = got[:, :2]
+        want = np.asarray(scene.sample(times), dtype=np.float64)
+        err_units = np.linalg.norm(fit.to_scene(got_px) - want, axis=1)
+        err_px = np.linalg.norm(got_px - fit.to_px(want), axis=1)
+        i = int(np.argmax(err_units))
+        if start == 0 or err_units[i] > worst_units:
+            worst_units, worst_frame = float(err_units[i]), start + i
+        worst_px = max(worst_px, float(err_px.max()))
+        if orient:
+            want_deg = -np.degrees(np.asarray(scene.angle_at(times), dtype=np.float64))
+            if layer.get("ao"):
+                got_deg = np.degrees(np.arctan2(tan[:, 1], tan[:, 0]))
+            else:
+                got_deg = evaluate_property(ks["r"], f)[:, 0]
+            diff = np.abs((got_deg - want_deg + 180.0) % 360.0 - 180.0)
+            defined = np.isfinite(diff)
+            undefined += int((~defined).sum())
+            if defined.any():
+                worst_deg = max(worst_deg, float(diff[defined].max()))
+    L = float(scene.path_length)
+    rep.update({"max_deviation": worst_units, "max_deviation_px": worst_px, "worst_frame": worst_frame,
+                "path_length": L, "max_deviation_relative": worst_units / L if L > 0 else 0.0})
+    if orient:
+        rep["max_angle_deviation_deg"] = worst_deg
+        if undefined:
+            rep["frames_without_direction"] = undefined
+    return rep

@@ -1,0 +1,133 @@
+"""The path as SVG: every Catmull-Rom segment as its exact cubic Bezier.
+
+Coordinates are scene units written verbatim (full precision, ``repr``),
+with no transform anywhere.  SVG's y axis points down while kfeditor's
+points up, so the drawing appears mirrored top-to-bottom compared with the
+editor; flipping it would need a transform, which would break "the numbers
+in the file are the scene's numbers".  The ``viewBox`` is the bounding box
+of the curve's control points and all keyframes plus a margin.
+
+Document structure (ids are stable, for tools)::
+
+    <svg viewBox=...>
+      <g id="path"><path id="kf-path" d="M x y C ... C ..."/></g>
+      <g id="markers">
+        <g id="guides">  dashed lines virtual keyframe -> neighbour </g>
+        <g id="keyframes"> <circle/> per interpolated keyframe </g>
+        <g id="virtual-keyframes"> <rect/> per virtual keyframe </g>
+      </g>
+    </svg>
+
+An empty path has no ``<path>``; a one-keyframe path has ``d="M x y"``
+(a degenerate path of length 0).
+"""
+from __future__ import annotations
+
+from xml.sax.saxutils import escape, quoteattr
+
+import numpy as np
+
+
+def num(v) -> str:
+    """A float with full precision (shortest repr that round-trips)."""
+    r = repr(float(v))
+    return "0.0" if r == "-0.0" else r
+
+
+def path_data(path) -> str:
+    """The ``d`` attribute: ``M`` to the first keyframe then one ``C`` per
+    segment with ``Path.bezier_segments()``'s control points.  ``""`` for
+    an empty path."""
+    if path.n_points == 0:
+        return ""
+    pts = np.asarray(path.points, dtype=np.float64)
+    if path.n_segments == 0:
+        return f"M {num(pts[1, 0])} {num(pts[1, 1])}"
+    ctrl = np.asarray(path.bezier_segments(), dtype=np.float64)
+    out = [f"M {num(ctrl[0, 0, 0])} {num(ctrl[0, 0, 1])}"]
+    for c in ctrl:
+        out.append("C " + " ".join(f"{num(x)} {num(y)}" for x, y in c[1:]))
+    return " ".join(out)
+
+
+def view_box(path, pad_fraction: float = 0.05):
+    """``(x, y, w, h)``: bounds of the control points (virtual keyframes
+    included) and all Bezier control points, plus a margin."""
+    if path.n_points == 0:
+        return (-50.0, -50.0, 100.0, 100.0)
+    pts = [np.asarray(path.points, dtype=np.float64)]
+    if path.n_segments:
+        pts.append(np.asarray(path.bezier_segments(), dtype=np.float64).reshape(-1, 2))
+    p = np.concatenate(pts)
+    lo, hi = p.min(axis=0), p.max(axis=0)
+    extent = float(max(hi - lo))
+    pad = pad_fraction * extent if extent > 0 else 50.0
+    return (float(lo[0] - pad), float(lo[1] - pad), float(hi[0] - lo[0] + 2 * pad), float(hi[1] - lo[1] + 2 * pad))
+
+
+def svg_document(path, title: str = "kfeditor path") -> str:
+    """The SVG text for ``path`` (a ``kfeditor.core.path.Path``)."""
+    vx, vy, vw, vh = view_box(path)
+    big = max(vw, vh)
+    unit = big / 110.0          # marker and stroke sizes follow the drawing's size
+    stroke, radius = 0.35 * unit, 0.9 * unit
+    # Display size: scene units as pixels when that is a sensible size.
+    show = 1.0 if 100.0 <= big <= 4000.0 else 1000.0 / big
+    lines = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" '
+        f'viewBox="{num(vx)} {num(vy)} {num(vw)} {num(vh)}" '
+        f'width="{num(vw * show)}" height="{num(vh * show)}">',
+        f"  <title>{escape(title)}</title>",
+        "  <desc>kfeditor export: Catmull-Rom path as exact cubic Beziers, coordinates in scene "
+        f"units (alpha = {num(path.alpha)}; y as in the scene, so the image is mirrored "
+        "top-to-bottom compared with the editor).</desc>",
+    ]
+    d = path_data(path)
+    lines.append('  <g id="path">')
+    if d:
+        lines.append(f'    <path id="kf-path" d={quoteattr(d)} fill="none" stroke="#222222" '
+                     f'stroke-width="{num(stroke)}" stroke-linejoin="round" stroke-linecap="round"/>')
+    lines.append("  </g>")
+    lines.append('  <g id="markers">')
+    pts = np.asarray(path.points, dtype=np.float64).reshape(-1, 2)
+    n = len(pts)
+    lines.append(f'    <g id="guides" fill="none" stroke="#888888" stroke-width="{num(stroke * 0.6)}" '
+                 f'stroke-dasharray="{num(2 * unit)} {num(unit)}">')
+    if n:
+        for a, b in ((0, 1), (n - 1, n - 2)):
+            lines.append(f'      <line x1="{num(pts[a, 0])}" y1="{num(pts[a, 1])}" '
+                         f'x2="{num(pts[b, 0])}" y2="{num(pts[b, 1])}"/>')
+    lines.append("    </g>")
+    lines.append(f'    <g id="keyframes" fill="#2563eb" stroke="#ffffff" stroke-width="{num(stroke * 0.5)}">')
+    for i in range(1, n - 1):
+        lines.append(f'      <circle id="kf-{i}" cx="{num(pts[i, 0])}" cy="{num(pts[i, 1])}" r="{num(radius)}"/>')
+    lines.append("    </g>")
+    lines.append(f'    <g id="virtual-keyframes" fill="none" stroke="#888888" stroke-width="{num(stroke)}">')
+    for i in ((0, n - 1) if n else ()):
+        lines.append(f'      <rect id="kf-{i}" x="{num(pts[i, 0] - radius)}" y="{num(pts[i, 1] - radius)}" '
+                     f'width="{num(2 * radius)}" height="{num(2 * radius)}"/>')
+    lines.append("    </g>")
+    lines.append("  </g>")
+    lines.append("</svg>")
+    return "\n".join(lines) + "\n"
+
+
+def max_bezier_deviation(path, samples_per_segment: int = 64) -> float:
+    """Largest distance (scene units) between the Beziers as written in
+    ``d`` (parsed back from the text) and ``Path.evaluate`` at the same
+    parameters: checks the conversion and the number formatting."""
+    if path.n_segments == 0:
+        return 0.0
+    nums = [float(t) for t in path_data(path).replace("M", " ").replace("C", " ").split()]
+    start, rest = np.array(nums[:2]), np.array(nums[2:]).reshape(-1, 3, 2)
+    ends = np.concatenate([start[None], rest[:-1, 2]])
+    ctrl = np.concatenate([ends[:, None], rest], axis=1)
+    u = np.linspace(0.0, 1.0, samples_per_segment)
+    worst = 0.0
+    for k, c in enumerate(ctrl):
+        w = 1.0 - u[:, None]
+        b = w ** 3 * c[0] + 3 * w * w * u[:, None] * c[1] + 3 * w * u[:, None] ** 2 * c[2] + u[:, None] ** 3 * c[3]
+        e = np.asarray(path.evaluate(np.full(len(u), k), u), dtype=np.float64)
+        worst = max(worst, float(np.max(np.linalg.norm(b - e, axis=1))))
+    return worst
