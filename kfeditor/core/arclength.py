@@ -67,8 +67,9 @@ _CHUNK = 1 << 15             # queries per vectorized chunk (fits the CPU cache)
 def _fit_rows(C: np.ndarray, seg: np.ndarray, ua: np.ndarray, ub: np.ndarray):
     """Fit candidate rows.  Returns ``(length, coef, err)``: row arc length
     ``(R,)``, polynomial coefficients ``(2 * (DEG+1), R)`` in sigma (x
-    coefficients then y, lowest degree first) and the error estimate
-    ``(R,)`` in scene units.
+    coefficients then y, lowest degree first), the coefficients
+    ``(DEG+1, R)`` of the segment parameter u(sigma), and the error
+    estimate ``(R,)`` in scene units.
 
     Arc lengths come from the speed sampled at 17 Chebyshev-Lobatto points
     of the row, integrated spectrally; the 9-point rule on every other
@@ -106,8 +107,14 @@ def _fit_rows(C: np.ndarray, seg: np.ndarray, ua: np.ndarray, ub: np.ndarray):
     coef = np.empty((2 * n, len(seg)))
     coef[:n] = _interpolate_monomial(xs, px[:n])
     coef[n:] = _interpolate_monomial(xs, py[:n])
+    # u(sigma) through the same nodes: headings come from the exact cubic's
+    # derivative at this u, not from the fitted polynomial's.
+    ucoef = _interpolate_monomial(xs, u_pts[:n])
     bad = ~ok_fit
     if bad.any():
+        ucoef[:, bad] = 0.0
+        ucoef[0, bad] = ua[bad]
+        ucoef[1, bad] = w[bad]
         # No length, or nodes squeezed together by a near-zero speed: the
         # straight line between the ends; the error estimate decides.
         coef[:, bad] = 0.0
@@ -119,7 +126,7 @@ def _fit_rows(C: np.ndarray, seg: np.ndarray, ua: np.ndarray, ub: np.ndarray):
     ey = _horner(coef[n:], sig_tests) - py[n:]
     err = np.maximum(np.sqrt(ex * ex + ey * ey).max(axis=0), quad_err)
     err = np.where(np.isfinite(err), err, np.inf)
-    return length, coef, err
+    return length, coef, ucoef, err
 
 
 def _horner(coef: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -172,10 +179,10 @@ def build_rows(C: np.ndarray, segments: np.ndarray, tol: float | None, rel_tol: 
     ua = np.zeros(len(seg))
     ub = np.ones(len(seg))
     depth = 0
-    done = {k: [] for k in ("seg", "ua", "ub", "length", "coef")}
+    done = {k: [] for k in ("seg", "ua", "ub", "length", "coef", "ucoef")}
     scale = float(np.abs(C[segments]).max()) if len(segments) else 1.0
     while len(seg):
-        length, coef, err = _fit_rows(C, seg, ua, ub)
+        length, coef, ucoef, err = _fit_rows(C, seg, ua, ub)
         if tol is None:
             total = float(length.sum())
             tol = rel_tol * total if total > 0 else 0.0
@@ -185,6 +192,7 @@ def build_rows(C: np.ndarray, segments: np.ndarray, tol: float | None, rel_tol: 
         for key, arr in (("seg", seg), ("ua", ua), ("ub", ub), ("length", length)):
             done[key].append(arr[accept])
         done["coef"].append(coef[:, accept])
+        done["ucoef"].append(ucoef[:, accept])
         rej = ~accept
         if not rej.any():
             break
@@ -202,11 +210,12 @@ def build_rows(C: np.ndarray, segments: np.ndarray, tol: float | None, rel_tol: 
         ua = ua_r[idx] + j * w_r[idx]
         ub = np.where(j == pieces[idx] - 1, ub[rej][idx], ua + w_r[idx])
         depth += int(levels.max()) if len(levels) else 1
-    rows = {k: np.concatenate(v, axis=-1) if v else np.zeros((2 * (DEG + 1), 0) if k == "coef" else 0)
-            for k, v in done.items()}
+    empty = {"coef": (2 * (DEG + 1), 0), "ucoef": (DEG + 1, 0)}
+    rows = {k: np.concatenate(v, axis=-1) if v else np.zeros(empty.get(k, 0)) for k, v in done.items()}
     order = np.lexsort((rows["ua"], rows["seg"]))
     rows = {k: v[..., order] for k, v in rows.items()}
     rows["coef"] = np.ascontiguousarray(rows["coef"])
+    rows["ucoef"] = np.ascontiguousarray(rows["ucoef"])
     return rows, float(tol or 0.0)
 
 
@@ -256,6 +265,14 @@ class ArcTable:
         self.bucket_h = self.length / B if self.length > 0 else 1.0
         self.bucket_inv = 1.0 / self.bucket_h
         self.row_next = np.append(self.row_s0[1:], np.inf) if R else np.zeros(0)
+        # For headings: a zero-length row (coincident control points) has no
+        # direction; use the previous row with length (or the next one at
+        # the very start).
+        idx = np.arange(R)
+        pos = rows["length"] > 0
+        prev = np.maximum.accumulate(np.where(pos, idx, -1)) if R else idx
+        nxt = np.minimum.accumulate(np.where(pos, idx, R)[::-1])[::-1] if R else idx
+        self.row_heading = np.where(pos, idx, np.where(prev >= 0, prev, np.where(nxt < R, nxt, idx)))
         if R:
             first_bucket = np.clip(np.ceil(self.row_s0 * self.bucket_inv), 0, B).astype(np.int64)
             starts = np.cumsum(np.bincount(first_bucket, minlength=B + 1))
@@ -282,6 +299,13 @@ class ArcTable:
         else:
             rows = {k: np.concatenate([v[..., :a], new_rows[k], v[..., b:]], axis=-1) for k, v in self.rows.items()}
         self._set_rows(rows)
+        # The tolerance is relative to the path length: when edits have
+        # shrunk (or grown) the path a lot, the old rows no longer meet (or
+        # far exceed) it, so rebuild everything against the new length.
+        target = self.rel_tol * self.length
+        if self.tol > 2.0 * target or self.tol < target / 16.0:
+            rows, self.tol = build_rows(C, np.arange(len(C)), None, self.rel_tol)
+            self._set_rows(rows)
 
     # -- queries ------------------------------------------------------------
     def rows_for(self, s: np.ndarray) -> np.ndarray:
@@ -313,30 +337,49 @@ class ArcTable:
         s = np.asarray(s, dtype=np.float64)
         out = np.empty((len(s), 2))
         for lo in range(0, len(s), _CHUNK):
-            self._eval_chunk(s[lo:lo + _CHUNK], out[lo:lo + _CHUNK], derivative=False)
+            self._eval_chunk(s[lo:lo + _CHUNK], out[lo:lo + _CHUNK])
         return out
 
     def tangents(self, s) -> np.ndarray:
-        """``(N,)`` arc lengths -> ``(N, 2)`` tangent directions (not normalized)."""
-        s = np.asarray(s, dtype=np.float64)
+        """``(N,)`` arc lengths -> ``(N, 2)`` tangent vectors ``dp/du`` of the
+        exact cubic (not normalized), at the parameter ``u`` the row's
+        ``u(sigma)`` fit gives; exact at row ends."""
+        s = np.clip(np.asarray(s, dtype=np.float64), 0.0, self.length)
         out = np.empty((len(s), 2))
+        rows = self.rows
         for lo in range(0, len(s), _CHUNK):
-            self._eval_chunk(s[lo:lo + _CHUNK], out[lo:lo + _CHUNK], derivative=True)
+            sc = s[lo:lo + _CHUNK]
+            r = self.row_heading[self.rows_for(sc)]
+            sig = np.clip((sc - self.row_s0[r]) * self.row_inv[r], 0.0, 1.0)
+            uc = rows["ucoef"]
+            u = uc[DEG][r]
+            for j in range(DEG - 1, -1, -1):
+                u = u * sig + uc[j][r]
+            ua, ub = rows["ua"][r], rows["ub"][r]
+            u = np.where(sig <= 0.0, ua, np.where(sig >= 1.0, ub, np.clip(u, ua, ub)))
+            tan = cr.derivative(self.C[rows["seg"][r]], u)
+            # Where the cubic stops (p'(u) = 0: a cusp, or a segment ending
+            # at a coincident point) its own derivative has no direction;
+            # the fitted position-by-arc-length polynomial's derivative
+            # still points along the motion.
+            still = np.abs(tan).max(axis=1) <= 1e-12 * max(self.length, 1e-300)
+            if still.any():
+                for dim, cols in ((0, self.cx), (1, self.cy)):
+                    rr, ss = r[still], sig[still]
+                    acc = DEG * cols[DEG][rr]
+                    for j in range(DEG - 1, 0, -1):
+                        acc = acc * ss + j * cols[j][rr]
+                    tan[still, dim] = acc
+            out[lo:lo + _CHUNK] = tan
         return out
 
-    def _eval_chunk(self, s, out, derivative: bool):
+    def _eval_chunk(self, s, out):
         r, sig = self._local(s)
         for dim, cols in ((0, self.cx), (1, self.cy)):
-            if derivative:
-                acc = DEG * cols[DEG][r]
-                for j in range(DEG - 1, 0, -1):
-                    acc *= sig
-                    acc += j * cols[j][r]
-            else:
-                acc = cols[DEG][r]
-                for j in range(DEG - 1, -1, -1):
-                    acc *= sig
-                    acc += cols[j][r]
+            acc = cols[DEG][r]
+            for j in range(DEG - 1, -1, -1):
+                acc *= sig
+                acc += cols[j][r]
             out[:, dim] = acc
 
     @property

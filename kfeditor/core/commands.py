@@ -2,9 +2,9 @@
 
 ``check SCENE``
     Prints ``ok`` on stdout and exits 0 for a valid scene.  For an invalid
-    one it prints its report on stdout, one line per problem
-    (``FILE: LOCATION: message``), plus a one-line summary on stderr naming
-    the file and the first location, and exits 2.
+    one it prints its report, one line per problem
+    (``FILE: LOCATION: message``), on stdout and on stderr (once when both
+    are the same terminal), and exits 2.
 
 ``dump SCENE [--frames N] [-o FILE]``
     Writes the motion trace (SPEC section 3) to stdout or, atomically, to
@@ -26,12 +26,12 @@ def check_command(args) -> int:
     try:
         load_scene(args.scene)
     except SceneError as exc:
+        # The report goes to stdout (it is check's output) and, like every
+        # input problem (SPEC section 4), to stderr -- once only when both
+        # are the same terminal.
         print(str(exc), flush=True)
-        first = exc.problems[0].location if exc.problems else ""
-        n = len(exc.problems)
-        where = f", first at {first}" if first else ""
-        print(f"kfeditor check: {args.scene}: invalid scene ({n} problem{'s' if n != 1 else ''}{where})",
-              file=sys.stderr)
+        if not (sys.stdout.isatty() and sys.stderr.isatty()):
+            print(str(exc), file=sys.stderr)
         return 2
     print("ok")
     return 0

@@ -58,11 +58,17 @@ class Path:
     """
 
     def __init__(self, points=(), alpha: float = 0.0):
-        P = np.array(points, dtype=np.float64).reshape(-1, 2)
-        if len(P) not in (0,) and len(P) < 3:
+        P = np.array(points, dtype=np.float64)
+        if P.size == 0:
+            P = P.reshape(0, 2)
+        elif P.ndim != 2 or P.shape[1] != 2:
+            raise ValueError(f"path points must be [x, y] pairs, not an array of shape {P.shape}")
+        if 0 < len(P) < 3:
             raise ValueError(f"a path has 0 or at least 3 control points, not {len(P)}")
         if not np.all(np.isfinite(P)):
             raise ValueError("path points must be finite")
+        if np.any(np.abs(P) > COORD_LIMIT):
+            raise ValueError("path coordinates must lie within [-1e7, 1e7]")
         alpha = float(alpha)
         if not (0.0 <= alpha <= 1.0):
             raise ValueError(f"alpha must be in [0, 1], not {alpha}")
@@ -268,9 +274,8 @@ class Path:
         if n == 3:
             k = self._P[1]
             a, b = (p, k) if at_start else (k, p)
-            if np.array_equal(a, b):
-                return EditResult.refused("the new keyframe is on top of the only keyframe")
-            # Two keyframes: place the virtual ones by reflection.
+            # Two keyframes: place the virtual ones by reflection (coincident
+            # keyframes are legal; the path then has length 0).
             self._replace(np.array([2 * a - b, a, b, 2 * b - a]))
             return EditResult(True, "", 1 if at_start else 2)
         i = 1 if at_start else n - 1

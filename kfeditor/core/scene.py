@@ -131,6 +131,8 @@ def _num(x) -> str:
 
 
 def _limit(problems: list[Problem]) -> list[Problem]:
+    # One line per distinct problem (jsonschema can report one cause twice).
+    problems = list(dict.fromkeys(problems))
     if len(problems) <= MAX_REPORTED:
         return problems
     rest = len(problems) - MAX_REPORTED

@@ -230,18 +230,29 @@ class SpeedCurve:
     def distance(self, t: float) -> float:
         """Normalized distance at normalized time ``t`` (clipped to [0, 1])."""
         self._ensure()
-        t = min(max(float(t), 0.0), 1.0)
+        t = float(t)
+        if math.isnan(t):
+            return math.nan
+        t = min(max(t, 0.0), 1.0)
         if t <= 0.0:
             return 0.0
         if t >= 1.0:
             return 1.0
         k = self._segment_of(t)
         a, b, c, d = (float(self._C[k, j, 0]) for j in range(4))
-        t0, t1 = self._T[k], self._T[k + 1]
+        t0, t1 = float(self._T[k]), float(self._T[k + 1])
+        b1, c1 = b + 2 * c + 3 * d, c + 3 * d
         u = (t - t0) / (t1 - t0)
         lo, hi = 0.0, 1.0
-        for _ in range(100):
-            f = ((d * u + c) * u + b) * u + a - t
+        for _ in range(200):
+            # Residual about the nearer end (exact knot time), as in
+            # _solve_safeguarded, so a vanishing time slope at an end costs
+            # no precision.
+            if u < 0.5:
+                f = (t0 - t) + u * (b + u * (c + d * u))
+            else:
+                v = u - 1.0
+                f = (t1 - t) + v * (b1 + v * (c1 + d * v))
             if f == 0.0:
                 break
             if f < 0:
@@ -270,12 +281,17 @@ class SpeedCurve:
         chunks that stay in the CPU cache.
         """
         self._ensure()
-        t_all = np.clip(np.atleast_1d(np.asarray(ts, dtype=np.float64)), 0.0, 1.0)
+        t_all = np.clip(np.atleast_1d(np.asarray(ts, dtype=np.float64)).ravel(), 0.0, 1.0)
+        nan = np.isnan(t_all)
+        if nan.any():  # NaN in, NaN out (never an index error)
+            t_all = np.where(nan, 0.0, t_all)
         out = np.empty(len(t_all))
         for lo in range(0, len(t_all), _CHUNK):
             out[lo:lo + _CHUNK] = self._distance_chunk(t_all[lo:lo + _CHUNK])
         out[t_all >= 1.0] = 1.0
         out[t_all <= 0.0] = 0.0
+        if nan.any():
+            out[nan] = np.nan
         return out
 
     def _inverse_table(self):
@@ -295,12 +311,25 @@ class SpeedCurve:
         return self._inv
 
     def _solve_safeguarded(self, k, t, u):
-        """Newton with a bisection bracket on ``x_k(u) = t``; any start ``u``."""
+        """Newton with a bisection bracket on ``x_k(u) = t``; any start ``u``.
+
+        The residual is evaluated about the nearer end of the segment, where
+        ``x`` equals a knot time exactly: ``(T0 - t) + u (b + u (c + d u))``
+        near ``u = 0`` and ``(T1 - t) + v (b1 + v (c1 + d v))`` with
+        ``v = u - 1`` near ``u = 1``.  Both differences are exact, so where
+        the time slope vanishes at an end (an ease in time) the root is
+        still found to full precision.
+        """
         a, b, c, d = (col[k] for col in self._cx)
+        t0, t1 = self._T[k], self._T[k + 1]
+        b1 = b + 2.0 * c + 3.0 * d
+        c1 = c + 3.0 * d
         lo = np.zeros_like(u)
         hi = np.ones_like(u)
         for _ in range(200):
-            f = ((d * u + c) * u + b) * u + a - t
+            v = u - 1.0
+            near0 = u < 0.5
+            f = np.where(near0, (t0 - t) + u * (b + u * (c + d * u)), (t1 - t) + v * (b1 + v * (c1 + d * v)))
             neg = f < 0
             lo = np.where(neg, u, lo)
             hi = np.where(neg | (f == 0), hi, u)

@@ -1,0 +1,81 @@
+"""Regressions found in review: headings from the exact cubic, stopped
+segments, tolerance after shrinking edits, NaN times, precision where the
+time slope vanishes at an end, malformed point arrays."""
+from fractions import Fraction
+
+import numpy as np
+import pytest
+
+from kfeditor.core import catmull_rom as cr
+from kfeditor.core.path import Path
+from kfeditor.core.scene import Scene
+from kfeditor.core.speed import SpeedCurve
+
+
+def test_heading_is_exact_at_the_ends_and_accurate_inside():
+    p = Path([[0, 0], [1, 1], [2, 0], [3, 1]])
+    a = p.angle_at_distance([0.0, 1.0])
+    assert a[0] == 0.0 and abs(a[1]) < 1e-15
+    rng = np.random.default_rng(4)
+    P = np.cumsum(rng.normal(0, 30, (30, 2)), 0)
+    path = Path(P)
+    C = path.coefficients
+    # Headings at the keyframes themselves (row ends): exact tangent of the cubic.
+    cum = path.cumulative_lengths
+    d = cum[1:-1] / path.length
+    got = path.angle_at_distance(d)
+    exact = [np.arctan2(*cr.derivative(C[k + 1], np.array([0.0]))[0][::-1]) for k in range(len(d))]
+    assert np.allclose(np.angle(np.exp(1j * (got - exact))), 0, atol=1e-9)
+
+
+def test_heading_where_the_cubic_stops_at_a_coincident_point():
+    for pts in ([(0, -1), (0, 0), (0, 1), (0, 1), (0, 2)], [(0, -1), (0, 0), (0, 0), (0, 1), (0, 2)]):
+        angles = [f["angle"] for f in Scene(Path(pts, 0.5)).trace(3)["frames"]]
+        assert np.allclose(angles, np.pi / 2), (pts, angles)
+
+
+def test_accuracy_holds_after_edits_shrink_the_path():
+    p = Path([(-1e6, 0), (0, 0), (1e6, 0), (2e6, 0)])
+    _ = p.length
+    for i, xy in [(0, (-1, 3)), (1, (0, 0)), (2, (1, 0)), (3, (0, -3))]:
+        p.move(i, xy)
+    fresh = Path(p.points.copy())
+    d = np.linspace(0, 1, 101)
+    err = np.abs(p.position_at_distance(d) - fresh.position_at_distance(d)).max()
+    assert err <= 1e-9 * p.length
+
+
+def test_nan_times_give_nan_not_an_index_error():
+    sc = SpeedCurve()
+    out = sc.distance_at([0.5, np.nan])
+    assert out[0] == pytest.approx(0.5) and np.isnan(out[1])
+    assert np.isnan(sc.distance(float("nan")))
+
+
+def test_precision_where_the_time_slope_vanishes_at_an_end():
+    sc = SpeedCurve([[1, -0.2], [0, 0], [1, 1], [0, 1.2]])   # x'(0) = x'(1) = 0
+    C = sc.coefficients
+    for t in (1 - 2 ** -53, 1 - 1e-12, 2 ** -40, 1e-9):
+        a, b, c, d = (Fraction(float(v)) for v in C[0, :, 0])
+        lo, hi = Fraction(0), Fraction(1)
+        for _ in range(90):
+            m = (lo + hi) / 2
+            lo, hi = (m, hi) if ((d * m + c) * m + b) * m + a < Fraction(t) else (lo, m)
+        y = C[0, :, 1]
+        u = float(lo)
+        exact = ((y[3] * u + y[2]) * u + y[1]) * u + y[0]
+        assert abs(sc.distance_at([t])[0] - exact) <= 1e-12, t
+        assert abs(sc.distance(t) - exact) <= 1e-12, t
+
+
+def test_malformed_points_are_refused():
+    with pytest.raises(ValueError):
+        Path([[0, 0, 0], [1, 1, 1]])
+    with pytest.raises(ValueError):
+        Path([[0, 0], [5e7, 0], [1, 1]])
+    assert Path([]).n_points == 0
+
+
+def test_second_keyframe_may_coincide_with_the_first():
+    p = Path([[2, 2]] * 3)
+    assert p.insert_end([2, 2]).ok and p.n_keyframes == 2 and p.length == 0.0
