@@ -86,14 +86,20 @@ def derivative(C: np.ndarray, u) -> np.ndarray:
     return (3.0 * C[..., 3, :] * u + 2.0 * C[..., 2, :]) * u + C[..., 1, :]
 
 
-def subdivision_counts(points, px_per_unit: float, cap: int = 512) -> np.ndarray:
+TOTAL_CAP = 1_000_000
+"""At most this many line segments for a whole curve, whatever the zoom."""
+
+
+def subdivision_counts(points, px_per_unit: float, cap: int = 512, total_cap: int = TOTAL_CAP) -> np.ndarray:
     """Line segments to draw each path segment with (the original design's
     rule): ``(|K0K1| + 4 |K1K2| + |K2K3|) / 6`` measured in screen pixels.
 
     The neighbour terms matter because a short segment between far
     neighbours can loop out and needs more lines than its own chord says.
     Each count is at least 1 and at most ``cap`` so a huge zoom cannot
-    allocate millions of vertices.  Returns ``(n - 3,)`` int64.
+    allocate millions of vertices; if the counts still add up to more than
+    ``total_cap`` (many segments at a huge zoom) they are scaled down
+    proportionally.  Returns ``(n - 3,)`` int64.
     """
     P = np.asarray(points, dtype=np.float64)
     if len(P) < 4:
@@ -101,7 +107,11 @@ def subdivision_counts(points, px_per_unit: float, cap: int = 512) -> np.ndarray
     ch = np.linalg.norm(np.diff(P, axis=0), axis=1) * float(px_per_unit)
     est = (ch[:-2] + 4.0 * ch[1:-1] + ch[2:]) / 6.0
     est = np.nan_to_num(est, nan=1.0, posinf=float(cap))
-    return np.clip(np.ceil(est), 1, cap).astype(np.int64)
+    counts = np.clip(np.ceil(est), 1, cap)
+    total = counts.sum()
+    if total > total_cap:
+        counts = np.maximum(np.floor(counts * (total_cap / total)), 1)
+    return counts.astype(np.int64)
 
 
 def polyline(C: np.ndarray, counts: np.ndarray) -> np.ndarray:

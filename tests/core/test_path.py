@@ -215,6 +215,8 @@ def test_subdivision_counts_formula_and_cap():
     assert list(counts) == [math.ceil((20 + 80 + 12) / 6), math.ceil((20 + 48 + 8) / 6)]
     assert path.subdivision_counts(1e-6).tolist() == [1, 1]
     assert path.subdivision_counts(1e9).max() <= 512
+    big = Path(walk(10_002))
+    assert big.subdivision_counts(1e9).sum() <= 1_000_000
     assert len(path.polyline(2.0)) == counts.sum() + 1
 
 
