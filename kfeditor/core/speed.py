@@ -427,16 +427,23 @@ class SpeedCurve:
             return EditResult.refused("the point is beside every segment; insert at the start or end instead")
         return self.insert_at(i + 2, p)
 
-    def move(self, i: int, xy) -> EditResult:
-        """Move point ``i`` (virtual ones too; not the fixed (0,0) / (1,1))."""
+    def _movable(self, i: int, xy):
+        """``(point, None)`` when point ``i`` may be moved to ``xy`` as far as
+        its index and value go, else ``(None, refusal)``."""
         p = _as_point(xy)
         if p is None:
-            return EditResult.refused("the point must be finite")
-        m = len(self._S)
-        if not (0 <= i < m):
-            return EditResult.refused(f"there is no point {i}")
+            return None, EditResult.refused("the point must be finite")
+        if not (0 <= i < len(self._S)):
+            return None, EditResult.refused(f"there is no point {i}")
         if self._fixed(i):
-            return EditResult.refused("(0, 0) and (1, 1) are fixed")
+            return None, EditResult.refused("(0, 0) and (1, 1) are fixed")
+        return p, None
+
+    def move(self, i: int, xy) -> EditResult:
+        """Move point ``i`` (virtual ones too; not the fixed (0,0) / (1,1))."""
+        p, refusal = self._movable(i, xy)
+        if refusal:
+            return refusal
         S = self._S.copy()
         S[i] = p
         return self._try(S, range(i - 3, i + 1), i, "move")
@@ -445,14 +452,9 @@ class SpeedCurve:
         """Move point ``i`` toward ``xy`` as far as the curve stays valid: the
         nearest allowed position on the straight way from the current
         (valid) position to ``xy``.  ``reason`` says when it stopped short."""
-        p = _as_point(xy)
-        if p is None:
-            return EditResult.refused("the point must be finite")
-        m = len(self._S)
-        if not (0 <= i < m):
-            return EditResult.refused(f"there is no point {i}")
-        if self._fixed(i):
-            return EditResult.refused("(0, 0) and (1, 1) are fixed")
+        p, refusal = self._movable(i, xy)
+        if refusal:
+            return refusal
         full = self.move(i, p)
         if full.ok:
             return full
