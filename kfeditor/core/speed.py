@@ -442,7 +442,7 @@ class SpeedCurve:
     def move(self, i: int, xy) -> EditResult:
         """Move point ``i`` (virtual ones too; not the fixed (0,0) / (1,1))."""
         p, refusal = self._movable(i, xy)
-        if refusal:
+        if refusal is not None:
             return refusal
         S = self._S.copy()
         S[i] = p
@@ -453,7 +453,7 @@ class SpeedCurve:
         nearest allowed position on the straight way from the current
         (valid) position to ``xy``.  ``reason`` says when it stopped short."""
         p, refusal = self._movable(i, xy)
-        if refusal:
+        if refusal is not None:
             return refusal
         full = self.move(i, p)
         if full.ok:
