@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Regenerate tests/goldens/*.png on purpose (the golden tests never write them).
 
-    xvfb-run -a tools/update_goldens.py            # every case
-    xvfb-run -a tools/update_goldens.py path_loop  # just these
+    xvfb-run -a tools/update_goldens.py                # every case
+    xvfb-run -a tools/update_goldens.py path_loop      # just these
+    xvfb-run -a tools/update_goldens.py editor_window  # the whole editor window (tests/ui)
 
 Look at the new images (and the git diff) before committing them.
 """
@@ -10,12 +11,14 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import subprocess
 import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 os.environ.setdefault("LIBGL_ALWAYS_SOFTWARE", "1")
+EDITOR_CASE = "editor_window"      # tests/ui/test_editor_golden.py, captured by tests/ui/editor_golden.py
 
 
 def main(argv):
@@ -24,12 +27,23 @@ def main(argv):
     spec.loader.exec_module(cases)
     from PIL import Image
 
-    names = argv or cases.all_cases()
-    unknown = sorted(set(names) - set(cases.all_cases()))
+    known = [*cases.all_cases(), EDITOR_CASE]
+    names = argv or known
+    unknown = sorted(set(names) - set(known))
     if unknown:
-        print(f"unknown case(s): {', '.join(unknown)}; known: {', '.join(cases.all_cases())}", file=sys.stderr)
+        print(f"unknown case(s): {', '.join(unknown)}; known: {', '.join(known)}", file=sys.stderr)
         return 2
     cases.GOLDENS.mkdir(parents=True, exist_ok=True)
+    if EDITOR_CASE in names:
+        # Its own process: hello_imgui starts and terminates glfw, which must
+        # not meet the headless renderer's context below.
+        out = cases.GOLDENS / f"{EDITOR_CASE}.png"
+        r = subprocess.run([sys.executable, str(ROOT / "tests" / "ui" / "editor_golden.py"), str(out)], cwd=ROOT)
+        if r.returncode != 0:
+            print(f"could not capture {EDITOR_CASE} (exit {r.returncode})", file=sys.stderr)
+            return 1
+        print(f"wrote {out.relative_to(ROOT)}")
+        names = [n for n in names if n != EDITOR_CASE]
     for name in names:
         img = cases.render_case(name)
         out = cases.GOLDENS / f"{name}.png"

@@ -27,7 +27,7 @@ def _clean(points_px, world):
     return points_px[keep], world[keep]
 
 
-def stroke_strip(world, scale, width_px, feather_px=1.0, miter_limit=3.0, closed=False):
+def stroke_strip(world, scale, width_px, feather_px=1.0, miter_limit=3.0, closed=False, return_starts=False):
     """Triangle strip for a polyline of width ``width_px`` pixels.
 
     ``world`` ``(M, 2)`` points in world units (relative to the cache origin);
@@ -38,17 +38,26 @@ def stroke_strip(world, scale, width_px, feather_px=1.0, miter_limit=3.0, closed
     segment normals in turn, so there is never a gap.  Ends get square caps
     of half a width.  The edge coordinate runs -1 .. 1 across the strip; the
     strip is ``feather_px`` wider on each side for the antialiasing ramp.
+
+    ``return_starts`` (open strips): also return ``(M + 1,)`` int64, the first
+    strip vertex of every input point (and the total at the end), or None when
+    cleaning dropped a point (then input and strip points do not correspond).
+    A vertex depends only on its point and the two neighbours, which is what
+    lets the renderer re-tessellate a few segments in place.
     """
     world = np.asarray(world, dtype=np.float64).reshape(-1, 2)
     scale = np.asarray(scale, dtype=np.float64).reshape(2)
     px = world * scale
+    m_in = len(px)
     px, world = _clean(px, world)
+    dropped = len(px) != m_in
     if closed and len(px) > 2 and np.linalg.norm(px[0] - px[-1]) > 1e-4:
         px = np.vstack([px, px[:1]])
         world = np.vstack([world, world[:1]])
     m = len(px)
     if m < 2:
-        return np.zeros((0, STRIP_FLOATS), np.float32)
+        empty = np.zeros((0, STRIP_FLOATS), np.float32)
+        return (empty, None) if return_starts else empty
     h = width_px / 2.0 + feather_px
     d = np.diff(px, axis=0)
     d /= np.linalg.norm(d, axis=1, keepdims=True)
@@ -98,7 +107,12 @@ def stroke_strip(world, scale, width_px, feather_px=1.0, miter_limit=3.0, closed
     out[1::2, 2:4] = -off + cap
     out[0::2, 4] = 1.0
     out[1::2, 4] = -1.0
-    return out.astype(np.float32)
+    if not return_starts:
+        return out.astype(np.float32)
+    starts = None
+    if not dropped and not closed:
+        starts = np.concatenate([[0], 2 * np.cumsum(reps)]).astype(np.int64)
+    return out.astype(np.float32), starts
 
 
 def nice_step(min_world):

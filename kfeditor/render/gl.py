@@ -98,6 +98,15 @@ class Buffer:
             GL.glBufferSubData(self.target, 0, n, data)
         self.nbytes = n
 
+    def update(self, offset_bytes, data):
+        """Overwrite ``data.nbytes`` bytes at ``offset_bytes`` (inside what was uploaded)."""
+        data = np.ascontiguousarray(data)
+        if offset_bytes < 0 or offset_bytes + data.nbytes > self.nbytes:
+            raise ValueError(f"update [{offset_bytes}, {offset_bytes + data.nbytes}) outside {self.nbytes} bytes")
+        if data.nbytes:
+            GL.glBindBuffer(self.target, self.id)
+            GL.glBufferSubData(self.target, offset_bytes, data.nbytes, data)
+
     def delete(self):
         if self.id:
             GL.glDeleteBuffers(1, [self.id])

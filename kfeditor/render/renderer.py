@@ -25,6 +25,13 @@ buffer.  A frame whose inputs are all unchanged does no GL work at all.
 Counters: ``rebuild_count`` (VBO rebuilds), ``layer_count`` (static layer
 redraws), ``frame_count`` (frames composited).
 
+An edit that moves a few control points (a keyframe drag) and leaves the view
+alone redraws the static layer only inside the rectangle the change can reach
+(old and new polyline of the touched segments, their markers, under a
+scissor), and copies only that rectangle to the output: a drag frame on
+10,000 keyframes then costs a small rectangle of fill, not the whole canvas.
+``partial_layer_count`` counts those; the result equals a full redraw.
+
 Keyframe teapots are one *sprite*: the tessellated, shaded mesh rendered once
 (4x MSAA, premultiplied alpha) and drawn as pixel-aligned instanced quads, so
 1,000s of keyframes cost 1,000s of quads instead of millions of triangles.
@@ -36,6 +43,7 @@ the projection) so float32 VBOs keep their precision far from (0, 0).
 """
 from __future__ import annotations
 
+import copy
 import ctypes
 import math
 
@@ -81,13 +89,22 @@ def _rotation(angle, keep_upright=True):
 
 
 class _Geometry:
-    """What one build produced: draw ranges into the shared VBOs."""
+    """What one build produced: draw ranges into the shared VBOs, plus what
+    the next build needs to find the pixels an edit touched."""
 
     def __init__(self):
         self.origin = np.zeros(2)
         self.strips = []          # (first, count, color, width_px)
         self.markers_drawn = 0    # keyframe sprites after de-duplication
         self.groups = {}          # name -> (first instance, count)
+        self.points = None        # (n, 2) control points built from (world)
+        self.alpha = None
+        self.line = None          # (M, 2) drawn polyline (world)
+        self.line_starts = None   # (S,) index in ``line`` of each segment's first sample
+        self.line_counts = None   # (S,) samples per segment
+        self.line_vstart = None   # (M + 1,) first strip vertex of each polyline point (None: not in place-able)
+        self.line_first = 0       # VBO vertex index where the path strip starts
+        self.strip_data = None    # the strip VBO's contents (path canvases), for in-place updates
 
 
 class CanvasRenderer:
@@ -112,6 +129,9 @@ class CanvasRenderer:
         self._ms = self._static = self._out = None
         self._out_layer = -1       # layer_count the output texture was last fully copied from
         self._dirty = []           # output rectangles drawn over by the last frame
+        self._layer_rect = None    # the last static redraw was only this rectangle (None: all of it)
+        self.partial_layer_count = 0   # static redraws limited to a changed rectangle
+        self.in_place_count = 0        # rebuilds done by re-tessellating a few segments in place
         self._sprite = None
         with SavedState():
             self._grid = Program(shaders.GRIDLINE_VS, shaders.GRIDLINE_FS)
@@ -162,11 +182,18 @@ class CanvasRenderer:
             self._ensure_targets(width, height)
             if self.kind == "path" and self._sprite is None:
                 self._make_sprite()
+            old_geo, old_key, old_static = self._geo, self._key, self._static_key
             self._ensure_geometry(curve, view)
             proj = view.projection_matrix() @ _translate(self._geo.origin)
             static_key = (self._key, float(view.center[0]), float(view.center[1]), width, height)
             if static_key != self._static_key:
-                self._draw_static(view, proj, width, height)
+                rect = None
+                if (old_static is not None and old_geo is not self._geo and old_key is not None
+                        and old_key[1:] == self._key[1:] and old_static[1:] == static_key[1:]):
+                    rect = self._changed_rect(old_geo, self._geo, view, width, height)
+                self._draw_static(view, proj, width, height, rect)
+                self._layer_rect = rect
+                self.partial_layer_count += rect is not None
                 self._static_key = static_key
                 self.layer_count += 1
                 self._frame_key = None
@@ -226,7 +253,7 @@ class CanvasRenderer:
                 t.delete()
         self._ms = MultisampleTarget(w, h, self.samples)
         self._static = TextureTarget(w, h)
-        self._out = TextureTarget(w, h)
+        self._out = TextureTarget(w, h, filter=GL.GL_NEAREST)
         self._static_key = self._frame_key = None
         self._out_layer = -1
 
@@ -263,7 +290,11 @@ class CanvasRenderer:
         key = (int(curve.revision), float(view.scale[0]), float(view.scale[1]))
         if self._built_for is curve and self._key == key:
             return
-        self._build(curve, view)
+        same_scale = self._built_for is curve and self._key is not None and self._key[1:] == key[1:]
+        if same_scale and self._update_in_place(curve, view):
+            self.in_place_count += 1
+        else:
+            self._build(curve, view)
         self._built_for, self._key = curve, key
         self._static_key = None
         self.rebuild_count += 1
@@ -276,6 +307,11 @@ class CanvasRenderer:
             geo.origin = np.array([0.5, 0.5])
         elif b is not None:
             geo.origin = np.array([(b[0] + b[2]) / 2, (b[1] + b[3]) / 2])
+            # Keep the previous origin while it is still inside the bounds: a
+            # drag then leaves untouched pixels bit-identical to a full redraw.
+            prev = self._geo.origin if self._geo.points is not None else None
+            if prev is not None and b[0] <= prev[0] <= b[2] and b[1] <= prev[1] <= b[3]:
+                geo.origin = prev.copy()
         o = geo.origin
         scale = (float(view.scale[0]), float(view.scale[1]))
         strips = []
@@ -290,19 +326,39 @@ class CanvasRenderer:
                                style.HANDLE_COLOR, style.HANDLE_WIDTH_PX))
             # Non-uniform scales (speed window): subdivide for the denser axis.
             ppu = view.px_per_unit if self.kind == "path" else float(max(scale))
-            line = np.asarray(curve.polyline(ppu), dtype=np.float64).reshape(-1, 2) - o
+            line_world = np.asarray(curve.polyline(ppu), dtype=np.float64).reshape(-1, 2)
+            if self.kind == "path" and len(pts) >= 4:
+                geo.line = line_world
+                geo.line_counts = np.asarray(curve.subdivision_counts(ppu), dtype=np.int64)
+                geo.line_starts = np.cumsum(geo.line_counts) - geo.line_counts
+            line = line_world - o
             color, width = ((style.PATH_COLOR, style.PATH_WIDTH_PX) if self.kind == "path"
                             else (style.SPEED_COLOR, style.SPEED_WIDTH_PX))
-            strips.append((stroke_strip(line, scale, width, style.FEATHER_PX, style.MITER_LIMIT),
-                           color, width))
+            arr, vstart = stroke_strip(line, scale, width, style.FEATHER_PX, style.MITER_LIMIT, return_starts=True)
+            if geo.line is not None:
+                geo.line_vstart = vstart
+            strips.append((arr, color, width))
         data, first = [], 0
         for arr, color, width in strips:
             if len(arr):
                 geo.strips.append((first, len(arr), color, width))
                 data.append(arr)
                 first += len(arr)
-        self._strip_vbo.upload(np.concatenate(data) if data else np.zeros((0, STRIP_FLOATS), np.float32))
+        if geo.strips:
+            geo.line_first = geo.strips[-1][0]
+        all_data = np.concatenate(data) if data else np.zeros((0, STRIP_FLOATS), np.float32)
+        if geo.line_vstart is not None and geo.strips and geo.strips[-1][1] == int(geo.line_vstart[-1]):
+            geo.strip_data = all_data          # kept for in-place updates (the path strip is the last one)
+        else:
+            geo.line_vstart = None
+        self._strip_vbo.upload(all_data)
+        geo.points = pts.copy()
+        geo.alpha = float(getattr(curve, "alpha", 0.0))
+        self._upload_markers(geo, pts, scale)
+        self._geo = geo
 
+    def _upload_markers(self, geo, pts, scale):
+        o = geo.origin
         inner = pts[1:-1]
         if self.kind == "path" and len(inner) > 1 and style.MARKER_DEDUP_PX > 0:
             inner = _topmost_per_cell(inner, style.MARKER_DEDUP_PX / np.asarray(scale))
@@ -314,7 +370,76 @@ class CanvasRenderer:
             first += len(p)
         rel = (np.concatenate([p for _, p in inst]) - o) if inst else np.zeros((1, 2))
         self._inst_vbo.upload(rel.astype(np.float32))
+
+    def _update_in_place(self, curve, view) -> bool:
+        """A few interior keyframes moved, the view scale did not (a drag):
+        re-evaluate only the touched segments' polyline samples, re-tessellate
+        just those points of the path strip and splice them into the kept
+        vertex array; the VBO gets a ``glBufferSubData`` of that range when
+        the vertex count stayed, else one upload of the spliced array (a
+        memcpy; the cost was the Python tessellation, not the bytes).  Gives
+        exactly the vertices a full build would.  False (nothing changed) when
+        not applicable: other point count or alpha, an end or handle
+        involved, duplicate points, a wide range."""
+        old = self._geo
+        if (self.kind != "path" or old.points is None or old.line is None or old.line_vstart is None
+                or old.strip_data is None):
+            return False
+        P = np.asarray(curve.points, dtype=np.float64).reshape(-1, 2)
+        n = len(P)
+        if len(old.points) != n or float(getattr(curve, "alpha", 0.0)) != old.alpha or n < 8:
+            return False
+        moved = np.flatnonzero((old.points != P).any(axis=1))
+        if len(moved) == 0 or len(moved) > 8 or moved.min() < 2 or moved.max() > n - 3:
+            return False
+        scale = (float(view.scale[0]), float(view.scale[1]))
+        counts = np.asarray(curve.subdivision_counts(view.px_per_unit), dtype=np.int64)
+        S = n - 3
+        if len(counts) != S or len(old.line_counts) != S:
+            return False
+        segs = np.unique((moved[:, None] - np.arange(4)[None, :]).ravel())
+        segs = segs[(segs >= 0) & (segs < S)]
+        j0, j1 = int(segs[0]), int(segs[-1])
+        others = np.ones(S, bool)
+        others[j0:j1 + 1] = False
+        if not np.array_equal(counts[others], old.line_counts[others]):
+            return False
+        starts = np.cumsum(counts) - counts
+        lo = int(starts[j0])                                   # == old start: counts before j0 are unchanged
+        hi_old = int(old.line_starts[j1] + old.line_counts[j1])
+        hi_new = int(starts[j1] + counts[j1])                  # samples [lo, hi) are new
+        if lo < 2 or hi_old + 2 > len(old.line) or hi_new - lo > 4096:
+            return False
+        c = counts[j0:j1 + 1]
+        local = np.arange(int(c.sum())) - np.repeat(np.cumsum(c) - c, c)
+        fresh = curve.evaluate(np.repeat(np.arange(j0, j1 + 1), c), local / np.repeat(c, c))
+        line = np.concatenate([old.line[:lo], fresh, old.line[hi_old:]])
+        o = old.origin
+        sub, st = stroke_strip(line[lo - 2:hi_new + 2] - o, scale, style.PATH_WIDTH_PX, style.FEATHER_PX,
+                               style.MITER_LIMIT, return_starts=True)
+        if st is None:
+            return False
+        # line points lo-1 .. hi_new get new vertices (they or a neighbour moved); sub point q is line point lo-2+q
+        part = sub[st[1]:st[hi_new - lo + 3]]
+        vs = old.line_vstart
+        v0, v1 = int(vs[lo - 1]), int(vs[hi_old + 1])
+        f = old.line_first
+        data = np.concatenate([old.strip_data[:f + v0], part, old.strip_data[f + v1:]])
+        if len(part) == v1 - v0:
+            self._strip_vbo.update((f + v0) * STRIP_FLOATS * 4, part)
+        else:
+            self._strip_vbo.upload(data)
+        geo = copy.copy(old)
+        geo.strip_data = data
+        geo.strips = [*old.strips[:-1], (f, len(data) - f, *old.strips[-1][2:])]
+        geo.line, geo.line_counts, geo.line_starts = line, counts, starts
+        geo.line_vstart = np.concatenate([vs[:lo - 1], v0 + (st[1:hi_new - lo + 3] - st[1]),
+                                          vs[hi_old + 1:] + (len(part) - (v1 - v0))])
+        geo.points = P.copy()
+        geo.groups = {}
+        self._upload_markers(geo, P, scale)
         self._geo = geo
+        return True
 
     # -- static layer ----------------------------------------------------------
     def _begin(self, fbo, w, h):
@@ -331,9 +456,17 @@ class CanvasRenderer:
         GL.glEnable(GL.GL_BLEND)
         GL.glBlendFuncSeparate(GL.GL_SRC_ALPHA, GL.GL_ONE_MINUS_SRC_ALPHA, GL.GL_ONE, GL.GL_ONE_MINUS_SRC_ALPHA)
 
-    def _draw_static(self, view, proj, w, h):
+    def _draw_static(self, view, proj, w, h, rect=None):
+        """Redraw the static layer, or only ``rect`` ``(x0, y0, x1, y1)``
+        (framebuffer pixels) of it: the same draws under a scissor, so the
+        pixels come out exactly as in a full redraw."""
+        x0, y0, x1, y1 = rect if rect is not None else (0, 0, w, h)
         self._begin(self._ms.fbo, w, h)
-        GL.glDisable(GL.GL_SCISSOR_TEST)
+        if rect is None:
+            GL.glDisable(GL.GL_SCISSOR_TEST)
+        else:
+            GL.glEnable(GL.GL_SCISSOR_TEST)
+            GL.glScissor(x0, y0, x1 - x0, y1 - y0)
         GL.glClearColor(*(style.OUTSIDE_BOX if self.kind == "speed" else style.BACKGROUND))
         GL.glClearDepth(1.0)
         GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
@@ -343,18 +476,74 @@ class CanvasRenderer:
             self._draw_markers("virtual", 0, style.VIRTUAL_SIZE_PX, style.VIRTUAL_FILL, style.VIRTUAL_BORDER, proj, w, h)
             # Sprites are pixel-aligned and pre-antialiased: MSAA adds nothing
             # but cost, so they go on top of the resolved layer.
-            blit(self._ms.fbo, self._static.fbo, 0, 0, w, h)
+            blit(self._ms.fbo, self._static.fbo, x0, y0, x1, y1)
             GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self._static.fbo)
             self._draw_sprites(proj, w, h)
-            GL.glBindVertexArray(0)
-            return
         else:
             self._draw_markers("virtual", 0, style.VIRTUAL_SIZE_PX, style.VIRTUAL_FILL,
                                style.SPEED_POINT_BORDER, proj, w, h)
             self._draw_markers("interior", 1, style.SPEED_POINT_SIZE_PX, style.SPEED_POINT_FILL,
                                style.SPEED_POINT_BORDER, proj, w, h)
-        blit(self._ms.fbo, self._static.fbo, 0, 0, w, h)
+            blit(self._ms.fbo, self._static.fbo, x0, y0, x1, y1)
+        GL.glDisable(GL.GL_SCISSOR_TEST)
         GL.glBindVertexArray(0)
+
+    def _changed_rect(self, old, new, view, w, h):
+        """Framebuffer rectangle ``(x0, y0, x1, y1)`` that holds every pixel
+        the edit from ``old`` to ``new`` geometry can change, or None when a
+        full redraw is simpler (other point count, other alpha, many points
+        moved, a large area).  Path canvases only.
+
+        Moving ``P[i]`` changes segments ``i-3 .. i`` (each uses four points),
+        the handle lines when ``i`` is an end, the marker at ``P[i]`` and, by
+        the marker de-duplication, the markers sharing its old or new cell;
+        one extra polyline sample on each side covers the joins."""
+        if self.kind != "path" or old.points is None or new.points is None:
+            return None
+        P0, P1 = old.points, new.points
+        n = len(P1)
+        if len(P0) != n or n < 3 or old.alpha != new.alpha:
+            return None
+        moved = np.flatnonzero((P0 != P1).any(axis=1))
+        if len(moved) == 0 or len(moved) > 64:
+            return None if len(moved) else (0, 0, 0, 0)
+        groups = []     # (world points, pad in pixels)
+        marker_pad = 0.5 * max(style.TEAPOT_SIZE_PX, *getattr(self, "sprite_size", (0, 0)),
+                               style.VIRTUAL_SIZE_PX + 2 * style.MARKER_BORDER_PX) + style.MARKER_DEDUP_PX + 2.0
+        groups.append((np.vstack([P0[moved], P1[moved]]), marker_pad))
+        line_pad = style.MITER_LIMIT * (style.PATH_WIDTH_PX / 2.0 + style.FEATHER_PX) + 2.0
+        handle_pad = style.HANDLE_WIDTH_PX / 2.0 + style.FEATHER_PX + 2.0
+        for a, b in ((0, 1), (n - 2, n - 1)):
+            if np.any((moved == a) | (moved == b)):
+                groups.append((np.vstack([P0[[a, b]], P1[[a, b]]]), handle_pad))
+        S = n - 3
+        if S > 0:
+            segs = np.unique((moved[:, None] - np.arange(4)[None, :]).ravel())
+            segs = segs[(segs >= 0) & (segs < S)]
+            for g in (old, new):
+                if g.line is None or g.line_starts is None or len(g.line_starts) != S:
+                    return None
+                lo = np.maximum(g.line_starts[segs] - 1, 0)
+                hi = np.minimum(g.line_starts[segs] + g.line_counts[segs] + 2, len(g.line))
+                idx = np.concatenate([np.arange(a, b) for a, b in zip(lo, hi)]) if len(segs) else np.zeros(0, int)
+                if len(idx):
+                    groups.append((g.line[idx], line_pad))
+        box = None
+        for world, pad in groups:
+            sc = view.world_to_screen(world)
+            if not np.isfinite(sc).all():
+                return None
+            fx0, fx1 = sc[:, 0].min() - pad, sc[:, 0].max() + pad
+            fy0, fy1 = h - sc[:, 1].max() - pad, h - sc[:, 1].min() + pad
+            box = (fx0, fy0, fx1, fy1) if box is None else (min(box[0], fx0), min(box[1], fy0),
+                                                             max(box[2], fx1), max(box[3], fy1))
+        x0, y0 = max(0, math.floor(box[0])), max(0, math.floor(box[1]))
+        x1, y1 = min(w, math.ceil(box[2])), min(h, math.ceil(box[3]))
+        if x1 <= x0 or y1 <= y0:
+            return (0, 0, 0, 0)
+        if (x1 - x0) * (y1 - y0) > 0.5 * w * h:
+            return None
+        return (x0, y0, x1, y1)
 
     # -- dynamic items ---------------------------------------------------------
     def _dynamic_items(self, scene, curve, view, time, selected, hover):
@@ -416,7 +605,14 @@ class CanvasRenderer:
         antialiased in their shader; the blue teapot is supersampled in a
         small offscreen target (see ``_draw_object``)."""
         if self._out_layer != self.layer_count:
-            blit(self._static.fbo, self._out.fbo, 0, 0, w, h)
+            r = self._layer_rect
+            if r is not None and self._out_layer == self.layer_count - 1:
+                # only a rectangle of the layer changed: copy it and undo the last frame's items
+                for x0, y0, x1, y1 in [r, *self._dirty]:
+                    if x1 > x0 and y1 > y0:
+                        blit(self._static.fbo, self._out.fbo, x0, y0, x1, y1)
+            else:
+                blit(self._static.fbo, self._out.fbo, 0, 0, w, h)
             self._out_layer = self.layer_count
         else:
             for x0, y0, x1, y1 in self._dirty:
@@ -658,7 +854,15 @@ def _topmost_per_cell(points, cell):
     top: keep only the last of each cell, in order.  Dense paths (thousands
     of keyframes) then cost as many sprites as there is room for on screen."""
     keys = np.floor(points / cell).astype(np.int64)
-    _, first_from_end = np.unique(keys[::-1], axis=0, return_index=True)
+    # one int64 per cell (row-major over the occupied box): a 1-D unique is
+    # several times faster than unique(axis=0)
+    keys -= keys.min(axis=0)
+    span = int(keys[:, 1].max()) + 1
+    if (int(keys[:, 0].max()) + 1) * span < 2**62:
+        flat = keys[:, 0] * span + keys[:, 1]
+        _, first_from_end = np.unique(flat[::-1], return_index=True)
+    else:
+        _, first_from_end = np.unique(keys[::-1], axis=0, return_index=True)
     keep = np.sort(len(points) - 1 - first_from_end)
     return points[keep]
 

@@ -560,11 +560,65 @@ class EditorApp:
         return 0
 
 
+NO_WINDOW_HINT = "Run it on a desktop, or under a virtual screen: xvfb-run -a kfeditor [SCENE]"
+
+
+def display_problem(env=None, probe: bool = True) -> str | None:
+    """Why no window can be opened here, or None when one probably can.
+
+    On X11 / Wayland systems a missing ``DISPLAY`` and ``WAYLAND_DISPLAY``
+    is answered without touching glfw.  Otherwise (``probe``) glfw is
+    initialised once and terminated again, which catches a ``DISPLAY`` that
+    names no running server; hello_imgui initialises it again for real.
+    """
+    env = os.environ if env is None else env
+    if sys.platform.startswith(("linux", "freebsd", "openbsd", "netbsd")) \
+            and not env.get("DISPLAY") and not env.get("WAYLAND_DISPLAY"):
+        return "no display (DISPLAY is not set)"
+    if not probe:
+        return None
+    try:
+        import glfw
+    except Exception:  # noqa: BLE001 - no pyglfw: let hello_imgui try (and fail loudly) itself
+        return None
+    errors: list[str] = []
+    previous = glfw.set_error_callback(lambda _code, text: errors.append(os.fsdecode(text)))
+    try:
+        ok = glfw.init()
+        if ok:
+            glfw.terminate()
+    finally:
+        glfw.set_error_callback(previous)
+    if ok:
+        return None
+    return errors[-1] if errors else "the window system could not be initialised (glfwInit failed)"
+
+
+def no_window_message(reason: str) -> str:
+    return f"kfeditor: cannot open a window: {reason}. {NO_WINDOW_HINT}"
+
+
 def run_editor(scene_file: str | None = None) -> int:
     """``kfeditor [SCENE]``: open the editor on a file or the demo scene.
-    A bad file raises ``SceneError`` (the CLI prints it and exits 2)."""
+
+    A bad file raises ``SceneError`` (the CLI prints it and exits 2).  With
+    no display to open a window on it prints why and how to run it
+    (``xvfb-run``) and returns 1: the input is fine, the environment is not,
+    so this is not the "bad input" exit 2.  The scene is loaded first, so a
+    bad file is reported as such even without a display."""
     scene = load_scene(scene_file) if scene_file else Scene.default()
+    reason = display_problem()
+    if reason:
+        print(no_window_message(reason), file=sys.stderr)
+        return 1
     app = EditorApp(scene, os.path.abspath(scene_file) if scene_file else None)
     if scene_file:
         app.recent.add(scene_file)
-    return app.run()
+    try:
+        return app.run()
+    except RuntimeError as exc:
+        if "glfwInit" in str(exc):      # the probe passed but hello_imgui's own init failed
+            print(no_window_message("the window system could not be initialised (glfwInit failed)"),
+                  file=sys.stderr)
+            return 1
+        raise

@@ -47,6 +47,51 @@ ALPHAS = (("uniform (0)", 0.0), ("centripetal (0.5)", 0.5), ("chordal (1)", 1.0)
 LOOP_NAMES = {"once": "once", "loop": "loop", "pingpong": "ping-pong"}
 
 
+def speed_fit_box(points) -> tuple[float, float, float, float]:
+    """World box the Speed Curve view fits: [0, 1] x [0, 1] (always framed)
+    grown to every control point, the virtual ones too (they usually sit
+    outside the unit box, e.g. at time -0.3 and 1.3, and a user must see
+    them to drag them).  Non-finite rows are ignored."""
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    p = p[np.isfinite(p).all(axis=1)]
+    lo = np.minimum(p.min(axis=0), 0.0) if len(p) else np.zeros(2)
+    hi = np.maximum(p.max(axis=0), 1.0) if len(p) else np.ones(2)
+    return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
+
+
+# -- toolbar layout: items flow left to right and wrap when the window is narrow --
+def _text_w(text: str) -> float:
+    return imgui.calc_text_size(text.split("##")[0]).x
+
+
+def button_w(label: str) -> float:
+    return _text_w(label) + 2 * imgui.get_style().frame_padding.x
+
+
+def radio_w(label: str) -> float:
+    return imgui.get_frame_height() + imgui.get_style().item_inner_spacing.x + _text_w(label)
+
+
+def flow(width: float) -> None:
+    """Put the next toolbar item (or group of ``width`` pixels) on the same
+    line as the previous one if it fits, else at the start of the next line,
+    so a narrow window wraps its toolbar instead of cutting it off."""
+    imgui.same_line()
+    if imgui.get_content_region_avail().x < width:
+        imgui.new_line()
+
+
+def fit_text(text: str, width: float) -> str:
+    """``text``, or its start with "..." when it is wider than ``width`` pixels."""
+    full_w = _text_w(text)
+    if full_w <= width or not text:
+        return text
+    n = max(int(len(text) * width / full_w) - 2, 0)
+    while n > 0 and _text_w(text[:n] + "...") > width:
+        n -= 1
+    return text[:n].rstrip() + "..."
+
+
 class CurveWindow:
     """What both windows share: toolbar insert mode, selection, hover,
     the drag gesture, the status line."""
@@ -145,22 +190,25 @@ class CurveWindow:
     noun = "point"
 
     # -- the frame -----------------------------------------------------------
-    def toolbar_edit_tools(self) -> None:
-        for name in L.INSERT_MODES:
+    def toolbar_edit_tools(self, first_on_line: bool = True) -> None:
+        """Insert mode, Clear, Reset, Fit; wraps (``flow``) in narrow windows."""
+        for k, name in enumerate(L.INSERT_MODES):
+            if k or not first_on_line:
+                flow(radio_w(name))
             if imgui.radio_button(f"{name}##{self.kind}", self.insert_mode == name):
                 self.insert_mode = name
             imgui.set_item_tooltip(MODE_TIPS[name])
-            imgui.same_line()
+        flow(_text_w("|"))
         imgui.text_disabled("|")
-        imgui.same_line()
+        flow(button_w(L.BTN_CLEAR))
         if imgui.button(f"{L.BTN_CLEAR}##{self.kind}"):
             self.clear()
         imgui.set_item_tooltip(f"Remove every {self.noun}")
-        imgui.same_line()
+        flow(button_w(L.BTN_RESET))
         if imgui.button(f"{L.BTN_RESET}##{self.kind}"):
             self.reset()
         imgui.set_item_tooltip("Back to the default")
-        imgui.same_line()
+        flow(button_w(L.BTN_FIT))
         if imgui.button(f"{L.BTN_FIT}##{self.kind}"):
             self.fit()
         imgui.set_item_tooltip("Fit the view (Home)")
@@ -247,12 +295,15 @@ class CurveWindow:
         self.painter.paint(self.canvas, app.scene, app.time, app.scene_key(), self.selected, hover)
 
     def status_line(self) -> None:
-        text = self.status or self.hint
+        full = self.status or self.hint
+        text = fit_text(full, imgui.get_content_region_avail().x)
         if self.status:
             col = imgui.ImVec4(0.80, 0.12, 0.12, 1.0) if self.status_is_error else imgui.ImVec4(0.35, 0.35, 0.38, 1.0)
             imgui.text_colored(col, text)
         else:
             imgui.text_disabled(text)
+        if text != full:
+            imgui.set_item_tooltip(full)           # a narrow window shows the whole message on hover
         if self.canvas.hovered:
             w = self.canvas.mouse_world
             s = f"({w[0]:.3f}, {w[1]:.3f})" if self.kind == "speed" else f"({w[0]:.1f}, {w[1]:.1f})"
@@ -283,12 +334,13 @@ class KeyframesWindow(CurveWindow):
 
     def toolbar(self) -> None:
         self.toolbar_edit_tools()
-        imgui.same_line()
+        flow(_text_w("|"))
         imgui.text_disabled("|")
-        imgui.same_line()
         path = self.curve()
         current = next((n for n, a in ALPHAS if a == path.alpha), f"alpha {path.alpha:g}")
-        imgui.set_next_item_width(imgui.calc_text_size("centripetal (0.5)").x + 30)
+        combo_w = imgui.calc_text_size("centripetal (0.5)").x + 30
+        flow(combo_w)
+        imgui.set_next_item_width(combo_w)
         if imgui.begin_combo(L.ALPHA_COMBO, current):
             for name, a in ALPHAS:
                 if imgui.selectable(name, a == path.alpha)[0] and a != path.alpha:
@@ -330,7 +382,11 @@ class SpeedWindow(CurveWindow):
         return self.app.scene.speed
 
     def fit(self) -> None:
-        self.canvas.fit_box(0.0, 0.0, 1.0, 1.0, margin_px=SPEED_MARGIN_PX)
+        # Room at the top for the HUD (top-right corner) above the highest point.
+        lh = imgui.get_text_line_height_with_spacing()
+        top = max(SPEED_MARGIN_PX, 8 + 2 * lh + 12 + 12)
+        self.canvas.fit_box(*speed_fit_box(self.curve().points),
+                            margin_px=(SPEED_MARGIN_PX, top, SPEED_MARGIN_PX, SPEED_MARGIN_PX))
 
     def move_point(self, i, xy):
         return self.curve().drag(i, xy)
@@ -384,15 +440,17 @@ class SpeedWindow(CurveWindow):
         if imgui.button(label, imgui.ImVec2(imgui.calc_text_size("Pause").x + 16, 0)):
             app.toggle_play()
         imgui.set_item_tooltip("Play / pause (Space)")
-        imgui.same_line()
+        flow(button_w(L.BTN_STOP))
         if imgui.button(L.BTN_STOP):
             app.stop()
         imgui.set_item_tooltip("Stop and go back to frame 0")
-        imgui.same_line()
         scene = app.scene
+        sp = imgui.get_style().item_spacing.x
+        loop_w = imgui.calc_text_size("ping-pong").x + 36
+        flow(_text_w("Loop") + sp + loop_w)               # the label stays with its combo
         imgui.text("Loop")
         imgui.same_line()
-        imgui.set_next_item_width(imgui.calc_text_size("ping-pong").x + 36)
+        imgui.set_next_item_width(loop_w)
         if imgui.begin_combo(L.LOOP_COMBO, LOOP_NAMES.get(scene.loop, scene.loop)):
             for mode in LOOP_MODES:
                 if imgui.selectable(LOOP_NAMES[mode], mode == scene.loop)[0] and mode != scene.loop:
@@ -400,10 +458,11 @@ class SpeedWindow(CurveWindow):
                     app.note_edit("loop mode")
                     app.commit_now()
             imgui.end_combo()
-        imgui.same_line()
+        frames_w = imgui.calc_text_size("0000000").x + 2 * imgui.get_frame_height() + 24
+        flow(_text_w("Frames") + sp + frames_w)
         imgui.text("Frames")
         imgui.same_line()
-        imgui.set_next_item_width(imgui.calc_text_size("0000000").x + 2 * imgui.get_frame_height() + 24)
+        imgui.set_next_item_width(frames_w)
         changed, n = imgui.input_int(L.FRAMES_INPUT, int(scene.frames), 1, 10)
         if changed:
             n = int(min(max(n, 2), 10_000_000))
@@ -411,9 +470,10 @@ class SpeedWindow(CurveWindow):
                 scene.frames = n
                 app.note_edit("frames")
         imgui.set_item_tooltip(f"Frames per timeline: fewer frames, faster motion (shown at {scene.fps:g} fps)")
-        imgui.same_line()
-        imgui.text_disabled(f"frame {pb.frame}/{pb.frames - 1} @ {scene.fps:g} fps")
-        self.toolbar_edit_tools()
+        info = f"frame {pb.frame}/{pb.frames - 1} @ {scene.fps:g} fps"
+        flow(_text_w(info))
+        imgui.text_disabled(info)
+        self.toolbar_edit_tools()               # a line of its own
 
     def paint(self) -> None:
         app = self.app

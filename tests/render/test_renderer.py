@@ -190,3 +190,74 @@ def test_bad_kind_and_size(gl):
             r.render(Scene.default(), Ortho2D(), 0, 10)
     finally:
         r.release()
+
+
+def _dense_scene(n=2000):
+    k = np.arange(n + 2, dtype=np.float64)
+    t = k / (n + 1) * 10 * np.pi
+    scene = Scene.default()
+    scene.path.set_points(np.stack([np.linspace(-300, 300, n + 2), 120 * np.sin(t)], axis=1))
+    return scene
+
+
+@pytest.mark.parametrize("which", ["middle", "first_keyframe", "end_virtual"])
+def test_drag_redraws_a_rectangle_and_equals_a_fresh_render(gl, path_r, which):
+    # A drag (moves of one point, view unchanged) redraws the static layer only
+    # inside the changed rectangle; the picture must equal a full redraw, also
+    # where the marker de-duplication and the handle lines are involved.
+    scene = _dense_scene()
+    view = fit_view(scene, 360, 240)
+    n = scene.path.n_points
+    i = {"middle": n // 2, "first_keyframe": 1, "end_virtual": n - 1}[which]
+    p0 = np.array(scene.path.points[i])
+    path_r.render(scene, view, 360, 240, time=0.3)
+    layers = path_r.partial_layer_count
+    for k in range(1, 9):
+        a = 0.7 * k
+        assert scene.path.move(i, p0 + 25 * np.array([np.cos(a) - 1, np.sin(a)])).ok
+        path_r.render(scene, view, 360, 240, time=0.3, selected=i, hover=None)
+    assert path_r.partial_layer_count == layers + 8          # every drag frame was a rectangle
+    a = path_r.read_pixels()
+    fresh = CanvasRenderer(kind="path")
+    try:
+        fresh.render(scene, view, 360, 240, time=0.3, selected=i)
+        b = fresh.read_pixels()
+    finally:
+        fresh.release()
+    diff = np.abs(a.astype(int) - b.astype(int)).max(axis=2)
+    assert (diff > 0).sum() == 0, f"{(diff > 0).sum()} pixels differ, max {diff.max()}"
+
+
+def test_other_edits_redraw_the_whole_layer(gl, path_r):
+    scene = Scene.default()
+    view = fit_view(scene, 200, 160)
+    path_r.render(scene, view, 200, 160, time=None)
+    before = path_r.partial_layer_count
+    scene.path.set_alpha(0.5)                                 # every segment changes
+    path_r.render(scene, view, 200, 160, time=None)
+    scene.path.insert_end((30.0, 40.0))                       # point count changes
+    path_r.render(scene, view, 200, 160, time=None)
+    assert path_r.partial_layer_count == before
+
+
+def test_drag_re_tessellates_in_place(gl, path_r):
+    # Moving interior keyframes without a zoom updates a sub-range of the
+    # strip VBO; the picture still equals a fresh full build.
+    scene = _dense_scene(3000)
+    view = fit_view(scene, 300, 200)
+    path_r.render(scene, view, 300, 200, time=None)
+    before = path_r.in_place_count
+    p0 = np.array(scene.path.points[1500])
+    for k in range(1, 7):
+        assert scene.path.move(1500, p0 + (0.0, 3.0 * k)).ok
+        path_r.render(scene, view, 300, 200, time=None)
+    assert scene.path.move(700, scene.path.points[700] + (2.0, -1.0)).ok      # a second point, far away
+    path_r.render(scene, view, 300, 200, time=None)
+    assert path_r.in_place_count - before == 7
+    a = path_r.read_pixels()
+    fresh = CanvasRenderer(kind="path")
+    try:
+        fresh.render(scene, view, 300, 200, time=None)
+        assert np.array_equal(a, fresh.read_pixels())
+    finally:
+        fresh.release()

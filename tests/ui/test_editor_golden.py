@@ -1,0 +1,37 @@
+"""One golden of the whole editor window: both windows, their toolbars, HUDs
+and status lines, through ``immapp.testing`` (issue 4).
+
+Same comparison as the renderer goldens (tests/render/test_goldens.py): a
+pixel differs when a channel differs by more than ``CHANNEL_TOL``; the test
+fails when more than ``MAX_BAD_FRACTION`` of the pixels differ.  On failure
+actual / expected / diff go to test-artifacts/goldens/.  Regenerate on
+purpose with ``xvfb-run -a tools/update_goldens.py editor_window`` and look
+at the image before committing it.
+"""
+import numpy as np
+import pytest
+from PIL import Image
+
+from tests.render.test_goldens import CHANNEL_TOL, MAX_BAD_FRACTION, compare
+from tests.ui.editor_golden import GOLDEN, ROOT, WINDOW_SIZE, capture_editor
+from tests.ui.harness import needs_display
+
+ARTIFACTS = ROOT / "test-artifacts" / "goldens"
+
+
+@needs_display
+def test_editor_window_golden(tmp_path):
+    assert GOLDEN.exists(), f"missing {GOLDEN}; create it with tools/update_goldens.py editor_window"
+    actual = capture_editor(str(tmp_path / "data"))
+    assert actual.shape[:2] == (WINDOW_SIZE[1], WINDOW_SIZE[0])
+    expected = np.asarray(Image.open(GOLDEN).convert("RGBA"))
+    bad, worst = compare(actual, expected)
+    if bad > MAX_BAD_FRACTION:
+        ARTIFACTS.mkdir(parents=True, exist_ok=True)
+        Image.fromarray(actual, "RGBA").save(ARTIFACTS / "editor_window-actual.png")
+        Image.fromarray(expected, "RGBA").save(ARTIFACTS / "editor_window-expected.png")
+        if actual.shape == expected.shape:
+            d = np.abs(actual.astype(np.int16) - expected.astype(np.int16))[..., :3].max(axis=2)
+            Image.fromarray(np.clip(d * 4, 0, 255).astype(np.uint8), "L").save(ARTIFACTS / "editor_window-diff.png")
+        pytest.fail(f"editor_window: {bad:.2%} of pixels differ by more than {CHANNEL_TOL} (max {worst}); "
+                    f"see {ARTIFACTS.relative_to(ROOT)}/editor_window-*.png")
