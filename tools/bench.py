@@ -217,7 +217,7 @@ def _run_gl(cmd):
     import subprocess
     env = dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1", PYTHONPATH=str(ROOT))
     if not env.get("DISPLAY") and shutil.which("xvfb-run"):
-        cmd = ["xvfb-run", "-a", "-s", "-screen 0 1600x1000x24"] + cmd
+        cmd = ["xvfb-run", "-a", "-s", "-screen 0 1600x1000x24 -noreset"] + cmd
     sys.stdout.flush()
     subprocess.run(cmd, cwd=ROOT, env=env, check=False)
 

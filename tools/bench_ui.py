@@ -75,10 +75,14 @@ def measure(params: hello_imgui.RunnerParams, frames: int, warmup: int, per_fram
     return list(np.diff(stamps))
 
 
-def bench_empty(frames, warmup):
+def bench_empty(frames, warmup, samples=None):
+    """An empty hello_imgui frame; ``samples``: the window's multisampling
+    (None: hello_imgui's default, 8; the editor uses 0)."""
     p = hello_imgui.RunnerParams()
     p.callbacks.show_gui = lambda: None
     _tune(p)
+    if samples is not None:
+        p.renderer_backend_options.open_gl_options.anti_aliasing_samples = samples
     return measure(p, frames, warmup)
 
 
@@ -163,18 +167,29 @@ def main(argv=None) -> int:
     ap.add_argument("--warmup", type=int, default=30)
     ap.add_argument("--idle-keyframes", type=int, default=1000)
     ap.add_argument("--drag-keyframes", type=int, default=10_000)
+    ap.add_argument("--default-msaa", action="store_true",
+                    help="only time an empty frame with hello_imgui's default window multisampling")
     args = ap.parse_args(argv)
     import tempfile
     data_dir = tempfile.mkdtemp(prefix="kfeditor-bench-")
 
-    empty = bench_empty(args.frames, args.warmup)
+    # The editor's window has no multisampling (see EditorApp.runner_params);
+    # the baseline for its ratios is an empty frame with the same setting.
+    # (hello_imgui cannot change the setting between runs in one process:
+    # `--default-msaa` measures the empty frame at hello_imgui's default
+    # instead, on its own.)
+    if args.default_msaa:
+        e = med_ms(bench_empty(args.frames, args.warmup))
+        print(f"empty imgui frame, hello_imgui default window MSAA (8x): {e:.2f} ms")
+        return 0
+    empty = bench_empty(args.frames, args.warmup, samples=0)
     docked = bench_docked_empty(args.frames, args.warmup, data_dir)
     idle, idle_app, idle_rebuilds = bench_idle(args.idle_keyframes, args.frames, args.warmup, data_dir)
     drag, drag_app, moved = bench_drag(args.drag_keyframes, args.frames, args.warmup, data_dir)
     play, play_app, rate = bench_playback(args.idle_keyframes, args.frames, args.warmup, data_dir)
     e = med_ms(empty)
     rows = [
-        ("empty imgui frame", e, 1.0, "baseline"),
+        ("empty imgui frame (no window MSAA)", e, 1.0, "baseline (the editor's window setting)"),
         ("empty docking host + 2 windows", med_ms(docked), med_ms(docked) / e, "(second baseline)"),
         (f"idle, {args.idle_keyframes} keyframes", med_ms(idle), med_ms(idle) / e,
          f"<= 1.5x  {'OK' if med_ms(idle) / e <= 1.5 else 'FAIL'}"),

@@ -6,6 +6,6 @@ ensure_venv test
 ensure_gl_libs
 if [ -z "${DISPLAY:-}" ] && [ -z "${WAYLAND_DISPLAY:-}" ] && [ "$#" = 0 ]; then
     echo "no display found: running the editor on a virtual screen (xvfb-run); set DISPLAY to see it" >&2
-    exec xvfb-run -a -s "-screen 0 1600x1000x24" "$VENV/bin/kfeditor" "$@"
+    exec xvfb-run -a -s "-screen 0 1600x1000x24 -noreset" "$VENV/bin/kfeditor" "$@"
 fi
 exec "$VENV/bin/kfeditor" "$@"

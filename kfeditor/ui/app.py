@@ -541,6 +541,12 @@ class EditorApp:
         p.callbacks.before_exit = self._before_exit
         p.callbacks.confirm_exit = self._confirm_exit
 
+        # The window itself needs no multisampling: ImGui antialiases its
+        # shapes and text itself, and the canvases are drawn into their own
+        # multisampled framebuffers.  Without it the window costs about half
+        # as much per frame on a software rasterizer (llvmpipe: idle frame
+        # 30 ms -> 13 ms at 1500x860).
+        p.renderer_backend_options.open_gl_options.anti_aliasing_samples = 0
         p.fps_idling.fps_idle = 10.0
         p.ini_disable = ini_disable
         if not ini_disable:
