@@ -56,11 +56,37 @@ class OffscreenContext:
         self.version = GL.glGetString(GL.GL_VERSION).decode(errors="replace")
         self.renderer = GL.glGetString(GL.GL_RENDERER).decode(errors="replace")
 
+    def alive(self) -> bool:
+        """False once glfw was terminated under us (hello_imgui terminates
+        glfw when an editor window closes in the same process), which
+        destroys this window too.  Asked through glfwGetError, which works
+        whatever error callback another library installed."""
+        glfw = self._glfw
+        if not self.window:
+            return False
+        # pyglfw's own callback (honouring ERROR_REPORTING) instead of one a
+        # finished hello_imgui left behind, which would print the probe's error.
+        glfw.set_error_callback(None)
+        glfw.get_error()  # clear
+        saved = glfw.ERROR_REPORTING
+        glfw.ERROR_REPORTING = "ignore"
+        try:
+            glfw.get_window_attrib(self.window, glfw.VISIBLE)
+        except glfw.GLFWError:
+            pass
+        finally:
+            glfw.ERROR_REPORTING = saved
+        code, _ = glfw.get_error()
+        if code == 0x00010001:  # GLFW_NOT_INITIALIZED
+            self.window = None
+            return False
+        return True
+
     def make_current(self):
         self._glfw.make_context_current(self.window)
 
     def close(self):
-        if self.window:
+        if self.window and self.alive():
             current = self._glfw.get_current_context()
             if current and ctypes.cast(current, ctypes.c_void_p).value == ctypes.cast(self.window, ctypes.c_void_p).value:
                 self._glfw.make_context_current(None)

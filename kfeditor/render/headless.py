@@ -14,6 +14,10 @@ _state = {"ctx": None, "renderer": None}
 
 
 def _renderer():
+    if _state["ctx"] is not None and not _state["ctx"].alive():
+        # glfw was terminated (an editor window closed in this process): the
+        # context and every GL object in it are gone; start afresh.
+        _state["ctx"] = _state["renderer"] = None
     if _state["renderer"] is None:
         from kfeditor.render.context import OffscreenContext
         from kfeditor.render.renderer import CanvasRenderer
@@ -31,7 +35,7 @@ def shutdown():
     """Free the shared renderer and context (registered with atexit)."""
     r, ctx = _state["renderer"], _state["ctx"]
     _state["renderer"] = _state["ctx"] = None
-    if ctx is not None:
+    if ctx is not None and ctx.alive():
         ctx.make_current()
         if r is not None:
             r.release()
