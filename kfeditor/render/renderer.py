@@ -211,6 +211,13 @@ class CanvasRenderer:
         """The texture of the last render (0 before the first)."""
         return self._out.texture if self._out else 0
 
+    @property
+    def output_framebuffer(self) -> int:
+        """The framebuffer object holding the last render (its colour
+        attachment is :attr:`texture`), for ``glBlitFramebuffer``; 0 before
+        the first render."""
+        return int(self._out.fbo) if self._out else 0
+
     def read_pixels(self):
         """The last rendered image as ``(H, W, 4)`` uint8 RGBA, top row first."""
         if self._out is None:

@@ -341,6 +341,9 @@ class EditorApp:
         self._drops.extend(os.fsdecode(p) for p in paths)
 
     def _post_init(self) -> None:
+        from kfeditor.ui import painter
+        if painter.Painter.blit_to_background:
+            painter.set_window_bg_transparent(True)
         try:
             import glfw
             from imgui_bundle import glfw_utils
@@ -423,6 +426,9 @@ class EditorApp:
             imgui.end_menu()
 
     def _show_gui(self) -> None:
+        from kfeditor.ui import painter
+        if painter.Painter.blit_to_background:
+            painter.set_window_bg_transparent(False)  # popups and dialogs are opaque
         self._shortcuts()
         self._popups()
 
@@ -536,10 +542,16 @@ class EditorApp:
 
         p.callbacks.show_gui = lambda: self.guarded("the main window", self._show_gui)
         p.callbacks.show_menus = lambda: self.guarded("the menus", self._menus)
-        p.callbacks.before_imgui_render = lambda: self._safe(self.end_frame)
+        p.callbacks.before_imgui_render = self._before_imgui_render
         p.callbacks.post_init = self._post_init
         p.callbacks.before_exit = self._before_exit
         p.callbacks.confirm_exit = self._confirm_exit
+        # Canvas pictures are copied into the window behind the GUI (a
+        # framebuffer blit) instead of drawn as ImGui images: see
+        # painter.draw_background.
+        from kfeditor.ui import painter
+        painter.Painter.blit_to_background = True
+        p.callbacks.custom_background = lambda: self._safe(painter.draw_background)
 
         # The window itself needs no multisampling: ImGui antialiases its
         # shapes and text itself, and the canvases are drawn into their own
@@ -554,6 +566,12 @@ class EditorApp:
             p.ini_filename = "kfeditor/imgui_layout.ini"
         self.params = p
         return p
+
+    def _before_imgui_render(self) -> None:
+        self._safe(self.end_frame)
+        from kfeditor.ui import painter
+        if painter.Painter.blit_to_background:
+            painter.set_window_bg_transparent(True)  # for the next frame's docking host
 
     def _safe(self, fn) -> None:
         try:

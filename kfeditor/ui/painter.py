@@ -25,6 +25,52 @@ from kfeditor.ui.canvas import Canvas, rgba32
 
 FALLBACK_MAX_MARKERS = 3000   # the draw-list fallback stops drawing markers beyond this
 
+# Canvas pictures to copy straight into the window's framebuffer this frame,
+# behind the GUI (see draw_background): (fbo, w, h, x0, y0, x1, y1).
+_BACKGROUND_BLITS: list[tuple] = []
+
+
+_CLEAR = [0.1, 0.1, 0.1]
+
+
+def set_window_bg_transparent(transparent: bool) -> None:
+    """Let the blitted canvases show through hello_imgui's full-window
+    docking host: its background is drawn when it begins, each frame before
+    our GUI code, so the app makes ``WindowBg`` transparent at the end of a
+    frame (for the next host) and opaque again when its own GUI starts (for
+    popups and dialogs).  The window is cleared with the opaque colour, so
+    the GUI looks the same."""
+    style = imgui.get_style()
+    c = style.color_(imgui.Col_.window_bg)
+    if c.w != 0.0:
+        _CLEAR[:] = [c.x, c.y, c.z]
+    style.set_color_(imgui.Col_.window_bg, imgui.ImVec4(*_CLEAR, 0.0 if transparent else 1.0))
+
+
+def draw_background() -> None:
+    """hello_imgui's ``custom_background`` callback: clear the window and copy
+    this frame's canvas pictures into it with ``glBlitFramebuffer``.
+
+    Showing a canvas as an ImGui image costs a blended, textured pass over
+    every pixel of it each frame; a framebuffer blit is a plain copy, which
+    on a software rasterizer is several times cheaper.  The canvas windows
+    have no background, so the GUI draws its overlays on top.
+    """
+    from OpenGL import GL
+    io = imgui.get_io()
+    sx, sy = io.display_framebuffer_scale.x or 1.0, io.display_framebuffer_scale.y or 1.0
+    fb_h = int(round(io.display_size.y * sy))
+    GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, 0)
+    GL.glDisable(GL.GL_SCISSOR_TEST)
+    GL.glClearColor(*_CLEAR, 1.0)
+    GL.glClear(GL.GL_COLOR_BUFFER_BIT)
+    for fbo, w, h, x0, y0, x1, y1 in _BACKGROUND_BLITS:
+        GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, fbo)
+        GL.glBlitFramebuffer(0, 0, w, h, int(round(x0 * sx)), fb_h - int(round(y1 * sy)),
+                             int(round(x1 * sx)), fb_h - int(round(y0 * sy)), GL.GL_COLOR_BUFFER_BIT, GL.GL_NEAREST)
+    GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, 0)
+    _BACKGROUND_BLITS.clear()
+
 
 def _load_renderer_class():
     try:
@@ -37,6 +83,11 @@ def _load_renderer_class():
 
 class Painter:
     """One per canvas: ``kind`` is ``"path"`` or ``"speed"``."""
+
+    # True when the app installed draw_background as hello_imgui's
+    # custom_background: pictures are then blitted behind the GUI instead of
+    # drawn as ImGui images.
+    blit_to_background = False
 
     def __init__(self, kind: str, use_renderer: bool = True):
         self.kind = kind
@@ -94,6 +145,9 @@ class Painter:
                     self._renderer_failed = True
                     self._tex = None
                 self.render_seconds += time.perf_counter() - t0
+            if self._tex is not None and Painter.blit_to_background and abs(x1 - x0 - w) < 1 and abs(y1 - y0 - h) < 1:
+                _BACKGROUND_BLITS.append((r.output_framebuffer, w, h, x0, y0, x1, y1))
+                return
             if self._tex is not None:
                 dl.add_image(imgui.ImTextureRef(int(self._tex)), imgui.ImVec2(x0, y0), imgui.ImVec2(x1, y1),
                              imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
