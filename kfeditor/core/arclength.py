@@ -265,14 +265,7 @@ class ArcTable:
         self.bucket_h = self.length / B if self.length > 0 else 1.0
         self.bucket_inv = 1.0 / self.bucket_h
         self.row_next = np.append(self.row_s0[1:], np.inf) if R else np.zeros(0)
-        # For headings: a zero-length row (coincident control points) has no
-        # direction; use the previous row with length (or the next one at
-        # the very start).
-        idx = np.arange(R)
-        pos = rows["length"] > 0
-        prev = np.maximum.accumulate(np.where(pos, idx, -1)) if R else idx
-        nxt = np.minimum.accumulate(np.where(pos, idx, R)[::-1])[::-1] if R else idx
-        self.row_heading = np.where(pos, idx, np.where(prev >= 0, prev, np.where(nxt < R, nxt, idx)))
+        self._row_heading = None  # built on first use (headings only)
         if R:
             first_bucket = np.clip(np.ceil(self.row_s0 * self.bucket_inv), 0, B).astype(np.int64)
             starts = np.cumsum(np.bincount(first_bucket, minlength=B + 1))
@@ -339,6 +332,20 @@ class ArcTable:
         for lo in range(0, len(s), _CHUNK):
             self._eval_chunk(s[lo:lo + _CHUNK], out[lo:lo + _CHUNK])
         return out
+
+    @property
+    def row_heading(self) -> np.ndarray:
+        """Row to take a heading from: a zero-length row (coincident control
+        points) has no direction, so it maps to the previous row with length
+        (or the next one at the very start)."""
+        if self._row_heading is None:
+            R = len(self.row_s0)
+            idx = np.arange(R)
+            pos = self.rows["length"] > 0
+            prev = np.maximum.accumulate(np.where(pos, idx, -1)) if R else idx
+            nxt = np.minimum.accumulate(np.where(pos, idx, R)[::-1])[::-1] if R else idx
+            self._row_heading = np.where(pos, idx, np.where(prev >= 0, prev, np.where(nxt < R, nxt, idx)))
+        return self._row_heading
 
     def tangents(self, s) -> np.ndarray:
         """``(N,)`` arc lengths -> ``(N, 2)`` tangent vectors ``dp/du`` of the
