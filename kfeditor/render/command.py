@@ -72,11 +72,20 @@ def _check_writable(out, kind):
     else:
         if os.path.exists(target) and os.path.isdir(target):
             raise UsageError(f"{out}: is a directory")
+        if kind == "dir" and os.path.exists(target):
+            raise UsageError(f"{out}: exists and is not a directory (a PNG sequence needs a directory; "
+                             "give a .png, .gif or .mp4 name for one file)")
         parent = os.path.dirname(target)
     if not os.path.isdir(parent):
         raise UsageError(f"{out}: cannot write there: directory {parent} does not exist")
-    if not os.access(parent, os.W_OK | os.X_OK):
-        raise UsageError(f"{out}: cannot write there: directory {parent} is not writable")
+    # Ask the file system itself (os.access says yes to root even on a
+    # read-only mount or in /proc).
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".kfeditor-probe.", dir=parent)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise UsageError(f"{out}: cannot write there: {exc.strerror or exc}") from None
     if kind != "dir" and os.path.exists(target) and not os.access(target, os.W_OK):
         raise UsageError(f"{out}: cannot overwrite (file is not writable)")
     return target
@@ -187,7 +196,7 @@ def gif_delay_ms(fps):
     """GIF frame delay: GIF stores 1/100 s and browsers slow delays under
     2/100 s down to 1/10 s, so the delay is rounded to whole centiseconds,
     at least 20 ms (a 60 fps scene plays at 50 fps as a GIF)."""
-    return max(2, int(round(100.0 / float(fps)))) * 10
+    return min(max(2, int(round(100.0 / float(fps)))), 65535) * 10   # GIF stores at most 65535 cs
 
 
 def _write_gif(scene, out, frames, timed):
@@ -196,16 +205,35 @@ def _write_gif(scene, out, frames, timed):
     # One palette for the whole animation (from the first frame, which shows
     # the path, every keyframe teapot and the blue teapot): identical
     # backgrounds then stay identical, and Pillow stores only what changed.
+    #
+    # Pillow merges a frame identical to the one before into it (adding the
+    # delays), which would leave fewer frames than the scene has (a pause
+    # in the speed curve, an empty path).  The palette keeps one spare
+    # entry, a copy of the colour of pixel (0, 0); a repeated frame gets
+    # that index at (0, 0): a different frame to Pillow, the same picture.
     palette = None
     images = []
+    previous = None
     for img in frames:
         rgb = Image.fromarray(np.ascontiguousarray(img[..., :3]), "RGB")
         if palette is None:
-            palette = timed(rgb.quantize, colors=256, method=Image.Quantize.MEDIANCUT,
+            palette = timed(rgb.quantize, colors=255, method=Image.Quantize.MEDIANCUT,
                             dither=Image.Dither.NONE)
-            images.append(palette)
+            pal = palette.getpalette()[:255 * 3]
+            pal += [0] * (255 * 3 - len(pal))
+            first = palette.getpixel((0, 0))
+            palette.putpalette(pal + pal[3 * first:3 * first + 3])
+            spare = 255
+            frame = palette
         else:
-            images.append(timed(rgb.quantize, palette=palette, dither=Image.Dither.NONE))
+            frame = timed(rgb.quantize, palette=palette, dither=Image.Dither.NONE)
+        data = frame.tobytes()
+        if previous is not None and data == previous:
+            frame = frame.copy()
+            frame.putpixel((0, 0), spare if frame.getpixel((0, 0)) != spare else first)
+            data = frame.tobytes()
+        previous = data
+        images.append(frame)
     tmp = _tmp_name(out, ".gif")
     try:
         timed(images[0].save, tmp, format="GIF", save_all=True, append_images=images[1:],
@@ -266,6 +294,12 @@ def _write_dir(out, frames, total, timed):
             for name in names:
                 os.replace(os.path.join(tmpdir, name), os.path.join(out, name))
             os.rmdir(tmpdir)
+            # The directory now holds this sequence: frames left over from a
+            # longer earlier render would silently join it.
+            keep = set(names)
+            for old in os.listdir(out):
+                if old.startswith("frame_") and old.endswith(".png") and old not in keep:
+                    os.unlink(os.path.join(out, old))
         else:
             os.chmod(tmpdir, 0o777 & ~_umask())
             os.rename(tmpdir, out)
@@ -306,4 +340,6 @@ def render_command(args) -> int:
     except ContextError as exc:
         print(f"kfeditor render: {exc}", file=sys.stderr)
         return 1
+    except OSError as exc:  # the disk filled up, the folder went away, ...
+        raise UsageError(f"{out}: cannot write: {exc.strerror or exc}") from None
     return 0

@@ -246,8 +246,10 @@ class EditorApp:
         return False
 
     def _before_exit(self) -> None:
-        if self.doc.dirty:
+        if self.doc.dirty and not self._allow_exit:
             self._write_recovery()  # a forced exit still leaves the work behind
+        elif not self.doc.dirty:
+            self.recovery.clear()   # e.g. undone back to the saved state, then closed
         for w in self.windows():
             r = w.painter._renderer
             if r is not None:
@@ -314,6 +316,10 @@ class EditorApp:
             self.quit()
         if self.doc.recovery_due():
             self._write_recovery()
+        elif not self.doc.dirty and self.doc.recovery_written_for is not None:
+            # Back to the saved state (undo, save): the recovery copy is stale.
+            self.recovery.clear()
+            self.doc.recovery_written_for = None
         self._update_title()
 
     def end_frame(self) -> None:
@@ -355,7 +361,9 @@ class EditorApp:
     # -- GUI callbacks ---------------------------------------------------------
     def _shortcuts(self) -> None:
         io = imgui.get_io()
-        if io.want_text_input:
+        # Not while typing, and not behind a modal (the unsaved-changes
+        # question, the file dialog): the question is about this scene.
+        if io.want_text_input or imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id):
             return
         ctrl = io.key_ctrl
         if ctrl and imgui.is_key_pressed(imgui.Key.z, False):

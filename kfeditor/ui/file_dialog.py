@@ -76,8 +76,8 @@ class FileDialog:
         if not name:
             self.error = "type or pick a file name"
             return
+        name = os.path.expanduser(name)   # "~/walk.json" before deciding it is relative
         path = name if os.path.isabs(name) else os.path.join(self.folder, name)
-        path = os.path.expanduser(path)
         if os.path.isdir(path):
             self.folder, self.name = os.path.abspath(path), ""
             return

@@ -26,7 +26,7 @@ from kfeditor.ui.canvas import Canvas, rgba32
 FALLBACK_MAX_MARKERS = 3000   # the draw-list fallback stops drawing markers beyond this
 
 # Canvas pictures to copy straight into the window's framebuffer this frame,
-# behind the GUI (see draw_background): (fbo, w, h, x0, y0, x1, y1).
+# behind the GUI (see draw_background): (fbo, canvas x0, canvas y1, visible rect).
 _BACKGROUND_BLITS: list[tuple] = []
 
 
@@ -47,6 +47,17 @@ def set_window_bg_transparent(transparent: bool) -> None:
     style.set_color_(imgui.Col_.window_bg, imgui.ImVec4(*_CLEAR, 0.0 if transparent else 1.0))
 
 
+def opaque_backdrop_if_floating() -> None:
+    """A floating canvas window (undocked) may overlap another one, whose
+    picture is blitted behind the whole GUI: give it an opaque background
+    so it does not show through its toolbar and status line."""
+    if Painter.blit_to_background and not imgui.is_window_docked():
+        p, sz = imgui.get_window_pos(), imgui.get_window_size()
+        imgui.get_window_draw_list().add_rect_filled(
+            p, imgui.ImVec2(p.x + sz.x, p.y + sz.y),
+            imgui.get_color_u32(imgui.ImVec4(*_CLEAR, 1.0)))
+
+
 def draw_background() -> None:
     """hello_imgui's ``custom_background`` callback: clear the window and copy
     this frame's canvas pictures into it with ``glBlitFramebuffer``.
@@ -64,10 +75,14 @@ def draw_background() -> None:
     GL.glDisable(GL.GL_SCISSOR_TEST)
     GL.glClearColor(*_CLEAR, 1.0)
     GL.glClear(GL.GL_COLOR_BUFFER_BIT)
-    for fbo, w, h, x0, y0, x1, y1 in _BACKGROUND_BLITS:
+    for fbo, x0, y1, (vx0, vy0, vx1, vy1) in _BACKGROUND_BLITS:
+        # The visible part of the canvas (clipped to its window); the
+        # picture's row 0 is the canvas's bottom edge.
+        a0, a1 = int(round(vx0 - x0)), int(round(vx1 - x0))
+        b0, b1 = int(round(y1 - vy1)), int(round(y1 - vy0))
         GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, fbo)
-        GL.glBlitFramebuffer(0, 0, w, h, int(round(x0 * sx)), fb_h - int(round(y1 * sy)),
-                             int(round(x1 * sx)), fb_h - int(round(y0 * sy)), GL.GL_COLOR_BUFFER_BIT, GL.GL_NEAREST)
+        GL.glBlitFramebuffer(a0, b0, a1, b1, int(round(vx0 * sx)), fb_h - int(round(vy1 * sy)),
+                             int(round(vx1 * sx)), fb_h - int(round(vy0 * sy)), GL.GL_COLOR_BUFFER_BIT, GL.GL_NEAREST)
     GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, 0)
     _BACKGROUND_BLITS.clear()
 
@@ -145,8 +160,15 @@ class Painter:
                     self._renderer_failed = True
                     self._tex = None
                 self.render_seconds += time.perf_counter() - t0
-            if self._tex is not None and Painter.blit_to_background and abs(x1 - x0 - w) < 1 and abs(y1 - y0 - h) < 1:
-                _BACKGROUND_BLITS.append((r.output_framebuffer, w, h, x0, y0, x1, y1))
+            # Docked windows never overlap, so their pictures can go behind the
+            # whole GUI; a floating window may sit over another one and keeps
+            # the ImGui image (drawn in its own z-order).
+            if (self._tex is not None and Painter.blit_to_background and imgui.is_window_docked()
+                    and abs(x1 - x0 - w) < 1 and abs(y1 - y0 - h) < 1):
+                c0, c1 = dl.get_clip_rect_min(), dl.get_clip_rect_max()
+                vis = (max(x0, c0.x), max(y0, c0.y), min(x1, c1.x), min(y1, c1.y))
+                if vis[2] > vis[0] and vis[3] > vis[1]:
+                    _BACKGROUND_BLITS.append((r.output_framebuffer, x0, y1, vis))
                 return
             if self._tex is not None:
                 dl.add_image(imgui.ImTextureRef(int(self._tex)), imgui.ImVec2(x0, y0), imgui.ImVec2(x1, y1),

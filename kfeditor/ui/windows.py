@@ -214,6 +214,8 @@ class CurveWindow:
         imgui.set_item_tooltip("Fit the view (Home)")
 
     def gui(self) -> None:
+        from kfeditor.ui.painter import opaque_backdrop_if_floating
+        opaque_backdrop_if_floating()
         self.toolbar()
         avail = imgui.get_content_region_avail()
         status_h = imgui.get_frame_height_with_spacing()

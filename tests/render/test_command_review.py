@@ -1,0 +1,61 @@
+"""render command fixes from review: unwritable places exit 2 even for
+root, GIFs keep one frame per scene frame, a PNG directory holds exactly
+the new sequence, very low fps does not overflow the GIF delay."""
+import os
+
+import pytest
+from PIL import Image
+
+from kfeditor.cli import main
+from kfeditor.core.scene import Scene
+from kfeditor.render.command import gif_delay_ms
+
+
+@pytest.fixture
+def still_scene(tmp_path):
+    # One keyframe: every frame is the same picture.
+    f = tmp_path / "still.json"
+    Scene.from_dict({"format": "kfeditor-scene", "version": 1, "path": {"points": [[0, 0]] * 3},
+                     "animation": {"frames": 7, "fps": 10}}).save(f)
+    return f
+
+
+def test_unwritable_places_exit_2(still_scene, tmp_path, capsys):
+    assert main(["render", str(still_scene), "-o", "/proc/kfeditor-test.png"]) == 2
+    plain = tmp_path / "plainfile"
+    plain.write_text("x")
+    assert main(["render", str(still_scene), "-o", str(plain)]) == 2
+    err = capsys.readouterr().err
+    assert "/proc/kfeditor-test.png" in err and "plainfile" in err and "Traceback" not in err
+    assert plain.read_text() == "x"
+
+
+def test_gif_keeps_identical_frames(still_scene, tmp_path):
+    out = tmp_path / "still.gif"
+    assert main(["render", str(still_scene), "-o", str(out), "--size", "64x48", "--quiet"]) == 0
+    import numpy as np
+    with Image.open(out) as im:
+        assert im.n_frames == 7
+        frames = []
+        for k in range(7):
+            im.seek(k)
+            frames.append(np.asarray(im.convert("RGB"), dtype=int))
+    # The same picture every frame (the first frame's own quantization may
+    # pick a neighbouring palette entry: at most a level or two).
+    for f in frames[1:]:
+        assert np.abs(f - frames[0]).max() <= 2
+
+
+def test_directory_holds_exactly_the_new_sequence(still_scene, tmp_path):
+    d = tmp_path / "seq"
+    d.mkdir()
+    (d / "frame_00009.png").write_bytes(b"old")
+    (d / "notes.txt").write_text("mine")
+    assert main(["render", str(still_scene), "-o", str(d), "--size", "32x24", "--quiet"]) == 0
+    names = sorted(os.listdir(d))
+    assert names == [f"frame_{k:05d}.png" for k in range(7)] + ["notes.txt"]
+
+
+def test_gif_delay_is_capped():
+    assert gif_delay_ms(0.001) == 655350
+    assert gif_delay_ms(60) == 20

@@ -1,0 +1,66 @@
+"""Found in review: shortcuts must not act behind a modal, and discarded
+or undone work must not come back from the recovery file."""
+from imgui_bundle import imgui
+
+from kfeditor.ui import labels as L
+from kfeditor.ui.document import RecoveryStore
+from tests.ui.harness import click, needs_display, run_app
+
+pytestmark = needs_display
+MENU = f"//{L.MAIN_MENU_BAR}/{L.MENU_FILE}"
+
+
+def test_undo_does_nothing_behind_the_unsaved_changes_question(tmp_path):
+    out = {}
+
+    def body(ctx, app):
+        click(ctx, app.keyframes, (50.0, 180.0))
+        ctx.yield_(2)
+        n = app.scene.path.n_keyframes
+        ctx.menu_click(f"{MENU}/{L.MENU_NEW}")
+        ctx.yield_(2)
+        out["modal"] = imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id)
+        ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.z)
+        ctx.key_press(imgui.Key.space)
+        ctx.yield_(2)
+        out["same"] = app.scene.path.n_keyframes == n
+        out["playing"] = app.playback.playing
+        ctx.item_click(f"//{L.POPUP_UNSAVED}/{L.BTN_CANCEL}")
+        ctx.yield_(2)
+
+    run_app(body, tmp_path)
+    assert out["modal"] and out["same"] and not out["playing"]
+
+
+def test_undo_back_to_clean_clears_the_recovery_file(tmp_path):
+    out = {}
+
+    def body(ctx, app):
+        click(ctx, app.keyframes, (50.0, 180.0))
+        ctx.yield_(2)
+        app._write_recovery()
+        out["written"] = app.recovery.exists()
+        app.undo()
+        ctx.yield_(3)
+        out["dirty"] = app.doc.dirty
+        out["left"] = app.recovery.exists()
+
+    run_app(body, tmp_path)
+    assert out["written"] and not out["dirty"] and not out["left"]
+    assert not RecoveryStore(str(tmp_path / "data")).exists()
+
+
+def test_quit_and_discard_leaves_no_recovery_file(tmp_path):
+    # The exit path itself (no window needed): Discard -> _exit_now, then
+    # hello_imgui's before_exit.
+    from kfeditor.core.scene import Scene
+    from kfeditor.ui.app import EditorApp
+    app = EditorApp(Scene.default(), data_dir=str(tmp_path / "data"), offer_recovery=False)
+    app.scene.path.move(1, (5.0, 5.0))
+    app.doc.commit("move")
+    assert app.doc.dirty
+    app._write_recovery()
+    assert app.recovery.exists()
+    app._exit_now()
+    app._before_exit()
+    assert not app.recovery.exists()
