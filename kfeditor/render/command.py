@@ -224,14 +224,16 @@ def _write_gif(scene, out, frames, timed):
             first = palette.getpixel((0, 0))
             palette.putpalette(pal + pal[3 * first:3 * first + 3])
             spare = 255
-            frame = palette
-        else:
-            frame = timed(rgb.quantize, palette=palette, dither=Image.Dither.NONE)
+        # Every frame, the first too, is mapped to the palette the same way
+        # (nearest colour), so a still picture stays bit-identical.
+        frame = timed(rgb.quantize, palette=palette, dither=Image.Dither.NONE)
         data = frame.tobytes()
         if previous is not None and data == previous:
             frame = frame.copy()
             frame.putpixel((0, 0), spare if frame.getpixel((0, 0)) != spare else first)
             data = frame.tobytes()
+        elif previous is None:
+            first = frame.getpixel((0, 0))
         previous = data
         images.append(frame)
     tmp = _tmp_name(out, ".gif")

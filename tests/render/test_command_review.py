@@ -40,10 +40,8 @@ def test_gif_keeps_identical_frames(still_scene, tmp_path):
         for k in range(7):
             im.seek(k)
             frames.append(np.asarray(im.convert("RGB"), dtype=int))
-    # The same picture every frame (the first frame's own quantization may
-    # pick a neighbouring palette entry: at most a level or two).
-    for f in frames[1:]:
-        assert np.abs(f - frames[0]).max() <= 2
+    for f in frames[1:]:   # the same picture every frame
+        assert np.array_equal(f, frames[0])
 
 
 def test_directory_holds_exactly_the_new_sequence(still_scene, tmp_path):
