@@ -58,9 +58,24 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _unknown_command(word: str) -> None:
+    """``kfeditor chek walk.json``: say it is not a command (and which one was
+    meant) instead of taking the typo for a scene file to edit."""
+    import difflib
+    import os
+    if os.path.exists(word) or word.lower().endswith(".json") or os.sep in word:
+        return
+    close = difflib.get_close_matches(word, [c for c in SUBCOMMANDS if c != "edit"], n=1, cutoff=0.6)
+    if close:
+        raise UsageError(f"kfeditor: unknown command {word!r}; did you mean {close[0]!r}? "
+                         f"(commands: {', '.join(SUBCOMMANDS)})")
+
+
 def _run(argv: list[str]) -> int:
     # `kfeditor [SCENE]` opens the editor; route it through the `edit` subcommand.
     if not argv or (argv[0] not in SUBCOMMANDS and not argv[0].startswith("-")):
+        if argv:
+            _unknown_command(argv[0])
         argv = ["edit", *argv]
     args = build_parser().parse_args(argv)
     if args.command is None:
@@ -81,8 +96,17 @@ def _run(argv: list[str]) -> int:
     return run_editor(args.scene)
 
 
+def _terminate(signum, frame):
+    # SIGTERM unwinds like an exception, so temporary output files are removed.
+    raise SystemExit(128 + signum)
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
+    import signal
+    import threading
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, _terminate)
     try:
         return _run(argv)
     except (SceneError, UsageError) as exc:

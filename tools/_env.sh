@@ -19,7 +19,11 @@ ensure_venv() {
     local stamp="$VENV/.kfeditor-installed-$extra"
     if [ ! -f "$stamp" ] || [ "$ROOT/pyproject.toml" -nt "$stamp" ]; then
         "$VENV/bin/python" -m pip install -q --upgrade pip
-        "$VENV/bin/python" -m pip install -q -e "$ROOT[$extra]"
+        if [ "$extra" = run ]; then
+            "$VENV/bin/python" -m pip install -q -e "$ROOT"          # the editor alone needs no test tools
+        else
+            "$VENV/bin/python" -m pip install -q -e "$ROOT[$extra]"
+        fi
         touch "$stamp"
     fi
 }

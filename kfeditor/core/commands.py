@@ -43,6 +43,8 @@ def dump_command(args) -> int:
         raise UsageError(f"kfeditor dump: --frames must be an integer in [{MIN_FRAMES}, {MAX_FRAMES}], "
                          f"not {frames}")
     output = args.output
+    if output == "":
+        raise UsageError("-o/--output must not be empty (give a file name, or - for stdout)")
     if output not in (None, "-") and os.path.isdir(output):
         raise UsageError(f"{output}: is a directory; -o needs a file name")
     scene = load_scene(args.scene)

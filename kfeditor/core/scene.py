@@ -40,6 +40,7 @@ when a scene is loaded, and it costs a noticeable fraction of start-up time).
 from __future__ import annotations
 
 import contextlib
+import errno
 import copy as _copy
 import itertools
 import json
@@ -605,7 +606,12 @@ def atomic_write(filename, encoding: str = "utf-8"):
     An existing file keeps its permission bits; symlinks are written through."""
     target = os.path.realpath(os.fspath(filename))
     directory = os.path.dirname(target) or "."
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix="." + os.path.basename(target) + ".", suffix=".tmp")
+    if os.path.isdir(target):
+        raise IsADirectoryError(errno.EISDIR, "is a directory, not a file", os.fspath(filename))
+    try:
+        fd, tmp = tempfile.mkstemp(dir=directory, prefix="." + os.path.basename(target) + ".", suffix=".tmp")
+    except OSError as exc:  # name the user's file, not our temporary one
+        raise type(exc)(exc.errno, exc.strerror, os.fspath(filename)) from None
     try:
         try:
             mode = stat.S_IMODE(os.stat(target).st_mode)

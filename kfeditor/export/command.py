@@ -23,14 +23,18 @@ MAX_SIZE = 16384
 
 def format_for(output: str, explicit: str | None) -> str:
     """``"svg"`` or ``"lottie"`` from ``--format`` or the extension."""
-    if explicit:
-        return explicit
     ext = os.path.splitext(output)[1].lower()
+    if explicit:
+        implied = EXTENSIONS.get(ext)
+        if (implied and implied != explicit) or ext == ".lottie":
+            raise UsageError(f"{output}: the {ext} extension does not fit --format {explicit}; "
+                             f"name the file {'.svg' if explicit == 'svg' else '.json'}")
+        return explicit
     if ext == ".lottie":
         # .lottie names a dotLottie zip archive elsewhere; writing plain JSON
         # under that name would make other tools fail to open it.
         raise UsageError(f"{output}: .lottie is the dotLottie zip format, which kfeditor does not write; "
-                         "name the file .json (Lottie JSON), or give --format lottie explicitly")
+                         "name the file .json (Lottie JSON)")
     if ext not in EXTENSIONS:
         shown = f"extension {ext!r}" if ext else "no extension"
         raise UsageError(f"{output}: cannot tell the export format from {shown}; "

@@ -236,10 +236,15 @@ def _write_gif(scene, out, frames, timed):
             first = frame.getpixel((0, 0))
         previous = data
         images.append(frame)
+    delay = gif_delay_ms(scene.fps)
+    if abs(delay - 1000.0 / float(scene.fps)) > 0.5:
+        print(f"kfeditor render: note: GIF frame delays are whole 1/100 s of at least 2/100 s, "
+              f"so {out} plays at {1000.0 / delay:.3g} fps instead of the scene's {float(scene.fps):g}",
+              file=sys.stderr)
     tmp = _tmp_name(out, ".gif")
     try:
         timed(images[0].save, tmp, format="GIF", save_all=True, append_images=images[1:],
-              duration=gif_delay_ms(scene.fps), loop=0, optimize=False)
+              duration=delay, loop=0, optimize=False)
         os.replace(tmp, out)
     finally:
         if os.path.exists(tmp):

@@ -234,7 +234,11 @@ class EditorApp:
 
     def _exit_now(self) -> None:
         self._allow_exit = True
-        self.recovery.clear()
+        # The user chose to leave without saving: this session's recovery copy
+        # goes -- but not one from an earlier session still waiting for its
+        # Restore / Discard answer.
+        if self._recovery_offer is None:
+            self.recovery.clear()
         if self.params is not None:
             self.params.app_shall_exit = True
 
@@ -248,7 +252,7 @@ class EditorApp:
     def _before_exit(self) -> None:
         if self.doc.dirty and not self._allow_exit:
             self._write_recovery()  # a forced exit still leaves the work behind
-        elif not self.doc.dirty:
+        elif not self.doc.dirty and self._recovery_offer is None:
             self.recovery.clear()   # e.g. undone back to the saved state, then closed
         for w in self.windows():
             r = w.painter._renderer
@@ -316,7 +320,7 @@ class EditorApp:
             self.quit()
         if self.doc.recovery_due():
             self._write_recovery()
-        elif not self.doc.dirty and self.doc.recovery_written_for is not None:
+        elif not self.doc.dirty and self.doc.recovery_written_for is not None and self._recovery_offer is None:
             # Back to the saved state (undo, save): the recovery copy is stale.
             self.recovery.clear()
             self.doc.recovery_written_for = None
@@ -592,7 +596,7 @@ class EditorApp:
         return 0
 
 
-NO_WINDOW_HINT = "Run it on a desktop, or under a virtual screen: xvfb-run -a kfeditor [SCENE]"
+NO_WINDOW_HINT = "Run it on a desktop, or under a virtual screen: xvfb-run -a -s \"-screen 0 1600x1000x24 -noreset\" kfeditor [SCENE]"
 
 
 def display_problem(env=None, probe: bool = True) -> str | None:

@@ -25,7 +25,7 @@ def test_no_display_says_how_to_run_it():
     r = _run({})
     assert r.returncode == 1, r.stderr
     assert "kfeditor: cannot open a window: no display (DISPLAY is not set)" in r.stderr
-    assert "xvfb-run -a kfeditor" in r.stderr
+    assert "xvfb-run -a" in r.stderr and "kfeditor [SCENE]" in r.stderr
     assert "Traceback" not in r.stderr and "IM_ASSERT" not in r.stderr and "internal error" not in r.stderr
     assert r.stdout == ""
 

@@ -64,3 +64,15 @@ def test_quit_and_discard_leaves_no_recovery_file(tmp_path):
     app._exit_now()
     app._before_exit()
     assert not app.recovery.exists()
+
+
+def test_quitting_at_the_recovery_question_keeps_the_recovery_file(tmp_path):
+    from kfeditor.core.scene import Scene
+    from kfeditor.ui.app import EditorApp
+    store = RecoveryStore(str(tmp_path / "data"))
+    store.write(Scene.default(), None)
+    app = EditorApp(Scene.default(), data_dir=str(tmp_path / "data"), offer_recovery=True)
+    assert app._recovery_offer is not None
+    app._exit_now()          # File > Quit / Ctrl+Q on a clean document
+    app._before_exit()
+    assert store.exists()    # still offered at the next start
