@@ -272,9 +272,13 @@ class CurveWindow:
                 imgui.is_key_pressed(imgui.Key.delete) or imgui.is_key_pressed(imgui.Key.backspace)):
             if self.selected < len(self.curve().points):
                 self.remove(self.selected)
-        if focused and not io.want_text_input:
+        # Home fits the canvas under the mouse (giving a window focus means a
+        # click, which would insert a point), else the focused one.
+        others_hovered = any(w is not self and w.canvas.hovered for w in self.app.windows())
+        if not io.want_text_input and (cv.hovered or (focused and not others_hovered)):
             if imgui.is_key_pressed(imgui.Key.home):
                 self.fit()
+        if focused and not io.want_text_input:
             if imgui.is_key_pressed(imgui.Key.escape):
                 self.selected = None
         if self.selected is not None and self.selected >= len(self.curve().points):

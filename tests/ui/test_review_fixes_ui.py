@@ -76,3 +76,24 @@ def test_quitting_at_the_recovery_question_keeps_the_recovery_file(tmp_path):
     app._exit_now()          # File > Quit / Ctrl+Q on a clean document
     app._before_exit()
     assert store.exists()    # still offered at the next start
+
+
+def test_home_fits_the_canvas_under_the_mouse(tmp_path):
+    out = {}
+
+    def body(ctx, app):
+        ctx.yield_(2)
+        fitted = app.keyframes.canvas.view.scale.copy()
+        app.keyframes.canvas.view.zoom_at((10.0, 10.0), 4.0)
+        ctx.window_focus("//" + L.SPEED_WINDOW)
+        x0, y0, x1, y1 = app.keyframes.canvas.rect
+        ctx.mouse_move_to_pos(imgui.ImVec2((x0 + x1) / 2, (y0 + y1) / 2))
+        ctx.yield_(2)
+        ctx.key_press(imgui.Key.home)
+        ctx.yield_(2)
+        out["ok"] = bool(abs(app.keyframes.canvas.view.scale[0] - fitted[0]) < 1e-9 * fitted[0])
+        out["dbg"] = (fitted.tolist(), app.keyframes.canvas.view.scale.tolist(), app.keyframes.canvas.hovered)
+        out["n"] = app.scene.path.n_keyframes
+
+    run_app(body, tmp_path)
+    assert out["ok"], out
