@@ -4,6 +4,7 @@ from __future__ import annotations
 import os
 import tempfile
 
+from kfeditor.core.files import require_writable_dir
 from kfeditor.core.errors import UsageError
 
 
@@ -20,14 +21,7 @@ def check_writable(filename: str) -> str:
         raise UsageError(f"{filename}: cannot write: {parent} {why}")
     if not os.access(parent, os.W_OK | os.X_OK):
         raise UsageError(f"{filename}: cannot write: directory {parent} is not writable")
-    # Ask the file system itself: os.access says yes to root even in /proc
-    # or on a read-only mount.
-    try:
-        fd, probe = tempfile.mkstemp(prefix=".kfeditor-probe.", dir=parent)
-        os.close(fd)
-        os.unlink(probe)
-    except OSError as exc:
-        raise UsageError(f"{filename}: cannot write: {exc.strerror or exc}") from None
+    require_writable_dir(filename, parent)
     if os.path.exists(path) and not os.access(path, os.W_OK):
         raise UsageError(f"{filename}: cannot write: file is read-only")
     return path

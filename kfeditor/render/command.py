@@ -30,6 +30,7 @@ import time as _time
 
 import numpy as np
 
+from kfeditor.core.files import require_writable_dir
 from kfeditor.core.errors import UsageError
 
 MAX_SIDE = 8192
@@ -78,14 +79,7 @@ def _check_writable(out, kind):
         parent = os.path.dirname(target)
     if not os.path.isdir(parent):
         raise UsageError(f"{out}: cannot write there: directory {parent} does not exist")
-    # Ask the file system itself (os.access says yes to root even on a
-    # read-only mount or in /proc).
-    try:
-        fd, probe = tempfile.mkstemp(prefix=".kfeditor-probe.", dir=parent)
-        os.close(fd)
-        os.unlink(probe)
-    except OSError as exc:
-        raise UsageError(f"{out}: cannot write there: {exc.strerror or exc}") from None
+    require_writable_dir(out, parent)
     if kind != "dir" and os.path.exists(target) and not os.access(target, os.W_OK):
         raise UsageError(f"{out}: cannot overwrite (file is not writable)")
     return target
