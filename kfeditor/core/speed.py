@@ -344,6 +344,47 @@ class SpeedCurve:
                 break
         return u
 
+    def _refine_stationary(self, k, t, u):
+        """Where the time slope vanishes inside a segment (x' has a double
+        root, valid when it only touches 0), ``x(u) = t`` is ill-conditioned:
+        a float residual carries ~1e-16 of noise, which moves the root by its
+        cube root (~5e-6).  Those few queries are bisected with the residual
+        computed exactly (rational arithmetic on the control points), to
+        one ulp of u.  Ends are handled by the residual about the nearer knot."""
+        near = np.flatnonzero(
+            (np.abs((3.0 * self._cx[3][k] * u + 2.0 * self._cx[2][k]) * u + self._cx[1][k]) * self._inv_dt[k] < 1e-3)
+            & (u > 1e-3) & (u < 1.0 - 1e-3))
+        if not len(near):
+            return u
+        u = u.copy()
+        for i in near:
+            coef = self._exact_coefficients(int(k[i]))
+            target = Fraction(float(t[i]))
+            lo, hi = 0.0, 1.0
+            while True:
+                mid = 0.5 * (lo + hi)
+                if mid <= lo or mid >= hi:
+                    break
+                m = Fraction(mid)
+                if ((coef[3] * m + coef[2]) * m + coef[1]) * m + coef[0] < target:
+                    lo = mid
+                else:
+                    hi = mid
+            u[i] = lo
+        return u
+
+    def _exact_coefficients(self, k: int):
+        """Exact power-basis coefficients of x on segment ``k`` (Fractions of
+        the float control points), cached per revision."""
+        cache = getattr(self, "_exact", None)
+        if cache is None or cache[0] != self.revision:
+            cache = self._exact = (self.revision, {})
+        if k not in cache[1]:
+            p0, p1, p2, p3 = (Fraction(float(v)) for v in self._S[k:k + 4, 0])
+            m1, m2 = (p2 - p0) / 2, (p3 - p1) / 2
+            cache[1][k] = (p1, m1, 3 * (p2 - p1) - 2 * m1 - m2, 2 * (p1 - p2) + m1 + m2)
+        return cache[1][k]
+
     def _distance_chunk(self, t):
         T = self._T
         K = len(T) - 1
@@ -379,6 +420,7 @@ class SpeedCurve:
         bad = ~((np.abs(step) <= 1e-7) & (u >= 0.0) & (u <= 1.0) & (np.abs(fp) * idt > 1e-3))
         if bad.any():
             u[bad] = self._solve_safeguarded(k[bad], t[bad], np.clip(np.nan_to_num(u[bad], nan=0.5), 0, 1))
+            u[bad] = self._refine_stationary(k[bad], t[bad], u[bad])
         ya, yb, yc, yd = (col[k] for col in self._cy)
         y = ((yd * u + yc) * u + yb) * u + ya
         np.clip(y, 0.0, 1.0, out=y)

@@ -79,3 +79,23 @@ def test_malformed_points_are_refused():
 def test_second_keyframe_may_coincide_with_the_first():
     p = Path([[2, 2]] * 3)
     assert p.insert_end([2, 2]).ok and p.n_keyframes == 2 and p.length == 0.0
+
+
+def test_precision_where_the_time_slope_vanishes_inside_a_segment():
+    # x'(u) = 4.5 (u - 2/3)^2 on segment 0: it touches 0 at t = 4/9.
+    sc = SpeedCurve([(-3.5, -0.5), (0, 0), (0.5, 0.5), (1, 1), (1.5, 1.5)])
+    C = sc.coefficients
+    ts = np.linspace(4 / 9 - 1e-5, 4 / 9 + 1e-5, 21)
+    got = sc.distance_at(ts)
+    for t, d in zip(ts, got):
+        p = [Fraction(float(v)) for v in sc.points[0:4, 0]]
+        m1, m2 = (p[2] - p[0]) / 2, (p[3] - p[1]) / 2
+        a, b, c, dd = p[1], m1, 3 * (p[2] - p[1]) - 2 * m1 - m2, 2 * (p[1] - p[2]) + m1 + m2
+        lo, hi = Fraction(0), Fraction(1)
+        for _ in range(80):
+            m = (lo + hi) / 2
+            lo, hi = (m, hi) if ((dd * m + c) * m + b) * m + a < Fraction(float(t)) else (lo, m)
+        u = float(lo)
+        y = C[0, :, 1]
+        assert abs(d - (((y[3] * u + y[2]) * u + y[1]) * u + y[0])) <= 1e-12
+    assert np.all(np.diff(got) >= 0)
