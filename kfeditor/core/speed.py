@@ -267,6 +267,8 @@ class SpeedCurve:
                 u = un
                 break
             u = un
+        if abs((3 * d * u + 2 * c) * u + b) / (t1 - t0) < 1e-3:
+            u = float(self._refine_stationary(np.array([k]), np.array([t]), np.array([u]))[0])
         ya, yb, yc, yd = (float(self._C[k, j, 1]) for j in range(4))
         return min(max(((yd * u + yc) * u + yb) * u + ya, 0.0), 1.0)
 

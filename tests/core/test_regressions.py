@@ -97,5 +97,7 @@ def test_precision_where_the_time_slope_vanishes_inside_a_segment():
             lo, hi = (m, hi) if ((dd * m + c) * m + b) * m + a < Fraction(float(t)) else (lo, m)
         u = float(lo)
         y = C[0, :, 1]
-        assert abs(d - (((y[3] * u + y[2]) * u + y[1]) * u + y[0])) <= 1e-12
+        exact = ((y[3] * u + y[2]) * u + y[1]) * u + y[0]
+        assert abs(d - exact) <= 1e-12
+        assert abs(sc.distance(t) - exact) <= 1e-12
     assert np.all(np.diff(got) >= 0)
