@@ -45,16 +45,22 @@ def shutdown():
 def fit_view(scene, width, height, margin_px=style.FIT_MARGIN_PX):
     """An ``Ortho2D`` of ``width x height`` showing the whole path (the curve,
     which may overshoot its control points, and the virtual keyframes) with
-    ``margin_px`` pixels of margin; an empty or one-point path gets a 100-unit
-    box around it (the origin for an empty path)."""
+    ``margin_px`` pixels of margin, however small the path; an empty or
+    one-point path gets a 100-unit box around it (the origin for an empty
+    path)."""
     view = Ortho2D(width, height)
     pts = np.asarray(scene.path.points, dtype=np.float64).reshape(-1, 2)
-    view.fit_points(pts, margin_px=margin_px)
+    # A path smaller than the default 100-unit box is zoomed to fit too (only
+    # an empty or one-point path has nothing to fit); a flat one gets 5% of
+    # its length across.
+    extent = float(np.ptp(pts, axis=0).max()) if len(pts) else 0.0
+    min_extent = 100.0 if extent == 0.0 else min(100.0, max(0.05 * extent, 1e-9))
+    view.fit_points(pts, margin_px=margin_px, min_extent=min_extent)
     if len(pts) >= 4:
         line = scene.path.polyline(view.px_per_unit)
         b = bounds_of(np.vstack([pts, line]))
         if b is not None:
-            view.fit_points(np.array([[b[0], b[1]], [b[2], b[3]]]), margin_px=margin_px)
+            view.fit_points(np.array([[b[0], b[1]], [b[2], b[3]]]), margin_px=margin_px, min_extent=min_extent)
     return view
 
 

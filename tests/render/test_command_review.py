@@ -57,3 +57,13 @@ def test_directory_holds_exactly_the_new_sequence(still_scene, tmp_path):
 def test_gif_delay_is_capped():
     assert gif_delay_ms(0.001) == 655350
     assert gif_delay_ms(60) == 20
+
+
+def test_small_paths_are_zoomed_to_fit():
+    from kfeditor.render.headless import fit_view
+    tiny = Scene.from_dict({"format": "kfeditor-scene", "version": 1,
+                            "path": {"points": [[0, 0], [0.001, 0], [0.002, 0.001], [0.003, 0], [0.004, 0]]}})
+    view = fit_view(tiny, 400, 300)
+    assert view.px_per_unit > 50_000          # 0.004 units across most of 400 px
+    one = Scene.from_dict({"format": "kfeditor-scene", "version": 1, "path": {"points": [[5, 5]] * 3}})
+    assert fit_view(one, 400, 300).px_per_unit < 10   # a single point: the 100-unit box
