@@ -173,19 +173,18 @@ class CurveWindow:
         else:
             self.say(f"cannot remove: {r.reason}", error=True)
 
-    def clear(self) -> None:
-        r = self.curve().clear()
+    def _whole_curve_edit(self, r, label: str, done: str) -> None:
+        """After an edit of the whole curve (clear, reset): one undo step."""
         self.reset_interaction()
-        self.app.note_edit(f"clear {self.kind}")
+        self.app.note_edit(f"{label} {self.kind}")
         self.app.commit_now()
-        self.say("cleared" if r.ok else r.reason, error=not r.ok)
+        self.say(done if r.ok else r.reason, error=not r.ok)
+
+    def clear(self) -> None:
+        self._whole_curve_edit(self.curve().clear(), "clear", "cleared")
 
     def reset(self) -> None:
-        r = self.curve().reset()
-        self.reset_interaction()
-        self.app.note_edit(f"reset {self.kind}")
-        self.app.commit_now()
-        self.say("reset to the default" if r.ok else r.reason, error=not r.ok)
+        self._whole_curve_edit(self.curve().reset(), "reset", "reset to the default")
 
     noun = "point"
 
