@@ -282,6 +282,34 @@ def parse_json_bytes(raw: bytes, source: str | None = None):
     return doc, not flagged[0]
 
 
+def _without_refused_numbers(value):
+    """A copy of a decoded document with refused number literals and
+    non-finite floats replaced by 0.0 (iterative; containers are copied).
+    None when the document nests deeper than ``MAX_DEPTH`` (or is circular):
+    such a document is refused for that alone."""
+    root = [value]
+    stack = [(root, 0, 0)]
+    while stack:
+        holder, key, depth = stack.pop()
+        v = holder[key]
+        if isinstance(v, (dict, list, tuple)):
+            if depth > MAX_DEPTH:
+                return None
+            if isinstance(v, dict):
+                new = type(v)(v)
+                if hasattr(v, "duplicates"):
+                    new.duplicates = v.duplicates
+                keys = list(new)
+            else:
+                new = list(v)
+                keys = range(len(new))
+            holder[key] = new
+            stack.extend((new, k, depth + 1) for k in keys)
+        elif isinstance(v, _Refused) or (isinstance(v, float) and not math.isfinite(v)):
+            holder[key] = 0.0
+    return root[0]
+
+
 def _scan_values(value, problems: list[Problem], parts=(), max_depth=MAX_DEPTH):
     """Report every value that cannot be part of a scene file: refused number
     literals, non-finite floats, repeated keys, non-JSON Python types, non-string
@@ -496,13 +524,24 @@ def validate_document(data, *, clean: bool | None = None):
     if scan:
         _scan_values(data, problems)
         if problems:
-            return _limit(problems), None
+            # Refused numbers (NaN, Infinity, 1e999) alone do not stop the
+            # check: the rest of the file is checked with them read as 0, so
+            # one NaN does not hide every other problem.  (The sections
+            # holding them are then "broken" and skip the semantic checks.)
+            clean_copy = _without_refused_numbers(data)
+            rest: list[Problem] = []
+            if clean_copy is not None:
+                _scan_values(clean_copy, rest)
+            if clean_copy is None or rest:
+                return _limit(problems), None
+            data = clean_copy
     # nesting: only the kept extra keys can hold arbitrary structure (the
     # schema fixes everything else and stops at the first wrong level)
+    refused = len(problems)
     for key, value in data.items():
         if key not in KNOWN_KEYS and isinstance(value, (dict, list, tuple)):
             _scan_values(value, problems, (key,), MAX_DEPTH - 1)
-    if problems:
+    if len(problems) > refused:
         return _limit(problems), None
 
     # 2. structure: the schema, with the (usually long) point lists checked

@@ -101,3 +101,14 @@ def test_precision_where_the_time_slope_vanishes_inside_a_segment():
         assert abs(d - exact) <= 1e-12
         assert abs(sc.distance(t) - exact) <= 1e-12
     assert np.all(np.diff(got) >= 0)
+
+
+def test_a_nan_does_not_hide_the_other_problems(tmp_path):
+    import kfeditor
+    f = tmp_path / "many.json"
+    f.write_text('{"format": "kfeditor-scene", "version": 1, "path": {"alpha": 2, '
+                 '"points": [[0, 0], [1, "x"], [2, 2], [NaN, 3]]}, "animation": {"fps": 0}}')
+    with pytest.raises(kfeditor.SceneError) as info:
+        kfeditor.load_scene(str(f))
+    locations = {p.location for p in info.value.problems}
+    assert {"path.alpha", "path.points[1][1]", "path.points[3][0]", "animation.fps"} <= locations
