@@ -19,6 +19,7 @@ from kfeditor.core.edits import EditResult
 
 COORD_LIMIT = 1e7
 """SPEC: every coordinate lies within [-1e7, 1e7]."""
+BAD_POINT = "the point must be finite and within [-1e7, 1e7]"
 
 
 def _as_point(xy) -> np.ndarray | None:
@@ -252,8 +253,6 @@ class Path:
             new = Path(points, self._alpha if alpha is None else alpha)
         except ValueError as exc:
             return EditResult.refused(str(exc))
-        if np.any(np.abs(new._P) > COORD_LIMIT):
-            return EditResult.refused("coordinates must lie within [-1e7, 1e7]")
         self._P, self._alpha = new._P, new._alpha
         self._changed(None)
         return EditResult(True)
@@ -286,14 +285,14 @@ class Path:
         """A new first keyframe (``P[1]``); the virtual start stays put."""
         p = _as_point(xy)
         if p is None:
-            return EditResult.refused("the point must be finite and within [-1e7, 1e7]")
+            return EditResult.refused(BAD_POINT)
         return self._grow(p, at_start=True)
 
     def insert_end(self, xy) -> EditResult:
         """A new last keyframe (``P[n-2]``); the virtual end stays put."""
         p = _as_point(xy)
         if p is None:
-            return EditResult.refused("the point must be finite and within [-1e7, 1e7]")
+            return EditResult.refused(BAD_POINT)
         return self._grow(p, at_start=False)
 
     def insert_nearest(self, xy) -> EditResult:
@@ -302,7 +301,7 @@ class Path:
         insert into the closest remaining one; refuse when none remains."""
         p = _as_point(xy)
         if p is None:
-            return EditResult.refused("the point must be finite and within [-1e7, 1e7]")
+            return EditResult.refused(BAD_POINT)
         if self.n_keyframes < 2:
             return EditResult.refused("inserting into a segment needs at least two keyframes")
         K = self._P[1:-1]
@@ -317,7 +316,7 @@ class Path:
         """Move control point ``i`` (virtual ones too)."""
         p = _as_point(xy)
         if p is None:
-            return EditResult.refused("the point must be finite and within [-1e7, 1e7]")
+            return EditResult.refused(BAD_POINT)
         n = len(self._P)
         if not (0 <= i < n):
             return EditResult.refused(f"there is no control point {i}")

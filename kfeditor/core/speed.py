@@ -24,7 +24,7 @@ from kfeditor.core import catmull_rom as cr
 from kfeditor.core.defaults import DEFAULT_SPEED_POINTS
 from kfeditor.core.edits import EditResult
 from kfeditor.core.errors import Problem
-from kfeditor.core.path import COORD_LIMIT, _as_point, project_on_chords
+from kfeditor.core.path import BAD_POINT, _as_point, project_on_chords
 
 _CHUNK = 1 << 15   # queries per vectorized chunk (fits the CPU cache)
 _TABLE = 64        # inverse-table intervals per segment
@@ -261,7 +261,7 @@ class SpeedCurve:
                 hi = u
             fp = (3 * d * u + 2 * c) * u + b
             un = u - f / fp if fp > 0 else -1.0
-            if not (lo < un < hi):
+            if not (lo < un < hi or un == u):   # un == u: converged (u may equal a bound)
                 un = 0.5 * (lo + hi)
             if abs(un - u) <= 4e-16:
                 u = un
@@ -303,10 +303,9 @@ class SpeedCurve:
         K = self.n_segments
         tau = np.linspace(0.0, 1.0, _TABLE + 1)
         T = self._T
-        u = np.empty((K, _TABLE + 1))
-        for k in range(K):
-            target = T[k] + tau * (T[k + 1] - T[k])
-            u[k] = self._solve_safeguarded(np.full(len(tau), k), target, tau.copy())
+        k = np.repeat(np.arange(K), _TABLE + 1)
+        tt = np.tile(tau, K)
+        u = self._solve_safeguarded(k, T[k] + tt * (T[k + 1] - T[k]), tt.copy()).reshape(K, _TABLE + 1)
         u[:, 0], u[:, -1] = 0.0, 1.0
         self._inv = u.ravel()
         self._inv_for = self.revision
@@ -338,7 +337,9 @@ class SpeedCurve:
             fp = (3.0 * d * u + 2.0 * c) * u + b
             with np.errstate(divide="ignore", invalid="ignore"):
                 un = u - f / fp
-            un = np.where((un > lo) & (un < hi), un, 0.5 * (lo + hi))
+            # Keep a Newton step inside the bracket; one that lands back on u
+            # has converged (u may equal the bound it just set).
+            un = np.where(((un > lo) & (un < hi)) | (un == u), un, 0.5 * (lo + hi))
             un = np.where(f == 0, u, un)
             step = np.abs(un - u)
             u = un
@@ -445,7 +446,7 @@ class SpeedCurve:
         """Insert a control point before index ``i`` (``2 <= i <= m-2``)."""
         p = _as_point(xy)
         if p is None:
-            return EditResult.refused("the point must be finite")
+            return EditResult.refused(BAD_POINT)
         m = len(self._S)
         if not (2 <= i <= m - 2):
             return EditResult.refused("points go between (0, 0) and (1, 1)")
@@ -464,7 +465,7 @@ class SpeedCurve:
         """Insert into the segment whose chord is nearest (projection inside)."""
         p = _as_point(xy)
         if p is None:
-            return EditResult.refused("the point must be finite")
+            return EditResult.refused(BAD_POINT)
         K = self._S[1:-1]
         i, _ = project_on_chords(K[:-1], K[1:], p)
         if i is None:
@@ -476,7 +477,7 @@ class SpeedCurve:
         its index and value go, else ``(None, refusal)``."""
         p = _as_point(xy)
         if p is None:
-            return None, EditResult.refused("the point must be finite")
+            return None, EditResult.refused(BAD_POINT)
         if not (0 <= i < len(self._S)):
             return None, EditResult.refused(f"there is no point {i}")
         if self._fixed(i):

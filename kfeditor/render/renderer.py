@@ -197,10 +197,10 @@ class CanvasRenderer:
                 self._static_key = static_key
                 self.layer_count += 1
                 self._frame_key = None
-            items = self._dynamic_items(scene, curve, view, time, selected, hover)
             frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
                          None if time is None else float(time), selected, hover)
             if frame_key != self._frame_key:
+                items = self._dynamic_items(scene, curve, view, time, selected, hover)
                 self._compose(items, proj, width, height)
                 self._frame_key = frame_key
                 self.frame_count += 1

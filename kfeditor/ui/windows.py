@@ -166,9 +166,7 @@ class CurveWindow:
         r = self.curve().remove(i)
         if r.ok:
             self.app.note_edit(f"remove {self.noun}")
-            self.selected = None
-            self.hover = None
-            self._hover_key = None
+            self.reset_interaction()   # also ends a drag of a point whose index just moved
             self.say(f"removed {self.noun} {i}")
         else:
             self.say(f"cannot remove: {r.reason}", error=True)
@@ -230,9 +228,10 @@ class CurveWindow:
         cv = self.canvas
         focused = imgui.is_window_focused(imgui.FocusedFlags_.root_and_child_windows)
         io = imgui.get_io()
-        if cv.hovered and (cv.mouse_moved or self._hover_key != self.app.scene_key()):
+        hover_key = (self.app.scene_key(), cv.view_key())   # a zoom or pan moves points too
+        if cv.hovered and (cv.mouse_moved or self._hover_key != hover_key):
             self.hover = self.hit_test(cv.mouse_local)
-            self._hover_key = self.app.scene_key()
+            self._hover_key = hover_key
         elif not cv.hovered:
             self.hover = None
         if self.handle_press_special():
@@ -364,7 +363,7 @@ class KeyframesWindow(CurveWindow):
 
     def hud_lines(self) -> list[str]:
         path = self.curve()
-        key = (path.revision, self.canvas.view.px_per_unit)
+        key = (self.app.scene_key(), self.canvas.view.px_per_unit)   # scene_key: also a New / Open
         if self._hud_cache[0] != key:
             drawn = int(np.sum(path.subdivision_counts(self.canvas.view.px_per_unit))) if path.n_segments else 0
             self._hud_cache = (key, drawn)
