@@ -33,7 +33,6 @@ from kfeditor.core import catmull_rom as cr
 DEG = 7                      # polynomial degree of x(sigma), y(sigma) per row
 _NODES = (1.0 - np.cos(np.pi * np.arange(DEG + 1) / DEG)) / 2.0         # Chebyshev-Lobatto in [0, 1]
 _TESTS = (1.0 - np.cos(np.pi * (np.arange(DEG) + 0.5) / DEG)) / 2.0     # one between each pair of nodes
-_POWERS = np.arange(DEG + 1)
 _NQ = 16                     # speed sampled at _NQ + 1 Chebyshev-Lobatto points per row
 
 
@@ -237,7 +236,6 @@ class ArcTable:
         S = len(C)
         rows, self.tol = build_rows(C, np.arange(S), None, rel_tol)
         self._set_rows(rows)
-        self.rebuilds = 1
 
     # -- construction -------------------------------------------------------
     def _set_rows(self, rows):
