@@ -29,6 +29,7 @@ from __future__ import annotations
 import numpy as np
 
 from kfeditor.core import catmull_rom as cr
+from kfeditor.core.chunks import for_each_chunk
 
 DEG = 7                      # polynomial degree of x(sigma), y(sigma) per row
 _NODES = (1.0 - np.cos(np.pi * np.arange(DEG + 1) / DEG)) / 2.0         # Chebyshev-Lobatto in [0, 1]
@@ -331,8 +332,7 @@ class ArcTable:
         """``(N,)`` arc lengths -> ``(N, 2)`` positions (in cache-sized chunks)."""
         s = np.asarray(s, dtype=np.float64)
         out = np.empty((len(s), 2))
-        for lo in range(0, len(s), _CHUNK):
-            self._eval_chunk(s[lo:lo + _CHUNK], out[lo:lo + _CHUNK])
+        for_each_chunk(len(s), lambda lo, hi: self._eval_chunk(s[lo:hi], out[lo:hi]))
         return out
 
     @property

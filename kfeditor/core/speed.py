@@ -21,6 +21,7 @@ from fractions import Fraction
 import numpy as np
 
 from kfeditor.core import catmull_rom as cr
+from kfeditor.core.chunks import for_each_chunk
 from kfeditor.core.defaults import DEFAULT_SPEED_POINTS
 from kfeditor.core.edits import EditResult
 from kfeditor.core.errors import Problem
@@ -288,8 +289,11 @@ class SpeedCurve:
         if nan.any():  # NaN in, NaN out (never an index error)
             t_all = np.where(nan, 0.0, t_all)
         out = np.empty(len(t_all))
-        for lo in range(0, len(t_all), _CHUNK):
-            out[lo:lo + _CHUNK] = self._distance_chunk(t_all[lo:lo + _CHUNK])
+        self._inverse_table()            # built once, before chunks may run in threads
+
+        def work(lo, hi):
+            out[lo:hi] = self._distance_chunk(t_all[lo:hi])
+        for_each_chunk(len(t_all), work)
         out[t_all >= 1.0] = 1.0
         out[t_all <= 0.0] = 0.0
         if nan.any():
