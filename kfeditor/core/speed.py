@@ -45,14 +45,20 @@ def _quad_nonneg(A, B, C) -> bool:
     return True
 
 
+def _power_coefficients(p0, p1, p2, p3):
+    """``(a, b, c, d)`` of ``q(u) = a + b u + c u^2 + d u^3``, one coordinate
+    of the uniform Catmull-Rom segment ``p1 -> p2`` (floats or Fractions:
+    exact for Fractions)."""
+    m1 = (p2 - p0) / 2
+    m2 = (p3 - p1) / 2
+    return p1, m1, 3 * (p2 - p1) - 2 * m1 - m2, 2 * (p1 - p2) + m1 + m2
+
+
 def _deriv_quadratic(p0, p1, p2, p3):
     """Coefficients ``(A, B, C)`` of ``dq/du = A u^2 + B u + C`` for one
     coordinate of the uniform Catmull-Rom segment ``p1 -> p2``."""
-    m1 = (p2 - p0) / 2
-    m2 = (p3 - p1) / 2
-    c = 3 * (p2 - p1) - 2 * m1 - m2
-    d = 2 * (p1 - p2) + m1 + m2
-    return 3 * d, 2 * c, m1
+    _, b, c, d = _power_coefficients(p0, p1, p2, p3)
+    return 3 * d, 2 * c, b
 
 
 def _coord_ok(vals, strict: bool) -> bool:
@@ -387,9 +393,7 @@ class SpeedCurve:
         if cache is None or cache[0] != self.revision:
             cache = self._exact = (self.revision, {})
         if k not in cache[1]:
-            p0, p1, p2, p3 = (Fraction(float(v)) for v in self._S[k:k + 4, 0])
-            m1, m2 = (p2 - p0) / 2, (p3 - p1) / 2
-            cache[1][k] = (p1, m1, 3 * (p2 - p1) - 2 * m1 - m2, 2 * (p1 - p2) + m1 + m2)
+            cache[1][k] = _power_coefficients(*(Fraction(float(v)) for v in self._S[k:k + 4, 0]))
         return cache[1][k]
 
     def _distance_chunk(self, t):

@@ -136,3 +136,13 @@ def solve_monotone(values, target, lo: float = 0.0, hi: float = 1.0, iterations:
         else:
             hi = mid
     return hi
+
+
+def path_bounds(path):
+    """Bounding box (scene units) of the virtual keyframes and every Bezier
+    control point of the path (which contain the curve)."""
+    pts = [np.asarray(path.points, dtype=np.float64).reshape(-1, 2)]
+    if path.n_segments > 0:
+        pts.append(np.asarray(path.bezier_segments(), dtype=np.float64).reshape(-1, 2))
+    p = np.concatenate(pts)
+    return (*p.min(axis=0), *p.max(axis=0))

@@ -49,7 +49,7 @@ import numpy as np
 
 from kfeditor.core.catmull_rom import bezier_from_coefficients
 from kfeditor.export import teapot
-from kfeditor.export.bezier import (cubic_derivatives, cubic_points, params_at_length_fraction,
+from kfeditor.export.bezier import (path_bounds, cubic_derivatives, cubic_points, params_at_length_fraction,
                                     solve_ease, solve_monotone, split)
 
 LOTTIE_VERSION = "5.7.4"
@@ -113,16 +113,6 @@ def fit_transform(bounds, width: int, height: int, margin: float) -> Fit:
     cands = [r / b for r, b in ((room_w, bw), (room_h, bh)) if b > 0]
     scale = min(cands) if cands else 1.0
     return Fit(int(width), int(height), float(scale), 0.5 * (xmin + xmax), 0.5 * (ymin + ymax))
-
-
-def path_bounds(path):
-    """Bounding box (scene units) of the virtual keyframes and every Bezier
-    control point of the path (which contain the curve)."""
-    pts = [np.asarray(path.points, dtype=np.float64).reshape(-1, 2)]
-    if path.n_segments > 0:
-        pts.append(np.asarray(path.bezier_segments(), dtype=np.float64).reshape(-1, 2))
-    p = np.concatenate(pts)
-    return (*p.min(axis=0), *p.max(axis=0))
 
 
 # -- shapes ---------------------------------------------------------------

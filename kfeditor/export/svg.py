@@ -27,6 +27,8 @@ from xml.sax.saxutils import escape, quoteattr
 
 import numpy as np
 
+from kfeditor.export.bezier import path_bounds
+
 
 def num(v) -> str:
     """A float with full precision (shortest repr that round-trips)."""
@@ -55,11 +57,8 @@ def view_box(path, pad_fraction: float = 0.05):
     included) and all Bezier control points, plus a margin."""
     if path.n_points == 0:
         return (-50.0, -50.0, 100.0, 100.0)
-    pts = [np.asarray(path.points, dtype=np.float64)]
-    if path.n_segments:
-        pts.append(np.asarray(path.bezier_segments(), dtype=np.float64).reshape(-1, 2))
-    p = np.concatenate(pts)
-    lo, hi = p.min(axis=0), p.max(axis=0)
+    xmin, ymin, xmax, ymax = path_bounds(path)
+    lo, hi = np.array([xmin, ymin]), np.array([xmax, ymax])
     extent = float(max(hi - lo))
     pad = pad_fraction * extent if extent > 0 else 50.0
     return (float(lo[0] - pad), float(lo[1] - pad), float(hi[0] - lo[0] + 2 * pad), float(hi[1] - lo[1] + 2 * pad))
