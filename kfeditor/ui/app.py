@@ -27,6 +27,7 @@ from kfeditor.core.errors import SceneError
 from kfeditor.core.playback import Playback
 from kfeditor.core.scene import Scene, load_scene
 from kfeditor.ui import labels as L
+from kfeditor.ui import painter
 from kfeditor.ui.document import Document, RecentFiles, RecoveryStore
 from kfeditor.ui.file_dialog import FileDialog
 from kfeditor.ui.windows import KeyframesWindow, SpeedWindow
@@ -351,7 +352,6 @@ class EditorApp:
         self._drops.extend(os.fsdecode(p) for p in paths)
 
     def _post_init(self) -> None:
-        from kfeditor.ui import painter
         if painter.Painter.blit_to_background:
             painter.set_window_bg_transparent(True)
         try:
@@ -438,7 +438,6 @@ class EditorApp:
             imgui.end_menu()
 
     def _show_gui(self) -> None:
-        from kfeditor.ui import painter
         if painter.Painter.blit_to_background:
             painter.set_window_bg_transparent(False)  # popups and dialogs are opaque
         self._shortcuts()
@@ -561,7 +560,6 @@ class EditorApp:
         # Canvas pictures are copied into the window behind the GUI (a
         # framebuffer blit) instead of drawn as ImGui images: see
         # painter.draw_background.
-        from kfeditor.ui import painter
         painter.Painter.blit_to_background = True
         p.callbacks.custom_background = lambda: self._safe(painter.draw_background)
 
@@ -581,7 +579,6 @@ class EditorApp:
 
     def _before_imgui_render(self) -> None:
         self._safe(self.end_frame)
-        from kfeditor.ui import painter
         if painter.Painter.blit_to_background:
             painter.set_window_bg_transparent(True)  # for the next frame's docking host
 

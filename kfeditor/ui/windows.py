@@ -30,7 +30,7 @@ from kfeditor.core.defaults import LOOP_MODES
 from kfeditor.render import style
 from kfeditor.ui import labels as L
 from kfeditor.ui.canvas import Canvas, rgba32
-from kfeditor.ui.painter import Painter, hud
+from kfeditor.ui.painter import Painter, hud, opaque_backdrop_if_floating
 
 HIT_RADIUS_PX = 10.0
 TEAPOT_HIT_RADIUS_PX = 15.0
@@ -211,7 +211,6 @@ class CurveWindow:
         imgui.set_item_tooltip("Fit the view (Home)")
 
     def gui(self) -> None:
-        from kfeditor.ui.painter import opaque_backdrop_if_floating
         opaque_backdrop_if_floating()
         self.toolbar()
         avail = imgui.get_content_region_avail()
