@@ -107,6 +107,13 @@ class _Geometry:
         self.strip_data = None    # the strip VBO's contents (path canvases), for in-place updates
 
 
+def _touched_segments(moved: np.ndarray, S: int) -> np.ndarray:
+    """Sorted segments (of ``S``) that use any moved control point: segment
+    k uses points k .. k+3."""
+    segs = np.unique((moved[:, None] - np.arange(4)[None, :]).ravel())
+    return segs[(segs >= 0) & (segs < S)]
+
+
 class CanvasRenderer:
     """Draw a canvas of ``kind`` ``"path"`` (Keyframes window, headless render)
     or ``"speed"`` (Speed Curve window).  Create and use it only while a GL
@@ -404,8 +411,7 @@ class CanvasRenderer:
         S = n - 3
         if len(counts) != S or len(old.line_counts) != S:
             return False
-        segs = np.unique((moved[:, None] - np.arange(4)[None, :]).ravel())
-        segs = segs[(segs >= 0) & (segs < S)]
+        segs = _touched_segments(moved, S)
         j0, j1 = int(segs[0]), int(segs[-1])
         others = np.ones(S, bool)
         others[j0:j1 + 1] = False
@@ -525,8 +531,7 @@ class CanvasRenderer:
                 groups.append((np.vstack([P0[[a, b]], P1[[a, b]]]), handle_pad))
         S = n - 3
         if S > 0:
-            segs = np.unique((moved[:, None] - np.arange(4)[None, :]).ravel())
-            segs = segs[(segs >= 0) & (segs < S)]
+            segs = _touched_segments(moved, S)
             for g in (old, new):
                 if g.line is None or g.line_starts is None or len(g.line_starts) != S:
                     return None
