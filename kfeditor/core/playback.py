@@ -14,97 +14,115 @@ Loop modes (``kfeditor.core.defaults.LOOP_MODES``):
 
 Scrubbing sets a continuous time ``t`` in [0, 1] (the timeline follows the
 mouse exactly); the next step continues from the nearest whole frame.
+
+The clock owns no settings: ``frames``, ``fps`` and ``loop`` are read from a
+timeline (the editor passes its ``Scene``; ``Timeline`` is a stand-alone
+one), so an edit of the scene is seen by the next step without copying.
+The clock keeps the *time* of its current frame, so a different frame count
+continues from the nearest frame at the same time.
 """
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import Protocol
 
 from kfeditor.core.defaults import LOOP_MODES
 
 
+
+class TimelineSettings(Protocol):
+    """What the clock reads each time it needs it (a ``Scene`` has these)."""
+
+    @property
+    def frames(self) -> int: ...
+
+    @property
+    def fps(self) -> float: ...
+
+    @property
+    def loop(self) -> str: ...
+
+
+@dataclass
+class Timeline:
+    """Stand-alone timeline settings, checked like the scene's."""
+
+    frames: int = 120
+    fps: float = 60.0
+    loop: str = "loop"
+
+    def __post_init__(self) -> None:
+        if int(self.frames) < 2:
+            raise ValueError(f"frames must be >= 2, got {self.frames}")
+        if not (float(self.fps) > 0 and math.isfinite(float(self.fps))):
+            raise ValueError(f"fps must be > 0, got {self.fps}")
+        if self.loop not in LOOP_MODES:
+            raise ValueError(f"loop must be one of {', '.join(LOOP_MODES)}, got {self.loop!r}")
+
+
 class Playback:
-    """Play / pause / stop, stepping and scrubbing over ``frames`` frames.
+    """Play / pause / stop, stepping and scrubbing over ``timeline.frames`` frames.
 
     ``max_catch_up`` (seconds) bounds how much late time one ``advance`` may
     turn into frames, so a stalled GUI does not jump half the animation.
     """
 
-    def __init__(self, frames: int = 120, fps: float = 60.0, loop: str = "loop",
-                 max_catch_up: float = 0.25):
-        self._frames = 2
-        self._fps = 60.0
-        self._loop = "loop"
-        self.frame = 0              # current whole frame, 0 .. frames-1
+    def __init__(self, timeline: TimelineSettings | None = None, max_catch_up: float = 0.25):
+        self.timeline: TimelineSettings = timeline if timeline is not None else Timeline()
+        self._t = 0.0               # time of the current whole frame, or the scrubbed time
+        self._scrubbed = False
         self.direction = 1          # +1 / -1; only pingpong goes backwards
         self.playing = False
         self.frames_stepped = 0     # total whole frames stepped by play / step (for tests and HUD)
-        self._scrub_t: float | None = None
         self._acc = 0.0             # seconds not yet turned into frames
-        self.frames = frames
-        self.fps = fps
-        self.loop = loop
         self.max_catch_up = float(max_catch_up)
 
-    # -- settings ------------------------------------------------------------
+    # -- settings (the timeline's) ---------------------------------------------
     @property
     def frames(self) -> int:
-        return self._frames
-
-    @frames.setter
-    def frames(self, n: int) -> None:
-        """Change the frame count keeping the current time (nearest frame)."""
-        n = int(n)
-        if n < 2:
-            raise ValueError(f"frames must be >= 2, got {n}")
-        t = self.time
-        self._frames = n
-        self.frame = min(max(int(round(t * (n - 1))), 0), n - 1)
-        self._acc = 0.0
+        return int(self.timeline.frames)
 
     @property
     def fps(self) -> float:
-        return self._fps
-
-    @fps.setter
-    def fps(self, value: float) -> None:
-        value = float(value)
-        if not (value > 0 and math.isfinite(value)):
-            raise ValueError(f"fps must be > 0, got {value}")
-        self._fps = value
+        return float(self.timeline.fps)
 
     @property
     def loop(self) -> str:
-        return self._loop
-
-    @loop.setter
-    def loop(self, mode: str) -> None:
-        if mode not in LOOP_MODES:
-            raise ValueError(f"loop must be one of {', '.join(LOOP_MODES)}, got {mode!r}")
-        self._loop = mode
-        if mode != "pingpong":
-            self.direction = 1
+        return self.timeline.loop
 
     # -- state ---------------------------------------------------------------
     @property
+    def frame(self) -> int:
+        """The current whole frame, 0 .. frames-1 (nearest to the kept time)."""
+        last = self.frames - 1
+        return min(max(int(round(self._t * last)), 0), last)
+
+    @frame.setter
+    def frame(self, k: int) -> None:
+        self._t = int(k) / (self.frames - 1)
+        self._scrubbed = False
+
+    @property
     def time(self) -> float:
         """Normalized time ``t`` in [0, 1] of what is showing."""
-        if self._scrub_t is not None:
-            return self._scrub_t
-        return self.frame / (self._frames - 1)
+        if self._scrubbed:
+            return self._t
+        return self.frame / (self.frames - 1)
 
     @property
     def scrubbing(self) -> bool:
-        return self._scrub_t is not None
+        return self._scrubbed
 
     @property
     def at_end(self) -> bool:
-        return self._scrub_t is None and self.frame == self._frames - 1
+        return not self._scrubbed and self.frame == self.frames - 1
 
     # -- transport -----------------------------------------------------------
     def play(self) -> None:
         """Start (or resume).  ``once`` at its last frame starts over."""
         self._settle_scrub()
-        if self._loop == "once" and self.frame == self._frames - 1:
+        if self.loop == "once" and self.frame == self.frames - 1:
             self.frame = 0
         self.playing = True
         self._acc = 0.0
@@ -119,7 +137,6 @@ class Playback:
     def stop(self) -> None:
         """Pause and go back to frame 0."""
         self.playing = False
-        self._scrub_t = None
         self.frame = 0
         self.direction = 1
         self._acc = 0.0
@@ -130,14 +147,12 @@ class Playback:
         t = float(t)
         if not math.isfinite(t):
             return
-        t = min(max(t, 0.0), 1.0)
-        self._scrub_t = t
-        self.frame = int(round(t * (self._frames - 1)))
+        self._t = min(max(t, 0.0), 1.0)
+        self._scrubbed = True
         self._acc = 0.0
 
     def seek_frame(self, k: int) -> None:
-        self._scrub_t = None
-        self.frame = min(max(int(k), 0), self._frames - 1)
+        self.frame = min(max(int(k), 0), self.frames - 1)
         self._acc = 0.0
 
     def step(self, n: int = 1) -> int:
@@ -148,19 +163,22 @@ class Playback:
         n = int(n)
         if n == 0:
             return 0
-        last = self._frames - 1
-        if self._loop == "once":
-            target = min(max(self.frame + n, 0), last)
-            moved = abs(target - self.frame)
+        frames, loop, frame = self.frames, self.loop, self.frame
+        last = frames - 1
+        if loop != "pingpong":
+            self.direction = 1
+        if loop == "once":
+            target = min(max(frame + n, 0), last)
+            moved = abs(target - frame)
             self.frame = target
             if target == last and n > 0:
                 self.playing = False
-        elif self._loop == "loop":
-            self.frame = (self.frame + n) % self._frames
+        elif loop == "loop":
+            self.frame = (frame + n) % frames
             moved = abs(n)
         else:  # pingpong: walk a phase around a cycle of 2 * last
             period = 2 * last
-            phase = self.frame if self.direction > 0 else period - self.frame
+            phase = frame if self.direction > 0 else period - frame
             phase = (phase + n) % period
             if phase < last:
                 self.frame, self.direction = phase, 1
@@ -178,14 +196,14 @@ class Playback:
         Returns the number of frames stepped."""
         if not self.playing or not (dt > 0):
             return 0
-        self._acc = min(self._acc + float(dt), self.max_catch_up + 1.0 / self._fps)
-        due = int(math.floor(self._acc * self._fps + 1e-9))
+        fps = self.fps
+        self._acc = min(self._acc + float(dt), self.max_catch_up + 1.0 / fps)
+        due = int(math.floor(self._acc * fps + 1e-9))
         if due <= 0:
             return 0
-        self._acc = max(self._acc - due / self._fps, 0.0)
+        self._acc = max(self._acc - due / fps, 0.0)
         return self.step(due)
 
     def _settle_scrub(self) -> None:
-        if self._scrub_t is not None:
-            self.frame = int(round(self._scrub_t * (self._frames - 1)))
-            self._scrub_t = None
+        if self._scrubbed:
+            self.frame = self.frame
