@@ -87,7 +87,7 @@ def _fit_rows(C: np.ndarray, seg: np.ndarray, ua: np.ndarray, ub: np.ndarray):
     u = ua + w * _SAMPLE_U[:, None]                      # (_NQ+1, R)
     vx = (3.0 * a3 * u + 2.0 * a2) * u + a1
     vy = (3.0 * b3 * u + 2.0 * b2) * u + b1
-    sp = np.sqrt(vx * vx + vy * vy)
+    sp = cr.norm_xy(vx, vy)  # hypot-safe: no underflow of the squares on tiny paths
     s_all = (_W_FINE_T @ sp) * w                         # arc length ua -> nodes, tests
     quad_err = np.abs(s_all - (_W_COARSE_T @ sp) * w).max(axis=0)
     n = DEG + 1
@@ -124,7 +124,7 @@ def _fit_rows(C: np.ndarray, seg: np.ndarray, ua: np.ndarray, ub: np.ndarray):
         coef[n + 1, bad] = py[n - 1, bad] - py[0, bad]
     ex = _horner(coef[:n], sig_tests) - px[n:]
     ey = _horner(coef[n:], sig_tests) - py[n:]
-    err = np.maximum(np.sqrt(ex * ex + ey * ey).max(axis=0), quad_err)
+    err = np.maximum(cr.norm_xy(ex, ey).max(axis=0), quad_err)
     err = np.where(np.isfinite(err), err, np.inf)
     return length, coef, ucoef, err
 

@@ -6,6 +6,36 @@ input.  The classes in :mod:`kfeditor.core.path` and
 
 A segment is stored in the power basis: ``C[k] = (a, b, c, d)``, each a
 2-vector, with ``p(u) = a + b u + c u^2 + d u^3`` for ``u`` in ``[0, 1]``.
+
+Lengths of 2-vectors (chords, speeds) are computed with :func:`norms`
+(``hypot``), never ``sqrt(dx*dx + dy*dy)``: the squares underflow to 0 for
+components below about ``1e-154`` (and lose all precision in the subnormal
+range), so a keyframe ``1e-170`` from its neighbour would otherwise look
+coincident with it.
+
+Coincident control points (the convention, for every ``alpha``)
+----------------------------------------------------------------
+With ``alpha = 0`` (uniform) the knot spacing does not depend on the points
+and a coincident pair needs no special case.  With ``alpha > 0`` a zero
+chord ``P[k] == P[k+1]`` gives a zero knot interval; every term
+``(P[k+1] - P[k]) / |P[k+1] - P[k]|^alpha`` of the tangent formula is then
+taken as **0**, and nothing else changes.  So at a doubled keyframe the
+spline's tangent is zero (the curve stops there for an instant), a zero
+chord between keyframes is a segment of length 0, and evaluation stays
+finite.
+
+Is that the limit as a point moves onto its neighbour?  The dropped term has
+size ``|chord|^(1 - alpha)``:
+
+* for ``0 <= alpha < 1`` it tends to 0, so positions, lengths and
+  everything derived from them are *continuous* in the control points: the
+  value at coincidence is the limit from every direction of approach;
+* for ``alpha = 1`` (chordal) it is a unit vector pointing along the
+  approach, so there is **no** limit: a point arriving from ``+x``, ``+y``
+  or ``-x`` gives three different curves, and the value at coincidence
+  (this convention) is a fourth.  The convention is the one choice that
+  favours no direction.  A chord that is tiny but not zero (``1e-170``, or
+  even subnormal) is *not* coincident and keeps its unit term.
 """
 from __future__ import annotations
 
@@ -16,14 +46,48 @@ def _safe_div(num: np.ndarray, den: np.ndarray) -> np.ndarray:
     """``num / den[..., None]`` with 0 wherever ``den == 0``.
 
     A zero knot interval only happens for coincident control points with
-    ``alpha > 0``; the limit of the corresponding term of the tangent is 0
-    (its magnitude is ``|chord|^(1 - alpha)``), so 0 is the continuous choice
-    and keeps evaluation finite.
+    ``alpha > 0``.  The term is then 0 by convention (see the module
+    docstring): its magnitude is ``|chord|^(1 - alpha)``, so 0 is its limit
+    for ``alpha < 1``; for ``alpha = 1`` it has no limit (a unit vector
+    along the direction of approach) and 0 is the direction-free choice.
     """
     den = den[..., None]
     out = np.zeros(np.broadcast_shapes(num.shape, den.shape))
     np.divide(num, den, out=out, where=den != 0)
     return out
+
+
+_SQUARES_SAFE = (1e-290, 1e290)
+"""Where ``x*x + y*y`` lies in this range its square root is as exact as
+``hypot`` (no subnormal or overflowing squares)."""
+
+
+def norm_xy(x, y) -> np.ndarray:
+    """``sqrt(x**2 + y**2)`` elementwise without underflow or overflow.
+
+    The plain formula (fast, and bit-for-bit what earlier versions computed)
+    wherever the sum of squares is a normal float far from the ends of the
+    range; ``np.hypot`` (about 2.5 times slower) only where it is not: tiny
+    vectors, whose squares would underflow to 0 below about ``1e-154``, and
+    exact zeros."""
+    x = np.asarray(x, dtype=np.float64)
+    y = np.asarray(y, dtype=np.float64)
+    q = x * x + y * y
+    out = np.sqrt(q)
+    redo = ~((q >= _SQUARES_SAFE[0]) & (q <= _SQUARES_SAFE[1]))
+    if redo.any():
+        if out.ndim == 0:
+            return np.hypot(x, y)
+        xb, yb = np.broadcast_to(x, q.shape), np.broadcast_to(y, q.shape)
+        out[redo] = np.hypot(xb[redo], yb[redo])
+    return out
+
+
+def norms(v) -> np.ndarray:
+    """Euclidean lengths of the 2-vectors ``v[..., 0:2]`` (shape
+    ``v.shape[:-1]``), by :func:`norm_xy` (no underflow for tiny vectors)."""
+    v = np.asarray(v, dtype=np.float64)
+    return norm_xy(v[..., 0], v[..., 1])
 
 
 def segment_coefficients(points, alpha: float = 0.0) -> np.ndarray:
@@ -45,7 +109,7 @@ def segment_coefficients(points, alpha: float = 0.0) -> np.ndarray:
         M1 = (P2 - P0) * 0.5
         M2 = (P3 - P1) * 0.5
     else:
-        chords = np.linalg.norm(np.diff(P, axis=0), axis=1)
+        chords = norms(np.diff(P, axis=0))
         dt = chords ** float(alpha)
         d0, d1, d2 = dt[:-2], dt[1:-1], dt[2:]
         m1 = _safe_div(P1 - P0, d0) - _safe_div(P2 - P0, d0 + d1) + _safe_div(P2 - P1, d1)
@@ -104,7 +168,7 @@ def subdivision_counts(points, px_per_unit: float, cap: int = 512, total_cap: in
     P = np.asarray(points, dtype=np.float64)
     if len(P) < 4:
         return np.zeros(0, dtype=np.int64)
-    ch = np.linalg.norm(np.diff(P, axis=0), axis=1) * float(px_per_unit)
+    ch = norms(np.diff(P, axis=0)) * float(px_per_unit)
     est = (ch[:-2] + 4.0 * ch[1:-1] + ch[2:]) / 6.0
     est = np.nan_to_num(est, nan=1.0, posinf=float(cap))
     counts = np.clip(np.ceil(est), 1, cap)
