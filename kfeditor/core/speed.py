@@ -91,8 +91,32 @@ def segment_valid(S: np.ndarray, k: int) -> bool:
 def invalid_segments(S: np.ndarray, ks=None) -> list[int]:
     """Indices of the segments (all, or those in ``ks``) that break monotonicity."""
     n = max(len(S) - 3, 0)
-    ks = range(n) if ks is None else [k for k in ks if 0 <= k < n]
-    return [k for k in ks if not segment_valid(S, k)]
+    ks = np.arange(n) if ks is None else np.array([k for k in ks if 0 <= k < n], dtype=np.int64)
+    if len(ks) < 8:
+        return [int(k) for k in ks if not segment_valid(S, int(k))]
+    # Many segments (a pinned path edit checks every pinned point's
+    # neighbourhood): the clear cases of _coord_ok vectorized, with the very
+    # same float operations, so the answer is identical; only the
+    # near-boundary ones go through the exact per-segment test.
+    S = np.asarray(S, dtype=np.float64)
+    q = np.stack([S[ks + r] for r in range(4)])            # (4, K, 2)
+    m1 = (q[2] - q[0]) / 2
+    m2 = (q[3] - q[1]) / 2
+    c = 3 * (q[2] - q[1]) - 2 * m1 - m2
+    d = 2 * (q[1] - q[2]) + m1 + m2
+    A, B, C = 3 * d, 2 * c, m1
+    scale = np.maximum(np.maximum(np.abs(A), np.abs(B)), np.maximum(np.abs(C), 1e-300))
+    margin = 1e-9 * scale
+    end = A + B + C
+    no_dip = (A <= 0) | ~((0 < -B) & (-B < 2 * A)) | (4 * A * C - B * B > margin * scale * 8)
+    # A*u^2 + B*u + C >= C + min(B, 0) + min(A, 0) on [0, 1]: also clear when
+    # the quadratic is nearly linear (A and B rounding noise of a straight run).
+    floor_ok = C + np.minimum(B, 0) + np.minimum(A, 0) > margin
+    clear_ok = (((C > margin) & (end > margin) & no_dip) | floor_ok).all(axis=1)
+    clear_bad = ((C < -margin) | (end < -margin)).any(axis=1)
+    out = [int(k) for k in ks[clear_bad & ~clear_ok]]
+    out += [int(k) for k in ks[~clear_ok & ~clear_bad] if not segment_valid(S, int(k))]
+    return sorted(out)
 
 
 def problems(points) -> list[Problem]:
