@@ -8,11 +8,13 @@ from dataclasses import dataclass
 class EditResult:
     """``ok`` says whether the edit was applied.  ``reason`` explains a refusal
     (or notes what happened, e.g. "stopped at the last valid position").
-    ``index`` is the control point the edit created or moved, when any."""
+    ``index`` is the control point the edit created or moved, when any.
+    ``removed_pins`` counts the pins the edit removed with what they tied."""
 
     ok: bool
     reason: str = ""
     index: int | None = None
+    removed_pins: int = 0
 
     def __bool__(self) -> bool:
         return self.ok

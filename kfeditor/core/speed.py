@@ -579,6 +579,12 @@ class SpeedCurve:
         self.revision += 1
         return EditResult(True)
 
+    def assign_checked(self, S: np.ndarray) -> None:
+        """Replace the points by ``S`` that the caller has already checked
+        (a pinned edit checks only the segments it changed)."""
+        self._S = np.array(S, dtype=np.float64)
+        self.revision += 1
+
     def set_points(self, points) -> EditResult:
         try:
             S = np.array(points, dtype=np.float64)

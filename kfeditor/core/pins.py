@@ -1,0 +1,214 @@
+"""Pins: a keyframe tied to a time (``speed.pins`` of the scene file).
+
+A pin ``(keyframe=i, point=j)`` ties speed point ``S[j]`` to path keyframe
+``P[i]``: the distance of ``S[j]`` is always ``d_i``, the keyframe's
+normalized arc length, so the object reaches keyframe ``i`` at time
+``S[j].x`` whatever the path looks like.  This module holds the rules
+(:func:`problems`), the remapping of indices when points are inserted or
+removed, and the *healing* step that writes every pinned distance back into
+the speed points; :mod:`kfeditor.core.timed_edits` applies edits to a
+scene with its pins held.
+
+Rules (docs/scene-format.md, "Pins"): ``2 <= i <= n-3`` and
+``2 <= j <= m-3``; each keyframe and each point pinned at most once; pins
+sorted by keyframe have increasing points; a path of length 0 has no pins;
+no two pins share a distance; and with every pinned distance held the
+speed curve is valid.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Iterable, Sequence
+
+import numpy as np
+
+from kfeditor.core.errors import Problem
+
+
+@dataclass(frozen=True, order=True)
+class Pin:
+    """Keyframe ``P[keyframe]`` is reached at the time of speed point ``S[point]``."""
+
+    keyframe: int
+    point: int
+
+    def to_json(self) -> dict:
+        return {"keyframe": int(self.keyframe), "point": int(self.point)}
+
+
+Pins = tuple[Pin, ...]
+
+
+def as_pins(items: Iterable) -> Pins:
+    """Pins from ``Pin`` objects, ``(i, j)`` pairs or ``{"keyframe", "point"}``
+    dicts, sorted by keyframe (no checks beyond the types)."""
+    out = []
+    for p in items:
+        if isinstance(p, Pin):
+            out.append(p)
+        elif isinstance(p, dict):
+            out.append(Pin(int(p["keyframe"]), int(p["point"])))
+        else:
+            i, j = p
+            out.append(Pin(int(i), int(j)))
+    return tuple(sorted(out))
+
+
+# -- distances -------------------------------------------------------------------------
+
+
+def distances_from_lengths(segment_lengths: np.ndarray, keyframes: np.ndarray) -> np.ndarray:
+    """Normalized arc length ``d_i`` of keyframes ``P[i]`` (indices into the
+    control points, ``1 <= i <= n-2``) from the path's segment lengths.
+    ``P[i]`` starts segment ``i - 1``; the last keyframe is exactly 1 and a
+    path of length 0 gives 0 everywhere."""
+    keyframes = np.asarray(keyframes, dtype=np.int64)
+    cum = np.concatenate([[0.0], np.cumsum(segment_lengths)])
+    total = cum[-1]
+    if not total > 0.0:
+        return np.zeros(len(keyframes))
+    d = cum[keyframes - 1] / total
+    d[keyframes - 1 >= len(segment_lengths)] = 1.0
+    return np.clip(d, 0.0, 1.0)
+
+
+def pinned_distances(path, pins: Pins) -> np.ndarray:
+    """``d_i`` of every pinned keyframe, in pin order."""
+    if not pins:
+        return np.zeros(0)
+    return distances_from_lengths(path.segment_lengths, np.array([p.keyframe for p in pins]))
+
+
+def healed(S: np.ndarray, pins: Pins, d: np.ndarray) -> np.ndarray:
+    """A copy of the speed points with every pinned point's distance set to
+    its keyframe's ``d`` (``d`` in pin order)."""
+    S = np.array(S, dtype=np.float64)
+    if pins:
+        S[[p.point for p in pins], 1] = d
+    return S
+
+
+def segments_of_points(points: Iterable[int], m: int) -> list[int]:
+    """Speed segments whose shape depends on any of the given control points
+    (segment ``k`` uses ``S[k..k+3]``), sorted."""
+    ks: set[int] = set()
+    for j in points:
+        ks.update(range(max(j - 3, 0), min(j + 1, m - 3)))
+    return sorted(ks)
+
+
+# -- index bookkeeping -----------------------------------------------------------------------
+
+
+def after_keyframe_insert(pins: Pins, index: int) -> Pins:
+    """Pins once a keyframe was inserted at control-point index ``index``."""
+    return tuple(Pin(p.keyframe + (p.keyframe >= index), p.point) for p in pins)
+
+
+def after_keyframe_remove(pins: Pins, index: int, n_after: int) -> tuple[Pins, int]:
+    """Pins once control point ``index`` was removed (``n_after`` control
+    points remain): its pin goes, later indices shift down, and a pinned
+    keyframe that is now the first or last one loses its pin.  Returns the
+    pins and how many were removed."""
+    kept = []
+    for p in pins:
+        if p.keyframe == index:
+            continue
+        i = p.keyframe - (p.keyframe > index)
+        if 2 <= i <= n_after - 3:
+            kept.append(Pin(i, p.point))
+    return tuple(kept), len(pins) - len(kept)
+
+
+def after_point_insert(pins: Pins, index: int) -> Pins:
+    """Pins once a speed point was inserted at index ``index``."""
+    return tuple(Pin(p.keyframe, p.point + (p.point >= index)) for p in pins)
+
+
+def after_point_remove(pins: Pins, index: int) -> tuple[Pins, int]:
+    """Pins once speed point ``index`` was removed; returns (pins, removed)."""
+    kept = tuple(Pin(p.keyframe, p.point - (p.point > index)) for p in pins if p.point != index)
+    return kept, len(pins) - len(kept)
+
+
+def pin_of_keyframe(pins: Pins, i: int) -> int | None:
+    """Position in ``pins`` of the pin on keyframe ``P[i]``, or None."""
+    for k, p in enumerate(pins):
+        if p.keyframe == i:
+            return k
+    return None
+
+
+def pin_of_point(pins: Pins, j: int) -> int | None:
+    """Position in ``pins`` of the pin on speed point ``S[j]``, or None."""
+    for k, p in enumerate(pins):
+        if p.point == j:
+            return k
+    return None
+
+
+# -- rules ------------------------------------------------------------------------------------------
+
+
+def structure_problems(pins: Sequence[Pin], n: int, m: int, path_length: float,
+                       locations: Sequence[str] | None = None) -> list[Problem]:
+    """Every index rule of the pins (not the curve's validity).  ``pins`` in
+    file order; ``locations[k]`` names pin ``k`` (default ``speed.pins[k]``);
+    ``n`` path control points, ``m`` speed points."""
+    loc = list(locations) if locations is not None else [f"speed.pins[{k}]" for k in range(len(pins))]
+    out: list[Problem] = []
+    if pins and not path_length > 0.0:
+        return [Problem(loc[0], "a path of length 0 cannot hold pins (every keyframe is at distance 0)")]
+    seen_i: dict[int, int] = {}
+    seen_j: dict[int, int] = {}
+    for k, p in enumerate(pins):
+        if not 2 <= p.keyframe <= n - 3:
+            what = ("there is no such keyframe" if not 0 <= p.keyframe < n else
+                    "the first and last keyframes (and the virtual ones) cannot be pinned: "
+                    "distance 0 and 1 are held by the fixed points")
+            out.append(Problem(f"{loc[k]}.keyframe", f"{p.keyframe}: {what} (pinnable: 2 .. {n - 3})"))
+        elif p.keyframe in seen_i:
+            out.append(Problem(f"{loc[k]}.keyframe",
+                               f"keyframe {p.keyframe} is already pinned by speed.pins[{seen_i[p.keyframe]}]"))
+        else:
+            seen_i[p.keyframe] = k
+        if not 2 <= p.point <= m - 3:
+            what = ("there is no such point" if not 0 <= p.point < m else
+                    "the fixed points (0, 0), (1, 1) and the virtual points cannot be pinned")
+            out.append(Problem(f"{loc[k]}.point", f"{p.point}: {what} (pinnable: 2 .. {m - 3})"))
+        elif p.point in seen_j:
+            out.append(Problem(f"{loc[k]}.point",
+                               f"point {p.point} is already pinned by speed.pins[{seen_j[p.point]}]"))
+        else:
+            seen_j[p.point] = k
+    if out:
+        return out
+    order = sorted(range(len(pins)), key=lambda k: pins[k].keyframe)
+    for a, b in zip(order, order[1:]):
+        if pins[b].point <= pins[a].point:
+            out.append(Problem(loc[b], f"keyframe {pins[b].keyframe} comes after keyframe {pins[a].keyframe} "
+                                       f"but its point {pins[b].point} is not after point {pins[a].point} "
+                                       f"(pins must keep the keyframes' order in time)"))
+    return out
+
+
+def equal_distance_problems(pins: Sequence[Pin], d: np.ndarray,
+                            locations: Sequence[str] | None = None) -> list[Problem]:
+    """Two pins whose keyframes sit at the same distance (a zero-length
+    stretch of path between them) cannot both hold: the object would have
+    to be at two times in one place without moving."""
+    loc = list(locations) if locations is not None else [f"speed.pins[{k}]" for k in range(len(pins))]
+    out = []
+    order = sorted(range(len(pins)), key=lambda k: pins[k].keyframe)
+    for a, b in zip(order, order[1:]):
+        if not d[b] > d[a]:
+            out.append(Problem(loc[b], f"keyframes {pins[a].keyframe} and {pins[b].keyframe} are at the same "
+                                       f"distance (the path between them has length 0), so they cannot both "
+                                       f"be pinned (pinned by speed.pins[{a}] and this pin)"))
+    return out
+
+
+def pin_reason(pins: Pins, k: int, why: str) -> str:
+    """A refusal naming pin ``k`` (its position in sorted order)."""
+    p = pins[k]
+    return f"speed.pins[{k}] (keyframe {p.keyframe} at point {p.point}) would not hold: {why}"
