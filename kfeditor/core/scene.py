@@ -50,10 +50,10 @@ import os
 import re
 import stat
 import tempfile
-from importlib import resources
 
 import numpy as np
 
+from kfeditor import data as _data
 from kfeditor.core.defaults import (
     DEFAULT_ANIMATION,
     DEFAULT_PATH_POINTS,
@@ -355,8 +355,7 @@ def _scan_values(value, problems: list[Problem], parts=(), max_depth=MAX_DEPTH):
 
 def schema() -> dict:
     """The published JSON Schema (draft 2020-12) of the scene file, as a dict."""
-    text = resources.files("kfeditor").joinpath("data", _SCHEMA_FILE).read_text(encoding="utf-8")
-    return json.loads(text)
+    return json.loads(_data.read_text(_SCHEMA_FILE))   # missing: DataFileError, naming it
 
 
 def _get_validator():

@@ -66,8 +66,8 @@ PIECES = (
     ("knob", KNOB, DARK_BLUE, 1),
 )
 
-# Area centroid of the union of PIECES (local units), from
-# union_centroid(2400); tests recompute it.
+# Area centroid of the union of PIECES (local units), computed once by
+# tools/teapot_centroid.py (tests/export/test_lottie.py recomputes it coarsely).
 CENTROID = (0.005701022682458826, -0.025637435140778066)
 
 
@@ -80,55 +80,8 @@ def contour_cubics(contour):
     return np.stack([v, v + o, v[nxt] + i[nxt], v[nxt]], axis=1)
 
 
-def contour_polygon(contour, per_cubic: int = 64):
-    """A closed contour flattened to a polygon ``(V * per_cubic, 2)``."""
-    c = contour_cubics(contour)
-    u = np.linspace(0.0, 1.0, per_cubic, endpoint=False)[None, :, None]
-    w = 1.0 - u
-    pts = (w ** 3 * c[:, None, 0] + 3 * w * w * u * c[:, None, 1]
-           + 3 * w * u * u * c[:, None, 2] + u ** 3 * c[:, None, 3])
-    return pts.reshape(-1, 2)
-
-
 def bounds():
     """``(xmin, ymin, xmax, ymax)`` of all control points (contains the
     silhouette, by the convex hull property)."""
     pts = np.concatenate([contour_cubics(c).reshape(-1, 2) for _, cs, _, _ in PIECES for c in cs])
     return tuple(float(x) for x in (*pts.min(axis=0), *pts.max(axis=0)))
-
-
-def _winding(poly, x, y):
-    """Winding number of the closed polygon ``poly`` around points ``(x, y)``."""
-    a = poly
-    b = np.roll(poly, -1, axis=0)
-    wind = np.zeros(x.shape, dtype=np.int64)
-    for (ax, ay), (bx, by) in zip(a, b):
-        up = (ay <= y) & (by > y)
-        down = (by <= y) & (ay > y)
-        if not (up.any() or down.any()):
-            continue
-        cross = (bx - ax) * (y - ay) - (x - ax) * (by - ay)
-        wind += np.where(up & (cross > 0), 1, 0) - np.where(down & (cross < 0), 1, 0)
-    return wind
-
-
-def union_mask(xs, ys):
-    """Boolean mask: which points ``(xs, ys)`` (same shape) lie in the
-    silhouette (union of all pieces, each with its own fill rule)."""
-    mask = np.zeros(xs.shape, dtype=bool)
-    for _, contours, _, rule in PIECES:
-        wind = sum(_winding(contour_polygon(c), xs, ys) for c in contours)
-        mask |= (wind % 2 == 1) if rule == 2 else (wind != 0)
-    return mask
-
-
-def union_centroid(resolution: int = 1200):
-    """Area centroid of the silhouette by sampling a ``resolution``-wide grid
-    of cell centres (error ~ cell size squared / outline length)."""
-    x0, y0, x1, y1 = bounds()
-    h = (x1 - x0) / resolution
-    xs = x0 + h * (np.arange(resolution) + 0.5)
-    ys = np.arange(y0 + h / 2, y1, h)
-    gx, gy = np.meshgrid(xs, ys)
-    m = union_mask(gx, gy)
-    return float(gx[m].mean()), float(gy[m].mean()), float(m.sum() * h * h)

@@ -1,5 +1,6 @@
-"""The Utah teapot: load Newell's 32 bicubic Bezier patches from
-``assets/teapot.txt`` and tessellate them with numpy.  No GL here.
+"""The Utah teapot: load Newell's 32 bicubic Bezier patches from the
+package data file ``kfeditor/data/teapot.txt`` and tessellate them with
+numpy.  No GL here.
 
 The marker mesh is produced in *view space* for our 2D canvas: the teapot is
 seen from the side (spout to the right, handle to the left), tilted slightly
@@ -14,23 +15,30 @@ from pathlib import Path as _FsPath
 
 import numpy as np
 
-ASSET = _FsPath(__file__).resolve().parents[2] / "assets" / "teapot.txt"
+from kfeditor import data
+
+DATA_FILE = "teapot.txt"   # in kfeditor/data/, read with importlib.resources
 N_VERTICES = 306
 N_PATCHES = 32
 
 
-def load_teapot(path=None):
-    """Read the teapot file (format documented in its header).
+def load_teapot(path: str | _FsPath | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Read the teapot file (format documented in its header): ``path``, or
+    by default the package's data file.
 
     Returns ``(vertices, patches)``: ``(306, 3)`` float64 control vertices
     (z up) and ``(32, 16)`` int 0-based indices, row-major per patch.
-    Raises ``ValueError`` naming the line on malformed data.
+    Raises ``ValueError`` naming the line on malformed data, and
+    ``kfeditor.data.DataFileError`` when the package's file cannot be read.
     """
-    path = _FsPath(path) if path is not None else ASSET
+    if path is None:
+        path, text = f"kfeditor/data/{DATA_FILE}", data.read_text(DATA_FILE)
+    else:
+        text = _FsPath(path).read_text(encoding="utf-8")
     verts, patches = [], []
     want_v = want_p = 0
     section = None
-    for lineno, raw in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+    for lineno, raw in enumerate(text.splitlines(), 1):
         line = raw.split("#", 1)[0].strip()
         if not line:
             continue
