@@ -256,7 +256,12 @@ class ArcTable:
         # Rows are sorted by (segment, ua), so the running sum of row lengths
         # is each row's start in global arc length.
         self.row_s0 = np.cumsum(rows["length"]) - rows["length"]
-        self.row_inv = np.where(rows["length"] > 0, 1.0 / np.where(rows["length"] > 0, rows["length"], 1.0), 0.0)
+        with np.errstate(over="ignore"):
+            inv = 1.0 / np.where(rows["length"] > 0, rows["length"], 1.0)
+        # A row too short for a finite reciprocal (below ~5.6e-309, a subnormal
+        # chord inside an ordinary path) is evaluated at its start, as a
+        # zero-length row is: the error is below that length.
+        self.row_inv = np.where((rows["length"] > 0) & np.isfinite(inv), inv, 0.0)
         # Coefficients (DEG+1, R) complex: every row of it is a contiguous
         # 1-D column, so per-query gathers are cheap.
         self.cc = rows["coef"]

@@ -17,6 +17,21 @@ from kfeditor.core.arclength import ArcTable
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS
 from kfeditor.core.edits import EditResult
 
+TINY_PATH = 2.0 ** -600
+"""A path whose coefficients are all smaller than this (about 2.4e-181) is
+measured scaled up by a power of two (exact), so that arc lengths and their
+reciprocals stay normal floats even for subnormal coordinates."""
+
+
+def _measure_exponent(C: np.ndarray) -> int:
+    """``k`` such that the arc table is built on ``C * 2**k``: 0 for any
+    path of ordinary size, else the power of two that brings the largest
+    coefficient into ``[0.5, 1)``."""
+    big = float(np.max(np.abs(C))) if C.size else 0.0
+    if big == 0.0 or big >= TINY_PATH:
+        return 0
+    return -math.frexp(big)[1]
+
 COORD_LIMIT = 1e7
 """SPEC: every coordinate lies within [-1e7, 1e7]."""
 BAD_POINT = "the point must be finite and within [-1e7, 1e7]"
@@ -37,14 +52,18 @@ def project_on_chords(A: np.ndarray, B: np.ndarray, p: np.ndarray):
     inside the segment (parameter in ``[0, 1]``).  Returns the index of the
     closest remaining chord and its distance, or ``(None, inf)``."""
     d = B - A
-    dd = np.einsum("ij,ij->i", d, d)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        lam = np.einsum("ij,ij->i", p - A, d) / dd
-    inside = (dd > 0) & (lam >= 0.0) & (lam <= 1.0)
+    # Scaled by each chord's largest component so that tiny chords (1e-170)
+    # do not underflow to a zero squared length.
+    scale = np.max(np.abs(d), axis=1)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        ds = d / scale[:, None]
+        dd = np.einsum("ij,ij->i", ds, ds)
+        lam = np.einsum("ij,ij->i", (p - A) / scale[:, None], ds) / dd
+    inside = (scale > 0) & (lam >= 0.0) & (lam <= 1.0)
     if not inside.any():
         return None, math.inf
     foot = A + lam[:, None] * d
-    dist = np.linalg.norm(foot - p, axis=1)
+    dist = cr.norms(foot - p)
     dist[~inside] = np.inf
     i = int(np.argmin(dist))
     return i, float(dist[i])
@@ -79,6 +98,7 @@ class Path:
         self._built_for = -1
         self._C = None
         self._table = None
+        self._k = 0   # the arc table is built on coefficients * 2**_k (tiny paths)
         self._dirty: tuple[int, int] | None = None  # segment range awaiting an incremental rebuild
         self.full_rebuilds = 0
         self.partial_rebuilds = 0
@@ -123,11 +143,24 @@ class Path:
             C = self._C.copy()
             C[lo:hi] = cr.segment_coefficients(self._P[lo:hi + 3], self._alpha)
             self._C = C
-            self._table.update_segments(C, lo, hi)
-            self.partial_rebuilds += 1
+            # Still of ordinary size when the rebuilt segments are (cheap);
+            # otherwise the whole path decides.
+            local = _measure_exponent(C[lo:hi])
+            k = 0 if (self._k == 0 and local == 0 and hi > lo) else _measure_exponent(C)
+            if k == self._k:
+                self._table.update_segments(np.ldexp(C, k) if k else C, lo, hi)
+                self.partial_rebuilds += 1
+            else:
+                self._k = k
+                self._table = ArcTable(np.ldexp(C, k))
+                self.full_rebuilds += 1
         else:
             self._C = cr.segment_coefficients(self._P, self._alpha)
-            self._table = ArcTable(self._C) if len(self._C) else None
+            self._k = _measure_exponent(self._C)
+            if len(self._C):
+                self._table = ArcTable(np.ldexp(self._C, self._k) if self._k else self._C)
+            else:
+                self._table = None
             self.full_rebuilds += 1
         self._dirty = None
         self._built_for = self.revision
@@ -157,17 +190,17 @@ class Path:
     def length(self) -> float:
         """Exact arc length in scene units (0 for empty / one keyframe)."""
         self._ensure()
-        return self._table.length if self._table is not None else 0.0
+        return math.ldexp(self._table.length, -self._k) if self._table is not None else 0.0
 
     @property
     def segment_lengths(self) -> np.ndarray:
         self._ensure()
-        return self._table.segment_lengths.copy() if self._table is not None else np.zeros(0)
+        return np.ldexp(self._table.segment_lengths, -self._k) if self._table is not None else np.zeros(0)
 
     @property
     def cumulative_lengths(self) -> np.ndarray:
         self._ensure()
-        return self._table.cumulative.copy() if self._table is not None else np.zeros(1)
+        return np.ldexp(self._table.cumulative, -self._k) if self._table is not None else np.zeros(1)
 
     @property
     def arc_table(self) -> ArcTable | None:
@@ -209,7 +242,10 @@ class Path:
         self._ensure()
         if self._table is None or self._table.length == 0.0:
             return np.broadcast_to(self._P[1], (len(s), 2)).copy()
+        s = np.ldexp(s, self._k) if self._k else s       # the table's units (tiny paths)
         out = self._table.positions(s)
+        if self._k:
+            out = np.ldexp(out, -self._k)
         # The ends are exact, not fitted.
         out[s <= 0.0] = self._P[1]
         out[s >= self._table.length] = self._P[-2]
@@ -238,7 +274,7 @@ class Path:
         ``xy`` within ``radius`` scene units, or None."""
         if len(self._P) == 0:
             return None
-        dist = np.linalg.norm(self._P - np.asarray(xy, dtype=np.float64), axis=1)
+        dist = cr.norms(self._P - np.asarray(xy, dtype=np.float64))
         i = int(np.argmin(dist))
         return i if dist[i] <= radius else None
 

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from kfeditor.core.catmull_rom import norms   # hypot-safe lengths (tiny paths)
+
 # 16-point Gauss-Legendre rule on [0, 1]: exact for polynomials of degree 31.
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
 _GL_X = 0.5 * (_GL_X + 1.0)
@@ -43,7 +45,7 @@ def cubic_lengths(ctrl, pieces: int = 64):
     edges = np.linspace(0.0, 1.0, pieces + 1)
     u = (edges[:-1, None] + (edges[1:] - edges[:-1])[:, None] * _GL_X[None, :]).ravel()
     w = np.tile(_GL_W / pieces, pieces)
-    speed = np.linalg.norm(cubic_derivatives(c, u), axis=-1)
+    speed = norms(cubic_derivatives(c, u))
     return speed @ w
 
 
@@ -93,7 +95,7 @@ def params_at_length_fraction(ctrl, frac, samples: int = 2048):
     frac = np.clip(np.asarray(frac, dtype=np.float64), 0.0, 1.0)
     edges = np.linspace(0.0, 1.0, samples + 1)
     u = (edges[:-1, None] + (1.0 / samples) * _GL_X[None, :]).ravel()
-    speed = np.linalg.norm(cubic_derivatives(c, u)[0], axis=-1).reshape(samples, -1)
+    speed = norms(cubic_derivatives(c, u)[0]).reshape(samples, -1)
     piece = speed @ (_GL_W / samples)
     cum = np.concatenate([[0.0], np.cumsum(piece)])
     total = cum[-1]
@@ -107,9 +109,9 @@ def params_at_length_fraction(ctrl, frac, samples: int = 2048):
     for _ in range(3):
         h = uu - a
         nodes = a[:, None] + h[:, None] * _GL_X[None, :]
-        sp = np.linalg.norm(cubic_derivatives(c, nodes.ravel())[0], axis=-1).reshape(nodes.shape)
+        sp = norms(cubic_derivatives(c, nodes.ravel())[0]).reshape(nodes.shape)
         s_uu = cum[k] + (sp @ _GL_W) * h
-        sp_uu = np.linalg.norm(cubic_derivatives(c, uu)[0], axis=-1)
+        sp_uu = norms(cubic_derivatives(c, uu)[0])
         ok = sp_uu > 1e-300
         uu = np.where(ok, uu - (s_uu - target) / np.where(ok, sp_uu, 1.0), uu)
         uu = np.clip(uu, a, b)

@@ -68,21 +68,36 @@ class Fit:
 
     width: int
     height: int
-    scale: float          # px per scene unit
+    scale: float          # px per scene unit (times 2**exp2)
     cx: float             # scene point drawn at the composition centre
     cy: float
+    exp2: int = 0         # nonzero only for paths too small for a finite px-per-unit scale
 
     def to_px(self, xy):
         p = np.asarray(xy, dtype=np.float64)
-        return np.stack([self.width / 2 + self.scale * (p[..., 0] - self.cx),
-                         self.height / 2 - self.scale * (p[..., 1] - self.cy)], axis=-1)
+        dx, dy = p[..., 0] - self.cx, p[..., 1] - self.cy
+        if self.exp2:
+            dx, dy = np.ldexp(dx, self.exp2), np.ldexp(dy, self.exp2)
+        return np.stack([self.width / 2 + self.scale * dx,
+                         self.height / 2 - self.scale * dy], axis=-1)
 
     def to_scene(self, XY):
         p = np.asarray(XY, dtype=np.float64)
-        return np.stack([self.cx + (p[..., 0] - self.width / 2) / self.scale,
-                         self.cy - (p[..., 1] - self.height / 2) / self.scale], axis=-1)
+        dx, dy = (p[..., 0] - self.width / 2) / self.scale, (p[..., 1] - self.height / 2) / self.scale
+        if self.exp2:
+            dx, dy = np.ldexp(dx, -self.exp2), np.ldexp(dy, -self.exp2)
+        return np.stack([self.cx + dx, self.cy - dy], axis=-1)
+
+    def length_px(self, length: float) -> float:
+        """A length in scene units as composition px."""
+        return self.scale * math.ldexp(float(length), self.exp2)
 
     def as_dict(self):
+        if self.exp2:
+            return {"width": self.width, "height": self.height, "scale": self.scale,
+                    "scale_exp2": self.exp2, "center": [self.cx, self.cy],
+                    "x_px": "width/2 + scale*2**scale_exp2*(x - center[0])",
+                    "y_px": "height/2 - scale*2**scale_exp2*(y - center[1])"}
         return {"width": self.width, "height": self.height, "scale": self.scale,
                 "center": [self.cx, self.cy],
                 "x_px": "width/2 + scale*(x - center[0])",
@@ -106,13 +121,22 @@ def shape_radius_px(shape: str, width: int, height: int) -> float:
 
 def fit_transform(bounds, width: int, height: int, margin: float) -> Fit:
     """The fit of ``bounds = (xmin, ymin, xmax, ymax)`` (scene units) into a
-    ``width x height`` composition, ``margin`` px on every side."""
+    ``width x height`` composition, ``margin`` px on every side.
+
+    A path so small (subnormal coordinates) that its px-per-unit scale would
+    overflow gets the scale as ``scale * 2**exp2`` (both finite; the report
+    says so); every written number stays finite."""
     xmin, ymin, xmax, ymax = (float(b) for b in bounds)
     bw, bh = xmax - xmin, ymax - ymin
     room_w, room_h = max(width - 2 * margin, 1.0), max(height - 2 * margin, 1.0)
+    exp2 = 0
+    big = max(bw, bh)
+    if big > 0 and max(room_w, room_h) / big > 2.0 ** 960:
+        exp2 = -math.frexp(big)[1]          # exact power-of-two rescale
+        bw, bh = math.ldexp(bw, exp2), math.ldexp(bh, exp2)
     cands = [r / b for r, b in ((room_w, bw), (room_h, bh)) if b > 0]
     scale = min(cands) if cands else 1.0
-    return Fit(int(width), int(height), float(scale), 0.5 * (xmin + xmax), 0.5 * (ymin + ymax))
+    return Fit(int(width), int(height), float(scale), 0.5 * (xmin + xmax), 0.5 * (ymin + ymax), exp2)
 
 
 # -- shapes ---------------------------------------------------------------
@@ -211,7 +235,7 @@ def _bezier_motion(scene, fit: Fit, max_piece_px: float = BEZIER_PIECE_PX, tail:
     ctrl = np.asarray(path.bezier_segments(), dtype=np.float64)
     Q = bezier_from_coefficients(np.asarray(scene.speed.coefficients, dtype=np.float64))
     joins = cum[1:-1] / L
-    max_dd = max_piece_px / (L * fit.scale)
+    max_dd = max_piece_px / fit.length_px(L)
     pieces = []
     for q in Q:
         def y_of(u, q=q):

@@ -64,19 +64,34 @@ def view_box(path, pad_fraction: float = 0.05):
     return (float(lo[0] - pad), float(lo[1] - pad), float(hi[0] - lo[0] + 2 * pad), float(hi[1] - lo[1] + 2 * pad))
 
 
+_TINIEST = float(np.nextafter(0.0, 1.0))
+
+
+def display_size(vw: float, vh: float) -> tuple[float, float]:
+    """The ``width`` / ``height`` attributes for a ``vw x vh`` view box: scene
+    units as pixels when the larger side is between 100 and 4000 units,
+    otherwise scaled so that the larger side is 1000 px.  Written as a ratio
+    of the sides (never ``1000 / big``, which overflows to ``inf`` for a
+    subnormal-sized drawing), so the result is always finite and positive."""
+    big = max(vw, vh)
+    if 100.0 <= big <= 4000.0:
+        return float(vw), float(vh)
+    return 1000.0 * (vw / big), 1000.0 * (vh / big)
+
+
 def svg_document(path, title: str = "kfeditor path") -> str:
     """The SVG text for ``path`` (a ``kfeditor.core.path.Path``)."""
     vx, vy, vw, vh = view_box(path)
     big = max(vw, vh)
     unit = big / 110.0          # marker and stroke sizes follow the drawing's size
-    stroke, radius = 0.35 * unit, 0.9 * unit
-    # Display size: scene units as pixels when that is a sensible size.
-    show = 1.0 if 100.0 <= big <= 4000.0 else 1000.0 / big
+    # (kept positive for a drawing only a few subnormal steps across)
+    stroke, radius = max(0.35 * unit, _TINIEST), max(0.9 * unit, _TINIEST)
+    disp_w, disp_h = display_size(vw, vh)
     lines = [
         '<?xml version="1.0" encoding="UTF-8"?>',
         f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" '
         f'viewBox="{num(vx)} {num(vy)} {num(vw)} {num(vh)}" '
-        f'width="{num(vw * show)}" height="{num(vh * show)}">',
+        f'width="{num(disp_w)}" height="{num(disp_h)}">',
         f"  <title>{escape(title)}</title>",
         "  <desc>kfeditor export: Catmull-Rom path as exact cubic Beziers, coordinates in scene "
         f"units (alpha = {num(path.alpha)}; y as in the scene, so the image is mirrored "
@@ -128,5 +143,5 @@ def max_bezier_deviation(path, samples_per_segment: int = 64) -> float:
         w = 1.0 - u[:, None]
         b = w ** 3 * c[0] + 3 * w * w * u[:, None] * c[1] + 3 * w * u[:, None] ** 2 * c[2] + u[:, None] ** 3 * c[3]
         e = np.asarray(path.evaluate(np.full(len(u), k), u), dtype=np.float64)
-        worst = max(worst, float(np.max(np.linalg.norm(b - e, axis=1))))
+        worst = max(worst, float(np.max(np.hypot(*(b - e).T))))
     return worst

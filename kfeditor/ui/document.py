@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path as FsPath
@@ -16,6 +15,7 @@ from pathlib import Path as FsPath
 import numpy as np
 
 from kfeditor.core.history import History
+from kfeditor.core.output import open_output
 from kfeditor.core.scene import Scene
 
 RECOVERY_DELAY_S = 3.0
@@ -73,20 +73,12 @@ def user_data_dir() -> FsPath:
 
 
 def _atomic_write_json(path: FsPath, data) -> None:
+    """Write ``data`` as JSON through ``kfeditor.core.output`` (atomic,
+    fsynced, the usual permissions; a crashed writer's temporary file is
+    removed by the next write)."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=str(path.parent))
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            json.dump(data, f, indent=1)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+    with open_output(path, "w") as f:
+        json.dump(data, f, indent=1)
 
 
 class RecoveryStore:
@@ -146,9 +138,9 @@ class RecentFiles:
 class Document:
     """The scene being edited plus its file name and undo history.
 
-    Every change to the scene goes through the editor's windows, which
-    mutate ``scene`` directly during a gesture; :meth:`commit` then records
-    one undo step.  ``dirty`` compares the history position with the one
+    Every change to the scene goes through ``EditorApp.edit``, which applies
+    it and calls :meth:`commit` to record the undo step (at the end of a
+    gesture for a drag).  ``dirty`` compares the history position with the one
     that was last saved, so undoing back to the saved state is clean.
     """
 

@@ -15,22 +15,28 @@ is the current time: drag it (or drag anywhere in the strip under the time
 axis) to scrub.  The toolbar has play / pause / stop, the loop mode and the
 number of frames per timeline.
 
-Both windows share the gesture rule of the editor: the scene is edited
-live while the mouse is down, and the app records one undo step when the
-gesture ends (no item active any more).
+Neither window changes the scene itself: every edit is an operation handed
+to ``EditorApp.edit``, which applies it and records the undo step.  A drag
+(or typing in the frames field) is one gesture: ``begin_gesture`` when it
+starts, its edits applied live, one undo step when it ends.
 """
 from __future__ import annotations
 
-import math
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 from imgui_bundle import imgui
 
 from kfeditor.core.defaults import LOOP_MODES
+from kfeditor.core.edits import EditResult
 from kfeditor.render import style
 from kfeditor.ui import labels as L
 from kfeditor.ui.canvas import Canvas, rgba32
-from kfeditor.ui.painter import Painter, hud, opaque_backdrop_if_floating
+from kfeditor.ui.painter import Painter, hud
+
+if TYPE_CHECKING:
+    from kfeditor.core.scene import Scene
+    from kfeditor.ui.app import EditorApp
 
 HIT_RADIUS_PX = 10.0
 TEAPOT_HIT_RADIUS_PX = 15.0
@@ -45,6 +51,18 @@ MODE_TIPS = {
 }
 ALPHAS = (("uniform (0)", 0.0), ("centripetal (0.5)", 0.5), ("chordal (1)", 1.0))
 LOOP_NAMES = {"once": "once", "loop": "loop", "pingpong": "ping-pong"}
+
+
+def scene_setting(name: str, value) -> Callable[["Scene"], EditResult]:
+    """An edit operation that sets one animation setting of the scene
+    (``frames``, ``fps``, ``loop``); a value the scene refuses is a refusal."""
+    def operation(scene: "Scene") -> EditResult:
+        try:
+            setattr(scene, name, value)
+        except (TypeError, ValueError) as exc:
+            return EditResult.refused(str(exc))
+        return EditResult(True)
+    return operation
 
 
 def speed_fit_box(points) -> tuple[float, float, float, float]:
@@ -101,10 +119,10 @@ class CurveWindow:
     canvas_id = ""
     hit_radius_px = HIT_RADIUS_PX
 
-    def __init__(self, app, use_renderer=True):
+    def __init__(self, app: "EditorApp"):
         self.app = app
         self.canvas = Canvas(self.canvas_id, uniform=(self.kind == "path"))
-        self.painter = Painter(self.kind, use_renderer=use_renderer)
+        self.painter = Painter(self.kind, app.compositor, on_error=app.report_exception)
         self.insert_mode = L.MODE_END if self.kind == "path" else L.MODE_NEAREST
         self.selected: int | None = None
         self.hover: int | None = None
@@ -115,14 +133,21 @@ class CurveWindow:
         self._hud_cache = (None, None)
 
     # -- what the subclass provides -------------------------------------------
-    def curve(self):
+    def curve_of(self, scene: "Scene"):
+        """The curve of ``scene`` this window edits."""
         raise NotImplementedError
 
     def fit(self) -> None:
         raise NotImplementedError
 
-    def move_point(self, i, xy):
-        return self.curve().move(i, xy)
+    def curve(self):
+        return self.curve_of(self.app.scene)
+
+    def edit(self, label: str, change: Callable[..., EditResult], refused: str | None = None,
+             report: bool = True) -> EditResult:
+        """``change(curve)`` as an edit of the app (refusals said here when ``report``)."""
+        return self.app.edit(label, lambda scene: change(self.curve_of(scene)),
+                             window=self if report else None, refused=refused)
 
     def marker_radius(self, i) -> float:
         return self.hit_radius_px
@@ -148,9 +173,15 @@ class CurveWindow:
         i = int(np.argmin(d2))
         return i if d2[i] <= self.marker_radius(i) ** 2 else None
 
-    def insert(self, xy, mode: str):
-        c = self.curve()
-        return {"start": c.insert_start, "end": c.insert_end, "nearest": c.insert_nearest}[mode](xy)
+    def insert(self, xy, mode: str) -> EditResult:
+        """Insert a point at ``xy`` (``mode``: start, end or nearest) as the
+        first edit of a gesture: a drag that follows places it."""
+        self.app.begin_gesture(f"insert {self.noun} ({mode})")
+        method = {"start": "insert_start", "end": "insert_end", "nearest": "insert_nearest"}[mode]
+        r = self.edit(f"insert {self.noun}", lambda c: getattr(c, method)(xy), refused=f"cannot insert ({mode})")
+        if not r.ok:
+            self.app.end_gesture()
+        return r
 
     def mode_for_click(self) -> str:
         io = imgui.get_io()
@@ -162,27 +193,29 @@ class CurveWindow:
             return "nearest"
         return MODE_KEYS[self.insert_mode]
 
-    def remove(self, i) -> None:
-        r = self.curve().remove(i)
-        if r.ok:
-            self.app.note_edit(f"remove {self.noun}")
-            self.reset_interaction()   # also ends a drag of a point whose index just moved
-            self.say(f"removed {self.noun} {i}")
-        else:
-            self.say(f"cannot remove: {r.reason}", error=True)
+    def end_drag(self) -> None:
+        if self.drag is not None:
+            self.drag = None
+            self.app.end_gesture()
 
-    def _whole_curve_edit(self, r, label: str, done: str) -> None:
-        """After an edit of the whole curve (clear, reset): one undo step."""
+    def remove(self, i: int) -> None:
+        self.end_drag()                # a point's index is about to move
+        if self.edit(f"remove {self.noun}", lambda c: c.remove(i), refused="cannot remove"):
+            self.reset_interaction()
+            self.say(f"removed {self.noun} {i}")
+
+    def _whole_curve_edit(self, label: str, change: Callable[..., EditResult], done: str) -> None:
+        """An edit of the whole curve (clear, reset): one undo step."""
+        self.end_drag()
         self.reset_interaction()
-        self.app.note_edit(f"{label} {self.kind}")
-        self.app.commit_now()
-        self.say(done if r.ok else r.reason, error=not r.ok)
+        if self.edit(f"{label} {self.kind}", change):
+            self.say(done)
 
     def clear(self) -> None:
-        self._whole_curve_edit(self.curve().clear(), "clear", "cleared")
+        self._whole_curve_edit("clear", lambda c: c.clear(), "cleared")
 
     def reset(self) -> None:
-        self._whole_curve_edit(self.curve().reset(), "reset", "reset to the default")
+        self._whole_curve_edit("reset", lambda c: c.reset(), "reset to the default")
 
     noun = "point"
 
@@ -211,7 +244,7 @@ class CurveWindow:
         imgui.set_item_tooltip("Fit the view (Home)")
 
     def gui(self) -> None:
-        opaque_backdrop_if_floating()
+        self.app.compositor.opaque_backdrop_if_floating()
         self.toolbar()
         avail = imgui.get_content_region_avail()
         status_h = imgui.get_frame_height_with_spacing()
@@ -239,8 +272,8 @@ class CurveWindow:
             i = self.hit_test(cv.mouse_local)
             if i is not None:
                 self.selected = i
+                self.app.begin_gesture(f"move {self.noun}")
                 self.drag = (i, self.curve().points[i] - cv.mouse_world)
-                self.app.note_edit(f"move {self.noun}")
                 self.say(f"{self.noun} {i}: drag to move, right-click or Delete to remove")
             else:
                 mode = self.mode_for_click()
@@ -248,18 +281,18 @@ class CurveWindow:
                 if r.ok:
                     self.selected = r.index
                     self.drag = (r.index, np.zeros(2)) if r.index is not None else None
-                    self.app.note_edit(f"insert {self.noun} ({mode})")
+                    if self.drag is None:
+                        self.app.end_gesture()
                     self.say(f"inserted {self.noun} {r.index} ({mode})")
                 else:
                     self.selected = None
-                    self.say(f"cannot insert ({mode}): {r.reason}", error=True)
         if self.drag is not None:
             if cv.left_down:
                 i, off = self.drag
                 if cv.mouse_moved:
                     self.drag_to(i, cv.mouse_world + off)
             else:
-                self.drag = None
+                self.end_drag()
         self.handle_drag_special()
         if cv.right_clicked:
             i = self.hit_test(cv.mouse_local)
@@ -281,10 +314,8 @@ class CurveWindow:
         if self.selected is not None and self.selected >= len(self.curve().points):
             self.selected = None
 
-    def drag_to(self, i, xy) -> None:
-        r = self.move_point(i, xy)
-        if not r.ok:
-            self.say(f"cannot move: {r.reason}", error=True)
+    def drag_to(self, i: int, xy) -> None:
+        self.edit(f"move {self.noun}", lambda c: c.move(i, xy), refused="cannot move")
 
     def handle_press_special(self) -> bool:
         return False
@@ -295,7 +326,7 @@ class CurveWindow:
     def paint_scene(self) -> None:
         app = self.app
         hover = self.hover if self.hover != self.selected else None
-        self.painter.paint(self.canvas, app.scene, app.time, app.scene_key(), self.selected, hover)
+        self.painter.paint(self.canvas, app.scene, app.time, self.selected, hover)
 
     def status_line(self) -> None:
         full = self.status or self.hint
@@ -325,8 +356,8 @@ class KeyframesWindow(CurveWindow):
     noun = "keyframe"
     hint = "click: insert · Shift/Ctrl/Alt+click: at start/end/nearest · drag: move · right-click, Del: remove · wheel: zoom · right/middle drag: pan"
 
-    def curve(self):
-        return self.app.scene.path
+    def curve_of(self, scene: "Scene"):
+        return scene.path
 
     def marker_radius(self, i) -> float:
         n = len(self.curve().points)
@@ -347,9 +378,7 @@ class KeyframesWindow(CurveWindow):
         if imgui.begin_combo(L.ALPHA_COMBO, current):
             for name, a in ALPHAS:
                 if imgui.selectable(name, a == path.alpha)[0] and a != path.alpha:
-                    path.set_alpha(a)
-                    self.app.note_edit("change alpha")
-                    self.app.commit_now()
+                    self.edit("change alpha", lambda c, a=a: c.set_alpha(a))
             imgui.end_combo()
         imgui.set_item_tooltip("Catmull-Rom knot spacing (alpha)")
 
@@ -377,12 +406,12 @@ class SpeedWindow(CurveWindow):
     noun = "point"
     hint = "click: insert · drag: move · right-click, Del: remove · drag the blue line or under the time axis: scrub · Space: play"
 
-    def __init__(self, app, use_renderer=True):
-        super().__init__(app, use_renderer)
+    def __init__(self, app: "EditorApp"):
+        super().__init__(app)
         self.scrubbing = False
 
-    def curve(self):
-        return self.app.scene.speed
+    def curve_of(self, scene: "Scene"):
+        return scene.speed
 
     def fit(self) -> None:
         # Room at the top for the HUD (top-right corner) above the highest point.
@@ -391,11 +420,9 @@ class SpeedWindow(CurveWindow):
         self.canvas.fit_box(*speed_fit_box(self.curve().points),
                             margin_px=(SPEED_MARGIN_PX, top, SPEED_MARGIN_PX, SPEED_MARGIN_PX))
 
-    def move_point(self, i, xy):
-        return self.curve().drag(i, xy)
-
-    def drag_to(self, i, xy) -> None:
-        r = self.curve().drag(i, xy)
+    def drag_to(self, i: int, xy) -> None:
+        # A drag stops at the last valid position; what it says depends on how.
+        r = self.edit("move point", lambda c: c.drag(i, xy), report=False)
         if not r.ok and i in (1, len(self.curve().points) - 2):
             self.say(f"cannot move: {r.reason}", error=True)           # the fixed (0, 0) / (1, 1)
         elif not r.ok or r.reason:
@@ -405,10 +432,6 @@ class SpeedWindow(CurveWindow):
         else:
             p = self.curve().points[i]
             self.say(f"point {i} at time {p[0]:.3f}, distance {p[1]:.3f}")
-
-    def insert(self, xy, mode):
-        r = super().insert(xy, mode)
-        return r
 
     def timeline_x(self) -> float:
         return float(self.canvas.to_screen((self.app.time, 0.0))[0])
@@ -457,9 +480,7 @@ class SpeedWindow(CurveWindow):
         if imgui.begin_combo(L.LOOP_COMBO, LOOP_NAMES.get(scene.loop, scene.loop)):
             for mode in LOOP_MODES:
                 if imgui.selectable(LOOP_NAMES[mode], mode == scene.loop)[0] and mode != scene.loop:
-                    scene.loop = mode
-                    app.note_edit("loop mode")
-                    app.commit_now()
+                    app.edit("loop mode", scene_setting("loop", mode), window=self)
             imgui.end_combo()
         frames_w = imgui.calc_text_size("0000000").x + 2 * imgui.get_frame_height() + 24
         flow(_text_w("Frames") + sp + frames_w)
@@ -470,8 +491,11 @@ class SpeedWindow(CurveWindow):
         if changed:
             n = int(min(max(n, 2), 10_000_000))
             if n != scene.frames:
-                scene.frames = n
-                app.note_edit("frames")
+                if app.gesture != "frames":
+                    app.begin_gesture("frames")     # typing (or +/-) is one step, ended with the field
+                app.edit("frames", scene_setting("frames", n), window=self)
+        if imgui.is_item_deactivated_after_edit() and app.gesture == "frames":
+            app.end_gesture()
         imgui.set_item_tooltip(f"Frames per timeline: fewer frames, faster motion (shown at {scene.fps:g} fps)")
         info = f"frame {pb.frame}/{pb.frames - 1} @ {scene.fps:g} fps"
         flow(_text_w(info))

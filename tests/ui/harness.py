@@ -23,11 +23,11 @@ needs_display = pytest.mark.skipif(not os.environ.get("DISPLAY"),
                                    reason="GUI tests need a display: run under xvfb-run (tools/test.sh)")
 
 
-def run_app(body, tmp_path, scene=None, filename=None, offer_recovery=False, use_renderer=True,
+def run_app(body, tmp_path, scene=None, filename=None, offer_recovery=False,
             window_size=(1100, 700)) -> EditorApp:
     # a modest window: under llvmpipe every frame's cost is mostly pixels
     app = EditorApp(scene, filename, data_dir=str(tmp_path / "data"), offer_recovery=offer_recovery,
-                    use_renderer=use_renderer, window_size=window_size)
+                    window_size=window_size)
 
     def test(ctx):
         ctx.yield_(4)                    # docking layout and canvas sizes settle

@@ -47,13 +47,13 @@ def test_save_reopen_bad_file_and_drop(tmp_path):
         ctx.item_input_value(f"//{L.FILE_DIALOG_OPEN}/{L.FD_NAME_INPUT}", str(bad))
         ctx.yield_(3)
         screenshot(ctx, "files_bad_file")
-        assert "speed.points" in app._error_text and "bad.json" in app._error_text
+        assert "speed.points" in app.session.error_text and "bad.json" in app.session.error_text
         ctx.item_click(f"//{L.POPUP_ERROR}/{L.BTN_OK}")
         assert np.array_equal(app.scene.path.points, out["points"])
         assert app.doc.filename == str(saved)
 
         # dropping a .json on the window opens it (the glfw drop callback's handler)
-        app._on_drop(None, [str(other)])
+        app.drops.on_drop(None, [str(other)])
         ctx.yield_(3)
         assert app.doc.filename == str(other) and app.scene.path.n_keyframes == 2
         out["recent"] = list(app.recent.items)

@@ -38,7 +38,7 @@ def test_undo_back_to_clean_clears_the_recovery_file(tmp_path):
     def body(ctx, app):
         click(ctx, app.keyframes, (50.0, 180.0))
         ctx.yield_(2)
-        app._write_recovery()
+        app.session.write_recovery()
         out["written"] = app.recovery.exists()
         app.undo()
         ctx.yield_(3)
@@ -59,10 +59,10 @@ def test_quit_and_discard_leaves_no_recovery_file(tmp_path):
     app.scene.path.move(1, (5.0, 5.0))
     app.doc.commit("move")
     assert app.doc.dirty
-    app._write_recovery()
+    app.session.write_recovery()
     assert app.recovery.exists()
-    app._exit_now()
-    app._before_exit()
+    app.exit_now()
+    app.before_exit()
     assert not app.recovery.exists()
 
 
@@ -72,9 +72,9 @@ def test_quitting_at_the_recovery_question_keeps_the_recovery_file(tmp_path):
     store = RecoveryStore(str(tmp_path / "data"))
     store.write(Scene.default(), None)
     app = EditorApp(Scene.default(), data_dir=str(tmp_path / "data"), offer_recovery=True)
-    assert app._recovery_offer is not None
-    app._exit_now()          # File > Quit / Ctrl+Q on a clean document
-    app._before_exit()
+    assert app.session.recovery_offer is not None
+    app.exit_now()          # File > Quit / Ctrl+Q on a clean document
+    app.before_exit()
     assert store.exists()    # still offered at the next start
 
 

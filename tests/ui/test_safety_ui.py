@@ -99,14 +99,14 @@ def test_recovery_written_after_a_pause_and_offered_at_next_start(tmp_path, monk
 def test_quit_with_unsaved_changes_asks_first(tmp_path):
     def body(ctx, app):
         click(ctx, app.keyframes, (0.0, 150.0))
-        assert app._confirm_exit() is False               # the window's close button is held back
+        assert app.confirm_exit() is False               # the window's close button is held back
         ctx.yield_(3)
         ctx.item_click(f"//{L.POPUP_UNSAVED}/{L.BTN_CANCEL}")
         ctx.yield_(2)
         assert not app.params.app_shall_exit and app.doc.dirty
         # File > Quit asks too; Discard then exits (recorded here, so the test can finish first)
         exits = []
-        app._exit_now = lambda: exits.append(True)
+        app.exit_now = lambda: exits.append(True)
         ctx.menu_click(f"//{L.MAIN_MENU_BAR}/{L.MENU_FILE}/{L.MENU_QUIT}")
         ctx.item_click(f"//{L.POPUP_UNSAVED}/{L.BTN_DISCARD}")
         assert exits == [True]

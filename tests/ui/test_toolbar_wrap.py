@@ -49,4 +49,4 @@ def test_fit_text(tmp_path):
         assert short.endswith("...") and _text_w(short) <= 200.0 and s.startswith(short[:-3])
         assert fit_text("ok", 200.0) == "ok"
 
-    run_app(body, tmp_path, use_renderer=False)
+    run_app(body, tmp_path)

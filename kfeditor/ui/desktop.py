@@ -1,0 +1,99 @@
+"""The editor's glue to the window system: the window title, files dropped
+on the window, and whether a window can be opened at all.
+
+Everything here goes through glfw (the window hello_imgui opens); with
+another backend the title and drops simply do nothing.
+"""
+from __future__ import annotations
+
+import os
+import sys
+from typing import Callable, Mapping
+
+NO_WINDOW_HINT = ("Run it on a desktop, or under a virtual screen: "
+                  "xvfb-run -a -s \"-screen 0 1600x1000x24 -noreset\" kfeditor [SCENE]")
+
+
+class WindowTitle:
+    """Sets the OS window's title when it changes (one glfw call, not one a frame)."""
+
+    def __init__(self) -> None:
+        self.text = ""
+
+    def set(self, title: str) -> None:
+        if title == self.text:
+            return
+        self.text = title
+        try:
+            import glfw
+            from imgui_bundle import glfw_utils
+            glfw.set_window_title(glfw_utils.glfw_window_hello_imgui(), title)
+        except Exception:  # noqa: BLE001 - no glfw window (another backend): the title just does not change
+            pass
+
+
+class FileDrops:
+    """Files dropped on the window, collected by glfw's callback (during
+    event polling, where no imgui call is allowed) and taken once a frame."""
+
+    def __init__(self) -> None:
+        self._paths: list[str] = []
+        self._callback = None   # keeps the Python callable alive for the C side
+
+    def on_drop(self, _window, paths) -> None:
+        self._paths.extend(os.fsdecode(p) for p in paths)
+
+    def install(self) -> None:
+        """Register with the hello_imgui window (call after it exists: post_init)."""
+        try:
+            import glfw
+            from imgui_bundle import glfw_utils
+            self._callback = self.on_drop
+            glfw.set_drop_callback(glfw_utils.glfw_window_hello_imgui(), self._callback)
+        except Exception as exc:  # noqa: BLE001
+            print(f"kfeditor: drag and drop unavailable: {exc}", file=sys.stderr)
+
+    def take_scene(self) -> str | None:
+        """The file to open from what was dropped since the last call: the
+        first ``.json`` one, else the first one; None when nothing was."""
+        if not self._paths:
+            return None
+        drops, self._paths = self._paths, []
+        scenes = [d for d in drops if d.lower().endswith(".json")] or drops
+        return scenes[0]
+
+
+def display_problem(env: Mapping[str, str] | None = None, probe: bool = True) -> str | None:
+    """Why no window can be opened here, or None when one probably can.
+
+    On X11 / Wayland systems a missing ``DISPLAY`` and ``WAYLAND_DISPLAY``
+    is answered without touching glfw.  Otherwise (``probe``) glfw is
+    initialised once and terminated again, which catches a ``DISPLAY`` that
+    names no running server; hello_imgui initialises it again for real.
+    """
+    env = os.environ if env is None else env
+    if sys.platform.startswith(("linux", "freebsd", "openbsd", "netbsd")) \
+            and not env.get("DISPLAY") and not env.get("WAYLAND_DISPLAY"):
+        return "no display (DISPLAY is not set)"
+    if not probe:
+        return None
+    try:
+        import glfw
+    except Exception:  # noqa: BLE001 - no pyglfw: let hello_imgui try (and fail loudly) itself
+        return None
+    errors: list[str] = []
+    on_error: Callable[[int, bytes], None] = lambda _code, text: errors.append(os.fsdecode(text))  # noqa: E731
+    previous = glfw.set_error_callback(on_error)
+    try:
+        ok = glfw.init()
+        if ok:
+            glfw.terminate()
+    finally:
+        glfw.set_error_callback(previous)
+    if ok:
+        return None
+    return errors[-1] if errors else "the window system could not be initialised (glfwInit failed)"
+
+
+def no_window_message(reason: str) -> str:
+    return f"kfeditor: cannot open a window: {reason}. {NO_WINDOW_HINT}"

@@ -1,0 +1,92 @@
+"""The menu bar and the keyboard shortcuts: each entry calls one method of
+the ``EditorApp`` (or of a window), nothing more."""
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from imgui_bundle import imgui
+
+from kfeditor.ui import labels as L
+
+if TYPE_CHECKING:
+    from kfeditor.ui.app import EditorApp
+
+
+def shortcuts(app: "EditorApp") -> None:
+    io = imgui.get_io()
+    # Not while typing, and not behind a modal (the unsaved-changes
+    # question, the file dialog): the question is about this scene.
+    if io.want_text_input or imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id):
+        return
+    ctrl = io.key_ctrl
+    if ctrl and imgui.is_key_pressed(imgui.Key.z, False):
+        app.redo() if io.key_shift else app.undo()
+    elif ctrl and imgui.is_key_pressed(imgui.Key.y, False):
+        app.redo()
+    elif ctrl and imgui.is_key_pressed(imgui.Key.s, False):
+        app.save_as() if io.key_shift else app.save()
+    elif ctrl and imgui.is_key_pressed(imgui.Key.o, False):
+        app.open_dialog()
+    elif ctrl and imgui.is_key_pressed(imgui.Key.n, False):
+        app.new()
+    elif ctrl and imgui.is_key_pressed(imgui.Key.q, False):
+        app.quit()
+    elif not ctrl and imgui.is_key_pressed(imgui.Key.space, False) and not imgui.is_any_item_active():
+        app.toggle_play()
+
+
+def _item(label: str, shortcut: str = "", enabled: bool = True) -> bool:
+    return imgui.menu_item(label, shortcut, False, enabled)[0]
+
+
+def menus(app: "EditorApp") -> None:
+    doc = app.doc
+    if imgui.begin_menu(L.MENU_FILE):
+        if _item(L.MENU_NEW, "Ctrl+N"):
+            app.new()
+        if _item(L.MENU_OPEN, "Ctrl+O"):
+            app.open_dialog()
+        if imgui.begin_menu(L.MENU_RECENT, bool(app.recent.items)):
+            for f in app.recent.items:
+                if _item(f):
+                    app.request_open(f)
+            imgui.end_menu()
+        imgui.separator()
+        if _item(L.MENU_SAVE, "Ctrl+S"):
+            app.save()
+        if _item(L.MENU_SAVE_AS, "Ctrl+Shift+S"):
+            app.save_as()
+        imgui.separator()
+        if _item(L.MENU_QUIT, "Ctrl+Q"):
+            app.quit()
+        imgui.end_menu()
+    if imgui.begin_menu(L.MENU_EDIT):
+        u = doc.history.undo_label
+        if _item(L.MENU_UNDO, "Ctrl+Z", doc.history.can_undo or doc.uncommitted):
+            app.undo()
+        if u:
+            imgui.set_item_tooltip(f"undo {u}")
+        if _item(L.MENU_REDO, "Ctrl+Shift+Z / Ctrl+Y", doc.history.can_redo):
+            app.redo()
+        imgui.separator()
+        if _item(L.MENU_CLEAR_PATH):
+            app.keyframes.clear()
+        if _item(L.MENU_RESET_PATH):
+            app.keyframes.reset()
+        if _item(L.MENU_CLEAR_SPEED):
+            app.speed.clear()
+        if _item(L.MENU_RESET_SPEED):
+            app.speed.reset()
+        imgui.end_menu()
+    if imgui.begin_menu(L.MENU_VIEW):
+        if _item(L.MENU_FIT_ALL):
+            app.keyframes.fit()
+            app.speed.fit()
+        if _item(L.MENU_FIT_PATH, "Home"):
+            app.keyframes.fit()
+        if _item(L.MENU_FIT_SPEED):
+            app.speed.fit()
+        imgui.separator()
+        if _item(L.MENU_RESTORE_LAYOUT) and app.params is not None:
+            app.params.docking_params.layout_reset = True
+        imgui.end_menu()

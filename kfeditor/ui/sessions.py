@@ -1,0 +1,194 @@
+"""File sessions: New, Open, Save, Save As, the unsaved-changes question,
+the recovery file and leaving the editor.
+
+No imgui here: the session decides *what* happens and keeps the questions
+it needs answered (``question``, ``error_text``, ``recovery_offer``) as
+plain state; the pop-ups (``kfeditor.ui.popups``) show them and call back
+with the answer.  Choosing a file is a callable handed in (the editor's
+file dialog; a test passes one that answers at once), so every rule here
+runs without a window.
+"""
+from __future__ import annotations
+
+import os
+import sys
+from typing import Callable
+
+from kfeditor.core.errors import SceneError
+from kfeditor.core.scene import Scene, load_scene
+from kfeditor.ui.document import Document, RecentFiles, RecoveryStore
+
+NEW_SCENE = {"format": "kfeditor-scene", "version": 1}
+
+Action = Callable[[], object]
+ChooseFile = Callable[[str, Callable[[str], None], "str | None"], None]
+"""``choose(mode, then, start)``: ask for a file (``mode`` "open" or
+"save"), starting at ``start``, and call ``then(path)`` once chosen."""
+
+
+class FileSession:
+    """What happens to the document's files.
+
+    ``choose_file`` asks for a file name; ``on_replace()`` runs after a
+    different scene became the document (New, Open, Restore); ``note(text)``
+    reports a finished operation (the status line)."""
+
+    def __init__(self, doc: Document, recovery: RecoveryStore, recent: RecentFiles, *,
+                 choose_file: ChooseFile, on_replace: Callable[[], None] = lambda: None,
+                 note: Callable[[str], None] = lambda text: None, offer_recovery: bool = True):
+        self.doc = doc
+        self.recovery = recovery
+        self.recent = recent
+        self.choose_file = choose_file
+        self.on_replace = on_replace
+        self.note_fn = note
+        self.messages: list[str] = []      # every note and error, in order (for tests)
+        self.question: tuple[str, Action] | None = None   # (what, action) waiting for Save / Discard / Cancel
+        self.error_text = ""               # why the last file operation failed (the error pop-up)
+        self.recovery_offer: tuple[Scene, str | None, float] | None = None
+        self.allow_exit = False            # the user chose to leave (saved or discarded)
+        if offer_recovery:
+            self.recovery_offer = self.recovery.read()
+
+    # -- the unsaved-changes question ---------------------------------------------
+    def ask_unsaved(self, what: str, action: Action) -> None:
+        """Run ``action`` now, or after the answer to "save the unsaved changes
+        before you <what>?" (``answer``)."""
+        if self.doc.dirty:
+            self.question = (what, action)
+        else:
+            action()
+
+    def answer(self, choice: str) -> None:
+        """``"save"`` (then the action, once saved), ``"discard"`` (the action
+        now, and this session's recovery copy goes) or ``"cancel"``."""
+        pending, self.question = self.question, None
+        if pending is None or choice == "cancel":
+            return
+        if choice == "save":
+            self.save(then=pending[1])
+        elif choice == "discard":
+            self.recovery.clear()
+            pending[1]()
+        else:
+            raise ValueError(f"unknown answer {choice!r}")
+
+    # -- New / Open ------------------------------------------------------------------
+    def new(self) -> None:
+        self.ask_unsaved("start a new scene", self._new_now)
+
+    def _new_now(self) -> None:
+        self.replace(Scene.from_dict(dict(NEW_SCENE)), None)
+        self.note("new scene")
+
+    def open_dialog(self) -> None:
+        start = os.path.dirname(self.doc.filename) if self.doc.filename else None
+        self.ask_unsaved("open another scene", lambda: self.choose_file("open", self.open_file, start))
+
+    def request_open(self, filename: str) -> None:
+        """Open after asking about unsaved changes (drag and drop, Recent)."""
+        self.ask_unsaved(f"open {os.path.basename(filename)}", lambda: self.open_file(filename))
+
+    def open_file(self, filename: str) -> bool:
+        """Load ``filename``; on a bad file say why and keep the current scene."""
+        try:
+            scene = load_scene(filename)
+        except SceneError as exc:
+            self.fail(str(exc))
+            return False
+        except Exception as exc:  # noqa: BLE001 - anything else unreadable
+            self.fail(f"{filename}: {type(exc).__name__}: {exc}")
+            return False
+        self.replace(scene, os.path.abspath(filename))
+        self.recent.add(filename)
+        self.note(f"opened {filename}")
+        return True
+
+    def replace(self, scene: Scene, filename: str | None, dirty: bool = False) -> None:
+        self.doc.replace(scene, filename, dirty=dirty)
+        self.on_replace()
+
+    # -- Save ----------------------------------------------------------------------
+    def save(self, then: Action | None = None) -> None:
+        if self.doc.filename:
+            if self.save_to(self.doc.filename) and then:
+                then()
+        else:
+            self.save_as(then)
+
+    def save_as(self, then: Action | None = None) -> None:
+        start = self.doc.filename or os.path.join(os.getcwd(), "scene.json")
+
+        def chosen(path: str) -> None:
+            if self.save_to(path) and then:
+                then()
+        self.choose_file("save", chosen, start)
+
+    def save_to(self, filename: str) -> bool:
+        try:
+            self.doc.save(filename)
+        except Exception as exc:  # noqa: BLE001 - disk full, permissions...
+            self.fail(f"could not save {filename}: {exc}")
+            return False
+        self.recent.add(filename)
+        self.recovery.clear()
+        self.note(f"saved {filename}")
+        return True
+
+    # -- reports -------------------------------------------------------------------
+    def note(self, text: str) -> None:
+        self.messages.append(text)
+        self.note_fn(text)
+
+    def fail(self, text: str) -> None:
+        self.error_text = text
+        self.messages.append("error: " + text)
+
+    # -- the recovery file ----------------------------------------------------------
+    def restore_recovery(self) -> None:
+        """Take the offered unsaved work from an earlier session (still unsaved)."""
+        offer, self.recovery_offer = self.recovery_offer, None
+        if offer is not None:
+            self.replace(offer[0], offer[1], dirty=True)
+            self.note("restored unsaved work from the recovery file")
+
+    def discard_recovery(self) -> None:
+        self.recovery.clear()
+        self.recovery_offer = None
+
+    def write_recovery(self) -> None:
+        try:
+            self.recovery.write(self.doc.scene, self.doc.filename)
+            self.doc.mark_recovery_written()
+        except Exception as exc:  # noqa: BLE001
+            print(f"kfeditor: could not write the recovery file: {exc}", file=sys.stderr)
+
+    def tick(self, now: float | None = None) -> None:
+        """Once a frame: write the recovery copy when it is due; drop it when
+        the document is back at its saved state (undo, save)."""
+        doc = self.doc
+        if doc.recovery_due(now):
+            self.write_recovery()
+        elif not doc.dirty and doc.recovery_written_for is not None and self.recovery_offer is None:
+            self.recovery.clear()
+            doc.recovery_written_for = None
+
+    # -- leaving -------------------------------------------------------------------
+    def may_exit(self) -> bool:
+        """The window's close button: leave at once, or hold back and ask."""
+        return self.allow_exit or not self.doc.dirty
+
+    def exit_now(self) -> None:
+        """The user chose to leave without (more) saving: this session's
+        recovery copy goes -- but not one from an earlier session still
+        waiting for its Restore / Discard answer."""
+        self.allow_exit = True
+        if self.recovery_offer is None:
+            self.recovery.clear()
+
+    def before_exit(self) -> None:
+        """The window is closing, however it was asked to."""
+        if self.doc.dirty and not self.allow_exit:
+            self.write_recovery()        # a forced exit still leaves the work behind
+        elif not self.doc.dirty and self.recovery_offer is None:
+            self.recovery.clear()        # e.g. undone back to the saved state, then closed
