@@ -257,8 +257,15 @@ class Path:
         return self.position_at_arclength(d * self.length)
 
     def angle_at_distance(self, d) -> np.ndarray:
-        """Heading ``atan2(dy, dx)`` of the path tangent, radians.  One
-        keyframe: 0; empty path: NaN."""
+        """Heading ``atan2(dy, dx)`` of the path tangent, radians, in
+        ``(-pi, pi]``.  One keyframe: 0; empty path: NaN.
+
+        At a cusp (where the tangent vanishes) the heading is the direction
+        of travel arriving there, at distance 0 the direction leaving; a
+        distance within ``1e-12`` (of the path length) of a cusp counts as
+        the cusp (SPEC section 1, see :mod:`kfeditor.core.arclength`).  A
+        zero ``dy`` is taken as ``+0``, so travel along ``-x`` is ``pi``
+        whatever sign rounding gave that zero."""
         d = np.atleast_1d(np.asarray(d, dtype=np.float64))
         if len(self._P) == 0:
             return np.full(len(d), np.nan)
@@ -266,7 +273,7 @@ class Path:
         if self._table is None or self._table.length == 0.0:
             return np.zeros(len(d))
         t = self._table.tangents(d * self._table.length)
-        return np.arctan2(t[:, 1], t[:, 0])
+        return np.arctan2(t[:, 1] + 0.0, t[:, 0])     # + 0.0 turns -0.0 into +0.0
 
     # -- hit testing ----------------------------------------------------------
     def nearest_point_index(self, xy, radius: float) -> int | None:
