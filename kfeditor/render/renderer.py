@@ -26,52 +26,68 @@ Counters: ``rebuild_count`` (VBO rebuilds), ``layer_count`` (static layer
 redraws), ``frame_count`` (frames composited).
 
 An edit that moves a few control points (a keyframe drag) and leaves the view
-alone re-tessellates only the touched segments in place (``in_place_count``),
-redraws the static layer only inside the rectangle the change can reach
-(under a scissor), and copies only that rectangle to the output: a drag frame
-on 10,000 keyframes then costs a small rectangle of fill, not the whole
-canvas.  ``partial_layer_count`` counts those; the result equals a full redraw.
+alone redraws the static layer only inside the rectangle the change can reach
+(old and new polyline of the touched segments, their markers, under a
+scissor), and copies only that rectangle to the output: a drag frame on
+10,000 keyframes then costs a small rectangle of fill, not the whole canvas.
+``partial_layer_count`` counts those; the result equals a full redraw.
+
+Keyframe teapots are one *sprite*: the tessellated, shaded mesh rendered once
+(4x MSAA, premultiplied alpha) and drawn as pixel-aligned instanced quads, so
+1,000s of keyframes cost 1,000s of quads instead of millions of triangles.
+The blue teapot, which turns with the heading, is drawn from the mesh every
+frame.
+
+Positions are stored relative to an origin (float64 on the CPU, folded into
+the projection) so float32 VBOs keep their precision far from (0, 0).
 """
 from __future__ import annotations
 
+import copy
+import ctypes
 import math
-from typing import Callable
 
 import numpy as np
 from OpenGL import GL
 
-from kfeditor.core.curve import Curve
-from kfeditor.core.view import Ortho2D
 from kfeditor.render import shaders, style
-from kfeditor.render.canvas_geometry import CanvasGeometry
-from kfeditor.render.canvas_kinds import KINDS as _KIND_CLASSES
-from kfeditor.render.canvas_kinds import UPRIGHT_TIE, ObjectPose, Spot, canvas_kind  # noqa: F401 (re-export)
-from kfeditor.render.canvas_kinds import object_rotation as _rotation  # noqa: F401 (re-export, tests)
-from kfeditor.render.geometry import STRIP_FLOATS, Rect, grid_steps, merge_rects, pixel_rect
-from kfeditor.render.geometry import merge_rects as _merge_rects  # noqa: F401 (re-export, tests)
+from kfeditor.render.geometry import STRIP_FLOATS, bounds_of, nice_step, stroke_strip
 from kfeditor.render.gl import (Buffer, MultisampleTarget, Program, SavedState, TextureTarget, attrib,
-                                blend_straight, blit)
-from kfeditor.render.markers import MarkerPainter, object_box
+                               blit)
+from kfeditor.render.teapot import marker_mesh
 
-KINDS = tuple(_KIND_CLASSES)
-__all__ = ["CanvasRenderer", "KINDS", "grid_steps"]
-
-_Item = tuple[Callable[[np.ndarray, int, int], None], Rect]
+KINDS = ("path", "speed")
+_LOC_CENTER = 3
 
 
-def _translate(origin: np.ndarray) -> np.ndarray:
+def grid_steps(scale_px, min_spacing_px=style.GRID_MIN_SPACING_PX):
+    """Minor grid step in world units for ``scale_px`` pixels per unit, and how
+    many minor steps make a major one (so majors land on 1, 2, 5 x 10^k too)."""
+    step = nice_step(min_spacing_px / scale_px)
+    mant = round(step / 10.0 ** math.floor(math.log10(step) + 1e-12))
+    return step, (2 if mant == 5 else 5)
+
+
+def _translate(origin):
     m = np.eye(4)
     m[0, 3], m[1, 3] = origin
     return m
 
 
+UPRIGHT_TIE = 1e-9
+"""A heading within this many radians of straight up or down is not mirrored."""
+
+
 def _rotation(angle, keep_upright=True):
     """2x2 in-plane rotation of the marker by ``angle`` (radians).  With
     ``keep_upright`` a heading to the left mirrors the teapot instead of
-    turning it upside down (its spout still points along the heading)."""
+    turning it upside down (its spout still points along the heading).
+    Headings within ``UPRIGHT_TIE`` of vertical are never mirrored, so an
+    ulp of rounding in the heading (which differs between CPUs) cannot
+    flip the picture of a path that runs straight up or down."""
     if not math.isfinite(angle):
         return np.eye(2)
-    if keep_upright and math.cos(angle) < 0:
+    if keep_upright and math.cos(angle) < -UPRIGHT_TIE:
         a = angle - math.pi
         c, s = math.cos(a), math.sin(a)
         return np.array([[c, -s], [s, c]]) @ np.diag([-1.0, 1.0])
