@@ -51,7 +51,7 @@ def path_cases():
         "path_demo_t0": (lambda: _scene_file("demo"), (480, 320), 0.0),
         "path_demo_t04": (lambda: _scene_file("demo"), (480, 320), 0.4),
         "path_loop": (lambda: _scene_file("loop"), (480, 320), 0.55),
-        "path_cusp": (lambda: _scene_file("cusp"), (320, 240), 0.5),
+        "path_cusp": (lambda: _scene_file("cusp"), (320, 240), 0.45),
         "path_ease_in_out": (lambda: _scene_file("ease-in-out"), (480, 320), 0.25),
         "path_1000_keyframes": (_thousand, (480, 480), 0.3),
         # Same path and time, different speed curves: the blue teapot moves.

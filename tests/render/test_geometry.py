@@ -87,3 +87,17 @@ def test_object_rotation_keeps_spout_along_heading_and_upright(angle):
     r = _rotation(angle)
     assert np.allclose(r @ [1, 0], [math.cos(angle), math.sin(angle)])
     assert (r @ [0, 1])[1] >= -1e-12          # never upside down
+
+
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_vertical_heading_is_never_mirrored_whatever_the_rounding(sign):
+    # pi/2 as a double is below the true pi/2, so cos(pi/2) > 0 but the next
+    # double up has cos < 0: one ulp of heading must not mirror the teapot.
+    up = sign * math.pi / 2
+    mats = [_rotation(np.nextafter(up, up + k)) for k in (-1.0, 0.0, 1.0)]
+    mats += [_rotation(np.nextafter(np.nextafter(up, 9.0), 9.0)), _rotation(np.nextafter(np.nextafter(up, -9.0), -9.0))]
+    for m in mats:
+        assert np.allclose(m, mats[0], atol=1e-12)
+        assert np.linalg.det(m) > 0           # a rotation, not mirrored
+    # Clearly to the left of vertical it is mirrored (upright), as before.
+    assert np.linalg.det(_rotation(up + sign * 1e-6)) < 0
