@@ -15,11 +15,10 @@
 """
 from __future__ import annotations
 
-import os
 import sys
 
 from kfeditor.core.errors import SceneError, UsageError
-from kfeditor.core.scene import MAX_FRAMES, MIN_FRAMES, atomic_write, load_scene
+from kfeditor.core.scene import MAX_FRAMES, MIN_FRAMES, load_scene
 
 
 def check_command(args) -> int:
@@ -43,23 +42,16 @@ def dump_command(args) -> int:
         raise UsageError(f"kfeditor dump: --frames must be an integer in [{MIN_FRAMES}, {MAX_FRAMES}], "
                          f"not {frames}")
     output = args.output
-    if output == "":
-        raise UsageError("-o/--output must not be empty (give a file name, or - for stdout)")
-    if output not in (None, "-") and os.path.isdir(output):
-        raise UsageError(f"{output}: is a directory; -o needs a file name")
+    from kfeditor.core.output import check_output, open_output, writer_error
+    # Checked before the scene is read: a bad -o (a folder, a name ending in
+    # /, the input scene itself through any link) writes nothing.
+    target = check_output("-" if output is None else output, inputs=[args.scene])
     scene = load_scene(args.scene)
-    if output in (None, "-"):
-        try:
-            scene.write_trace(sys.stdout, frames)
-            sys.stdout.flush()
-        except BrokenPipeError:  # `kfeditor dump x | head`: not an error
-            devnull = os.open(os.devnull, os.O_WRONLY)
-            os.dup2(devnull, sys.stdout.fileno())
-            os.close(devnull)
-        return 0
     try:
-        with atomic_write(output) as f:
+        with open_output(target, "w") as f:
             scene.write_trace(f, frames)
+    except BrokenPipeError:  # `kfeditor dump x -o /dev/stdout | head`: not an error
+        raise
     except OSError as exc:
-        raise UsageError(f"{output}: cannot write: {exc.strerror or exc}") from None
+        raise writer_error(output, exc) from None
     return 0

@@ -49,7 +49,6 @@ import operator
 import os
 import re
 import stat
-import tempfile
 
 import numpy as np
 
@@ -631,46 +630,15 @@ def _check_loop(value) -> str:
 # ---------------------------------------------------------------------------
 # atomic writes
 
-_UMASK = os.umask(0)
-os.umask(_UMASK)
-
-
-@contextlib.contextmanager
 def atomic_write(filename, encoding: str = "utf-8"):
     """Open a text file that replaces ``filename`` only when the ``with`` block
-    succeeds: a temporary file in the same directory is written, flushed,
-    fsynced and renamed over the target with ``os.replace``.  On any error the
-    temporary file is removed and a previous ``filename`` is left untouched.
-    An existing file keeps its permission bits; symlinks are written through."""
-    target = os.path.realpath(os.fspath(filename))
-    directory = os.path.dirname(target) or "."
-    if os.path.isdir(target):
-        raise IsADirectoryError(errno.EISDIR, "is a directory, not a file", os.fspath(filename))
-    try:
-        fd, tmp = tempfile.mkstemp(dir=directory, prefix="." + os.path.basename(target) + ".", suffix=".tmp")
-    except OSError as exc:  # name the user's file, not our temporary one
-        raise type(exc)(exc.errno, exc.strerror, os.fspath(filename)) from None
-    try:
-        try:
-            mode = stat.S_IMODE(os.stat(target).st_mode)
-        except OSError:
-            mode = 0o666 & ~_UMASK
-        with open(fd, "w", encoding=encoding, newline="\n", buffering=1 << 20) as f:
-            yield f
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(tmp, mode)
-        os.replace(tmp, target)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-    with contextlib.suppress(OSError):  # make the rename itself durable (POSIX)
-        dfd = os.open(directory, os.O_RDONLY)
-        try:
-            os.fsync(dfd)
-        finally:
-            os.close(dfd)
+    succeeds (``kfeditor.core.output.open_output``: a short temporary name in
+    the same folder, flushed, fsynced and renamed; the old file is untouched
+    on any error).  An existing file keeps its permission bits; symlinks are
+    written through; devices and FIFOs are written in place; a name ending
+    in ``/`` or naming a folder is ``IsADirectoryError``."""
+    from kfeditor.core.output import open_output
+    return open_output(filename, "w", encoding=encoding)
 
 
 # ---------------------------------------------------------------------------

@@ -8,7 +8,5 @@ Imports ``kfeditor.core`` only (no GL, no imgui).  Modules:
               deviation from kfeditor's own trace.
 ``teapot``    the 2D teapot silhouette (cubic Bezier outlines).
 ``bezier``    small pure array helpers (cubic evaluation, easing solve).
-``files``     atomic output (temporary file in the same directory, then
-              ``os.replace``).
 ``command``   ``kfeditor export`` (``export_command(args) -> int``).
 """

@@ -2,8 +2,9 @@
 [--report FILE] [--size WxH] [--motion frames|bezier]``.
 
 The format comes from ``--format`` or else the output's extension
-(``.svg``; ``.json`` for Lottie JSON).  Outputs are written
-atomically (temporary file in the same directory, then rename).  For
+(``.svg``; ``.json`` for Lottie JSON).  Outputs are written through
+``kfeditor.core.output`` (atomic for files; ``-``, ``/dev/stdout``,
+devices and FIFOs in place; never onto the input scene).  For
 Lottie a one-line deviation summary goes to stderr and ``--report FILE``
 writes it as JSON; for SVG the report gives the largest distance between
 the written Beziers and the core's own evaluation.
@@ -12,13 +13,13 @@ from __future__ import annotations
 
 import json
 import os
-import re
 import sys
 
 from kfeditor.core.errors import UsageError
+from kfeditor.core.output import check_output, same_file, write_output, writer_error
+from kfeditor.core.output import parse_size as _parse_size
 
 EXTENSIONS = {".svg": "svg", ".json": "lottie"}
-MAX_SIZE = 16384
 
 
 def format_for(output: str, explicit: str | None) -> str:
@@ -43,16 +44,9 @@ def format_for(output: str, explicit: str | None) -> str:
 
 
 def parse_size(text: str | None) -> tuple[int, int]:
-    """``"WxH"`` -> ``(W, H)``, each in ``[16, 16384]``."""
-    if text is None:
-        return 800, 600
-    m = re.fullmatch(r"\s*(\d+)\s*[xX]\s*(\d+)\s*", str(text))
-    if not m:
-        raise UsageError(f"--size {text!r}: expected WxH, for example 800x600")
-    w, h = int(m.group(1)), int(m.group(2))
-    if not (16 <= w <= MAX_SIZE and 16 <= h <= MAX_SIZE):
-        raise UsageError(f"--size {text}: width and height must be between 16 and {MAX_SIZE}")
-    return w, h
+    """``--size WxH`` (the one parser, ``kfeditor.core.output.parse_size``:
+    1 to 8192 px per side, at most 16 Mpx), 800x600 when absent."""
+    return _parse_size(text, (800, 600))
 
 
 def _summary(rep: dict) -> str:
@@ -66,18 +60,11 @@ def _summary(rep: dict) -> str:
     return line
 
 
-def _same_file(a: str, b: str) -> bool:
-    try:
-        return os.path.samefile(a, b)
-    except OSError:
-        return os.path.abspath(a) == os.path.abspath(b)
-
-
 def export_command(args) -> int:
     from kfeditor.core.scene import load_scene
-    from kfeditor.export.files import check_writable, write_atomic
 
-    check_writable(args.output)
+    # Refuse unwritable or clobbering destinations before any work.
+    target = check_output(args.output, inputs=[args.scene])
     fmt = format_for(args.output, getattr(args, "format", None))
     orient = bool(getattr(args, "orient", False))
     report_file = getattr(args, "report", None)
@@ -86,13 +73,11 @@ def export_command(args) -> int:
     if fmt == "svg" and getattr(args, "motion", None) not in (None, "frames"):
         raise UsageError("--motion applies to Lottie export only")
     size = parse_size(getattr(args, "size", None))
-    # Refuse unwritable or clobbering destinations before any work.
-    if _same_file(args.output, args.scene):
-        raise UsageError(f"{args.output}: is the input scene; choose another output file")
-    if report_file:
-        check_writable(report_file)
-        if _same_file(report_file, args.output) or _same_file(report_file, args.scene):
+    report = None
+    if report_file is not None:
+        if same_file(report_file, args.output) or same_file(report_file, args.scene):
             raise UsageError(f"--report {report_file}: same file as the output or the scene")
+        report = check_output(report_file, inputs=[args.scene], what="--report ")
     scene = load_scene(args.scene)
     name = os.path.splitext(os.path.basename(args.scene))[0]
 
@@ -102,7 +87,7 @@ def export_command(args) -> int:
         rep = {"format": "kfeditor-svg-report", "version": 1, "segments": int(scene.path.n_segments),
                "path_length": float(scene.path_length),
                "max_bezier_deviation": max_bezier_deviation(scene.path)}
-        write_atomic(args.output, text)
+        _write(target, text)
     else:
         from kfeditor.export.lottie import build_lottie, deviation_report
         doc, fit = build_lottie(scene, width=size[0], height=size[1], orient=orient, name=name,
@@ -111,8 +96,17 @@ def export_command(args) -> int:
         rep["keyframes"] = sum(len(p["k"]) for lay in doc["layers"] for p in (lay["ks"]["p"], lay["ks"]["r"])
                                if p.get("a"))
         text = json.dumps(doc, separators=(",", ":"), allow_nan=False)
-        rep["bytes"] = write_atomic(args.output, text)
+        rep["bytes"] = _write(target, text)
         print(_summary(rep), file=sys.stderr)
-    if report_file:
-        write_atomic(report_file, json.dumps(rep, indent=2, allow_nan=False) + "\n")
+    if report is not None:
+        _write(report, json.dumps(rep, indent=2, allow_nan=False) + "\n")
     return 0
+
+
+def _write(target, text: str) -> int:
+    try:
+        return write_output(target, text)
+    except BrokenPipeError:
+        raise
+    except OSError as exc:
+        raise writer_error(target.name, exc) from None

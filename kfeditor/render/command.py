@@ -11,47 +11,38 @@ Output by ``OUT``:
   a directory   numbered PNGs ``frame_00000.png`` ...: an existing directory,
                 or a path ending in ``/`` or with no extension
 
-Sizes are capped at ``MAX_SIDE`` pixels per side and ``MAX_PIXELS`` in all.
-Nothing half-written is ever left at ``OUT``: files are written to a
-temporary name in the same directory and renamed into place; a directory of
-frames is filled in a temporary directory first.  Output bytes are
+Sizes are capped at ``MAX_SIDE`` pixels per side and ``MAX_PIXELS`` in all
+(``kfeditor.core.output.parse_size``, shared with ``export``).  Output goes
+through ``kfeditor.core.output``: nothing half-written is ever left at
+``OUT`` (a temporary name in the same folder, renamed into place; a folder
+of frames is filled in a temporary folder first; the last of two concurrent
+renders wins, whole); a FIFO or device named ``*.png`` / ``*.gif`` is
+written in place; the input scene is never overwritten.  Frames are
+streamed: GIF frames are encoded and written one at a time (only the
+previous frame is kept, to store what changed), MP4 frames are piped to
+ffmpeg, which dies with its parent (``PR_SET_PDEATHSIG``).  Output bytes are
 deterministic for the same scene on the same machine (PNG without
 timestamps, GIF with a per-frame adaptive palette, MP4 with bitexact flags).
 """
 from __future__ import annotations
 
+import errno
 import math
 import os
 import re
-import shutil
+import subprocess
 import sys
-import tempfile
 import time as _time
 
 import numpy as np
 
-from kfeditor.core.files import require_writable_dir
 from kfeditor.core.errors import UsageError
+from kfeditor.core.output import (MAX_PIXELS, MAX_SIDE, Target, check_output, open_output,
+                                  output_folder, output_path, parse_size, writer_error)
 
-MAX_SIDE = 8192
-MAX_PIXELS = 16_777_216          # 16 Mpx, e.g. 4096x4096 or 8192x2048
 DEFAULT_SIZE = (800, 600)
 PNG_COMPRESS_LEVEL = 6           # zlib level for single PNGs
 SEQ_COMPRESS_LEVEL = 1           # PNG sequences: much faster, ~1.5x larger files
-
-
-def parse_size(text):
-    """``"WxH"`` -> ``(W, H)``; raises ``UsageError`` for malformed, zero or too large sizes."""
-    m = re.fullmatch(r"\s*(\d{1,6})\s*[xX]\s*(\d{1,6})\s*", str(text))
-    if not m:
-        raise UsageError(f"--size: expected WxH such as 800x600, not {text!r}")
-    w, h = int(m.group(1)), int(m.group(2))
-    if w < 1 or h < 1:
-        raise UsageError(f"--size: width and height must be at least 1, not {w}x{h}")
-    if w > MAX_SIDE or h > MAX_SIDE or w * h > MAX_PIXELS:
-        raise UsageError(f"--size: {w}x{h} is too large (at most {MAX_SIDE} per side and "
-                         f"{MAX_PIXELS:,} pixels in all)")
-    return w, h
 
 
 def output_kind(out):
@@ -66,22 +57,18 @@ def output_kind(out):
     raise UsageError(f"{out}: unknown output extension {ext!r} (use .png, .gif, .mp4 or a directory)")
 
 
-def _check_writable(out, kind):
-    target = os.path.abspath(out.rstrip("/" + os.sep) or out)
-    if kind == "dir" and os.path.isdir(target):
-        parent = target
-    else:
-        if os.path.exists(target) and os.path.isdir(target):
-            raise UsageError(f"{out}: is a directory")
-        if kind == "dir" and os.path.exists(target):
-            raise UsageError(f"{out}: exists and is not a directory (a PNG sequence needs a directory; "
-                             "give a .png, .gif or .mp4 name for one file)")
-        parent = os.path.dirname(target)
-    if not os.path.isdir(parent):
-        raise UsageError(f"{out}: cannot write there: directory {parent} does not exist")
-    require_writable_dir(out, parent)
-    if kind != "dir" and os.path.exists(target) and not os.access(target, os.W_OK):
-        raise UsageError(f"{out}: cannot overwrite (file is not writable)")
+def _check_writable(out, kind, scene_file=None) -> Target:
+    """Refuse a bad ``-o`` before any work (one line, exit 2)."""
+    try:
+        target = check_output(out, inputs=[scene_file], folder=kind == "dir")
+    except UsageError as exc:
+        if kind == "dir" and str(exc).endswith("exists and is not a directory"):
+            raise UsageError(f"{exc} (a PNG sequence needs a directory; give a .png, .gif or .mp4 "
+                             "name for one file)") from None
+        raise
+    if kind == "mp4" and target.in_place:
+        raise UsageError(f"{out}: MP4 needs a regular file (its index is written after the frames); "
+                         "give a file name, or render .gif to a pipe")
     return target
 
 
@@ -123,21 +110,14 @@ class _Progress:
         sys.stderr.flush()
 
 
-def _tmp_name(target, suffix):
-    d, base = os.path.split(target)
-    fd, tmp = tempfile.mkstemp(prefix=f".{base}.", suffix=f".tmp{suffix}", dir=d)
-    os.close(fd)
-    os.chmod(tmp, 0o666 & ~_umask())   # mkstemp makes 0600; outputs get the usual mode
-    return tmp
-
-
 def _save_png(rgba, filename, level):
     from PIL import Image
     Image.fromarray(rgba, "RGBA").convert("RGB").save(filename, format="PNG", compress_level=level)
 
 
 def render_to(scene, out, kind, size, t=0.0, progress=None):
-    """Write ``scene`` to ``out`` (already validated) and return timing stats
+    """Write ``scene`` to ``out`` (a name or the ``Target`` that
+    ``check_output`` gave) and return timing stats
     ``{"frames", "draw_s", "encode_s"}`` (used by the bench)."""
     from kfeditor.render.headless import fit_view, render_frames
 
@@ -169,14 +149,9 @@ def render_to(scene, out, kind, size, t=0.0, progress=None):
         return r
 
     if kind == "png":
-        tmp = _tmp_name(out, ".png")
-        try:
+        with open_output(out) as fh:
             for img in frames():
-                timed(_save_png, img, tmp, PNG_COMPRESS_LEVEL)
-            os.replace(tmp, out)
-        finally:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
+                timed(_save_png, img, fh, PNG_COMPRESS_LEVEL)
     elif kind == "gif":
         _write_gif(scene, out, frames(), timed)
     elif kind == "mp4":
@@ -194,20 +169,53 @@ def gif_delay_ms(fps):
 
 
 def _write_gif(scene, out, frames, timed):
+    """Stream a GIF: each frame is quantized, compared with the one before
+    and written at once (the first in full, the others cropped to what
+    changed), so memory does not grow with the number of frames.  The bytes
+    are those Pillow's ``save(save_all=True, duration=..., loop=0,
+    optimize=False)`` writes for the same frames (tests/render checks it),
+    built from Pillow's public GIF helpers ``getheader`` / ``getdata``."""
+    from PIL import GifImagePlugin, ImageChops
+
+    delay = gif_delay_ms(scene.fps)
+    if abs(delay - 1000.0 / float(scene.fps)) > 0.5:
+        print(f"kfeditor render: note: GIF frame delays are whole 1/100 s of at least 2/100 s, "
+              f"so {getattr(out, 'name', out)} plays at {1000.0 / delay:.3g} fps instead of the "
+              f"scene's {float(scene.fps):g}", file=sys.stderr)
+    info = {"duration": delay, "loop": 0, "optimize": False}
+    with open_output(out) as fh:
+        previous = None
+        for frame in _gif_frames(frames, timed):
+            if previous is None:
+                header, _ = GifImagePlugin.getheader(frame, None, dict(info))
+                chunks = header + GifImagePlugin.getdata(frame, (0, 0), **info)
+            else:
+                # Pillow stores the bounding box of what changed, with a local
+                # colour table; a frame never equals the one before (see below).
+                bbox = ImageChops.subtract_modulo(frame, previous).getbbox(alpha_only=False)
+                part = frame if bbox == (0, 0, *frame.size) else frame.crop(bbox)
+                chunks = GifImagePlugin.getdata(part, bbox[:2], include_color_table=True, **info)
+            timed(fh.write, b"".join(chunks))
+            previous = frame
+        fh.write(b";")
+
+
+def _gif_frames(frames, timed):
+    """The animation's frames as palette images, one shared palette.
+
+    The palette comes from the first frame (which shows the path, every
+    keyframe teapot and the blue teapot): identical backgrounds then stay
+    identical, and only what changed is stored.  GIF players (and Pillow)
+    merge a frame identical to the one before, which would leave fewer
+    frames than the scene has (a pause in the speed curve, an empty path).
+    The palette keeps one spare entry, a copy of the colour of pixel (0, 0);
+    a repeated frame gets that index at (0, 0): a different frame, the same
+    picture."""
     from PIL import Image
 
-    # One palette for the whole animation (from the first frame, which shows
-    # the path, every keyframe teapot and the blue teapot): identical
-    # backgrounds then stay identical, and Pillow stores only what changed.
-    #
-    # Pillow merges a frame identical to the one before into it (adding the
-    # delays), which would leave fewer frames than the scene has (a pause
-    # in the speed curve, an empty path).  The palette keeps one spare
-    # entry, a copy of the colour of pixel (0, 0); a repeated frame gets
-    # that index at (0, 0): a different frame to Pillow, the same picture.
     palette = None
-    images = []
     previous = None
+    first = spare = 0
     for img in frames:
         rgb = Image.fromarray(np.ascontiguousarray(img[..., :3]), "RGB")
         if palette is None:
@@ -223,96 +231,121 @@ def _write_gif(scene, out, frames, timed):
         frame = timed(rgb.quantize, palette=palette, dither=Image.Dither.NONE)
         data = frame.tobytes()
         if previous is not None and data == previous:
-            frame = frame.copy()
             frame.putpixel((0, 0), spare if frame.getpixel((0, 0)) != spare else first)
             data = frame.tobytes()
         elif previous is None:
             first = frame.getpixel((0, 0))
         previous = data
-        images.append(frame)
-    delay = gif_delay_ms(scene.fps)
-    if abs(delay - 1000.0 / float(scene.fps)) > 0.5:
-        print(f"kfeditor render: note: GIF frame delays are whole 1/100 s of at least 2/100 s, "
-              f"so {out} plays at {1000.0 / delay:.3g} fps instead of the scene's {float(scene.fps):g}",
-              file=sys.stderr)
-    tmp = _tmp_name(out, ".gif")
+        yield frame
+
+
+def ffmpeg_command(size, fps, path):
+    """The ffmpeg command line for the MP4 (what imageio-ffmpeg's
+    ``write_frames`` builds for these options, so the bytes stay the same)."""
+    from fractions import Fraction
+    import imageio_ffmpeg
+
+    crf = int((1 - 8 / 10.0) * 51)            # imageio-ffmpeg's quality=8
+    return [imageio_ffmpeg.get_ffmpeg_exe(), "-y", "-f", "rawvideo", "-vcodec", "rawvideo",
+            "-s", f"{size[0]:d}x{size[1]:d}", "-pix_fmt", "rgb24",
+            "-r", str(Fraction(float(fps)).limit_denominator()), "-i", "-", "-an",
+            "-vcodec", "libx264", "-pix_fmt", "yuv420p", "-crf", str(crf), "-v", "error",
+            "-map_metadata", "-1", "-fflags", "+bitexact", "-flags:v", "+bitexact",
+            "-movflags", "+faststart", "-f", "mp4", path]
+
+
+def _tie_to_parent():
+    """``preexec_fn`` for ffmpeg: its own process group (a terminal's Ctrl+C
+    reaches kfeditor, which stops it), and on Linux SIGKILL when kfeditor
+    dies, however it dies (``kill -9`` included), so it never keeps writing
+    a temporary file nobody will rename."""
+    parent = os.getppid()
+    os.setpgrp()
+    if _PRCTL is not None:
+        _PRCTL(1, 9, 0, 0, 0)                   # PR_SET_PDEATHSIG, SIGKILL
+        if os.getppid() != parent:              # the parent died before prctl
+            os._exit(1)
+
+
+def _load_prctl():
+    if not sys.platform.startswith("linux"):
+        return None
     try:
-        timed(images[0].save, tmp, format="GIF", save_all=True, append_images=images[1:],
-              duration=delay, loop=0, optimize=False)
-        os.replace(tmp, out)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+        import ctypes
+        return ctypes.CDLL(None, use_errno=True).prctl
+    except (OSError, AttributeError):
+        return None
+
+
+_PRCTL = _load_prctl()
+
+
+def start_ffmpeg(cmd):
+    """Launch ffmpeg reading raw frames on stdin, tied to this process; its
+    messages go to an anonymous temporary file (read when it fails)."""
+    import tempfile
+    err = tempfile.TemporaryFile()
+    try:
+        return subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=err,
+                                preexec_fn=_tie_to_parent, close_fds=True), err
+    except BaseException:
+        err.close()
+        raise
+
+
+def _ffmpeg_error(err) -> str:
+    err.seek(0)
+    lines = [ln.strip() for ln in err.read().decode("utf-8", "replace").splitlines() if ln.strip()]
+    return lines[-1] if lines else "no message"
 
 
 def _write_mp4(scene, out, frames, size, timed):
-    import imageio_ffmpeg
-
-    tmp = _tmp_name(out, ".mp4")
-    try:
-        writer = imageio_ffmpeg.write_frames(
-            tmp, size, fps=float(scene.fps), codec="libx264", pix_fmt_in="rgb24", pix_fmt_out="yuv420p",
-            quality=8, macro_block_size=1, ffmpeg_log_level="error",
-            output_params=["-map_metadata", "-1", "-fflags", "+bitexact", "-flags:v", "+bitexact",
-                           "-movflags", "+faststart", "-f", "mp4"])
-        timed(writer.send, None)
+    with output_path(out) as tmp:
+        proc, err = start_ffmpeg(ffmpeg_command(size, scene.fps, tmp))
         try:
-            for img in frames:
-                timed(writer.send, np.ascontiguousarray(img[..., :3]))
+            try:
+                for img in frames:
+                    timed(proc.stdin.write, np.ascontiguousarray(img[..., :3]))
+            except BrokenPipeError:
+                proc.wait()
+                raise OSError(errno.EPIPE, f"ffmpeg stopped: {_ffmpeg_error(err)}") from None
+            timed(proc.stdin.close)
+            rc = timed(proc.wait)
+            if rc != 0:
+                raise OSError(errno.EIO, f"ffmpeg failed (exit {rc}): {_ffmpeg_error(err)}")
+            if os.path.getsize(tmp) == 0:
+                raise OSError(errno.EIO, "ffmpeg wrote an empty file")
         finally:
-            timed(writer.close)
-        if os.path.getsize(tmp) == 0:
-            raise RuntimeError("ffmpeg wrote an empty file")
-        os.replace(tmp, out)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+            err.close()
+
+
+FRAME_NAME = re.compile(r"frame_[0-9]+\.png")
+"""The files a PNG sequence owns in its folder (older ones are removed)."""
 
 
 def _write_dir(out, frames, total, timed):
-    """Numbered PNGs.  Encoding (zlib, which releases the GIL) runs on a
-    small thread pool while the next frames are drawn; at most a few frames
-    are in flight, so memory stays bounded."""
+    """Numbered PNGs, filled into a temporary folder and moved into place
+    (``output_folder``: a new folder by one rename, an existing one keeps
+    files that are not frames).  Encoding (zlib, which releases the GIL)
+    runs on a small thread pool while the next frames are drawn; at most a
+    few frames are in flight, so memory stays bounded."""
     from concurrent.futures import ThreadPoolExecutor
 
     digits = max(5, len(str(max(total - 1, 0))))
-    existed = os.path.isdir(out)
-    parent = out if existed else os.path.dirname(out)
-    tmpdir = tempfile.mkdtemp(prefix=".kfeditor-frames.", dir=parent)
     workers = max(1, min(4, (os.cpu_count() or 1)))
-    try:
-        names, pending = [], []
+    with output_folder(out, owned=FRAME_NAME) as tmpdir:
+        pending = []
         with ThreadPoolExecutor(max_workers=workers) as pool:
             for k, img in enumerate(frames):
                 name = f"frame_{k:0{digits}d}.png"
                 pending.append(pool.submit(_save_png, img, os.path.join(tmpdir, name), SEQ_COMPRESS_LEVEL))
-                names.append(name)
                 if len(pending) > 2 * workers:
                     timed(pending.pop(0).result)
             for fut in pending:
                 timed(fut.result)
-        if existed:
-            for name in names:
-                os.replace(os.path.join(tmpdir, name), os.path.join(out, name))
-            os.rmdir(tmpdir)
-            # The directory now holds this sequence: frames left over from a
-            # longer earlier render would silently join it.
-            keep = set(names)
-            for old in os.listdir(out):
-                if old.startswith("frame_") and old.endswith(".png") and old not in keep:
-                    os.unlink(os.path.join(out, old))
-        else:
-            os.chmod(tmpdir, 0o777 & ~_umask())
-            os.rename(tmpdir, out)
-    finally:
-        if os.path.isdir(tmpdir):
-            shutil.rmtree(tmpdir, ignore_errors=True)
-
-
-def _umask():
-    m = os.umask(0)
-    os.umask(m)
-    return m
 
 
 def render_command(args) -> int:
@@ -325,11 +358,11 @@ def render_command(args) -> int:
     if not out:
         raise UsageError("-o/--output must not be empty")
     kind = output_kind(out)
-    size = parse_size(args.size if args.size is not None else "800x600")
+    size = parse_size(args.size, DEFAULT_SIZE)
     multi = kind != "png"
     if multi and (args.time is not None or args.frame is not None):
         raise UsageError("--time / --frame select one frame and apply to .png output only")
-    target = _check_writable(out, kind)
+    target = _check_writable(out, kind, args.scene)
     scene = load_scene(args.scene)
     t = _frame_time(args, scene)
     n = 1 if not multi else int(scene.frames)
@@ -341,6 +374,8 @@ def render_command(args) -> int:
     except ContextError as exc:
         print(f"kfeditor render: {exc}", file=sys.stderr)
         return 1
-    except OSError as exc:  # the disk filled up, the folder went away, ...
-        raise UsageError(f"{out}: cannot write: {exc.strerror or exc}") from None
+    except BrokenPipeError:  # a GIF into `| head -c`: not an error
+        raise
+    except OSError as exc:  # the disk filled up, the folder went away, ffmpeg failed ...
+        raise writer_error(out, exc) from None
     return 0

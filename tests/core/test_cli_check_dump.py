@@ -138,11 +138,13 @@ def test_dump_output_dir_missing(tmp_path, capsys):
     assert "cannot write" in capsys.readouterr().err
 
 
-def test_dump_replaces_its_own_input(tmp_path, capsys):
+def test_dump_refuses_to_overwrite_its_own_input(tmp_path, capsys):
     f = tmp_path / "s.json"
     Scene.default().save(f)
-    assert main(["dump", str(f), "--frames", "3", "-o", str(f)]) == 0
-    assert len(json.loads(f.read_text())["frames"]) == 3
+    before = f.read_bytes()
+    assert main(["dump", str(f), "--frames", "3", "-o", str(f)]) == 2
+    assert "is the input scene" in capsys.readouterr().err
+    assert f.read_bytes() == before
 
 
 def test_check_arguments(capsys):

@@ -170,7 +170,7 @@ def test_missing_scene(tmp_path, capsys):
 def test_failed_write_leaves_old_file_and_no_temp(scene_file, tmp_path, monkeypatch, capsys, out_name):
     out = tmp_path / out_name
     out.write_text("previous content")
-    import kfeditor.export.files as files
+    import kfeditor.core.output as files
 
     def broken_fsync(fd):
         raise OSError(28, "No space left on device")

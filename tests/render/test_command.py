@@ -39,7 +39,7 @@ def listing(d):
 @pytest.mark.parametrize("extra, message", [
     (["-o", "{d}/out.jpg"], "unknown output extension '.jpg'"),
     (["-o", "{d}/missing/out.png"], "does not exist"),
-    (["-o", "{d}/afile/out.png"], "does not exist"),
+    (["-o", "{d}/afile/out.png"], "afile is not a directory"),
     (["-o", "{d}/out.png", "--size", "0x0"], "at least 1"),
     (["-o", "{d}/out.png", "--size", "800"], "expected WxH"),
     (["-o", "{d}/out.png", "--size=-3x5"], "expected WxH"),
