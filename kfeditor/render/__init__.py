@@ -1,7 +1,7 @@
 """kfeditor.render: the one drawing code path for the editor canvases, the
 ``kfeditor render`` command and the golden-image tests.
 
-PyOpenGL (GL 3.3 core) + glfw for the offscreen context.  Never imports
+PyOpenGL (GL 3.3 core); the offscreen context is EGL (no display) or glfw.  Never imports
 imgui_bundle: the editor hands us its current GL context and shows the
 texture we return.
 
@@ -12,13 +12,16 @@ Modules
 ``geometry``  wide-line triangulation, grid steps, view fitting (no GL).
 ``gl``        small GL helpers: shader programs, buffers, framebuffers, state save/restore.
 ``renderer``  ``CanvasRenderer``: retained VBO cache + draw into a multisampled FBO.
-``context``   ``OffscreenContext``: a hidden glfw window for headless use.
+``context``   ``OffscreenContext``: surfaceless EGL with no display, else a hidden glfw window.
 ``headless``  ``render_frame`` / ``render_frames``: scene -> RGBA arrays.
 ``command``   ``kfeditor render`` (PNG / GIF / MP4 / PNG directory).
 """
 import os as _os
 
-import OpenGL as _OpenGL
+from kfeditor.render.context import prefer_egl_platform as _prefer_egl_platform
+
+_prefer_egl_platform()   # no display: PyOpenGL loads GL through EGL (before OpenGL.GL is imported)
+import OpenGL as _OpenGL  # noqa: E402
 
 # PyOpenGL checks glGetError after every call unless told not to; that costs
 # more than the drawing itself for our small per-frame work (about 1 ms of a

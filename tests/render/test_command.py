@@ -2,7 +2,6 @@
 import json
 import os
 import shutil
-import subprocess
 import sys
 
 import numpy as np
@@ -13,7 +12,7 @@ from kfeditor.cli import main
 from kfeditor.render.command import MAX_SIDE, gif_delay_ms, output_kind, parse_size
 from kfeditor.core.errors import UsageError
 
-from .golden_cases import ROOT, SCENES
+from .golden_cases import SCENES
 
 
 @pytest.fixture
@@ -81,16 +80,6 @@ def test_parse_size_and_kinds(tmp_path):
     assert output_kind("frames") == "dir" and output_kind("frames.d/") == "dir"
     assert output_kind(str(tmp_path)) == "dir"
     assert gif_delay_ms(60) == 20 and gif_delay_ms(25) == 40 and gif_delay_ms(10) == 100
-
-
-def test_no_display_gives_a_clear_message(tmp_path, scene_file):
-    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
-    env["PYTHONPATH"] = str(ROOT)
-    p = subprocess.run([sys.executable, "-m", "kfeditor", "render", str(scene_file), "-o", str(tmp_path / "o.png")],
-                       env=env, capture_output=True, text=True, timeout=60)
-    assert p.returncode in (1, 2)
-    assert "xvfb-run" in p.stderr and "Traceback" not in p.stderr
-    assert not (tmp_path / "o.png").exists()
 
 
 # -- outputs (GL) ------------------------------------------------------------------

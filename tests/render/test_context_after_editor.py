@@ -2,11 +2,16 @@
 has opened and closed in the same process: hello_imgui terminates glfw,
 which destroys our hidden window; the next render must notice and start
 afresh instead of crashing on a dead context."""
+import os
+
 import numpy as np
+import pytest
 
 from kfeditor.core.scene import Scene
 
 
+@pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="opens an editor window: needs a display "
+                    "(tools/test.sh runs this file under xvfb-run)")
 def test_render_after_an_imgui_window_closed():
     from kfeditor.render.headless import render_frame
     first = render_frame(Scene.default(), 160, 120, 0.0)
