@@ -1,4 +1,6 @@
-"""Pure numpy geometry for the renderer (no GL; tested directly).
+"""Pure numpy geometry primitives for the renderer (no GL; tested directly):
+wide-line strips, grid steps, bounds, pixel rectangles and marker thinning.
+What one canvas builds out of them is :mod:`kfeditor.render.canvas_geometry`.
 
 Wide lines: the GL core profile has no line widths above 1 px, so a polyline
 becomes a triangle strip.  Every strip vertex carries its *world* position
@@ -9,14 +11,17 @@ the curve or the zoom changes, never on pan.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Sequence
 
 import numpy as np
+
+from kfeditor.render import style
 
 # Strip vertex layout (float32): world x, world y, offset px x, offset px y, edge coordinate.
 STRIP_FLOATS = 5
 
 
-def _clean(points_px, world):
+def _clean(points_px: np.ndarray, world: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Drop non-finite points and points closer than 1e-4 px to the previous one."""
     ok = np.isfinite(points_px).all(axis=1) & np.isfinite(world).all(axis=1)
     points_px, world = points_px[ok], world[ok]
@@ -27,7 +32,9 @@ def _clean(points_px, world):
     return points_px[keep], world[keep]
 
 
-def stroke_strip(world, scale, width_px, feather_px=1.0, miter_limit=3.0, closed=False, return_starts=False):
+def stroke_strip(world: np.ndarray, scale: Sequence[float] | np.ndarray, width_px: float, feather_px: float = 1.0,
+                 miter_limit: float = 3.0, closed: bool = False, return_starts: bool = False,
+                 ) -> np.ndarray | tuple[np.ndarray, np.ndarray | None]:
     """Triangle strip for a polyline of width ``width_px`` pixels.
 
     ``world`` ``(M, 2)`` points in world units (relative to the cache origin);
@@ -115,7 +122,7 @@ def stroke_strip(world, scale, width_px, feather_px=1.0, miter_limit=3.0, closed
     return out.astype(np.float32), starts
 
 
-def nice_step(min_world):
+def nice_step(min_world: float) -> float:
     """The smallest of 1, 2, 5 x 10^k that is >= ``min_world`` (> 0)."""
     if not (min_world > 0 and math.isfinite(min_world)):
         return 1.0
@@ -127,7 +134,7 @@ def nice_step(min_world):
     return 10.0 ** (e + 1)
 
 
-def bounds_of(points):
+def bounds_of(points: np.ndarray) -> tuple[float, float, float, float] | None:
     """``(xmin, ymin, xmax, ymax)`` of the finite rows of ``(N, 2)`` points, or None."""
     p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     p = p[np.isfinite(p).all(axis=1)]
@@ -135,3 +142,75 @@ def bounds_of(points):
         return None
     lo, hi = p.min(axis=0), p.max(axis=0)
     return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
+
+
+def grid_steps(scale_px: float, min_spacing_px: float = style.GRID_MIN_SPACING_PX) -> tuple[float, int]:
+    """Minor grid step in world units for ``scale_px`` pixels per unit, and how
+    many minor steps make a major one (so majors land on 1, 2, 5 x 10^k too)."""
+    step = nice_step(min_spacing_px / scale_px)
+    mant = round(step / 10.0 ** math.floor(math.log10(step) + 1e-12))
+    return step, (2 if mant == 5 else 5)
+
+
+Rect = tuple[int, int, int, int]
+"""``(x0, y0, x1, y1)`` framebuffer pixels, origin bottom-left, ``x1``/``y1`` exclusive."""
+
+
+def pixel_rect(view, world_xy: np.ndarray, radius: float) -> Rect | None:
+    """The framebuffer rectangle of pixels within ``radius`` of the world point
+    ``world_xy`` as seen through ``view`` (an ``Ortho2D``), or None when the
+    point is not finite on screen."""
+    sx, sy = view.world_to_screen(np.asarray(world_xy, dtype=np.float64))
+    if not (math.isfinite(sx) and math.isfinite(sy)):
+        return None
+    fy = view.height - sy
+    return (math.floor(sx - radius), math.floor(fy - radius), math.ceil(sx + radius), math.ceil(fy + radius))
+
+
+def merge_rects(rects: Iterable[Rect], w: int, h: int) -> list[Rect]:
+    """Clip rectangles to the ``w x h`` framebuffer and merge overlapping ones."""
+    out = []
+    for x0, y0, x1, y1 in rects:
+        r = [max(0, x0), max(0, y0), min(w, x1), min(h, y1)]
+        if r[2] > r[0] and r[3] > r[1]:
+            out.append(r)
+    merged = True
+    while merged:
+        merged = False
+        for i in range(len(out)):
+            for j in range(i + 1, len(out)):
+                a, b = out[i], out[j]
+                if a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]:
+                    out[i] = [min(a[0], b[0]), min(a[1], b[1]), max(a[2], b[2]), max(a[3], b[3])]
+                    del out[j]
+                    merged = True
+                    break
+            if merged:
+                break
+    return [tuple(r) for r in out]
+
+
+def topmost_per_cell(points: np.ndarray, cell: np.ndarray) -> np.ndarray:
+    """Keyframe markers that land in the same ``cell``-sized square (world
+    units; a couple of pixels) look identical, and the later one is drawn on
+    top: keep only the last of each cell, in order.  Dense paths (thousands
+    of keyframes) then cost as many sprites as there is room for on screen."""
+    keys = np.floor(points / cell).astype(np.int64)
+    # one int64 per cell (row-major over the occupied box): a 1-D unique is
+    # several times faster than unique(axis=0)
+    keys -= keys.min(axis=0)
+    span = int(keys[:, 1].max()) + 1
+    if (int(keys[:, 0].max()) + 1) * span < 2**62:
+        flat = keys[:, 0] * span + keys[:, 1]
+        _, first_from_end = np.unique(flat[::-1], return_index=True)
+    else:
+        _, first_from_end = np.unique(keys[::-1], axis=0, return_index=True)
+    keep = np.sort(len(points) - 1 - first_from_end)
+    return points[keep]
+
+
+def touched_segments(moved: np.ndarray, n_segments: int) -> np.ndarray:
+    """Sorted segments (of ``n_segments``) that use any of the ``moved``
+    control points: segment ``k`` uses points ``k .. k+3``."""
+    segs = np.unique((moved[:, None] - np.arange(4)[None, :]).ravel())
+    return segs[(segs >= 0) & (segs < n_segments)]

@@ -13,7 +13,7 @@ class GLError(RuntimeError):
     pass
 
 
-def _compile(kind, source):
+def _compile(kind: int, source: str) -> int:
     sh = GL.glCreateShader(kind)
     GL.glShaderSource(sh, source)
     GL.glCompileShader(sh)
@@ -27,7 +27,7 @@ def _compile(kind, source):
 class Program:
     """A linked vertex + fragment program with cached uniform locations."""
 
-    def __init__(self, vertex_src, fragment_src):
+    def __init__(self, vertex_src: str, fragment_src: str) -> None:
         vs = _compile(GL.GL_VERTEX_SHADER, vertex_src)
         fs = _compile(GL.GL_FRAGMENT_SHADER, fragment_src)
         self.id = GL.glCreateProgram()
@@ -41,38 +41,38 @@ class Program:
             raise GLError(f"program link failed:\n{log}")
         self._loc = {}
 
-    def loc(self, name):
+    def loc(self, name: str) -> int:
         if name not in self._loc:
             self._loc[name] = GL.glGetUniformLocation(self.id, name)
         return self._loc[name]
 
-    def use(self):
+    def use(self) -> None:
         GL.glUseProgram(self.id)
 
     # Uniform setters (the program must be in use).
-    def set_f(self, name, *v):
+    def set_f(self, name: str, *v: float) -> None:
         loc = self.loc(name)
         if loc < 0:
             return
         (GL.glUniform1f, GL.glUniform2f, GL.glUniform3f, GL.glUniform4f)[len(v) - 1](loc, *map(float, v))
 
-    def set_i(self, name, v):
+    def set_i(self, name: str, v: int) -> None:
         loc = self.loc(name)
         if loc >= 0:
             GL.glUniform1i(loc, int(v))
 
-    def set_mat4(self, name, m):
+    def set_mat4(self, name: str, m: np.ndarray) -> None:
         """``m`` row-major 4x4 (numpy convention); uploaded transposed."""
         loc = self.loc(name)
         if loc >= 0:
             GL.glUniformMatrix4fv(loc, 1, GL.GL_TRUE, np.ascontiguousarray(m, dtype=np.float32))
 
-    def set_mat2(self, name, m):
+    def set_mat2(self, name: str, m: np.ndarray) -> None:
         loc = self.loc(name)
         if loc >= 0:
             GL.glUniformMatrix2fv(loc, 1, GL.GL_TRUE, np.ascontiguousarray(m, dtype=np.float32))
 
-    def delete(self):
+    def delete(self) -> None:
         if self.id:
             GL.glDeleteProgram(self.id)
             self.id = 0
@@ -81,13 +81,13 @@ class Program:
 class Buffer:
     """A GL buffer that grows as needed; ``upload`` replaces its contents."""
 
-    def __init__(self, target=GL.GL_ARRAY_BUFFER):
+    def __init__(self, target: int = GL.GL_ARRAY_BUFFER) -> None:
         self.target = target
         self.id = GL.glGenBuffers(1)
         self.capacity = 0
         self.nbytes = 0
 
-    def upload(self, data):
+    def upload(self, data: np.ndarray) -> None:
         data = np.ascontiguousarray(data)
         GL.glBindBuffer(self.target, self.id)
         n = data.nbytes
@@ -98,7 +98,7 @@ class Buffer:
             GL.glBufferSubData(self.target, 0, n, data)
         self.nbytes = n
 
-    def update(self, offset_bytes, data):
+    def update(self, offset_bytes: int, data: np.ndarray) -> None:
         """Overwrite ``data.nbytes`` bytes at ``offset_bytes`` (inside what was uploaded)."""
         data = np.ascontiguousarray(data)
         if offset_bytes < 0 or offset_bytes + data.nbytes > self.nbytes:
@@ -107,13 +107,13 @@ class Buffer:
             GL.glBindBuffer(self.target, self.id)
             GL.glBufferSubData(self.target, offset_bytes, data.nbytes, data)
 
-    def delete(self):
+    def delete(self) -> None:
         if self.id:
             GL.glDeleteBuffers(1, [self.id])
             self.id = 0
 
 
-def attrib(index, size, stride_floats, offset_floats, divisor=0):
+def attrib(index: int, size: int, stride_floats: int, offset_floats: int, divisor: int = 0) -> None:
     """Float attribute ``index`` from the bound ARRAY_BUFFER."""
     GL.glEnableVertexAttribArray(index)
     GL.glVertexAttribPointer(index, size, GL.GL_FLOAT, GL.GL_FALSE, stride_floats * 4,
@@ -121,7 +121,7 @@ def attrib(index, size, stride_floats, offset_floats, divisor=0):
     GL.glVertexAttribDivisor(index, divisor)
 
 
-def _new_texture(w, h):
+def _new_texture(w: int, h: int) -> int:
     tex = GL.glGenTextures(1)
     GL.glBindTexture(GL.GL_TEXTURE_2D, tex)
     GL.glTexImage2D(GL.GL_TEXTURE_2D, 0, GL.GL_RGBA8, w, h, 0, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE, None)
@@ -132,7 +132,7 @@ def _new_texture(w, h):
     return tex
 
 
-def _check(what, w, h, samples=0):
+def _check(what: str, w: int, h: int, samples: int = 0) -> None:
     status = GL.glCheckFramebufferStatus(GL.GL_FRAMEBUFFER)
     if status != GL.GL_FRAMEBUFFER_COMPLETE:
         raise GLError(f"{what} framebuffer incomplete (status 0x{int(status):x}, {w}x{h}, {samples} samples)")
@@ -142,7 +142,7 @@ class TextureTarget:
     """A single-sample FBO whose colour attachment is an RGBA8 texture
     (optionally with a depth24 renderbuffer)."""
 
-    def __init__(self, width, height, depth=False, filter=GL.GL_LINEAR):
+    def __init__(self, width: int, height: int, depth: bool = False, filter: int = GL.GL_LINEAR) -> None:
         self.width, self.height = int(width), int(height)
         self.texture = _new_texture(self.width, self.height)
         if filter != GL.GL_LINEAR:
@@ -162,7 +162,7 @@ class TextureTarget:
             GL.glFramebufferRenderbuffer(GL.GL_FRAMEBUFFER, GL.GL_DEPTH_ATTACHMENT, GL.GL_RENDERBUFFER, self.depth_rb)
         _check("texture", self.width, self.height)
 
-    def read(self, x=0, y=0, w=None, h=None):
+    def read(self, x: int = 0, y: int = 0, w: int | None = None, h: int | None = None) -> np.ndarray:
         """Pixels as ``(h, w, 4)`` uint8, top row first (a new array)."""
         w = self.width if w is None else w
         h = self.height if h is None else h
@@ -172,7 +172,7 @@ class TextureTarget:
         GL.glReadPixels(x, y, w, h, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE, buf.ctypes.data)
         return buf[::-1].copy()
 
-    def delete(self):
+    def delete(self) -> None:
         if self.fbo:
             GL.glDeleteFramebuffers(1, [self.fbo])
             GL.glDeleteTextures(1, [self.texture])
@@ -184,7 +184,7 @@ class TextureTarget:
 class MultisampleTarget:
     """A multisampled RGBA8 + depth24 FBO (renderbuffers)."""
 
-    def __init__(self, width, height, samples):
+    def __init__(self, width: int, height: int, samples: int) -> None:
         self.width, self.height = int(width), int(height)
         max_samples = int(GL.glGetIntegerv(GL.GL_MAX_SAMPLES))
         self.samples = max(0, min(int(samples), max_samples))
@@ -201,20 +201,32 @@ class MultisampleTarget:
         GL.glFramebufferRenderbuffer(GL.GL_FRAMEBUFFER, GL.GL_DEPTH_ATTACHMENT, GL.GL_RENDERBUFFER, self.depth_rb)
         _check("multisampled", w, h, self.samples)
 
-    def delete(self):
+    def delete(self) -> None:
         if self.fbo:
             GL.glDeleteFramebuffers(1, [self.fbo])
             GL.glDeleteRenderbuffers(2, [self.color_rb, self.depth_rb])
             self.fbo = 0
 
 
-def blit(src_fbo, dst_fbo, x0, y0, x1, y1, dst=None, linear=False):
+def blit(src_fbo: int, dst_fbo: int, x0: int, y0: int, x1: int, y1: int,
+         dst: tuple[int, int, int, int] | None = None, linear: bool = False) -> None:
     """Copy (and resolve, if ``src`` is multisampled) the rectangle [x0, x1) x [y0, y1)
     to the same place, or to the rectangle ``dst`` (scaled; ``linear`` filtering)."""
     GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, src_fbo)
     GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, dst_fbo)
     d = dst if dst is not None else (x0, y0, x1, y1)
     GL.glBlitFramebuffer(x0, y0, x1, y1, *d, GL.GL_COLOR_BUFFER_BIT, GL.GL_LINEAR if linear else GL.GL_NEAREST)
+
+
+def blend_straight() -> None:
+    """Blending for straight (non-premultiplied) alpha, the renderer's default."""
+    GL.glEnable(GL.GL_BLEND)
+    GL.glBlendFuncSeparate(GL.GL_SRC_ALPHA, GL.GL_ONE_MINUS_SRC_ALPHA, GL.GL_ONE, GL.GL_ONE_MINUS_SRC_ALPHA)
+
+
+def blend_premultiplied() -> None:
+    """Blending for premultiplied alpha (sprites, the supersampled object)."""
+    GL.glBlendFuncSeparate(GL.GL_ONE, GL.GL_ONE_MINUS_SRC_ALPHA, GL.GL_ONE, GL.GL_ONE_MINUS_SRC_ALPHA)
 
 
 _CAPS = ("GL_BLEND", "GL_DEPTH_TEST", "GL_SCISSOR_TEST", "GL_CULL_FACE", "GL_MULTISAMPLE")
@@ -226,7 +238,7 @@ _INTS = ("GL_DRAW_FRAMEBUFFER_BINDING", "GL_READ_FRAMEBUFFER_BINDING", "GL_CURRE
 class SavedState:
     """Context manager: remember the GL state the renderer changes, restore it after."""
 
-    def __enter__(self):
+    def __enter__(self) -> SavedState:
         self.caps = {c: GL.glIsEnabled(getattr(GL, c)) for c in _CAPS}
         self.ints = {n: int(GL.glGetIntegerv(getattr(GL, n))) for n in _INTS}
         GL.glActiveTexture(GL.GL_TEXTURE0)   # we only ever use unit 0
@@ -237,7 +249,7 @@ class SavedState:
         self.clear_color = [float(v) for v in GL.glGetFloatv(GL.GL_COLOR_CLEAR_VALUE)]
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> bool:
         for c, on in self.caps.items():
             (GL.glEnable if on else GL.glDisable)(getattr(GL, c))
         i = self.ints

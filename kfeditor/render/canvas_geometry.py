@@ -1,0 +1,247 @@
+"""What one canvas draws, as arrays (pure numpy, no GL; tested directly).
+
+A :class:`CanvasGeometry` is the result of one build for a curve at one view
+scale: the triangle-strip vertices of every wide line (handles, the curve,
+the speed window's box) and the marker instance positions, both relative to
+an ``origin`` (float64 here, folded into the projection) so that the float32
+VBOs the renderer uploads them into keep their precision far from (0, 0).
+
+Besides the full :func:`build_geometry` there are the two things that make a
+keyframe drag cheap on a long path:
+
+* :func:`splice_curve_strip` re-tessellates only the touched segments and
+  splices them into the kept vertex array (bit-identical to a full build);
+* :func:`changed_rect` is the framebuffer rectangle an edit can change, so
+  the static layer is redrawn only inside it.
+
+Which canvas uses which (the path canvas both, the speed canvas neither) is
+decided in :mod:`kfeditor.render.canvas_kinds`.
+"""
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from kfeditor.core.curve import Curve
+from kfeditor.core.view import Ortho2D
+from kfeditor.render.geometry import STRIP_FLOATS, Rect, stroke_strip, topmost_per_cell, touched_segments
+
+Color = tuple[float, ...]
+Scale = tuple[float, float]
+
+
+@dataclass(frozen=True)
+class LineStyle:
+    """A wide line's colour and width in pixels."""
+
+    color: Color
+    width_px: float
+
+
+@dataclass
+class CanvasGeometry:
+    """What one build produced: the two VBOs' contents with their draw ranges,
+    plus what the next edit needs to find the vertices and pixels it touches."""
+
+    origin: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    strips: list[tuple[int, int, Color, float]] = field(default_factory=list)   # (first vertex, count, colour, width px)
+    vertices: np.ndarray = field(default_factory=lambda: np.zeros((0, STRIP_FLOATS), np.float32))
+    instances: np.ndarray = field(default_factory=lambda: np.zeros((1, 2), np.float32))  # marker centres - origin
+    groups: dict[str, tuple[int, int]] = field(default_factory=dict)           # name -> (first instance, count)
+    markers_drawn: int = 0            # keyframe markers after de-duplication
+    points: np.ndarray | None = None  # (n, 2) control points built from (world)
+    alpha: float = 0.0                # the curve's parametrization (an alpha edit moves every segment)
+    line: np.ndarray | None = None          # (M, 2) drawn polyline (world), when the curve strip is tracked
+    line_starts: np.ndarray | None = None   # (S,) index in ``line`` of each segment's first sample
+    line_counts: np.ndarray | None = None   # (S,) samples per segment
+    line_vstart: np.ndarray | None = None   # (M + 1,) first strip vertex of each polyline point (None: not spliceable)
+    line_first: int = 0                     # vertex index where the curve strip starts (the last strip)
+
+    @property
+    def built(self) -> bool:
+        """False for the empty geometry a renderer starts with."""
+        return self.points is not None
+
+
+def marker_instances(points: np.ndarray, origin: np.ndarray, scale: Scale, dedup_px: float
+                     ) -> tuple[dict[str, tuple[int, int]], int, np.ndarray]:
+    """Marker groups ``{"interior": (first, count), "virtual": ...}``, the number
+    of interior markers drawn and the ``(I, 2)`` float32 instance array (centres
+    relative to ``origin``).  With ``dedup_px > 0`` interior markers closer than
+    that many pixels keep only the topmost (see ``topmost_per_cell``)."""
+    inner = points[1:-1]
+    if len(inner) > 1 and dedup_px > 0:
+        inner = topmost_per_cell(inner, dedup_px / np.asarray(scale))
+    inst = [("interior", inner), ("virtual", points[[0, -1]])] if len(points) >= 3 else []
+    groups, first = {}, 0
+    for name, p in inst:
+        groups[name] = (first, len(p))
+        first += len(p)
+    rel = (np.concatenate([p for _, p in inst]) - origin) if inst else np.zeros((1, 2))
+    return groups, len(inner), rel.astype(np.float32)
+
+
+def build_geometry(curve: Curve, scale: Scale, px_per_unit: float, origin: np.ndarray, line: LineStyle,
+                   handle: LineStyle, feather_px: float, miter_limit: float, boxes: tuple = (),
+                   track_line: bool = False, dedup_px: float = 0.0, alpha: float = 0.0) -> CanvasGeometry:
+    """A full build: the closed ``boxes`` (``(corners (k, 2) world, LineStyle)``)
+    first, then (with 3+ control points) the two handle lines from the virtual
+    keyframes and the curve's polyline at ``px_per_unit``, then the markers.
+    ``track_line`` keeps what :func:`splice_curve_strip` and
+    :func:`changed_rect` need (for curves of 4+ points)."""
+    geo = CanvasGeometry(origin=np.asarray(origin, np.float64).copy(), alpha=float(alpha))
+    o = geo.origin
+    pts = np.asarray(curve.points, dtype=np.float64).reshape(-1, 2)
+    strips = []
+    for corners, st in boxes:
+        corners = np.asarray(corners, np.float64) - o
+        strips.append((stroke_strip(corners, scale, st.width_px, feather_px, closed=True), st))
+    if len(pts) >= 3:
+        for a, c in ((0, 1), (-2, -1)):
+            seg = np.array([pts[a], pts[c]]) - o
+            strips.append((stroke_strip(seg, scale, handle.width_px, feather_px), handle))
+        line_world = np.asarray(curve.polyline(px_per_unit), dtype=np.float64).reshape(-1, 2)
+        if track_line and len(pts) >= 4:
+            geo.line = line_world
+            geo.line_counts = np.asarray(curve.subdivision_counts(px_per_unit), dtype=np.int64)
+            geo.line_starts = np.cumsum(geo.line_counts) - geo.line_counts
+        arr, vstart = stroke_strip(line_world - o, scale, line.width_px, feather_px, miter_limit, return_starts=True)
+        if geo.line is not None:
+            geo.line_vstart = vstart
+        strips.append((arr, line))
+    data, first = [], 0
+    for arr, st in strips:
+        if len(arr):
+            geo.strips.append((first, len(arr), st.color, st.width_px))
+            data.append(arr)
+            first += len(arr)
+    if geo.strips:
+        geo.line_first = geo.strips[-1][0]
+    geo.vertices = np.concatenate(data) if data else np.zeros((0, STRIP_FLOATS), np.float32)
+    if not (geo.line_vstart is not None and geo.strips and geo.strips[-1][1] == int(geo.line_vstart[-1])):
+        geo.line_vstart = None        # the curve strip is not the last one, or cleaning dropped points
+    geo.points = pts.copy()
+    geo.groups, geo.markers_drawn, geo.instances = marker_instances(pts, o, scale, dedup_px)
+    return geo
+
+
+def splice_curve_strip(old: CanvasGeometry, curve: Curve, scale: Scale, px_per_unit: float, line: LineStyle,
+                       feather_px: float, miter_limit: float, dedup_px: float = 0.0, alpha: float = 0.0,
+                       ) -> tuple[CanvasGeometry, tuple[int, np.ndarray] | None] | None:
+    """A few interior control points moved, the view scale did not (a drag):
+    re-evaluate only the touched segments' polyline samples, re-tessellate
+    just those points of the curve strip and splice them into the kept
+    vertex array.  Gives exactly the vertices a full build would.
+
+    Returns ``(geometry, update)``: ``update`` is ``(first vertex, vertices)``
+    when the vertex count stayed (upload just that range), None when the
+    whole ``geometry.vertices`` must be uploaded (one memcpy; the cost was
+    the tessellation, not the bytes).  Returns None (nothing to splice) when
+    not applicable: other point count or alpha, an end or handle involved,
+    duplicate points, a wide range, an untracked curve strip."""
+    if not old.built or old.line is None or old.line_vstart is None:
+        return None
+    P = np.asarray(curve.points, dtype=np.float64).reshape(-1, 2)
+    n = len(P)
+    if len(old.points) != n or float(alpha) != old.alpha or n < 8:
+        return None
+    moved = np.flatnonzero((old.points != P).any(axis=1))
+    if len(moved) == 0 or len(moved) > 8 or moved.min() < 2 or moved.max() > n - 3:
+        return None
+    counts = np.asarray(curve.subdivision_counts(px_per_unit), dtype=np.int64)
+    S = n - 3
+    if len(counts) != S or len(old.line_counts) != S:
+        return None
+    segs = touched_segments(moved, S)
+    j0, j1 = int(segs[0]), int(segs[-1])
+    others = np.ones(S, bool)
+    others[j0:j1 + 1] = False
+    if not np.array_equal(counts[others], old.line_counts[others]):
+        return None
+    starts = np.cumsum(counts) - counts
+    lo = int(starts[j0])                                   # == old start: counts before j0 are unchanged
+    hi_old = int(old.line_starts[j1] + old.line_counts[j1])
+    hi_new = int(starts[j1] + counts[j1])                  # samples [lo, hi) are new
+    if lo < 2 or hi_old + 2 > len(old.line) or hi_new - lo > 4096:
+        return None
+    c = counts[j0:j1 + 1]
+    local = np.arange(int(c.sum())) - np.repeat(np.cumsum(c) - c, c)
+    fresh = curve.evaluate(np.repeat(np.arange(j0, j1 + 1), c), local / np.repeat(c, c))
+    polyline = np.concatenate([old.line[:lo], fresh, old.line[hi_old:]])
+    o = old.origin
+    sub, st = stroke_strip(polyline[lo - 2:hi_new + 2] - o, scale, line.width_px, feather_px, miter_limit,
+                           return_starts=True)
+    if st is None:
+        return None
+    # line points lo-1 .. hi_new get new vertices (they or a neighbour moved); sub point q is line point lo-2+q
+    part = sub[st[1]:st[hi_new - lo + 3]]
+    vs = old.line_vstart
+    v0, v1 = int(vs[lo - 1]), int(vs[hi_old + 1])
+    f = old.line_first
+    geo = copy.copy(old)
+    geo.vertices = np.concatenate([old.vertices[:f + v0], part, old.vertices[f + v1:]])
+    geo.strips = [*old.strips[:-1], (f, len(geo.vertices) - f, *old.strips[-1][2:])]
+    geo.line, geo.line_counts, geo.line_starts = polyline, counts, starts
+    geo.line_vstart = np.concatenate([vs[:lo - 1], v0 + (st[1:hi_new - lo + 3] - st[1]),
+                                      vs[hi_old + 1:] + (len(part) - (v1 - v0))])
+    geo.points = P.copy()
+    geo.groups, geo.markers_drawn, geo.instances = marker_instances(P, o, scale, dedup_px)
+    return geo, ((f + v0, part) if len(part) == v1 - v0 else None)
+
+
+def changed_rect(old: CanvasGeometry, new: CanvasGeometry, view: Ortho2D, w: int, h: int,
+                 marker_pad: float, line_pad: float, handle_pad: float) -> Rect | None:
+    """Framebuffer rectangle ``(x0, y0, x1, y1)`` that holds every pixel the
+    edit from ``old`` to ``new`` geometry can change, or None when a full
+    redraw is simpler (other point count, other alpha, many points moved, a
+    large area, an untracked curve strip); ``(0, 0, 0, 0)`` when nothing moved.
+
+    Moving ``P[i]`` changes segments ``i-3 .. i`` (each uses four points),
+    the handle lines when ``i`` is an end, the marker at ``P[i]`` and, by
+    the marker de-duplication, the markers sharing its old or new cell (all
+    within ``marker_pad`` pixels of the point); one extra polyline sample on
+    each side covers the joins (``line_pad`` / ``handle_pad``: the half width
+    of the curve / handle strokes, mitres and antialiasing included)."""
+    if not old.built or not new.built:
+        return None
+    P0, P1 = old.points, new.points
+    n = len(P1)
+    if len(P0) != n or n < 3 or old.alpha != new.alpha:
+        return None
+    moved = np.flatnonzero((P0 != P1).any(axis=1))
+    if len(moved) == 0 or len(moved) > 64:
+        return None if len(moved) else (0, 0, 0, 0)
+    groups = [(np.vstack([P0[moved], P1[moved]]), marker_pad)]     # (world points, pad in pixels)
+    for a, b in ((0, 1), (n - 2, n - 1)):
+        if np.any((moved == a) | (moved == b)):
+            groups.append((np.vstack([P0[[a, b]], P1[[a, b]]]), handle_pad))
+    S = n - 3
+    if S > 0:
+        segs = touched_segments(moved, S)
+        for g in (old, new):
+            if g.line is None or g.line_starts is None or len(g.line_starts) != S:
+                return None
+            lo = np.maximum(g.line_starts[segs] - 1, 0)
+            hi = np.minimum(g.line_starts[segs] + g.line_counts[segs] + 2, len(g.line))
+            idx = np.concatenate([np.arange(a, b) for a, b in zip(lo, hi)]) if len(segs) else np.zeros(0, int)
+            if len(idx):
+                groups.append((g.line[idx], line_pad))
+    box = None
+    for world, pad in groups:
+        sc = view.world_to_screen(world)
+        if not np.isfinite(sc).all():
+            return None
+        fx0, fx1 = sc[:, 0].min() - pad, sc[:, 0].max() + pad
+        fy0, fy1 = h - sc[:, 1].max() - pad, h - sc[:, 1].min() + pad
+        box = (fx0, fy0, fx1, fy1) if box is None else (min(box[0], fx0), min(box[1], fy0),
+                                                         max(box[2], fx1), max(box[3], fy1))
+    x0, y0 = max(0, math.floor(box[0])), max(0, math.floor(box[1]))
+    x1, y1 = min(w, math.ceil(box[2])), min(h, math.ceil(box[3]))
+    if x1 <= x0 or y1 <= y0:
+        return (0, 0, 0, 0)
+    if (x1 - x0) * (y1 - y0) > 0.5 * w * h:
+        return None
+    return (x0, y0, x1, y1)

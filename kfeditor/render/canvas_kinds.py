@@ -1,0 +1,269 @@
+"""One object per canvas kind: everything in which the Keyframes canvas (a
+:class:`~kfeditor.core.path.Path`) and the Speed Curve canvas (a
+:class:`~kfeditor.core.speed.SpeedCurve`) differ, behind one small interface
+(:class:`CanvasKind`) that the GL renderer calls without asking which kind
+it has.  Pure numpy, no GL: a kind says *what* to draw (arrays, styles, the
+per-frame items), :mod:`kfeditor.render.renderer` draws it.
+
+=====================  ==============================  ==============================
+                       :class:`PathCanvas`             :class:`SpeedCanvas`
+=====================  ==============================  ==============================
+geometry origin        centre of the points (kept      centre of the unit box
+                       while inside them)
+curve subdivision      ``view.px_per_unit``            the denser axis (non-uniform)
+extra lines            none                            the [0,1]x[0,1] box
+interior markers       teapot sprites, thinned         circles
+drag                   spliced in place, partial       full rebuild
+                       redraw of the changed rectangle
+rings                  teapot-sized round one          round / square ones
+the time ``t``         the blue teapot (pose,          a dot at ``(t, d(t))``
+                       heading)
+=====================  ==============================  ==============================
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from kfeditor.core.curve import Curve
+from kfeditor.core.path import Path
+from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.view import Ortho2D
+from kfeditor.render import style
+from kfeditor.render.canvas_geometry import (CanvasGeometry, Color, LineStyle, build_geometry, changed_rect,
+                                             splice_curve_strip)
+from kfeditor.render.geometry import Rect, bounds_of
+
+SQUARE, CIRCLE = 0, 1          # marker shapes (the marker shader's ``u_shape``)
+NO_FILL = (0.0, 0.0, 0.0, 0.0)
+RING_BORDER_PX = 2.5
+
+
+@dataclass(frozen=True)
+class MarkerStyle:
+    """How the static layer draws one marker group (``"virtual"`` / ``"interior"``)."""
+
+    group: str
+    shape: int
+    size: float
+    fill: Color
+    border: Color
+
+
+@dataclass(frozen=True)
+class Spot:
+    """One marker drawn over the static layer in a frame (a ring, the time dot):
+    at ``world``, covering the pixels within ``radius`` of it."""
+
+    world: np.ndarray
+    shape: int
+    size: float
+    fill: Color
+    border: Color
+    border_px: float
+    radius: float
+
+
+@dataclass(frozen=True)
+class ObjectPose:
+    """The animated object (blue teapot) at ``world``, turned by the 2x2 ``rotation``."""
+
+    world: np.ndarray
+    rotation: np.ndarray
+
+
+UPRIGHT_TIE = 1e-9
+"""A heading within this many radians of straight up or down is not mirrored."""
+
+
+def object_rotation(angle: float, keep_upright: bool = True) -> np.ndarray:
+    """2x2 in-plane rotation of the marker by ``angle`` (radians).  With
+    ``keep_upright`` a heading to the left mirrors the teapot instead of
+    turning it upside down (its spout still points along the heading).
+    Headings within ``UPRIGHT_TIE`` of vertical are never mirrored, so an
+    ulp of rounding in the heading (which differs between CPUs) cannot
+    flip the picture of a path that runs straight up or down."""
+    if not math.isfinite(angle):
+        return np.eye(2)
+    if keep_upright and math.cos(angle) < -UPRIGHT_TIE:
+        a = angle - math.pi
+        c, s = math.cos(a), math.sin(a)
+        return np.array([[c, -s], [s, c]]) @ np.diag([-1.0, 1.0])
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([[c, -s], [s, c]])
+
+
+class CanvasKind:
+    """The interface.  Attributes describe the static layer: ``clear_color``,
+    ``background_box`` (a world rectangle filled with ``style.BACKGROUND``
+    before the grid, or None), ``static_markers`` (drawn antialiased, in
+    order) and ``sprite_group`` (a marker group drawn as the keyframe sprite
+    after the resolve, or None)."""
+
+    name = ""
+    clear_color: Color = style.BACKGROUND
+    background_box: tuple[float, float, float, float] | None = None
+    static_markers: tuple[MarkerStyle, ...] = ()
+    sprite_group: str | None = None
+
+    def curve_of(self, scene) -> Curve:
+        """The curve this canvas shows of ``scene`` (or ``scene`` itself when it is a bare curve)."""
+        raise NotImplementedError
+
+    def build(self, curve: Curve, view: Ortho2D, previous: CanvasGeometry) -> CanvasGeometry:
+        """A full geometry build for ``curve`` at ``view``'s scale (``previous``: the last build)."""
+        raise NotImplementedError
+
+    def update_in_place(self, old: CanvasGeometry, curve: Curve, view: Ortho2D
+                        ) -> tuple[CanvasGeometry, tuple[int, np.ndarray] | None] | None:
+        """``old`` updated for an edit at the same view scale, or None: build afresh.
+        See :func:`~kfeditor.render.canvas_geometry.splice_curve_strip`."""
+        return None
+
+    def changed_rect(self, old: CanvasGeometry, new: CanvasGeometry, view: Ortho2D, w: int, h: int,
+                     sprite_size: tuple[int, int]) -> Rect | None:
+        """The pixels an edit from ``old`` to ``new`` can change, or None: redraw everything."""
+        return None
+
+    def ring_style(self, virtual: bool) -> tuple[float, int]:
+        """``(size px, shape)`` of the ring around a selected / hovered control point."""
+        return style.RING_SIZE_PX, (SQUARE if virtual else CIRCLE)
+
+    def time_item(self, scene, curve: Curve, time: float) -> Spot | ObjectPose | None:
+        """What shows normalized time ``time`` (None: nothing to draw)."""
+        raise NotImplementedError
+
+    def dynamic_items(self, scene, curve: Curve, time: float | None, selected: int | None,
+                      hover: int | None) -> list[Spot | ObjectPose]:
+        """Everything drawn over the static layer, bottom first: the hover ring,
+        the selection ring, then the time item."""
+        pts = np.asarray(curve.points, dtype=np.float64).reshape(-1, 2)
+        n = len(pts)
+        items: list[Spot | ObjectPose] = []
+        for idx, color in ((hover, style.HOVER_COLOR), (selected, style.SELECTED_COLOR)):
+            if idx is None or n < 3 or not (-n <= int(idx) < n):
+                continue
+            i = int(idx) % n
+            size, shape = self.ring_style(i in (0, n - 1))
+            items.append(Spot(pts[i], shape, size, NO_FILL, color, RING_BORDER_PX, size * 0.75 + 3))
+        if time is not None:
+            item = self.time_item(scene, curve, time)
+            if item is not None:
+                items.append(item)
+        return items
+
+
+class PathCanvas(CanvasKind):
+    """The Keyframes canvas: the motion path, teapot keyframes, the blue teapot."""
+
+    name = "path"
+    static_markers = (MarkerStyle("virtual", SQUARE, style.VIRTUAL_SIZE_PX, style.VIRTUAL_FILL,
+                                  style.VIRTUAL_BORDER),)
+    sprite_group = "interior"
+    line = LineStyle(style.PATH_COLOR, style.PATH_WIDTH_PX)
+
+    def curve_of(self, scene) -> Path:
+        return scene if isinstance(scene, Curve) else scene.path
+
+    def build(self, curve: Path, view: Ortho2D, previous: CanvasGeometry) -> CanvasGeometry:
+        pts = np.asarray(curve.points, dtype=np.float64).reshape(-1, 2)
+        b = bounds_of(pts)
+        origin = np.zeros(2)
+        if b is not None:
+            origin = np.array([(b[0] + b[2]) / 2, (b[1] + b[3]) / 2])
+            # Keep the previous origin while it is still inside the bounds: a
+            # drag then leaves untouched pixels bit-identical to a full redraw.
+            prev = previous.origin if previous.built else None
+            if prev is not None and b[0] <= prev[0] <= b[2] and b[1] <= prev[1] <= b[3]:
+                origin = prev.copy()
+        return build_geometry(curve, _scale(view), view.px_per_unit, origin, self.line, _HANDLE,
+                              style.FEATHER_PX, style.MITER_LIMIT, track_line=True,
+                              dedup_px=style.MARKER_DEDUP_PX, alpha=curve.alpha)
+
+    def update_in_place(self, old: CanvasGeometry, curve: Path, view: Ortho2D
+                        ) -> tuple[CanvasGeometry, tuple[int, np.ndarray] | None] | None:
+        return splice_curve_strip(old, curve, _scale(view), view.px_per_unit, self.line, style.FEATHER_PX,
+                                  style.MITER_LIMIT, dedup_px=style.MARKER_DEDUP_PX, alpha=curve.alpha)
+
+    def changed_rect(self, old: CanvasGeometry, new: CanvasGeometry, view: Ortho2D, w: int, h: int,
+                     sprite_size: tuple[int, int]) -> Rect | None:
+        marker_pad = 0.5 * max(style.TEAPOT_SIZE_PX, *sprite_size,
+                               style.VIRTUAL_SIZE_PX + 2 * style.MARKER_BORDER_PX) + style.MARKER_DEDUP_PX + 2.0
+        line_pad = style.MITER_LIMIT * (style.PATH_WIDTH_PX / 2.0 + style.FEATHER_PX) + 2.0
+        handle_pad = style.HANDLE_WIDTH_PX / 2.0 + style.FEATHER_PX + 2.0
+        return changed_rect(old, new, view, w, h, marker_pad, line_pad, handle_pad)
+
+    def ring_style(self, virtual: bool) -> tuple[float, int]:
+        return super().ring_style(virtual) if virtual else (style.TEAPOT_SIZE_PX + 10.0, CIRCLE)
+
+    def time_item(self, scene, curve: Path, time: float) -> ObjectPose | None:
+        pos, angle = self.object_pose(scene, curve, time)
+        if pos is None:
+            return None
+        return ObjectPose(pos, object_rotation(angle) if style.OBJECT_FOLLOWS_HEADING else np.eye(2))
+
+    @staticmethod
+    def object_pose(scene, curve: Path, time: float) -> tuple[np.ndarray | None, float]:
+        """World position and heading (radians) of the animated object at
+        normalized time ``time`` (clamped to [0, 1]); ``(None, 0.0)`` when
+        not finite.  When ``scene`` is the bare ``Path``, time is the distance."""
+        t = float(time)
+        if not math.isfinite(t):
+            return None, 0.0
+        t = min(max(t, 0.0), 1.0)
+        if scene is curve:  # a bare Path: time == distance
+            pos = np.asarray(curve.position_at_distance([t]), dtype=np.float64).reshape(-1, 2)[0]
+            angle = float(np.asarray(curve.angle_at_distance([t])).reshape(-1)[0])
+        else:
+            pos = np.asarray(scene.sample([t]), dtype=np.float64).reshape(-1, 2)[0]
+            angle = float(np.asarray(scene.angle_at([t])).reshape(-1)[0])
+        if not np.isfinite(pos).all():
+            return None, 0.0
+        return pos, angle
+
+
+class SpeedCanvas(CanvasKind):
+    """The Speed Curve canvas: the curve in its unit box, circles, the time dot."""
+
+    name = "speed"
+    clear_color = style.OUTSIDE_BOX
+    background_box = (0.0, 0.0, 1.0, 1.0)
+    static_markers = (
+        MarkerStyle("virtual", SQUARE, style.VIRTUAL_SIZE_PX, style.VIRTUAL_FILL, style.SPEED_POINT_BORDER),
+        MarkerStyle("interior", CIRCLE, style.SPEED_POINT_SIZE_PX, style.SPEED_POINT_FILL, style.SPEED_POINT_BORDER),
+    )
+    line = LineStyle(style.SPEED_COLOR, style.SPEED_WIDTH_PX)
+    box = (np.array([[0, 0], [1, 0], [1, 1], [0, 1]], np.float64), LineStyle(style.BOX_COLOR, style.BOX_WIDTH_PX))
+
+    def curve_of(self, scene) -> SpeedCurve:
+        return scene if isinstance(scene, Curve) else scene.speed
+
+    def build(self, curve: SpeedCurve, view: Ortho2D, previous: CanvasGeometry) -> CanvasGeometry:
+        scale = _scale(view)
+        # Non-uniform scales: subdivide for the denser axis.
+        return build_geometry(curve, scale, float(max(scale)), np.array([0.5, 0.5]), self.line, _HANDLE,
+                              style.FEATHER_PX, style.MITER_LIMIT, boxes=(self.box,))
+
+    def time_item(self, scene, curve: SpeedCurve, time: float) -> Spot | None:
+        if not math.isfinite(float(time)):
+            return None
+        t = float(np.clip(time, 0.0, 1.0))
+        return Spot(np.array([t, float(curve.distance(t))]), CIRCLE, style.NOW_POINT_SIZE_PX, style.NOW_POINT_FILL,
+                    (1, 1, 1, 1), 2.0, style.NOW_POINT_SIZE_PX)
+
+
+_HANDLE = LineStyle(style.HANDLE_COLOR, style.HANDLE_WIDTH_PX)
+KINDS: dict[str, type[CanvasKind]] = {"path": PathCanvas, "speed": SpeedCanvas}
+
+
+def _scale(view: Ortho2D) -> tuple[float, float]:
+    return float(view.scale[0]), float(view.scale[1])
+
+
+def canvas_kind(name: str) -> CanvasKind:
+    """The canvas kind called ``name`` (``"path"`` or ``"speed"``)."""
+    if name not in KINDS:
+        raise ValueError(f"kind must be one of {tuple(KINDS)}, not {name!r}")
+    return KINDS[name]()

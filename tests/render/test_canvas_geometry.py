@@ -1,0 +1,176 @@
+"""Canvas geometry and the two canvas kinds, without GL: builds, the in-place
+splice of a drag, the changed rectangle, markers and the per-frame items."""
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from kfeditor.core.path import Path
+from kfeditor.core.scene import Scene
+from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.view import Ortho2D
+from kfeditor.render import style
+from kfeditor.render.canvas_geometry import CanvasGeometry, changed_rect, marker_instances
+from kfeditor.render.canvas_kinds import (CIRCLE, SQUARE, ObjectPose, PathCanvas, SpeedCanvas, Spot, canvas_kind,
+                                          object_rotation)
+from kfeditor.render.geometry import pixel_rect, topmost_per_cell, touched_segments
+
+from .golden_cases import ROOT
+
+
+def test_geometry_modules_do_not_load_gl():
+    code = ("import sys; import kfeditor.render.canvas_kinds, kfeditor.render.canvas_geometry, "
+            "kfeditor.render.geometry; print('OpenGL.GL' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "False"
+
+
+def dense_path(n=400):
+    t = np.arange(n + 2) / (n + 1) * 6 * np.pi
+    return Path(np.stack([np.linspace(-300, 300, n + 2), 120 * np.sin(t)], axis=1))
+
+
+def view_for(w=360, h=240, scale=(0.55, 0.55)):
+    return Ortho2D(w, h, center=(0.0, 0.0), scale=scale)
+
+
+def same_geometry(a: CanvasGeometry, b: CanvasGeometry):
+    assert np.array_equal(a.vertices, b.vertices)
+    assert a.strips == b.strips
+    assert np.array_equal(a.instances, b.instances) and a.groups == b.groups
+    assert np.array_equal(a.line, b.line) and np.array_equal(a.line_vstart, b.line_vstart)
+    assert np.array_equal(a.line_counts, b.line_counts) and np.array_equal(a.line_starts, b.line_starts)
+
+
+@pytest.mark.parametrize("i, offset", [(200, (0.0, 0.3)), (200, (0.0, 9.0)), (5, (-4.0, 2.5)), (150, (300.0, -80.0))])
+def test_drag_splice_equals_a_full_build(i, offset):
+    kind, path, view = PathCanvas(), dense_path(), view_for()
+    old = kind.build(path, view, CanvasGeometry())
+    assert path.move(i, path.points[i] + offset).ok
+    spliced = kind.update_in_place(old, path, view)
+    assert spliced is not None
+    geo, update = spliced
+    fresh = kind.build(path, view, old)
+    same_geometry(geo, fresh)
+    if update is not None:                       # a sub-range upload must carry exactly those vertices
+        first, part = update
+        assert np.array_equal(geo.vertices[first:first + len(part)], part)
+        assert len(geo.vertices) == len(old.vertices)
+
+
+def test_splice_declines_what_it_cannot_do():
+    kind, view = PathCanvas(), view_for()
+    for edit in (lambda p: p.set_alpha(0.5),                       # every segment changes
+                 lambda p: p.move(1, p.points[1] + (5.0, 5.0)),     # a handle end
+                 lambda p: p.insert_end((400.0, 0.0)),              # the point count
+                 lambda p: [p.move(k, p.points[k] + (1.0, 0.0)) for k in range(10, 20)]):  # too many
+        path = dense_path()
+        old = kind.build(path, view, CanvasGeometry())
+        edit(path)
+        assert kind.update_in_place(old, path, view) is None
+    speed = SpeedCurve()
+    assert SpeedCanvas().update_in_place(SpeedCanvas().build(speed, view, CanvasGeometry()), speed, view) is None
+
+
+def test_path_origin_is_kept_while_inside_the_points():
+    kind, path, view = PathCanvas(), dense_path(50), view_for()
+    a = kind.build(path, view, CanvasGeometry())
+    assert np.allclose(a.origin, [0.0, 0.0], atol=5.0)
+    assert path.move(10, path.points[10] + (40.0, 30.0)).ok
+    b = kind.build(path, view, a)
+    assert np.array_equal(b.origin, a.origin)
+    far = Path(np.array(path.points) + (1e5, 0.0))
+    c = kind.build(far, view, b)
+    assert c.origin[0] > 9e4
+    # relative coordinates: the instance positions are the points minus the origin
+    assert np.allclose(c.instances[c.groups["virtual"][0]], np.asarray(far.points[0]) - c.origin, atol=1e-2)
+
+
+def test_speed_geometry_has_the_box_first_and_a_fixed_origin():
+    kind = SpeedCanvas()
+    view = Ortho2D(300, 200)
+    view.fit(-0.3, -0.1, 1.3, 1.1, margin_px=10, uniform=False)
+    geo = kind.build(SpeedCurve(), view, CanvasGeometry())
+    assert np.array_equal(geo.origin, [0.5, 0.5])
+    colors = [c for _, _, c, _ in geo.strips]
+    assert colors == [style.BOX_COLOR, style.HANDLE_COLOR, style.HANDLE_COLOR, style.SPEED_COLOR]
+    assert geo.line is None and geo.line_vstart is None        # nothing to splice on this canvas
+    n = SpeedCurve().n_points
+    assert geo.groups == {"interior": (0, n - 2), "virtual": (n - 2, 2)}
+
+
+def test_changed_rect_covers_the_moved_point_and_nothing_far_away():
+    kind, path, view = PathCanvas(), dense_path(), view_for()
+    w, h = view.width, view.height
+    old = kind.build(path, view, CanvasGeometry())
+    i = 200
+    p0 = np.array(path.points[i])
+    assert path.move(i, p0 + (6.0, 4.0)).ok
+    new = kind.update_in_place(old, path, view)[0]
+    r = kind.changed_rect(old, new, view, w, h, (40, 30))
+    assert r is not None
+    x0, y0, x1, y1 = r
+    for p in (p0, path.points[i]):
+        sx, sy = view.world_to_screen(p)
+        assert x0 + 20 <= sx <= x1 - 20 and y0 + 15 <= h - sy <= y1 - 15     # the marker fits
+    assert (x1 - x0) * (y1 - y0) < 0.2 * w * h
+    assert changed_rect(old, old, view, w, h, 10.0, 5.0, 3.0) == (0, 0, 0, 0)     # nothing moved
+    path.set_alpha(0.5)
+    assert kind.changed_rect(new, kind.build(path, view, new), view, w, h, (40, 30)) is None
+    assert SpeedCanvas().changed_rect(old, new, view, w, h, (40, 30)) is None
+
+
+def test_markers_are_thinned_to_the_topmost_per_cell():
+    pts = np.array([[0, 0], [10, 10], [10.4, 10.2], [50, 50], [10.1, 10.1], [90, 0]], float)
+    groups, drawn, inst = marker_instances(pts, np.zeros(2), (1.0, 1.0), dedup_px=2.0)
+    assert drawn == 2 and groups == {"interior": (0, 2), "virtual": (2, 2)}
+    assert np.allclose(inst[:2], [[50, 50], [10.1, 10.1]])     # order kept, the last of the cell drawn
+    _, drawn, _ = marker_instances(pts, np.zeros(2), (1.0, 1.0), dedup_px=0.0)
+    assert drawn == 4
+    assert np.array_equal(topmost_per_cell(pts[1:3], np.array([0.01, 0.01])), pts[1:3])
+    assert list(touched_segments(np.array([0, 6]), 5)) == [0, 3, 4]
+
+
+def test_rings_and_time_items_per_kind():
+    scene = Scene.default()
+    path_items = PathCanvas().dynamic_items(scene, scene.path, 0.3, selected=2, hover=0)
+    hover, sel, obj = path_items
+    assert (hover.shape, hover.size, hover.border) == (SQUARE, style.RING_SIZE_PX, style.HOVER_COLOR)
+    assert (sel.shape, sel.size, sel.border) == (CIRCLE, style.TEAPOT_SIZE_PX + 10.0, style.SELECTED_COLOR)
+    assert isinstance(obj, ObjectPose) and np.allclose(obj.world, scene.sample([0.3])[0])
+    assert np.allclose(obj.rotation, object_rotation(float(scene.angle_at([0.3])[0])))
+    speed_items = SpeedCanvas().dynamic_items(scene, scene.speed, 0.3, selected=2, hover=None)
+    ring, dot = speed_items
+    assert isinstance(ring, Spot) and (ring.shape, ring.size) == (CIRCLE, style.RING_SIZE_PX)
+    assert isinstance(dot, Spot) and np.allclose(dot.world, [0.3, scene.speed.distance(0.3)])
+    for kind in (PathCanvas(), SpeedCanvas()):
+        curve = kind.curve_of(scene)
+        assert kind.dynamic_items(scene, curve, float("nan"), None, None) == []
+        assert kind.dynamic_items(scene, curve, None, 99, -99) == []
+
+
+def test_a_bare_path_is_drawn_with_time_as_distance():
+    path = dense_path(20)
+    kind = PathCanvas()
+    assert kind.curve_of(path) is path
+    (obj,) = kind.dynamic_items(path, path, 0.25, None, None)
+    assert np.allclose(obj.world, path.position_at_distance([0.25])[0])
+
+
+def test_pixel_rect_and_bad_kind():
+    view = Ortho2D(100, 80, center=(0.0, 0.0), scale=(2.0, 2.0))
+    assert pixel_rect(view, np.array([0.0, 0.0]), 3.0) == (47, 37, 53, 43)
+    assert pixel_rect(view, np.array([np.nan, 0.0]), 3.0) is None
+    assert isinstance(canvas_kind("speed"), SpeedCanvas)
+    with pytest.raises(ValueError, match="kind must be one of"):
+        canvas_kind("nope")
+
+
+@pytest.mark.parametrize("angle", [0.3, 2.0, -2.5])
+def test_object_rotation_turns_by_the_heading(angle):
+    r = object_rotation(angle)
+    assert np.allclose(r @ [1, 0], [math.cos(angle), math.sin(angle)])
+    assert np.allclose(object_rotation(angle, keep_upright=False) @ [0, 1], [-math.sin(angle), math.cos(angle)])
