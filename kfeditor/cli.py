@@ -20,8 +20,20 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
+def version() -> str:
+    """The installed distribution's version (package metadata), else the
+    source tree's ``kfeditor.__version__``."""
+    from importlib import metadata
+    try:
+        return metadata.version("kfeditor")
+    except metadata.PackageNotFoundError:
+        import kfeditor
+        return kfeditor.__version__
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="kfeditor", description="2D keyframe animation editor")
+    p.add_argument("--version", action="version", version=f"kfeditor {version()}")
     sub = p.add_subparsers(dest="command", parser_class=_Parser)
 
     c = sub.add_parser("check", help="validate a scene file")
