@@ -51,10 +51,8 @@ from kfeditor.core.view import Ortho2D
 from kfeditor.render import shaders, style
 from kfeditor.render.canvas_geometry import CanvasGeometry
 from kfeditor.render.canvas_kinds import KINDS as _KIND_CLASSES
-from kfeditor.render.canvas_kinds import UPRIGHT_TIE, ObjectPose, Spot, canvas_kind  # noqa: F401 (re-export)
-from kfeditor.render.canvas_kinds import object_rotation as _rotation  # noqa: F401 (re-export, tests)
+from kfeditor.render.canvas_kinds import UPRIGHT_TIE, ObjectPose, Spot, canvas_kind  # noqa: F401 (UPRIGHT_TIE: re-export)
 from kfeditor.render.geometry import STRIP_FLOATS, Rect, grid_steps, merge_rects, pixel_rect
-from kfeditor.render.geometry import merge_rects as _merge_rects  # noqa: F401 (re-export, tests)
 from kfeditor.render.gl import (Buffer, MultisampleTarget, Program, SavedState, TextureTarget, attrib,
                                 blend_straight, blit)
 from kfeditor.render.markers import MarkerPainter, object_box

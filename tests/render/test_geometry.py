@@ -4,8 +4,9 @@ import math
 import numpy as np
 import pytest
 
-from kfeditor.render.geometry import nice_step, stroke_strip
-from kfeditor.render.renderer import _merge_rects, _rotation, grid_steps
+from kfeditor.render.canvas_kinds import object_rotation as _rotation
+from kfeditor.render.geometry import grid_steps, nice_step, stroke_strip
+from kfeditor.render.geometry import merge_rects as _merge_rects
 
 
 def test_straight_line_has_the_width_in_pixels():
