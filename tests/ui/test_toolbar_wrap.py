@@ -43,7 +43,7 @@ def test_toolbars_wrap_in_a_narrow_window(tmp_path):
 
 def test_fit_text(tmp_path):
     def body(ctx, app):
-        from kfeditor.ui.windows import _text_w, fit_text
+        from kfeditor.ui.toolbar import fit_text, text_w as _text_w
         s = "a long message " * 20
         short = fit_text(s, 200.0)
         assert short.endswith("...") and _text_w(short) <= 200.0 and s.startswith(short[:-3])
