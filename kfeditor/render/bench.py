@@ -15,11 +15,15 @@ from __future__ import annotations
 import io
 import statistics
 import time
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+if TYPE_CHECKING:
+    from kfeditor.core.scene import Scene
 
-def scene_with_keyframes(n, seed=1):
+
+def scene_with_keyframes(n: int, seed: int = 1) -> Scene:
     """A scene whose path has ``n`` interpolated keyframes on a wandering curve."""
     from kfeditor.core.path import Path
     from kfeditor.core.scene import Scene
@@ -32,7 +36,8 @@ def scene_with_keyframes(n, seed=1):
     return scene
 
 
-def bench_png_sequence(n_keyframes=100, size=(800, 600), frames=40, warmup=5):
+def bench_png_sequence(n_keyframes: int = 100, size: tuple[int, int] = (800, 600), frames: int = 40,
+                       warmup: int = 5) -> dict:
     from OpenGL import GL
     from PIL import Image
 
@@ -77,7 +82,7 @@ def bench_png_sequence(n_keyframes=100, size=(800, 600), frames=40, warmup=5):
             "rebuilds": r.rebuild_count}
 
 
-def bench_animation(kind, n_keyframes=100, size=(800, 600), frames=60):
+def bench_animation(kind: str, n_keyframes: int = 100, size: tuple[int, int] = (800, 600), frames: int = 60) -> dict:
     """Time split of a whole ``.gif`` / ``.mp4`` / PNG-directory render."""
     import os
     import tempfile
@@ -95,7 +100,7 @@ def bench_animation(kind, n_keyframes=100, size=(800, 600), frames=60):
     return stats
 
 
-def main():
+def main() -> None:
     from kfeditor.render.headless import _renderer
     from OpenGL import GL
 

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -35,6 +36,9 @@ from kfeditor.render import style
 from kfeditor.render.canvas_geometry import (CanvasGeometry, Color, LineStyle, build_geometry, changed_rect,
                                              splice_curve_strip)
 from kfeditor.render.geometry import Rect, bounds_of
+
+if TYPE_CHECKING:
+    from kfeditor.core.scene import Scene
 
 SQUARE, CIRCLE = 0, 1          # marker shapes (the marker shader's ``u_shape``)
 NO_FILL = (0.0, 0.0, 0.0, 0.0)
@@ -108,7 +112,7 @@ class CanvasKind:
     static_markers: tuple[MarkerStyle, ...] = ()
     sprite_group: str | None = None
 
-    def curve_of(self, scene) -> Curve:
+    def curve_of(self, scene: Scene | Curve) -> Curve:
         """The curve this canvas shows of ``scene`` (or ``scene`` itself when it is a bare curve)."""
         raise NotImplementedError
 
@@ -131,11 +135,11 @@ class CanvasKind:
         """``(size px, shape)`` of the ring around a selected / hovered control point."""
         return style.RING_SIZE_PX, (SQUARE if virtual else CIRCLE)
 
-    def time_item(self, scene, curve: Curve, time: float) -> Spot | ObjectPose | None:
+    def time_item(self, scene: Scene | Curve, curve: Curve, time: float) -> Spot | ObjectPose | None:
         """What shows normalized time ``time`` (None: nothing to draw)."""
         raise NotImplementedError
 
-    def dynamic_items(self, scene, curve: Curve, time: float | None, selected: int | None,
+    def dynamic_items(self, scene: Scene | Curve, curve: Curve, time: float | None, selected: int | None,
                       hover: int | None) -> list[Spot | ObjectPose]:
         """Everything drawn over the static layer, bottom first: the hover ring,
         the selection ring, then the time item."""
@@ -164,7 +168,7 @@ class PathCanvas(CanvasKind):
     sprite_group = "interior"
     line = LineStyle(style.PATH_COLOR, style.PATH_WIDTH_PX)
 
-    def curve_of(self, scene) -> Path:
+    def curve_of(self, scene: Scene | Path) -> Path:
         return scene if isinstance(scene, Curve) else scene.path
 
     def build(self, curve: Path, view: Ortho2D, previous: CanvasGeometry) -> CanvasGeometry:
@@ -198,14 +202,14 @@ class PathCanvas(CanvasKind):
     def ring_style(self, virtual: bool) -> tuple[float, int]:
         return super().ring_style(virtual) if virtual else (style.TEAPOT_SIZE_PX + 10.0, CIRCLE)
 
-    def time_item(self, scene, curve: Path, time: float) -> ObjectPose | None:
+    def time_item(self, scene: Scene | Path, curve: Path, time: float) -> ObjectPose | None:
         pos, angle = self.object_pose(scene, curve, time)
         if pos is None:
             return None
         return ObjectPose(pos, object_rotation(angle) if style.OBJECT_FOLLOWS_HEADING else np.eye(2))
 
     @staticmethod
-    def object_pose(scene, curve: Path, time: float) -> tuple[np.ndarray | None, float]:
+    def object_pose(scene: Scene | Path, curve: Path, time: float) -> tuple[np.ndarray | None, float]:
         """World position and heading (radians) of the animated object at
         normalized time ``time`` (clamped to [0, 1]); ``(None, 0.0)`` when
         not finite.  When ``scene`` is the bare ``Path``, time is the distance."""
@@ -237,7 +241,7 @@ class SpeedCanvas(CanvasKind):
     line = LineStyle(style.SPEED_COLOR, style.SPEED_WIDTH_PX)
     box = (np.array([[0, 0], [1, 0], [1, 1], [0, 1]], np.float64), LineStyle(style.BOX_COLOR, style.BOX_WIDTH_PX))
 
-    def curve_of(self, scene) -> SpeedCurve:
+    def curve_of(self, scene: Scene | SpeedCurve) -> SpeedCurve:
         return scene if isinstance(scene, Curve) else scene.speed
 
     def build(self, curve: SpeedCurve, view: Ortho2D, previous: CanvasGeometry) -> CanvasGeometry:
@@ -246,7 +250,7 @@ class SpeedCanvas(CanvasKind):
         return build_geometry(curve, scale, float(max(scale)), np.array([0.5, 0.5]), self.line, _HANDLE,
                               style.FEATHER_PX, style.MITER_LIMIT, boxes=(self.box,))
 
-    def time_item(self, scene, curve: SpeedCurve, time: float) -> Spot | None:
+    def time_item(self, scene: Scene | SpeedCurve, curve: SpeedCurve, time: float) -> Spot | None:
         if not math.isfinite(float(time)):
             return None
         t = float(np.clip(time, 0.0, 1.0))

@@ -15,6 +15,7 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
+from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 
 # Strip vertex layout (float32): world x, world y, offset px x, offset px y, edge coordinate.
@@ -156,7 +157,7 @@ Rect = tuple[int, int, int, int]
 """``(x0, y0, x1, y1)`` framebuffer pixels, origin bottom-left, ``x1``/``y1`` exclusive."""
 
 
-def pixel_rect(view, world_xy: np.ndarray, radius: float) -> Rect | None:
+def pixel_rect(view: Ortho2D, world_xy: np.ndarray, radius: float) -> Rect | None:
     """The framebuffer rectangle of pixels within ``radius`` of the world point
     ``world_xy`` as seen through ``view`` (an ``Ortho2D``), or None when the
     point is not finite on screen."""

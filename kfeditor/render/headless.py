@@ -3,6 +3,8 @@ and one path renderer, reused across calls (``kfeditor render``, goldens)."""
 from __future__ import annotations
 
 import atexit
+from collections.abc import Iterable, Iterator
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -10,10 +12,14 @@ from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 from kfeditor.render.geometry import bounds_of
 
+if TYPE_CHECKING:
+    from kfeditor.core.scene import Scene
+    from kfeditor.render.renderer import CanvasRenderer
+
 _state = {"ctx": None, "renderer": None}
 
 
-def _renderer():
+def _renderer() -> CanvasRenderer:
     if _state["ctx"] is not None and not _state["ctx"].alive():
         # glfw was terminated (an editor window closed in this process): the
         # context and every GL object in it are gone; start afresh.
@@ -31,7 +37,7 @@ def _renderer():
     return _state["renderer"]
 
 
-def shutdown():
+def shutdown() -> None:
     """Free the shared renderer and context (registered with atexit)."""
     r, ctx = _state["renderer"], _state["ctx"]
     _state["renderer"] = _state["ctx"] = None
@@ -42,7 +48,7 @@ def shutdown():
         ctx.close()
 
 
-def fit_view(scene, width, height, margin_px=style.FIT_MARGIN_PX):
+def fit_view(scene: Scene, width: int, height: int, margin_px: float = style.FIT_MARGIN_PX) -> Ortho2D:
     """An ``Ortho2D`` of ``width x height`` showing the whole path (the curve,
     which may overshoot its control points, and the virtual keyframes) with
     ``margin_px`` pixels of margin, however small the path; an empty or
@@ -64,7 +70,8 @@ def fit_view(scene, width, height, margin_px=style.FIT_MARGIN_PX):
     return view
 
 
-def render_frame(scene, width=800, height=600, time=0.0, view=None, selected=None, hover=None):
+def render_frame(scene: Scene, width: int = 800, height: int = 600, time: float | None = 0.0,
+                 view: Ortho2D | None = None, selected: int | None = None, hover: int | None = None) -> np.ndarray:
     """Render ``scene`` at normalized ``time`` (None: no animated object) into a
     ``(height, width, 4)`` uint8 RGBA array, top row first.  ``view`` defaults
     to ``fit_view(scene, width, height)``."""
@@ -74,7 +81,8 @@ def render_frame(scene, width=800, height=600, time=0.0, view=None, selected=Non
     return r.read_pixels()
 
 
-def render_frames(scene, times=None, width=800, height=600, view=None):
+def render_frames(scene: Scene, times: Iterable[float] | None = None, width: int = 800, height: int = 600,
+                  view: Ortho2D | None = None) -> Iterator[np.ndarray]:
     """Yield one ``(H, W, 4)`` uint8 frame per time in ``times`` (default the
     scene's frame times ``k / (frames - 1)``), all with the same fitted view.
     A generator, so long animations are never all in memory."""

@@ -41,7 +41,7 @@ canvas.  ``partial_layer_count`` counts those; the result equals a full redraw.
 from __future__ import annotations
 
 import math
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 from OpenGL import GL
@@ -56,6 +56,9 @@ from kfeditor.render.geometry import STRIP_FLOATS, Rect, grid_steps, merge_rects
 from kfeditor.render.gl import (Buffer, MultisampleTarget, Program, SavedState, TextureTarget, attrib,
                                 blend_straight, blit)
 from kfeditor.render.markers import MarkerPainter, object_box
+
+if TYPE_CHECKING:
+    from kfeditor.core.scene import Scene
 
 KINDS = tuple(_KIND_CLASSES)
 __all__ = ["CanvasRenderer", "KINDS", "grid_steps"]
@@ -109,7 +112,7 @@ class CanvasRenderer:
             self.markers = MarkerPainter(samples, teapot_segments)
 
     # -- public API ----------------------------------------------------------
-    def render(self, scene, view: Ortho2D, width: int, height: int, time: float | None = None,
+    def render(self, scene: Scene | Curve, view: Ortho2D, width: int, height: int, time: float | None = None,
                selected: int | None = None, hover: int | None = None) -> int:
         """Draw ``scene`` as seen through ``view`` (an ``Ortho2D``) into a
         ``width x height`` framebuffer and return the GL texture id (RGBA8,
@@ -340,7 +343,7 @@ class CanvasRenderer:
             GL.glDrawArrays(GL.GL_TRIANGLE_STRIP, first, count)
 
     # -- dynamic items ---------------------------------------------------------
-    def _dynamic_items(self, scene, curve: Curve, view: Ortho2D, time: float | None, selected: int | None,
+    def _dynamic_items(self, scene: Scene | Curve, curve: Curve, view: Ortho2D, time: float | None, selected: int | None,
                        hover: int | None) -> list[_Item]:
         """``[(draw callable, (x0, y0, x1, y1) framebuffer pixel rect)]``."""
         o = self._geo.origin

@@ -74,7 +74,8 @@ def _bernstein(u):
     return b, db
 
 
-def tessellate(vertices, patches, segments=8):
+def tessellate(vertices: np.ndarray, patches: np.ndarray, segments: int = 8
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Tessellate every patch into a ``(segments+1)^2`` grid.
 
     Returns ``(positions, normals, indices)``: ``(V, 3)`` float64 points,
@@ -126,7 +127,7 @@ def tessellate(vertices, patches, segments=8):
     return positions, normals, tris
 
 
-def view_rotation(tilt_deg, yaw_deg):
+def view_rotation(tilt_deg: float, yaw_deg: float) -> np.ndarray:
     """3x3 rotation from model space (x spout, y depth, z up) to view space
     (X right, Y up, Z towards the viewer): turn by ``yaw`` about the vertical
     axis, then tip the top towards the viewer by ``tilt``."""
@@ -140,7 +141,8 @@ def view_rotation(tilt_deg, yaw_deg):
 
 
 @functools.lru_cache(maxsize=8)
-def marker_mesh(segments=8, tilt_deg=22.0, yaw_deg=-18.0):
+def marker_mesh(segments: int = 8, tilt_deg: float = 22.0, yaw_deg: float = -18.0
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The teapot as a marker: ``(positions, normals, indices)`` in view space,
     float32 / uint32, XY centred on the projected bounding box with width 1,
     depth Z scaled by the same factor and centred (so roughly in [-0.5, 0.5]),
