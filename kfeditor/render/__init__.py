@@ -9,9 +9,12 @@ Modules
 -------
 ``style``     every colour and pixel size in one place.
 ``teapot``    the Utah teapot: data loader and numpy tessellation (no GL).
-``geometry``  wide-line triangulation, grid steps, view fitting (no GL).
-``gl``        small GL helpers: shader programs, buffers, framebuffers, state save/restore.
-``renderer``  ``CanvasRenderer``: retained VBO cache + draw into a multisampled FBO.
+``geometry``  primitives: wide-line triangulation, grid steps, bounds, pixel rectangles (no GL).
+``canvas_geometry``  what one canvas draws, as arrays: build, in-place drag splice, changed rectangle (no GL).
+``canvas_kinds``  ``PathCanvas`` / ``SpeedCanvas``: everything the two canvases differ in (no GL).
+``gl``        small GL helpers: shader programs, buffers, framebuffers, blending, state save/restore.
+``markers``   ``MarkerPainter``: squares / circles, the keyframe teapot sprite, the blue teapot (GL).
+``renderer``  ``CanvasRenderer``: retained VBOs, static layer + dynamic items into a multisampled FBO.
 ``context``   ``OffscreenContext``: surfaceless EGL with no display, else a hidden glfw window.
 ``headless``  ``render_frame`` / ``render_frames``: scene -> RGBA arrays.
 ``command``   ``kfeditor render`` (PNG / GIF / MP4 / PNG directory).
