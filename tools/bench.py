@@ -2,7 +2,7 @@
 """kfeditor benchmarks: medians and ratios measured in one run.
 
     .venv/bin/python tools/bench.py            # core (issue 2) + render + ui where available
-    .venv/bin/python tools/bench.py core       # one section: core | render | ui
+    .venv/bin/python tools/bench.py core       # one section: core | timing | render | ui
 
 Times are medians of repeated runs; every speed target is a ratio to a
 baseline measured in the same run (machines here are noisy), so the table
@@ -196,13 +196,39 @@ def bench_core(quick=False):
     return tab
 
 
+def bench_timing(quick=False):
+    """Issue 9: keyframe arrival times on a 10,000-keyframe path, per
+    keyframe against the per-element time of numpy a*b+c (1M elements)."""
+    from kfeditor.core.defaults import DEFAULT_SPEED_POINTS
+    from kfeditor.core.timing import keyframe_times
+    tab = Table("keyframe times (issue 9)")
+    N = 1_000_000
+    rng = np.random.default_rng(0)
+    a, b, c = rng.random(N), rng.random(N), rng.random(N)
+    base = median_time(lambda: a * b + c, repeat=15) / N
+    tab.add("baseline: numpy a*b+c per element (1M float64)", f"{base * 1e9:.2f} ns", "1.0x")
+    path = KPath(walk(10_002, seed=2))
+    _ = path.length        # the arc table is the scene's cached data, built once
+    K = path.n_keyframes
+    for name, pts in (("demo", DEMO_SPEED_POINTS), ("ease", ((-0.2, 1), (0, 0), (1, 1), (1.2, 0))),
+                      ("default", DEFAULT_SPEED_POINTS)):
+        speed = SpeedCurve(pts)
+        per = median_time(lambda: keyframe_times(path, speed), repeat=7 if quick else 31) / K
+        tab.add(f"keyframe_times() per keyframe, 10,000 keyframes, {name} curve", f"{per * 1e9:.1f} ns",
+                f"{per / base:.1f}x", "<= 70x", per / base <= 70)
+    tab.print()
+    return tab
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("section", nargs="?", default="all", choices=["all", "core", "render", "ui"])
+    ap.add_argument("section", nargs="?", default="all", choices=["all", "core", "timing", "render", "ui"])
     ap.add_argument("--quick", action="store_true", help="fewer repetitions (smoke run)")
     args = ap.parse_args(argv)
     if args.section in ("all", "core"):
         bench_core(args.quick)
+    if args.section in ("all", "core", "timing"):
+        bench_timing(args.quick)
     # The GL sections run in their own process (a GL context and, without a
     # display, a virtual screen from xvfb-run), each printing its own table.
     if args.section in ("all", "render"):

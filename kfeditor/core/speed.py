@@ -420,7 +420,42 @@ class SpeedCurve:
             cache[1][k] = _power_coefficients(*(Fraction(float(v)) for v in self._S[k:k + 4, 0]))
         return cache[1][k]
 
+    def locate(self, ts) -> tuple[np.ndarray, np.ndarray]:
+        """Where :meth:`distance_at` evaluates each time: ``(k, u)``, the
+        segment ``(N,)`` int64 and its parameter ``(N,)`` float64 with
+        ``x_k(u) == t``, for ``(N,)`` normalized times (clipped to [0, 1]).
+
+        The same solve as :meth:`distance_at` (same segment at a knot: the
+        one starting there, the last one at ``t == 1``), except that a time
+        equal to the segment's start or end knot gives ``u`` exactly 0 or 1
+        (the solver may stop a few ulps inside where ``x'`` vanishes there).
+        NaN times give ``k == 0``, ``u == NaN``.
+        """
+        self._ensure()
+        t_all = np.clip(np.atleast_1d(np.asarray(ts, dtype=np.float64)).ravel(), 0.0, 1.0)
+        nan = np.isnan(t_all)
+        if nan.any():
+            t_all = np.where(nan, 0.0, t_all)
+        k_out = np.empty(len(t_all), dtype=np.int64)
+        u_out = np.empty(len(t_all))
+        self._inverse_table()
+
+        def work(lo, hi):
+            k_out[lo:hi], u_out[lo:hi] = self._locate_chunk(t_all[lo:hi])
+        for_each_chunk(len(t_all), work)
+        u_out[t_all == self._T[k_out]] = 0.0
+        u_out[t_all == self._T[k_out + 1]] = 1.0
+        u_out[nan] = np.nan
+        return k_out, u_out
+
     def _distance_chunk(self, t):
+        k, u = self._locate_chunk(t)
+        ya, yb, yc, yd = (col[k] for col in self._cy)
+        y = ((yd * u + yc) * u + yb) * u + ya
+        np.clip(y, 0.0, 1.0, out=y)
+        return y
+
+    def _locate_chunk(self, t):
         T = self._T
         K = len(T) - 1
         if K <= 16:
@@ -456,10 +491,7 @@ class SpeedCurve:
         if bad.any():
             u[bad] = self._solve_safeguarded(k[bad], t[bad], np.clip(np.nan_to_num(u[bad], nan=0.5), 0, 1))
             u[bad] = self._refine_stationary(k[bad], t[bad], u[bad])
-        ya, yb, yc, yd = (col[k] for col in self._cy)
-        y = ((yd * u + yc) * u + yb) * u + ya
-        np.clip(y, 0.0, 1.0, out=y)
-        return y
+        return k, u
 
     # -- edits -----------------------------------------------------------------------------
     def _try(self, S: np.ndarray, affected: range, index: int | None, what: str) -> EditResult:
