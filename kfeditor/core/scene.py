@@ -105,7 +105,7 @@ def _describe(value) -> str:
     """A short description of a JSON value for messages (never a huge repr)."""
     if value is None:
         return "null"
-    if isinstance(value, bool):
+    if isinstance(value, (bool, np.bool_)):
         return f"{'true' if value else 'false'} (a boolean)"
     if isinstance(value, (int, float)):
         text = repr(value)
@@ -179,9 +179,10 @@ def read_json_document(filename):
     ``clean`` is True when the document holds only plain JSON values.
     """
     src = os.fspath(filename)
+    shown = display_name(filename)
 
     def fail(message):
-        raise SceneError([Problem("", message)], source=src)
+        raise SceneError([Problem("", message)], source=shown)
 
     try:
         st = os.stat(src)
@@ -204,7 +205,19 @@ def read_json_document(filename):
         fail(f"cannot read: {exc.strerror or exc}")
     if len(raw) > MAX_FILE_BYTES:
         fail(f"more than {MAX_FILE_BYTES} bytes; scene files are limited to {_size_text()}")
-    return parse_json_bytes(raw, src)
+    return parse_json_bytes(raw, shown)
+
+
+def display_name(filename) -> str:
+    """``filename`` (str, bytes or path-like) as text for messages: bytes that
+    are not UTF-8 (``$'\\xff.json'``) appear as ``\\xff`` escapes, so the
+    message can be printed on any terminal or log and still names the file."""
+    name = os.fsdecode(os.fspath(filename))
+    try:
+        raw = name.encode("utf-8", "surrogateescape")
+    except UnicodeEncodeError:           # lone surrogates that no file name decodes to
+        return name.encode("utf-8", "backslashreplace").decode("utf-8")
+    return raw.decode("utf-8", "backslashreplace")
 
 
 def _size_text() -> str:
@@ -600,6 +613,44 @@ def validate_document(data, *, clean: bool | None = None):
 # checks for values set through the API
 
 
+def _is_time_scalar(x) -> bool:
+    return (isinstance(x, (int, float, np.integer, np.floating))
+            and not isinstance(x, (bool, np.bool_)))
+
+
+_NUMBER_TYPES = frozenset([int, float] + [np.dtype(c).type for c in "bhilqpBHILQPefdg"])
+
+
+def _first_non_time(times):
+    """The first value found in ``times`` (a scalar, nested lists/tuples, or
+    an array) that is not a number -- a boolean, a string, None, a complex,
+    any other object -- as ``(True, value)``, or ``(False, None)`` when all
+    are numbers.  Numeric numpy arrays are accepted without looking at
+    their items; a list of plain numbers costs one ``set(map(type, ...))``."""
+    if isinstance(times, np.ndarray):
+        if times.dtype.kind in "iuf":
+            return False, None
+        if times.dtype.kind != "O":
+            return (True, times.reshape(-1)[0].item()) if times.size else (False, None)
+        times = times.reshape(-1).tolist()
+    elif not isinstance(times, (list, tuple)):
+        return (False, None) if _is_time_scalar(times) else (True, times)
+    stack = [times]
+    while stack:
+        seq = stack.pop()
+        if set(map(type, seq)) <= _NUMBER_TYPES:
+            continue
+        for x in seq:
+            if isinstance(x, (list, tuple)):
+                stack.append(x)
+            elif isinstance(x, np.ndarray):
+                if x.dtype.kind not in "iuf":
+                    stack.append(x.reshape(-1).tolist() if x.dtype.kind == "O" else x.reshape(-1)[:1].tolist())
+            elif not _is_time_scalar(x):
+                return True, x
+    return False, None
+
+
 def _check_frames(value) -> int:
     if isinstance(value, bool):
         raise ValueError(f"frames must be an integer, not {value!r}")
@@ -848,8 +899,19 @@ class Scene:
     @staticmethod
     def _times(times) -> np.ndarray:
         """``times`` as a flat float64 array in [0, 1]; values within
-        ``TIME_TOLERANCE`` outside are clipped, others raise ``ValueError``."""
-        t = np.asarray(times, dtype=np.float64).reshape(-1)
+        ``TIME_TOLERANCE`` outside are clipped, others raise ``ValueError``.
+        Only numbers are times: booleans, strings, ``None`` and other objects
+        raise ``ValueError`` (as in scene files), and so does an integer too
+        large for a float (``10**400``; not an ``OverflowError``)."""
+        found, bad = _first_non_time(times)
+        if found:
+            raise ValueError(f"times must be numbers in [0, 1], not {_describe(bad)}")
+        try:
+            t = np.asarray(times, dtype=np.float64).reshape(-1)
+        except OverflowError:
+            raise ValueError("times must be in [0, 1], not an integer too large for a float") from None
+        except (TypeError, ValueError):
+            raise ValueError(f"times must be numbers in [0, 1], not {_describe(times)}") from None
         if t.size:
             lo, hi = t.min(), t.max()  # NaN propagates and fails the test below
             if not (lo >= -TIME_TOLERANCE and hi <= 1.0 + TIME_TOLERANCE):
@@ -960,4 +1022,4 @@ def load_scene(filename) -> Scene:
     """Load and validate a scene file; raises :class:`SceneError` (a
     ``ValueError``) naming the file and the JSON location of every problem."""
     doc, clean = read_json_document(filename)
-    return Scene.from_dict(doc, source=os.fspath(filename), _clean=clean)
+    return Scene.from_dict(doc, source=display_name(filename), _clean=clean)
