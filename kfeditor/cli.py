@@ -42,7 +42,8 @@ def build_parser() -> argparse.ArgumentParser:
     d = sub.add_parser("dump", help="write the motion trace as JSON")
     d.add_argument("scene")
     d.add_argument("--frames", type=int, default=None, help="override animation.frames (>= 2)")
-    d.add_argument("-o", "--output", default=None, help="output file (default stdout)")
+    d.add_argument("-o", "--output", default=None,
+                   help="output file (default stdout; - or /dev/stdout also mean stdout; never the input scene)")
 
     r = sub.add_parser("render", help="headless render to .png/.gif/.mp4 or a PNG directory")
     r.add_argument("scene")
@@ -50,7 +51,8 @@ def build_parser() -> argparse.ArgumentParser:
     g = r.add_mutually_exclusive_group()
     g.add_argument("--time", type=float, default=None)
     g.add_argument("--frame", type=int, default=None)
-    r.add_argument("--size", default="800x600", help="WxH (default 800x600)")
+    r.add_argument("--size", default="800x600",
+                   help="WxH in px (default 800x600), 1 to 8192 per side, at most 16 Mpx in all")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
 
     e = sub.add_parser("export", help="export the path as SVG or the animation as Lottie")
@@ -60,7 +62,8 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--orient", action="store_true", help="Lottie: orient the object along the path")
     e.add_argument("--report", default=None,
                    help="write the deviation report (JSON) here (Lottie: motion vs trace; SVG: Beziers vs path)")
-    e.add_argument("--size", default=None, help="Lottie: composition WxH in px (default 800x600)")
+    e.add_argument("--size", default=None,
+                   help="Lottie: composition WxH in px (default 800x600), 1 to 8192 per side, at most 16 Mpx")
     e.add_argument("--motion", choices=("frames", "bezier"), default="frames",
                    help="Lottie: one keyframe per frame (exact in any player, the default) or "
                         "spatial Bezier keys at segment joins (compact; players approximate arc length)")
