@@ -29,15 +29,20 @@ ensure_venv() {
 }
 
 ensure_gl_libs() {
-    # glfw needs libGL/X11 at run time; the GUI and render tests need a virtual screen.
-    local need=()
+    # render/export draw through EGL with no X server (libEGL + Mesa's EGL
+    # vendor library + its software rasterizer); glfw needs libGL/X11 for the
+    # editor on a display; the GUI tests and the editor without a display
+    # need a virtual screen (Xvfb).
+    local need=() arch
+    arch="$(uname -m)-linux-gnu"
     command -v xvfb-run >/dev/null 2>&1 || need+=(xvfb xauth)
-    [ -e /usr/lib/x86_64-linux-gnu/dri/swrast_dri.so ] || [ -d /usr/lib/"$(uname -m)"-linux-gnu/dri ] || need+=(libgl1-mesa-dri)
+    [ -e /usr/lib/"$arch"/dri/swrast_dri.so ] || need+=(libgl1-mesa-dri)
     ldconfig -p 2>/dev/null | grep -q 'libGL.so.1' || need+=(libgl1)
     ldconfig -p 2>/dev/null | grep -q 'libEGL.so.1' || need+=(libegl1)
+    ldconfig -p 2>/dev/null | grep -q 'libEGL_mesa.so.0' || need+=(libegl-mesa0)
     if [ "${#need[@]}" -gt 0 ]; then
         echo "installing system packages: ${need[*]}" >&2
         as_root apt-get update -qq
-        DEBIAN_FRONTEND=noninteractive as_root apt-get install -y -qq "${need[@]}" libgl1-mesa-dri >/dev/null
+        DEBIAN_FRONTEND=noninteractive as_root apt-get install -y -qq "${need[@]}" >/dev/null
     fi
 }
