@@ -165,7 +165,23 @@ def gif_delay_ms(fps):
     """GIF frame delay: GIF stores 1/100 s and browsers slow delays under
     2/100 s down to 1/10 s, so the delay is rounded to whole centiseconds,
     at least 20 ms (a 60 fps scene plays at 50 fps as a GIF)."""
-    return min(max(2, int(round(100.0 / float(fps)))), 65535) * 10   # GIF stores at most 65535 cs
+    # (capped as a float first: 100 / 1e-310 is inf, which int() refuses)
+    return int(round(min(max(100.0 / float(fps), 2.0), 65535.0))) * 10   # GIF stores at most 65535 cs
+
+
+MIN_MP4_FPS = 1.0 / 65535
+"""The slowest MP4 frame rate written (the bundled ffmpeg writes 1/65535 fps
+and fails on 1e-6 fps; ``-r`` is passed as a fraction)."""
+
+
+def check_fps(kind: str, fps: float, scene_name: str) -> None:
+    """Refuse up front (``UsageError`` naming the scene file and
+    ``animation.fps``) a frame rate the output format cannot store.  MP4
+    needs at least :data:`MIN_MP4_FPS`; a GIF stores any rate, its delays
+    capped at 655.35 s (:func:`gif_delay_ms`, with a note on stderr)."""
+    if kind == "mp4" and not float(fps) >= MIN_MP4_FPS:
+        raise UsageError(f"{scene_name}: animation.fps: {float(fps)!r} is too slow to encode as MP4 "
+                         f"(at least 1/65535 = {MIN_MP4_FPS:.3g} fps)")
 
 
 def _write_gif(scene, out, frames, timed):
@@ -364,6 +380,8 @@ def render_command(args) -> int:
         raise UsageError("--time / --frame select one frame and apply to .png output only")
     target = _check_writable(out, kind, args.scene)
     scene = load_scene(args.scene)
+    from kfeditor.core.scene import display_name
+    check_fps(kind, scene.fps, display_name(args.scene))
     t = _frame_time(args, scene)
     n = 1 if not multi else int(scene.frames)
     progress = _Progress(n, multi and not getattr(args, "quiet", False) and sys.stderr.isatty())
