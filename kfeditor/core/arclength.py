@@ -189,20 +189,50 @@ def _interpolate_monomial(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     return coef
 
 
-def build_rows(C: np.ndarray, segments: np.ndarray, tol: float | None, rel_tol: float = DEFAULT_RELATIVE_TOL):
+BUILD_CHUNK = 8192
+"""Segments fitted at once: the fit's work arrays (about 20 floats per
+sample point and row) then stay a few tens of MB however long the path is,
+instead of ~5 KB per keyframe for the whole path at once."""
+
+
+def _build_in_chunks(C: np.ndarray, segments: np.ndarray, tol: float | None, rel_tol: float):
+    """:func:`build_rows` for many segments, :data:`BUILD_CHUNK` at a time,
+    with the tolerance and noise floor of the whole set (as one call)."""
+    scale = float(np.abs(C[segments]).max())
+    parts = [segments[i:i + BUILD_CHUNK] for i in range(0, len(segments), BUILD_CHUNK)]
+    if tol is None:
+        lengths = np.concatenate([_fit_rows(C, p, np.zeros(len(p)), np.ones(len(p)))[0] for p in parts])
+        total = float(lengths.sum())
+        tol = rel_tol * total if total > 0 else 0.0
+    built = [build_rows(C, p, tol, rel_tol, _scale=scale)[0] for p in parts]
+    rows = {k: np.concatenate([b[k] for b in built], axis=-1) for k in built[0]}
+    rows["coef"] = np.ascontiguousarray(rows["coef"])
+    rows["ucoef"] = np.ascontiguousarray(rows["ucoef"])
+    return rows, float(tol or 0.0)
+
+
+def build_rows(C: np.ndarray, segments: np.ndarray, tol: float | None, rel_tol: float = DEFAULT_RELATIVE_TOL,
+               *, _scale: float | None = None):
     """Adaptive rows for the given segments (sorted segment indices).
 
     ``tol``: absolute position tolerance in scene units, or None to derive
     it as ``rel_tol`` times the total length of these segments.  Returns a
     dict of row arrays sorted by (segment, ua) and the tolerance used.
+    More than :data:`BUILD_CHUNK` segments are built in chunks (bounded
+    memory).
     """
     segments = np.asarray(segments, dtype=np.int64)
+    if len(segments) > BUILD_CHUNK:
+        return _build_in_chunks(C, segments, tol, rel_tol)
     seg = segments.copy()
     ua = np.zeros(len(seg))
     ub = np.ones(len(seg))
     depth = 0
     done = {k: [] for k in ("seg", "ua", "ub", "length", "coef", "ucoef")}
-    scale = float(np.abs(C[segments]).max()) if len(segments) else 1.0
+    if _scale is not None:
+        scale = _scale
+    else:
+        scale = float(np.abs(C[segments]).max()) if len(segments) else 1.0
     while len(seg):
         length, coef, ucoef, err = _fit_rows(C, seg, ua, ub)
         if tol is None:
