@@ -22,15 +22,12 @@ from __future__ import annotations
 
 import math
 from fractions import Fraction
-from typing import TYPE_CHECKING
 
 import numpy as np
 
-from kfeditor.core.speed import _power_coefficients
-
-if TYPE_CHECKING:   # annotations only: no import cycle, no run-time cost
-    from kfeditor.core.path import Path
-    from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.chunks import for_each_chunk
+from kfeditor.core.path import Path
+from kfeditor.core.speed import SpeedCurve, _power_coefficients
 
 _TABLE = 64            # forward samples of y per segment, for the first guess
 _NEWTON = 2            # unguarded Newton steps before the convergence check
@@ -42,7 +39,7 @@ _SLOW_SLOPE = 1e-3     # x'(u) / (segment duration) below this: exact velocity
 # -- keyframe distances ----------------------------------------------------------------
 
 
-def keyframe_distances(path: "Path") -> np.ndarray:
+def keyframe_distances(path: Path) -> np.ndarray:
     """Normalized arc length ``d_i`` of every interpolated keyframe
     ``P[1..n-2]``: ``(K,)`` float64, ``K = n - 2``, non-decreasing in
     ``[0, 1]``.
@@ -97,7 +94,7 @@ def _horner(coef, w):
 # -- arrival times ---------------------------------------------------------------------
 
 
-def arrival_times(speed: "SpeedCurve", d) -> np.ndarray:
+def arrival_times(speed: SpeedCurve, d) -> np.ndarray:
     """Normalized time at which the speed curve reaches each normalized
     distance: ``(N,)`` distances in ``[0, 1]`` (any order; clipped, NaN gives
     NaN) -> ``(N,)`` times ``t`` with ``distance(t) == d``.
@@ -246,7 +243,7 @@ def _solve_safeguarded(taylor: np.ndarray, k: np.ndarray, target: np.ndarray, u:
     return u
 
 
-def keyframe_times(path: "Path", speed: "SpeedCurve") -> np.ndarray:
+def keyframe_times(path: Path, speed: SpeedCurve) -> np.ndarray:
     """Arrival time of every interpolated keyframe, in order: ``(K,)``
     normalized times (SPEC section 1, "Keyframe times").  The first keyframe
     arrives at exactly 0 and the last at exactly 1; on a path of length 0
@@ -261,7 +258,7 @@ def keyframe_times(path: "Path", speed: "SpeedCurve") -> np.ndarray:
 # -- velocity --------------------------------------------------------------------------
 
 
-def velocity(path_length: float, speed: "SpeedCurve", times, frames: int, fps: float) -> np.ndarray:
+def velocity(path_length: float, speed: SpeedCurve, times, frames: int, fps: float) -> np.ndarray:
     """Speed of the object in scene units per second at each normalized time:
     ``(N,)`` times (clipped to [0, 1]; NaN gives NaN) -> ``(N,)``
     ``path_length * distance'(t) * fps / (frames - 1)`` (SPEC section 1).
@@ -297,35 +294,44 @@ def velocity(path_length: float, speed: "SpeedCurve", times, frames: int, fps: f
     path_length = float(path_length)
     if not (math.isfinite(path_length) and path_length >= 0.0):
         raise ValueError(f"path_length must be a finite number >= 0, not {path_length!r}")
-    t = np.atleast_1d(np.asarray(times, dtype=np.float64)).ravel()
+    t = np.clip(np.atleast_1d(np.asarray(times, dtype=np.float64)).ravel(), 0.0, 1.0)
     nan = np.isnan(t)
     if path_length == 0.0:
         return np.where(nan, np.nan, 0.0)
     S = np.asarray(speed.points)
     k, u = speed.locate(t)
-    slope = np.full(len(t), np.nan)
-    ok = ~nan
-    kk, uu = k[ok], u[ok]
-    s = (uu >= 0.5).astype(np.int64)
-    row = 2 * kk + s
-    w = uu - s
-    _, xp = _horner(_knot_taylor(np.ascontiguousarray(S[:, 0]))[:, row], w)
-    _, yp = _horner(_knot_taylor(np.ascontiguousarray(S[:, 1]))[:, row], w)
     T = S[1:-1, 0]
-    fast = xp >= _SLOW_SLOPE * (T[kk + 1] - T[kk])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        sl = np.where(fast, yp / np.where(fast, xp, 1.0), np.nan)
-    slow = np.flatnonzero(~fast)
-    if len(slow):
-        tt = t[ok]
-        exact = {}
-        for i in slow:
-            seg = int(kk[i])
-            if seg not in exact:
-                exact[seg] = tuple(_power_coefficients(*(Fraction(float(v)) for v in S[seg:seg + 4, j]))
-                                   for j in (0, 1))
-            sl[i] = _exact_slope(*exact[seg], float(tt[i]), float(uu[i]))
-    slope[ok] = sl
+    # Derivative rows (b, 2c, 3e) of x then y about both knots of each segment.
+    tx = _knot_taylor(np.ascontiguousarray(S[:, 0]))
+    ty = _knot_taylor(np.ascontiguousarray(S[:, 1]))
+    deriv = np.stack([tx[1], 2.0 * tx[2], 3.0 * tx[3], ty[1], 2.0 * ty[2], 3.0 * ty[3]])
+    min_xp = _SLOW_SLOPE * np.repeat(np.diff(T), 2)       # per row: 1e-3 of the segment's duration
+    slope = np.empty(len(t))
+    slow_parts = []
+
+    def work(lo, hi):
+        kk, uu = k[lo:hi], u[lo:hi]
+        s = uu >= 0.5
+        w = uu - s
+        row = 2 * kk + s
+        xb, xc, xe, yb, yc, ye = deriv.take(row, axis=1)
+        xp = (xe * w + xc) * w + xb
+        yp = (ye * w + yc) * w + yb
+        fast = xp >= min_xp[row]          # False for NaN times too
+        with np.errstate(divide="ignore", invalid="ignore"):
+            slope[lo:hi] = yp / xp
+        slow_parts.append(lo + np.flatnonzero(~fast))
+    for_each_chunk(len(t), work)
+    slow = np.concatenate(slow_parts) if slow_parts else np.zeros(0, dtype=np.int64)
+    slow = slow[~nan[slow]]
+    exact = {}
+    for i in slow:
+        seg = int(k[i])
+        if seg not in exact:
+            exact[seg] = tuple(_power_coefficients(*(Fraction(float(v)) for v in S[seg:seg + 4, j]))
+                               for j in (0, 1))
+        slope[i] = _exact_slope(*exact[seg], float(t[i]), float(u[i]))
+    slope[nan] = np.nan
     return slope * (path_length * fps / (frames - 1))
 
 
