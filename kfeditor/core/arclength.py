@@ -543,22 +543,35 @@ def _stationary_points(table: "ArcTable") -> tuple[np.ndarray, np.ndarray]:
     if S == 0 or table.length <= 0.0:
         return none
     scale = _derivative_scale(C)
-    cand = _stationary_candidates(C)                              # (S, K)
-    K = cand.shape[1]
-    segk = np.repeat(np.arange(S), K).reshape(S, K)
-    uu = np.nan_to_num(cand, nan=0.0)
-    d = cr.derivative(C[segk.ravel()], uu.ravel()).reshape(S, K, 2)
-    speed = np.hypot(d[..., 0], d[..., 1])
-    ok = np.isfinite(cand) & (speed <= STATIONARY_REL * scale[:, None]) & (lengths[:, None] > 0.0)
-    rows = np.flatnonzero(ok.any(axis=1))
-    if len(rows) == 0:
+    # Screen the candidates in chunks of segments (bounded memory); keep the
+    # few segments that have a stationary point.
+    found = []
+    for lo in range(0, S, _CHUNK):
+        hi = min(lo + _CHUNK, S)
+        Cc = C[lo:hi]
+        cand = _stationary_candidates(Cc)                          # (n, K)
+        uu = np.nan_to_num(cand, nan=0.0)
+        # p'(u), the same operations as catmull_rom.derivative
+        dx = (3.0 * Cc[:, 3, 0, None] * uu + 2.0 * Cc[:, 2, 0, None]) * uu + Cc[:, 1, 0, None]
+        dy = (3.0 * Cc[:, 3, 1, None] * uu + 2.0 * Cc[:, 2, 1, None]) * uu + Cc[:, 1, 1, None]
+        speed = np.hypot(dx, dy)
+        ok = np.isfinite(cand) & (speed <= STATIONARY_REL * scale[lo:hi, None]) & (lengths[lo:hi, None] > 0.0)
+        hit = np.flatnonzero(ok.any(axis=1))
+        if len(hit):
+            found.append((hit + lo, cand[hit], speed[hit], ok[hit]))
+    if not found:
         return none
+    rows = np.concatenate([f[0] for f in found])
+    cand = np.concatenate([f[1] for f in found])
+    speed = np.concatenate([f[2] for f in found])
+    ok = np.concatenate([f[3] for f in found])
+    K = cand.shape[1]
     # One point per cluster of candidates (the roots of x' and y' at a cusp
     # agree only to rounding): sorted by u, a candidate within _SAME_ROOT_U
     # of the cluster's first joins it; an end (u = 0 or 1) represents its
     # cluster, else the candidate with the smallest |p'|.
-    cu = np.where(ok[rows], cand[rows], np.inf)
-    score = np.where(ok[rows], speed[rows], np.inf)
+    cu = np.where(ok, cand, np.inf)
+    score = np.where(ok, speed, np.inf)
     score = np.where((cu == 0.0) | (cu == 1.0), -1.0, score)
     order = np.argsort(cu, axis=1, kind="stable")
     cu = np.take_along_axis(cu, order, axis=1)

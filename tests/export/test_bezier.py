@@ -87,7 +87,10 @@ def test_bezier_segments_equal_core_evaluation_property(pts, alpha):
 def test_cubic_points_and_lengths_closed_forms():
     line = np.array([[[0, 0], [1, 0], [2, 0], [3, 0]]], dtype=float)   # uniform speed 3
     assert np.allclose(B.cubic_points(line, U)[0, :, 0], 3 * U)
-    assert B.cubic_lengths(line)[0] == pytest.approx(3.0, rel=1e-15)
+    # The quadrature weights are summed by BLAS (speed @ w), in an order that
+    # differs between OpenBLAS kernels: measured 3 +- 6e-16 relative
+    # (SkylakeX, Haswell, Sandybridge, ...).  1e-14 leaves room for others.
+    assert B.cubic_lengths(line)[0] == pytest.approx(3.0, rel=1e-14)
     # y = x^2 on [0, 1] as a cubic: controls (0,0), (1/3,0), (2/3,1/3), (1,1)
     par = np.array([[[0, 0], [1 / 3, 0], [2 / 3, 1 / 3], [1, 1]]])
     exact = (2 * np.sqrt(5) + np.arcsinh(2)) / 4
