@@ -2,7 +2,7 @@
 """kfeditor benchmarks: medians and ratios measured in one run.
 
     .venv/bin/python tools/bench.py            # core (issue 2) + render + ui where available
-    .venv/bin/python tools/bench.py core       # one section: core | timing | render | ui
+    .venv/bin/python tools/bench.py core       # one section: core | timing | memory | render | ui
 
 Times are medians of repeated runs; every speed target is a ratio to a
 baseline measured in the same run (machines here are noisy), so the table
@@ -220,15 +220,100 @@ def bench_timing(quick=False):
     return tab
 
 
+# -- memory (issue 7, item 8) ----------------------------------------------------------
+
+MEMORY_BOUND_PER_FRAME = 1024       # bytes of peak memory a frame may add, beyond a fixed base
+MEMORY_BOUND_PER_KEYFRAME = 2048    # bytes a keyframe may add
+
+
+def _memory_scene(path, keyframes: int, frames: int) -> None:
+    """A scene file with ``keyframes`` keyframes of :func:`walk` and ``frames`` frames."""
+    import json
+    pts = walk(keyframes + 2, seed=7)
+    doc = {"format": "kfeditor-scene", "version": 1, "path": {"alpha": 0.0, "points": pts.tolist()},
+           "speed": {"points": [list(p) for p in DEMO_SPEED_POINTS]},
+           "animation": {"frames": int(frames), "fps": 60, "loop": "loop"}}
+    Path(path).write_text(json.dumps(doc))
+
+
+_CHILD = ("import resource, sys\n"
+          "from kfeditor.cli import main\n"
+          "rc = main(sys.argv[1:])\n"
+          "print('KFEDITOR_MAXRSS_KB', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, rc, file=sys.stderr)\n")
+
+
+def peak_rss_kb(args: list[str], gl: bool = False) -> int:
+    """Peak resident memory (KB, ``ru_maxrss`` of a fresh child process) of
+    ``kfeditor ARGS``; raises RuntimeError when the command fails.  ``gl``
+    runs it with a software GL context (under xvfb-run when there is no
+    display and EGL is not what the renderer uses)."""
+    import os
+    import subprocess
+    cmd = [sys.executable, "-c", _CHILD, *args]
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    if gl:
+        env.setdefault("LIBGL_ALWAYS_SOFTWARE", "1")
+    r = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True)
+    for line in r.stderr.splitlines():
+        if line.startswith("KFEDITOR_MAXRSS_KB"):
+            _, kb, rc = line.split()
+            if rc != "0":
+                break
+            return int(kb)
+    raise RuntimeError(f"kfeditor {' '.join(args)} failed: {r.stderr.strip()[-300:]}")
+
+
+def bench_memory(quick=False):
+    """Peak RSS of dump, render (PNG) and export (SVG, Lottie) in child
+    processes at 10k and 100k frames (100 keyframes) and at 10k and 100k
+    keyframes (120 frames); the growth per frame / per keyframe between the
+    two sizes is checked against the issue's bounds (1 KB / 2 KB).  The
+    base (interpreter, numpy, the first sizes) is what the 10k run costs."""
+    import tempfile
+    tab = Table("peak memory (issue 7, item 8): growth beyond a fixed base")
+    sizes = (2_000, 20_000) if quick else (10_000, 100_000)
+    commands = {
+        "dump": lambda f, d: ["dump", f, "-o", str(d / "trace.json")],
+        "render png": lambda f, d: ["render", f, "-o", str(d / "frame.png"), "--time", "0.37", "--size", "320x240"],
+        "export svg": lambda f, d: ["export", f, "-o", str(d / "path.svg")],
+        "export lottie": lambda f, d: ["export", f, "-o", str(d / "anim.json")],
+        "export lottie --orient": lambda f, d: ["export", f, "-o", str(d / "anim.json"), "--orient"],
+    }
+    with tempfile.TemporaryDirectory(prefix="kf-mem-") as tmp:
+        d = Path(tmp)
+        for what, bound, make in (("frame", MEMORY_BOUND_PER_FRAME, lambda n: (100, n)),
+                                  ("keyframe", MEMORY_BOUND_PER_KEYFRAME, lambda n: (n, 120))):
+            files = []
+            for n in sizes:
+                f = d / f"scene_{what}_{n}.json"
+                _memory_scene(f, *make(n))
+                files.append(str(f))
+            for name, argv in commands.items():
+                try:
+                    kb = [peak_rss_kb(argv(f, d), gl=name.startswith("render")) for f in files]
+                except RuntimeError as exc:
+                    tab.add(f"{name}: {what}s {sizes[0]:,} -> {sizes[1]:,}", "n/a", "", f"<= {bound} B",
+                            None)
+                    print(f"  ({name}: {exc})", file=sys.stderr)
+                    continue
+                per = (kb[1] - kb[0]) * 1024 / (sizes[1] - sizes[0])
+                tab.add(f"{name}: {what}s {sizes[0]:,} -> {sizes[1]:,} ({kb[0] / 1024:.0f} -> {kb[1] / 1024:.0f} MB)",
+                        f"{per:.0f} B/{what}", "", f"<= {bound} B", per <= bound)
+    tab.print()
+    return tab
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("section", nargs="?", default="all", choices=["all", "core", "timing", "render", "ui"])
+    ap.add_argument("section", nargs="?", default="all", choices=["all", "core", "timing", "memory", "render", "ui"])
     ap.add_argument("--quick", action="store_true", help="fewer repetitions (smoke run)")
     args = ap.parse_args(argv)
     if args.section in ("all", "core"):
         bench_core(args.quick)
     if args.section in ("all", "core", "timing"):
         bench_timing(args.quick)
+    if args.section in ("all", "memory"):
+        bench_memory(args.quick)
     # The GL sections run in their own process (a GL context and, without a
     # display, a virtual screen from xvfb-run), each printing its own table.
     if args.section in ("all", "render"):
