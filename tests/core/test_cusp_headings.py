@@ -185,3 +185,27 @@ def test_lottie_orient_turns_the_same_way_at_a_reversal(theta):
     assert np.abs(np.diff(r) - np.array([0.0, 0.0, -180.0, 0.0])).max() < 1e-9, r
     rep = L.deviation_report(doc, fit, scene, orient=True)
     assert rep["max_angle_deviation_deg"] <= 1e-9
+
+
+@pytest.mark.parametrize("alpha", [0.0, 0.5, 1.0])
+def test_random_turn_backs_arrive_the_way_they_came(alpha):
+    # Random walks made to turn back at keyframe j (P[j+1] = P[j-1] makes the
+    # tangent at P[j] vanish for every alpha).  Every query in the window
+    # gives one and the same heading, the one the path had just before
+    # (finite difference over 1e-6 L, so within ~1e-3 rad), and not the
+    # reversed one it has just after.
+    rng = np.random.default_rng(int(alpha * 10) + 3)
+    for _ in range(5):
+        P = np.cumsum(rng.normal(0, 30, (9, 2)), axis=0)
+        j = int(rng.integers(2, 6))
+        P[j + 1] = P[j - 1]
+        path = Path(P, alpha)
+        d = path.cumulative_lengths[j - 1] / path.length
+        got = path.angle_at_distance(np.concatenate([ulps_around(d), window_around(d)]))
+        assert np.all(got == got[0]), got
+        a, b = path.position_at_distance([d - 1e-6, d - 1e-7])
+        before = math.atan2(b[1] - a[1], b[0] - a[0])
+        assert angle_close(got[0], before, 1e-2), (got[0], before)
+        a, b = path.position_at_distance([d + 1e-7, d + 1e-6])
+        after = math.atan2(b[1] - a[1], b[0] - a[0])
+        assert not angle_close(got[0], after, 1.0)
