@@ -123,6 +123,11 @@ class EglContext:
         self._ctx = None
         self._dpy = None
         try:
+            # PyOpenGL 3.1.7 with error checking off (kfeditor.render turns it
+            # off) forgets to define this name, and OpenGL.EGL cannot import.
+            from OpenGL.raw.EGL import _errors
+            if not hasattr(_errors, "_error_checker"):
+                _errors._error_checker = None
             from OpenGL import EGL
         except Exception as exc:  # noqa: BLE001 - missing libEGL, broken PyOpenGL
             raise ContextError(f"no OpenGL context: cannot load EGL ({exc}); {EGL_HINT}") from None
@@ -144,7 +149,7 @@ class EglContext:
 
     def _displays(self):
         """Candidate displays, best first: Mesa surfaceless, each EGL device,
-        the default display."""
+        the default display (surfaceless too, through ``EGL_PLATFORM``)."""
         EGL = self._egl
         try:
             client = (EGL.eglQueryString(EGL.EGL_NO_DISPLAY, EGL.EGL_EXTENSIONS) or b"").decode().split()
@@ -159,6 +164,11 @@ class EglContext:
             if eglQueryDevicesEXT(8, devices, ctypes.pointer(count)):
                 for k in range(count.value):
                     yield EGL.eglGetPlatformDisplayEXT(_PLATFORM_DEVICE_EXT, devices[k], None)
+        # Mesa's eglGetDisplay picks its platform from EGL_PLATFORM (else X11,
+        # which needs a display): also the way in where the extension
+        # functions above are unusable (PyOpenGL 3.1 on its GLX platform
+        # resolves them to glvnd's GLX stubs).
+        os.environ.setdefault("EGL_PLATFORM", "surfaceless")
         yield EGL.eglGetDisplay(EGL.EGL_DEFAULT_DISPLAY)
 
     def _create(self) -> None:
@@ -187,6 +197,20 @@ class EglContext:
         self._ctx = ctx
         if not EGL.eglMakeCurrent(self._dpy, EGL.EGL_NO_SURFACE, EGL.EGL_NO_SURFACE, ctx):
             raise self._fail("could not make the context current without a surface")
+        # PyOpenGL keeps per-context data keyed on its platform's idea of the
+        # current context: one set up for GLX only (PyOpenGL 3.1 with
+        # PYOPENGL_PLATFORM=glx, or OpenGL.GL imported before kfeditor with a
+        # DISPLAY set) cannot see an EGL context.  PyOpenGL 4 asks both.
+        from OpenGL import platform as gl_platform
+        try:
+            seen = gl_platform.GetCurrentContext()
+        except Exception:  # noqa: BLE001
+            seen = None
+        if not seen:
+            raise ContextError(
+                "no OpenGL context: PyOpenGL was set up for GLX before the EGL context was made "
+                f"(PYOPENGL_PLATFORM={os.environ.get('PYOPENGL_PLATFORM', '')!r}); "
+                "set PYOPENGL_PLATFORM=egl (or leave it unset) or upgrade PyOpenGL to 4.x")
 
     def alive(self) -> bool:
         """True until :meth:`close` (nothing else can destroy it)."""

@@ -65,3 +65,20 @@ def test_no_egl_says_what_to_install(tmp_path):
     assert len(lines) == 1, p.stderr
     assert "no OpenGL context" in lines[0] and f"apt-get install {EGL_PACKAGES}" in lines[0]
     assert "Traceback" not in p.stderr and not out.exists()
+
+
+def test_pyopengl_set_up_for_glx_first(gl, tmp_path):
+    # PYOPENGL_PLATFORM=glx stands for OpenGL.GL imported with GLX before the
+    # EGL context exists.  PyOpenGL 4 serves an EGL context anyway (same
+    # pixels); 3.1 cannot, and must say so in one line instead of failing
+    # deep inside the first draw call.
+    import OpenGL
+    out, ref = tmp_path / "glx.png", tmp_path / "ref.png"
+    p = render_cli(out, bare_env(PYOPENGL_PLATFORM="glx"))
+    if int(OpenGL.__version__.split(".")[0]) >= 4:
+        assert p.returncode == 0, p.stderr
+        assert render_cli(ref, bare_env()).returncode == 0
+        assert np.array_equal(np.asarray(Image.open(out)), np.asarray(Image.open(ref)))
+    else:
+        assert p.returncode == 1 and len(p.stderr.strip().splitlines()) == 1, p.stderr
+        assert "PYOPENGL_PLATFORM=egl" in p.stderr and not out.exists()
