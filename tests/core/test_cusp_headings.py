@@ -209,3 +209,21 @@ def test_random_turn_backs_arrive_the_way_they_came(alpha):
         a, b = path.position_at_distance([d + 1e-7, d + 1e-6])
         after = math.atan2(b[1] - a[1], b[0] - a[0])
         assert not angle_close(got[0], after, 1.0)
+
+
+def test_no_golden_renders_the_object_on_a_cusp_or_a_join():
+    # A golden at a singular time compares a picture that one rounding step
+    # decides (the old path_cusp at t = 0.5 failed on AVX2 machines).  Every
+    # path golden keeps the object at least 1e-6 of the length away from a
+    # segment join and from a stationary point (t = 0 on a smooth start is fine).
+    from tests.render.golden_cases import path_cases
+    for name, (factory, _size, t) in path_cases().items():
+        scene = factory()
+        path = scene.path
+        if path.n_segments == 0 or path.length == 0.0:
+            continue
+        d = float(scene.distance_at([t])[0])
+        cusps = path.arc_table.stationary_points()[0] / path.arc_table.length
+        assert np.all(np.abs(cusps - d) > 1e-6), (name, t)
+        if 0.0 < d < 1.0:
+            assert np.abs(path.cumulative_lengths[1:-1] / path.length - d).min() > 1e-6, (name, t)
