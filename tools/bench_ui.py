@@ -3,19 +3,36 @@
 
     LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s "-screen 0 1600x1000x24" .venv/bin/python tools/bench_ui.py
 
-Every scenario runs the real hello_imgui app (same window size) with idling
-and vsync off, so frames come back to back, and records the wall time
-between consecutive frames (everything: our Python, ImGui, GL, swap).
-Medians, as ratios to an empty imgui frame measured in the same run:
+Every scenario runs the real hello_imgui app (same window size, no window
+multisampling: the editor's setting) with idling and vsync off, so frames
+come back to back, and records the wall time between consecutive frames
+(everything: our Python, ImGui, GL, swap).  Medians, as ratios to the
+baseline measured in the same run:
 
-  empty      a hello_imgui window whose GUI draws nothing
+  host       the baseline: the editor's own window (docking host, menu bar,
+             both windows, its callbacks and settings) with nothing in the
+             two windows
   idle       the editor on a 1,000-keyframe scene, nobody touching it
   drag       the editor on a 10,000-keyframe scene while a keyframe is dragged
              (synthetic mouse events: press on a keyframe, move every frame)
   playback   the editor playing a 1,000-keyframe scene; also reports the
              animation frames stepped per second against the scene's 60 fps
 
-Targets: idle <= 1.5x empty; drag < 50 ms; playback holds 60 fps.
+Three diagnostic rows time a bare hello_imgui frame whose GUI draws
+nothing.  It used to be the baseline and was slower than the editor's host
+with more in it: its default full-window ImGui window paints an opaque
+``WindowBg`` over every pixel each frame, which on a software rasterizer is
+most of the frame; with that background transparent (what the editor does
+for its docking host, see kfeditor/ui/compositor.py) it costs as little as
+no window at all.
+
+Then, per scenario, where a frame's time goes: our GUI callbacks (without
+the canvas renderer), the renderer, the background (clear + canvas blits),
+ImGui's draw lists into GL, the swap, and the rest.  A software rasterizer
+defers pixel work to the swap; a second run of the host and idle with
+``glFinish`` after each GL stage charges it to the stage that queued it.
+
+Targets: idle <= 1.5x host; drag < 50 ms; playback holds 60 fps.
 """
 from __future__ import annotations
 
@@ -49,19 +66,99 @@ def _tune(p: hello_imgui.RunnerParams) -> None:
     p.fps_idling.enable_idling = False
     p.fps_idling.vsync_to_monitor = False
     p.app_window_params.window_geometry.size = WINDOW
+    p.renderer_backend_options.open_gl_options.anti_aliasing_samples = 0   # the editor's setting
     p.ini_disable = True
 
 
-def measure(params: hello_imgui.RunnerParams, frames: int, warmup: int, per_frame=None) -> list[float]:
+STAGES = ("gui", "renderer", "background", "imgui draw", "swap", "other")
+
+
+class FrameClock:
+    """Stamps hello_imgui's frame stages, in the order it calls them:
+    ``pre_new_frame``, ``custom_background`` (clear + canvas blits: it runs
+    right after ImGui's NewFrame, *before* the GUI, so it shows the pictures
+    the previous frame's GUI collected), our GUI callbacks up to
+    ``before_imgui_render`` (the canvas renderer inside them), ``before_swap``
+    (ImGui's draw lists into GL), ``after_swap`` (present).  With ``finish`` a ``glFinish`` closes each GL
+    stage, so a software rasterizer's deferred pixel work is charged to the
+    stage that queued it, not to the swap (that run's total is a little
+    higher; the headline medians are measured without it)."""
+
+    def __init__(self, params: hello_imgui.RunnerParams, finish: bool, renderer_seconds=None):
+        self.finish = finish
+        self.renderer_seconds = renderer_seconds or (lambda: 0.0)
+        self.rows: list[dict] = []
+        self._t: dict = {}
+        cb = params.callbacks
+        prior = {k: getattr(cb, k) for k in ("before_imgui_render", "custom_background", "before_swap", "after_swap")}
+
+        def call(name):
+            f = prior[name]
+            if callable(f):
+                f()
+
+        def gl_finish():
+            if self.finish:
+                from OpenGL import GL
+                GL.glFinish()
+
+        def before_imgui_render():
+            call("before_imgui_render")
+            self._t["gui_end"] = time.perf_counter()
+
+        def custom_background():
+            t0 = time.perf_counter()
+            call("custom_background")
+            gl_finish()
+            self._t["bg"] = time.perf_counter() - t0
+
+        def before_swap():
+            call("before_swap")
+            gl_finish()
+            self._t["draw_end"] = time.perf_counter()
+
+        def after_swap():
+            call("after_swap")
+            self._t["swap_end"] = time.perf_counter()
+
+        cb.before_imgui_render = before_imgui_render
+        cb.custom_background = custom_background
+        cb.before_swap = before_swap
+        cb.after_swap = after_swap
+
+    def frame_start(self) -> None:
+        t = self._t
+        now = time.perf_counter()
+        if {"start", "gui_end", "draw_end", "swap_end"} <= t.keys():
+            bg = t.get("bg", 0.0)
+            r = self.renderer_seconds() - t.get("r0", 0.0)
+            self.rows.append({
+                "gui": t["gui_end"] - t["start"] - bg - r,
+                "renderer": r,
+                "background": bg,
+                "imgui draw": t["draw_end"] - t["gui_end"],
+                "swap": t["swap_end"] - t["draw_end"],
+                "other": now - t["swap_end"],
+            })
+        self._t = {"start": now, "r0": self.renderer_seconds()}
+
+    def medians(self) -> dict:
+        return {k: statistics.median(r[k] for r in self.rows) for k in STAGES} if self.rows else {}
+
+
+def measure(params: hello_imgui.RunnerParams, frames: int, warmup: int, per_frame=None,
+            clock: FrameClock | None = None) -> list[float]:
     """Run ``params`` for ``warmup + frames`` frames; returns frame intervals (s)."""
     stamps: list[float] = []
     count = {"n": 0}
     prior = params.callbacks.pre_new_frame
 
     def pre_new_frame():
+        n = count["n"]
+        if clock is not None and n >= warmup:
+            clock.frame_start()
         if callable(prior):
             prior()
-        n = count["n"]
         if per_frame is not None:
             per_frame(n)
         if n >= warmup:
@@ -75,23 +172,38 @@ def measure(params: hello_imgui.RunnerParams, frames: int, warmup: int, per_fram
     return list(np.diff(stamps))
 
 
-def bench_empty(frames, warmup, samples=None):
-    """An empty hello_imgui frame; ``samples``: the window's multisampling
-    (None: hello_imgui's default, 8; the editor uses 0)."""
+def bench_plain(frames, warmup, window_type=None, transparent=False):
+    """A bare hello_imgui frame whose GUI draws nothing (diagnostic rows):
+    its default full-window ImGui window paints an opaque ``WindowBg`` over
+    the whole framebuffer every frame, the editor's host does not."""
     p = hello_imgui.RunnerParams()
     p.callbacks.show_gui = lambda: None
+    if window_type is not None:
+        p.imgui_window_params.default_imgui_window_type = window_type
+    if transparent:
+        # as the editor does it: at the end of every frame, for the next one's window
+        def before_imgui_render():
+            c = imgui.get_style().color_(imgui.Col_.window_bg)
+            imgui.get_style().set_color_(imgui.Col_.window_bg, imgui.ImVec4(c.x, c.y, c.z, 0.0))
+        p.callbacks.before_imgui_render = before_imgui_render
     _tune(p)
-    if samples is not None:
-        p.renderer_backend_options.open_gl_options.anti_aliasing_samples = samples
     return measure(p, frames, warmup)
 
 
-def bench_docked_empty(frames, warmup, data_dir):
-    """The same docking host, menu bar and two windows, with nothing in them."""
+def empty_host_app(data_dir) -> EditorApp:
+    """The editor's own window (docking host, menu bar, both windows, its
+    settings and callbacks) with nothing in the two windows."""
     app = EditorApp(Scene.default(), data_dir=data_dir, offer_recovery=False)
     app.keyframes.gui = lambda: None
     app.speed.gui = lambda: None
-    return measure(editor_params(app), frames, warmup)
+    return app
+
+
+def run_app(app: EditorApp, frames, warmup, per_frame=None, finish=False):
+    p = editor_params(app)
+    clock = FrameClock(p, finish, lambda: sum(w.painter.render_seconds for w in app.windows()))
+    dt = measure(p, frames, warmup, per_frame, clock)
+    return dt, clock
 
 
 def editor_params(app: EditorApp) -> hello_imgui.RunnerParams:
@@ -102,11 +214,10 @@ def editor_params(app: EditorApp) -> hello_imgui.RunnerParams:
     return p
 
 
-def bench_idle(n, frames, warmup, data_dir):
+def bench_idle(n, frames, warmup, data_dir, finish=False):
     app = EditorApp(wavy_scene(n), data_dir=data_dir, offer_recovery=False)
-    dt = measure(editor_params(app), frames, warmup)
-    rebuilds = sum(w.painter.rebuild_count for w in app.windows())
-    return dt, app, rebuilds
+    dt, clock = run_app(app, frames, warmup, finish=finish)
+    return dt, app, clock
 
 
 def bench_drag(n, frames, warmup, data_dir):
@@ -132,11 +243,11 @@ def bench_drag(n, frames, warmup, data_dir):
         io.add_mouse_pos_event(float(x), float(y))
 
     p0 = np.array(app.scene.path.points)
-    dt = measure(editor_params(app), frames, warmup, per_frame)
+    dt, clock = run_app(app, frames, warmup, per_frame)
     P = app.scene.path.points
     # 10,000 keyframes are denser than a pixel: the press grabs k or a neighbour
     moved = len(P) == len(p0) and not np.array_equal(P, p0) and app.keyframes.drag is not None
-    return dt, app, moved
+    return dt, app, clock, moved
 
 
 def bench_playback(n, frames, warmup, data_dir):
@@ -150,15 +261,20 @@ def bench_playback(n, frames, warmup, data_dir):
         if i == warmup:
             started["t"] = time.perf_counter()
             started["f"] = app.playback.frames_stepped
-    p = editor_params(app)
-    dt = measure(p, frames, warmup, per_frame)
+    dt, clock = run_app(app, frames, warmup, per_frame)
     wall = time.perf_counter() - started["t"]
     stepped = app.playback.frames_stepped - started["f"]
-    return dt, app, stepped / wall
+    return dt, app, clock, stepped / wall
 
 
 def med_ms(x):
     return 1000.0 * statistics.median(x)
+
+
+def breakdown_line(name: str, clock: FrameClock) -> str:
+    m = clock.medians()
+    parts = "  ".join(f"{k} {1000 * m[k]:5.2f}" for k in STAGES)
+    return f"{name:26s} {parts}   (sum {1000 * sum(m.values()):.2f})"
 
 
 def main(argv=None) -> int:
@@ -167,48 +283,53 @@ def main(argv=None) -> int:
     ap.add_argument("--warmup", type=int, default=30)
     ap.add_argument("--idle-keyframes", type=int, default=1000)
     ap.add_argument("--drag-keyframes", type=int, default=10_000)
-    ap.add_argument("--default-msaa", action="store_true",
-                    help="only time an empty frame with hello_imgui's default window multisampling")
     args = ap.parse_args(argv)
     import tempfile
     data_dir = tempfile.mkdtemp(prefix="kfeditor-bench-")
+    F, W = args.frames, args.warmup
 
-    # The editor's window has no multisampling (see EditorApp.runner_params);
-    # the baseline for its ratios is an empty frame with the same setting.
-    # (hello_imgui cannot change the setting between runs in one process:
-    # `--default-msaa` measures the empty frame at hello_imgui's default
-    # instead, on its own.)
-    if args.default_msaa:
-        e = med_ms(bench_empty(args.frames, args.warmup))
-        print(f"empty imgui frame, hello_imgui default window MSAA (8x): {e:.2f} ms")
-        return 0
-    empty = bench_empty(args.frames, args.warmup, samples=0)
-    docked = bench_docked_empty(args.frames, args.warmup, data_dir)
-    idle, idle_app, idle_rebuilds = bench_idle(args.idle_keyframes, args.frames, args.warmup, data_dir)
-    drag, drag_app, moved = bench_drag(args.drag_keyframes, args.frames, args.warmup, data_dir)
-    play, play_app, rate = bench_playback(args.idle_keyframes, args.frames, args.warmup, data_dir)
-    e = med_ms(empty)
+    plain = bench_plain(F, W)
+    plain_clear = bench_plain(F, W, transparent=True)
+    plain_none = bench_plain(F, W, window_type=hello_imgui.DefaultImGuiWindowType.no_default_window)
+    host, host_clock = run_app(empty_host_app(data_dir), F, W)
+    idle, idle_app, idle_clock = bench_idle(args.idle_keyframes, F, W, data_dir)
+    drag, drag_app, drag_clock, moved = bench_drag(args.drag_keyframes, F, W, data_dir)
+    play, play_app, play_clock, rate = bench_playback(args.idle_keyframes, F, W, data_dir)
+    # the same two again with glFinish at each GL stage: where the pixels' time goes
+    _, host_fin = run_app(empty_host_app(data_dir), F, W, finish=True)
+    _, _, idle_fin = bench_idle(args.idle_keyframes, F, W, data_dir, finish=True)
+
+    e = med_ms(host)
+    idle_ratio, drag_ms, play_ms = med_ms(idle) / e, med_ms(drag), med_ms(play)
     rows = [
-        ("empty imgui frame (no window MSAA)", e, 1.0, "baseline (the editor's window setting)"),
-        ("empty docking host + 2 windows", med_ms(docked), med_ms(docked) / e, "(second baseline)"),
-        (f"idle, {args.idle_keyframes} keyframes", med_ms(idle), med_ms(idle) / e,
-         f"<= 1.5x  {'OK' if med_ms(idle) / e <= 1.5 else 'FAIL'}"),
-        (f"drag, {args.drag_keyframes} keyframes", med_ms(drag), med_ms(drag) / e,
-         f"< 50 ms  {'OK' if med_ms(drag) < 50 and moved else 'FAIL'}"),
-        (f"playback, {args.idle_keyframes} keyframes", med_ms(play), med_ms(play) / e,
-         f"<= 16.7 ms, {rate:.1f} anim fps  {'OK' if med_ms(play) <= 1000 / 60 and rate >= 57 else 'FAIL'}"),
+        ("empty editor host (baseline)", e, 1.0, "docking host, menu bar, 2 empty windows, the editor's settings"),
+        (f"idle, {args.idle_keyframes} keyframes", med_ms(idle), idle_ratio,
+         f"<= 1.5x  {'OK' if idle_ratio <= 1.5 else 'FAIL'}"),
+        (f"drag, {args.drag_keyframes} keyframes", drag_ms, drag_ms / e,
+         f"< 50 ms  {'OK' if drag_ms < 50 and moved else 'FAIL'}"),
+        (f"playback, {args.idle_keyframes} keyframes", play_ms, play_ms / e,
+         f"<= 16.7 ms, {rate:.1f} anim fps  {'OK' if play_ms <= 1000 / 60 and rate >= 57 else 'FAIL'}"),
+        ("diag: bare hello_imgui frame", med_ms(plain), med_ms(plain) / e, "opaque full-window ImGui window"),
+        ("diag: bare, transparent WindowBg", med_ms(plain_clear), med_ms(plain_clear) / e, "same, no background fill"),
+        ("diag: bare, no default window", med_ms(plain_none), med_ms(plain_none) / e, "nothing but the clear"),
     ]
-    print(f"\nkfeditor editor bench ({WINDOW[0]}x{WINDOW[1]} window, medians of {args.frames} frames, "
+    print(f"\nkfeditor editor bench ({WINDOW[0]}x{WINDOW[1]} window, no window MSAA, medians of {F} frames, "
           f"renderer: {idle_app.keyframes.painter.backend})")
-    print(f"{'scenario':34s} {'median ms':>10s} {'x empty':>8s}  target")
-    for name, ms, ratio, target in rows:
-        print(f"{name:34s} {ms:10.2f} {ratio:8.2f}  {target}")
-    for name, a, n in (("idle", idle_app, len(idle)), ("drag", drag_app, len(drag)), ("playback", play_app, len(play))):
-        f = max(a.frame_index, 1)
-        rs = sum(w.painter.render_seconds for w in a.windows())
-        print(f"{name}: per frame, editor GUI callbacks {1000 * (a.gui_seconds - rs) / f:.2f} ms"
-              f" + CanvasRenderer {1000 * rs / f:.2f} ms (averages over the run)")
-    print(f"\nidle: geometry rebuilds over the whole run: {idle_rebuilds} (all at start-up); "
+    print(f"{'scenario':34s} {'median ms':>10s} {'x host':>7s}  target / note")
+    for name, ms, ratio, note in rows:
+        print(f"{name:34s} {ms:10.2f} {ratio:7.2f}  {note}")
+    print("\nwhere a frame's time goes (medians per stage, ms; gui = our callbacks without the renderer,"
+          " background = clear + canvas blits, imgui draw = ImGui's draw lists into GL, other = event"
+          " polling and hello_imgui's own frame start):")
+    print(breakdown_line("empty host", host_clock))
+    print(breakdown_line("idle", idle_clock))
+    print(breakdown_line("drag", drag_clock))
+    print(breakdown_line("playback", play_clock))
+    print("with glFinish after each GL stage (pixel work charged where it is queued):")
+    print(breakdown_line("empty host, finished", host_fin))
+    print(breakdown_line("idle, finished", idle_fin))
+    print(f"\nidle: geometry rebuilds over the whole run: {sum(w.painter.rebuild_count for w in idle_app.windows())}"
+          f" (all at start-up), pictures composed {sum(w.painter.render_calls for w in idle_app.windows())}; "
           f"p90 idle {1000 * float(np.percentile(idle, 90)):.2f} ms")
     print(f"drag: keyframe moved: {moved}; p90 drag {1000 * float(np.percentile(drag, 90)):.2f} ms; "
           f"path rebuilds (renderer) {drag_app.keyframes.painter.rebuild_count}")

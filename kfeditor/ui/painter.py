@@ -39,6 +39,7 @@ class Painter:
         self._renderer = None
         self.failure: str | None = None   # why there is no picture (the renderer failed)
         self.render_seconds = 0.0         # time spent inside the renderer (for the bench)
+        self._released: dict[str, int] = {}   # the counters of a renderer already released
 
     @property
     def renderer(self):
@@ -48,15 +49,19 @@ class Painter:
     def backend(self) -> str:
         return "gl" if self.failure is None else "none"
 
+    def _count(self, name: str) -> int:
+        r = self._renderer
+        return int(getattr(r, name)) if r is not None else self._released.get(name, 0)
+
     @property
     def render_calls(self) -> int:
         """Pictures the renderer actually composed (identical frames are skipped)."""
-        return int(self._renderer.frame_count) if self._renderer is not None else 0
+        return self._count("frame_count")
 
     @property
     def rebuild_count(self) -> int:
         """Geometry rebuilds of the renderer."""
-        return int(self._renderer.rebuild_count) if self._renderer is not None else 0
+        return self._count("rebuild_count")
 
     def _fail(self, exc: BaseException) -> None:
         self.failure = f"{type(exc).__name__}: {exc}"
@@ -108,6 +113,7 @@ class Painter:
     def release(self) -> None:
         """Free the renderer's GL objects (the context is about to go)."""
         if self._renderer is not None:
+            self._released = {k: int(getattr(self._renderer, k)) for k in ("frame_count", "rebuild_count")}
             try:
                 self._renderer.release()
             except Exception:  # noqa: BLE001 - the context is going away anyway
