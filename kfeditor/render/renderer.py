@@ -133,6 +133,8 @@ class CanvasRenderer:
             view.resize(width, height)
         kind = self.canvas
         curve = kind.curve_of(scene)
+        if self._unchanged(scene, curve, view, width, height, time, selected, hover):
+            return self._out.texture      # an idle frame: no GL state saved, nothing drawn
         with SavedState():
             self._ensure_targets(width, height)
             if kind.sprite_group is not None:
@@ -160,6 +162,19 @@ class CanvasRenderer:
                 self._frame_key = frame_key
                 self.frame_count += 1
         return self._out.texture
+
+    def _unchanged(self, scene, curve, view: Ortho2D, width: int, height: int, time, selected, hover) -> bool:
+        """Would :meth:`render` draw exactly the last picture again?  The same
+        keys it compares, computed without touching GL."""
+        if self._out is None or (self._out.width, self._out.height) != (width, height):
+            return False
+        key = (int(curve.revision), float(view.scale[0]), float(view.scale[1]))
+        if self._built_for is not curve or self._key != key:
+            return False
+        static_key = (key, float(view.center[0]), float(view.center[1]), width, height)
+        frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
+                     None if time is None else float(time), selected, hover)
+        return static_key == self._static_key and frame_key == self._frame_key
 
     @property
     def texture(self) -> int:
