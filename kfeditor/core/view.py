@@ -6,7 +6,108 @@ scales may differ (the speed curve shows [0, 1] x [0, 1] in a wide window).
 """
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
 import numpy as np
+
+MIN_SCALE = 1e-6
+MAX_SCALE = 1e6
+
+def margins_ltrb(margins: float | Sequence[float]) -> tuple[float, float, float, float]:
+    """``(left, top, right, bottom)`` pixels from one number (every side) or
+    four numbers."""
+    if np.ndim(margins) == 0:
+        m = float(margins)
+        return m, m, m, m
+    sides = [float(m) for m in margins]
+    if len(sides) != 4:
+        raise ValueError(f"margins: one number or four (left, top, right, bottom), got {len(sides)}")
+    left, top, right, bottom = sides
+    return left, top, right, bottom
+
+
+@dataclass(frozen=True)
+class BoxFit:
+    """A world box fitted into a viewport: world (y up) -> pixels (y down) is
+    ``X = width/2 + sx * 2**exp2 * (x - cx)``, ``Y = height/2 - sy * 2**exp2 * (y - cy)``.
+
+    ``rect`` is the world rectangle ``(x, y, w, h)`` the viewport shows when
+    the viewport was sized to the box (a fixed ``scale``; None otherwise).
+    """
+
+    scale: tuple[float, float]     # px per world unit along x, y (times 2**exp2)
+    center: tuple[float, float]    # the world point at the viewport centre
+    width: float                   # viewport size in px
+    height: float
+    exp2: int = 0                  # nonzero only for boxes too small for a finite px-per-unit scale
+    rect: tuple[float, float, float, float] | None = None
+
+
+def fit_box(box: Sequence[float], width: float | None = None, height: float | None = None,
+            margins: float | Sequence[float] = 40.0, *, uniform: bool = True,
+            min_extent: float | None = 1e-9,
+            scale_limits: tuple[float, float] | None = (MIN_SCALE, MAX_SCALE),
+            scale: float | None = None) -> BoxFit:
+    """Fit the world ``box = (xmin, ymin, xmax, ymax)`` into a ``width x
+    height`` pixel viewport leaving ``margins`` pixels (one number, or
+    ``(left, top, right, bottom)``) around it: the one fit behind the editor
+    canvases, the headless renderer, Lottie and SVG.
+
+    The box fills the room inside the margins (at least 1 px each way) along
+    its limiting axis (``uniform``: one scale for both axes) and its centre
+    sits at the centre of that room, ``(left - right) / 2`` and ``(top -
+    bottom) / 2`` pixels from the viewport's centre.
+
+    * ``min_extent``: the box's sides count as at least this long (world
+      units).  None: a side of length 0 has nothing to fit and leaves the
+      scale to the other axis (1 when neither has a length).
+    * ``scale_limits``: the scale is clipped to ``(lo, hi)``; None: unbounded.
+      A box so small (subnormal) that its scale would overflow gets the scale
+      as ``scale * 2**exp2``, both finite (exact power-of-two rescale).
+    * ``scale``: the other way round, for a viewport that follows the box
+      (SVG): ``scale`` px per unit on both axes, the viewport is the box plus
+      the margins, ``width`` and ``height`` are not given, and ``rect`` is
+      the world rectangle it shows.
+    """
+    xmin, ymin, xmax, ymax = (float(b) for b in box)
+    left, top, right, bottom = margins_ltrb(margins)
+    bw, bh = xmax - xmin, ymax - ymin
+    if scale is not None:
+        if width is not None or height is not None:
+            raise ValueError("fit_box: give either a viewport (width, height) or a scale, not both")
+        s = float(scale)
+        rect = (xmin - left / s, ymin - bottom / s, bw + (left + right) / s, bh + (bottom + top) / s)
+        return BoxFit((s, s), ((xmin + xmax) / 2 - ((left - right) / 2) / s,
+                               (ymin + ymax) / 2 - ((bottom - top) / 2) / s),
+                      bw * s + (left + right), bh * s + (top + bottom), 0, rect)
+    if width is None or height is None:
+        raise ValueError("fit_box: a viewport (width, height) or a scale is needed")
+    room_w = max(width - (left + right), 1.0)
+    room_h = max(height - (top + bottom), 1.0)
+    if min_extent is not None:
+        bw, bh = max(bw, min_extent), max(bh, min_extent)
+    exp2 = 0
+    big = max(bw, bh)
+    if big > 0 and max(room_w, room_h) / big > 2.0 ** 960:
+        exp2 = -math.frexp(big)[1]              # exact power-of-two rescale
+        bw, bh = math.ldexp(bw, exp2), math.ldexp(bh, exp2)
+    sx = room_w / bw if bw > 0 else None
+    sy = room_h / bh if bh > 0 else None
+    if uniform:
+        fitted = [s for s in (sx, sy) if s is not None]
+        sx = sy = min(fitted) if fitted else 1.0
+    sx, sy = (1.0 if sx is None else sx), (1.0 if sy is None else sy)
+    if scale_limits is not None:
+        sx, sy = (float(np.clip(s, *scale_limits)) for s in (sx, sy))
+    # The room's centre is (left - right) / 2 px right of the viewport's
+    # centre and (top - bottom) / 2 px below it (exactly 0 for equal margins).
+    dx, dy = ((left - right) / 2) / sx, ((bottom - top) / 2) / sy
+    if exp2:
+        dx, dy = math.ldexp(dx, -exp2), math.ldexp(dy, -exp2)
+    center = ((xmin + xmax) / 2 - dx, (ymin + ymax) / 2 - dy)
+    return BoxFit((float(sx), float(sy)), center, float(width), float(height), exp2)
 
 
 class Ortho2D:
@@ -17,8 +118,8 @@ class Ortho2D:
     the viewport's top-left corner, y growing downwards.
     """
 
-    MIN_SCALE = 1e-6
-    MAX_SCALE = 1e6
+    MIN_SCALE = MIN_SCALE
+    MAX_SCALE = MAX_SCALE
 
     def __init__(self, width=800, height=600, center=(0.0, 0.0), scale=(1.0, 1.0)):
         self.width = float(width)
@@ -87,17 +188,14 @@ class Ortho2D:
         self.center += before - after
         self.revision += 1
 
-    def fit(self, xmin, ymin, xmax, ymax, margin_px=40.0, uniform=True):
-        """Show the world box with ``margin_px`` pixels of margin on every side."""
-        w = max(xmax - xmin, 1e-9)
-        h = max(ymax - ymin, 1e-9)
-        aw = max(self.width - 2 * margin_px, 1.0)
-        ah = max(self.height - 2 * margin_px, 1.0)
-        sx, sy = aw / w, ah / h
-        if uniform:
-            sx = sy = min(sx, sy)
-        self.scale[:] = np.clip([sx, sy], self.MIN_SCALE, self.MAX_SCALE)
-        self.center[:] = ((xmin + xmax) / 2, (ymin + ymax) / 2)
+    def fit(self, xmin: float, ymin: float, xmax: float, ymax: float,
+            margin_px: float | Sequence[float] = 40.0, uniform: bool = True) -> None:
+        """Show the world box with ``margin_px`` pixels of margin: one number
+        for every side or ``(left, top, right, bottom)`` (see :func:`fit_box`)."""
+        f = fit_box((xmin, ymin, xmax, ymax), self.width, self.height, margin_px, uniform=uniform,
+                    scale_limits=(self.MIN_SCALE, self.MAX_SCALE))
+        self.scale[:] = f.scale
+        self.center[:] = f.center
         self.revision += 1
 
     def fit_points(self, pts, margin_px=40.0, min_extent=100.0):

@@ -43,11 +43,13 @@ position is where the object's centroid is drawn, at any rotation.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from kfeditor.core.catmull_rom import bezier_from_coefficients
+from kfeditor.core.view import fit_box
 from kfeditor.export import teapot
 from kfeditor.export.bezier import (path_bounds, cubic_derivatives, cubic_points, params_at_length_fraction,
                                     solve_ease, solve_monotone, split)
@@ -119,24 +121,18 @@ def shape_radius_px(shape: str, width: int, height: int) -> float:
     return k * max(math.hypot(x - cx, y - cy) for x in (x0, x1) for y in (y0, y1))
 
 
-def fit_transform(bounds, width: int, height: int, margin: float) -> Fit:
+def fit_transform(bounds: Sequence[float], width: int, height: int, margin: float) -> Fit:
     """The fit of ``bounds = (xmin, ymin, xmax, ymax)`` (scene units) into a
     ``width x height`` composition, ``margin`` px on every side.
 
     A path so small (subnormal coordinates) that its px-per-unit scale would
     overflow gets the scale as ``scale * 2**exp2`` (both finite; the report
-    says so); every written number stays finite."""
-    xmin, ymin, xmax, ymax = (float(b) for b in bounds)
-    bw, bh = xmax - xmin, ymax - ymin
-    room_w, room_h = max(width - 2 * margin, 1.0), max(height - 2 * margin, 1.0)
-    exp2 = 0
-    big = max(bw, bh)
-    if big > 0 and max(room_w, room_h) / big > 2.0 ** 960:
-        exp2 = -math.frexp(big)[1]          # exact power-of-two rescale
-        bw, bh = math.ldexp(bw, exp2), math.ldexp(bh, exp2)
-    cands = [r / b for r, b in ((room_w, bw), (room_h, bh)) if b > 0]
-    scale = min(cands) if cands else 1.0
-    return Fit(int(width), int(height), float(scale), 0.5 * (xmin + xmax), 0.5 * (ymin + ymax), exp2)
+    says so); every written number stays finite.  The fit is the view's
+    (:func:`kfeditor.core.view.fit_box`) with no floor on the box's sides (a
+    side of length 0 leaves the scale to the other one, 1 for a point) and
+    no limits on the scale."""
+    f = fit_box(bounds, width, height, margin, min_extent=None, scale_limits=None)
+    return Fit(int(width), int(height), f.scale[0], f.center[0], f.center[1], f.exp2)
 
 
 # -- shapes ---------------------------------------------------------------

@@ -23,11 +23,16 @@ An empty path has no ``<path>``; a one-keyframe path has ``d="M x y"``
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
 from xml.sax.saxutils import escape, quoteattr
 
 import numpy as np
 
+from kfeditor.core.view import fit_box
 from kfeditor.export.bezier import path_bounds
+
+if TYPE_CHECKING:
+    from kfeditor.core.path import Path
 
 
 def num(v) -> str:
@@ -52,16 +57,16 @@ def path_data(path) -> str:
     return " ".join(out)
 
 
-def view_box(path, pad_fraction: float = 0.05):
+def view_box(path: Path, pad_fraction: float = 0.05) -> tuple[float, float, float, float]:
     """``(x, y, w, h)``: bounds of the control points (virtual keyframes
-    included) and all Bezier control points, plus a margin."""
-    if path.n_points == 0:
-        return (-50.0, -50.0, 100.0, 100.0)
-    xmin, ymin, xmax, ymax = path_bounds(path)
-    lo, hi = np.array([xmin, ymin]), np.array([xmax, ymax])
-    extent = float(max(hi - lo))
+    included) and all Bezier control points, plus a margin of
+    ``pad_fraction`` of the larger side (50 units for a point; an empty path
+    is the point at the origin).  The view's fit (:func:`fit_box`) with the
+    viewport sized to the box at one px per scene unit."""
+    box = path_bounds(path) if path.n_points else (0.0, 0.0, 0.0, 0.0)
+    extent = float(max(box[2] - box[0], box[3] - box[1]))
     pad = pad_fraction * extent if extent > 0 else 50.0
-    return (float(lo[0] - pad), float(lo[1] - pad), float(hi[0] - lo[0] + 2 * pad), float(hi[1] - lo[1] + 2 * pad))
+    return fit_box(box, margins=pad, scale=1.0).rect
 
 
 _TINIEST = float(np.nextafter(0.0, 1.0))

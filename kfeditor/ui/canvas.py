@@ -9,6 +9,8 @@ the canvas reports them as events for the current frame.
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 from imgui_bundle import imgui
 
@@ -78,26 +80,12 @@ class Canvas:
         return (v.width, v.height, float(v.center[0]), float(v.center[1]), float(v.scale[0]), float(v.scale[1]))
 
     # -- navigation ----------------------------------------------------------
-    def fit_box(self, xmin, ymin, xmax, ymax, margin_px=40.0) -> None:
+    def fit_box(self, xmin: float, ymin: float, xmax: float, ymax: float,
+                margin_px: float | Sequence[float] = 40.0) -> None:
         """Show the world box with ``margin_px`` pixels around it: one number
         for every side, or ``(left, top, right, bottom)``."""
         self.navigated = False
-        if np.ndim(margin_px) == 0:
-            self.view.fit(xmin, ymin, xmax, ymax, margin_px=float(margin_px), uniform=self.uniform)
-            return
-        left, top, right, bottom = (float(m) for m in margin_px)
-        v = self.view
-        aw = max(v.width - left - right, 1.0)
-        ah = max(v.height - top - bottom, 1.0)
-        sx, sy = aw / max(xmax - xmin, 1e-9), ah / max(ymax - ymin, 1e-9)
-        if self.uniform:
-            sx = sy = min(sx, sy)
-        v.scale[:] = np.clip([sx, sy], v.MIN_SCALE, v.MAX_SCALE)
-        # the box's centre sits at the centre of the area inside the margins
-        cx_px, cy_px = left + aw / 2, top + ah / 2
-        v.center[0] = (xmin + xmax) / 2 - (cx_px - v.width / 2) / v.scale[0]
-        v.center[1] = (ymin + ymax) / 2 + (cy_px - v.height / 2) / v.scale[1]
-        v.revision += 1
+        self.view.fit(xmin, ymin, xmax, ymax, margin_px=margin_px, uniform=self.uniform)
 
     def fit_points(self, pts, margin_px=40.0, min_extent=100.0) -> None:
         self.navigated = False
