@@ -19,17 +19,15 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from kfeditor.core.bezier import cubic_points  # noqa: E402
 from kfeditor.export import teapot  # noqa: E402
 
 
 def contour_polygon(contour: dict, per_cubic: int = 64) -> np.ndarray:
     """A closed contour flattened to a polygon ``(V * per_cubic, 2)``."""
     c = teapot.contour_cubics(contour)
-    u = np.linspace(0.0, 1.0, per_cubic, endpoint=False)[None, :, None]
-    w = 1.0 - u
-    pts = (w ** 3 * c[:, None, 0] + 3 * w * w * u * c[:, None, 1]
-           + 3 * w * u * u * c[:, None, 2] + u ** 3 * c[:, None, 3])
-    return pts.reshape(-1, 2)
+    u = np.linspace(0.0, 1.0, per_cubic, endpoint=False)
+    return cubic_points(c, u).reshape(-1, 2)
 
 
 def winding(poly: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:

@@ -125,18 +125,6 @@ def segment_coefficients(points, alpha: float = 0.0) -> np.ndarray:
     return C
 
 
-def bezier_from_coefficients(C: np.ndarray) -> np.ndarray:
-    """Exact cubic Bezier control points ``(S, 4, 2)`` of power-basis segments."""
-    C = np.asarray(C, dtype=np.float64)
-    B = np.empty_like(C)
-    a, b, c, d = C[:, 0], C[:, 1], C[:, 2], C[:, 3]
-    B[:, 0] = a
-    B[:, 1] = a + b / 3.0
-    B[:, 2] = a + (2.0 * b + c) / 3.0
-    B[:, 3] = a + b + c + d
-    return B
-
-
 def evaluate(C: np.ndarray, u) -> np.ndarray:
     """Positions: ``C`` is ``(N, 4, 2)`` (one segment per query) or ``(4, 2)``;
     ``u`` is ``(N,)``.  Returns ``(N, 2)``."""

@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from kfeditor.core import catmull_rom as cr
+from kfeditor.core.bezier import bezier_from_coefficients
 from kfeditor.core.arclength import ArcTable
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS
 from kfeditor.core.edits import EditResult
@@ -220,7 +221,7 @@ class Path:
 
     def bezier_segments(self) -> np.ndarray:
         """``(S, 4, 2)`` exact cubic Bezier control points of every segment."""
-        return cr.bezier_from_coefficients(self.coefficients)
+        return bezier_from_coefficients(self.coefficients)
 
     def subdivision_counts(self, px_per_unit: float, cap: int = 512) -> np.ndarray:
         return cr.subdivision_counts(self._P, px_per_unit, cap)

@@ -1,37 +1,29 @@
-"""Pure array helpers for cubic Beziers (no Path, no scene).
+"""What export builds on cubic Beziers (no Path, no scene): arc lengths,
+parameters at arc-length fractions (how Lottie players move along a spatial
+Bezier), the CSS/Lottie easing solve, the bounds of a path's Beziers.
 
-Control points are ``(..., 4, 2)`` arrays ``[B0, B1, B2, B3]``; ``u`` is the
-Bezier parameter in ``[0, 1]``.  Everything is float64 and vectorized.
+The Bezier primitives themselves (Bernstein basis, evaluation, derivatives,
+de Casteljau split, power-basis conversion) live in
+:mod:`kfeditor.core.bezier`; ``cubic_points``, ``cubic_derivatives`` and
+``split`` are importable from here too.  Control points are ``(..., 4, 2)``
+arrays ``[B0, B1, B2, B3]``; ``u`` is the Bezier parameter in ``[0, 1]``.
+Everything is float64 and vectorized.
 """
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from kfeditor.core.bezier import bernstein, cubic_derivatives, cubic_points, split
 from kfeditor.core.catmull_rom import norms   # hypot-safe lengths (tiny paths)
+
+__all__ = ["cubic_derivatives", "cubic_lengths", "cubic_points", "params_at_length_fraction", "path_bounds",
+           "points_at_length_fraction", "solve_ease", "solve_monotone", "split"]
 
 # 16-point Gauss-Legendre rule on [0, 1]: exact for polynomials of degree 31.
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
 _GL_X = 0.5 * (_GL_X + 1.0)
 _GL_W = 0.5 * _GL_W
-
-
-def cubic_points(ctrl, u):
-    """Points of cubic Beziers.  ``ctrl (S, 4, 2)``, ``u (M,)`` ->
-    ``(S, M, 2)``.  Bernstein form (stable for ``u`` in ``[0, 1]``)."""
-    c = np.asarray(ctrl, dtype=np.float64)
-    u = np.asarray(u, dtype=np.float64)[None, :, None]
-    v = 1.0 - u
-    return (v * v * v * c[:, None, 0] + 3.0 * v * v * u * c[:, None, 1]
-            + 3.0 * v * u * u * c[:, None, 2] + u * u * u * c[:, None, 3])
-
-
-def cubic_derivatives(ctrl, u):
-    """d/du of :func:`cubic_points`, same shapes."""
-    c = np.asarray(ctrl, dtype=np.float64)
-    u = np.asarray(u, dtype=np.float64)[None, :, None]
-    v = 1.0 - u
-    d0, d1, d2 = (c[:, None, 1] - c[:, None, 0]), (c[:, None, 2] - c[:, None, 1]), (c[:, None, 3] - c[:, None, 2])
-    return 3.0 * (v * v * d0 + 2.0 * v * u * d1 + u * u * d2)
 
 
 def cubic_lengths(ctrl, pieces: int = 64):
@@ -49,7 +41,7 @@ def cubic_lengths(ctrl, pieces: int = 64):
     return speed @ w
 
 
-def solve_ease(x1, y1, x2, y2, x):
+def solve_ease(x1: ArrayLike, y1: ArrayLike, x2: ArrayLike, y2: ArrayLike, x: ArrayLike) -> np.ndarray:
     """The CSS/Lottie easing curve: the cubic Bezier from (0, 0) through
     ``(x1, y1)``, ``(x2, y2)`` to (1, 1); returns ``y`` where its ``x``
     equals ``x`` (array in ``[0, 1]``).  ``x1, x2`` must lie in ``[0, 1]``
@@ -58,32 +50,17 @@ def solve_ease(x1, y1, x2, y2, x):
     lo = np.zeros_like(x)
     hi = np.ones_like(x)
 
-    def bx(u):
-        v = 1.0 - u
-        return 3.0 * v * v * u * x1 + 3.0 * v * u * u * x2 + u * u * u
+    def ease(u, p1, p2):
+        # the Bernstein form with end values 0 and 1 (the zero term dropped)
+        _, b1, b2, b3 = bernstein(u)
+        return b1 * p1 + b2 * p2 + b3
 
     for _ in range(60):
         mid = 0.5 * (lo + hi)
-        below = bx(mid) < x
+        below = ease(mid, x1, x2) < x
         lo = np.where(below, mid, lo)
         hi = np.where(below, hi, mid)
-    u = 0.5 * (lo + hi)
-    v = 1.0 - u
-    return 3.0 * v * v * u * y1 + 3.0 * v * u * u * y2 + u * u * u
-
-
-def split(ctrl, ua: float, ub: float):
-    """The piece ``ua <= u <= ub`` of one cubic ``ctrl (4, 2)`` as its own
-    cubic ``(4, 2)`` (exact: blossoming / de Casteljau)."""
-    c = np.asarray(ctrl, dtype=np.float64)
-
-    def blossom(a, b, d):
-        p = c.copy()
-        for level, t in enumerate((a, b, d)):
-            p = p[:-1] + t * (p[1:] - p[:-1])
-        return p[0]
-
-    return np.array([blossom(ua, ua, ua), blossom(ua, ua, ub), blossom(ua, ub, ub), blossom(ub, ub, ub)])
+    return ease(0.5 * (lo + hi), y1, y2)
 
 
 def params_at_length_fraction(ctrl, frac, samples: int = 2048):

@@ -48,7 +48,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kfeditor.core.catmull_rom import bezier_from_coefficients
+from kfeditor.core.bezier import bezier_from_coefficients, cubic_value
 from kfeditor.core.view import fit_box
 from kfeditor.export import teapot
 from kfeditor.export.bezier import (path_bounds, cubic_derivatives, cubic_points, params_at_length_fraction,
@@ -235,8 +235,7 @@ def _bezier_motion(scene, fit: Fit, max_piece_px: float = BEZIER_PIECE_PX, tail:
     pieces = []
     for q in Q:
         def y_of(u, q=q):
-            v = 1.0 - u
-            return v * v * v * q[0, 1] + 3 * v * v * u * q[1, 1] + 3 * v * u * u * q[2, 1] + u * u * u * q[3, 1]
+            return cubic_value(q[:, 1], u)
         us = [0.0] + [solve_monotone(y_of, c) for c in joins[(joins > q[0, 1]) & (joins < q[3, 1])]] + [1.0]
         for ua, ub in zip(us[:-1], us[1:]):
             if ub > ua:

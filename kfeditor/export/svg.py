@@ -28,6 +28,7 @@ from xml.sax.saxutils import escape, quoteattr
 
 import numpy as np
 
+from kfeditor.core.bezier import cubic_points
 from kfeditor.core.view import fit_box
 from kfeditor.export.bezier import path_bounds
 
@@ -145,8 +146,7 @@ def max_bezier_deviation(path, samples_per_segment: int = 64) -> float:
     u = np.linspace(0.0, 1.0, samples_per_segment)
     worst = 0.0
     for k, c in enumerate(ctrl):
-        w = 1.0 - u[:, None]
-        b = w ** 3 * c[0] + 3 * w * w * u[:, None] * c[1] + 3 * w * u[:, None] ** 2 * c[2] + u[:, None] ** 3 * c[3]
+        b = cubic_points(c[None], u)[0]
         e = np.asarray(path.evaluate(np.full(len(u), k), u), dtype=np.float64)
         worst = max(worst, float(np.max(np.hypot(*(b - e).T))))
     return worst
