@@ -9,57 +9,22 @@ from __future__ import annotations
 import json
 import os
 import time
-from dataclasses import dataclass
 from pathlib import Path as FsPath
 
-import numpy as np
 
 from kfeditor.core.history import History
 from kfeditor.core.output import open_output
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene import Scene, SceneState
 
 RECOVERY_DELAY_S = 3.0
 """Seconds of unsaved changes after which the recovery file is written."""
 MAX_RECENT = 10
 
 
-@dataclass(frozen=True)
-class SceneState:
-    """An immutable snapshot of everything the user can edit."""
-
-    path_points: np.ndarray
-    alpha: float
-    speed_points: np.ndarray
-    frames: int
-    fps: float
-    loop: str
-
-    @staticmethod
-    def capture(scene: Scene) -> "SceneState":
-        pp = np.array(scene.path.points, dtype=np.float64)
-        sp = np.array(scene.speed.points, dtype=np.float64)
-        pp.flags.writeable = False
-        sp.flags.writeable = False
-        return SceneState(pp, float(scene.path.alpha), sp, int(scene.frames), float(scene.fps), str(scene.loop))
-
-    def restore(self, scene: Scene) -> None:
-        """Put this state back into ``scene`` in place (the scene object and
-        its revision counters live on, so caches keyed on them stay right)."""
-        r = scene.path.set_points(self.path_points, alpha=self.alpha)
-        if r is not None and not r.ok:
-            raise RuntimeError(f"undo could not restore the path: {r.reason}")
-        r = scene.speed.set_points(self.speed_points)
-        if r is not None and not r.ok:
-            raise RuntimeError(f"undo could not restore the speed curve: {r.reason}")
-        scene.frames = self.frames
-        scene.fps = self.fps
-        scene.loop = self.loop
-
-
 def fingerprint(scene: Scene) -> tuple:
-    """Changes whenever anything editable changes (cheap: no array work)."""
-    return (scene.revision, scene.path.revision, scene.speed.revision, scene.path.alpha,
-            scene.frames, scene.fps, scene.loop)
+    """Changes whenever anything editable changes (cheap: no array work):
+    the scene's revision covers its curves and every declared field."""
+    return (id(scene), scene.revision)
 
 
 def user_data_dir() -> FsPath:
@@ -147,7 +112,7 @@ class Document:
     def __init__(self, scene: Scene, filename: str | None = None):
         self.scene = scene
         self.filename = filename
-        self.history: History[SceneState] = History(SceneState.capture(scene), "open")
+        self.history: History[SceneState] = History(scene.snapshot(), "open")
         self.saved_id: int | None = self.history.current_id
         self._committed = fingerprint(scene)
         self.last_change_time: float | None = None   # monotonic time of the latest unsaved change
@@ -172,7 +137,7 @@ class Document:
         """Record the scene as one undo step if it changed since the last one."""
         if not self.uncommitted:
             return False
-        self.history.commit(SceneState.capture(self.scene), label)
+        self.history.commit(self.scene.snapshot(), label)
         self._committed = fingerprint(self.scene)
         self._touch()
         return True
@@ -196,7 +161,7 @@ class Document:
         return True
 
     def _restore(self, state: SceneState) -> None:
-        state.restore(self.scene)
+        self.scene.restore(state)
         self._committed = fingerprint(self.scene)
         self._touch()
 
@@ -208,7 +173,7 @@ class Document:
         """Start over on another scene (New, Open, recovery)."""
         self.scene = scene
         self.filename = filename
-        self.history.reset(SceneState.capture(scene), "open")
+        self.history.reset(scene.snapshot(), "open")
         self.saved_id = None if dirty else self.history.current_id
         self._committed = fingerprint(scene)
         self.last_change_time = time.monotonic() if dirty else None

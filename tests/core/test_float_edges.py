@@ -70,8 +70,8 @@ def test_a_scaled_scene_moves_like_the_original(alpha, scale):
     diff = np.angle(np.exp(1j * (tiny.angle_at(TIMES) - ref.angle_at(TIMES))))
     assert np.abs(diff).max() < 1e-6
     np.testing.assert_allclose(tiny.distance_at(TIMES), ref.distance_at(TIMES), rtol=0, atol=1e-15)
-    for _k, _t, d, xy, ang in tiny.trace_chunks(frames=257):
-        assert np.isfinite(xy).all() and np.isfinite(ang).all() and np.isfinite(d).all()
+    for _k, _t, d, xy, ang, vel in tiny.trace_chunks(frames=257):
+        assert np.isfinite(xy).all() and np.isfinite(ang).all() and np.isfinite(d).all() and not np.isnan(vel).any()
     np.testing.assert_allclose(tiny.path.segment_lengths / scale, ref.path.segment_lengths, rtol=rel)
     np.testing.assert_allclose(tiny.path.cumulative_lengths / scale, ref.path.cumulative_lengths, rtol=rel)
 

@@ -12,6 +12,7 @@ import pytest
 import kfeditor
 from kfeditor.cli import main
 from kfeditor.core import scene as scene_mod
+from kfeditor.core import jsonread
 from kfeditor.core.errors import SceneError
 
 
@@ -222,7 +223,7 @@ def test_unreadable_file(tmp_path, capsys, monkeypatch):
     if os.geteuid() == 0:  # root reads anything: simulate the refusal instead
         def denied(*a, **k):
             raise PermissionError(13, "Permission denied")
-        monkeypatch.setattr(scene_mod, "open", denied, raising=False)
+        monkeypatch.setattr(jsonread, "open", denied, raising=False)
     try:
         assert main(["check", f]) == 2
     finally:
@@ -234,18 +235,18 @@ def test_unreadable_file(tmp_path, capsys, monkeypatch):
 def test_file_over_size_limit_refused_before_reading(tmp_path, capsys, monkeypatch):
     f = tmp_path / "huge.json"
     with open(f, "wb") as fh:  # sparse: costs no disk
-        fh.truncate(scene_mod.MAX_FILE_BYTES + 1)
+        fh.truncate(jsonread.MAX_FILE_BYTES + 1)
 
     def must_not_open(*a, **k):
         raise AssertionError("a file over the limit was opened")
-    monkeypatch.setattr(scene_mod, "open", must_not_open, raising=False)
+    monkeypatch.setattr(jsonread, "open", must_not_open, raising=False)
     assert main(["check", str(f)]) == 2
     out, _ = capsys.readouterr()
     assert_report(out, str(f), "", "64 MiB")
 
 
 def test_file_just_under_limit_is_read(tmp_path, monkeypatch):
-    monkeypatch.setattr(scene_mod, "MAX_FILE_BYTES", 200)
+    monkeypatch.setattr(jsonread, "MAX_FILE_BYTES", 200)
     f = tmp_path / "small.json"
     f.write_text(json.dumps({"format": "kfeditor-scene", "version": 1}))
     assert kfeditor.load_scene(str(f)).path.n_points == 0

@@ -1,0 +1,157 @@
+"""The scene's fields, each declared once.
+
+A :class:`Field` says where a value lives in the file, its default, how a
+value set through the API is checked, how it is read from a validated file
+and written back, and its JSON Schema.  Loading, saving, the published
+schema (``kfeditor/data/scene.schema.json`` is generated from these and a
+test keeps it so), API setters and undo snapshots all read this list, so a
+new setting is one entry here (see docs/architecture.md, "Adding a field").
+
+The curves themselves (``path.points``, ``path.alpha``, ``speed.points``)
+are owned by :class:`~kfeditor.core.path.Path` and
+:class:`~kfeditor.core.speed.SpeedCurve`; the fields here are the values
+the :class:`~kfeditor.core.scene.Scene` holds beside them.  A field whose
+validity depends on the curves (``speed.pins``) declares a ``cross_check``
+run once the curves are built.
+"""
+from __future__ import annotations
+
+import operator
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+from kfeditor.core import pins as pn
+from kfeditor.core.defaults import DEFAULT_ANIMATION, LOOP_MODES
+
+MIN_FRAMES, MAX_FRAMES = 2, 10_000_000
+MAX_FPS = 1000.0
+
+
+def _num(x) -> str:
+    x = float(x)
+    return str(int(x)) if x.is_integer() and abs(x) < 1e16 else repr(x)
+
+
+@dataclass(frozen=True)
+class Field:
+    """One scene value.
+
+    ``name``: the :class:`Scene` attribute; ``where``: ``(section, key)`` in
+    the file; ``default``; ``check(value) -> value``: the API setter's
+    validation (raises ``ValueError``), also applied to a file's value after
+    the schema; ``read(JSON value)`` converts a schema-checked file value
+    before ``check`` (``12.0`` frames is the integer 12); ``write(value) -> JSON value``; ``schema``: its JSON Schema;
+    ``omit_default``: not written while equal to the default (so files
+    without it stay readable by older readers); ``rows``: write a list one
+    item per line; ``cross_check(scene_parts, value, location) ->
+    problems``: rules that need the curves.
+    """
+
+    name: str
+    where: tuple[str, str]
+    default: Any
+    check: Callable[[Any], Any]
+    schema: dict
+    write: Callable[[Any], Any] = lambda v: v
+    read: Callable[[Any], Any] = lambda v: v
+    omit_default: bool = False
+    rows: bool = False
+    cross_check: Callable | None = None
+    doc: str = ""
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def location(self) -> str:
+        return ".".join(self.where)
+
+
+# -- checks ------------------------------------------------------------------------------
+
+
+def check_frames(value) -> int:
+    if isinstance(value, bool):
+        raise ValueError(f"frames must be an integer, not {value!r}")
+    try:
+        n = operator.index(value)
+    except TypeError:
+        raise ValueError(f"frames must be an integer, not {value!r}") from None
+    if not MIN_FRAMES <= n <= MAX_FRAMES:
+        raise ValueError(f"frames must be in [{MIN_FRAMES}, {MAX_FRAMES}], not {n}")
+    return int(n)
+
+
+def check_fps(value) -> float:
+    import numpy as np
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ValueError(f"fps must be a number, not {value!r}")
+    try:
+        f = float(value)
+    except OverflowError:
+        raise ValueError(f"fps must be in (0, {_num(MAX_FPS)}], not {value!r}") from None
+    if not (0.0 < f <= MAX_FPS):  # also refuses NaN
+        raise ValueError(f"fps must be in (0, {_num(MAX_FPS)}], not {f!r}")
+    return f
+
+
+def check_loop(value) -> str:
+    if value not in LOOP_MODES:
+        raise ValueError(f"loop must be one of {', '.join(LOOP_MODES)}, not {value!r}")
+    return str(value)
+
+
+def check_pins(value) -> pn.Pins:
+    """Types only (the index rules need the curves: :func:`pins_cross_check`)."""
+    try:
+        items = list(value)
+    except TypeError:
+        raise ValueError(f"pins must be a list of {{\"keyframe\": i, \"point\": j}}, not {value!r}") from None
+    out = []
+    for p in items:
+        if isinstance(p, pn.Pin):
+            out.append(p)
+            continue
+        if isinstance(p, dict):
+            i, j = p.get("keyframe"), p.get("point")
+        else:
+            try:
+                i, j = p
+            except (TypeError, ValueError):
+                raise ValueError(f"a pin is {{\"keyframe\": i, \"point\": j}}, not {p!r}") from None
+        if any(isinstance(v, bool) or not isinstance(v, int) for v in (i, j)):
+            try:
+                i, j = operator.index(i), operator.index(j)
+            except TypeError:
+                raise ValueError(f"a pin's keyframe and point are integers, not {p!r}") from None
+        out.append(pn.Pin(int(i), int(j)))
+    return tuple(out)
+
+
+def _write_pins(pins: pn.Pins) -> list:
+    return [p.to_json() for p in sorted(pins)]
+
+
+FIELDS: tuple[Field, ...] = (
+    Field("pins", ("speed", "pins"), (), check_pins,
+          {"description": "Keyframes tied to times: the distance of speed point S[point] is always "
+                          "that of path keyframe P[keyframe].",
+           "type": "array",
+           "items": {"type": "object",
+                     "properties": {"keyframe": {"type": "integer"}, "point": {"type": "integer"}},
+                     "required": ["keyframe", "point"], "additionalProperties": False}},
+          write=_write_pins, read=pn.as_pins, omit_default=True, rows=True,
+          doc="pinned keyframes (kept while the path is reshaped)"),
+    Field("frames", ("animation", "frames"), DEFAULT_ANIMATION["frames"], check_frames,
+          {"type": "integer", "minimum": MIN_FRAMES, "maximum": MAX_FRAMES}, read=int,
+          doc="frame k is at t = k / (frames - 1)"),
+    Field("fps", ("animation", "fps"), float(DEFAULT_ANIMATION["fps"]), check_fps,
+          {"type": "number", "exclusiveMinimum": 0, "maximum": MAX_FPS}, write=float, read=float,
+          doc="playback rate"),
+    Field("loop", ("animation", "loop"), DEFAULT_ANIMATION["loop"], check_loop,
+          {"enum": list(LOOP_MODES)}, doc="how playback wraps"),
+)
+
+BY_NAME = {f.name: f for f in FIELDS}
+
+
+def section_fields(section: str) -> list[Field]:
+    return [f for f in FIELDS if f.where[0] == section]
