@@ -1,4 +1,4 @@
-"""Regressions found in review: headings from the exact cubic, stopped
+"""Edge cases of the path and the speed curve: headings from the exact cubic, stopped
 segments, tolerance after shrinking edits, NaN times, precision where the
 time slope vanishes at an end, malformed point arrays."""
 from fractions import Fraction

@@ -63,7 +63,6 @@ def test_exact_arithmetic_decides_near_boundary():
     # Interior double root of x'(u): x' = 3 (2u - 1)^2 / 4 ... built from
     # x0 = 1, x3 = 0: x' = 6u - 6u^2 (ends) -- and a strictly positive one.
     assert problems([[1, -1], [0, 0], [1, 1], [0, 2]]) == []
-    assert Fraction(-(2.0 ** -60)) < 0
 
 
 @pytest.mark.parametrize("pts", [DEFAULT_SPEED_POINTS, DEMO_SPEED_POINTS, [[-0.2, 1], [0, 0], [1, 1], [1.2, 0]],

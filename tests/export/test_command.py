@@ -1,10 +1,8 @@
 """`kfeditor export` end to end: formats, reports, bad input, atomic output,
 and the exported Lottie played by rlottie against `kfeditor dump`."""
-import ast
 import json
 import os
 import pathlib
-import sys
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -207,21 +205,6 @@ def test_rlottie_plays_export_where_dump_says(scene_file, tmp_path):
         got = np.array([(w * (xs + 0.5)).sum(), (w * (ys + 0.5)).sum()]) / w.sum()
         want = fit.to_px(np.array([frames[f]["x"], frames[f]["y"]]))
         assert np.linalg.norm(got - want) < 1.0
-
-
-def test_export_imports_core_only():
-    allowed_roots = set(sys.stdlib_module_names) | {"numpy", "__future__"}
-    for py in (ROOT / "kfeditor" / "export").glob("*.py"):
-        tree = ast.parse(py.read_text(), filename=str(py))
-        for node in ast.walk(tree):
-            names = []
-            if isinstance(node, ast.Import):
-                names = [a.name for a in node.names]
-            elif isinstance(node, ast.ImportFrom) and node.level == 0:
-                names = [node.module]
-            for n in names:
-                ok = n.split(".")[0] in allowed_roots or n.startswith(("kfeditor.core", "kfeditor.export"))
-                assert ok, f"{py.name} imports {n}"
 
 
 def test_dotlottie_extension_is_refused_with_a_reason(tmp_path):

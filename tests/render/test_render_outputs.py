@@ -1,4 +1,4 @@
-"""render command fixes from review: unwritable places exit 2 even for
+"""render outputs: unwritable places exit 2 even for
 root, GIFs keep one frame per scene frame, a PNG directory holds exactly
 the new sequence, very low fps does not overflow the GIF delay."""
 import os

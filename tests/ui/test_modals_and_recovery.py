@@ -1,4 +1,4 @@
-"""Found in review: shortcuts must not act behind a modal, and discarded
+"""Modals and recovery: shortcuts must not act behind a modal, and discarded
 or undone work must not come back from the recovery file."""
 from imgui_bundle import imgui
 
