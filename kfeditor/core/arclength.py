@@ -3,13 +3,14 @@
 The table
 ---------
 Each segment is cut into *rows* (pieces ``[ua, ub]`` of its parameter).
-For every row the arc length is integrated with Gauss-Legendre quadrature
-and the position is fitted as a degree-``DEG`` polynomial of the *local arc
+For every row the speed ``|p'(u)|`` is sampled at 17 Chebyshev-Lobatto
+nodes and integrated spectrally (its 9-node subset bounds the quadrature
+error), and the position is fitted as a degree-``DEG`` polynomial of the *local arc
 length* ``sigma`` in ``[0, 1]`` through Chebyshev-Lobatto nodes.  A row is
 accepted only when, at test points between the nodes,
 
 * the fitted position is within ``tol`` of the exact cubic, and
-* the quadrature agrees with itself on halved intervals within ``tol``;
+* the 17-node and 9-node integrals agree within ``tol``;
 
 otherwise it is split in two and tried again (rows near cusps, where the
 speed has a kink, get small).  With ``tol = 1e-10 * path_length`` (the

@@ -3,8 +3,8 @@
 A :class:`Field` says where a value lives in the file, its default, how a
 value set through the API is checked, how it is read from a validated file
 and written back, and its JSON Schema.  Loading, saving, the published
-schema (``kfeditor/data/scene.schema.json`` is generated from these and a
-test keeps it so), API setters and undo snapshots all read this list, so a
+schema (``kfeditor/data/scene.schema.json`` carries each field's schema:
+``tools/update_schema.py`` writes them in and a test keeps the file so), API setters and undo snapshots all read this list, so a
 new setting is one entry here (see docs/architecture.md, "Adding a field").
 
 The curves themselves (``path.points``, ``path.alpha``, ``speed.points``)
@@ -17,11 +17,14 @@ run once the curves are built.
 from __future__ import annotations
 
 import operator
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Callable
+
+import numpy as np
 
 from kfeditor.core import pins as pn
 from kfeditor.core.defaults import DEFAULT_ANIMATION, LOOP_MODES
+from kfeditor.core.speed import invalid_segments
 
 MIN_FRAMES, MAX_FRAMES = 2, 10_000_000
 MAX_FPS = 1000.0
@@ -43,8 +46,11 @@ class Field:
     before ``check`` (``12.0`` frames is the integer 12); ``write(value) -> JSON value``; ``schema``: its JSON Schema;
     ``omit_default``: not written while equal to the default (so files
     without it stay readable by older readers); ``rows``: write a list one
-    item per line; ``cross_check(scene_parts, value, location) ->
-    problems``: rules that need the curves.
+    item per line; ``cross_check(scene, value)``: rules that need the
+    curves, run by the scene's setter after ``check`` (raises
+    ``ValueError``; may adjust the curves, as pins heal their distances).
+    A file's cross-field rules are checked by
+    :mod:`kfeditor.core.validation` with locations.
     """
 
     name: str
@@ -58,7 +64,6 @@ class Field:
     rows: bool = False
     cross_check: Callable | None = None
     doc: str = ""
-    extra: dict = field(default_factory=dict)
 
     @property
     def location(self) -> str:
@@ -81,7 +86,6 @@ def check_frames(value) -> int:
 
 
 def check_fps(value) -> float:
-    import numpy as np
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise ValueError(f"fps must be a number, not {value!r}")
     try:
@@ -117,13 +121,36 @@ def check_pins(value) -> pn.Pins:
                 i, j = p
             except (TypeError, ValueError):
                 raise ValueError(f"a pin is {{\"keyframe\": i, \"point\": j}}, not {p!r}") from None
-        if any(isinstance(v, bool) or not isinstance(v, int) for v in (i, j)):
-            try:
-                i, j = operator.index(i), operator.index(j)
-            except TypeError:
-                raise ValueError(f"a pin's keyframe and point are integers, not {p!r}") from None
+        if any(isinstance(v, bool) for v in (i, j)):
+            raise ValueError(f"a pin's keyframe and point are integers, not booleans: {p!r}")
+        try:
+            i, j = operator.index(i), operator.index(j)
+        except TypeError:
+            raise ValueError(f"a pin's keyframe and point are integers, not {p!r}") from None
         out.append(pn.Pin(int(i), int(j)))
-    return tuple(out)
+    return pn.as_pins(out)
+
+
+def pins_cross_check(scene, pins: pn.Pins) -> None:
+    """Pins set through the API follow the file's rules: raise ``ValueError``
+    unless they hold on this path and speed curve; then heal the pinned
+    distances into the speed points."""
+    if not pins:
+        return
+    probs = pn.structure_problems(pins, scene.path.n_points, scene.speed.n_points, scene.path.length,
+                                  [f"pins[{k}]" for k in range(len(pins))])
+    d = pn.pinned_distances(scene.path, pins) if not probs else None
+    if not probs:
+        probs = pn.equal_distance_problems(pins, d, [f"pins[{k}]" for k in range(len(pins))])
+    if probs:
+        raise ValueError(probs[0].format())
+    S = pn.healed(scene.speed.points, pins, d)
+    bad = invalid_segments(S, pn.segments_of_points([p.point for p in pins], len(S)))
+    if bad:
+        raise ValueError(f"pins: the speed curve cannot hold them (segment from point {bad[0] + 1} "
+                         f"would break monotonicity)")
+    if not np.array_equal(S, scene.speed.points):
+        scene.speed.assign_checked(S)
 
 
 def _write_pins(pins: pn.Pins) -> list:
@@ -138,7 +165,7 @@ FIELDS: tuple[Field, ...] = (
            "items": {"type": "object",
                      "properties": {"keyframe": {"type": "integer"}, "point": {"type": "integer"}},
                      "required": ["keyframe", "point"], "additionalProperties": False}},
-          write=_write_pins, read=pn.as_pins, omit_default=True, rows=True,
+          write=_write_pins, read=pn.as_pins, omit_default=True, rows=True, cross_check=pins_cross_check,
           doc="pinned keyframes (kept while the path is reshaped)"),
     Field("frames", ("animation", "frames"), DEFAULT_ANIMATION["frames"], check_frames,
           {"type": "integer", "minimum": MIN_FRAMES, "maximum": MAX_FRAMES}, read=int,

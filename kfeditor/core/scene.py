@@ -97,37 +97,14 @@ def _first_non_time(times):
     return False, None
 
 
-def _pins_cross_check(scene: "Scene", pins: pn.Pins) -> None:
-    """Pins set through the API follow the file's rules: raise ``ValueError``
-    unless they hold on this path and speed curve; then heal the pinned
-    distances into the speed points."""
-    if not pins:
-        return
-    probs = pn.structure_problems(pins, scene.path.n_points, scene.speed.n_points, scene.path.length,
-                                  [f"pins[{k}]" for k in range(len(pins))])
-    d = pn.pinned_distances(scene.path, pins) if not probs else None
-    if not probs:
-        probs = pn.equal_distance_problems(pins, d, [f"pins[{k}]" for k in range(len(pins))])
-    if probs:
-        raise ValueError(probs[0].format())
-    S = pn.healed(scene.speed.points, pins, d)
-    bad = invalid_segments(S, pn.segments_of_points([p.point for p in pins], len(S)))
-    if bad:
-        raise ValueError(f"pins: the speed curve cannot hold them (segment from point {bad[0] + 1} "
-                         f"would break monotonicity)")
-    if not np.array_equal(S, scene.speed.points):
-        scene.speed.assign_checked(S)
-
-
 def _field_property(f):
     def get(self):
         return self._values[f.name]
 
     def set(self, value):
         value = f.check(value)
-        if f.name == "pins":
-            value = pn.as_pins(value)
-            _pins_cross_check(self, value)
+        if f.cross_check is not None:
+            f.cross_check(self, value)
         if self._values.get(f.name, _UNSET) != value:
             self._values[f.name] = value
             self._own_revision += 1

@@ -220,7 +220,7 @@ def _speed_problem(p: Problem, pins, pins_raw) -> Problem:
         for n, raw in enumerate(pins_raw):
             j = int(raw["point"])
             if k <= j <= k + 3:
-                return Problem(f"speed.pins[{n}]", f"with keyframe {raw['keyframe']}'s distance held at point "
+                return Problem(f"speed.pins[{n}]", f"with keyframe {int(raw['keyframe'])}'s distance held at point "
                                                   f"{j}, {p.message}")
     sep = "" if (not loc or loc.startswith("[")) else "."
     return Problem(f"speed.points{sep}{loc}", p.message)
