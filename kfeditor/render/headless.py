@@ -11,6 +11,7 @@ import numpy as np
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 from kfeditor.render.geometry import bounds_of
+from kfeditor.render.timing_marks import TimingOptions
 
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene
@@ -71,13 +72,20 @@ def fit_view(scene: Scene, width: int, height: int, margin_px: float = style.FIT
 
 
 def render_frame(scene: Scene, width: int = 800, height: int = 600, time: float | None = 0.0,
-                 view: Ortho2D | None = None, selected: int | None = None, hover: int | None = None) -> np.ndarray:
+                 view: Ortho2D | None = None, selected: int | None = None, hover: int | None = None,
+                 timing: TimingOptions | None = None) -> np.ndarray:
     """Render ``scene`` at normalized ``time`` (None: no animated object) into a
     ``(height, width, 4)`` uint8 RGBA array, top row first.  ``view`` defaults
-    to ``fit_view(scene, width, height)``."""
+    to ``fit_view(scene, width, height)``; ``timing``: which timing marks
+    (frame dots, ghosts, pins) to draw, none by default."""
     r = _renderer()
     view = view if view is not None else fit_view(scene, width, height)
-    r.render(scene, view, width, height, time=time, selected=selected, hover=hover)
+    saved = r.timing
+    r.timing = timing if timing is not None else TimingOptions()
+    try:
+        r.render(scene, view, width, height, time=time, selected=selected, hover=hover)
+    finally:
+        r.timing = saved
     return r.read_pixels()
 
 

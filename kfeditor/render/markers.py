@@ -207,6 +207,19 @@ class MarkerPainter:
         GL.glDrawArrays(GL.GL_TRIANGLE_STRIP, 0, 4)
         blend_straight()
 
+    def draw_meshes(self, poses: list[tuple[np.ndarray, np.ndarray]], color: Color, size: float,
+                    proj: np.ndarray, w: int, h: int) -> None:
+        """The shaded mesh at each ``(position relative to the origin, 2x2
+        rotation)`` of ``poses`` into the bound (multisampled) framebuffer,
+        later ones on top: each gets its own slice of the depth range, so
+        one depth clear serves them all (the ghosts of the object)."""
+        g = len(poses)
+        if not g:
+            return
+        GL.glClear(GL.GL_DEPTH_BUFFER_BIT)
+        for i, (xy, rot) in enumerate(poses):
+            self._draw_mesh(xy, rot, color, size, proj, w, h, z0=0.9 - 1.8 * (i + 0.5) / g, zscale=2.0 / g)
+
     def _mesh(self, segments: int) -> tuple[int, Buffer, Buffer, int]:
         """``(vao, vbo, ibo, index count)`` of the teapot tessellated ``segments`` per patch edge."""
         if segments not in self._meshes:

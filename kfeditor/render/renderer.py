@@ -40,7 +40,6 @@ canvas.  ``partial_layer_count`` counts those; the result equals a full redraw.
 """
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING, Callable
 
 import numpy as np
@@ -55,7 +54,10 @@ from kfeditor.render.canvas_kinds import UPRIGHT_TIE, ObjectPose, Spot, canvas_k
 from kfeditor.render.geometry import STRIP_FLOATS, Rect, grid_steps, merge_rects, pixel_rect
 from kfeditor.render.gl import (Buffer, MultisampleTarget, Program, SavedState, TextureTarget, attrib,
                                 blend_straight, blit)
+from kfeditor.render.grid import draw_grid
 from kfeditor.render.markers import MarkerPainter, object_box
+from kfeditor.render.timing_gl import TimingPainter
+from kfeditor.render.timing_marks import Overlay, TimingMarks, TimingOptions
 
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene
@@ -97,6 +99,9 @@ class CanvasRenderer:
         self._out_layer = -1       # layer_count the output texture was last fully copied from
         self._dirty: list[Rect] = []   # output rectangles drawn over by the last frame
         self._layer_rect = None    # the last static redraw was only this rectangle (None: all of it)
+        self.timing = TimingOptions()  # frame dots, ghosts, pins, guides (all off by default)
+        self.marks = TimingMarks()     # their arrays, cached per scene revision
+        self._overlay: Overlay | None = None
         with SavedState():
             self._grid = Program(shaders.GRIDLINE_VS, shaders.GRIDLINE_FS)
             self._rect = Program(shaders.QUAD_VS, shaders.RECT_FS)
@@ -110,6 +115,7 @@ class CanvasRenderer:
             attrib(2, 1, STRIP_FLOATS, 4)
             GL.glBindVertexArray(0)
             self.markers = MarkerPainter(samples, teapot_segments)
+            self.timing_gl = TimingPainter()
 
     # -- public API ----------------------------------------------------------
     def render(self, scene: Scene | Curve, view: Ortho2D, width: int, height: int, time: float | None = None,
@@ -133,7 +139,8 @@ class CanvasRenderer:
             view.resize(width, height)
         kind = self.canvas
         curve = kind.curve_of(scene)
-        if self._unchanged(scene, curve, view, width, height, time, selected, hover):
+        okey = self._overlay_key(scene, curve, view)
+        if self._unchanged(scene, curve, view, width, height, time, selected, hover, okey):
             return self._out.texture      # an idle frame: no GL state saved, nothing drawn
         with SavedState():
             self._ensure_targets(width, height)
@@ -141,8 +148,9 @@ class CanvasRenderer:
                 self.markers.ensure_sprite()
             old_geo, old_key, old_static = self._geo, self._key, self._static_key
             self._ensure_geometry(curve, view)
+            self._ensure_overlay(scene, okey)
             proj = view.projection_matrix() @ _translate(self._geo.origin)
-            static_key = (self._key, float(view.center[0]), float(view.center[1]), width, height)
+            static_key = (self._key, float(view.center[0]), float(view.center[1]), width, height, okey)
             if static_key != self._static_key:
                 rect = None
                 if (old_static is not None and old_geo is not self._geo and old_key is not None
@@ -163,7 +171,7 @@ class CanvasRenderer:
                 self.frame_count += 1
         return self._out.texture
 
-    def _unchanged(self, scene, curve, view: Ortho2D, width: int, height: int, time, selected, hover) -> bool:
+    def _unchanged(self, scene, curve, view: Ortho2D, width: int, height: int, time, selected, hover, okey) -> bool:
         """Would :meth:`render` draw exactly the last picture again?  The same
         keys it compares, computed without touching GL."""
         if self._out is None or (self._out.width, self._out.height) != (width, height):
@@ -171,10 +179,34 @@ class CanvasRenderer:
         key = (int(curve.revision), float(view.scale[0]), float(view.scale[1]))
         if self._built_for is not curve or self._key != key:
             return False
-        static_key = (key, float(view.center[0]), float(view.center[1]), width, height)
+        static_key = (key, float(view.center[0]), float(view.center[1]), width, height, okey)
         frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
                      None if time is None else float(time), selected, hover)
         return static_key == self._static_key and frame_key == self._frame_key
+
+    def _overlay_key(self, scene, curve: Curve, view: Ortho2D) -> tuple | None:
+        """The timing marks' key (None: none drawn; a bare curve has no timing)."""
+        if scene is curve or isinstance(scene, Curve):
+            return None
+        if self.kind == "path":
+            return self.marks.path_key(scene, view, self.timing)
+        return self.marks.speed_key(scene, self.timing)
+
+    def _ensure_overlay(self, scene, okey: tuple | None) -> None:
+        if okey is None:
+            self._overlay = None
+        elif self._overlay is None or self._overlay.key != okey:
+            make = self.marks.path_overlay if self.kind == "path" else self.marks.speed_overlay
+            self._overlay = make(scene, okey)
+        if self._overlay is not None:
+            self.timing_gl.upload(self._overlay, self._geo.origin)
+
+    @property
+    def timing_stats(self) -> dict:
+        """What the last frame's timing marks hold: ``dots`` and ``dot_step``
+        (every how many frames), ``ghosts`` and ``ghost_step``, ``badges``,
+        ``guides``, and ``evaluations`` (samplings done so far: idle frames add none)."""
+        return {**(self._overlay or Overlay(key=())).stats(), "evaluations": self.marks.evaluations}
 
     @property
     def texture(self) -> int:
@@ -216,6 +248,7 @@ class CanvasRenderer:
             p.delete()
         self._strip_vbo.delete()
         self.markers.release()
+        self.timing_gl.release()
         GL.glDeleteVertexArrays(2, [self._empty_vao, self._stroke_vao])
         self._key = self._static_key = self._frame_key = None
 
@@ -279,69 +312,30 @@ class CanvasRenderer:
         GL.glClearColor(*kind.clear_color)
         GL.glClearDepth(1.0)
         GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
-        self._draw_grid(view, w, h, kind.background_box)
+        draw_grid(self._grid, self._rect, self._empty_vao, view, w, h, kind.background_box)
+        ov, tg = self._overlay, self.timing_gl
+        if ov is not None:                     # under the curves: guides, ghosts
+            tg.draw_guides(proj, w, h)
+            tg.draw_ghosts(ov, geo.origin, self.markers, proj, w, h)
+            GL.glBindVertexArray(0)
         self._draw_strips(proj, w, h)
+        if ov is not None:                     # on the curves, under the markers: dots, ticks
+            tg.draw_dots(proj, w, h)
+            tg.draw_ticks(proj, w, h)
         for st in kind.static_markers:
             self.markers.draw_group(*geo.groups.get(st.group, (0, 0)), st, proj, w, h)
+        if ov is not None and kind.name == "speed":
+            tg.draw_speed_badges(proj, w, h)
         blit(self._ms.fbo, self._static.fbo, x0, y0, x1, y1)
         if kind.sprite_group is not None:
             # Sprites are pixel-aligned and pre-antialiased: MSAA adds nothing
             # but cost, so they go on top of the resolved layer.
             GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self._static.fbo)
             self.markers.draw_sprites(*geo.groups.get(kind.sprite_group, (0, 0)), proj, w, h)
+            if ov is not None:
+                tg.draw_path_badges(proj, w, h)
         GL.glDisable(GL.GL_SCISSOR_TEST)
         GL.glBindVertexArray(0)
-
-    def _draw_grid(self, view: Ortho2D, w: int, h: int, box: tuple[float, float, float, float] | None) -> None:
-        """The background ``box`` (world rectangle, or None), minor / major grid lines and the axes."""
-        sx, sy = float(view.scale[0]), float(view.scale[1])
-        cx, cy = float(view.center[0]), float(view.center[1])
-
-        def fb_x(x):
-            return (x - cx) * sx + w / 2.0
-
-        def fb_y(y):
-            return (y - cy) * sy + h / 2.0
-
-        GL.glBindVertexArray(self._empty_vao)
-        if box is not None:
-            rp = self._rect
-            rp.use()
-            rp.set_f("u_viewport", w, h)
-            rp.set_f("u_rect", fb_x(box[0]), fb_y(box[1]), fb_x(box[2]), fb_y(box[3]))
-            rp.set_f("u_color", *style.BACKGROUND)
-            GL.glDrawArrays(GL.GL_TRIANGLE_STRIP, 0, 4)
-        g = self._grid
-        g.use()
-        g.set_f("u_viewport", w, h)
-        g.set_f("u_minor_color", *style.GRID_MINOR)
-        g.set_f("u_major_color", *style.GRID_MAJOR)
-        for axis, (s_, c, f, extent) in enumerate(((sx, cx, fb_x, w), (sy, cy, fb_y, h))):
-            step, every = grid_steps(s_)
-            spacing = step * s_
-            phase = math.floor(f(round(c / (step * every)) * (step * every))) + 0.5
-            k0 = math.ceil((-1.0 - phase) / spacing)
-            first = phase + k0 * spacing
-            count = int(math.floor((extent + 1.0 - first) / spacing)) + 1
-            g.set_i("u_axis", axis)
-            g.set_f("u_span", 0.0, float(h if axis == 0 else w))
-            if 0 < count < 100000:
-                g.set_f("u_first", first)
-                g.set_f("u_spacing", spacing)
-                g.set_i("u_first_index", k0 % every)
-                g.set_i("u_every", every)
-                GL.glDrawArraysInstanced(GL.GL_TRIANGLE_STRIP, 0, 4, count)
-        g.set_f("u_minor_color", *style.GRID_AXIS)
-        g.set_f("u_major_color", *style.GRID_AXIS)
-        g.set_i("u_every", 1)
-        g.set_i("u_first_index", 0)
-        g.set_f("u_spacing", 0.0)
-        for axis, pos, extent in ((0, fb_x(0.0), h), (1, fb_y(0.0), w)):
-            if -2.0 < pos < (w if axis == 0 else h) + 2.0:
-                g.set_i("u_axis", axis)
-                g.set_f("u_span", 0.0, float(extent))
-                g.set_f("u_first", math.floor(pos) + 0.5)
-                GL.glDrawArraysInstanced(GL.GL_TRIANGLE_STRIP, 0, 4, 1)
 
     def _draw_strips(self, proj: np.ndarray, w: int, h: int) -> None:
         if not self._geo.strips:

@@ -55,6 +55,20 @@ SELECTED_COLOR = (0.95, 0.20, 0.25, 0.95)      # ring around the selected point
 HOVER_COLOR = (0.10, 0.55, 0.95, 0.80)         # ring around the hovered point
 RING_SIZE_PX = 22.0                            # for squares / circles; teapots use their width
 
+# -- timing marks (kfeditor.render.timing_marks) -----------------------------
+FRAME_DOT_SIZE_PX = 3.5                        # one dot per frame on the path
+FRAME_DOT_COLOR = (0.86, 0.42, 0.10, 0.95)     # the speed curve's orange, a little deeper
+GHOST_COLOR = (0.80, 0.86, 0.97)               # the blue object, faded towards the paper
+PIN_COLOR = (0.62, 0.16, 0.72, 1.0)            # purple: a keyframe pinned to a time
+PIN_BORDER = (0.30, 0.05, 0.36, 1.0)
+PIN_BADGE_SIZE_PX = 11.0                       # diamond beside a pinned keyframe
+PIN_BADGE_OFFSET_PX = (15.0, 13.0)             # from the keyframe's centre (x right, y up)
+PIN_POINT_SIZE_PX = 15.0                       # speed window: a pinned point's diamond
+GUIDE_COLOR = (0.16, 0.20, 0.28, 0.30)         # speed window: a keyframe's distance
+PIN_GUIDE_COLOR = (0.62, 0.16, 0.72, 0.55)
+TICK_SIZE_PX = (2.0, 10.0)                     # where a guide meets the curve
+TICK_COLOR = (0.16, 0.20, 0.28, 0.85)
+
 # -- framebuffer ----------------------------------------------------------
 MSAA_SAMPLES = 4
 FIT_MARGIN_PX = 40.0                           # headless view: margin around path + virtual points
