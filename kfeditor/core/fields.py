@@ -144,7 +144,7 @@ def pins_cross_check(scene, pins: pn.Pins) -> None:
         probs = pn.equal_distance_problems(pins, d, [f"pins[{k}]" for k in range(len(pins))])
     if probs:
         raise ValueError(probs[0].format())
-    S = pn.healed(scene.speed.points, pins, d)
+    S = pn.healed(scene.speed.points, pins, d, keep_within=pn.HEAL_TOLERANCE)
     bad = invalid_segments(S, pn.segments_of_points([p.point for p in pins], len(S)))
     if bad:
         raise ValueError(f"pins: the speed curve cannot hold them (segment from point {bad[0] + 1} "

@@ -79,12 +79,22 @@ def pinned_distances(path, pins: Pins) -> np.ndarray:
     return distances_from_lengths(path.segment_lengths, np.array([p.keyframe for p in pins]))
 
 
-def healed(S: np.ndarray, pins: Pins, d: np.ndarray) -> np.ndarray:
+#: a stored pinned distance this close to its keyframe's is kept as it is: the
+#: same path measured by a fresh build or after incremental edits can differ
+#: in the last bits, and a save/load round trip must give the same scene
+HEAL_TOLERANCE = 1e-12
+
+
+def healed(S: np.ndarray, pins: Pins, d: np.ndarray, keep_within: float = 0.0) -> np.ndarray:
     """A copy of the speed points with every pinned point's distance set to
-    its keyframe's ``d`` (``d`` in pin order)."""
+    its keyframe's ``d`` (``d`` in pin order); a stored distance within
+    ``keep_within`` of it is kept (loading uses :data:`HEAL_TOLERANCE`)."""
     S = np.array(S, dtype=np.float64)
     if pins:
-        S[[p.point for p in pins], 1] = d
+        j = np.array([p.point for p in pins])
+        d = np.asarray(d, dtype=np.float64)
+        stale = np.abs(S[j, 1] - d) > keep_within
+        S[j[stale], 1] = d[stale]
     return S
 
 

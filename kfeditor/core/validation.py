@@ -205,7 +205,7 @@ def _held_pins(S: np.ndarray, path_parts, pins_raw, problems: list[Problem]):
         d = pn.pinned_distances(path, pins)
         probs = pn.equal_distance_problems(pins, d)
         if not probs:
-            S = pn.healed(S, pins, d)
+            S = pn.healed(S, pins, d, keep_within=pn.HEAL_TOLERANCE)
     problems.extend(probs)
     return S, path, pn.as_pins(pins)
 
