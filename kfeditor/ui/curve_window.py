@@ -3,11 +3,14 @@ mode, selection, hover, the drag gesture and the status line.
 
 Mouse rules: click to insert (where depends on the insert mode, or a
 modifier: Shift = at the start, Ctrl = at the end, Alt = into the nearest
-segment), drag a point to move it, right-click it or press Delete to remove
-the selected one; the canvas itself zooms and pans.
+segment), drag a point to move it, Delete removes the selected one,
+right-click (without dragging) opens the context menu (``context_menu``),
+P pins / unpins; the canvas itself zooms and pans (right drag too), F fits.
 
 Neither window changes the scene itself: every edit is an operation handed
-to ``EditorApp.edit``, which applies it and records the undo step.  A drag
+to ``EditorApp.edit``, which applies it and records the undo step.  The
+operations are :mod:`kfeditor.core.timed_edits`, so every pin holds; an
+edit that removed pins says how many in the status line.  A drag
 (or typing in the frames field) is one gesture: ``begin_gesture`` when it
 starts, its edits applied live, one undo step when it ends.
 """
@@ -18,7 +21,9 @@ from typing import TYPE_CHECKING, Callable
 import numpy as np
 from imgui_bundle import imgui
 
+from kfeditor.core import timed_edits as te
 from kfeditor.core.edits import EditResult
+from kfeditor.ui import context_menu
 from kfeditor.ui import labels as L
 from kfeditor.ui.canvas import Canvas
 from kfeditor.ui.painter import Painter
@@ -29,6 +34,14 @@ if TYPE_CHECKING:
     from kfeditor.ui.app import EditorApp
 
 HIT_RADIUS_PX = 10.0
+
+# The scene-level edits (pins held) of each window kind.
+OPS = {
+    "path": {"insert": te.insert_keyframe, "remove": te.remove_keyframe,
+             "clear": te.clear_path, "reset": te.reset_path},
+    "speed": {"insert": te.insert_speed_point, "remove": te.remove_speed_point,
+              "clear": te.clear_speed, "reset": te.reset_speed},
+}
 
 MODE_KEYS = {L.MODE_START: "start", L.MODE_END: "end", L.MODE_NEAREST: "nearest"}
 MODE_TIPS = {
@@ -59,6 +72,7 @@ class CurveWindow:
         self.status_is_error = False
         self._hover_key = None
         self._hud_cache = (None, None)
+        self.menu: dict | None = None     # what the open context menu is about (context_menu)
 
     # -- what the subclass provides -------------------------------------------
     def curve_of(self, scene: "Scene"):
@@ -71,11 +85,20 @@ class CurveWindow:
     def curve(self):
         return self.curve_of(self.app.scene)
 
-    def edit(self, label: str, change: Callable[..., EditResult], refused: str | None = None,
+    def edit(self, label: str, change: Callable[["Scene"], EditResult], refused: str | None = None,
              report: bool = True) -> EditResult:
-        """``change(curve)`` as an edit of the app (refusals said here when ``report``)."""
-        return self.app.edit(label, lambda scene: change(self.curve_of(scene)),
-                             window=self if report else None, refused=refused)
+        """``change(scene)`` (a :mod:`~kfeditor.core.timed_edits` operation)
+        as an edit of the app; refusals are said here when ``report``, and
+        so are the pins an applied edit removed."""
+        r = self.app.edit(label, change, window=self if report else None, refused=refused)
+        if r.ok and r.removed_pins and report:
+            self.say(r.reason)
+        return r
+
+    def say_done(self, text: str, r: EditResult) -> None:
+        """``text`` in the status line, with the pins ``r`` removed."""
+        self.say(f"{text}; {r.removed_pins} pin{'s' if r.removed_pins != 1 else ''} removed"
+                 if r.removed_pins else text)
 
     def marker_radius(self, i) -> float:
         return self.hit_radius_px
@@ -105,8 +128,8 @@ class CurveWindow:
         """Insert a point at ``xy`` (``mode``: start, end or nearest) as the
         first edit of a gesture: a drag that follows places it."""
         self.app.begin_gesture(f"insert {self.noun} ({mode})")
-        method = {"start": "insert_start", "end": "insert_end", "nearest": "insert_nearest"}[mode]
-        r = self.edit(f"insert {self.noun}", lambda c: getattr(c, method)(xy), refused=f"cannot insert ({mode})")
+        op = OPS[self.kind]["insert"]
+        r = self.edit(f"insert {self.noun}", lambda s: op(s, mode, xy), refused=f"cannot insert ({mode})")
         if not r.ok:
             self.app.end_gesture()
         return r
@@ -128,22 +151,29 @@ class CurveWindow:
 
     def remove(self, i: int) -> None:
         self.end_drag()                # a point's index is about to move
-        if self.edit(f"remove {self.noun}", lambda c: c.remove(i), refused="cannot remove"):
+        op = OPS[self.kind]["remove"]
+        r = self.edit(f"remove {self.noun}", lambda s: op(s, i), refused="cannot remove")
+        if r:
             self.reset_interaction()
-            self.say(f"removed {self.noun} {i}")
+            self.say_done(f"removed {self.noun} {i}", r)
 
     def _whole_curve_edit(self, label: str, change: Callable[..., EditResult], done: str) -> None:
         """An edit of the whole curve (clear, reset): one undo step."""
         self.end_drag()
         self.reset_interaction()
-        if self.edit(f"{label} {self.kind}", change):
-            self.say(done)
+        r = self.edit(f"{label} {self.kind}", change)
+        if r:
+            self.say_done(done, r)
 
     def clear(self) -> None:
-        self._whole_curve_edit("clear", lambda c: c.clear(), "cleared")
+        self._whole_curve_edit("clear", OPS[self.kind]["clear"], "cleared")
 
     def reset(self) -> None:
-        self._whole_curve_edit("reset", lambda c: c.reset(), "reset to the default")
+        self._whole_curve_edit("reset", OPS[self.kind]["reset"], "reset to the default")
+
+    def toggle_pin(self, i: int) -> None:
+        """P on point / keyframe ``i``: unpin it, or pin it (see ``context_menu``)."""
+        context_menu.toggle_pin(self, i)
 
     noun = "point"
 
@@ -169,20 +199,31 @@ class CurveWindow:
         flow(button_w(L.BTN_FIT))
         if imgui.button(f"{L.BTN_FIT}##{self.kind}"):
             self.fit()
-        imgui.set_item_tooltip("Fit the view (Home)")
+        imgui.set_item_tooltip("Fit the view (F)")
 
     def gui(self) -> None:
         self.app.compositor.opaque_backdrop_if_floating()
         self.toolbar()
         avail = imgui.get_content_region_avail()
         status_h = imgui.get_frame_height_with_spacing()
-        self.canvas.begin(avail.x, max(avail.y - status_h, 16.0))
+        extra_h = self.below_canvas_height()
+        self.canvas.begin(avail.x, max(avail.y - status_h - extra_h, 16.0))
         if self.canvas.needs_fit:
             self.fit()
             self.canvas.needs_fit = False
         self.handle_input()
         self.paint()
+        context_menu.gui(self)
+        if extra_h:
+            self.below_canvas()
         self.status_line()
+
+    def below_canvas_height(self) -> float:
+        """Pixels a panel under the canvas takes (the Speed Curve's velocity strip)."""
+        return 0.0
+
+    def below_canvas(self) -> None:
+        pass
 
     def handle_input(self) -> None:
         cv = self.canvas
@@ -202,7 +243,7 @@ class CurveWindow:
                 self.selected = i
                 self.app.begin_gesture(f"move {self.noun}")
                 self.drag = (i, self.curve().points[i] - cv.mouse_world)
-                self.say(f"{self.noun} {i}: drag to move, right-click or Delete to remove")
+                self.say(f"{self.noun} {i}: drag to move, Delete to remove, P to pin, right-click for more")
             else:
                 mode = self.mode_for_click()
                 r = self.insert(cv.mouse_world, mode)
@@ -223,19 +264,22 @@ class CurveWindow:
                 self.end_drag()
         self.handle_drag_special()
         if cv.right_clicked:
-            i = self.hit_test(cv.mouse_local)
-            if i is not None:
-                self.remove(i)
+            self.end_drag()
+            context_menu.open_at(self, self.hit_test(cv.mouse_local), cv.mouse_world)
         if focused and not io.want_text_input and self.selected is not None and (
                 imgui.is_key_pressed(imgui.Key.delete) or imgui.is_key_pressed(imgui.Key.backspace)):
             if self.selected < len(self.curve().points):
                 self.remove(self.selected)
-        # Home fits the canvas under the mouse (giving a window focus means a
-        # click, which would insert a point), else the focused one.
+        # F fits and P pins the canvas under the mouse (giving a window focus
+        # means a click, which would insert a point), else the focused one.
         others_hovered = any(w is not self and w.canvas.hovered for w in self.app.windows())
-        if not io.want_text_input and (cv.hovered or (focused and not others_hovered)):
-            if imgui.is_key_pressed(imgui.Key.home):
+        if not io.want_text_input and not io.key_ctrl and (cv.hovered or (focused and not others_hovered)):
+            if imgui.is_key_pressed(imgui.Key.f, False):
                 self.fit()
+            if imgui.is_key_pressed(imgui.Key.p, False):
+                target = self.hover if self.hover is not None else self.selected
+                if target is not None and target < len(self.curve().points):
+                    self.toggle_pin(target)
         if focused and not io.want_text_input:
             if imgui.is_key_pressed(imgui.Key.escape):
                 self.selected = None
@@ -243,7 +287,16 @@ class CurveWindow:
             self.selected = None
 
     def drag_to(self, i: int, xy) -> None:
-        self.edit(f"move {self.noun}", lambda c: c.move(i, xy), refused="cannot move")
+        """Keyframe drags: as far toward ``xy`` as every pin holds, found to
+        one screen pixel (``drag_keyframe``); where it stopped is said."""
+        precision = 1.0 / float(max(self.canvas.view.scale))
+        r = self.edit(f"move {self.noun}", lambda s: te.drag_keyframe(s, i, xy, precision), report=False)
+        if not r.ok:
+            self.say(r.reason if r.reason.startswith("move refused") else f"cannot move: {r.reason}", error=True)
+        elif r.reason:
+            self.say(r.reason, error=True)
+        elif self.status_is_error:
+            self.say(f"{self.noun} {i}")
 
     def handle_press_special(self) -> bool:
         return False

@@ -77,3 +77,26 @@ FD_CANCEL = "Cancel##fd"
 FD_SHOW_ALL = "All files"
 FD_LIST = "##fd_list"
 MAIN_MENU_BAR = "##MainMenuBar"  # hello_imgui draws its menu bar with BeginMainMenuBar
+
+# -- context menus (right-click on a canvas) and pins -----------------------
+CTX_MENU = "##context_menu"      # the popup's id inside each window
+CTX_REMOVE = "Remove###ctx_remove"
+CTX_PIN_TO = "###ctx_pin_to"     # "Pin to keyframe k" (speed point)
+CTX_PIN_NOW = "###ctx_pin_now"   # "Pin at current time" (keyframe)
+CTX_UNPIN = "Unpin###ctx_unpin"
+CTX_INSERT = "###ctx_insert"     # "Insert here (mode)"
+CTX_FIT = "Fit view###ctx_fit"
+CTX_PRESETS = "Presets###ctx_presets"
+
+# -- Speed Curve toolbar: time units, fps, presets, velocity strip ----------
+TIME_UNITS_COMBO = "##time_units"
+FPS_INPUT = "##fps"
+PRESET_COMBO = "##preset"
+VELOCITY_TOGGLE = "Velocity##velocity"
+VELOCITY_STRIP = "##velocity_strip"
+
+# -- Keyframes toolbar: timing marks (kfeditor.ui.timing_overlay) ----------
+CHK_FRAME_DOTS = "Dots##path_dots"
+CHK_ARRIVALS = "Times##path_times"
+CHK_GHOSTS = "Ghosts##path_ghosts"
+GHOST_STEP_INPUT = "##ghost_step"

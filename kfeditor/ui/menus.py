@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 from imgui_bundle import imgui
 
 from kfeditor.ui import labels as L
+from kfeditor.ui.timebar import frame_keys
 
 if TYPE_CHECKING:
     from kfeditor.ui.app import EditorApp
@@ -33,6 +34,8 @@ def shortcuts(app: "EditorApp") -> None:
         app.quit()
     elif not ctrl and imgui.is_key_pressed(imgui.Key.space, False) and not imgui.is_any_item_active():
         app.toggle_play()
+    else:
+        frame_keys(app)
 
 
 def _item(label: str, shortcut: str = "", enabled: bool = True) -> bool:
@@ -82,7 +85,7 @@ def menus(app: "EditorApp") -> None:
         if _item(L.MENU_FIT_ALL):
             app.keyframes.fit()
             app.speed.fit()
-        if _item(L.MENU_FIT_PATH, "Home"):
+        if _item(L.MENU_FIT_PATH, "F"):
             app.keyframes.fit()
         if _item(L.MENU_FIT_SPEED):
             app.speed.fit()

@@ -80,3 +80,11 @@ def world_tolerance(window, px=1.5) -> float:
 def key(ctx, chord) -> None:
     ctx.key_press(chord)
     ctx.yield_()
+
+
+def context_click(ctx, window, xy, item) -> None:
+    """Right-click at ``xy`` (world) and choose ``item`` (a label from
+    ``kfeditor.ui.labels``) in the context menu that opens."""
+    click(ctx, window, xy, button=1)
+    ctx.item_click(f"//$FOCUSED/{item}")
+    ctx.yield_()

@@ -5,7 +5,7 @@ from imgui_bundle import imgui
 
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS
 from kfeditor.ui import labels as L
-from tests.ui.harness import click, drag, key, needs_display, run_app, screenshot, world_tolerance
+from tests.ui.harness import click, context_click, drag, key, needs_display, run_app, screenshot, world_tolerance
 
 pytestmark = needs_display
 
@@ -57,9 +57,9 @@ def test_insert_in_every_mode_drag_and_remove(tmp_path):
         drag(ctx, w, a, a + (40.0, -60.0), steps=6)
         assert np.allclose(app.scene.path.points[3], a + (40, -60), atol=tol)
         assert app.doc.history.position == steps_before_drag + 1
-        # right-click removes
+        # right-click, Remove
         n = len(app.scene.path.points)
-        click(ctx, w, app.scene.path.points[2], button=1)
+        context_click(ctx, w, app.scene.path.points[2], L.CTX_REMOVE)
         assert len(app.scene.path.points) == n - 1
         # select (click on it) then Delete removes
         target = np.array(app.scene.path.points[2])
@@ -71,7 +71,7 @@ def test_insert_in_every_mode_drag_and_remove(tmp_path):
         assert len(app.scene.path.points) == n - 2
         # a virtual keyframe cannot be removed: a reason, nothing changes
         n = len(app.scene.path.points)
-        click(ctx, w, app.scene.path.points[0], button=1)
+        context_click(ctx, w, app.scene.path.points[0], L.CTX_REMOVE)
         assert len(app.scene.path.points) == n and w.status_is_error
         seen["final"] = np.array(app.scene.path.points)
         screenshot(ctx, "keyframes_edited")

@@ -4,7 +4,7 @@ from imgui_bundle import imgui
 
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.ui import labels as L
-from tests.ui.harness import click, drag, key, needs_display, run_app, screenshot, world_tolerance
+from tests.ui.harness import click, context_click, drag, key, needs_display, run_app, screenshot, world_tolerance
 
 pytestmark = needs_display
 
@@ -31,7 +31,7 @@ def test_refused_edits_change_nothing_and_say_why(tmp_path):
         # the fixed (0, 0) cannot be dragged or removed
         drag(ctx, w, (0.0, 0.0), (0.2, 0.3))
         assert np.array_equal(app.scene.speed.points, before)
-        click(ctx, w, (0.0, 0.0), button=1)
+        context_click(ctx, w, (0.0, 0.0), L.CTX_REMOVE)
         assert np.array_equal(app.scene.speed.points, before) and w.status_is_error
         screenshot(ctx, "speed_refused")
         assert app.doc.history.position == 0 and not app.doc.dirty
@@ -45,12 +45,12 @@ def test_refused_edits_change_nothing_and_say_why(tmp_path):
         assert app.doc.history.position == 1          # one step for the whole drag
         screenshot(ctx, "speed_drag_stopped")
 
-        # a valid insert into the nearest segment, then remove it with right-click
+        # a valid insert into the nearest segment, then remove it from the context menu
         on_curve = (0.8, app.scene.speed.distance(0.8))
         assert app.scene.speed.copy().insert_nearest(on_curve).ok     # precondition
         click(ctx, w, on_curve)
         assert len(app.scene.speed.points) == len(before) + 1
-        click(ctx, w, app.scene.speed.points[3], button=1)
+        context_click(ctx, w, app.scene.speed.points[3], L.CTX_REMOVE)
         assert len(app.scene.speed.points) == len(before)
 
     app = run_app(body, tmp_path)

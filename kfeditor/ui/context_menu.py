@@ -1,0 +1,180 @@
+"""The canvases' right-click menu and pinning from the editor (issue 9 items 4-5).
+
+A right-click without a drag (a right drag pans) opens one menu per window:
+on a point, Remove and Pin / Unpin; on the canvas, Insert here; always Fit
+view, and in the Speed Curve window the easing presets.  What the menu
+offers is worked out once, when it opens (``open_at``), not every frame.
+
+Pinning (docs/scene-format.md, "Pins"):
+
+- a speed point ``S[j]`` is pinned to the keyframe whose distance is
+  nearest its own (``pin_candidate``), offered only when that pin would be
+  valid;
+- a keyframe ``P[i]`` is pinned at the current time (``pin_at_time``
+  inserts the speed point, or moves the one already pinned).
+
+P does the same from the keyboard on the hovered or selected point.  Every
+change is a :mod:`kfeditor.core.timed_edits` operation through the window's
+``edit`` (one undo step); a refusal shows its reason in the status line.
+"""
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+from imgui_bundle import imgui
+
+from kfeditor.core import pins as pn
+from kfeditor.core import timed_edits as te
+from kfeditor.core.edits import EditResult
+from kfeditor.core.presets import PRESETS, preset_points
+from kfeditor.ui import labels as L
+
+if TYPE_CHECKING:
+    from kfeditor.core.scene import Scene
+    from kfeditor.ui.curve_window import CurveWindow
+
+
+def pin_candidate(scene: "Scene", j: int) -> tuple[int | None, str]:
+    """The keyframe speed point ``S[j]`` would be pinned to -- the unpinned
+    interior keyframe whose distance is nearest ``S[j]``'s -- and ``""``;
+    or ``(None, why not)`` when no such pin would be valid."""
+    n, m = scene.path.n_points, scene.speed.n_points
+    if not 2 <= j <= m - 3:
+        return None, f"point {j} cannot be pinned (only points strictly between (0, 0) and (1, 1) can)"
+    if pn.pin_of_point(scene.pins, j) is not None:
+        return None, f"point {j} is already pinned"
+    ks = np.array([i for i in range(2, n - 2) if pn.pin_of_keyframe(scene.pins, i) is None], dtype=np.int64)
+    if not len(ks):
+        return None, "no keyframe to pin to (only keyframes strictly between the first and the last can be pinned)"
+    d = pn.distances_from_lengths(scene.path.segment_lengths, ks)
+    i = int(ks[int(np.argmin(np.abs(d - scene.speed.points[j, 1])))])
+    r = te.pin(scene.copy(), i, j)
+    return (i, "") if r.ok else (None, r.reason)
+
+
+def _refusal(win: "CurveWindow", r: EditResult, what: str) -> None:
+    win.say(r.reason if r.reason.startswith("cannot") else f"{what}: {r.reason}", error=True)
+
+
+def pin_point(win: "CurveWindow", j: int, i: int | None = None) -> EditResult:
+    """Pin speed point ``j`` (to keyframe ``i``, default the candidate)."""
+    scene = win.app.scene
+    if i is None:
+        i, why = pin_candidate(scene, j)
+        if i is None:
+            win.say(why if why.startswith("cannot") else f"cannot pin: {why}", error=True)
+            return EditResult.refused(why)
+    r = win.edit("pin", lambda s: te.pin(s, i, j), report=False)
+    if r:
+        win.say(f"point {j} pinned to keyframe {i}: the object reaches it at t = {scene.speed.points[j, 0]:.4g}")
+    else:
+        _refusal(win, r, "cannot pin")
+    return r
+
+
+def pin_keyframe_now(win: "CurveWindow", i: int) -> EditResult:
+    """Pin keyframe ``i`` at the current time (``timed_edits.pin_at_time``)."""
+    t = win.app.time
+    r = win.edit("pin at current time", lambda s: te.pin_at_time(s, i, t), report=False)
+    if r:
+        win.say(f"keyframe {i} pinned at t = {t:.4g}")
+    else:
+        _refusal(win, r, f"cannot pin keyframe {i}")
+    return r
+
+
+def unpin(win: "CurveWindow", i: int) -> EditResult:
+    """Remove the pin on keyframe / point ``i`` of the window's curve."""
+    where = {"keyframe": i} if win.kind == "path" else {"point": i}
+    r = win.edit("unpin", lambda s: te.unpin(s, **where), report=False)
+    if r:
+        win.say(f"unpinned {win.noun} {i}")
+    else:
+        _refusal(win, r, f"cannot unpin {win.noun} {i}")
+    return r
+
+
+def is_pinned(win: "CurveWindow", i: int) -> bool:
+    pins = win.app.scene.pins
+    return (pn.pin_of_keyframe(pins, i) if win.kind == "path" else pn.pin_of_point(pins, i)) is not None
+
+
+def toggle_pin(win: "CurveWindow", i: int) -> EditResult:
+    """The P key: unpin a pinned point / keyframe, pin an unpinned one."""
+    if is_pinned(win, i):
+        return unpin(win, i)
+    return pin_keyframe_now(win, i) if win.kind == "path" else pin_point(win, i)
+
+
+def apply_preset(win: "CurveWindow", name: str) -> EditResult:
+    """Replace the speed curve by preset ``name``: one undo step; the pins go."""
+    points = preset_points(name)
+    win.end_drag()
+    win.reset_interaction()
+    r = win.app.edit(f"preset {name}", lambda s: te.set_speed_points(s, points), window=win,
+                     refused=f"cannot apply {name}")
+    if r:
+        win.say_done(f"speed curve: {name}", r)
+    return r
+
+
+# -- the menu ----------------------------------------------------------------------------
+
+
+def open_at(win: "CurveWindow", index: int | None, world) -> None:
+    """Open the menu of ``win`` for point ``index`` (None: the canvas at ``world``)."""
+    menu = {"index": index, "world": np.array(world, dtype=np.float64), "pin_to": None, "why": ""}
+    if index is not None and win.kind == "speed" and not is_pinned(win, index):
+        menu["pin_to"], menu["why"] = pin_candidate(win.app.scene, index)
+    win.menu = menu
+    if index is not None:
+        win.selected = index
+    imgui.open_popup(L.CTX_MENU)
+
+
+def gui(win: "CurveWindow") -> None:
+    """Draw the menu while it is open (call every frame inside the window)."""
+    if not imgui.begin_popup(L.CTX_MENU):
+        return
+    menu = getattr(win, "menu", None) or {"index": None, "world": np.zeros(2), "pin_to": None, "why": ""}
+    i = menu["index"]
+    if i is not None and i >= len(win.curve().points):
+        i = None                                   # the curve changed under the menu (undo)
+    if i is not None:
+        imgui.text_disabled(f"{win.noun} {i}")
+        if imgui.menu_item(L.CTX_REMOVE, "Del", False)[0]:
+            win.remove(i)
+        if is_pinned(win, i):
+            if win.kind == "path" and imgui.menu_item(f"Move pin to current time{L.CTX_PIN_NOW}", "", False)[0]:
+                pin_keyframe_now(win, i)
+            if imgui.menu_item(L.CTX_UNPIN, "P", False)[0]:
+                unpin(win, i)
+        elif win.kind == "path":
+            if imgui.menu_item(f"Pin at current time (t = {win.app.time:.3f}){L.CTX_PIN_NOW}", "P", False)[0]:
+                pin_keyframe_now(win, i)
+        else:
+            k = menu["pin_to"]
+            label = f"Pin to keyframe {k}" if k is not None else "Pin to keyframe"
+            if imgui.menu_item(f"{label}{L.CTX_PIN_TO}", "P", False, k is not None)[0]:
+                pin_point(win, i, k)
+            if k is None and menu["why"]:
+                imgui.set_item_tooltip(menu["why"])
+    else:
+        from kfeditor.ui.curve_window import MODE_KEYS
+        mode = MODE_KEYS[win.insert_mode]
+        if imgui.menu_item(f"Insert {win.noun} here ({mode}){L.CTX_INSERT}", "", False)[0]:
+            r = win.insert(menu["world"], mode)
+            win.app.end_gesture()
+            if r:
+                win.selected = r.index
+                win.say_done(f"inserted {win.noun} {r.index} ({mode})", r)
+    imgui.separator()
+    if imgui.menu_item(L.CTX_FIT, "F", False)[0]:
+        win.fit()
+    if win.kind == "speed" and imgui.begin_menu(L.CTX_PRESETS):
+        for name in PRESETS:
+            if imgui.menu_item(name, "", False)[0]:
+                apply_preset(win, name)
+        imgui.end_menu()
+    imgui.end_popup()

@@ -1,0 +1,219 @@
+"""Frames and seconds in the Speed Curve window (issue 9 item 5).
+
+- the time axis is labelled in normalized time, frames or seconds (a
+  toolbar combo); frame ``k`` is at ``t = k / (N - 1)`` and at
+  ``k / fps`` seconds, so the animation lasts ``(N - 1) / fps`` seconds;
+- Frames and fps are fields that apply when their edit ends (Enter, or the
+  field losing focus after an edit; the Frames +/- buttons at once), each
+  one undo step, a bad value refused with its reason;
+- scrubbing snaps to whole frames unless Alt is held, so the HUD's time and
+  its frame label always agree;
+- frame keys (``frame_keys``): PageUp / PageDown one frame back / on (Shift:
+  ten), the same with Left / Right while nothing is selected, Home / End the
+  first / last frame.
+"""
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+from imgui_bundle import imgui
+
+from kfeditor.core.edits import EditResult
+from kfeditor.render.geometry import nice_step
+from kfeditor.ui import labels as L
+from kfeditor.ui.toolbar import flow, text_w
+
+if TYPE_CHECKING:
+    from kfeditor.core.scene import Scene
+    from kfeditor.ui.app import EditorApp
+    from kfeditor.ui.windows import SpeedWindow
+
+UNITS = ("normalized", "frames", "seconds")
+MAX_FRAMES = 10_000_000
+
+
+def _setting(name: str, value):
+    def operation(scene: "Scene") -> EditResult:
+        try:
+            setattr(scene, name, value)
+        except (TypeError, ValueError) as exc:
+            return EditResult.refused(str(exc))
+        return EditResult(True)
+    return operation
+
+
+def seconds_of(t: float, frames: int, fps: float) -> float:
+    """Seconds from the start at normalized time ``t``."""
+    return float(t) * (frames - 1) / fps
+
+
+def frame_label(t: float, frames: int) -> str:
+    """``f40``, or ``f40.25`` with its fraction when ``t`` is between frames."""
+    f = float(t) * (frames - 1)
+    r = round(f)
+    return f"f{r}" if abs(f - r) < 1e-9 * max(frames, 1) else f"f{f:.2f}"
+
+
+def format_time(t: float, unit: str, frames: int, fps: float) -> str:
+    if unit == "frames":
+        return frame_label(t, frames)
+    if unit == "seconds":
+        return f"{seconds_of(t, frames, fps):.3f} s"
+    return f"t {t:.3f}"
+
+
+def time_ticks(unit: str, frames: int, fps: float, px_per_t: float, lo: float = 0.0,
+               hi: float = 1.0, min_px: float = 48.0) -> list[tuple[float, str]]:
+    """Tick positions (normalized time in [lo, hi] within [0, 1]) and labels
+    for the time axis in ``unit``, at least ``min_px`` pixels apart."""
+    lo, hi = max(lo, 0.0), min(hi, 1.0)
+    if not (px_per_t > 0 and hi >= lo):
+        return []
+    per_t = {"frames": frames - 1, "seconds": (frames - 1) / fps}.get(unit, 1.0)
+    step = nice_step(min_px / px_per_t * per_t)           # in the unit
+    if unit == "frames":
+        step = max(step, 1.0)
+    k0, k1 = math.ceil(lo * per_t / step - 1e-9), math.floor(hi * per_t / step + 1e-9)
+    out = []
+    for k in range(k0, min(k1, k0 + 400) + 1):
+        v = k * step
+        label = f"{v:g}" if unit != "seconds" else f"{v:g}s"
+        out.append((min(v / per_t, 1.0), label))
+    return out
+
+
+# -- scrubbing and frame keys ----------------------------------------------------------
+
+
+def scrub(app: "EditorApp", t: float) -> None:
+    """Scrub to ``t``: the nearest whole frame, or exactly ``t`` with Alt held."""
+    if imgui.get_io().key_alt:
+        app.scrub(t)
+    else:
+        pb = app.playback
+        app.playback.seek_frame(int(round(min(max(float(t), 0.0), 1.0) * (pb.frames - 1))))
+
+
+def step_frames(app: "EditorApp", n: int) -> None:
+    """``n`` frames on (negative: back) from the shown one, clamped to the timeline."""
+    pb = app.playback
+    pb.seek_frame(pb.frame + int(n))
+
+
+def frame_keys(app: "EditorApp") -> None:
+    """PageUp / PageDown, Left / Right (nothing selected), Home / End."""
+    io = imgui.get_io()
+    if io.want_text_input or io.key_ctrl:
+        return
+    n = 10 if io.key_shift else 1
+    nothing_selected = all(w.selected is None for w in app.windows())
+    pressed = imgui.is_key_pressed
+    if pressed(imgui.Key.page_up) or (nothing_selected and pressed(imgui.Key.left_arrow)):
+        step_frames(app, -n)
+    elif pressed(imgui.Key.page_down) or (nothing_selected and pressed(imgui.Key.right_arrow)):
+        step_frames(app, n)
+    elif pressed(imgui.Key.home, False):
+        app.playback.seek_frame(0)
+    elif pressed(imgui.Key.end, False):
+        app.playback.seek_frame(app.playback.frames - 1)
+
+
+# -- the toolbar part ------------------------------------------------------------------
+
+
+class TimeFields:
+    """Frames and fps fields whose value applies when the edit ends."""
+
+    def __init__(self) -> None:
+        self.frames_text: int | None = None     # typed, not applied yet
+        self.fps_text: float | None = None
+
+    def _apply(self, win: "SpeedWindow", name: str, value) -> None:
+        scene = win.app.scene
+        if value != getattr(scene, name):
+            r = win.app.edit(name, _setting(name, value), window=win, refused=f"cannot set {name}")
+            if r:
+                win.say(f"{name} {value:g}: the animation lasts {seconds_of(1.0, scene.frames, scene.fps):.3f} s")
+
+    def gui(self, win: "SpeedWindow") -> None:
+        scene = win.app.scene
+        sp = imgui.get_style().item_spacing.x
+        frames_w = imgui.calc_text_size("0000000").x + 2 * imgui.get_frame_height() + 24
+        flow(text_w("Frames") + sp + frames_w)
+        imgui.text("Frames")
+        imgui.same_line()
+        imgui.set_next_item_width(frames_w)
+        shown = self.frames_text if self.frames_text is not None else int(scene.frames)
+        changed, n = imgui.input_int(L.FRAMES_INPUT, shown, 1, 10)
+        typing = imgui.is_item_active()
+        if changed:
+            self.frames_text = int(min(max(n, 2), MAX_FRAMES))
+            if not typing:                       # the - / + buttons: the edit ended with the click
+                self._apply(win, "frames", self.frames_text)
+                self.frames_text = None
+        if imgui.is_item_deactivated_after_edit() and self.frames_text is not None:
+            self._apply(win, "frames", self.frames_text)
+            self.frames_text = None
+        elif not typing and not changed:
+            self.frames_text = None
+        imgui.set_item_tooltip("Frames per timeline (applied on Enter): fewer frames, faster motion")
+
+        fps_w = imgui.calc_text_size("000.000").x + 16
+        flow(text_w("fps") + sp + fps_w)
+        imgui.text("fps")
+        imgui.same_line()
+        imgui.set_next_item_width(fps_w)
+        shown_fps = self.fps_text if self.fps_text is not None else float(scene.fps)
+        changed, v = imgui.input_double(L.FPS_INPUT, shown_fps, 0.0, 0.0, "%g")
+        if changed:
+            self.fps_text = float(v)
+        if imgui.is_item_deactivated_after_edit() and self.fps_text is not None:
+            self._apply(win, "fps", self.fps_text)
+            self.fps_text = None
+        elif not imgui.is_item_active():
+            self.fps_text = None
+        imgui.set_item_tooltip("Frames per second (applied on Enter); pins keep their share of the timeline")
+
+        pb = win.app.playback
+        now, total = seconds_of(win.app.time, scene.frames, scene.fps), seconds_of(1.0, scene.frames, scene.fps)
+        info = f"frame {pb.frame}/{pb.frames - 1} · {now:.2f} / {total:.2f} s"
+        flow(text_w(info))
+        imgui.text_disabled(info)
+        imgui.set_item_tooltip("Current frame and time / duration ((frames - 1) / fps seconds)")
+
+
+def units_combo(win: "SpeedWindow") -> None:
+    w = imgui.calc_text_size("normalized").x + 36
+    flow(text_w("Axis") + imgui.get_style().item_spacing.x + w)
+    imgui.text("Axis")
+    imgui.same_line()
+    imgui.set_next_item_width(w)
+    if imgui.begin_combo(L.TIME_UNITS_COMBO, win.time_units):
+        for u in UNITS:
+            if imgui.selectable(u, u == win.time_units)[0]:
+                win.time_units = u
+        imgui.end_combo()
+    imgui.set_item_tooltip("Label the time axis in normalized time, frames or seconds")
+
+
+def velocity_at_playhead(win: "SpeedWindow") -> float:
+    """The object's speed now (units/s), cached by scene and time."""
+    app = win.app
+    key = (app.scene_key(), app.time)
+    cache = getattr(win, "_velocity_now", None)
+    if cache is None or cache[0] != key:
+        v = float(app.scene.velocity_at(np.array([app.time]))[0])
+        cache = win._velocity_now = (key, v)
+    return cache[1]
+
+
+def hud_lines(win: "SpeedWindow") -> list[str]:
+    app = win.app
+    scene, t = app.scene, app.time
+    v = velocity_at_playhead(win)
+    vs = "inf" if math.isinf(v) else f"{v:.1f}"
+    return [f"time {t:.3f}   {frame_label(t, scene.frames)}   {seconds_of(t, scene.frames, scene.fps):.3f} s",
+            f"distance {scene.speed.distance(t):.3f}   velocity {vs} units/s",
+            f"segments {scene.speed.n_segments}"]
