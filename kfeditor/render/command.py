@@ -29,6 +29,7 @@ from __future__ import annotations
 import errno
 import math
 import os
+import stat
 import re
 import subprocess
 import sys
@@ -45,13 +46,21 @@ PNG_COMPRESS_LEVEL = 6           # zlib level for single PNGs
 SEQ_COMPRESS_LEVEL = 1           # PNG sequences: much faster, ~1.5x larger files
 
 
-def output_kind(out):
-    """``"png"``, ``"gif"``, ``"mp4"`` or ``"dir"`` for an output path."""
+def output_kind(out: str) -> str:
+    """``"png"``, ``"gif"``, ``"mp4"`` or ``"dir"`` for an output path.
+    Standard output (``-``) and other streams (``/dev/stdout``, a FIFO, a
+    device) without an extension get one PNG."""
+    if out == "-":
+        return "png"
     if os.path.isdir(out) or out.endswith(("/", os.sep)):
         return "dir"
     ext = os.path.splitext(os.path.basename(out))[1].lower()
     if ext == "":
-        return "dir"
+        try:
+            stream = not stat.S_ISREG(os.stat(out).st_mode)
+        except OSError:
+            stream = False
+        return "png" if stream else "dir"
     if ext in (".png", ".gif", ".mp4"):
         return ext[1:]
     raise UsageError(f"{out}: unknown output extension {ext!r} (use .png, .gif, .mp4 or a directory)")

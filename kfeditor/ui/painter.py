@@ -24,6 +24,8 @@ from typing import Callable
 from imgui_bundle import imgui
 
 from kfeditor.render import style
+from kfeditor.render.timing_marks import TimingOptions
+from kfeditor.ui import timing_overlay as tov
 from kfeditor.ui.canvas import Canvas, rgba32
 from kfeditor.ui.compositor import Blit, Compositor
 
@@ -40,6 +42,14 @@ class Painter:
         self.failure: str | None = None   # why there is no picture (the renderer failed)
         self.render_seconds = 0.0         # time spent inside the renderer (for the bench)
         self._released: dict[str, int] = {}   # the counters of a renderer already released
+        # Timing marks (issue 9): the path canvas shows frame dots, pins and arrival
+        # labels by default, ghosts on request; the speed canvas its keyframe guides.
+        self.timing = (TimingOptions(frame_dots=True, pins=True) if kind == "path"
+                       else TimingOptions(guides=True, pins=True))
+        self.show_arrivals = kind == "path"
+        self.labels: list[tov.Label] = []     # arrival labels drawn by the last frame
+        self.guide_numbers: list[tuple[int, float, bool]] = []   # speed guides' numbers, last frame
+        self._text_key = None
 
     @property
     def renderer(self):
@@ -63,6 +73,40 @@ class Painter:
         """Geometry rebuilds of the renderer."""
         return self._count("rebuild_count")
 
+    @property
+    def timing_stats(self) -> dict:
+        """The renderer's timing-mark counts (``dots``, ``dot_step``, ``ghosts``, ...)."""
+        r = self._renderer
+        if r is None:
+            return {"dots": 0, "dot_step": 0, "ghosts": 0, "ghost_step": 0, "badges": 0, "guides": 0,
+                    "evaluations": 0}
+        return r.timing_stats
+
+    def _timing_text(self, canvas: Canvas, scene) -> None:
+        """Arrival labels (path) or guide numbers (speed) over the picture,
+        recomputed only when the scene, the view or the toggles change."""
+        r = self._renderer
+        v = canvas.view
+        want = self.show_arrivals if self.kind == "path" else self.timing.guides
+        key = (id(scene), scene.revision, want, float(v.center[0]), float(v.center[1]), float(v.scale[0]),
+               float(v.scale[1]), v.width, v.height)
+        if key != self._text_key:
+            self._text_key = key
+            self.labels, self.guide_numbers = [], []
+            if want and r is not None and scene.path.n_points >= 3:
+                kt = r.marks.keyframes(scene)
+                if self.kind == "path":
+                    self.labels = tov.arrival_labels(kt, scene.path.points, v, scene.frames, scene.fps)
+                else:
+                    self.guide_numbers = tov.guide_numbers(kt, v, imgui.get_text_line_height())
+        if self.labels or self.guide_numbers:
+            dl = imgui.get_window_draw_list()
+            x0, y0, x1, y1 = canvas.rect
+            dl.push_clip_rect(imgui.ImVec2(x0, y0), imgui.ImVec2(x1, y1), True)
+            tov.draw_labels(dl, (x0, y0), self.labels)
+            tov.draw_guide_numbers(dl, (x0, y0), self.guide_numbers)
+            dl.pop_clip_rect()
+
     def _fail(self, exc: BaseException) -> None:
         self.failure = f"{type(exc).__name__}: {exc}"
         self._renderer = None
@@ -78,6 +122,7 @@ class Painter:
             if self._renderer is None:
                 from kfeditor.render.renderer import CanvasRenderer
                 self._renderer = CanvasRenderer(kind=self.kind)
+            self._renderer.timing = self.timing
             return self._renderer.render(scene, view, w, h, time=float(t), selected=selected, hover=hover)
         except Exception as exc:  # noqa: BLE001 - a broken renderer must not take the editor down
             self._fail(exc)
@@ -106,9 +151,11 @@ class Painter:
             vis = (max(x0, c0.x), max(y0, c0.y), min(x1, c1.x), min(y1, c1.y))
             if vis[2] > vis[0] and vis[3] > vis[1]:
                 self.compositor.add(Blit(self._renderer.output_framebuffer, x0, y1, vis))
-            return
-        dl.add_image(imgui.ImTextureRef(int(tex)), imgui.ImVec2(x0, y0), imgui.ImVec2(x1, y1),
-                     imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
+        else:
+            dl.add_image(imgui.ImTextureRef(int(tex)), imgui.ImVec2(x0, y0), imgui.ImVec2(x1, y1),
+                         imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
+        if hasattr(scene, "revision") and hasattr(scene, "frames"):
+            self._timing_text(canvas, scene)
 
     def release(self) -> None:
         """Free the renderer's GL objects (the context is about to go)."""

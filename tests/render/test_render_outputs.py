@@ -67,3 +67,11 @@ def test_small_paths_are_zoomed_to_fit():
     assert view.px_per_unit > 50_000          # 0.004 units across most of 400 px
     one = Scene.from_dict({"format": "kfeditor-scene", "version": 1, "path": {"points": [[5, 5]] * 3}})
     assert fit_view(one, 400, 300).px_per_unit < 10   # a single point: the 100-unit box
+
+
+def test_standard_output_gets_one_png(still_scene, capfdbinary):
+    # '-' and /dev/stdout are streams, never a folder named '-'
+    assert main(["render", str(still_scene), "-o", "-", "--size", "32x24", "--quiet"]) == 0
+    out = capfdbinary.readouterr().out
+    assert out.startswith(b"\x89PNG\r\n\x1a\n")
+    assert not os.path.exists("-")
