@@ -100,9 +100,3 @@ CHK_FRAME_DOTS = "Dots##path_dots"
 CHK_ARRIVALS = "Times##path_times"
 CHK_GHOSTS = "Ghosts##path_ghosts"
 GHOST_STEP_INPUT = "##ghost_step"
-
-# -- Keyframes toolbar: timing marks (kfeditor.ui.timing_overlay) ----------
-CHK_FRAME_DOTS = "Dots##path_dots"
-CHK_ARRIVALS = "Times##path_times"
-CHK_GHOSTS = "Ghosts##path_ghosts"
-GHOST_STEP_INPUT = "##ghost_step"

@@ -25,15 +25,19 @@ from typing import TYPE_CHECKING, Callable
 import numpy as np
 from imgui_bundle import imgui
 
+from kfeditor.core import timed_edits as te
 from kfeditor.core.defaults import LOOP_MODES
 from kfeditor.core.edits import EditResult
 from kfeditor.render import style
+from kfeditor.ui import context_menu, timebar
 from kfeditor.ui import labels as L
 from kfeditor.ui.canvas import rgba32
 from kfeditor.ui.curve_window import HIT_RADIUS_PX, CurveWindow
 from kfeditor.ui import timing_overlay
 from kfeditor.ui.painter import hud
 from kfeditor.ui.toolbar import button_w, flow, text_w
+from kfeditor.ui.velocity_strip import HEIGHT_PX as VELOCITY_STRIP_PX
+from kfeditor.ui.velocity_strip import VelocityStrip
 
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene
@@ -78,7 +82,9 @@ class KeyframesWindow(CurveWindow):
     kind = "path"
     canvas_id = L.KEYFRAMES_CANVAS
     noun = "keyframe"
-    hint = "click: insert · Shift/Ctrl/Alt+click: at start/end/nearest · drag: move · right-click, Del: remove · wheel: zoom · right/middle drag: pan"
+    hint = ("click: insert · Shift/Ctrl/Alt+click: at start/end/nearest · drag: move · Del: remove"
+            " · P: pin at the current time · right-click: menu · wheel: zoom · right/middle drag: pan · F: fit"
+            " · PgUp/PgDn, ←/→: frame · Home/End")
 
     def curve_of(self, scene: "Scene"):
         return scene.path
@@ -102,7 +108,7 @@ class KeyframesWindow(CurveWindow):
         if imgui.begin_combo(L.ALPHA_COMBO, current):
             for name, a in ALPHAS:
                 if imgui.selectable(name, a == path.alpha)[0] and a != path.alpha:
-                    self.edit("change alpha", lambda c, a=a: c.set_alpha(a))
+                    self.edit("change alpha", lambda s, a=a: te.set_alpha(s, a))
             imgui.end_combo()
         imgui.set_item_tooltip("Catmull-Rom knot spacing (alpha)")
         timing_overlay.timing_toolbar(self.painter)      # frame dots, times, ghosts
@@ -130,11 +136,17 @@ class SpeedWindow(CurveWindow):
     kind = "speed"
     canvas_id = L.SPEED_CANVAS
     noun = "point"
-    hint = "click: insert · drag: move · right-click, Del: remove · drag the blue line or under the time axis: scrub · Space: play"
+    hint = ("click: insert · drag: move · Del: remove · P: pin / unpin · right-click: menu"
+            " · drag the blue line or under the time axis: scrub (Alt: between frames)"
+            " · PgUp/PgDn (Shift: 10), ←/→: frame · Home/End · Space: play · F: fit")
 
     def __init__(self, app: "EditorApp"):
         super().__init__(app)
         self.scrubbing = False
+        self.time_units = "normalized"      # how the time axis is labelled (timebar.UNITS)
+        self.show_velocity = True           # the velocity strip under the canvas
+        self.time_fields = timebar.TimeFields()
+        self.velocity = VelocityStrip()
 
     def curve_of(self, scene: "Scene"):
         return scene.speed
@@ -148,7 +160,7 @@ class SpeedWindow(CurveWindow):
 
     def drag_to(self, i: int, xy) -> None:
         # A drag stops at the last valid position; what it says depends on how.
-        r = self.edit("move point", lambda c: c.drag(i, xy), report=False)
+        r = self.edit("move point", lambda s: te.drag_speed_point(s, i, xy), report=False)
         if not r.ok and i in (1, len(self.curve().points) - 2):
             self.say(f"cannot move: {r.reason}", error=True)           # the fixed (0, 0) / (1, 1)
         elif not r.ok or r.reason:
@@ -174,14 +186,14 @@ class SpeedWindow(CurveWindow):
         cv = self.canvas
         if cv.left_pressed and self.hit_test(cv.mouse_local) is None and self.in_scrub_zone():
             self.scrubbing = True
-            self.app.scrub(float(cv.mouse_world[0]))
+            timebar.scrub(self.app, float(cv.mouse_world[0]))
             return True
         return False
 
     def handle_drag_special(self) -> None:
         if self.scrubbing:
             if self.canvas.left_down:
-                self.app.scrub(float(self.canvas.mouse_world[0]))
+                timebar.scrub(self.app, float(self.canvas.mouse_world[0]))
             else:
                 self.scrubbing = False
 
@@ -208,28 +220,15 @@ class SpeedWindow(CurveWindow):
                 if imgui.selectable(LOOP_NAMES[mode], mode == scene.loop)[0] and mode != scene.loop:
                     app.edit("loop mode", scene_setting("loop", mode), window=self)
             imgui.end_combo()
-        frames_w = imgui.calc_text_size("0000000").x + 2 * imgui.get_frame_height() + 24
-        flow(text_w("Frames") + sp + frames_w)
-        imgui.text("Frames")
-        imgui.same_line()
-        imgui.set_next_item_width(frames_w)
-        changed, n = imgui.input_int(L.FRAMES_INPUT, int(scene.frames), 1, 10)
-        if changed:
-            n = int(min(max(n, 2), 10_000_000))
-            if n != scene.frames:
-                if app.gesture != "frames":
-                    app.begin_gesture("frames")     # typing (or +/-) is one step, ended with the field
-                app.edit("frames", scene_setting("frames", n), window=self)
-        if imgui.is_item_deactivated_after_edit() and app.gesture == "frames":
-            app.end_gesture()
-        imgui.set_item_tooltip(f"Frames per timeline: fewer frames, faster motion (shown at {scene.fps:g} fps)")
-        info = f"frame {pb.frame}/{pb.frames - 1} @ {scene.fps:g} fps"
-        flow(text_w(info))
-        imgui.text_disabled(info)
+        self.time_fields.gui(self)          # Frames, fps, frame and seconds
+        timebar.units_combo(self)
+        flow(imgui.get_frame_height() + text_w("Velocity") + 8)
+        self.show_velocity = imgui.checkbox(L.VELOCITY_TOGGLE, self.show_velocity)[1]
+        imgui.set_item_tooltip("The velocity plot (units/s) under the curve, on the same time axis")
+        self.preset_combo()
         self.toolbar_edit_tools()               # a line of its own
 
     def paint(self) -> None:
-        app = self.app
         cv = self.canvas
         self.paint_scene()
         dl = imgui.get_window_draw_list()
@@ -243,19 +242,17 @@ class SpeedWindow(CurveWindow):
                     3.0 if strong else 2.0)
         dl.add_triangle_filled(imgui.ImVec2(x - 6, bottom + 26), imgui.ImVec2(x + 6, bottom + 26),
                                imgui.ImVec2(x, bottom + 18), rgba32(style.OBJECT_COLOR))
-        sp = self.curve()
-        t = app.time
-        hud(dl, cv, [f"time {t:.3f}   distance {sp.distance(t):.3f}", f"segments {sp.n_segments}"], corner="top-right")
+        hud(dl, cv, timebar.hud_lines(self), corner="top-right")
         dl.pop_clip_rect()
 
     def axes(self, dl) -> None:
         """Tick labels along both unit-box edges and the axis names."""
         cv = self.canvas
         col = rgba32((0.2, 0.2, 0.22, 1.0))
-        step = 0.1 if cv.view.scale[0] > 400 else (0.25 if cv.view.scale[0] > 160 else 0.5)
-        for v in np.arange(0.0, 1.0 + 1e-9, step):
+        sc = self.app.scene
+        xmin, _, xmax, _ = cv.view.world_bounds()
+        for v, s in timebar.time_ticks(self.time_units, sc.frames, sc.fps, cv.view.scale[0], xmin, xmax):
             p = cv.to_screen((v, 0.0))
-            s = f"{v:g}"
             dl.add_text(imgui.ImVec2(p[0] - imgui.calc_text_size(s).x / 2, p[1] + 4), col, s)
         step_y = 0.1 if cv.view.scale[1] > 400 else (0.25 if cv.view.scale[1] > 160 else 0.5)
         for v in np.arange(0.0, 1.0 + 1e-9, step_y):
@@ -264,6 +261,25 @@ class SpeedWindow(CurveWindow):
             sz = imgui.calc_text_size(s)
             dl.add_text(imgui.ImVec2(p[0] - sz.x - 6, p[1] - sz.y / 2), col, s)
         p = cv.to_screen((1.0, 0.0))
-        dl.add_text(imgui.ImVec2(p[0] - imgui.calc_text_size("time").x, p[1] + 4 + imgui.get_text_line_height()), col, "time")
+        name = "time" if self.time_units == "normalized" else f"time ({self.time_units})"
+        dl.add_text(imgui.ImVec2(p[0] - imgui.calc_text_size(name).x, p[1] + 4 + imgui.get_text_line_height()), col, name)
         p = cv.to_screen((0.0, 1.0))
         dl.add_text(imgui.ImVec2(p[0] + 6, p[1] - imgui.get_text_line_height() - 4), col, "distance")
+
+    def below_canvas_height(self) -> float:
+        return VELOCITY_STRIP_PX if self.show_velocity else 0.0
+
+    def below_canvas(self) -> None:
+        self.velocity.gui(self)
+
+    def preset_combo(self) -> None:
+        """Easing presets: one undoable edit each (``context_menu.apply_preset``)."""
+        w = imgui.calc_text_size("ease in-out (strong)").x + 30
+        flow(w)
+        imgui.set_next_item_width(w)
+        if imgui.begin_combo(L.PRESET_COMBO, "preset...", imgui.ComboFlags_.height_large):
+            for name in context_menu.PRESETS:
+                if imgui.selectable(name, False)[0]:
+                    context_menu.apply_preset(self, name)
+            imgui.end_combo()
+        imgui.set_item_tooltip("Replace the speed curve by an easing preset (removes its pins; Ctrl+Z undoes)")
