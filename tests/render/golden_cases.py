@@ -60,6 +60,31 @@ def path_cases():
     }
 
 
+def _frames(scene, n):
+    scene.frames = n
+    return scene
+
+
+def _pinned_demo(frames=120):
+    scene = _scene_file("demo")
+    scene.frames = frames
+    scene.pins = [(2, 2)]               # keyframe 2 arrives at speed point 2's time
+    return scene
+
+
+def timing_cases():
+    """``name -> (canvas kind, scene factory, (w, h), time, TimingOptions kwargs)``:
+    the timing marks of issue 9 (frame dots, thinning, ghosts, pins, guides)."""
+    return {
+        "timing_frame_dots": ("path", lambda: _frames(_scene_file("demo"), 48), (480, 320), 0.4, {"frame_dots": True}),
+        "timing_dots_10m_frames": ("path", lambda: _pinned_demo(10_000_000), (480, 320), 0.4,
+                                   {"frame_dots": True}),
+        "timing_ghosts": ("path", lambda: _scene_file("demo"), (480, 320), 0.62, {"ghosts": True, "ghost_step": 10}),
+        "timing_pinned_path": ("path", _pinned_demo, (480, 320), 0.62, {"frame_dots": True, "pins": True}),
+        "timing_speed_guides": ("speed", _pinned_demo, (400, 260), 0.3, {"guides": True, "pins": True}),
+    }
+
+
 def speed_cases():
     """``name -> (speed points, (w, h), time)`` for Speed Curve window renders."""
     return {f"speed_{k}": (v, (400, 260), 0.3) for k, v in SPEED_CURVES.items()}
@@ -75,7 +100,19 @@ def speed_view(w, h):
 def render_case(name):
     """Render one case with the production renderer: ``(H, W, 4)`` uint8."""
     from kfeditor.render import headless
-    pc, sc = path_cases(), speed_cases()
+    pc, sc, tc = path_cases(), speed_cases(), timing_cases()
+    if name in tc:
+        from kfeditor.render.timing_marks import TimingOptions
+        kind, factory, (w, h), t, opts = tc[name]
+        if kind == "path":
+            return headless.render_frame(factory(), w, h, time=t, timing=TimingOptions(**opts))
+        r = speed_renderer()
+        r.timing = TimingOptions(**opts)
+        try:
+            r.render(factory(), speed_view(w, h), w, h, time=t)
+        finally:
+            r.timing = TimingOptions()
+        return r.read_pixels()
     if name in pc:
         factory, (w, h), t = pc[name]
         return headless.render_frame(factory(), w, h, time=t)
@@ -100,4 +137,4 @@ def speed_renderer():
 
 
 def all_cases():
-    return sorted(path_cases()) + sorted(speed_cases())
+    return sorted(path_cases()) + sorted(speed_cases()) + sorted(timing_cases())
