@@ -14,9 +14,10 @@ from __future__ import annotations
 import json
 import os
 import sys
+from collections.abc import Iterable
 
 from kfeditor.core.errors import UsageError
-from kfeditor.core.output import check_output, same_file, write_output, writer_error
+from kfeditor.core.output import check_output, open_output, same_file, write_output, writer_error
 from kfeditor.core.output import parse_size as _parse_size
 
 EXTENSIONS = {".svg": "svg", ".json": "lottie"}
@@ -89,18 +90,35 @@ def export_command(args) -> int:
                "max_bezier_deviation": max_bezier_deviation(scene.path)}
         _write(target, text)
     else:
-        from kfeditor.export.lottie import build_lottie, deviation_report
+        from kfeditor.export.lottie import build_lottie, deviation_report, document_chunks
+        # compact: per-frame keys stay arrays, the text is written in blocks
         doc, fit = build_lottie(scene, width=size[0], height=size[1], orient=orient, name=name,
-                                motion=getattr(args, "motion", None) or "frames")
+                                motion=getattr(args, "motion", None) or "frames", compact=True)
         rep = deviation_report(doc, fit, scene, orient)
         rep["keyframes"] = sum(len(p["k"]) for lay in doc["layers"] for p in (lay["ks"]["p"], lay["ks"]["r"])
                                if p.get("a"))
-        text = json.dumps(doc, separators=(",", ":"), allow_nan=False)
-        rep["bytes"] = _write(target, text)
+        rep["bytes"] = _write_chunks(target, document_chunks(doc))
         print(_summary(rep), file=sys.stderr)
     if report is not None:
         _write(report, json.dumps(rep, indent=2, allow_nan=False) + "\n")
     return 0
+
+
+def _write_chunks(target, chunks: Iterable[str]) -> int:
+    """Write text pieces (UTF-8) to ``target`` through ``open_output`` as
+    they come (atomic for files); returns the number of bytes."""
+    n = 0
+    try:
+        with open_output(target, "wb") as f:
+            for piece in chunks:
+                data = piece.encode("utf-8")
+                f.write(data)
+                n += len(data)
+    except BrokenPipeError:
+        raise
+    except OSError as exc:
+        raise writer_error(target.name, exc) from None
+    return n
 
 
 def _write(target, text: str) -> int:
