@@ -16,9 +16,11 @@ zero by 1e-17" is not.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from fractions import Fraction
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from kfeditor.core import catmull_rom as cr
 from kfeditor.core.chunks import for_each_chunk
@@ -88,7 +90,7 @@ def segment_valid(S: np.ndarray, k: int) -> bool:
     return _coord_ok(xs, strict=True) and _coord_ok(ys, strict=False)
 
 
-def invalid_segments(S: np.ndarray, ks=None) -> list[int]:
+def invalid_segments(S: np.ndarray, ks: Iterable[int] | None = None) -> list[int]:
     """Indices of the segments (all, or those in ``ks``) that break monotonicity."""
     n = max(len(S) - 3, 0)
     ks = np.arange(n) if ks is None else np.array([k for k in ks if 0 <= k < n], dtype=np.int64)
@@ -119,7 +121,7 @@ def invalid_segments(S: np.ndarray, ks=None) -> list[int]:
     return sorted(out)
 
 
-def problems(points) -> list[Problem]:
+def problems(points: ArrayLike) -> list[Problem]:
     """Every reason ``points`` is not a valid speed curve; empty if valid.
     Locations are relative (``"[3]"``); the scene loader prefixes them."""
     try:
@@ -170,13 +172,15 @@ class SpeedCurve:
     :meth:`distance` (scalar) keeps a cursor of the last segment found, so
     increasing times cost amortized O(1); :meth:`distance_at` is the
     vectorized form.  Both solve ``x(u) = t`` with a safeguarded Newton
-    iteration (bisection fallback) to ``|du| <= 4e-16``, so distances are
-    within about 1e-15 of the exact value.
+    iteration (bisection fallback).  Accuracy against the exact rational
+    distance (tests/core/test_speed.py): :meth:`distance_at` within
+    ``2e-14`` (measured at most 1.1e-14, on the default curve, whose
+    residual is evaluated in floats), :meth:`distance` within ``1e-15``.
     """
 
     problems = staticmethod(problems)
 
-    def __init__(self, points=DEFAULT_SPEED_POINTS):
+    def __init__(self, points: ArrayLike = DEFAULT_SPEED_POINTS):
         S = np.array(points, dtype=np.float64)
         probs = problems(S)
         if probs:
@@ -223,7 +227,7 @@ class SpeedCurve:
         self._ensure()
         return self._C
 
-    def evaluate(self, k, u) -> np.ndarray:
+    def evaluate(self, k: ArrayLike, u: ArrayLike) -> np.ndarray:
         C = self.coefficients
         u = np.atleast_1d(np.asarray(u, dtype=np.float64))
         k = np.broadcast_to(np.asarray(k, dtype=np.int64), u.shape)
@@ -235,7 +239,7 @@ class SpeedCurve:
     def polyline(self, px_per_unit: float, cap: int = 512) -> np.ndarray:
         return cr.polyline(self.coefficients, self.subdivision_counts(px_per_unit, cap))
 
-    def nearest_point_index(self, xy, radius, scale=(1.0, 1.0)) -> int | None:
+    def nearest_point_index(self, xy: ArrayLike, radius: float, scale: ArrayLike = (1.0, 1.0)) -> int | None:
         """Nearest control point within ``radius`` after scaling both axes by
         ``scale`` (pixels per unit), i.e. a radius in screen pixels."""
         d = (self._S - np.asarray(xy, dtype=np.float64)) * np.asarray(scale, dtype=np.float64)
@@ -303,7 +307,7 @@ class SpeedCurve:
         ya, yb, yc, yd = (float(self._C[k, j, 1]) for j in range(4))
         return min(max(((yd * u + yc) * u + yb) * u + ya, 0.0), 1.0)
 
-    def distance_at(self, ts) -> np.ndarray:
+    def distance_at(self, ts: ArrayLike) -> np.ndarray:
         """Vectorized :meth:`distance`: ``(N,)`` times -> ``(N,)`` distances.
 
         Per query: the segment by comparison with the knot times, a first
@@ -420,7 +424,7 @@ class SpeedCurve:
             cache[1][k] = _power_coefficients(*(Fraction(float(v)) for v in self._S[k:k + 4, 0]))
         return cache[1][k]
 
-    def locate(self, ts) -> tuple[np.ndarray, np.ndarray]:
+    def locate(self, ts: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Where :meth:`distance_at` evaluates each time: ``(k, u)``, the
         segment ``(N,)`` int64 and its parameter ``(N,)`` float64 with
         ``x_k(u) == t``, for ``(N,)`` normalized times (clipped to [0, 1]).
@@ -506,7 +510,7 @@ class SpeedCurve:
     def _fixed(self, i: int) -> bool:
         return i in (1, len(self._S) - 2)
 
-    def insert_at(self, i: int, xy) -> EditResult:
+    def insert_at(self, i: int, xy: ArrayLike) -> EditResult:
         """Insert a control point before index ``i`` (``2 <= i <= m-2``)."""
         p = _as_point(xy)
         if p is None:
@@ -517,15 +521,15 @@ class SpeedCurve:
         S = np.insert(self._S, i, p, axis=0)
         return self._try(S, range(i - 3, i + 1), i, "insert")
 
-    def insert_start(self, xy) -> EditResult:
+    def insert_start(self, xy: ArrayLike) -> EditResult:
         """Insert right after the fixed start (0, 0)."""
         return self.insert_at(2, xy)
 
-    def insert_end(self, xy) -> EditResult:
+    def insert_end(self, xy: ArrayLike) -> EditResult:
         """Insert right before the fixed end (1, 1)."""
         return self.insert_at(len(self._S) - 2, xy)
 
-    def insert_nearest(self, xy) -> EditResult:
+    def insert_nearest(self, xy: ArrayLike) -> EditResult:
         """Insert into the segment whose chord is nearest (projection inside)."""
         p = _as_point(xy)
         if p is None:
@@ -548,7 +552,7 @@ class SpeedCurve:
             return None, EditResult.refused("(0, 0) and (1, 1) are fixed")
         return p, None
 
-    def move(self, i: int, xy) -> EditResult:
+    def move(self, i: int, xy: ArrayLike) -> EditResult:
         """Move point ``i`` (virtual ones too; not the fixed (0,0) / (1,1))."""
         p, refusal = self._movable(i, xy)
         if refusal is not None:
@@ -557,7 +561,7 @@ class SpeedCurve:
         S[i] = p
         return self._try(S, range(i - 3, i + 1), i, "move")
 
-    def drag(self, i: int, xy) -> EditResult:
+    def drag(self, i: int, xy: ArrayLike) -> EditResult:
         """Move point ``i`` toward ``xy`` as far as the curve stays valid: the
         nearest allowed position on the straight way from the current
         (valid) position to ``xy``.  ``reason`` says when it stopped short."""
@@ -617,7 +621,7 @@ class SpeedCurve:
         self._S = np.array(S, dtype=np.float64)
         self.revision += 1
 
-    def set_points(self, points) -> EditResult:
+    def set_points(self, points: ArrayLike) -> EditResult:
         try:
             S = np.array(points, dtype=np.float64)
         except (TypeError, ValueError):

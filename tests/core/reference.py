@@ -64,3 +64,61 @@ def point_at_arclength(C, lengths, s, pieces=64):
     u = (lo + hi) / 2
     c = C[k]
     return ((c[3] * u + c[2]) * u + c[1]) * u + c[0]
+
+
+# -- exact rational reference for the speed curve ----------------------------------------
+# Independent of the code's formulas: the uniform Catmull-Rom matrix on the
+# float control points, in exact arithmetic.  Bisection runs on integers (the
+# coefficients are dyadic rationals, so one common power-of-two denominator
+# makes every comparison an integer one), much faster than Fraction loops.
+
+from fractions import Fraction  # noqa: E402
+
+_CR2 = [[0, 2, 0, 0], [-1, 0, 1, 0], [2, -5, 4, -1], [-1, 3, -3, 1]]   # 2 x uniform Catmull-Rom
+
+
+def exact_poly(S, k, j):
+    """Exact power coefficients ``[c0, c1, c2, c3]`` (Fractions) of coordinate
+    ``j`` (0 time, 1 distance) on segment ``k`` (``S[k+1] -> S[k+2]``)."""
+    p = [Fraction(float(S[k + i][j])) for i in range(4)]
+    return [sum(Fraction(_CR2[r][i]) * p[i] for i in range(4)) / 2 for r in range(4)]
+
+
+def ev(c, u):
+    """The cubic ``c`` at ``u`` (exact for Fractions)."""
+    return ((c[3] * u + c[2]) * u + c[1]) * u + c[0]
+
+
+def dev(c, u):
+    """The derivative of the cubic ``c`` at ``u``."""
+    return (3 * c[3] * u + 2 * c[2]) * u + c[1]
+
+
+def exact_root(c, target, bits=64):
+    """The ``u`` in ``[0, 1]`` (a Fraction, to ``2**-bits``) where the
+    non-decreasing cubic ``c`` first reaches ``target``: the largest dyadic
+    ``u`` with ``c(u) < target``."""
+    vals = [Fraction(v) for v in c] + [Fraction(target)]
+    den = max(v.denominator for v in vals)            # a power of two: every denominator divides it
+    a0, a1, a2, a3, tt = (int(v * den) for v in vals)
+    n = bits
+    # c(j / 2^n) * den * 2^(3n) = a3 j^3 + a2 j^2 2^n + a1 j 2^2n + a0 2^3n
+    s1, s2, s3 = 1 << n, 1 << (2 * n), 1 << (3 * n)
+    goal = (tt - a0) * s3
+    lo, hi = 0, 1 << n
+    while hi - lo > 1:
+        j = (lo + hi) >> 1
+        if ((a3 * j + a2 * s1) * j + a1 * s2) * j < goal:
+            lo = j
+        else:
+            hi = j
+    return Fraction(lo, 1 << n)
+
+
+def exact_distance(S, t):
+    """Exact distance (a Fraction, to the bisection's precision) at the float
+    time ``t``, on the segment starting at or before ``t``."""
+    T = [Fraction(float(p[0])) for p in S[1:-1]]
+    tf = Fraction(float(t))
+    k = max([i for i in range(len(T) - 1) if T[i] <= tf], default=0)
+    return ev(exact_poly(S, k, 1), exact_root(exact_poly(S, k, 0), tf))

@@ -1,7 +1,6 @@
 """Edge cases of the path and the speed curve: headings from the exact cubic, stopped
 segments, tolerance after shrinking edits, NaN times, precision where the
 time slope vanishes at an end, malformed point arrays."""
-from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -10,6 +9,8 @@ from kfeditor.core import catmull_rom as cr
 from kfeditor.core.path import Path
 from kfeditor.core.scene import Scene
 from kfeditor.core.speed import SpeedCurve
+
+from .reference import exact_distance
 
 
 def test_heading_is_exact_at_the_ends_and_accurate_inside():
@@ -54,16 +55,8 @@ def test_nan_times_give_nan_not_an_index_error():
 
 def test_precision_where_the_time_slope_vanishes_at_an_end():
     sc = SpeedCurve([[1, -0.2], [0, 0], [1, 1], [0, 1.2]])   # x'(0) = x'(1) = 0
-    C = sc.coefficients
     for t in (1 - 2 ** -53, 1 - 1e-12, 2 ** -40, 1e-9):
-        a, b, c, d = (Fraction(float(v)) for v in C[0, :, 0])
-        lo, hi = Fraction(0), Fraction(1)
-        for _ in range(90):
-            m = (lo + hi) / 2
-            lo, hi = (m, hi) if ((d * m + c) * m + b) * m + a < Fraction(t) else (lo, m)
-        y = C[0, :, 1]
-        u = float(lo)
-        exact = ((y[3] * u + y[2]) * u + y[1]) * u + y[0]
+        exact = float(exact_distance(sc.points, t))
         assert abs(sc.distance_at([t])[0] - exact) <= 1e-12, t
         assert abs(sc.distance(t) - exact) <= 1e-12, t
 
@@ -84,20 +77,10 @@ def test_second_keyframe_may_coincide_with_the_first():
 def test_precision_where_the_time_slope_vanishes_inside_a_segment():
     # x'(u) = 4.5 (u - 2/3)^2 on segment 0: it touches 0 at t = 4/9.
     sc = SpeedCurve([(-3.5, -0.5), (0, 0), (0.5, 0.5), (1, 1), (1.5, 1.5)])
-    C = sc.coefficients
     ts = np.linspace(4 / 9 - 1e-5, 4 / 9 + 1e-5, 21)
     got = sc.distance_at(ts)
     for t, d in zip(ts, got):
-        p = [Fraction(float(v)) for v in sc.points[0:4, 0]]
-        m1, m2 = (p[2] - p[0]) / 2, (p[3] - p[1]) / 2
-        a, b, c, dd = p[1], m1, 3 * (p[2] - p[1]) - 2 * m1 - m2, 2 * (p[1] - p[2]) + m1 + m2
-        lo, hi = Fraction(0), Fraction(1)
-        for _ in range(80):
-            m = (lo + hi) / 2
-            lo, hi = (m, hi) if ((dd * m + c) * m + b) * m + a < Fraction(float(t)) else (lo, m)
-        u = float(lo)
-        y = C[0, :, 1]
-        exact = ((y[3] * u + y[2]) * u + y[1]) * u + y[0]
+        exact = float(exact_distance(sc.points, t))
         assert abs(d - exact) <= 1e-12
         assert abs(sc.distance(t) - exact) <= 1e-12
     assert np.all(np.diff(got) >= 0)

@@ -1,6 +1,5 @@
 """Speed curve: exact validity, time -> distance accuracy, edits that keep
 the curve monotonic (property tests with hypothesis)."""
-from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -9,6 +8,8 @@ from hypothesis import strategies as st
 
 from kfeditor.core.defaults import DEFAULT_SPEED_POINTS, DEMO_SPEED_POINTS
 from kfeditor.core.speed import SpeedCurve, problems
+
+from .reference import exact_distance
 
 
 def dense_monotone(sc, n=400):
@@ -72,24 +73,12 @@ def test_distance_accuracy(pts):
     rng = np.random.default_rng(0)
     t = np.concatenate([[0.0, 1.0], sc.points[1:-1, 0], rng.random(2000)])
     d = sc.distance_at(t)
-    C = sc.coefficients
-    T = sc.points[1:-1, 0]
+    # Independent: the exact rational distance at every float time, to the
+    # bounds the class documents (2e-14 vectorized, 1e-15 scalar).
     for ti, di in zip(t, d):
-        k = int(np.clip(np.searchsorted(T, ti, "right") - 1, 0, len(C) - 1))
-        # Independent: bisection in exact rationals on x(u) = t.
-        a, b, c, dd = (Fraction(float(v)) for v in C[k, :, 0])
-        lo, hi = Fraction(0), Fraction(1)
-        tf = Fraction(float(ti))
-        for _ in range(45):
-            mid = (lo + hi) / 2
-            if ((dd * mid + c) * mid + b) * mid + a < tf:
-                lo = mid
-            else:
-                hi = mid
-        u = float(lo)
-        y = C[k, :, 1]
-        expected = ((y[3] * u + y[2]) * u + y[1]) * u + y[0]
-        assert abs(di - expected) <= 1e-9
+        exact = float(exact_distance(sc.points, ti))
+        assert abs(di - exact) <= 2e-14
+        assert abs(sc.distance(float(ti)) - exact) <= 1e-15
     assert np.array_equal(sc.distance_at([0.0, 1.0]), [0.0, 1.0])
 
 

@@ -14,7 +14,7 @@ from kfeditor.core.path import Path
 from kfeditor.core.speed import SpeedCurve, invalid_segments
 from kfeditor.core.timing import arrival_times, keyframe_distances, keyframe_times, velocity
 
-from .reference import seg_lengths
+from .reference import dev, ev, exact_distance, exact_poly, exact_root, seg_lengths
 
 EASE = [[-0.2, 1], [0, 0], [1, 1], [1.2, 0]]
 VERTICAL_ENDS = [[1, -1], [0, 0], [1, 1], [0, 2]]        # x = 3u^2 - 2u^3, y = u
@@ -26,34 +26,9 @@ CUBIC_START = [[1, 1], [0, 0], [1, 1], [6, 6]]           # x = y = u^3: no quadr
 
 # -- the exact reference ---------------------------------------------------------------
 
-_M = [[0, 2, 0, 0], [-1, 0, 1, 0], [2, -5, 4, -1], [-1, 3, -3, 1]]   # 2 x uniform Catmull-Rom
-
-
-def exact_poly(S, k, j):
-    """Exact power coefficients of coordinate ``j`` on segment ``k``, from
-    the Catmull-Rom matrix (not the code's formulas)."""
-    p = [Fraction(float(S[k + i][j])) for i in range(4)]
-    return [sum(Fraction(_M[r][i]) * p[i] for i in range(4)) / 2 for r in range(4)]
-
-
-def ev(c, u):
-    return ((c[3] * u + c[2]) * u + c[1]) * u + c[0]
-
-
-def dev(c, u):
-    return (3 * c[3] * u + 2 * c[2]) * u + c[1]
-
-
-def bisect(c, target, steps=64):
+def bisect(c, target):
     """The u in [0, 1] with ev(c, u) == target, for non-decreasing c."""
-    lo, hi = Fraction(0), Fraction(1)
-    for _ in range(steps):
-        mid = (lo + hi) / 2
-        if ev(c, mid) < target:
-            lo = mid
-        else:
-            hi = mid
-    return (lo + hi) / 2
+    return exact_root(c, target)
 
 
 def exact_arrival(S, d):
@@ -65,14 +40,6 @@ def exact_arrival(S, d):
     cx, cy = exact_poly(S, k, 0), exact_poly(S, k, 1)
     xp, yp = dev(cx, u), dev(cy, u)
     return ev(cx, u), (math.inf if xp == 0 else float(yp / xp))
-
-
-def exact_distance(S, t):
-    """Exact distance at a float time t (segment: the one starting at or before t)."""
-    T = [Fraction(float(p[0])) for p in S[1:-1]]
-    t = Fraction(float(t))
-    k = max(i for i in range(len(T) - 1) if T[i] <= t)
-    return ev(exact_poly(S, k, 1), bisect(exact_poly(S, k, 0), t))
 
 
 def random_valid_curves(n, seed):
