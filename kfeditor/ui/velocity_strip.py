@@ -114,6 +114,8 @@ class VelocityStrip:
         col = rgba32((0.2, 0.2, 0.22, 1.0))
         now = timebar.velocity_at_playhead(win)
         now_s = "inf" if math.isinf(now) else f"{now:.1f}"
-        dl.add_text(imgui.ImVec2(x0 + 6, pos.y + 1), col, f"velocity (units/s), top {self.vmax:g}")
-        dl.add_text(imgui.ImVec2(px + 6, pos.y + 1), rgba32(style.OBJECT_COLOR), now_s)
+        title = f"velocity (units/s), top {self.vmax:g}"
+        dl.add_text(imgui.ImVec2(x0 + 6, pos.y + 1), col, title)
+        label_end = x0 + 6 + imgui.calc_text_size(title).x + 8
+        dl.add_text(imgui.ImVec2(max(px + 6, label_end), pos.y + 1), rgba32(style.OBJECT_COLOR), now_s)
         dl.pop_clip_rect()
