@@ -66,6 +66,23 @@ def point_at_arclength(C, lengths, s, pieces=64):
     return ((c[3] * u + c[2]) * u + c[1]) * u + c[0]
 
 
+def tangent_at_arclength(C, lengths, s, pieces=64):
+    """``p'(u)`` of the exact cubic at arc length ``s`` (same bisection)."""
+    cum = np.concatenate([[0.0], np.cumsum(lengths)])
+    k = int(np.clip(np.searchsorted(cum, s, "right") - 1, 0, len(C) - 1))
+    target = s - cum[k]
+    lo, hi = 0.0, 1.0
+    for _ in range(60):
+        mid = (lo + hi) / 2
+        if arc(C[k], 0.0, mid, pieces) < target:
+            lo = mid
+        else:
+            hi = mid
+    u = (lo + hi) / 2
+    c = C[k]
+    return (3 * c[3] * u + 2 * c[2]) * u + c[1]
+
+
 # -- exact rational reference for the speed curve ----------------------------------------
 # Independent of the code's formulas: the uniform Catmull-Rom matrix on the
 # float control points, in exact arithmetic.  Bisection runs on integers (the
