@@ -40,6 +40,7 @@ four), splicing them into the table.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from kfeditor.core import catmull_rom as cr
 from kfeditor.core.chunks import for_each_chunk
@@ -213,7 +214,7 @@ def _build_in_chunks(C: np.ndarray, segments: np.ndarray, tol: float | None, rel
 
 
 def build_rows(C: np.ndarray, segments: np.ndarray, tol: float | None, rel_tol: float = DEFAULT_RELATIVE_TOL,
-               *, _scale: float | None = None):
+               *, _scale: float | None = None) -> tuple[dict[str, np.ndarray], float]:
     """Adaptive rows for the given segments (sorted segment indices).
 
     ``tol``: absolute position tolerance in scene units, or None to derive
@@ -344,7 +345,7 @@ class ArcTable:
             self.bucket_crowded = np.zeros(B, dtype=bool)
             self.any_crowded = False
 
-    def update_segments(self, C: np.ndarray, lo: int, hi: int):
+    def update_segments(self, C: np.ndarray, lo: int, hi: int) -> None:
         """Rebuild rows of segments ``lo..hi-1`` only (same segment count)."""
         assert len(C) == len(self.C)
         self.C = C
@@ -387,7 +388,7 @@ class ArcTable:
         sig = (s - self.row_s0[r]) * self.row_inv[r]   # in [0, 1] up to rounding
         return r, sig
 
-    def positions(self, s) -> np.ndarray:
+    def positions(self, s: ArrayLike) -> np.ndarray:
         """``(N,)`` arc lengths -> ``(N, 2)`` positions (in cache-sized chunks)."""
         s = np.asarray(s, dtype=np.float64)
         out = np.empty((len(s), 2))
@@ -408,7 +409,7 @@ class ArcTable:
             self._row_heading = np.where(pos, idx, np.where(prev >= 0, prev, np.where(nxt < R, nxt, idx)))
         return self._row_heading
 
-    def tangents(self, s) -> np.ndarray:
+    def tangents(self, s: ArrayLike) -> np.ndarray:
         """``(N,)`` arc lengths -> ``(N, 2)`` tangent vectors ``dp/du`` of the
         exact cubic (not normalized), at the parameter ``u`` the row's
         ``u(sigma)`` fit gives; exact at row ends."""

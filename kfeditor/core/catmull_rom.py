@@ -40,6 +40,7 @@ size ``|chord|^(1 - alpha)``:
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
 def _safe_div(num: np.ndarray, den: np.ndarray) -> np.ndarray:
@@ -62,7 +63,7 @@ _SQUARES_SAFE = (1e-290, 1e290)
 ``hypot`` (no subnormal or overflowing squares)."""
 
 
-def norm_xy(x, y) -> np.ndarray:
+def norm_xy(x: ArrayLike, y: ArrayLike) -> np.ndarray:
     """``sqrt(x**2 + y**2)`` elementwise without underflow or overflow.
 
     The plain formula (fast, and bit-for-bit what earlier versions computed)
@@ -83,14 +84,14 @@ def norm_xy(x, y) -> np.ndarray:
     return out
 
 
-def norms(v) -> np.ndarray:
+def norms(v: ArrayLike) -> np.ndarray:
     """Euclidean lengths of the 2-vectors ``v[..., 0:2]`` (shape
     ``v.shape[:-1]``), by :func:`norm_xy` (no underflow for tiny vectors)."""
     v = np.asarray(v, dtype=np.float64)
     return norm_xy(v[..., 0], v[..., 1])
 
 
-def segment_coefficients(points, alpha: float = 0.0) -> np.ndarray:
+def segment_coefficients(points: ArrayLike, alpha: float = 0.0) -> np.ndarray:
     """Power-basis coefficients of every segment of a Catmull-Rom path.
 
     ``points``: ``(n, 2)`` control points, ``n >= 4`` for any segment to
@@ -125,14 +126,14 @@ def segment_coefficients(points, alpha: float = 0.0) -> np.ndarray:
     return C
 
 
-def evaluate(C: np.ndarray, u) -> np.ndarray:
+def evaluate(C: np.ndarray, u: ArrayLike) -> np.ndarray:
     """Positions: ``C`` is ``(N, 4, 2)`` (one segment per query) or ``(4, 2)``;
     ``u`` is ``(N,)``.  Returns ``(N, 2)``."""
     u = np.asarray(u, dtype=np.float64)[..., None]
     return ((C[..., 3, :] * u + C[..., 2, :]) * u + C[..., 1, :]) * u + C[..., 0, :]
 
 
-def derivative(C: np.ndarray, u) -> np.ndarray:
+def derivative(C: np.ndarray, u: ArrayLike) -> np.ndarray:
     """``dp/du``, same shapes as :func:`evaluate`."""
     u = np.asarray(u, dtype=np.float64)[..., None]
     return (3.0 * C[..., 3, :] * u + 2.0 * C[..., 2, :]) * u + C[..., 1, :]
@@ -142,7 +143,7 @@ TOTAL_CAP = 1_000_000
 """At most this many line segments for a whole curve, whatever the zoom."""
 
 
-def subdivision_counts(points, px_per_unit: float, cap: int = 512, total_cap: int = TOTAL_CAP) -> np.ndarray:
+def subdivision_counts(points: ArrayLike, px_per_unit: float, cap: int = 512, total_cap: int = TOTAL_CAP) -> np.ndarray:
     """Line segments to draw each path segment with (the original design's
     rule): ``(|K0K1| + 4 |K1K2| + |K2K3|) / 6`` measured in screen pixels.
 

@@ -10,6 +10,7 @@ calling thread.
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 
 CHUNK = 1 << 16
@@ -18,7 +19,7 @@ _WORKERS = max(1, min(4, os.cpu_count() or 1))
 _pool: ThreadPoolExecutor | None = None
 
 
-def for_each_chunk(n: int, work) -> None:
+def for_each_chunk(n: int, work: Callable[[int, int], object]) -> None:
     """Call ``work(lo, hi)`` for consecutive chunks covering ``range(n)``;
     chunks may run concurrently, so ``work`` must only write its own slice."""
     global _pool

@@ -15,13 +15,14 @@
 """
 from __future__ import annotations
 
+import argparse
 import sys
 
 from kfeditor.core.errors import SceneError, UsageError
 from kfeditor.core.scene import MAX_FRAMES, MIN_FRAMES, load_scene
 
 
-def check_command(args) -> int:
+def check_command(args: argparse.Namespace) -> int:
     try:
         load_scene(args.scene)
     except SceneError as exc:
@@ -36,7 +37,7 @@ def check_command(args) -> int:
     return 0
 
 
-def dump_command(args) -> int:
+def dump_command(args: argparse.Namespace) -> int:
     frames = args.frames
     if frames is not None and not (MIN_FRAMES <= frames <= MAX_FRAMES):
         raise UsageError(f"kfeditor dump: --frames must be an integer in [{MIN_FRAMES}, {MAX_FRAMES}], "

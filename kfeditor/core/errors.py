@@ -1,6 +1,7 @@
 """Errors shared by the core, the CLI and the editor."""
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 
@@ -22,7 +23,7 @@ class SceneError(ValueError):
     found; ``str(err)`` is one line per problem, each naming the source file
     (when known) and the JSON location."""
 
-    def __init__(self, problems, source: str | None = None):
+    def __init__(self, problems: str | Iterable[Problem], source: str | None = None):
         if isinstance(problems, str):
             problems = [Problem("", problems)]
         self.problems: list[Problem] = list(problems)

@@ -4,8 +4,9 @@ A :class:`Field` says where a value lives in the file, its default, how a
 value set through the API is checked, how it is read from a validated file
 and written back, and its JSON Schema.  Loading, saving, the published
 schema (``kfeditor/data/scene.schema.json`` carries each field's schema:
-``tools/update_schema.py`` writes them in and a test keeps the file so), API setters and undo snapshots all read this list, so a
-new setting is one entry here (see docs/architecture.md, "Adding a field").
+``tools/update_schema.py`` writes them in and a test keeps the file so), API
+setters and undo snapshots all read this list, so a new setting is one entry
+here (see docs/architecture.md, "Adding a field").
 
 The curves themselves (``path.points``, ``path.alpha``, ``speed.points``)
 are owned by :class:`~kfeditor.core.path.Path` and
@@ -18,13 +19,16 @@ from __future__ import annotations
 
 import operator
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
 
 from kfeditor.core import pins as pn
 from kfeditor.core.defaults import DEFAULT_ANIMATION, LOOP_MODES
 from kfeditor.core.speed import invalid_segments
+
+if TYPE_CHECKING:
+    from kfeditor.core.scene import Scene
 
 MIN_FRAMES, MAX_FRAMES = 2, 10_000_000
 MAX_FPS = 1000.0
@@ -73,7 +77,7 @@ class Field:
 # -- checks ------------------------------------------------------------------------------
 
 
-def check_frames(value) -> int:
+def check_frames(value: object) -> int:
     if isinstance(value, bool):
         raise ValueError(f"frames must be an integer, not {value!r}")
     try:
@@ -85,7 +89,7 @@ def check_frames(value) -> int:
     return int(n)
 
 
-def check_fps(value) -> float:
+def check_fps(value: object) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise ValueError(f"fps must be a number, not {value!r}")
     try:
@@ -97,13 +101,13 @@ def check_fps(value) -> float:
     return f
 
 
-def check_loop(value) -> str:
+def check_loop(value: object) -> str:
     if value not in LOOP_MODES:
         raise ValueError(f"loop must be one of {', '.join(LOOP_MODES)}, not {value!r}")
     return str(value)
 
 
-def check_pins(value) -> pn.Pins:
+def check_pins(value: object) -> pn.Pins:
     """Types only (the index rules need the curves: :func:`pins_cross_check`)."""
     try:
         items = list(value)
@@ -131,7 +135,7 @@ def check_pins(value) -> pn.Pins:
     return pn.as_pins(out)
 
 
-def pins_cross_check(scene, pins: pn.Pins) -> None:
+def pins_cross_check(scene: Scene, pins: pn.Pins) -> None:
     """Pins set through the API follow the file's rules: raise ``ValueError``
     unless they hold on this path and speed curve; then heal the pinned
     distances into the speed points."""

@@ -20,6 +20,8 @@ import math
 import os
 import re
 import stat
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -35,7 +37,7 @@ MAX_REPORTED = 50                   #: at most this many problems are listed (th
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_-]*\Z")
 
 
-def format_location(parts) -> str:
+def format_location(parts: Sequence[str | int]) -> str:
     """``("speed", "points", 3)`` -> ``"speed.points[3]"``."""
     out = []
     for p in parts:
@@ -114,7 +116,7 @@ class _DuplicateKeys(dict):
     duplicates: list[str] = []
 
 
-def read_json_document(filename):
+def read_json_document(filename: str | bytes | os.PathLike) -> tuple[Any, bool]:
     """Read ``filename`` as a scene JSON document (not yet validated).
 
     Raises :class:`SceneError` naming the file for: a missing, unreadable or
@@ -155,7 +157,7 @@ def read_json_document(filename):
     return parse_json_bytes(raw, shown)
 
 
-def display_name(filename) -> str:
+def display_name(filename: str | bytes | os.PathLike) -> str:
     """``filename`` (str, bytes or path-like) as text for messages: bytes that
     are not UTF-8 (``$'\\xff.json'``) appear as ``\\xff`` escapes, so the
     message can be printed on any terminal or log and still names the file."""
@@ -178,7 +180,7 @@ def _line_col(raw: bytes, offset: int) -> tuple[int, int]:
     return line, col
 
 
-def parse_json_bytes(raw: bytes, source: str | None = None):
+def parse_json_bytes(raw: bytes, source: str | None = None) -> tuple[Any, bool]:
     """Decode and parse scene bytes; see :func:`read_json_document`."""
 
     def fail(message):

@@ -299,7 +299,7 @@ def _stat(name: str) -> os.stat_result | None:
         return None
 
 
-def resolve(name, folder: bool = False) -> Target:
+def resolve(name: str | bytes | os.PathLike, folder: bool = False) -> Target:
     """The :class:`Target` for ``name`` (str, bytes or path-like).  Raises
     ``OSError`` (``IsADirectoryError`` for a folder or a name ending in ``/``
     given as a file, ``NotADirectoryError`` for a file given as a folder)
@@ -363,7 +363,8 @@ def _probe(name: str, directory: str) -> None:
         raise UsageError(f"{name}: cannot write there: {exc.strerror or exc}") from None
 
 
-def check_output(name, inputs: Iterable = (), folder: bool = False, what: str = "") -> Target:
+def check_output(name: str | bytes | os.PathLike, inputs: Iterable = (), folder: bool = False,
+                 what: str = "") -> Target:
     """Check before any work that ``name`` can be written, and return its
     :class:`Target`.  Refused with a one-line ``UsageError``: an empty name,
     a folder (or a name ending in ``/``) given as a file, a file given as a
@@ -490,7 +491,7 @@ def _in_place(target: Target, binary: bool, encoding: str) -> Iterator[IO]:
 
 
 @contextlib.contextmanager
-def open_output(where, mode: str = "wb", encoding: str = "utf-8") -> Iterator[IO]:
+def open_output(where: Target | str | bytes | os.PathLike, mode: str = "wb", encoding: str = "utf-8") -> Iterator[IO]:
     """Open an output for writing (``mode`` ``"wb"`` or ``"w"``).  ``where``
     is a name or a :class:`Target` from :func:`check_output`.  A regular
     file replaces the target only when the ``with`` block succeeds (see the
@@ -535,7 +536,7 @@ def open_output(where, mode: str = "wb", encoding: str = "utf-8") -> Iterator[IO
     _fsync_dir(directory)
 
 
-def write_output(where, data: str | bytes) -> int:
+def write_output(where: Target | str | bytes | os.PathLike, data: str | bytes) -> int:
     """Write ``data`` (``str`` is UTF-8) to an output as :func:`open_output`
     does; returns the number of bytes."""
     if isinstance(data, str):
@@ -546,7 +547,7 @@ def write_output(where, data: str | bytes) -> int:
 
 
 @contextlib.contextmanager
-def output_path(where) -> Iterator[str]:
+def output_path(where: Target | str | bytes | os.PathLike) -> Iterator[str]:
     """For a program that writes by file name (ffmpeg): yields a temporary
     path in the target's folder, locked by this process, and renames it over
     the target when the block succeeds (fsynced, with the permissions
@@ -582,7 +583,7 @@ def output_path(where) -> Iterator[str]:
 
 
 @contextlib.contextmanager
-def output_folder(where, owned: Pattern[str] | None = None) -> Iterator[str]:
+def output_folder(where: Target | str | bytes | os.PathLike, owned: Pattern[str] | None = None) -> Iterator[str]:
     """Fill a folder of outputs: yields a temporary folder to write into.
 
     When the block succeeds: a target that does not exist becomes that

@@ -11,10 +11,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from kfeditor.core import catmull_rom as cr
-from kfeditor.core.bezier import bezier_from_coefficients
 from kfeditor.core.arclength import ArcTable
+from kfeditor.core.bezier import bezier_from_coefficients
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS
 from kfeditor.core.edits import EditResult
 
@@ -48,7 +49,7 @@ def _as_point(xy) -> np.ndarray | None:
     return p
 
 
-def project_on_chords(A: np.ndarray, B: np.ndarray, p: np.ndarray):
+def project_on_chords(A: np.ndarray, B: np.ndarray, p: np.ndarray) -> tuple[int | None, float]:
     """Project ``p`` on every line ``A[i] B[i]``; keep projections that fall
     inside the segment (parameter in ``[0, 1]``).  Returns the index of the
     closest remaining chord and its distance, or ``(None, inf)``."""
@@ -78,7 +79,7 @@ class Path:
     tolerance of the arc table, see :mod:`kfeditor.core.arclength`).
     """
 
-    def __init__(self, points=(), alpha: float = 0.0):
+    def __init__(self, points: ArrayLike = (), alpha: float = 0.0):
         P = np.array(points, dtype=np.float64)
         if P.size == 0:
             P = P.reshape(0, 2)
@@ -208,13 +209,13 @@ class Path:
         self._ensure()
         return self._table
 
-    def evaluate(self, k, u) -> np.ndarray:
+    def evaluate(self, k: ArrayLike, u: ArrayLike) -> np.ndarray:
         """Positions on segment(s) ``k`` at parameters ``u``; ``(N, 2)``."""
         C = self.coefficients
         k = np.broadcast_to(np.asarray(k, dtype=np.int64), np.shape(np.atleast_1d(u)))
         return cr.evaluate(C[k], np.atleast_1d(np.asarray(u, dtype=np.float64)))
 
-    def derivative(self, k, u) -> np.ndarray:
+    def derivative(self, k: ArrayLike, u: ArrayLike) -> np.ndarray:
         C = self.coefficients
         k = np.broadcast_to(np.asarray(k, dtype=np.int64), np.shape(np.atleast_1d(u)))
         return cr.derivative(C[k], np.atleast_1d(np.asarray(u, dtype=np.float64)))
@@ -234,7 +235,7 @@ class Path:
         return cr.polyline(self.coefficients, self.subdivision_counts(px_per_unit, cap))
 
     # -- arc-length queries --------------------------------------------------------
-    def position_at_arclength(self, s) -> np.ndarray:
+    def position_at_arclength(self, s: ArrayLike) -> np.ndarray:
         """``(N,)`` arc lengths (scene units, clipped to ``[0, length]``) ->
         ``(N, 2)``.  Empty path: NaN; one keyframe: that point."""
         s = np.atleast_1d(np.asarray(s, dtype=np.float64))
@@ -252,12 +253,12 @@ class Path:
         out[s >= self._table.length] = self._P[-2]
         return out
 
-    def position_at_distance(self, d) -> np.ndarray:
+    def position_at_distance(self, d: ArrayLike) -> np.ndarray:
         """``(N,)`` normalized distances in ``[0, 1]`` -> ``(N, 2)``."""
         d = np.atleast_1d(np.asarray(d, dtype=np.float64))
         return self.position_at_arclength(d * self.length)
 
-    def angle_at_distance(self, d) -> np.ndarray:
+    def angle_at_distance(self, d: ArrayLike) -> np.ndarray:
         """Heading ``atan2(dy, dx)`` of the path tangent, radians, in
         ``(-pi, pi]``.  One keyframe: 0; empty path: NaN.
 
@@ -277,7 +278,7 @@ class Path:
         return np.arctan2(t[:, 1] + 0.0, t[:, 0])     # + 0.0 turns -0.0 into +0.0
 
     # -- hit testing ----------------------------------------------------------
-    def nearest_point_index(self, xy, radius: float) -> int | None:
+    def nearest_point_index(self, xy: ArrayLike, radius: float) -> int | None:
         """Index of the control point (virtual ones included) nearest to
         ``xy`` within ``radius`` scene units, or None."""
         if len(self._P) == 0:
@@ -291,7 +292,7 @@ class Path:
         self._P = P
         self._changed(segments)
 
-    def set_points(self, points, alpha: float | None = None) -> EditResult:
+    def set_points(self, points: ArrayLike, alpha: float | None = None) -> EditResult:
         """Replace everything (undo, load).  Validates first."""
         try:
             new = Path(points, self._alpha if alpha is None else alpha)
@@ -325,21 +326,21 @@ class Path:
         self._replace(np.insert(self._P, i, p, axis=0))
         return EditResult(True, "", i)
 
-    def insert_start(self, xy) -> EditResult:
+    def insert_start(self, xy: ArrayLike) -> EditResult:
         """A new first keyframe (``P[1]``); the virtual start stays put."""
         p = _as_point(xy)
         if p is None:
             return EditResult.refused(BAD_POINT)
         return self._grow(p, at_start=True)
 
-    def insert_end(self, xy) -> EditResult:
+    def insert_end(self, xy: ArrayLike) -> EditResult:
         """A new last keyframe (``P[n-2]``); the virtual end stays put."""
         p = _as_point(xy)
         if p is None:
             return EditResult.refused(BAD_POINT)
         return self._grow(p, at_start=False)
 
-    def insert_nearest(self, xy) -> EditResult:
+    def insert_nearest(self, xy: ArrayLike) -> EditResult:
         """Insert into the middle of the nearest segment: project ``xy`` on the
         chord of each segment, drop chords whose projection falls outside,
         insert into the closest remaining one; refuse when none remains."""
@@ -356,7 +357,7 @@ class Path:
         self._replace(np.insert(self._P, idx, p, axis=0))
         return EditResult(True, "", idx)
 
-    def move(self, i: int, xy) -> EditResult:
+    def move(self, i: int, xy: ArrayLike) -> EditResult:
         """Move control point ``i`` (virtual ones too)."""
         p = _as_point(xy)
         if p is None:

@@ -18,11 +18,14 @@ speed curve is valid.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Iterable, Sequence
+from typing import TYPE_CHECKING, Iterable, Sequence
 
 import numpy as np
 
 from kfeditor.core.errors import Problem
+
+if TYPE_CHECKING:
+    from kfeditor.core.path import Path
 
 
 @dataclass(frozen=True, order=True)
@@ -72,7 +75,7 @@ def distances_from_lengths(segment_lengths: np.ndarray, keyframes: np.ndarray) -
     return np.clip(d, 0.0, 1.0)
 
 
-def pinned_distances(path, pins: Pins) -> np.ndarray:
+def pinned_distances(path: Path, pins: Pins) -> np.ndarray:
     """``d_i`` of every pinned keyframe, in pin order."""
     if not pins:
         return np.zeros(0)

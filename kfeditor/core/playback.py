@@ -30,7 +30,6 @@ from typing import Protocol
 from kfeditor.core.defaults import LOOP_MODES
 
 
-
 class TimelineSettings(Protocol):
     """What the clock reads each time it needs it (a ``Scene`` has these)."""
 

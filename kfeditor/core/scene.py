@@ -14,10 +14,11 @@ from __future__ import annotations
 import copy as _copy
 import os
 from dataclasses import dataclass
+from typing import Any, Iterator, TextIO
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from kfeditor.core import pins as pn
 from kfeditor.core import timing
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS, DEFAULT_SPEED_POINTS, DEMO_SPEED_POINTS
 from kfeditor.core.errors import Problem, SceneError
@@ -33,7 +34,7 @@ from kfeditor.core.jsonread import (  # noqa: F401  (re-exported: the file limit
 )
 from kfeditor.core.output import open_output
 from kfeditor.core.path import Path
-from kfeditor.core.speed import SpeedCurve, invalid_segments
+from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.validation import (  # noqa: F401  (re-exported)
     COORD_LIMIT,
     FORMAT,
@@ -131,7 +132,7 @@ class Scene:
     """
 
     def __init__(self, path: Path | None = None, speed: SpeedCurve | None = None, *,
-                 extra: dict | None = None, **values):
+                 extra: dict | None = None, **values: Any):
         self._own_revision = 0
         self._revision = 0
         self._revision_key = None
@@ -152,7 +153,7 @@ class Scene:
         return cls(Path(DEFAULT_PATH_POINTS), SpeedCurve(DEMO_SPEED_POINTS))
 
     @classmethod
-    def from_dict(cls, data, source: str | None = None, *, _clean: bool | None = None) -> "Scene":
+    def from_dict(cls, data: Any, source: str | None = None, *, _clean: bool | None = None) -> "Scene":
         """Build a scene from decoded JSON data, validating everything first.
 
         Raises :class:`SceneError` (a ``ValueError``) listing every problem,
@@ -187,7 +188,7 @@ class Scene:
         from kfeditor.core.scene_json import scene_text
         return scene_text(self, ensure_ascii=ensure_ascii)
 
-    def save(self, filename) -> None:
+    def save(self, filename: str | bytes | os.PathLike) -> None:
         """Write the scene to ``filename`` atomically: the complete file or
         nothing (a previous file stays intact on any failure)."""
         text = self.to_json()
@@ -289,18 +290,18 @@ class Scene:
                 t = np.clip(t, 0.0, 1.0)
         return t
 
-    def distance_at(self, times) -> np.ndarray:
+    def distance_at(self, times: ArrayLike) -> np.ndarray:
         """``(N,)`` normalized distance ``d`` in [0, 1] at normalized times
         ``times`` (any array-like in [0, 1], flattened)."""
         return self._speed.distance_at(self._times(times))
 
-    def sample(self, times) -> np.ndarray:
+    def sample(self, times: ArrayLike) -> np.ndarray:
         """``(N, 2)`` positions at ``times``: the point at arc length
         ``distance_at(t) * path_length``.  NaN rows for an empty path; the
         keyframe itself for a one-keyframe path."""
         return self._path.position_at_distance(self.distance_at(times))
 
-    def angle_at(self, times) -> np.ndarray:
+    def angle_at(self, times: ArrayLike) -> np.ndarray:
         """``(N,)`` heading in radians (``atan2`` of the tangent) at ``times``;
         0 for a one-keyframe path, NaN for an empty one."""
         return self._path.angle_at_distance(self.distance_at(times))
@@ -314,7 +315,7 @@ class Scene:
         """``(K,)`` normalized arc length of every interpolated keyframe."""
         return timing.keyframe_distances(self._path)
 
-    def velocity_at(self, times, frames: int | None = None, fps: float | None = None) -> np.ndarray:
+    def velocity_at(self, times: ArrayLike, frames: int | None = None, fps: float | None = None) -> np.ndarray:
         """``(N,)`` speed of the object in scene units per second at ``times``
         (``inf`` where the speed curve is vertical); ``frames`` and ``fps``
         default to the scene's."""
@@ -335,12 +336,12 @@ class Scene:
         from kfeditor.core import trace
         return trace.trace(self, frames)
 
-    def trace_chunks(self, frames: int | None = None, chunk: int = 65536):
+    def trace_chunks(self, frames: int | None = None, chunk: int = 65536) -> Iterator[tuple]:
         """Blocks of ``(k, t, d, xy, angle, velocity)`` arrays (:func:`kfeditor.core.trace.chunks`)."""
         from kfeditor.core import trace
         return trace.chunks(self, frames, chunk)
 
-    def write_trace(self, out, frames: int | None = None) -> None:
+    def write_trace(self, out: TextIO, frames: int | None = None) -> None:
         """Write the trace JSON to the text stream ``out`` in blocks."""
         from kfeditor.core import trace
         trace.write_trace(self, out, frames)
@@ -354,7 +355,7 @@ for _f in FIELDS:
     setattr(Scene, _f.name, _field_property(_f))
 
 
-def load_scene(filename) -> Scene:
+def load_scene(filename: str | bytes | os.PathLike) -> Scene:
     """Load and validate a scene file; raises :class:`SceneError` (a
     ``ValueError``) naming the file and the JSON location of every problem."""
     doc, clean = read_json_document(filename)

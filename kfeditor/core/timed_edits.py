@@ -16,7 +16,10 @@ held at a pin's limit costs a few cheap trials (bisection to the caller's
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from kfeditor.core import catmull_rom as cr
 from kfeditor.core import pins as pn
@@ -24,6 +27,9 @@ from kfeditor.core.arclength import build_rows
 from kfeditor.core.edits import EditResult
 from kfeditor.core.path import BAD_POINT, _as_point
 from kfeditor.core.speed import _segment_reason, invalid_segments
+
+if TYPE_CHECKING:
+    from kfeditor.core.scene import Scene
 
 
 def _with_removed(r: EditResult, removed: int) -> EditResult:
@@ -33,7 +39,7 @@ def _with_removed(r: EditResult, removed: int) -> EditResult:
     return EditResult(r.ok, f"{r.reason}; {note}" if r.reason else note, r.index, removed)
 
 
-def _set_speed(scene, S: np.ndarray) -> None:
+def _set_speed(scene: Scene, S: np.ndarray) -> None:
     """Replace the speed points by ``S``, already checked valid."""
     if not np.array_equal(S, scene.speed.points):
         scene.speed.assign_checked(S)
@@ -53,7 +59,7 @@ def _curve_reason(S: np.ndarray, pins: pn.Pins, ks: list[int]) -> str | None:
     return why
 
 
-def _held_reason(scene, pins: pn.Pins, d: np.ndarray, S_old: np.ndarray) -> tuple[str | None, np.ndarray]:
+def _held_reason(scene: Scene, pins: pn.Pins, d: np.ndarray, S_old: np.ndarray) -> tuple[str | None, np.ndarray]:
     """Can the speed curve hold ``pins`` at distances ``d``?  Returns
     (refusal or None, healed points)."""
     if not pins:
@@ -86,7 +92,7 @@ def _trial_lengths(path, i: int, p: np.ndarray) -> np.ndarray:
     return seg
 
 
-def _move_check(scene, i: int, p: np.ndarray) -> tuple[str | None, np.ndarray]:
+def _move_check(scene: Scene, i: int, p: np.ndarray) -> tuple[str | None, np.ndarray]:
     pins = scene.pins
     seg = _trial_lengths(scene.path, i, p)
     if not seg.sum() > 0.0:
@@ -95,7 +101,7 @@ def _move_check(scene, i: int, p: np.ndarray) -> tuple[str | None, np.ndarray]:
     return _held_reason(scene, pins, d, np.asarray(scene.speed.points))
 
 
-def _reheal(scene) -> None:
+def _reheal(scene: Scene) -> None:
     """After an accepted path edit: pinned points at the distances the path
     itself now reports (the trial used the same integration)."""
     pins = scene.pins
@@ -103,7 +109,7 @@ def _reheal(scene) -> None:
         _set_speed(scene, pn.healed(scene.speed.points, pins, pn.pinned_distances(scene.path, pins)))
 
 
-def move_keyframe(scene, i: int, xy) -> EditResult:
+def move_keyframe(scene: Scene, i: int, xy: ArrayLike) -> EditResult:
     """Move path control point ``i`` (virtual ones too), pins held."""
     p = _as_point(xy)
     if p is None:
@@ -118,7 +124,7 @@ def move_keyframe(scene, i: int, xy) -> EditResult:
     return r
 
 
-def drag_keyframe(scene, i: int, xy, precision: float = 0.0) -> EditResult:
+def drag_keyframe(scene: Scene, i: int, xy: ArrayLike, precision: float = 0.0) -> EditResult:
     """Move control point ``i`` toward ``xy`` as far as every pin holds: the
     last valid position on the straight way from where it is, found by
     bisection to ``precision`` scene units.  ``reason`` says when it
@@ -149,7 +155,7 @@ def drag_keyframe(scene, i: int, xy, precision: float = 0.0) -> EditResult:
     return EditResult(r.ok, f"stopped at the last valid position: {why}", i)
 
 
-def _path_edit(scene, apply, remap) -> EditResult:
+def _path_edit(scene: Scene, apply, remap) -> EditResult:
     """Apply a path edit that may change the segment count; ``remap(pins,
     result)`` gives (new pins, removed count).  Undone on refusal."""
     path = scene.path
@@ -172,7 +178,7 @@ def _path_edit(scene, apply, remap) -> EditResult:
     return _with_removed(r, removed)
 
 
-def insert_keyframe(scene, mode: str, xy) -> EditResult:
+def insert_keyframe(scene: Scene, mode: str, xy: ArrayLike) -> EditResult:
     """Insert a keyframe: ``mode`` is ``"start"``, ``"end"`` or ``"nearest"``."""
     ops = {"start": "insert_start", "end": "insert_end", "nearest": "insert_nearest"}
     if mode not in ops:
@@ -181,19 +187,19 @@ def insert_keyframe(scene, mode: str, xy) -> EditResult:
                       lambda pins, r: (pn.after_keyframe_insert(pins, r.index), 0))
 
 
-def remove_keyframe(scene, i: int) -> EditResult:
+def remove_keyframe(scene: Scene, i: int) -> EditResult:
     """Remove keyframe ``P[i]``; its pin goes, and so does the pin of a
     keyframe that becomes the first or last one."""
     return _path_edit(scene, lambda path: path.remove(i),
                       lambda pins, r: pn.after_keyframe_remove(pins, i, scene.path.n_points))
 
 
-def set_alpha(scene, alpha: float) -> EditResult:
+def set_alpha(scene: Scene, alpha: float) -> EditResult:
     """Change the parameterization; pinned points follow the new distances."""
     return _path_edit(scene, lambda path: path.set_alpha(alpha), lambda pins, r: (pins, 0))
 
 
-def _whole(scene, apply) -> EditResult:
+def _whole(scene: Scene, apply) -> EditResult:
     removed = len(scene.pins)
     r = apply()
     if r.ok and removed:
@@ -202,12 +208,12 @@ def _whole(scene, apply) -> EditResult:
     return r
 
 
-def clear_path(scene) -> EditResult:
+def clear_path(scene: Scene) -> EditResult:
     """Remove every keyframe (and so every pin)."""
     return _whole(scene, scene.path.clear)
 
 
-def reset_path(scene) -> EditResult:
+def reset_path(scene: Scene) -> EditResult:
     """The default path; the pins go with the keyframes they tied."""
     return _whole(scene, scene.path.reset)
 
@@ -215,7 +221,7 @@ def reset_path(scene) -> EditResult:
 # -- speed-curve edits -------------------------------------------------------------------
 
 
-def _pinned_target(scene, j: int, xy):
+def _pinned_target(scene: Scene, j: int, xy):
     """A pinned point moves in time only: ``xy`` with its distance held."""
     k = pn.pin_of_point(scene.pins, j)
     p = _as_point(xy)
@@ -224,15 +230,15 @@ def _pinned_target(scene, j: int, xy):
     return np.array([p[0], scene.speed.points[j, 1]])
 
 
-def move_speed_point(scene, j: int, xy) -> EditResult:
+def move_speed_point(scene: Scene, j: int, xy: ArrayLike) -> EditResult:
     return scene.speed.move(j, _pinned_target(scene, j, xy))
 
 
-def drag_speed_point(scene, j: int, xy) -> EditResult:
+def drag_speed_point(scene: Scene, j: int, xy: ArrayLike) -> EditResult:
     return scene.speed.drag(j, _pinned_target(scene, j, xy))
 
 
-def insert_speed_point(scene, mode: str, xy) -> EditResult:
+def insert_speed_point(scene: Scene, mode: str, xy: ArrayLike) -> EditResult:
     """Insert a speed point (``"start"`` after (0, 0), ``"end"`` before
     (1, 1), ``"nearest"`` segment); later pinned points keep their pins."""
     ops = {"start": "insert_start", "end": "insert_end", "nearest": "insert_nearest"}
@@ -244,14 +250,14 @@ def insert_speed_point(scene, mode: str, xy) -> EditResult:
     return r
 
 
-def insert_speed_point_at(scene, index: int, xy) -> EditResult:
+def insert_speed_point_at(scene: Scene, index: int, xy: ArrayLike) -> EditResult:
     r = scene.speed.insert_at(index, xy)
     if r.ok and scene.pins:
         scene.pins = pn.after_point_insert(scene.pins, r.index)
     return r
 
 
-def remove_speed_point(scene, j: int) -> EditResult:
+def remove_speed_point(scene: Scene, j: int) -> EditResult:
     r = scene.speed.remove(j)
     if not r.ok or not scene.pins:
         return r
@@ -259,15 +265,15 @@ def remove_speed_point(scene, j: int) -> EditResult:
     return _with_removed(r, removed)
 
 
-def clear_speed(scene) -> EditResult:
+def clear_speed(scene: Scene) -> EditResult:
     return _whole(scene, scene.speed.clear)
 
 
-def reset_speed(scene) -> EditResult:
+def reset_speed(scene: Scene) -> EditResult:
     return _whole(scene, scene.speed.reset)
 
 
-def set_speed_points(scene, points) -> EditResult:
+def set_speed_points(scene: Scene, points: ArrayLike) -> EditResult:
     """Replace the whole speed curve (a preset): its pins go."""
     return _whole(scene, lambda: scene.speed.set_points(points))
 
@@ -275,7 +281,7 @@ def set_speed_points(scene, points) -> EditResult:
 # -- pinning ---------------------------------------------------------------------------------
 
 
-def pin(scene, i: int, j: int) -> EditResult:
+def pin(scene: Scene, i: int, j: int) -> EditResult:
     """Tie keyframe ``P[i]`` to speed point ``S[j]`` (its distance becomes ``d_i``)."""
     old = scene.pins
     if pn.pin_of_keyframe(old, i) is not None:
@@ -294,7 +300,7 @@ def pin(scene, i: int, j: int) -> EditResult:
     return EditResult(True, "", j)
 
 
-def unpin(scene, *, keyframe: int | None = None, point: int | None = None) -> EditResult:
+def unpin(scene: Scene, *, keyframe: int | None = None, point: int | None = None) -> EditResult:
     """Remove the pin on a keyframe or on a speed point (the point stays)."""
     k = pn.pin_of_keyframe(scene.pins, keyframe) if keyframe is not None else pn.pin_of_point(scene.pins, point)
     if k is None:
@@ -303,7 +309,7 @@ def unpin(scene, *, keyframe: int | None = None, point: int | None = None) -> Ed
     return EditResult(True, "", None)
 
 
-def pin_at_time(scene, i: int, t: float) -> EditResult:
+def pin_at_time(scene: Scene, i: int, t: float) -> EditResult:
     """Pin keyframe ``P[i]`` at time ``t``: move its pinned point there, or
     insert a speed point ``(t, d_i)`` into the segment whose time span holds
     ``t`` and pin it.  All or nothing."""

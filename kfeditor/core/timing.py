@@ -24,6 +24,7 @@ import math
 from fractions import Fraction
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from kfeditor.core.chunks import for_each_chunk
 from kfeditor.core.path import Path
@@ -94,7 +95,7 @@ def _horner(coef, w):
 # -- arrival times ---------------------------------------------------------------------
 
 
-def arrival_times(speed: SpeedCurve, d) -> np.ndarray:
+def arrival_times(speed: SpeedCurve, d: ArrayLike) -> np.ndarray:
     """Normalized time at which the speed curve reaches each normalized
     distance: ``(N,)`` distances in ``[0, 1]`` (any order; clipped, NaN gives
     NaN) -> ``(N,)`` times ``t`` with ``distance(t) == d``.
@@ -258,7 +259,7 @@ def keyframe_times(path: Path, speed: SpeedCurve) -> np.ndarray:
 # -- velocity --------------------------------------------------------------------------
 
 
-def velocity(path_length: float, speed: SpeedCurve, times, frames: int, fps: float) -> np.ndarray:
+def velocity(path_length: float, speed: SpeedCurve, times: ArrayLike, frames: int, fps: float) -> np.ndarray:
     """Speed of the object in scene units per second at each normalized time:
     ``(N,)`` times (clipped to [0, 1]; NaN gives NaN) -> ``(N,)``
     ``path_length * distance'(t) * fps / (frames - 1)`` (SPEC section 1).

@@ -19,6 +19,7 @@ from __future__ import annotations
 import itertools
 import json
 import re
+from typing import Any
 
 import numpy as np
 
@@ -226,7 +227,7 @@ def _speed_problem(p: Problem, pins, pins_raw) -> Problem:
     return Problem(f"speed.points{sep}{loc}", p.message)
 
 
-def validate_document(data, *, clean: bool | None = None):
+def validate_document(data: Any, *, clean: bool | None = None) -> tuple[list[Problem], dict | None]:
     """Check a decoded scene document completely.
 
     Returns ``(problems, parts)``; when ``problems`` is empty, ``parts`` holds

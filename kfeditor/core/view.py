@@ -11,6 +11,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 MIN_SCALE = 1e-6
 MAX_SCALE = 1e6
@@ -121,7 +122,8 @@ class Ortho2D:
     MIN_SCALE = MIN_SCALE
     MAX_SCALE = MAX_SCALE
 
-    def __init__(self, width=800, height=600, center=(0.0, 0.0), scale=(1.0, 1.0)):
+    def __init__(self, width: float = 800, height: float = 600, center: ArrayLike = (0.0, 0.0),
+                 scale: float | ArrayLike = (1.0, 1.0)):
         self.width = float(width)
         self.height = float(height)
         self.center = np.array(center, dtype=np.float64)
@@ -129,20 +131,20 @@ class Ortho2D:
         self.revision = 0  # bumps whenever the scale changes (geometry density depends on it)
 
     # -- mapping -----------------------------------------------------------
-    def world_to_screen(self, pts):
+    def world_to_screen(self, pts: ArrayLike) -> np.ndarray:
         """``(N, 2)`` world -> ``(N, 2)`` screen pixels (also accepts ``(2,)``)."""
         p = np.asarray(pts, dtype=np.float64)
         sx = (p[..., 0] - self.center[0]) * self.scale[0] + self.width / 2
         sy = self.height / 2 - (p[..., 1] - self.center[1]) * self.scale[1]
         return np.stack([sx, sy], axis=-1)
 
-    def screen_to_world(self, pts):
+    def screen_to_world(self, pts: ArrayLike) -> np.ndarray:
         p = np.asarray(pts, dtype=np.float64)
         wx = (p[..., 0] - self.width / 2) / self.scale[0] + self.center[0]
         wy = (self.height / 2 - p[..., 1]) / self.scale[1] + self.center[1]
         return np.stack([wx, wy], axis=-1)
 
-    def pixels_to_world_length(self, px):
+    def pixels_to_world_length(self, px: float) -> float:
         """A length in pixels as world units along x (for hit radii)."""
         return float(px) / float(self.scale[0])
 
@@ -151,7 +153,7 @@ class Ortho2D:
         """The smaller of the two scales: the density curves are drawn at."""
         return float(min(self.scale[0], self.scale[1]))
 
-    def world_bounds(self):
+    def world_bounds(self) -> tuple[float, float, float, float]:
         """``(xmin, ymin, xmax, ymax)`` of the visible world rectangle."""
         hw = self.width / 2 / self.scale[0]
         hh = self.height / 2 / self.scale[1]
@@ -170,15 +172,15 @@ class Ortho2D:
         return m
 
     # -- navigation --------------------------------------------------------
-    def resize(self, width, height):
+    def resize(self, width: float, height: float) -> None:
         self.width, self.height = float(max(width, 1)), float(max(height, 1))
 
-    def pan_pixels(self, dx, dy):
+    def pan_pixels(self, dx: float, dy: float) -> None:
         """Move the view so world content follows the mouse by (dx, dy) pixels."""
         self.center[0] -= dx / self.scale[0]
         self.center[1] += dy / self.scale[1]
 
-    def zoom_at(self, screen_pt, factor, axes=(True, True)):
+    def zoom_at(self, screen_pt: ArrayLike, factor: float, axes: Sequence[bool] = (True, True)) -> None:
         """Zoom by ``factor`` keeping the world point under ``screen_pt`` fixed."""
         before = self.screen_to_world(screen_pt)
         for i in (0, 1):
@@ -198,7 +200,7 @@ class Ortho2D:
         self.center[:] = f.center
         self.revision += 1
 
-    def fit_points(self, pts, margin_px=40.0, min_extent=100.0):
+    def fit_points(self, pts: ArrayLike, margin_px: float | Sequence[float] = 40.0, min_extent: float = 100.0) -> None:
         """Fit ``(N, 2)`` points; an empty set or a single point gets a box of
         ``min_extent`` world units around it."""
         p = np.asarray(pts, dtype=np.float64).reshape(-1, 2)
