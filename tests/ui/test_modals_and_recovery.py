@@ -78,7 +78,7 @@ def test_quitting_at_the_recovery_question_keeps_the_recovery_file(tmp_path):
     assert store.exists()    # still offered at the next start
 
 
-def test_home_fits_the_canvas_under_the_mouse(tmp_path):
+def test_f_fits_the_canvas_under_the_mouse(tmp_path):
     out = {}
 
     def body(ctx, app):
@@ -89,7 +89,7 @@ def test_home_fits_the_canvas_under_the_mouse(tmp_path):
         x0, y0, x1, y1 = app.keyframes.canvas.rect
         ctx.mouse_move_to_pos(imgui.ImVec2((x0 + x1) / 2, (y0 + y1) / 2))
         ctx.yield_(2)
-        ctx.key_press(imgui.Key.home)
+        ctx.key_press(imgui.Key.f)        # F fits (Home goes to the first frame)
         ctx.yield_(2)
         out["ok"] = bool(abs(app.keyframes.canvas.view.scale[0] - fitted[0]) < 1e-9 * fitted[0])
         out["dbg"] = (fitted.tolist(), app.keyframes.canvas.view.scale.tolist(), app.keyframes.canvas.hovered)
