@@ -3,8 +3,9 @@
 Keyframes window: the motion path.  Click to place a keyframe (where it goes
 depends on the insert mode on the toolbar, or on a modifier: Shift = at the
 start, Ctrl = at the end, Alt = into the nearest segment), drag a keyframe
-(virtual ones too) to move it, right-click it or press Delete to remove the
-selected one; wheel zooms about the cursor, middle or right drag pans.  The
+(virtual ones too) to move it, press Delete to remove the selected one,
+right-click for the context menu (``context_menu``), P to pin a keyframe at
+the current time; wheel zooms about the cursor, middle or right drag pans.  The
 blue teapot shows the animated object at the current time.
 
 Speed Curve window: time (x) against normalized distance (y) on

@@ -1,0 +1,30 @@
+"""Frames and seconds without a window: labels and axis ticks."""
+import numpy as np
+
+from kfeditor.ui import timebar
+
+
+def test_frame_labels_show_a_fraction_only_between_frames():
+    assert timebar.frame_label(40 / 119, 120) == "f40"
+    assert timebar.frame_label(40.25 / 119, 120) == "f40.25"
+    assert timebar.format_time(0.5, "seconds", 121, 60.0) == "1.000 s"
+    assert abs(timebar.seconds_of(1.0, 61, 24.0) - 2.5) < 1e-15
+
+
+def test_time_ticks_are_whole_units_and_far_enough_apart():
+    px_per_t = 400.0
+    for unit, frames, fps in (("frames", 120, 60.0), ("seconds", 120, 60.0), ("normalized", 120, 60.0),
+                              ("frames", 10_000_000, 30.0), ("seconds", 3, 0.5)):
+        ticks = timebar.time_ticks(unit, frames, fps, px_per_t)
+        t = np.array([v for v, _ in ticks])
+        assert len(t) >= 2 and t[0] == 0.0 and np.all((t >= 0) & (t <= 1))
+        assert np.all(np.diff(t) * px_per_t >= 48.0 - 1e-9)
+        per_t = {"frames": frames - 1, "seconds": (frames - 1) / fps}.get(unit, 1.0)
+        for v, label in ticks:
+            value = float(label.rstrip("s"))
+            assert abs(value - v * per_t) <= 1e-9 * max(per_t, 1.0)
+            if unit == "frames":
+                assert value == int(value)
+    # a zoomed-in frames axis never labels fractions of a frame
+    ticks = timebar.time_ticks("frames", 10, 60.0, 100_000.0, 0.2, 0.5)
+    assert [label for _, label in ticks] == ["2", "3", "4"]
