@@ -144,7 +144,8 @@ def bench_core(quick=False):
     # Incremental edit on a 10,000-keyframe path.
     big = KPath(walk(10_002, seed=2))
     t_full = median_time(lambda: KPath(big.points.copy()).length, repeat=5)
-    tab.add("full rebuild from scratch, 10,000 keyframes", fmt_ms(t_full), "", "<= 50 ms", t_full <= 0.050)
+    tab.add("full rebuild from scratch, 10,000 keyframes", fmt_ms(t_full), f"{t_full / base:.1f}x",
+            "<= 35x", t_full / base <= 35)
     _ = big.length
     moves = []
     for i in range(25):
@@ -155,7 +156,8 @@ def bench_core(quick=False):
         _ = big.position_at_distance(np.array([0.5]))
         moves.append(time.perf_counter() - t0)
     t_move = float(np.median(moves))
-    tab.add("move 1 keyframe of 10,000 + next query up to date", fmt_ms(t_move), "", "<= 2 ms", t_move <= 0.002)
+    tab.add("move 1 keyframe of 10,000 + next query up to date", fmt_ms(t_move), f"{t_move / base:.2f}x",
+            "<= 1.5x", t_move / base <= 1.5)
     curvy = KPath(walk(10_002, seed=3, turn=0.8))
     t_curvy = median_time(lambda: KPath(curvy.points.copy()).length, repeat=3)
     tab.add("  full rebuild, 10,000 keyframes, very curvy walk (turn 0.8 rad)", fmt_ms(t_curvy))
@@ -216,6 +218,60 @@ def bench_timing(quick=False):
         per = median_time(lambda: keyframe_times(path, speed), repeat=7 if quick else 31) / K
         tab.add(f"keyframe_times() per keyframe, 10,000 keyframes, {name} curve", f"{per * 1e9:.1f} ns",
                 f"{per / base:.1f}x", "<= 70x", per / base <= 70)
+    tab.print()
+    return tab
+
+
+def bench_pins(quick=False):
+    """Issue 9: dragging a keyframe of a 10,000-keyframe path with 100 pins
+    against the same drag without pins, free and held at a pin's limit."""
+    from kfeditor.core import timed_edits as te
+    from kfeditor.core.scene import Scene
+    tab = Table("pinned drags (issue 9)")
+    n_key = 10_000
+
+    def make(pins: int) -> Scene:
+        P = np.column_stack([np.arange(n_key + 2) * 10.0, np.zeros(n_key + 2)])
+        P[:, 1] = 40.0 * np.sin(np.arange(n_key + 2) * 0.01)
+        keys = np.linspace(200, n_key - 200, pins).astype(int) if pins else np.zeros(0, int)
+        t = (keys - 1) / (n_key - 1)
+        S = np.vstack([[-0.01, -0.01], [0, 0], np.column_stack([t, t]), [1, 1], [1.01, 1.01]])
+        sc = Scene(KPath(P), SpeedCurve(S))
+        for j, i in enumerate(keys):
+            r = te.pin(sc, int(i), j + 2)
+            assert r.ok, r.reason
+        _ = sc.path.length
+        return sc
+
+    def drag_frames(sc: Scene, i: int, offsets, limit: bool) -> float:
+        times = []
+        start = np.array(sc.path.points[i])
+        for k, off in enumerate(offsets):
+            t0 = time.perf_counter()
+            te.drag_keyframe(sc, i, start + off, precision=1.0)
+            _ = sc.sample(np.array([0.5]))          # the frame's next query, up to date
+            times.append(time.perf_counter() - t0)
+        return float(np.median(times))
+
+    steps = 15 if quick else 40
+    free = [np.array([2.0 * k, 3.0 * np.sin(k)]) for k in range(1, steps + 1)]
+    base_sc = make(0)
+    pinned = make(100)
+    i = 5050                                         # between two pins
+    t_plain = drag_frames(base_sc, i, free, False)
+    t_pins = drag_frames(pinned, i, free, False)
+    tab.add("drag frame, 10,000 keyframes, no pins", fmt_ms(t_plain), "1.0x")
+    tab.add("drag frame, same path with 100 pins", fmt_ms(t_pins), f"{t_pins / t_plain:.2f}x", "<= 3x",
+            t_pins / t_plain <= 3)
+    # Held at a pin's limit: drag the keyframe just before a pin far past it,
+    # the mouse moving on by a few pixels each frame.
+    q = pinned.pins[50].keyframe
+    far = [np.array([20_000.0 + 3.0 * k, 0.0]) for k in range(steps)]
+    t_limit = drag_frames(pinned, q - 1, far, True)
+    r = te.drag_keyframe(pinned, q - 1, np.array(pinned.path.points[q - 1]) + [30_000.0, 0.0], precision=1.0)
+    tab.add("drag frame held at a pin's limit (100 pins)", fmt_ms(t_limit), f"{t_limit / t_plain:.2f}x",
+            "<= 3x", t_limit / t_plain <= 3)
+    tab.add("  (the drag reports)", (r.reason or "moved")[:60])
     tab.print()
     return tab
 
@@ -305,13 +361,16 @@ def bench_memory(quick=False):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("section", nargs="?", default="all", choices=["all", "core", "timing", "memory", "render", "ui"])
+    ap.add_argument("section", nargs="?", default="all",
+                    choices=["all", "core", "timing", "pins", "memory", "render", "ui"])
     ap.add_argument("--quick", action="store_true", help="fewer repetitions (smoke run)")
     args = ap.parse_args(argv)
     if args.section in ("all", "core"):
         bench_core(args.quick)
     if args.section in ("all", "core", "timing"):
         bench_timing(args.quick)
+    if args.section in ("all", "pins"):
+        bench_pins(args.quick)
     if args.section in ("all", "memory"):
         bench_memory(args.quick)
     # The GL sections run in their own process (a GL context and, without a

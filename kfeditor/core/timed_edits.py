@@ -23,7 +23,6 @@ from numpy.typing import ArrayLike
 
 from kfeditor.core import catmull_rom as cr
 from kfeditor.core import pins as pn
-from kfeditor.core.arclength import build_rows
 from kfeditor.core.edits import EditResult
 from kfeditor.core.path import BAD_POINT, _as_point
 from kfeditor.core.speed import _segment_reason, invalid_segments
@@ -74,21 +73,30 @@ def _held_reason(scene: Scene, pins: pn.Pins, d: np.ndarray, S_old: np.ndarray) 
 # -- path edits -----------------------------------------------------------------------
 
 
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(10)
+_PANELS = 16
+
+
 def _trial_lengths(path, i: int, p: np.ndarray) -> np.ndarray:
     """Segment lengths of ``path`` as if control point ``i`` were at ``p``,
-    without touching the path (only the segments it shapes are integrated,
-    to the path's own tolerance)."""
+    without touching the path: only the (at most four) segments it shapes
+    are integrated, by composite Gauss-Legendre (16 panels of 10 nodes:
+    relative error far below 1e-12 on smooth stretches; a cusp inside a
+    panel costs accuracy, which the check after the real move covers)."""
     seg = path.segment_lengths
-    table = path.arc_table
     S = len(seg)
     lo, hi = max(i - 3, 0), min(i + 1, S)
-    if table is None or hi <= lo:
+    if path.arc_table is None or hi <= lo:
         return seg
     P = np.array(path.points[lo:hi + 3])
     P[i - lo] = p
-    C = cr.segment_coefficients(P, path.alpha)
-    rows, _ = build_rows(C, np.arange(hi - lo), table.tol, table.rel_tol)
-    seg[lo:hi] = np.bincount(rows["seg"], weights=rows["length"], minlength=hi - lo)
+    C = cr.segment_coefficients(P, path.alpha)            # (k, 4, 2)
+    h = 1.0 / _PANELS
+    u = ((np.arange(_PANELS)[:, None] + (_GL_X[None, :] + 1.0) / 2.0) * h).ravel()
+    w = np.tile(_GL_W * h / 2.0, _PANELS)
+    dx = C[:, 1, 0, None] + u * (2 * C[:, 2, 0, None] + u * 3 * C[:, 3, 0, None])
+    dy = C[:, 1, 1, None] + u * (2 * C[:, 2, 1, None] + u * 3 * C[:, 3, 1, None])
+    seg[lo:hi] = (np.hypot(dx, dy) * w).sum(axis=1)
     return seg
 
 
@@ -101,12 +109,33 @@ def _move_check(scene: Scene, i: int, p: np.ndarray) -> tuple[str | None, np.nda
     return _held_reason(scene, pins, d, np.asarray(scene.speed.points))
 
 
-def _reheal(scene: Scene) -> None:
-    """After an accepted path edit: pinned points at the distances the path
-    itself now reports (the trial used the same integration)."""
+def _reheal(scene, i: int, old: np.ndarray) -> str | None:
+    """After a path move of point ``i`` (from ``old``): the pinned points at
+    the distances the path itself now reports.  Should the curve not hold
+    them after all (the trial's quadrature decided a borderline case the
+    other way), the move is undone and the reason returned."""
     pins = scene.pins
-    if pins:
-        _set_speed(scene, pn.healed(scene.speed.points, pins, pn.pinned_distances(scene.path, pins)))
+    if not pins:
+        return None
+    d = pn.pinned_distances(scene.path, pins)
+    why, S = _held_reason(scene, pins, d, np.asarray(scene.speed.points))
+    if why is not None:
+        scene.path.move(i, old)
+        return why
+    _set_speed(scene, S)
+    return None
+
+
+def _apply_move(scene, i: int, p: np.ndarray) -> EditResult:
+    if not 0 <= i < scene.path.n_points:
+        return scene.path.move(i, p)          # its own refusal
+    old = np.array(scene.path.points[i])
+    r = scene.path.move(i, p)
+    if r.ok:
+        why = _reheal(scene, i, old)
+        if why is not None:
+            return EditResult.refused(f"move refused: {why}")
+    return r
 
 
 def move_keyframe(scene: Scene, i: int, xy: ArrayLike) -> EditResult:
@@ -118,10 +147,7 @@ def move_keyframe(scene: Scene, i: int, xy: ArrayLike) -> EditResult:
         why, _ = _move_check(scene, i, p)
         if why:
             return EditResult.refused(f"move refused: {why}")
-    r = scene.path.move(i, p)
-    if r.ok:
-        _reheal(scene)
-    return r
+    return _apply_move(scene, i, p)
 
 
 def drag_keyframe(scene: Scene, i: int, xy: ArrayLike, precision: float = 0.0) -> EditResult:
@@ -137,11 +163,21 @@ def drag_keyframe(scene: Scene, i: int, xy: ArrayLike, precision: float = 0.0) -
         return scene.path.move(i, p)
     why, _ = _move_check(scene, i, p)
     if why is None:
-        return move_keyframe(scene, i, p)
+        return _apply_move(scene, i, p)
+    # The limit is usually near where the point is (a drag moves a few
+    # pixels a frame, and one held past the limit sits on it): search out
+    # from there in doubling steps, then bisect the last step.
     start = np.array(path.points[i])
     span = float(np.hypot(*(p - start)))
-    lo, hi = 0.0, 1.0
     step = max(float(precision), 1e-12 * max(path.length, 1e-300))
+    lo, hi = 0.0, 1.0
+    f = min(step / span, 1.0) if span > 0 else 1.0
+    while f < 1.0:
+        if _move_check(scene, i, start + f * (p - start))[0] is None:
+            lo, f = f, 2.0 * f
+        else:
+            hi = f
+            break
     while (hi - lo) * span > step:
         mid = 0.5 * (lo + hi)
         if _move_check(scene, i, start + mid * (p - start))[0] is None:
@@ -150,9 +186,10 @@ def drag_keyframe(scene: Scene, i: int, xy: ArrayLike, precision: float = 0.0) -
             hi = mid
     if lo == 0.0:
         return EditResult(False, f"move refused: {why}", i)
-    r = path.move(i, start + lo * (p - start))
-    _reheal(scene)
-    return EditResult(r.ok, f"stopped at the last valid position: {why}", i)
+    r = _apply_move(scene, i, start + lo * (p - start))
+    if not r.ok:
+        return EditResult(False, r.reason, i)
+    return EditResult(True, f"stopped at the last valid position: {why}", i)
 
 
 def _path_edit(scene: Scene, apply, remap) -> EditResult:
