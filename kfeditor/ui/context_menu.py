@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 from imgui_bundle import imgui
+from numpy.typing import ArrayLike
 
 from kfeditor.core import pins as pn
 from kfeditor.core import timed_edits as te
@@ -122,7 +123,7 @@ def apply_preset(win: "CurveWindow", name: str) -> EditResult:
 # -- the menu ----------------------------------------------------------------------------
 
 
-def open_at(win: "CurveWindow", index: int | None, world) -> None:
+def open_at(win: "CurveWindow", index: int | None, world: ArrayLike) -> None:
     """Open the menu of ``win`` for point ``index`` (None: the canvas at ``world``)."""
     menu = {"index": index, "world": np.array(world, dtype=np.float64), "pin_to": None, "why": ""}
     if index is not None and win.kind == "speed" and not is_pinned(win, index):

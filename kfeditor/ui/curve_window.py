@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 from imgui_bundle import imgui
+from numpy.typing import ArrayLike
 
 from kfeditor.core import timed_edits as te
 from kfeditor.core.edits import EditResult
@@ -30,7 +31,9 @@ from kfeditor.ui.painter import Painter
 from kfeditor.ui.toolbar import button_w, fit_text, flow, radio_w, text_w
 
 if TYPE_CHECKING:
+    from kfeditor.core.path import Path
     from kfeditor.core.scene import Scene
+    from kfeditor.core.speed import SpeedCurve
     from kfeditor.ui.app import EditorApp
 
 HIT_RADIUS_PX = 10.0
@@ -75,14 +78,14 @@ class CurveWindow:
         self.menu: dict | None = None     # what the open context menu is about (context_menu)
 
     # -- what the subclass provides -------------------------------------------
-    def curve_of(self, scene: "Scene"):
+    def curve_of(self, scene: "Scene") -> "Path | SpeedCurve":
         """The curve of ``scene`` this window edits."""
         raise NotImplementedError
 
     def fit(self) -> None:
         raise NotImplementedError
 
-    def curve(self):
+    def curve(self) -> "Path | SpeedCurve":
         return self.curve_of(self.app.scene)
 
     def edit(self, label: str, change: Callable[["Scene"], EditResult], refused: str | None = None,
@@ -100,7 +103,7 @@ class CurveWindow:
         self.say(f"{text}; {r.removed_pins} pin{'s' if r.removed_pins != 1 else ''} removed"
                  if r.removed_pins else text)
 
-    def marker_radius(self, i) -> float:
+    def marker_radius(self, i: int) -> float:
         return self.hit_radius_px
 
     # -- helpers ---------------------------------------------------------------
@@ -112,7 +115,7 @@ class CurveWindow:
         self.drag = None
         self._hover_key = None
 
-    def hit_test(self, screen_local) -> int | None:
+    def hit_test(self, screen_local: ArrayLike) -> int | None:
         """Index of the control point under ``screen_local`` (pixels from
         the canvas corner), nearest first; measured in pixels so a stretched
         speed view hits as it looks."""
@@ -124,7 +127,7 @@ class CurveWindow:
         i = int(np.argmin(d2))
         return i if d2[i] <= self.marker_radius(i) ** 2 else None
 
-    def insert(self, xy, mode: str) -> EditResult:
+    def insert(self, xy: ArrayLike, mode: str) -> EditResult:
         """Insert a point at ``xy`` (``mode``: start, end or nearest) as the
         first edit of a gesture: a drag that follows places it."""
         self.app.begin_gesture(f"insert {self.noun} ({mode})")
@@ -286,7 +289,7 @@ class CurveWindow:
         if self.selected is not None and self.selected >= len(self.curve().points):
             self.selected = None
 
-    def drag_to(self, i: int, xy) -> None:
+    def drag_to(self, i: int, xy: ArrayLike) -> None:
         """Keyframe drags: as far toward ``xy`` as every pin holds, found to
         one screen pixel (``drag_keyframe``); where it stopped is said."""
         precision = 1.0 / float(max(self.canvas.view.scale))
