@@ -11,11 +11,17 @@ Everything is float64 and vectorized.
 """
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import TYPE_CHECKING
+
 import numpy as np
 from numpy.typing import ArrayLike
 
 from kfeditor.core.bezier import bernstein, cubic_derivatives, cubic_points, split
-from kfeditor.core.catmull_rom import norms   # hypot-safe lengths (tiny paths)
+from kfeditor.core.catmull_rom import norms  # hypot-safe lengths (tiny paths)
+
+if TYPE_CHECKING:
+    from kfeditor.core.path import Path
 
 __all__ = ["cubic_derivatives", "cubic_lengths", "cubic_points", "params_at_length_fraction", "path_bounds",
            "points_at_length_fraction", "solve_ease", "solve_monotone", "split"]
@@ -26,7 +32,7 @@ _GL_X = 0.5 * (_GL_X + 1.0)
 _GL_W = 0.5 * _GL_W
 
 
-def cubic_lengths(ctrl, pieces: int = 64):
+def cubic_lengths(ctrl: ArrayLike, pieces: int = 64) -> np.ndarray:
     """Arc length of each cubic ``(S, 4, 2) -> (S,)``: Gauss-Legendre
     (16 points) on ``pieces`` equal parameter intervals.  Relative error
     well below 1e-12 for the smooth curves here; a cusp (speed -> 0 at an
@@ -63,7 +69,7 @@ def solve_ease(x1: ArrayLike, y1: ArrayLike, x2: ArrayLike, y2: ArrayLike, x: Ar
     return ease(0.5 * (lo + hi), y1, y2)
 
 
-def params_at_length_fraction(ctrl, frac, samples: int = 2048):
+def params_at_length_fraction(ctrl: ArrayLike, frac: ArrayLike, samples: int = 2048) -> np.ndarray:
     """Parameters ``u (M,)`` at arc-length fractions ``frac (M,)`` along ONE
     cubic ``ctrl (4, 2)``: a dense cumulative-length table (``samples``
     Gauss-integrated pieces) then Newton steps, accurate to ~1e-12 of the
@@ -97,7 +103,7 @@ def params_at_length_fraction(ctrl, frac, samples: int = 2048):
     return uu
 
 
-def points_at_length_fraction(ctrl, frac, samples: int = 2048):
+def points_at_length_fraction(ctrl: ArrayLike, frac: ArrayLike, samples: int = 2048) -> np.ndarray:
     """Points at arc-length fractions ``frac (M,)`` along ONE cubic
     ``ctrl (4, 2)``, the way Lottie players move along a spatial Bezier
     (constant speed along the curve); see :func:`params_at_length_fraction`."""
@@ -105,7 +111,8 @@ def points_at_length_fraction(ctrl, frac, samples: int = 2048):
     return cubic_points(c[None], params_at_length_fraction(c, frac, samples))[0]
 
 
-def solve_monotone(values, target, lo: float = 0.0, hi: float = 1.0, iterations: int = 64):
+def solve_monotone(values: Callable[[float], float], target: float, lo: float = 0.0, hi: float = 1.0,
+                   iterations: int = 64) -> float:
     """Smallest ``u`` in ``[lo, hi]`` with ``values(u) >= target`` for a
     non-decreasing scalar function (bisection, ~1e-19 in ``u``)."""
     for _ in range(iterations):
@@ -117,7 +124,7 @@ def solve_monotone(values, target, lo: float = 0.0, hi: float = 1.0, iterations:
     return hi
 
 
-def path_bounds(path):
+def path_bounds(path: Path) -> tuple[float, float, float, float]:
     """Bounding box (scene units) of the virtual keyframes and every Bezier
     control point of the path (which contain the curve)."""
     pts = [np.asarray(path.points, dtype=np.float64).reshape(-1, 2)]

@@ -11,6 +11,7 @@ the written Beziers and the core's own evaluation.
 """
 from __future__ import annotations
 
+import argparse
 import json
 import os
 import sys
@@ -61,7 +62,7 @@ def _summary(rep: dict) -> str:
     return line
 
 
-def export_command(args) -> int:
+def export_command(args: argparse.Namespace) -> int:
     from kfeditor.core.scene import load_scene
 
     # Refuse unwritable or clobbering destinations before any work.

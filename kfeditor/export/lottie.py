@@ -48,14 +48,26 @@ import re
 import secrets
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from kfeditor.core.bezier import bezier_from_coefficients, cubic_value
 from kfeditor.core.view import fit_box
 from kfeditor.export import teapot
-from kfeditor.export.bezier import (path_bounds, cubic_derivatives, cubic_points, params_at_length_fraction,
-                                    solve_ease, solve_monotone, split)
+from kfeditor.export.bezier import (
+    cubic_derivatives,
+    cubic_points,
+    params_at_length_fraction,
+    path_bounds,
+    solve_ease,
+    solve_monotone,
+    split,
+)
+
+if TYPE_CHECKING:
+    from kfeditor.core.scene import Scene
 
 LOTTIE_VERSION = "5.7.4"
 MAX_FRAME_KEYS = 1_000_000          # one keyframe per frame: keep files sane
@@ -78,7 +90,7 @@ class Fit:
     cy: float
     exp2: int = 0         # nonzero only for paths too small for a finite px-per-unit scale
 
-    def to_px(self, xy):
+    def to_px(self, xy: ArrayLike) -> np.ndarray:
         p = np.asarray(xy, dtype=np.float64)
         dx, dy = p[..., 0] - self.cx, p[..., 1] - self.cy
         if self.exp2:
@@ -86,7 +98,7 @@ class Fit:
         return np.stack([self.width / 2 + self.scale * dx,
                          self.height / 2 - self.scale * dy], axis=-1)
 
-    def to_scene(self, XY):
+    def to_scene(self, XY: ArrayLike) -> np.ndarray:
         p = np.asarray(XY, dtype=np.float64)
         dx, dy = (p[..., 0] - self.width / 2) / self.scale, (p[..., 1] - self.height / 2) / self.scale
         if self.exp2:
@@ -97,7 +109,7 @@ class Fit:
         """A length in scene units as composition px."""
         return self.scale * math.ldexp(float(length), self.exp2)
 
-    def as_dict(self):
+    def as_dict(self) -> dict:
         if self.exp2:
             return {"width": self.width, "height": self.height, "scale": self.scale,
                     "scale_exp2": self.exp2, "center": [self.cx, self.cy],
@@ -161,7 +173,7 @@ def _group(name, contours, colour, rule, k):
     return {"ty": "gr", "nm": name, "np": len(items) - 1, "it": items}
 
 
-def shape_items(shape: str, k: float):
+def shape_items(shape: str, k: float) -> tuple[list[dict], tuple[float, float]]:
     """Lottie shape items (top first) and the anchor ``(x, y)`` in layer px."""
     if shape == "dot":
         return [_group("dot", [teapot.ellipse(0.0, 0.0, 1.0, 1.0)], teapot.BLUE, 1, k)], (0.0, 0.0)
@@ -347,7 +359,7 @@ def _bezier_motion(scene, fit: Fit, max_piece_px: float = BEZIER_PIECE_PX, tail:
 
     keys = []
     start = None
-    for ta, tb, da, db, x1, y1, x2, y2 in pieces:
+    for ta, _tb, da, db, x1, y1, x2, y2 in pieces:
         i = locate(0.5 * (da + db))
         sa, sb = da * L, db * L
         if seg_len[i] > 0:
@@ -436,7 +448,7 @@ def _frame_values(scene, fit: Fit, orient: bool) -> tuple[np.ndarray, np.ndarray
     return pos, heading
 
 
-def build_lottie(scene, *, width: int = 800, height: int = 600, orient: bool = False,
+def build_lottie(scene: Scene, *, width: int = 800, height: int = 600, orient: bool = False,
                  shape: str = "teapot", name: str = "kfeditor", motion: str = "frames",
                  compact: bool = False) -> tuple[dict, Fit]:
     """The Lottie document (a dict) for ``scene`` and the :class:`Fit` used.
@@ -545,7 +557,8 @@ def _read_keys(prop) -> _Keys | np.ndarray:
     return _Keys(t, s, 0, hold, ease, spatial, to, ti)
 
 
-def evaluate_property(prop, frames, tangents: bool = False):
+def evaluate_property(prop: dict, frames: ArrayLike,
+                      tangents: bool = False) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
     """Value of an animatable Lottie property at ``frames`` (array of frame
     numbers), as a player computes it: before the first key its value,
     after the last key its value; between keys ``a`` and ``b`` the progress
@@ -613,7 +626,7 @@ def _evaluate(keys: _Keys | np.ndarray, frames, tangents: bool = False):
     return (out, tan) if tangents else out
 
 
-def deviation_report(doc, fit: Fit, scene, orient: bool, chunk: int = FRAME_BLOCK) -> dict:
+def deviation_report(doc: dict, fit: Fit, scene: Scene, orient: bool, chunk: int = FRAME_BLOCK) -> dict:
     """Largest distance between the Lottie motion (the written keyframes
     evaluated by :func:`evaluate_property` at every frame ``0 .. N-1``) and
     kfeditor's trace (``scene.sample`` at the frame times), in scene units

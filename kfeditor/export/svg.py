@@ -36,13 +36,13 @@ if TYPE_CHECKING:
     from kfeditor.core.path import Path
 
 
-def num(v) -> str:
+def num(v: float) -> str:
     """A float with full precision (shortest repr that round-trips)."""
     r = repr(float(v))
     return "0.0" if r == "-0.0" else r
 
 
-def path_data(path) -> str:
+def path_data(path: Path) -> str:
     """The ``d`` attribute: ``M`` to the first keyframe then one ``C`` per
     segment with ``Path.bezier_segments()``'s control points.  ``""`` for
     an empty path."""
@@ -85,7 +85,7 @@ def display_size(vw: float, vh: float) -> tuple[float, float]:
     return 1000.0 * (vw / big), 1000.0 * (vh / big)
 
 
-def svg_document(path, title: str = "kfeditor path") -> str:
+def svg_document(path: Path, title: str = "kfeditor path") -> str:
     """The SVG text for ``path`` (a ``kfeditor.core.path.Path``)."""
     vx, vy, vw, vh = view_box(path)
     big = max(vw, vh)
@@ -133,7 +133,7 @@ def svg_document(path, title: str = "kfeditor path") -> str:
     return "\n".join(lines) + "\n"
 
 
-def max_bezier_deviation(path, samples_per_segment: int = 64) -> float:
+def max_bezier_deviation(path: Path, samples_per_segment: int = 64) -> float:
     """Largest distance (scene units) between the Beziers as written in
     ``d`` (parsed back from the text) and ``Path.evaluate`` at the same
     parameters: checks the conversion and the number formatting."""

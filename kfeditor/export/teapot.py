@@ -14,6 +14,7 @@ position whatever the rotation (tests find the object by its centroid).
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 BLUE = (0.145, 0.388, 0.922)        # body, spout, handle
 DARK_BLUE = (0.094, 0.251, 0.671)   # lid and knob
@@ -21,7 +22,8 @@ DARK_BLUE = (0.094, 0.251, 0.671)   # lid and knob
 _K = 0.5522847498307936  # circle arc approximation with 4 cubics
 
 
-def ellipse(cx, cy, rx, ry, clockwise=True):
+def ellipse(cx: float, cy: float, rx: float, ry: float,
+            clockwise: bool = True) -> dict[str, list[tuple[float, float]]]:
     """A closed 4-cubic ellipse contour."""
     v = [(cx + rx, cy), (cx, cy + ry), (cx - rx, cy), (cx, cy - ry)]
     kx, ky = _K * rx, _K * ry
@@ -71,7 +73,7 @@ PIECES = (
 CENTROID = (0.005701022682458826, -0.025637435140778066)
 
 
-def contour_cubics(contour):
+def contour_cubics(contour: dict[str, ArrayLike]) -> np.ndarray:
     """A closed contour as cubic control points ``(V, 4, 2)``."""
     v = np.asarray(contour["v"], dtype=np.float64)
     i = np.asarray(contour["i"], dtype=np.float64)
@@ -80,7 +82,7 @@ def contour_cubics(contour):
     return np.stack([v, v + o, v[nxt] + i[nxt], v[nxt]], axis=1)
 
 
-def bounds():
+def bounds() -> tuple[float, ...]:
     """``(xmin, ymin, xmax, ymax)`` of all control points (contains the
     silhouette, by the convex hull property)."""
     pts = np.concatenate([contour_cubics(c).reshape(-1, 2) for _, cs, _, _ in PIECES for c in cs])

@@ -25,7 +25,6 @@ if TYPE_CHECKING:
 
 def scene_with_keyframes(n: int, seed: int = 1) -> Scene:
     """A scene whose path has ``n`` interpolated keyframes on a wandering curve."""
-    from kfeditor.core.path import Path
     from kfeditor.core.scene import Scene
 
     rng = np.random.default_rng(seed)
@@ -101,8 +100,9 @@ def bench_animation(kind: str, n_keyframes: int = 100, size: tuple[int, int] = (
 
 
 def main() -> None:
-    from kfeditor.render.headless import _renderer
     from OpenGL import GL
+
+    from kfeditor.render.headless import _renderer
 
     _renderer()
     print(f"GL: {GL.glGetString(GL.GL_RENDERER).decode()}")

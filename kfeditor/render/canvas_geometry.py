@@ -47,7 +47,8 @@ class CanvasGeometry:
     plus what the next edit needs to find the vertices and pixels it touches."""
 
     origin: np.ndarray = field(default_factory=lambda: np.zeros(2))
-    strips: list[tuple[int, int, Color, float]] = field(default_factory=list)   # (first vertex, count, colour, width px)
+    # (first vertex, count, colour, width px)
+    strips: list[tuple[int, int, Color, float]] = field(default_factory=list)
     vertices: np.ndarray = field(default_factory=lambda: np.zeros((0, STRIP_FLOATS), np.float32))
     instances: np.ndarray = field(default_factory=lambda: np.zeros((1, 2), np.float32))  # marker centres - origin
     groups: dict[str, tuple[int, int]] = field(default_factory=dict)           # name -> (first instance, count)

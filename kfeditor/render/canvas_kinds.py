@@ -33,8 +33,14 @@ from kfeditor.core.path import Path
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
-from kfeditor.render.canvas_geometry import (CanvasGeometry, Color, LineStyle, build_geometry, changed_rect,
-                                             splice_curve_strip)
+from kfeditor.render.canvas_geometry import (
+    CanvasGeometry,
+    Color,
+    LineStyle,
+    build_geometry,
+    changed_rect,
+    splice_curve_strip,
+)
 from kfeditor.render.geometry import Rect, bounds_of
 
 if TYPE_CHECKING:

@@ -26,22 +26,37 @@ timestamps, GIF with a per-frame adaptive palette, MP4 with bitexact flags).
 """
 from __future__ import annotations
 
+import argparse
 import errno
 import math
 import os
-import stat
 import re
+import stat
 import subprocess
 import sys
 import time as _time
+from collections.abc import Sequence
+from typing import IO, TYPE_CHECKING
 
 import numpy as np
 
 from kfeditor.core.errors import UsageError
-from kfeditor.core.output import (MAX_PIXELS, MAX_SIDE, Target, check_output, open_output,
-                                  output_folder, output_path, parse_size, writer_error)
+from kfeditor.core.output import (  # noqa: F401  (MAX_PIXELS, MAX_SIDE re-exported: the size limits)
+    MAX_PIXELS,
+    MAX_SIDE,
+    Target,
+    check_output,
+    open_output,
+    output_folder,
+    output_path,
+    parse_size,
+    writer_error,
+)
 
 DEFAULT_SIZE = (800, 600)
+if TYPE_CHECKING:
+    from kfeditor.core.scene import Scene
+
 PNG_COMPRESS_LEVEL = 6           # zlib level for single PNGs
 SEQ_COMPRESS_LEVEL = 1           # PNG sequences: much faster, ~1.5x larger files
 
@@ -124,7 +139,8 @@ def _save_png(rgba, filename, level):
     Image.fromarray(rgba, "RGBA").convert("RGB").save(filename, format="PNG", compress_level=level)
 
 
-def render_to(scene, out, kind, size, t=0.0, progress=None):
+def render_to(scene: Scene, out: Target | str, kind: str, size: tuple[int, int], t: float = 0.0,
+              progress: _Progress | None = None) -> dict[str, float]:
     """Write ``scene`` to ``out`` (a name or the ``Target`` that
     ``check_output`` gave) and return timing stats
     ``{"frames", "draw_s", "encode_s"}`` (used by the bench)."""
@@ -170,7 +186,7 @@ def render_to(scene, out, kind, size, t=0.0, progress=None):
     return stats
 
 
-def gif_delay_ms(fps):
+def gif_delay_ms(fps: float) -> int:
     """GIF frame delay: GIF stores 1/100 s and browsers slow delays under
     2/100 s down to 1/10 s, so the delay is rounded to whole centiseconds,
     at least 20 ms (a 60 fps scene plays at 50 fps as a GIF)."""
@@ -264,10 +280,11 @@ def _gif_frames(frames, timed):
         yield frame
 
 
-def ffmpeg_command(size, fps, path):
+def ffmpeg_command(size: Sequence[int], fps: float, path: str) -> list[str]:
     """The ffmpeg command line for the MP4 (what imageio-ffmpeg's
     ``write_frames`` builds for these options, so the bytes stay the same)."""
     from fractions import Fraction
+
     import imageio_ffmpeg
 
     crf = int((1 - 8 / 10.0) * 51)            # imageio-ffmpeg's quality=8
@@ -305,7 +322,7 @@ def _load_prctl():
 _PRCTL = _load_prctl()
 
 
-def start_ffmpeg(cmd):
+def start_ffmpeg(cmd: Sequence[str]) -> tuple[subprocess.Popen, IO[bytes]]:
     """Launch ffmpeg reading raw frames on stdin, tied to this process; its
     messages go to an anonymous temporary file (read when it fails)."""
     import tempfile
@@ -373,7 +390,7 @@ def _write_dir(out, frames, total, timed):
                 timed(fut.result)
 
 
-def render_command(args) -> int:
+def render_command(args: argparse.Namespace) -> int:
     """Entry point from ``kfeditor.cli``.  Bad input raises ``UsageError`` /
     ``SceneError`` (exit 2); a missing GL context prints how to run headless
     (exit 1)."""

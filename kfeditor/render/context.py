@@ -26,6 +26,7 @@ from __future__ import annotations
 import ctypes
 import os
 import sys
+from collections.abc import Mapping
 
 
 class ContextError(RuntimeError):
@@ -49,13 +50,13 @@ _CONTEXT_FLAGS_KHR = 0x30FC
 _CONTEXT_OPENGL_FORWARD_COMPATIBLE_BIT_KHR = 0x2
 
 
-def has_display(env=None) -> bool:
+def has_display(env: Mapping[str, str] | None = None) -> bool:
     """Whether a window system is named in ``env`` (default ``os.environ``)."""
     env = os.environ if env is None else env
     return bool(env.get("DISPLAY") or env.get("WAYLAND_DISPLAY"))
 
 
-def backend(env=None) -> str:
+def backend(env: Mapping[str, str] | None = None) -> str:
     """``"egl"`` or ``"glfw"``: ``KFEDITOR_GL`` when set, else glfw where
     there is a display (and always off Linux-like systems), EGL where not."""
     env = os.environ if env is None else env
@@ -306,7 +307,8 @@ class GlfwContext:
     def close(self) -> None:
         if self.window and self.alive():
             current = self._glfw.get_current_context()
-            if current and ctypes.cast(current, ctypes.c_void_p).value == ctypes.cast(self.window, ctypes.c_void_p).value:
+            as_address = lambda p: ctypes.cast(p, ctypes.c_void_p).value
+            if current and as_address(current) == as_address(self.window):
                 self._glfw.make_context_current(None)
             self._glfw.destroy_window(self.window)
             self.window = None

@@ -21,10 +21,18 @@ import numpy as np
 from OpenGL import GL
 
 from kfeditor.render import shaders, style
-from kfeditor.render.canvas_kinds import MarkerStyle
 from kfeditor.render.canvas_geometry import Color
-from kfeditor.render.gl import (Buffer, MultisampleTarget, Program, TextureTarget, attrib, blend_premultiplied,
-                                blend_straight, blit)
+from kfeditor.render.canvas_kinds import MarkerStyle
+from kfeditor.render.gl import (
+    Buffer,
+    MultisampleTarget,
+    Program,
+    TextureTarget,
+    attrib,
+    blend_premultiplied,
+    blend_straight,
+    blit,
+)
 from kfeditor.render.teapot import marker_mesh
 
 LOC_CENTER = 3          # the per-marker centre attribute of the marker, sprite and teapot shaders

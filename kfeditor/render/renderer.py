@@ -52,8 +52,16 @@ from kfeditor.render.canvas_geometry import CanvasGeometry
 from kfeditor.render.canvas_kinds import KINDS as _KIND_CLASSES
 from kfeditor.render.canvas_kinds import UPRIGHT_TIE, ObjectPose, Spot, canvas_kind  # noqa: F401 (UPRIGHT_TIE: re-export)
 from kfeditor.render.geometry import STRIP_FLOATS, Rect, grid_steps, merge_rects, pixel_rect
-from kfeditor.render.gl import (Buffer, MultisampleTarget, Program, SavedState, TextureTarget, attrib,
-                                blend_straight, blit)
+from kfeditor.render.gl import (
+    Buffer,
+    MultisampleTarget,
+    Program,
+    SavedState,
+    TextureTarget,
+    attrib,
+    blend_straight,
+    blit,
+)
 from kfeditor.render.grid import draw_grid
 from kfeditor.render.markers import MarkerPainter, object_box
 from kfeditor.render.timing_gl import TimingPainter
@@ -352,8 +360,8 @@ class CanvasRenderer:
             GL.glDrawArrays(GL.GL_TRIANGLE_STRIP, first, count)
 
     # -- dynamic items ---------------------------------------------------------
-    def _dynamic_items(self, scene: Scene | Curve, curve: Curve, view: Ortho2D, time: float | None, selected: int | None,
-                       hover: int | None) -> list[_Item]:
+    def _dynamic_items(self, scene: Scene | Curve, curve: Curve, view: Ortho2D, time: float | None,
+                       selected: int | None, hover: int | None) -> list[_Item]:
         """``[(draw callable, (x0, y0, x1, y1) framebuffer pixel rect)]``."""
         o = self._geo.origin
         h = view.height
