@@ -11,6 +11,8 @@ import os
 import time
 from pathlib import Path as FsPath
 
+import platformdirs
+
 
 from kfeditor.core.history import History
 from kfeditor.core.output import open_output
@@ -28,13 +30,14 @@ def fingerprint(scene: Scene) -> tuple:
 
 
 def user_data_dir() -> FsPath:
-    """``$KFEDITOR_DATA_DIR``, else ``$XDG_DATA_HOME/kfeditor``, else
-    ``~/.local/share/kfeditor``."""
+    """``$KFEDITOR_DATA_DIR``, else the platform's user data folder for
+    kfeditor (platformdirs: ``$XDG_DATA_HOME/kfeditor`` or
+    ``~/.local/share/kfeditor`` on Linux, ``~/Library/Application
+    Support/kfeditor`` on macOS, ``%LOCALAPPDATA%\\kfeditor`` on Windows)."""
     explicit = os.environ.get("KFEDITOR_DATA_DIR")
     if explicit:
         return FsPath(explicit)
-    base = os.environ.get("XDG_DATA_HOME") or os.path.join(os.path.expanduser("~"), ".local", "share")
-    return FsPath(base) / "kfeditor"
+    return FsPath(platformdirs.user_data_dir("kfeditor", appauthor=False))
 
 
 def _atomic_write_json(path: FsPath, data) -> None:
