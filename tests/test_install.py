@@ -136,7 +136,8 @@ def test_check_dump_export(installed):
     p = run(installed, kf, "dump", "demo.json", "-o", "trace.json")
     assert p.returncode == 0, p.stderr
     trace = json.loads((work / "trace.json").read_text())
-    assert trace["format"] == "kfeditor-trace" and len(trace["frames"]) == json.loads(DEMO.read_text())["animation"]["frames"]
+    assert trace["format"] == "kfeditor-trace"
+    assert len(trace["frames"]) == json.loads(DEMO.read_text())["animation"]["frames"]
     p = run(installed, kf, "export", "demo.json", "-o", "path.svg")
     assert p.returncode == 0, p.stderr
     assert ET.parse(work / "path.svg").getroot().tag.endswith("svg")
@@ -154,7 +155,8 @@ def test_render_matches_the_checkout(installed, tmp_path):
     assert p.returncode == 0, p.stderr
     checkout = subprocess.run([sys.executable, "-m", "kfeditor", "render", str(DEMO), "-o", str(tmp_path / "b.png"),
                                "--size", "200x150", "--time", "0.4"],
-                              cwd=ROOT, env={k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")},
+                              cwd=ROOT,
+                              env={k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")},
                               capture_output=True, text=True, timeout=120)
     assert checkout.returncode == 0, checkout.stderr
     a = np.asarray(Image.open(work / "a.png").convert("RGBA"))

@@ -1,6 +1,6 @@
 """Undo / redo history: snapshots in, snapshots out, one entry per commit."""
-import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
 
 from kfeditor.core.history import History
 

@@ -8,7 +8,6 @@ from __future__ import annotations
 import json
 import os
 import re
-import signal
 import stat
 import subprocess
 import sys
@@ -22,8 +21,17 @@ import pytest
 from kfeditor.cli import main
 from kfeditor.core import output
 from kfeditor.core.errors import UsageError
-from kfeditor.core.output import (MAX_PIXELS, MAX_SIDE, NEW_FILE_MODE, is_temp_name, open_output,
-                                  output_folder, parse_size, sweep_stale_temps, temp_name)
+from kfeditor.core.output import (
+    MAX_PIXELS,
+    MAX_SIDE,
+    NEW_FILE_MODE,
+    is_temp_name,
+    open_output,
+    output_folder,
+    parse_size,
+    sweep_stale_temps,
+    temp_name,
+)
 from kfeditor.core.scene import Scene
 
 REPO = FsPath(__file__).resolve().parents[2]

@@ -79,11 +79,11 @@ xy = st.tuples(st.floats(-1e3, 1e3), st.floats(-1e3, 1e3))
                 max_size=30))
 def test_random_edits_keep_derived_data_consistent(ops):
     p = Path(DEFAULT_PATH_POINTS)
+    edit = {"start": lambda i, q: p.insert_start(q), "end": lambda i, q: p.insert_end(q),
+            "nearest": lambda i, q: p.insert_nearest(q), "move": lambda i, q: p.move(i, q),
+            "remove": lambda i, q: p.remove(i)}
     for name, i, q in ops:
-        n = max(p.n_points, 1)
-        {"start": lambda: p.insert_start(q), "end": lambda: p.insert_end(q),
-         "nearest": lambda: p.insert_nearest(q), "move": lambda: p.move(i % n, q),
-         "remove": lambda: p.remove(i % n)}[name]()
+        edit[name](i % max(p.n_points, 1), q)
         assert p.n_points == 0 or p.n_points >= 3
         _ = p.length  # interleave queries so incremental rebuilds are exercised
     fresh = Path(p.points.copy(), p.alpha)

@@ -4,7 +4,8 @@ refused edits change nothing, and save/load is the identity."""
 from __future__ import annotations
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from kfeditor.core import timed_edits as te
 from kfeditor.core.scene import Scene

@@ -11,8 +11,8 @@ import pytest
 
 import kfeditor
 from kfeditor.cli import main
-from kfeditor.core import scene as scene_mod
 from kfeditor.core import jsonread
+from kfeditor.core import scene as scene_mod
 from kfeditor.core.errors import SceneError
 
 
@@ -131,14 +131,17 @@ CASES = [
     ("speed-not-object", good(speed=[[0, 0]]), "speed", "must be an object"),
     ("speed-point-three-coordinates", speed_with([[-0.25, -0.25], [0, 0, 0], [1, 1], [1.25, 1.25]]),
      "speed.points[1]", "[x, y]"),
-    ("speed-no-origin", speed_with([[-0.25, -0.25], [0.1, 0], [1, 1], [1.25, 1.25]]), "speed.points[1]", "must be [0, 0]"),
+    ("speed-no-origin", speed_with([[-0.25, -0.25], [0.1, 0], [1, 1], [1.25, 1.25]]), "speed.points[1]",
+     "must be [0, 0]"),
     ("speed-no-end", speed_with([[-0.25, -0.25], [0, 0], [1, 0.9], [1.25, 1.25]]), "speed.points[2]", "must be [1, 1]"),
     ("speed-going-down", speed_with([[-0.25, -0.25], [0, 0], [0.4, 0.8], [0.6, 0.3], [1, 1], [1.25, 1.25]]),
      "speed.points[2]", "goes down"),
     # control points rise, but the curve between (0.5, 0.95) and (1, 1) overshoots distance 1 and comes back
-    ("speed-overshoots-distance", speed_with([[-1, -5], [0, 0], [0.5, 0.95], [1, 1], [2, 1]]), "speed.points[2]", "overshoots"),
+    ("speed-overshoots-distance", speed_with([[-1, -5], [0, 0], [0.5, 0.95], [1, 1], [2, 1]]), "speed.points[2]",
+     "overshoots"),
     # control points rise, but time runs past 0.05 and back on the first segment
-    ("speed-folds-back-in-time", speed_with([[0, -1], [0, 0], [0.05, 0.5], [1, 1], [1.1, 2]]), "speed.points[1]", "folds back in time"),
+    ("speed-folds-back-in-time", speed_with([[0, -1], [0, 0], [0.05, 0.5], [1, 1], [1.1, 2]]), "speed.points[1]",
+     "folds back in time"),
     ("duplicate-key", raw('{"format": "kfeditor-scene", "version": 1, "animation": {"frames": 10, "frames": 20}}'),
      "animation", "more than once"),
     ("deep-extra", raw('{"format": "kfeditor-scene", "version": 1, "junk": ' + deep(200) + "}"), "junk", "nested"),

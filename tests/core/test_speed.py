@@ -154,12 +154,12 @@ op = st.tuples(st.sampled_from(["start", "end", "nearest", "move", "drag", "remo
 @given(st.lists(op, min_size=1, max_size=25))
 def test_random_edit_sequences_keep_the_curve_monotonic(ops):
     sc = SpeedCurve(DEMO_SPEED_POINTS)
+    edit = {"start": lambda i, xy: sc.insert_start(xy), "end": lambda i, xy: sc.insert_end(xy),
+            "nearest": lambda i, xy: sc.insert_nearest(xy), "move": lambda i, xy: sc.move(i, xy),
+            "drag": lambda i, xy: sc.drag(i, xy), "remove": lambda i, xy: sc.remove(i)}
     for name, i, x, y in ops:
         before = sc.points.copy()
-        i = i % sc.n_points
-        r = {"start": lambda: sc.insert_start([x, y]), "end": lambda: sc.insert_end([x, y]),
-             "nearest": lambda: sc.insert_nearest([x, y]), "move": lambda: sc.move(i, [x, y]),
-             "drag": lambda: sc.drag(i, [x, y]), "remove": lambda: sc.remove(i)}[name]()
+        r = edit[name](i % sc.n_points, [x, y])
         if not r.ok:
             assert np.array_equal(sc.points, before), (name, r)
         assert problems(sc.points) == []

@@ -1,7 +1,8 @@
 """The batched validity test (many segments at once, as pinned edits need)
 gives exactly the per-segment exact answer."""
 import numpy as np
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from kfeditor.core.speed import invalid_segments, segment_valid
 

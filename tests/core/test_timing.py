@@ -273,7 +273,7 @@ def test_velocity_against_finite_differences(index):
         def D(x):
             return exact_distance(S, x)
 
-        def central(hh):
+        def central(hh, t=t):   # called in this iteration only: t bound for clarity
             return (D(t + hh) - D(t - hh)) / (Fraction(t + hh) - Fraction(t - hh))
         fd = float((4 * central(h / 2) - central(h)) / 3)       # Richardson: O(h^4)
         _, slope = exact_arrival(S, float(D(t)))

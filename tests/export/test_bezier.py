@@ -4,7 +4,8 @@ written here, the third-party ``splines`` package, and the core's own
 evaluation; plus the pure helpers in ``kfeditor.export.bezier``."""
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from kfeditor.core.path import Path
 from kfeditor.export import bezier as B

@@ -128,7 +128,7 @@ def test_evaluator_semantics():
 
 
 def test_teapot_centroid_constant():
-    from tools.teapot_centroid import union_centroid   # the one-off computation lives in tools/
+    from tools.teapot_centroid import union_centroid  # the one-off computation lives in tools/
     cx, cy, area = union_centroid(400)
     assert math.hypot(cx - teapot.CENTROID[0], cy - teapot.CENTROID[1]) < 2e-3
     assert 2.5 < area < 3.5

@@ -13,8 +13,16 @@ from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 from kfeditor.render.canvas_geometry import CanvasGeometry, changed_rect, marker_instances
-from kfeditor.render.canvas_kinds import (CIRCLE, SQUARE, ObjectPose, PathCanvas, SpeedCanvas, Spot, canvas_kind,
-                                          object_rotation)
+from kfeditor.render.canvas_kinds import (
+    CIRCLE,
+    SQUARE,
+    ObjectPose,
+    PathCanvas,
+    SpeedCanvas,
+    Spot,
+    canvas_kind,
+    object_rotation,
+)
 from kfeditor.render.geometry import pixel_rect, topmost_per_cell, touched_segments
 
 from .golden_cases import ROOT

@@ -1,16 +1,14 @@
 """`kfeditor render`: outputs, determinism, and bad input (exit 2, nothing written)."""
 import json
 import os
-import shutil
-import sys
 
 import numpy as np
 import pytest
 from PIL import Image
 
 from kfeditor.cli import main
-from kfeditor.render.command import MAX_SIDE, gif_delay_ms, output_kind, parse_size
 from kfeditor.core.errors import UsageError
+from kfeditor.render.command import MAX_SIDE, gif_delay_ms, output_kind, parse_size
 
 from .golden_cases import SCENES
 

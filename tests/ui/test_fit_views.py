@@ -1,7 +1,6 @@
 """Default view and fit-to-view show every control point, virtual ones too,
 so a new user can see and drag them; the speed view still frames [0,1]^2."""
 import numpy as np
-from imgui_bundle import imgui
 
 from kfeditor.render import style
 from kfeditor.ui import labels as L

@@ -1,6 +1,5 @@
 """Keyframes window: insert in every mode, drag, remove, clear, reset."""
 import numpy as np
-import pytest
 from imgui_bundle import imgui
 
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS

@@ -67,7 +67,7 @@ def test_exception_in_a_frame_is_shown_and_the_scene_kept(tmp_path):
         click(ctx, app.keyframes, (60.0, 150.0))          # still editing
         out["n"] = app.scene.path.n_keyframes
 
-    app = run_app(body, tmp_path)
+    run_app(body, tmp_path)
     assert out["n"] == 7
 
 

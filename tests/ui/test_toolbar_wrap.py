@@ -1,15 +1,14 @@
 """Narrow windows: the toolbars wrap instead of cutting items off, and a
 status line too long for the window is shortened with "..." (full text in
 a tooltip)."""
-from imgui_bundle import imgui
 
 from kfeditor.ui import labels as L
 from tests.ui.harness import needs_display, run_app, screenshot
 
 pytestmark = needs_display
 
-KEYFRAMES_ITEMS = [f"{m}##path" for m in L.INSERT_MODES] + [f"{b}##path" for b in (L.BTN_CLEAR, L.BTN_RESET, L.BTN_FIT)] \
-    + [L.ALPHA_COMBO]
+KEYFRAMES_ITEMS = [f"{m}##path" for m in L.INSERT_MODES] \
+    + [f"{b}##path" for b in (L.BTN_CLEAR, L.BTN_RESET, L.BTN_FIT)] + [L.ALPHA_COMBO]
 SPEED_ITEMS = [L.BTN_PLAY + L.BTN_PLAY_PAUSE, L.BTN_STOP, L.LOOP_COMBO, f"{L.FRAMES_INPUT}/-", f"{L.FRAMES_INPUT}/+"] \
     + [f"{m}##speed" for m in L.INSERT_MODES] + [f"{b}##speed" for b in (L.BTN_CLEAR, L.BTN_RESET, L.BTN_FIT)]
 
@@ -43,7 +42,8 @@ def test_toolbars_wrap_in_a_narrow_window(tmp_path):
 
 def test_fit_text(tmp_path):
     def body(ctx, app):
-        from kfeditor.ui.toolbar import fit_text, text_w as _text_w
+        from kfeditor.ui.toolbar import fit_text
+        from kfeditor.ui.toolbar import text_w as _text_w
         s = "a long message " * 20
         short = fit_text(s, 200.0)
         assert short.endswith("...") and _text_w(short) <= 200.0 and s.startswith(short[:-3])
