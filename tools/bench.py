@@ -215,7 +215,7 @@ def bench_timing(quick=False):
     for name, pts in (("demo", DEMO_SPEED_POINTS), ("ease", ((-0.2, 1), (0, 0), (1, 1), (1.2, 0))),
                       ("default", DEFAULT_SPEED_POINTS)):
         speed = SpeedCurve(pts)
-        per = median_time(lambda: keyframe_times(path, speed), repeat=7 if quick else 31) / K
+        per = median_time(lambda speed=speed: keyframe_times(path, speed), repeat=7 if quick else 31) / K
         tab.add(f"keyframe_times() per keyframe, 10,000 keyframes, {name} curve", f"{per * 1e9:.1f} ns",
                 f"{per / base:.1f}x", "<= 70x", per / base <= 70)
     tab.print()
@@ -246,7 +246,7 @@ def bench_pins(quick=False):
     def drag_frames(sc: Scene, i: int, offsets, limit: bool) -> float:
         times = []
         start = np.array(sc.path.points[i])
-        for k, off in enumerate(offsets):
+        for off in offsets:
             t0 = time.perf_counter()
             te.drag_keyframe(sc, i, start + off, precision=1.0)
             _ = sc.sample(np.array([0.5]))          # the frame's next query, up to date
@@ -378,7 +378,8 @@ def main(argv=None):
     if args.section in ("all", "render"):
         _run_gl([sys.executable, "-m", "kfeditor.render.bench"])
     if args.section in ("all", "ui"):
-        _run_gl([sys.executable, str(ROOT / "tools" / "bench_ui.py")] + (["--frames", "40", "--warmup", "10"] if args.quick else []))
+        quick_args = ["--frames", "40", "--warmup", "10"] if args.quick else []
+        _run_gl([sys.executable, str(ROOT / "tools" / "bench_ui.py")] + quick_args)
 
 
 def _run_gl(cmd):
