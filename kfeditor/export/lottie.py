@@ -12,7 +12,11 @@ curve; between frames (players rendering faster than ``fps``) the object
 moves on the chord.  ``--orient`` adds rotation keyframes from the trace
 angle the same way (unwrapped, so interpolation never spins the long way
 round).  Size grows with the frame count (~120 bytes a frame, ~250 with
-``--orient``); refused above ``MAX_FRAME_KEYS`` frames.
+``--orient``); refused above ``MAX_FRAME_KEYS`` frames.  Memory does not
+grow with the text: the per-frame keys are kept as arrays
+(:class:`FrameKeys`, ``build_lottie(..., compact=True)``), the text is
+written in blocks (:func:`document_chunks`) and the deviation replay reads
+the arrays, ~32 bytes a frame in all.
 
 ``bezier``: keys only where a path segment or a speed-curve segment ends
 (and every ``BEZIER_PIECE_PX`` px of travel): each piece is the exact
@@ -209,11 +213,6 @@ class FrameKeys:
 
     def __len__(self) -> int:
         return len(self.values)
-
-    @property
-    def width(self) -> int:
-        """Values per key (``D + pad``)."""
-        return self.values.shape[1] + self.pad
 
     def key_dicts(self) -> list[dict]:
         """The keys as Lottie keyframe dicts (what the JSON text holds)."""

@@ -1,0 +1,169 @@
+"""Lottie export in bounded memory (issue 7 item 8): per-frame keys are kept
+as arrays (``FrameKeys``), the JSON text is streamed, the deviation replay
+reads the arrays; the text is the same as the plain documents' and memory
+grows by well under the issue's 1 KB a frame."""
+import json
+import tracemalloc
+
+import numpy as np
+import pytest
+
+from kfeditor.cli import main
+from kfeditor.core import scene as scene_module
+from kfeditor.core.defaults import DEFAULT_PATH_POINTS, DEMO_SPEED_POINTS
+from kfeditor.core.path import Path
+from kfeditor.core.scene import Scene, load_scene
+from kfeditor.core.speed import SpeedCurve
+from kfeditor.export import lottie as L
+
+CUSP = [[0, 0], [10, 0], [0, 0], [10, 0], [0, 0]]
+EASE_IN_OUT = [[-0.2, 1.0], [0.0, 0.0], [1.0, 1.0], [1.2, 0.0]]
+
+
+def _pinned_doc(frames: int = 97) -> dict:
+    """The demo scene with keyframe 3 pinned to speed point 3 (docs/scene-format.md)."""
+    return {"format": "kfeditor-scene", "version": 1,
+            "path": {"alpha": 0.0, "points": [[-380.0, -120.0], [-300.0, -150.0], [-150.0, 60.0],
+                                              [0.0, -40.0], [140.0, 120.0], [300.0, 20.0],
+                                              [360.0, -140.0]]},
+            "speed": {"points": [[-0.3, 0.0], [0.0, 0.0], [0.35, 0.3], [0.65, 0.7], [1.0, 1.0], [1.3, 1.0]],
+                      "pins": [{"keyframe": 3, "point": 3}]},
+            "animation": {"frames": frames, "fps": 60.0, "loop": "loop"}}
+
+
+def _scenes(tmp_path):
+    pinned = tmp_path / "pinned.json"
+    pinned.write_text(json.dumps(_pinned_doc()))
+    return {
+        "demo": Scene(Path(DEFAULT_PATH_POINTS, 0.0), SpeedCurve(DEMO_SPEED_POINTS), frames=48, fps=24.0),
+        "ease": Scene(Path(DEFAULT_PATH_POINTS, 0.5), SpeedCurve(EASE_IN_OUT), frames=33, fps=30.0),
+        "cusp": Scene(Path(CUSP, 0.0), SpeedCurve(DEMO_SPEED_POINTS), frames=20, fps=24.0),
+        "two-frames": Scene(Path(DEFAULT_PATH_POINTS, 0.0), SpeedCurve(DEMO_SPEED_POINTS), frames=2),
+        "one-keyframe": Scene(Path([[5.0, 5.0]] * 3, 0.0), SpeedCurve(DEMO_SPEED_POINTS), frames=10),
+        "empty": Scene(Path(), frames=5),
+        "pinned": load_scene(str(pinned)),
+    }
+
+
+@pytest.mark.parametrize("motion", L.MOTIONS)
+@pytest.mark.parametrize("orient", [False, True])
+def test_streamed_text_is_the_plain_documents_json(tmp_path, motion, orient):
+    for name, sc in _scenes(tmp_path).items():
+        compact, fit_c = L.build_lottie(sc, orient=orient, motion=motion, compact=True)
+        plain, fit_p = L.build_lottie(sc, orient=orient, motion=motion)
+        assert fit_c == fit_p
+        want = json.dumps(plain, separators=(",", ":"), allow_nan=False)
+        assert "".join(L.document_chunks(compact)) == want, name
+        assert "".join(L.document_chunks(plain)) == want, name
+        assert L.plain_document(compact) == plain, name
+
+
+def test_compact_document_keeps_arrays_not_dicts():
+    sc = Scene(Path(DEFAULT_PATH_POINTS, 0.0), SpeedCurve(DEMO_SPEED_POINTS), frames=50)
+    doc, _ = L.build_lottie(sc, orient=True, compact=True)
+    ks = doc["layers"][0]["ks"]
+    for prop, width in ((ks["p"], 2), (ks["r"], 1)):
+        keys = prop["k"]
+        assert isinstance(keys, L.FrameKeys) and len(keys) == 50
+        assert keys.values.shape == (50, width) and keys.values.dtype == np.float64
+
+
+@pytest.mark.parametrize("block", [1, 3, 4096])
+def test_frame_key_chunks_in_any_block_size(block):
+    v = np.array([[0.1, -0.0, 3.0], [1e-300, 2.5e17, -7.25], [1.0 / 3.0, 2.0, 0.0], [4.0, 5.0, 6.0]])
+    keys = L.FrameKeys(v[:, :2], pad=1)
+    text = "".join(keys.chunks(block))
+    assert text == json.dumps(keys.key_dicts(), separators=(",", ":"))
+    back = json.loads(text)
+    assert [k["s"] for k in back] == [[x, y, 0.0] for x, y in v[:, :2].tolist()]
+    assert "i" not in back[-1] and all("o" in k for k in back[:-1])
+
+
+def test_frame_keys_refuse_non_finite_values():
+    with pytest.raises(ValueError, match="not JSON compliant"):
+        L.FrameKeys(np.array([[0.0], [np.inf]]))
+
+
+def test_evaluator_reads_frame_keys_as_it_reads_the_dicts():
+    rng = np.random.default_rng(3)
+    keys = L.FrameKeys(rng.normal(size=(40, 2)) * 100.0, pad=1)
+    compact = {"a": 1, "k": keys}
+    plain = {"a": 1, "k": keys.key_dicts()}
+    # between frames, outside the keys, and at frames
+    f = np.concatenate([[-3.0, -0.25, 0.0, 39.0, 39.5, 50.0], rng.uniform(0, 39, 200), np.arange(40.0)])
+    got, got_tan = L.evaluate_property(compact, f, tangents=True)
+    want, want_tan = L.evaluate_property(plain, f, tangents=True)
+    assert np.array_equal(got, want)
+    assert np.array_equal(got_tan, want_tan, equal_nan=True)
+    rot = L.FrameKeys(rng.normal(size=(40, 1)) * 90.0)
+    assert np.array_equal(L.evaluate_property({"a": 1, "k": rot}, f),
+                          L.evaluate_property({"a": 1, "k": rot.key_dicts()}, f))
+
+
+def test_report_from_arrays_equals_report_from_dicts(tmp_path):
+    for name, sc in _scenes(tmp_path).items():
+        for orient in (False, True):
+            compact, fit = L.build_lottie(sc, orient=orient, compact=True)
+            plain, _ = L.build_lottie(sc, orient=orient)
+            one = L.deviation_report(compact, fit, sc, orient)
+            assert one == L.deviation_report(plain, fit, sc, orient), name
+            assert one == L.deviation_report(compact, fit, sc, orient, chunk=7), name
+
+
+def test_pinned_scene_exports_the_dump_positions(tmp_path, capsys):
+    scene = tmp_path / "pinned.json"
+    scene.write_text(json.dumps(_pinned_doc()))
+    out, rep, trace = tmp_path / "anim.json", tmp_path / "rep.json", tmp_path / "trace.json"
+    assert main(["export", str(scene), "-o", str(out), "--orient", "--report", str(rep)]) == 0
+    assert main(["dump", str(scene), "-o", str(trace)]) == 0
+    doc, r, tr = json.loads(out.read_text()), json.loads(rep.read_text()), json.loads(trace.read_text())
+    f = r["fit"]
+    fit = L.Fit(f["width"], f["height"], f["scale"], f["center"][0], f["center"][1])
+    keys = doc["layers"][0]["ks"]["p"]["k"]
+    assert [k["t"] for k in keys] == list(range(97))
+    got = fit.to_scene(np.array([k["s"][:2] for k in keys]))
+    want = np.array([[fr["x"], fr["y"]] for fr in tr["frames"]])
+    assert np.max(np.linalg.norm(got - want, axis=1)) < 1e-9 * r["path_length"]
+    # the pin holds (keyframe 3, the third interpolated one, at speed point 3's time)
+    assert tr["keyframe_times"][2] == pytest.approx(0.65, abs=1e-12)
+    assert r["max_deviation"] < 1e-9 * r["path_length"] and r["max_angle_deviation_deg"] < 1e-9
+
+
+def _export_peak(tmp_path, frames: int, monkeypatch) -> int:
+    """Peak traced bytes of ``export --orient --report`` once the scene is
+    read (the reader's read buffer, up to the 64 MiB file limit, is a fixed
+    cost that would hide everything else from a peak)."""
+    sc = Scene(Path(DEFAULT_PATH_POINTS, 0.0), SpeedCurve(DEMO_SPEED_POINTS), frames=frames, fps=60.0)
+    scene = tmp_path / f"s{frames}.json"
+    sc.save(str(scene))
+    out, rep = tmp_path / f"a{frames}.json", tmp_path / f"r{frames}.json"
+    real_load = scene_module.load_scene
+
+    def load_then_reset(*args, **kwargs):
+        loaded = real_load(*args, **kwargs)
+        tracemalloc.reset_peak()
+        return loaded
+
+    monkeypatch.setattr(scene_module, "load_scene", load_then_reset)
+    tracemalloc.start()
+    try:
+        assert main(["export", str(scene), "-o", str(out), "--orient", "--report", str(rep)]) == 0
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+        monkeypatch.setattr(scene_module, "load_scene", real_load)
+    assert json.loads(rep.read_text())["keyframes"] == 2 * frames
+    return peak
+
+
+def test_export_memory_per_frame_is_bounded(tmp_path, capsys, monkeypatch):
+    """Peak traced memory of the whole `export --orient` (build, report,
+    write) at two frame counts, both past the sampling block so fixed-size
+    buffers cancel: the growth is the per-frame cost (~32 B today: the
+    position and angle arrays; ~1.3 KB with a dict per key).  The bound is
+    a quarter of the issue's 1 KB and several times what is measured."""
+    _export_peak(tmp_path, 3_000, monkeypatch)     # imports and caches outside the measurement
+    small, large = 20_000, 80_000
+    per_frame = ((_export_peak(tmp_path, large, monkeypatch) - _export_peak(tmp_path, small, monkeypatch))
+                 / (large - small))
+    assert per_frame < 256, f"{per_frame:.0f} bytes a frame"
