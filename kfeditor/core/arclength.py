@@ -367,6 +367,37 @@ class ArcTable:
             rows, self.tol = build_rows(C, np.arange(len(C)), None, self.rel_tol)
             self._set_rows(rows)
 
+    def update_segment_set(self, C: np.ndarray, segs: np.ndarray) -> None:
+        """Rebuild the rows of the (sorted, distinct) segments ``segs`` only,
+        in one fit and one re-index: a group move of keyframes scattered
+        over the path touches many small ranges."""
+        assert len(C) == len(self.C)
+        self.C = C
+        segs = np.asarray(segs, dtype=np.int64)
+        new_rows, _ = build_rows(C, segs, self.tol, self.rel_tol)
+        start = self.seg_row_start
+        old_counts = start[segs + 1] - start[segs]
+        new_counts = np.bincount(new_rows["seg"], minlength=len(C))[segs]
+        if np.array_equal(old_counts, new_counts):
+            # Same rows per segment: overwrite in place (rows are sorted by
+            # segment, then ua, in both).
+            first = np.cumsum(old_counts) - old_counts
+            idx = np.repeat(start[segs], old_counts) + (np.arange(int(old_counts.sum()))
+                                                        - np.repeat(first, old_counts))
+            for k, v in self.rows.items():
+                v[..., idx] = new_rows[k]
+            rows = self.rows
+        else:
+            keep = ~np.isin(self.rows["seg"], segs)
+            rows = {k: np.concatenate([v[..., keep], new_rows[k]], axis=-1) for k, v in self.rows.items()}
+            order = np.lexsort((rows["ua"], rows["seg"]))
+            rows = {k: np.ascontiguousarray(v[..., order]) for k, v in rows.items()}
+        self._set_rows(rows)
+        target = self.rel_tol * self.length
+        if self.tol > 2.0 * target or self.tol < target / 16.0:
+            rows, self.tol = build_rows(C, np.arange(len(C)), None, self.rel_tol)
+            self._set_rows(rows)
+
     # -- queries ------------------------------------------------------------
     def rows_for(self, s: np.ndarray) -> np.ndarray:
         """Row index of every arc length ``s`` (clipped to ``[0, L]``)."""

@@ -71,6 +71,19 @@ def project_on_chords(A: np.ndarray, B: np.ndarray, p: np.ndarray) -> tuple[int 
     return i, float(dist[i])
 
 
+def _merge_ranges(ranges, n: int) -> list[tuple[int, int]]:
+    """Sorted, disjoint, clipped to ``[0, n)``; touching ranges are merged."""
+    out: list[list[int]] = []
+    for lo, hi in sorted((max(int(a), 0), min(int(b), n)) for a, b in ranges):
+        if hi <= lo:
+            continue
+        if out and lo <= out[-1][1]:
+            out[-1][1] = max(out[-1][1], hi)
+        else:
+            out.append([lo, hi])
+    return [(a, b) for a, b in out]
+
+
 class Path:
     """Control points ``P`` ``(n, 2)`` (``n == 0`` or ``n >= 3``) and ``alpha``.
 
@@ -101,7 +114,7 @@ class Path:
         self._C = None
         self._table = None
         self._k = 0   # the arc table is built on coefficients * 2**_k (tiny paths)
-        self._dirty: tuple[int, int] | None = None  # segment range awaiting an incremental rebuild
+        self._dirty: list[tuple[int, int]] | None = None  # segment ranges awaiting an incremental rebuild
         self.full_rebuilds = 0
         self.partial_rebuilds = 0
 
@@ -141,16 +154,22 @@ class Path:
         if self._built_for == self.revision:
             return
         if self._table is not None and self._dirty is not None:
-            lo, hi = self._dirty
+            ranges = self._dirty
             C = self._C.copy()
-            C[lo:hi] = cr.segment_coefficients(self._P[lo:hi + 3], self._alpha)
+            for lo, hi in ranges:
+                C[lo:hi] = cr.segment_coefficients(self._P[lo:hi + 3], self._alpha)
             self._C = C
+            segs = np.concatenate([np.arange(lo, hi) for lo, hi in ranges]) if ranges else np.zeros(0, np.int64)
             # Still of ordinary size when the rebuilt segments are (cheap);
             # otherwise the whole path decides.
-            local = _measure_exponent(C[lo:hi])
-            k = 0 if (self._k == 0 and local == 0 and hi > lo) else _measure_exponent(C)
+            local = _measure_exponent(C[segs])
+            k = 0 if (self._k == 0 and local == 0 and len(segs)) else _measure_exponent(C)
             if k == self._k:
-                self._table.update_segments(np.ldexp(C, k) if k else C, lo, hi)
+                Ck = np.ldexp(C, k) if k else C
+                if len(ranges) == 1:
+                    self._table.update_segments(Ck, *ranges[0])
+                else:
+                    self._table.update_segment_set(Ck, segs)
                 self.partial_rebuilds += 1
             else:
                 self._k = k
@@ -167,15 +186,15 @@ class Path:
         self._dirty = None
         self._built_for = self.revision
 
-    def _changed(self, segments: tuple[int, int] | None = None):
-        """Record an edit.  ``segments``: the range of segments it touched,
-        when the segment count did not change (then only those rebuild);
-        None means everything is stale."""
+    def _changed(self, segments: tuple[int, int] | list[tuple[int, int]] | None = None) -> None:
+        """Record an edit.  ``segments``: the range (or list of ranges) of
+        segments it touched, when the segment count did not change (then
+        only those rebuild); None means everything is stale."""
         if segments is not None and self._table is not None and len(self._C) == self.n_segments:
-            lo, hi = max(segments[0], 0), min(segments[1], self.n_segments)
+            ranges = [segments] if isinstance(segments, tuple) else list(segments)
             if self._dirty is not None:
-                lo, hi = min(lo, self._dirty[0]), max(hi, self._dirty[1])
-            self._dirty = (lo, hi)
+                ranges += self._dirty
+            self._dirty = _merge_ranges(ranges, self.n_segments)
         else:
             self._dirty = None
             self._table = None
@@ -370,6 +389,27 @@ class Path:
         # Segment k uses P[k..k+3]: moving P[i] touches segments i-3 .. i.
         self._replace(P, (i - 3, i + 1) if n > 3 else None)
         return EditResult(True, "", i)
+
+    def move_many(self, indices, points) -> EditResult:
+        """Move control points ``indices`` (any, virtual ones too) to
+        ``points`` ``(K, 2)`` in one edit; only the segments they shape
+        rebuild, however scattered."""
+        idx = np.asarray(indices, dtype=np.int64).reshape(-1)
+        try:
+            pts = np.asarray(points, dtype=np.float64).reshape(len(idx), 2)
+        except (TypeError, ValueError):
+            return EditResult.refused(BAD_POINT)
+        n = len(self._P)
+        if len(idx) == 0:
+            return EditResult(True)
+        if idx.min() < 0 or idx.max() >= n:
+            return EditResult.refused(f"there is no control point {int(idx[(idx < 0) | (idx >= n)][0])}")
+        if not np.isfinite(pts).all() or np.abs(pts).max() > COORD_LIMIT:
+            return EditResult.refused(BAD_POINT)
+        P = self._P.copy()
+        P[idx] = pts
+        self._replace(P, [(i - 3, i + 1) for i in np.unique(idx).tolist()] if n > 3 else None)
+        return EditResult(True, "", int(idx[0]))
 
     def remove(self, i: int) -> EditResult:
         """Remove interpolated keyframe ``i``; virtual keyframes stay."""
