@@ -228,6 +228,21 @@ class MarkerPainter:
         for i, (xy, rot) in enumerate(poses):
             self._draw_mesh(xy, rot, color, size, proj, w, h, z0=0.9 - 1.8 * (i + 0.5) / g, zscale=2.0 / g)
 
+    def draw_texture(self, texture: int, w: int, h: int) -> None:
+        """A premultiplied ``w x h`` texture over the whole bound ``w x h`` framebuffer."""
+        GL.glEnable(GL.GL_BLEND)
+        blend_premultiplied()
+        q = self._quad_prog
+        q.use()
+        q.set_f("u_rect", 0.0, 0.0, float(w), float(h))
+        q.set_f("u_viewport", w, h)
+        q.set_i("u_tex", 0)
+        GL.glActiveTexture(GL.GL_TEXTURE0)
+        GL.glBindTexture(GL.GL_TEXTURE_2D, texture)
+        GL.glBindVertexArray(self._empty_vao)
+        GL.glDrawArrays(GL.GL_TRIANGLE_STRIP, 0, 4)
+        blend_straight()
+
     def _mesh(self, segments: int) -> tuple[int, Buffer, Buffer, int]:
         """``(vao, vbo, ibo, index count)`` of the teapot tessellated ``segments`` per patch edge."""
         if segments not in self._meshes:

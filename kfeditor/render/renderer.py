@@ -64,8 +64,8 @@ from kfeditor.render.gl import (
 )
 from kfeditor.render.grid import draw_grid
 from kfeditor.render.markers import MarkerPainter, object_box
-from kfeditor.render.timing_gl import TimingPainter
-from kfeditor.render.timing_marks import Overlay, TimingMarks, TimingOptions
+from kfeditor.render.timing_gl import PostLayer, TimingPainter
+from kfeditor.render.timing_marks import Overlay, TimingMarks, TimingOptions, split_key
 
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene
@@ -104,6 +104,7 @@ class CanvasRenderer:
         self._frame_key = None
         self._geo = CanvasGeometry()
         self._ms = self._static = self._out = None
+        self._post = PostLayer()   # the path canvas's layer with frame dots (timing_gl.PostLayer)
         self._out_layer = -1       # layer_count the output texture was last fully copied from
         self._dirty: list[Rect] = []   # output rectangles drawn over by the last frame
         self._layer_rect = None    # the last static redraw was only this rectangle (None: all of it)
@@ -147,7 +148,7 @@ class CanvasRenderer:
             view.resize(width, height)
         kind = self.canvas
         curve = kind.curve_of(scene)
-        okey = self._overlay_key(scene, curve, view)
+        okey = self.marks.key(self.kind, scene, curve, view, self.timing)
         if self._unchanged(scene, curve, view, width, height, time, selected, hover, okey):
             return self._out.texture      # an idle frame: no GL state saved, nothing drawn
         with SavedState():
@@ -158,14 +159,19 @@ class CanvasRenderer:
             self._ensure_geometry(curve, view)
             self._ensure_overlay(scene, okey)
             proj = view.projection_matrix() @ _translate(self._geo.origin)
-            static_key = (self._key, float(view.center[0]), float(view.center[1]), width, height, okey)
+            mkey, dkey = split_key(okey)
+            static_key = (self._key, float(view.center[0]), float(view.center[1]), width, height, mkey, dkey)
             if static_key != self._static_key:
                 rect = None
                 if (old_static is not None and old_geo is not self._geo and old_key is not None
-                        and old_key[1:] == self._key[1:] and old_static[1:] == static_key[1:]):
+                        and old_key[1:] == self._key[1:] and old_static[1:6] == static_key[1:6]):
                     rect = kind.changed_rect(old_geo, self._geo, view, width, height, self.markers.sprite_size)
-                self._draw_static(view, proj, width, height, rect)
-                self._layer_rect = rect
+                post = dkey is not None and kind.sprite_group is not None
+                if not (post and self._post.ok):
+                    self._post.ok = False      # a partial redraw needs the full picture it patches
+                    rect = None if post else rect
+                self._draw_static(view, proj, width, height, rect, post)
+                self._layer_rect = None if post else rect
                 self.partial_layer_count += rect is not None
                 self._static_key = static_key
                 self.layer_count += 1
@@ -187,18 +193,10 @@ class CanvasRenderer:
         key = (int(curve.revision), float(view.scale[0]), float(view.scale[1]))
         if self._built_for is not curve or self._key != key:
             return False
-        static_key = (key, float(view.center[0]), float(view.center[1]), width, height, okey)
+        static_key = (key, float(view.center[0]), float(view.center[1]), width, height, *split_key(okey))
         frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
                      None if time is None else float(time), selected, hover)
         return static_key == self._static_key and frame_key == self._frame_key
-
-    def _overlay_key(self, scene, curve: Curve, view: Ortho2D) -> tuple | None:
-        """The timing marks' key (None: none drawn; a bare curve has no timing)."""
-        if scene is curve or isinstance(scene, Curve):
-            return None
-        if self.kind == "path":
-            return self.marks.path_key(scene, view, self.timing)
-        return self.marks.speed_key(scene, self.timing)
 
     def _ensure_overlay(self, scene, okey: tuple | None) -> None:
         if okey is None:
@@ -251,6 +249,7 @@ class CanvasRenderer:
         for t in (self._ms, self._static, self._out):
             if t is not None:
                 t.delete()
+        self._post.release()
         self._ms = self._static = self._out = None
         for p in (self._grid, self._rect, self._stroke):
             p.delete()
@@ -267,6 +266,7 @@ class CanvasRenderer:
         for t in (self._ms, self._static, self._out):
             if t is not None:
                 t.delete()
+        self._post.release()
         self._ms = MultisampleTarget(w, h, self.samples)
         self._static = TextureTarget(w, h)
         self._out = TextureTarget(w, h, filter=GL.GL_NEAREST)
@@ -305,10 +305,13 @@ class CanvasRenderer:
         GL.glDepthMask(GL.GL_TRUE)
         blend_straight()
 
-    def _draw_static(self, view: Ortho2D, proj: np.ndarray, w: int, h: int, rect: Rect | None = None) -> None:
+    def _draw_static(self, view: Ortho2D, proj: np.ndarray, w: int, h: int, rect: Rect | None = None,
+                     post: bool = False) -> None:
         """Redraw the static layer, or only ``rect`` ``(x0, y0, x1, y1)``
         (framebuffer pixels) of it: the same draws under a scissor, so the
-        pixels come out exactly as in a full redraw."""
+        pixels come out exactly as in a full redraw.  With ``post`` (frame
+        dots or pin badges) the picture is assembled by ``timing_gl.PostLayer``:
+        resolved picture + dots + keyframe sprites + badges."""
         kind, geo = self.canvas, self._geo
         x0, y0, x1, y1 = rect if rect is not None else (0, 0, w, h)
         self._begin(self._ms.fbo, w, h)
@@ -327,21 +330,23 @@ class CanvasRenderer:
             tg.draw_ghosts(ov, geo.origin, self.markers, proj, w, h)
             GL.glBindVertexArray(0)
         self._draw_strips(proj, w, h)
-        if ov is not None:                     # on the curves, under the markers: dots, ticks
-            tg.draw_dots(proj, w, h)
+        if ov is not None:                     # on the curve, under the markers
             tg.draw_ticks(proj, w, h)
         for st in kind.static_markers:
             self.markers.draw_group(*geo.groups.get(st.group, (0, 0)), st, proj, w, h)
         if ov is not None and kind.name == "speed":
             tg.draw_speed_badges(proj, w, h)
-        blit(self._ms.fbo, self._static.fbo, x0, y0, x1, y1)
-        if kind.sprite_group is not None:
+        post = post and ov is not None and kind.sprite_group is not None
+        blit(self._ms.fbo, (self._post.ensure(w, h) if post else self._static).fbo, x0, y0, x1, y1)
+        sprites = (lambda: self.markers.draw_sprites(*geo.groups.get(kind.sprite_group, (0, 0)), proj, w, h))
+        if post:                               # dots under the keyframe sprites (timing_gl.PostLayer)
+            self._post.finish(self._static.fbo, rect, w, h, self.markers, sprites,
+                              lambda: tg.draw_dots(proj, w, h), lambda: tg.draw_path_badges(proj, w, h))
+        elif kind.sprite_group is not None:
             # Sprites are pixel-aligned and pre-antialiased: MSAA adds nothing
             # but cost, so they go on top of the resolved layer.
             GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self._static.fbo)
-            self.markers.draw_sprites(*geo.groups.get(kind.sprite_group, (0, 0)), proj, w, h)
-            if ov is not None:
-                tg.draw_path_badges(proj, w, h)
+            sprites()
         GL.glDisable(GL.GL_SCISSOR_TEST)
         GL.glBindVertexArray(0)
 

@@ -19,7 +19,8 @@ from OpenGL import GL
 
 from kfeditor.render import style
 from kfeditor.render.canvas_kinds import object_rotation
-from kfeditor.render.gl import Buffer, Program
+from kfeditor.render.geometry import Rect
+from kfeditor.render.gl import Buffer, Program, TextureTarget, blit
 from kfeditor.render.markers import LOC_CENTER, MarkerPainter
 from kfeditor.render.timing_marks import Overlay
 
@@ -202,3 +203,53 @@ class TimingPainter:
     def draw_speed_badges(self, proj: np.ndarray, w: int, h: int) -> None:
         s = style.PIN_POINT_SIZE_PX
         self._marks("badges", DIAMOND, (s, s), style.PIN_COLOR, style.PIN_BORDER, 1.5, proj, w, h)
+
+
+class PostLayer:
+    """How the path canvas's static layer is put together when it has frame
+    dots or pin badges: the resolved multisampled picture (``base``), the
+    keyframe sprites in a transparent layer of their own (``sprites``), then
+    ``base`` + dots + ``sprites`` + badges.  A keyframe drag moves every dot
+    but only a rectangle of the rest, so it redraws only that rectangle of
+    ``base`` and ``sprites`` and pays three full-canvas copies, not a full
+    multisampled redraw and every sprite again."""
+
+    def __init__(self) -> None:
+        self.base: TextureTarget | None = None
+        self.sprites: TextureTarget | None = None
+        self.ok = False             # base and sprites hold a complete picture
+
+    def release(self) -> None:
+        for t in (self.base, self.sprites):
+            if t is not None:
+                t.delete()
+        self.base = self.sprites = None
+        self.ok = False
+
+    def ensure(self, w: int, h: int) -> TextureTarget:
+        """``base``, at ``w x h`` (made on first use or after a resize)."""
+        if self.base is None or (self.base.width, self.base.height) != (w, h):
+            self.release()
+            self.base = TextureTarget(w, h, filter=GL.GL_NEAREST)
+            self.sprites = TextureTarget(w, h, filter=GL.GL_NEAREST)
+        return self.base
+
+    def finish(self, static_fbo: int, rect: Rect | None, w: int, h: int, markers: MarkerPainter,
+               draw_sprites, draw_dots, draw_badges) -> None:
+        """Sprites redrawn inside ``rect`` (all of them when None), then the whole layer."""
+        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self.sprites.fbo)
+        if rect is None:
+            GL.glDisable(GL.GL_SCISSOR_TEST)
+        else:
+            GL.glEnable(GL.GL_SCISSOR_TEST)
+            GL.glScissor(rect[0], rect[1], rect[2] - rect[0], rect[3] - rect[1])
+        GL.glClearColor(0.0, 0.0, 0.0, 0.0)
+        GL.glClear(GL.GL_COLOR_BUFFER_BIT)
+        draw_sprites()
+        GL.glDisable(GL.GL_SCISSOR_TEST)
+        blit(self.base.fbo, static_fbo, 0, 0, w, h)
+        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, static_fbo)
+        draw_dots()
+        markers.draw_texture(self.sprites.texture, w, h)
+        draw_badges()
+        self.ok = True

@@ -31,6 +31,8 @@ if TYPE_CHECKING:
 DOT_SPACING_PX = 2.0        # frame dots: at most one per this many pixels of path, on average
 MAX_DOTS = 50_000           # and never more than this (a deep zoom on a long path)
 MAX_GHOSTS = 100            # ghosts: at most this many
+GUIDE_SPACING_PX = 3.0      # speed guides: at most one per this many pixel rows (pinned ones all drawn)
+TICK_CELL_PX = 2.0          # speed ticks: at most one per cell of this many pixels
 
 
 @dataclass
@@ -164,6 +166,12 @@ class TimingMarks:
         return self._cached("ghosts", (id(scene), scene.revision, int(step)), make)
 
     # -- per canvas ------------------------------------------------------------
+    def key(self, kind: str, scene, curve, view: Ortho2D, opt: TimingOptions) -> tuple | None:
+        """The marks' key for canvas ``kind`` (None: none drawn; a bare curve has no timing)."""
+        if scene is curve or not hasattr(scene, "revision") or not hasattr(scene, "pins"):
+            return None
+        return self.path_key(scene, view, opt) if kind == "path" else self.speed_key(scene, view, opt)
+
     def path_key(self, scene: Scene, view: Ortho2D, opt: TimingOptions) -> tuple | None:
         """What the path canvas's marks depend on (compared every frame: cheap);
         None when it draws none."""
@@ -191,27 +199,51 @@ class TimingMarks:
             ov.badges = np.asarray(scene.path.points, np.float64)[kt.index[kt.pinned]]
         return ov
 
-    def speed_key(self, scene: Scene, opt: TimingOptions) -> tuple | None:
+    def speed_key(self, scene: Scene, view: Ortho2D, opt: TimingOptions) -> tuple | None:
         pins = bool(opt.pins and scene.pins)
         if not (opt.guides or pins) or scene.path.n_points < 3:
             return None
-        return ("speed", id(scene), scene.revision, opt.guides, pins)
+        return ("speed", id(scene), scene.revision, opt.guides, pins, float(view.scale[0]), float(view.scale[1]))
 
     def speed_overlay(self, scene: Scene, key: tuple) -> Overlay:
-        guides, pins = key[3], key[4]
+        guides, pins, sx, sy = key[3], key[4], key[5], key[6]
         ov = Overlay(key=key)
         if scene.path.n_points < 3:
             return ov
         kt = self.keyframes(scene)
         if guides:
-            ov.guides = kt.distances[~kt.pinned]
+            # at most one guide per GUIDE_SPACING_PX rows and one tick per TICK_CELL_PX cell (pinned: all)
+            free = ~kt.pinned
+            ov.guides = _one_per_cell(kt.distances[free][:, None], np.array([GUIDE_SPACING_PX / sy]))[:, 0]
             ov.pinned_guides = kt.distances[kt.pinned]
-            ov.ticks = np.stack([kt.times, kt.distances], axis=1)
+            ticks = np.stack([kt.times, kt.distances], axis=1)
+            ov.ticks = _one_per_cell(ticks, np.array([TICK_CELL_PX / sx, TICK_CELL_PX / sy]))
         if pins and scene.pins:
             S = np.asarray(scene.speed.points, np.float64)
             j = np.array([p.point for p in scene.pins if 0 <= p.point < len(S)], np.int64)
             ov.badges = S[j] if len(j) else np.zeros((0, 2))
         return ov
+
+
+def _one_per_cell(points: np.ndarray, cell: np.ndarray) -> np.ndarray:
+    """``points`` (N, D) keeping the first one in each grid cell of size ``cell``."""
+    if len(points) < 2:
+        return points
+    q = np.floor(points / cell).astype(np.int64)
+    _, first = np.unique(q, axis=0, return_index=True)
+    return points[np.sort(first)]
+
+
+def split_key(okey: tuple | None) -> tuple[tuple | None, tuple | None]:
+    """A marks key's part drawn in the renderer's multisampled pass (ghosts,
+    everything of the speed canvas) and the part drawn after the resolve
+    (frame dots, pin badges), so a drag that moves the dots every frame still
+    redraws only a rectangle of the multisampled layer."""
+    if okey is None or okey[0] != "path":
+        return okey, None
+    ghosts = okey[:3] + (okey[4],) if okey[4] else None
+    post = okey[:4] + (okey[5],) if okey[3] or okey[5] else None
+    return ghosts, post
 
 
 def ghost_step(frames: int, step: int, max_ghosts: int = MAX_GHOSTS) -> int:

@@ -50,6 +50,8 @@ class Painter:
         self.labels: list[tov.Label] = []     # arrival labels drawn by the last frame
         self.guide_numbers: list[tuple[int, float, bool]] = []   # speed guides' numbers, last frame
         self._text_key = None
+        self._released_timing = {"dots": 0, "dot_step": 0, "ghosts": 0, "ghost_step": 0, "badges": 0,
+                                 "guides": 0, "evaluations": 0}
 
     @property
     def renderer(self):
@@ -78,8 +80,7 @@ class Painter:
         """The renderer's timing-mark counts (``dots``, ``dot_step``, ``ghosts``, ...)."""
         r = self._renderer
         if r is None:
-            return {"dots": 0, "dot_step": 0, "ghosts": 0, "ghost_step": 0, "badges": 0, "guides": 0,
-                    "evaluations": 0}
+            return dict(self._released_timing)
         return r.timing_stats
 
     def _timing_text(self, canvas: Canvas, scene) -> None:
@@ -161,6 +162,7 @@ class Painter:
         """Free the renderer's GL objects (the context is about to go)."""
         if self._renderer is not None:
             self._released = {k: int(getattr(self._renderer, k)) for k in ("frame_count", "rebuild_count")}
+            self._released_timing = self._renderer.timing_stats
             try:
                 self._renderer.release()
             except Exception:  # noqa: BLE001 - the context is going away anyway
