@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# The whole test suite, with all set-up: venv, packages, Mesa (EGL) + Xvfb, then pytest twice:
+# The whole test suite, with all set-up: venv, packages, Mesa (EGL) + Xvfb, then
+#   0. ruff check kfeditor tests tools (settings in pyproject.toml), always on the whole tree;
+#   pytest twice:
 #   1. everything but the GUI tests with no display at all (render and export draw through EGL);
 #   2. the GUI tests (tests/ui, plus the few render tests that open an editor window) under xvfb-run.
 # Extra arguments go to pytest (e.g. tools/test.sh tests/core -x); test paths among them are
-# split between the two runs, options go to both.  Exits non-zero when any test fails,
-# 1 when no test was collected at all.
+# split between the two runs, options go to both.  Exits non-zero when ruff finds a problem
+# (the tests still run, unless -x or the like asks to stop at the first failure) or any test
+# fails, 1 when no test was collected at all.
 source "$(dirname "${BASH_SOURCE[0]}")/_env.sh"
 ensure_venv test
 ensure_gl_libs
@@ -48,6 +51,13 @@ exitfirst=0
 for a in "${opts[@]}"; do case "$a" in -x|--exitfirst|--maxfail*|--sw|--stepwise) exitfirst=1 ;; esac; done
 
 set +e
+echo "== ruff check kfeditor tests tools" >&2
+"$VENV/bin/ruff" check kfeditor tests tools
+lint=$?
+if [ "$lint" != 0 ]; then
+    echo "ERROR: ruff check failed (exit $lint): fix the problems above, or see [tool.ruff] in pyproject.toml" >&2
+    [ "$exitfirst" = 1 ] && exit "$lint"
+fi
 rcs=()
 if [ "${#plain[@]}" -gt 0 ]; then
     echo "== tests without a display (EGL): ${plain[*]}" >&2
@@ -70,4 +80,8 @@ for r in "${rcs[@]}"; do
     [ "$rc" = 0 ] && rc="$r"
 done
 if [ "$collected" = 0 ]; then echo "ERROR: pytest collected no tests" >&2; exit 1; fi
+if [ "$lint" != 0 ]; then
+    echo "ERROR: ruff check failed (see its output before the tests)" >&2
+    [ "$rc" = 0 ] && rc="$lint"
+fi
 exit "$rc"
