@@ -13,6 +13,7 @@ layer every frame, so keyframes and the object stay on top of the dots.
 from __future__ import annotations
 
 import ctypes
+from collections.abc import Callable
 
 import numpy as np
 from OpenGL import GL
@@ -235,7 +236,8 @@ class PostLayer:
         return self.base
 
     def finish(self, static_fbo: int, rect: Rect | None, w: int, h: int, markers: MarkerPainter,
-               draw_sprites, draw_dots, draw_badges) -> None:
+               draw_sprites: Callable[[], object], draw_dots: Callable[[], object],
+               draw_badges: Callable[[], object]) -> None:
         """Sprites redrawn inside ``rect`` (all of them when None), then the whole layer."""
         GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self.sprites.fbo)
         if rect is None:

@@ -26,6 +26,7 @@ import numpy as np
 from kfeditor.core.view import Ortho2D
 
 if TYPE_CHECKING:
+    from kfeditor.core.curve import Curve
     from kfeditor.core.scene import Scene
 
 DOT_SPACING_PX = 2.0        # frame dots: at most one per this many pixels of path, on average
@@ -166,7 +167,7 @@ class TimingMarks:
         return self._cached("ghosts", (id(scene), scene.revision, int(step)), make)
 
     # -- per canvas ------------------------------------------------------------
-    def key(self, kind: str, scene, curve, view: Ortho2D, opt: TimingOptions) -> tuple | None:
+    def key(self, kind: str, scene: Scene | Curve, curve: Curve, view: Ortho2D, opt: TimingOptions) -> tuple | None:
         """The marks' key for canvas ``kind`` (None: none drawn; a bare curve has no timing)."""
         if scene is curve or not hasattr(scene, "revision") or not hasattr(scene, "pins"):
             return None

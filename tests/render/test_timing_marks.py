@@ -7,8 +7,15 @@ import pytest
 
 from kfeditor.core.scene import Scene
 from kfeditor.core.view import Ortho2D
-from kfeditor.render.timing_marks import (TimingMarks, TimingOptions, dot_step, ghost_step, nice_step, ordinal,
-                                          step_times)
+from kfeditor.render.timing_marks import (
+    TimingMarks,
+    TimingOptions,
+    dot_step,
+    ghost_step,
+    nice_step,
+    ordinal,
+    step_times,
+)
 from kfeditor.ui.timing_overlay import arrival_labels, arrival_text, frame_text
 
 
@@ -103,7 +110,7 @@ def test_drag_with_dots_matches_a_full_redraw(gl):
     r.timing = TimingOptions(frame_dots=True, pins=True)
     r.render(s, view, 400, 300, time=0.37)
     partial0 = r.partial_layer_count
-    for k in range(3):
+    for _ in range(3):
         s.path.move(20, s.path.points[20] + (3.0, -2.0))
         r.render(s, view, 400, 300, time=0.37)
     assert r.partial_layer_count == partial0 + 3       # the multisampled layer was patched, not redrawn
