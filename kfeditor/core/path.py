@@ -342,18 +342,28 @@ class Path:
             self._replace(np.array([2 * a - b, a, b, 2 * b - a]))
             return EditResult(True, "", 1 if at_start else 2)
         i = 1 if at_start else n - 1
-        self._replace(np.insert(self._P, i, p, axis=0))
+        P = np.insert(self._P, i, p, axis=0)
+        # The virtual keyframe moves along, keeping its offset from the end
+        # keyframe, so the new end segment does not hook back to where the
+        # old end was (unless that would leave the coordinate range).
+        v = 0 if at_start else len(P) - 1
+        moved = p + (self._P[0] - self._P[1] if at_start else self._P[-1] - self._P[-2])
+        if np.abs(moved).max() <= COORD_LIMIT:
+            P[v] = moved
+        self._replace(P)
         return EditResult(True, "", i)
 
     def insert_start(self, xy: ArrayLike) -> EditResult:
-        """A new first keyframe (``P[1]``); the virtual start stays put."""
+        """A new first keyframe (``P[1]``); the virtual start moves along,
+        keeping its offset from the first keyframe."""
         p = _as_point(xy)
         if p is None:
             return EditResult.refused(BAD_POINT)
         return self._grow(p, at_start=True)
 
     def insert_end(self, xy: ArrayLike) -> EditResult:
-        """A new last keyframe (``P[n-2]``); the virtual end stays put."""
+        """A new last keyframe (``P[n-2]``); the virtual end moves along,
+        keeping its offset from the last keyframe."""
         p = _as_point(xy)
         if p is None:
             return EditResult.refused(BAD_POINT)
@@ -390,7 +400,7 @@ class Path:
         self._replace(P, (i - 3, i + 1) if n > 3 else None)
         return EditResult(True, "", i)
 
-    def move_many(self, indices, points) -> EditResult:
+    def move_many(self, indices: ArrayLike, points: ArrayLike) -> EditResult:
         """Move control points ``indices`` (any, virtual ones too) to
         ``points`` ``(K, 2)`` in one edit; only the segments they shape
         rebuild, however scattered."""

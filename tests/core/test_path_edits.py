@@ -20,8 +20,10 @@ def test_grow_from_empty_reflects_virtuals_at_two():
 def test_insert_start_end_nearest():
     p = Path([[-10, 0], [0, 0], [10, 0], [20, 0], [30, 0]])
     assert p.insert_start([-5, 1]).index == 1
-    assert np.array_equal(p.points[1], [-5, 1]) and np.array_equal(p.points[0], [-10, 0])
+    # the virtual start keeps its offset (-10, 0) from the first keyframe
+    assert np.array_equal(p.points[1], [-5, 1]) and np.array_equal(p.points[0], [-15, 1])
     assert p.insert_end([25, 1]).index == p.n_points - 2
+    assert np.array_equal(p.points[-1], [35, 1])      # (+10, 0) from the new last keyframe
     r = p.insert_nearest([15, 3])  # projects inside chord (10,0)-(20,0)
     assert r.ok and np.array_equal(p.points[r.index], [15, 3])
     assert np.array_equal(p.points[r.index - 1], [10, 0]) and np.array_equal(p.points[r.index + 1], [20, 0])
