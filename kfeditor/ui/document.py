@@ -13,7 +13,6 @@ from pathlib import Path as FsPath
 
 import platformdirs
 
-
 from kfeditor.core.history import History
 from kfeditor.core.output import open_output
 from kfeditor.core.scene import Scene, SceneState

@@ -98,7 +98,8 @@ class FileDialog:
             imgui.open_popup(self.title)
             self._want_open = False
         vp = imgui.get_main_viewport()
-        imgui.set_next_window_size(imgui.ImVec2(min(720, vp.size.x * 0.9), min(520, vp.size.y * 0.85)), imgui.Cond_.appearing)
+        imgui.set_next_window_size(imgui.ImVec2(min(720, vp.size.x * 0.9), min(520, vp.size.y * 0.85)),
+                                   imgui.Cond_.appearing)
         imgui.set_next_window_pos(vp.get_center(), imgui.Cond_.appearing, imgui.ImVec2(0.5, 0.5))
         opened, _ = imgui.begin_popup_modal(self.title, None, 0)
         if not opened:

@@ -30,11 +30,10 @@ from kfeditor.core import timed_edits as te
 from kfeditor.core.defaults import LOOP_MODES
 from kfeditor.core.edits import EditResult
 from kfeditor.render import style
-from kfeditor.ui import context_menu, timebar
+from kfeditor.ui import context_menu, timebar, timing_overlay
 from kfeditor.ui import labels as L
 from kfeditor.ui.canvas import rgba32
 from kfeditor.ui.curve_window import HIT_RADIUS_PX, CurveWindow
-from kfeditor.ui import timing_overlay
 from kfeditor.ui.painter import hud
 from kfeditor.ui.toolbar import button_w, flow, text_w
 from kfeditor.ui.velocity_strip import HEIGHT_PX as VELOCITY_STRIP_PX
@@ -239,8 +238,8 @@ class SpeedWindow(CurveWindow):
         x = self.timeline_x()
         top, bottom = cv.to_screen((0.0, 1.0))[1], cv.to_screen((0.0, 0.0))[1]
         strong = self.scrubbing or (cv.hovered and self.hover is None and self.in_scrub_zone())
-        dl.add_line(imgui.ImVec2(x, top - 6), imgui.ImVec2(x, bottom + 20), rgba32(style.OBJECT_COLOR, 0.95 if strong else 0.7),
-                    3.0 if strong else 2.0)
+        dl.add_line(imgui.ImVec2(x, top - 6), imgui.ImVec2(x, bottom + 20),
+                    rgba32(style.OBJECT_COLOR, 0.95 if strong else 0.7), 3.0 if strong else 2.0)
         dl.add_triangle_filled(imgui.ImVec2(x - 6, bottom + 26), imgui.ImVec2(x + 6, bottom + 26),
                                imgui.ImVec2(x, bottom + 18), rgba32(style.OBJECT_COLOR))
         hud(dl, cv, timebar.hud_lines(self), corner="top-right")
@@ -263,7 +262,8 @@ class SpeedWindow(CurveWindow):
             dl.add_text(imgui.ImVec2(p[0] - sz.x - 6, p[1] - sz.y / 2), col, s)
         p = cv.to_screen((1.0, 0.0))
         name = "time" if self.time_units == "normalized" else f"time ({self.time_units})"
-        dl.add_text(imgui.ImVec2(p[0] - imgui.calc_text_size(name).x, p[1] + 4 + imgui.get_text_line_height()), col, name)
+        line_h = imgui.get_text_line_height()
+        dl.add_text(imgui.ImVec2(p[0] - imgui.calc_text_size(name).x, p[1] + 4 + line_h), col, name)
         p = cv.to_screen((0.0, 1.0))
         dl.add_text(imgui.ImVec2(p[0] + 6, p[1] - imgui.get_text_line_height() - 4), col, "distance")
 
