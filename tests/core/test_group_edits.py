@@ -3,7 +3,8 @@ pastes, insert by time on the speed curve."""
 from __future__ import annotations
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from kfeditor.core import group_edits as ge
 from kfeditor.core import timed_edits as te
