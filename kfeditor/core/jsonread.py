@@ -147,7 +147,13 @@ def read_json_document(filename: str | bytes | os.PathLike) -> tuple[Any, bool]:
         fail(f"file is {st.st_size} bytes; scene files are limited to {_size_text()}")
     try:
         with open(src, "rb") as f:
-            raw = f.read(MAX_FILE_BYTES + 1)
+            # A regular file is read at its size (plus one byte, to notice
+            # growth past the limit), not into a 64 MiB buffer; a FIFO or
+            # device up to the limit.
+            want = min(st.st_size + 1, MAX_FILE_BYTES + 1) if stat.S_ISREG(st.st_mode) else MAX_FILE_BYTES + 1
+            raw = f.read(want)
+            if len(raw) == want and want <= MAX_FILE_BYTES:
+                raw += f.read(MAX_FILE_BYTES + 1 - want)
     except PermissionError:
         fail("cannot read: permission denied")
     except OSError as exc:

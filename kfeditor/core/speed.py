@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike
 
 from kfeditor.core import catmull_rom as cr
 from kfeditor.core.chunks import for_each_chunk
-from kfeditor.core.defaults import DEFAULT_SPEED_POINTS
+from kfeditor.core.defaults import DEFAULT_SPEED_POINTS, DEMO_SPEED_POINTS
 from kfeditor.core.edits import EditResult
 from kfeditor.core.errors import Problem
 from kfeditor.core.path import BAD_POINT, _as_point, project_on_chords
@@ -601,17 +601,15 @@ class SpeedCurve:
         return self._try(S, range(i - 3, i), None, "remove")
 
     def clear(self) -> EditResult:
-        """Remove every point between (0, 0) and (1, 1); keep the virtual
-        points when the result is valid, else use the default ones."""
-        S = np.array([self._S[0], self._S[1], self._S[-2], self._S[-1]])
-        if invalid_segments(S):
-            S = np.array(DEFAULT_SPEED_POINTS, dtype=np.float64)
-        self._S = S
+        """Remove every point between (0, 0) and (1, 1), virtual ones back to
+        the default: linear timing (distance == time), no ease left over."""
+        self._S = np.array(DEFAULT_SPEED_POINTS, dtype=np.float64)
         self.revision += 1
         return EditResult(True)
 
     def reset(self) -> EditResult:
-        self._S = np.array(DEFAULT_SPEED_POINTS, dtype=np.float64)
+        """Back to the start-up curve (the demo's ease in and out)."""
+        self._S = np.array(DEMO_SPEED_POINTS, dtype=np.float64)
         self.revision += 1
         return EditResult(True)
 

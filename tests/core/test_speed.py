@@ -141,8 +141,8 @@ def test_inserts():
     r = sc.insert_nearest([0.5, 0.52])
     assert r.ok and np.allclose(sc.points[r.index], [0.5, 0.52])
     assert problems(sc.points) == []
-    assert sc.clear().ok and sc.n_points == 4
-    assert sc.reset().ok and np.array_equal(sc.points, DEFAULT_SPEED_POINTS)
+    assert sc.clear().ok and np.array_equal(sc.points, DEFAULT_SPEED_POINTS)      # linear, nothing left over
+    assert sc.reset().ok and np.array_equal(sc.points, DEMO_SPEED_POINTS)         # the start-up curve
 
 
 coord = st.floats(min_value=-0.5, max_value=1.5, allow_nan=False)
