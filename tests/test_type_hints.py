@@ -61,14 +61,6 @@ def missing_hints(pkg: Path) -> list[str]:
 # shrinks: a function hinted since must leave it, and any other function
 # without hints (here or anywhere else in the package) fails the test.
 NOT_YET_HINTED = {
-    "kfeditor/ui/canvas.py rgba32",
-    "kfeditor/ui/canvas.py Canvas.to_screen",
-    "kfeditor/ui/canvas.py Canvas.to_world",
-    "kfeditor/ui/canvas.py Canvas.rect",
-    "kfeditor/ui/canvas.py Canvas.contains_screen",
-    "kfeditor/ui/canvas.py Canvas.fit_points",
-    "kfeditor/ui/canvas.py Canvas.grid_lines",
-    "kfeditor/ui/desktop.py FileDrops.on_drop",
     "kfeditor/ui/painter.py Painter.renderer",
     "kfeditor/ui/painter.py Painter.paint",
     "kfeditor/ui/painter.py hud",

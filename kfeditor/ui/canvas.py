@@ -13,6 +13,7 @@ from collections.abc import Sequence
 
 import numpy as np
 from imgui_bundle import imgui
+from numpy.typing import ArrayLike
 
 from kfeditor.core.view import Ortho2D
 from kfeditor.render.geometry import nice_step
@@ -21,7 +22,7 @@ ZOOM_PER_WHEEL_NOTCH = 1.15
 DRAG_THRESHOLD_PX = 3.0
 
 
-def rgba32(c, alpha: float | None = None) -> int:
+def rgba32(c: Sequence[float], alpha: float | None = None) -> int:
     """A float colour ``(r, g, b[, a])`` as ImGui's packed u32."""
     a = c[3] if len(c) > 3 else 1.0
     if alpha is not None:
@@ -59,18 +60,18 @@ class Canvas:
         self._last_mouse = None
 
     # -- mapping -------------------------------------------------------------
-    def to_screen(self, world) -> np.ndarray:
+    def to_screen(self, world: ArrayLike) -> np.ndarray:
         """World ``(N, 2)`` -> absolute screen pixels (for the draw list)."""
         return self.view.world_to_screen(world) + self.origin
 
-    def to_world(self, screen_abs) -> np.ndarray:
+    def to_world(self, screen_abs: ArrayLike) -> np.ndarray:
         return self.view.screen_to_world(np.asarray(screen_abs, dtype=np.float64) - self.origin)
 
     @property
-    def rect(self):
+    def rect(self) -> tuple[float, float, float, float]:
         return (self.origin[0], self.origin[1], self.origin[0] + self.view.width, self.origin[1] + self.view.height)
 
-    def contains_screen(self, p) -> bool:
+    def contains_screen(self, p: Sequence[float]) -> bool:
         x0, y0, x1, y1 = self.rect
         return x0 <= p[0] < x1 and y0 <= p[1] < y1
 
@@ -87,7 +88,7 @@ class Canvas:
         self.navigated = False
         self.view.fit(xmin, ymin, xmax, ymax, margin_px=margin_px, uniform=self.uniform)
 
-    def fit_points(self, pts, margin_px=40.0, min_extent=100.0) -> None:
+    def fit_points(self, pts: ArrayLike, margin_px: float | Sequence[float] = 40.0, min_extent: float = 100.0) -> None:
         self.navigated = False
         self.view.fit_points(pts, margin_px=margin_px, min_extent=min_extent)
 
@@ -146,7 +147,8 @@ class Canvas:
                 self.navigated = True
 
     # -- drawing helpers -----------------------------------------------------
-    def grid_lines(self, min_spacing_px: float = 24.0, major_every: int = 5):
+    def grid_lines(self, min_spacing_px: float = 24.0,
+                   major_every: int = 5) -> tuple[np.ndarray, np.ndarray, float, float]:
         """World positions of the vertical and horizontal grid lines in view:
         ``(xs, ys, major_x_step, major_y_step)``."""
         xmin, ymin, xmax, ymax = self.view.world_bounds()

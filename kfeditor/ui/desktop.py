@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import os
 import sys
-from typing import Callable, Mapping
+from typing import Callable, Iterable, Mapping
 
 NO_WINDOW_HINT = ("Run it on a desktop, or under a virtual screen: "
                   "xvfb-run -a -s \"-screen 0 1600x1000x24 -noreset\" kfeditor [SCENE]")
@@ -40,7 +40,7 @@ class FileDrops:
         self._paths: list[str] = []
         self._callback = None   # keeps the Python callable alive for the C side
 
-    def on_drop(self, _window, paths) -> None:
+    def on_drop(self, _window: object, paths: Iterable[str | bytes]) -> None:
         self._paths.extend(os.fsdecode(p) for p in paths)
 
     def install(self) -> None:
