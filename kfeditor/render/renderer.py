@@ -166,7 +166,7 @@ class CanvasRenderer:
                 if (old_static is not None and old_geo is not self._geo and old_key is not None
                         and old_key[1:] == self._key[1:] and old_static[1:6] == static_key[1:6]):
                     rect = kind.changed_rect(old_geo, self._geo, view, width, height, self.markers.sprite_size)
-                post = dkey is not None and kind.sprite_group is not None
+                post = dkey is not None
                 if not (post and self._post.ok):
                     self._post.ok = False      # a partial redraw needs the full picture it patches
                     rect = None if post else rect
@@ -325,23 +325,20 @@ class CanvasRenderer:
         GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
         draw_grid(self._grid, self._rect, self._empty_vao, view, w, h, kind.background_box)
         ov, tg = self._overlay, self.timing_gl
-        if ov is not None:                     # under the curves: guides, ghosts
-            tg.draw_guides(proj, w, h)
+        if ov is not None:                     # under the curves: ghosts
             tg.draw_ghosts(ov, geo.origin, self.markers, proj, w, h)
             GL.glBindVertexArray(0)
         self._draw_strips(proj, w, h)
-        if ov is not None:                     # on the curve, under the markers
-            tg.draw_ticks(proj, w, h)
         for st in kind.static_markers:
             self.markers.draw_group(*geo.groups.get(st.group, (0, 0)), st, proj, w, h)
-        if ov is not None and kind.name == "speed":
-            tg.draw_speed_badges(proj, w, h)
-        post = post and ov is not None and kind.sprite_group is not None
+        post = post and ov is not None
         blit(self._ms.fbo, (self._post.ensure(w, h) if post else self._static).fbo, x0, y0, x1, y1)
         sprites = (lambda: self.markers.draw_sprites(*geo.groups.get(kind.sprite_group, (0, 0)), proj, w, h))
         if post:                               # dots under the keyframe sprites (timing_gl.PostLayer)
-            self._post.finish(self._static.fbo, rect, w, h, self.markers, sprites,
-                              lambda: tg.draw_dots(proj, w, h), lambda: tg.draw_path_badges(proj, w, h))
+            self._post.finish(self._static.fbo, rect, w, h, self.markers,
+                              sprites if kind.sprite_group is not None else None,
+                              lambda: tg.draw_under(proj, w, h),
+                              lambda: tg.draw_path_badges(proj, w, h) if kind.name == "path" else None)
         elif kind.sprite_group is not None:
             # Sprites are pixel-aligned and pre-antialiased: MSAA adds nothing
             # but cost, so they go on top of the resolved layer.

@@ -172,6 +172,14 @@ class TimingPainter:
                  for xy, a in zip(ov.ghost_xy, ov.ghost_angle)]
         markers.draw_meshes(poses, style.GHOST_COLOR, style.OBJECT_SIZE_PX, proj, w, h)
 
+    def draw_under(self, proj: np.ndarray, w: int, h: int) -> None:
+        """What goes on the resolved picture under the keyframe sprites: the
+        frame dots (path); the guides, ticks and pinned points (speed)."""
+        self.draw_dots(proj, w, h)
+        self.draw_guides(proj, w, h)
+        self.draw_ticks(proj, w, h)
+        self.draw_speed_badges(proj, w, h)
+
     def draw_dots(self, proj: np.ndarray, w: int, h: int) -> None:
         s = style.FRAME_DOT_SIZE_PX
         self._marks("dots", CIRCLE, (s, s), style.FRAME_DOT_COLOR, style.FRAME_DOT_COLOR, 0.0, proj, w, h)
@@ -232,26 +240,37 @@ class PostLayer:
         if self.base is None or (self.base.width, self.base.height) != (w, h):
             self.release()
             self.base = TextureTarget(w, h, filter=GL.GL_NEAREST)
-            self.sprites = TextureTarget(w, h, filter=GL.GL_NEAREST)
         return self.base
 
+    def _ensure_sprites(self, w: int, h: int) -> TextureTarget:
+        if self.sprites is None or (self.sprites.width, self.sprites.height) != (w, h):
+            if self.sprites is not None:
+                self.sprites.delete()
+            self.sprites = TextureTarget(w, h, filter=GL.GL_NEAREST)
+            self.ok = False
+        return self.sprites
+
     def finish(self, static_fbo: int, rect: Rect | None, w: int, h: int, markers: MarkerPainter,
-               draw_sprites: Callable[[], object], draw_dots: Callable[[], object],
-               draw_badges: Callable[[], object]) -> None:
+               draw_sprites: Callable[[], object] | None, draw_under: Callable[[], object],
+               draw_over: Callable[[], object]) -> None:
         """Sprites redrawn inside ``rect`` (all of them when None), then the whole layer."""
-        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self.sprites.fbo)
-        if rect is None:
-            GL.glDisable(GL.GL_SCISSOR_TEST)
-        else:
-            GL.glEnable(GL.GL_SCISSOR_TEST)
-            GL.glScissor(rect[0], rect[1], rect[2] - rect[0], rect[3] - rect[1])
-        GL.glClearColor(0.0, 0.0, 0.0, 0.0)
-        GL.glClear(GL.GL_COLOR_BUFFER_BIT)
-        draw_sprites()
+        if draw_sprites is not None:
+            if self.sprites is None or not self.ok:
+                rect = None
+            GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self._ensure_sprites(w, h).fbo)
+            if rect is None:
+                GL.glDisable(GL.GL_SCISSOR_TEST)
+            else:
+                GL.glEnable(GL.GL_SCISSOR_TEST)
+                GL.glScissor(rect[0], rect[1], rect[2] - rect[0], rect[3] - rect[1])
+            GL.glClearColor(0.0, 0.0, 0.0, 0.0)
+            GL.glClear(GL.GL_COLOR_BUFFER_BIT)
+            draw_sprites()
         GL.glDisable(GL.GL_SCISSOR_TEST)
         blit(self.base.fbo, static_fbo, 0, 0, w, h)
         GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, static_fbo)
-        draw_dots()
-        markers.draw_texture(self.sprites.texture, w, h)
-        draw_badges()
+        draw_under()
+        if draw_sprites is not None:
+            markers.draw_texture(self.sprites.texture, w, h)
+        draw_over()
         self.ok = True

@@ -214,10 +214,12 @@ class TimingMarks:
         kt = self.keyframes(scene)
         if guides:
             # at most one guide per GUIDE_SPACING_PX rows and one tick per TICK_CELL_PX cell (pinned: all)
+            # (the first and last keyframes sit on the box's corners: no guide, no tick)
             free = ~kt.pinned
+            free[[0, -1]] = False
             ov.guides = _one_per_cell(kt.distances[free][:, None], np.array([GUIDE_SPACING_PX / sy]))[:, 0]
             ov.pinned_guides = kt.distances[kt.pinned]
-            ticks = np.stack([kt.times, kt.distances], axis=1)
+            ticks = np.stack([kt.times, kt.distances], axis=1)[1:-1]
             ov.ticks = _one_per_cell(ticks, np.array([TICK_CELL_PX / sx, TICK_CELL_PX / sy]))
         if pins and scene.pins:
             S = np.asarray(scene.speed.points, np.float64)
@@ -236,12 +238,15 @@ def _one_per_cell(points: np.ndarray, cell: np.ndarray) -> np.ndarray:
 
 
 def split_key(okey: tuple | None) -> tuple[tuple | None, tuple | None]:
-    """A marks key's part drawn in the renderer's multisampled pass (ghosts,
-    everything of the speed canvas) and the part drawn after the resolve
-    (frame dots, pin badges), so a drag that moves the dots every frame still
-    redraws only a rectangle of the multisampled layer."""
-    if okey is None or okey[0] != "path":
-        return okey, None
+    """A marks key's part drawn in the renderer's multisampled pass (ghosts)
+    and the part drawn after the resolve (frame dots, pin badges, the speed
+    canvas's guides, ticks and pinned points), so an edit that moves those
+    every frame redraws only a rectangle of the multisampled layer, or none
+    of it (the speed canvas during a path drag)."""
+    if okey is None:
+        return None, None
+    if okey[0] != "path":
+        return None, okey
     ghosts = okey[:3] + (okey[4],) if okey[4] else None
     post = okey[:4] + (okey[5],) if okey[3] or okey[5] else None
     return ghosts, post

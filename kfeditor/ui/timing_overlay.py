@@ -83,18 +83,12 @@ def guide_numbers(kt: KeyframeTiming, view: Ortho2D, min_gap_px: float) -> list[
     if not len(kt.index):
         return []
     y = view.world_to_screen(np.stack([np.zeros(len(kt.distances)), kt.distances], axis=1))[:, 1]
-    order = np.lexsort((y, ~kt.pinned))           # pinned first, then top to bottom
-    taken: list[float] = []
-    out = []
-    for k in order:
-        yk = float(y[k])
-        if not (0.0 <= yk <= view.height) or any(abs(yk - o) < min_gap_px for o in taken):
-            continue
-        taken.append(yk)
-        out.append((int(kt.index[k]), yk, bool(kt.pinned[k])))
-        if len(out) >= 400:
-            break
-    return out
+    on = np.flatnonzero((y >= 0.0) & (y <= view.height))
+    order = on[np.lexsort((y[on], ~kt.pinned[on]))]     # pinned first, then top to bottom
+    rows = np.floor(y[order] / max(min_gap_px, 1.0)).astype(np.int64)
+    _, first = np.unique(rows, return_index=True)        # one per row of min_gap_px (vectorized)
+    keep = order[np.sort(first)][:400]
+    return [(int(kt.index[k]), float(y[k]), bool(kt.pinned[k])) for k in keep]
 
 
 def hud_lines(painter: Painter) -> list[str]:

@@ -103,7 +103,7 @@ def test_labels_follow_frames_fps_and_mark_pins(tmp_path):
     # the pinned keyframe arrives at its speed point's time: f84 at 0.35 of 240 frames
     assert labels[2][0] == "f84 · 3.50 s"
     assert seen["badges"] == 1
-    assert seen["speed_guides"] == n - 2
+    assert seen["speed_guides"] == n - 4          # none for the first and last (the box corners)
     assert (2, True) in seen["guide_numbers"]
 
 
