@@ -220,8 +220,10 @@ def bench_idle(n, frames, warmup, data_dir, finish=False):
     return dt, app, clock
 
 
-def bench_drag(n, frames, warmup, data_dir):
+def bench_drag(n, frames, warmup, data_dir, timing: bool | None = None):
     app = EditorApp(wavy_scene(n), data_dir=data_dir, offer_recovery=False)
+    if timing is not None:
+        set_timing(app, timing)
     state = {"start": None}
     k = n // 2
 
@@ -267,8 +269,38 @@ def bench_playback(n, frames, warmup, data_dir):
     return dt, app, clock, stepped / wall
 
 
+def set_timing(app: EditorApp, on: bool) -> list[str]:
+    """Frame dots, arrival labels, ghosts, speed guides and the velocity plot
+    all on or all off; returns what this build has of them (the velocity
+    plot is named only where the Speed Curve window has one)."""
+    k, s = app.keyframes.painter, app.speed.painter
+    k.timing.frame_dots = k.timing.ghosts = k.timing.pins = on
+    k.show_arrivals = on
+    s.timing.guides = s.timing.pins = on
+    have = ["dots", "labels", "ghosts", "guides"]
+    if hasattr(app.speed, "show_velocity"):
+        app.speed.show_velocity = on
+        have.append("velocity plot")
+    return have
+
+
+def bench_timing(n, frames_per_timeline, on, frames, warmup, data_dir):
+    """The idle editor on an ``n``-keyframe scene of ``frames_per_timeline``
+    frames with the timing marks on or off (:func:`set_timing`)."""
+    app = EditorApp(wavy_scene(n), data_dir=data_dir, offer_recovery=False)
+    app.scene.frames = frames_per_timeline
+    have = set_timing(app, on)
+    dt, clock = run_app(app, frames, warmup)
+    return dt, app, have
+
+
 def med_ms(x):
     return 1000.0 * statistics.median(x)
+
+
+def _dots_note(app: EditorApp) -> str:
+    st = app.keyframes.painter.timing_stats
+    return f"{st['dots']} dots, every {st['dot_step']} frame(s), {st['evaluations']} samplings"
 
 
 def breakdown_line(name: str, clock: FrameClock) -> str:
@@ -298,6 +330,12 @@ def main(argv=None) -> int:
     # the same two again with glFinish at each GL stage: where the pixels' time goes
     _, host_fin = run_app(empty_host_app(data_dir), F, W, finish=True)
     _, _, idle_fin = bench_idle(args.idle_keyframes, F, W, data_dir, finish=True)
+    # issue 9: timing marks on vs off (10,000 frames), and dots on 10M vs 1,000 frames (thinning)
+    t_off, _, _ = bench_timing(args.idle_keyframes, 10_000, False, F, W, data_dir)
+    t_on, t_on_app, have = bench_timing(args.idle_keyframes, 10_000, True, F, W, data_dir)
+    d_1k, d_1k_app, _ = bench_timing(args.idle_keyframes, 1_000, True, F, W, data_dir)
+    d_10m, d_10m_app, _ = bench_timing(args.idle_keyframes, 10_000_000, True, F, W, data_dir)
+    drag_off, _, _, moved_off = bench_drag(args.drag_keyframes, F, W, data_dir, timing=False)
 
     e = med_ms(host)
     idle_ratio, drag_ms, play_ms = med_ms(idle) / e, med_ms(drag), med_ms(play)
@@ -309,6 +347,16 @@ def main(argv=None) -> int:
          f"< 50 ms  {'OK' if drag_ms < 50 and moved else 'FAIL'}"),
         (f"playback, {args.idle_keyframes} keyframes", play_ms, play_ms / e,
          f"<= 16.7 ms, {rate:.1f} anim fps  {'OK' if play_ms <= 1000 / 60 and rate >= 57 else 'FAIL'}"),
+        ("idle, timing off, 10k frames", med_ms(t_off), med_ms(t_off) / e, "dots, labels, ghosts, guides off"),
+        ("idle, timing on, 10k frames", med_ms(t_on), med_ms(t_on) / e,
+         f"{med_ms(t_on) / med_ms(t_off):.2f}x off (<= 1.3x  {'OK' if med_ms(t_on) <= 1.3 * med_ms(t_off) else 'FAIL'})"
+         f"; {', '.join(have)}{'' if 'velocity plot' in have else '; no velocity plot in this build'}"),
+        ("idle, dots, 1,000 frames", med_ms(d_1k), med_ms(d_1k) / e, _dots_note(d_1k_app)),
+        ("idle, dots, 10,000,000 frames", med_ms(d_10m), med_ms(d_10m) / e,
+         f"{med_ms(d_10m) / med_ms(d_1k):.2f}x 1,000 frames; {_dots_note(d_10m_app)}"),
+        (f"drag, {args.drag_keyframes} kf, timing off", med_ms(drag_off), med_ms(drag_off) / e,
+         f"the drag row has the editor's defaults (dots, labels, guides on): {drag_ms / med_ms(drag_off):.2f}x this"
+         f"{'' if moved_off else ' (did not move: FAIL)'}"),
         ("diag: bare hello_imgui frame", med_ms(plain), med_ms(plain) / e, "opaque full-window ImGui window"),
         ("diag: bare, transparent WindowBg", med_ms(plain_clear), med_ms(plain_clear) / e, "same, no background fill"),
         ("diag: bare, no default window", med_ms(plain_none), med_ms(plain_none) / e, "nothing but the clear"),
