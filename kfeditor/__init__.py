@@ -1,6 +1,6 @@
-"""kfeditor: a 2D keyframe animation editor (see README.md and SPEC).
+"""kfeditor: a 2D keyframe animation editor (see README.md and docs/).
 
-Python API (SPEC section 5)::
+Python API (docs/scene-format.md, "Python API")::
 
     import kfeditor
     scene = kfeditor.load_scene("walk.json")   # raises kfeditor.SceneError

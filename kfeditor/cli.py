@@ -1,4 +1,4 @@
-"""Command-line front door (SPEC section 4).  The GUI is one subcommand.
+"""Command-line front door (docs/cli.md).  The GUI is one subcommand.
 
 Exit codes: 0 success, 2 bad input (scene file, option), 1 internal error.
 Bad input never prints a traceback; it prints one line per problem naming

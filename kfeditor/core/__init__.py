@@ -6,7 +6,7 @@ Vocabulary (used everywhere in the project):
            ``P[n-1]`` are the *virtual* keyframes, ``P[1..n-2]`` the
            interpolated keyframes the user places.
 ``k``      0-based segment index; segment ``k`` runs from ``P[k+1]`` to
-           ``P[k+2]`` (SPEC numbers it ``i = k + 1``).
+           ``P[k+2]`` (docs/mathematics.md numbers it ``i = k + 1``).
 ``u``      segment parameter in ``[0, 1]``.
 ``s``      arc length along the path, scene units.
 ``t``      normalized animation time in ``[0, 1]``.

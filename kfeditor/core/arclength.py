@@ -15,13 +15,13 @@ accepted only when, at test points between the nodes,
 otherwise it is split in two and tried again (rows near cusps, where the
 speed has a kink, get small).  With ``tol = 1e-10 * path_length`` (the
 default) positions are accurate to about ``1e-10`` of the path length,
-well inside SPEC's ``1e-6``.
+well inside the promised ``1e-6`` (docs/mathematics.md, "Accuracy").
 
 Queries map arc length to a row through a uniform bucket grid (amortized
 O(1), no binary search for almost every query), then evaluate one small
 polynomial: no per-query root finding.
 
-Headings at a cusp (SPEC section 1, "At a cusp")
+Headings at a cusp (docs/mathematics.md, "Headings at a cusp")
 -----------------------------------------------
 Where the tangent vanishes the heading is the direction of travel arriving
 there (the limit from smaller arc lengths), at ``s = 0`` the limit from
@@ -77,7 +77,7 @@ MAX_DEPTH = 36               # a row is never split below 2**-36 of its segment
 DEFAULT_RELATIVE_TOL = 1e-10
 _CHUNK = 1 << 15             # queries per vectorized chunk (fits the CPU cache)
 CUSP_WINDOW = 1e-12
-"""SPEC section 1: a position within this fraction of the path length of a
+"""docs/mathematics.md, "Headings at a cusp": a position within this fraction of the path length of a
 stationary point counts as that point."""
 STATIONARY_REL = 1e-9
 """``|p'(u)| <= STATIONARY_REL * (|a1| + 2|a2| + 3|a3|)`` counts as a vanishing
@@ -473,7 +473,7 @@ class ArcTable:
         self._apply_cusp_rule(s, out)
         return out
 
-    # -- stationary points (SPEC "At a cusp") ----------------------------------
+    # -- stationary points (docs/mathematics.md, "Headings at a cusp") -------------------------------
     def stationary_points(self) -> tuple[np.ndarray, np.ndarray]:
         """``(M,)`` sorted arc-length positions of the points where the
         path's tangent vanishes and ``(M, 2)`` the heading direction that

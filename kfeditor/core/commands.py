@@ -1,4 +1,4 @@
-"""`kfeditor check` and `kfeditor dump` (SPEC section 4).
+"""`kfeditor check` and `kfeditor dump` (docs/cli.md).
 
 ``check SCENE``
     Prints ``ok`` on stdout and exits 0 for a valid scene.  For an invalid
@@ -7,7 +7,7 @@
     are the same terminal), and exits 2.
 
 ``dump SCENE [--frames N] [-o FILE]``
-    Writes the motion trace (SPEC section 3) to stdout or, atomically, to
+    Writes the motion trace (docs/trace.md) to stdout or, atomically, to
     FILE.  Bad input (the scene, ``--frames`` outside [2, 10_000_000], an
     unwritable FILE) raises SceneError / UsageError, which ``cli.main`` turns
     into a message on stderr and exit 2; FILE is then neither created nor
@@ -27,7 +27,7 @@ def check_command(args: argparse.Namespace) -> int:
         load_scene(args.scene)
     except SceneError as exc:
         # The report goes to stdout (it is check's output) and, like every
-        # input problem (SPEC section 4), to stderr -- once only when both
+        # input problem (docs/cli.md, exit codes), to stderr -- once only when both
         # are the same terminal.
         print(str(exc), flush=True)
         if not (sys.stdout.isatty() and sys.stderr.isatty()):

@@ -1,8 +1,8 @@
-"""Built-in data: the SPEC default speed curve and the demo scene a new
+"""Built-in data: the default speed curve (docs/scene-format.md) and the demo scene a new
 user sees when the editor starts without a file."""
 from __future__ import annotations
 
-# SPEC: gives distance == time.
+# The format's default: gives distance == time.
 DEFAULT_SPEED_POINTS = ((-0.25, -0.25), (0.0, 0.0), (1.0, 1.0), (1.25, 1.25))
 
 # The path that `reset` restores and the demo scene uses: an S-curve with a
@@ -18,7 +18,7 @@ DEFAULT_PATH_POINTS = (
 )
 
 # Ease-in / ease-out with a pause-like slow stretch in the middle: visibly
-# non-trivial timing, and valid (monotonic) as SPEC defines it.
+# non-trivial timing, and valid (monotonic) as docs/mathematics.md defines it.
 DEMO_SPEED_POINTS = (
     (-0.3, 0.0),   # virtual
     (0.0, 0.0),

@@ -35,7 +35,7 @@ def _measure_exponent(C: np.ndarray) -> int:
     return -math.frexp(big)[1]
 
 COORD_LIMIT = 1e7
-"""SPEC: every coordinate lies within [-1e7, 1e7]."""
+"""Every coordinate lies within [-1e7, 1e7] (docs/scene-format.md)."""
 BAD_POINT = "the point must be finite and within [-1e7, 1e7]"
 
 
@@ -284,7 +284,7 @@ class Path:
         At a cusp (where the tangent vanishes) the heading is the direction
         of travel arriving there, at distance 0 the direction leaving; a
         distance within ``1e-12`` (of the path length) of a cusp counts as
-        the cusp (SPEC section 1, see :mod:`kfeditor.core.arclength`).  A
+        the cusp (docs/mathematics.md, see :mod:`kfeditor.core.arclength`).  A
         zero ``dy`` is taken as ``+0``, so travel along ``-x`` is ``pi``
         whatever sign rounding gave that zero."""
         d = np.atleast_1d(np.asarray(d, dtype=np.float64))

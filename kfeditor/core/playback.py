@@ -2,7 +2,7 @@
 
 Pure Python, no GUI, no wall clock of its own: the editor calls
 ``advance(dt)`` once per GUI frame with the seconds that passed, and the
-clock steps *whole* animation frames at ``fps`` (SPEC: ``animation.frames =
+clock steps *whole* animation frames at ``fps`` (docs/mathematics.md: ``animation.frames =
 N`` divides the timeline, frame ``k`` is at ``t = k / (N - 1)``).  Fewer
 frames therefore means faster motion at the same fps.
 

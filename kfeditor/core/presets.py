@@ -1,4 +1,4 @@
-"""Easing presets for the speed curve (issue 9 item 6).
+"""Easing presets for the speed curve.
 
 Each preset is a complete set of speed control points (virtual ends
 included, ``S[1] == (0, 0)`` and ``S[m-2] == (1, 1)``), valid by the same

@@ -83,7 +83,7 @@ def _coord_ok(vals, strict: bool) -> bool:
 
 
 def segment_valid(S: np.ndarray, k: int) -> bool:
-    """Is segment ``k`` (``S[k+1] -> S[k+2]``) monotone as SPEC requires?"""
+    """Is segment ``k`` (``S[k+1] -> S[k+2]``) monotone as the format requires (docs/mathematics.md)?"""
     q = S[k:k + 4]
     xs = [float(v) for v in q[:, 0]]
     ys = [float(v) for v in q[:, 1]]

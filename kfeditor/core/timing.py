@@ -1,4 +1,4 @@
-"""When the object reaches each keyframe, and how fast it moves (SPEC section 1,
+"""When the object reaches each keyframe, and how fast it moves (docs/mathematics.md,
 "Keyframe times" and "Velocity"): pure functions of a path and a speed curve.
 
 Keyframe ``P[i]`` lies at normalized arc length ``d_i``; its arrival time
@@ -246,7 +246,7 @@ def _solve_safeguarded(taylor: np.ndarray, k: np.ndarray, target: np.ndarray, u:
 
 def keyframe_times(path: Path, speed: SpeedCurve) -> np.ndarray:
     """Arrival time of every interpolated keyframe, in order: ``(K,)``
-    normalized times (SPEC section 1, "Keyframe times").  The first keyframe
+    normalized times (docs/mathematics.md, "Keyframe times").  The first keyframe
     arrives at exactly 0 and the last at exactly 1; on a path of length 0
     every keyframe arrives at 0; an empty path gives ``(0,)``.  Accuracy as
     :func:`arrival_times`."""
@@ -262,7 +262,7 @@ def keyframe_times(path: Path, speed: SpeedCurve) -> np.ndarray:
 def velocity(path_length: float, speed: SpeedCurve, times: ArrayLike, frames: int, fps: float) -> np.ndarray:
     """Speed of the object in scene units per second at each normalized time:
     ``(N,)`` times (clipped to [0, 1]; NaN gives NaN) -> ``(N,)``
-    ``path_length * distance'(t) * fps / (frames - 1)`` (SPEC section 1).
+    ``path_length * distance'(t) * fps / (frames - 1)`` (docs/mathematics.md, "Velocity").
 
     ``distance'(t) = y'(u) / x'(u)`` at the ``(k, u)`` that
     :meth:`SpeedCurve.locate` gives for ``t`` (the segment that

@@ -1,4 +1,4 @@
-"""What the canvases draw to show *when* (issue 9 items 3 and 4), as arrays:
+"""What the canvases draw to show *when*, as arrays:
 pure numpy, no GL (drawn by :mod:`kfeditor.render.timing_gl`).
 
 Keyframes canvas

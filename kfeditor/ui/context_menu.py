@@ -1,4 +1,4 @@
-"""The canvases' right-click menu and pinning from the editor (issue 9 items 4-5).
+"""The canvases' right-click menu and pinning from the editor.
 
 A right-click without a drag (a right drag pans) opens one menu per window:
 on a point, Remove and Pin / Unpin; on the canvas, Insert here; always Fit

@@ -42,7 +42,7 @@ class Painter:
         self.failure: str | None = None   # why there is no picture (the renderer failed)
         self.render_seconds = 0.0         # time spent inside the renderer (for the bench)
         self._released: dict[str, int] = {}   # the counters of a renderer already released
-        # Timing marks (issue 9): the path canvas shows frame dots, pins and arrival
+        # Timing marks: the path canvas shows frame dots, pins and arrival
         # labels by default, ghosts on request; the speed canvas its keyframe guides.
         self.timing = (TimingOptions(frame_dots=True, pins=True) if kind == "path"
                        else TimingOptions(guides=True, pins=True))

@@ -1,4 +1,4 @@
-"""Frames and seconds in the Speed Curve window (issue 9 item 5).
+"""Frames and seconds in the Speed Curve window.
 
 - the time axis is labelled in normalized time, frames or seconds (a
   toolbar combo); frame ``k`` is at ``t = k / (N - 1)`` and at

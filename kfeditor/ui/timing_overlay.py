@@ -1,4 +1,4 @@
-"""The text half of the timing marks (issue 9 items 3 and 4), on the window
+"""The text half of the timing marks , on the window
 draw list: each keyframe's arrival label (``f40 · 0.67 s``; a pinned one in
 the pin colour) on the Keyframes canvas, the keyframe numbers at the left
 end of the Speed Curve canvas's guides, the HUD lines that say how the frame

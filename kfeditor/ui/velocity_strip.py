@@ -1,4 +1,4 @@
-"""The velocity plot under the speed curve (issue 9 item 4).
+"""The velocity plot under the speed curve.
 
 A strip directly below the Speed Curve canvas, drawn with ImGui's draw
 list.  Its x axis *is* the canvas's: every column's time comes from the
