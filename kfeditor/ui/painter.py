@@ -19,7 +19,7 @@ the rest of the editor keeps working.
 from __future__ import annotations
 
 import time
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 from imgui_bundle import imgui
 
@@ -28,6 +28,10 @@ from kfeditor.render.timing_marks import TimingOptions
 from kfeditor.ui import timing_overlay as tov
 from kfeditor.ui.canvas import Canvas, rgba32
 from kfeditor.ui.compositor import Blit, Compositor
+
+if TYPE_CHECKING:
+    from kfeditor.core.scene import Scene
+    from kfeditor.render.renderer import CanvasRenderer
 
 
 class Painter:
@@ -54,7 +58,7 @@ class Painter:
                                  "guides": 0, "evaluations": 0}
 
     @property
-    def renderer(self):
+    def renderer(self) -> CanvasRenderer | None:
         return self._renderer
 
     @property
@@ -131,7 +135,7 @@ class Painter:
         finally:
             self.render_seconds += time.perf_counter() - t0
 
-    def paint(self, canvas: Canvas, scene, t: float, selected: int | None = None,
+    def paint(self, canvas: Canvas, scene: Scene, t: float, selected: int | None = None,
               hover: int | None = None) -> None:
         """Draw the scene into the canvas rectangle."""
         dl = imgui.get_window_draw_list()
@@ -172,7 +176,7 @@ class Painter:
 
 # -- overlays (always the draw list) -------------------------------------------
 
-def hud(dl, canvas: Canvas, lines: list[str], corner: str = "top-left") -> None:
+def hud(dl: imgui.ImDrawList, canvas: Canvas, lines: list[str], corner: str = "top-left") -> None:
     """Small text block with a translucent backing in a corner of the canvas."""
     x0, y0, x1, y1 = canvas.rect
     pad = 6.0

@@ -103,7 +103,7 @@ def hud_lines(painter: Painter) -> list[str]:
     return out
 
 
-def draw_labels(dl, origin: tuple[float, float], labels: list[Label]) -> None:
+def draw_labels(dl: imgui.ImDrawList, origin: tuple[float, float], labels: list[Label]) -> None:
     """Each label centred at its point, on a faint backing so it reads over the path."""
     ox, oy = origin
     lh = imgui.get_text_line_height()
@@ -115,7 +115,8 @@ def draw_labels(dl, origin: tuple[float, float], labels: list[Label]) -> None:
         dl.add_text(imgui.ImVec2(x, y), rgba32(style.PIN_COLOR if lab.pinned else TEXT_COLOR), lab.text)
 
 
-def draw_guide_numbers(dl, origin: tuple[float, float], numbers: list[tuple[int, float, bool]]) -> None:
+def draw_guide_numbers(dl: imgui.ImDrawList, origin: tuple[float, float],
+                       numbers: list[tuple[int, float, bool]]) -> None:
     ox, oy = origin
     lh = imgui.get_text_line_height()
     for i, y, pinned in numbers:
