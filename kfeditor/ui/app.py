@@ -23,6 +23,7 @@ of the first frame in which no item is active any more.
 from __future__ import annotations
 
 import os
+import re
 import sys
 import time
 import traceback
@@ -48,6 +49,9 @@ __all__ = ["EditorApp", "run_editor", "display_problem", "no_window_message"]
 Operation = Callable[[Scene], EditResult]
 TIMED = ("frame start", "gui", "frame end", "background")
 """Our callbacks, as ``EditorApp.seconds`` times them."""
+
+
+_REFUSED_PREFIX = re.compile(r"^[a-z]+ refused: ")
 
 
 class EditorApp:
@@ -125,7 +129,10 @@ class EditorApp:
             if self.gesture is None:
                 self.doc.commit(label)
         elif window is not None:
-            window.say(f"{refused or 'cannot ' + label}: {result.reason}", error=True)
+            # The core says "insert refused: <why>"; the window's own prefix
+            # already says what was refused, so say it once.
+            reason = _REFUSED_PREFIX.sub("", result.reason, count=1)
+            window.say(f"{refused or 'cannot ' + label}: {reason}", error=True)
         return result
 
     def begin_gesture(self, label: str) -> None:

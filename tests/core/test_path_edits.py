@@ -31,8 +31,8 @@ def test_insert_start_end_nearest():
 
 def test_insert_nearest_refusals():
     p = Path([[-10, 0], [0, 0], [10, 0], [20, 0]])
-    r = p.insert_nearest([-5, 3])  # beside the only chord
-    assert not r.ok and "beside" in r.reason
+    r = p.insert_nearest([-5, 3])  # beyond the ends of the only chord
+    assert not r.ok and "beyond the ends" in r.reason
     before = p.points.copy()
     assert np.array_equal(p.points, before)
     assert not Path([[1, 1]] * 3).insert_nearest([0, 0]).ok

@@ -122,3 +122,10 @@ def test_a_failing_renderer_is_reported_once_and_the_editor_goes_on(tmp_path, mo
     assert out["errors"] == 1 and "driver trouble (test)" in app.exceptions[0]
     assert "driver trouble" in out["failure"] and out["drawn"] == 1
     assert out["n"] == 6 and app.speed.painter.backend == "none"
+
+
+def test_a_refusal_is_said_once(tmp_path):
+    # the core says "insert refused: <why>"; the status line says "cannot insert: <why>"
+    app = make_app(tmp_path)
+    r = app.edit("insert", lambda s: EditResult.refused("insert refused: the curve goes down"), window=app.speed)
+    assert not r.ok and app.speed.status == "cannot insert: the curve goes down"
