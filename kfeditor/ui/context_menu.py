@@ -129,8 +129,8 @@ def open_at(win: "CurveWindow", index: int | None, world: ArrayLike) -> None:
     if index is not None and win.kind == "speed" and not is_pinned(win, index):
         menu["pin_to"], menu["why"] = pin_candidate(win.app.scene, index)
     win.menu = menu
-    if index is not None:
-        win.selected = index
+    if index is not None and index not in win.selection:
+        win.selected = index                     # a point of the selection keeps the selection
     imgui.open_popup(L.CTX_MENU)
 
 
@@ -144,8 +144,11 @@ def gui(win: "CurveWindow") -> None:
         i = None                                   # the curve changed under the menu (undo)
     if i is not None:
         imgui.text_disabled(f"{win.noun} {i}")
-        if imgui.menu_item(L.CTX_REMOVE, "Del", False)[0]:
-            win.remove(i)
+        k = len(win.selection) if i in win.selection else 1
+        if imgui.menu_item(L.CTX_REMOVE if k == 1 else f"Remove {k} {win.noun}s{L.CTX_REMOVE[6:]}", "Del",
+                           False)[0]:
+            from kfeditor.ui.selection import remove_selection
+            remove_selection(win) if k > 1 else win.remove(i)
         if is_pinned(win, i):
             if win.kind == "path" and imgui.menu_item(f"Move pin to current time{L.CTX_PIN_NOW}", "", False)[0]:
                 pin_keyframe_now(win, i)

@@ -1,11 +1,17 @@
 """What both editor windows share (``CurveWindow``): the toolbar's insert
 mode, selection, hover, the drag gesture and the status line.
 
-Mouse rules: click to insert (where depends on the insert mode, or a
-modifier: Shift = at the start, Ctrl = at the end, Alt = into the nearest
-segment), drag a point to move it, Delete removes the selected one,
-right-click (without dragging) opens the context menu (``context_menu``),
-P pins / unpins; the canvas itself zooms and pans (right drag too), F fits.
+Mouse rules: click on empty canvas to insert (where depends on the insert
+mode, or a modifier: Shift = at the start, Ctrl = at the end, Alt = into
+the nearest segment), click a point to select it (Shift: toggle), drag on
+empty canvas to box-select (Shift: add), drag a point to move the
+selection (Ctrl or the Snap toggle: snap), arrows nudge it, Delete removes
+it, Ctrl+A / Esc select all / none, Ctrl+C / Ctrl+V copy and paste
+(``selection``, ``snapping``, ``clipboard``); right-click (without
+dragging) opens the context menu (``context_menu``), P pins / unpins; the
+canvas itself zooms and pans (right drag too), F fits.  Hovering empty
+canvas previews the insert (``insert_preview``); the toolbar has typed
+values for the selected point (``numeric_entry``).
 
 Neither window changes the scene itself: every edit is an operation handed
 to ``EditorApp.edit``, which applies it and records the undo step.  The
@@ -22,11 +28,15 @@ import numpy as np
 from imgui_bundle import imgui
 from numpy.typing import ArrayLike
 
+from kfeditor.core import group_edits as ge
 from kfeditor.core import timed_edits as te
 from kfeditor.core.edits import EditResult
-from kfeditor.ui import context_menu
+from kfeditor.ui import clipboard, context_menu, snapping
 from kfeditor.ui import labels as L
+from kfeditor.ui import selection as sel
 from kfeditor.ui.canvas import Canvas
+from kfeditor.ui.insert_preview import InsertPreview
+from kfeditor.ui.numeric_entry import NumericFields
 from kfeditor.ui.painter import Painter
 from kfeditor.ui.toolbar import button_w, fit_text, flow, radio_w, text_w
 
@@ -42,7 +52,10 @@ HIT_RADIUS_PX = 10.0
 OPS = {
     "path": {"insert": te.insert_keyframe, "remove": te.remove_keyframe,
              "clear": te.clear_path, "reset": te.reset_path},
-    "speed": {"insert": te.insert_speed_point, "remove": te.remove_speed_point,
+    # "Nearest" on the speed curve: the segment whose time span holds the click's time
+    "speed": {"insert": lambda s, mode, xy: (ge.insert_speed_point_by_time(s, xy) if mode == "nearest"
+                                             else te.insert_speed_point(s, mode, xy)),
+              "remove": te.remove_speed_point,
               "clear": te.clear_speed, "reset": te.reset_speed},
 }
 
@@ -68,9 +81,17 @@ class CurveWindow:
         self.canvas = Canvas(self.canvas_id, uniform=(self.kind == "path"))
         self.painter = Painter(self.kind, app.compositor, on_error=app.report_exception)
         self.insert_mode = L.MODE_END if self.kind == "path" else L.MODE_NEAREST
-        self.selected: int | None = None
+        self.selection: set[int] = set()  # selected control points (``selection``)
+        self.primary: int | None = None   # the one last clicked: ringed by the renderer, typed into
         self.hover: int | None = None
         self.drag: tuple[int, np.ndarray] | None = None   # (index, grab offset in world units)
+        self.pending: dict | None = None  # a press on empty canvas: a click (insert) or a box
+        self.box: dict | None = None      # the rubber band being drawn
+        self.snap_on = False              # the toolbar's Snap toggle
+        self.guides: list = []            # snapping guides of the drag (``snapping``)
+        self._snapped_at: np.ndarray | None = None
+        self.numeric = NumericFields()
+        self.preview = InsertPreview()
         self.status = ""
         self.status_is_error = False
         self._hover_key = None
@@ -106,14 +127,29 @@ class CurveWindow:
     def marker_radius(self, i: int) -> float:
         return self.hit_radius_px
 
+    # -- the selection -------------------------------------------------------
+    @property
+    def selected(self) -> int | None:
+        """The primary selected point (None: nothing selected)."""
+        return self.primary if self.selection else None
+
+    @selected.setter
+    def selected(self, i: int | None) -> None:
+        sel.set_selection(self, [] if i is None else [i], i)
+
+    def set_selection(self, indices, primary: int | None = None) -> None:
+        sel.set_selection(self, indices, primary)
+
     # -- helpers ---------------------------------------------------------------
     def say(self, text: str, error: bool = False) -> None:
         self.status, self.status_is_error = text, error
 
     def reset_interaction(self) -> None:
         self.selected = self.hover = None
-        self.drag = None
+        self.drag = self.pending = self.box = None
+        self.guides = []
         self._hover_key = None
+        self.preview.clear()
 
     def hit_test(self, screen_local: ArrayLike) -> int | None:
         """Index of the control point under ``screen_local`` (pixels from
@@ -131,11 +167,31 @@ class CurveWindow:
         """Insert a point at ``xy`` (``mode``: start, end or nearest) as the
         first edit of a gesture: a drag that follows places it."""
         self.app.begin_gesture(f"insert {self.noun} ({mode})")
-        op = OPS[self.kind]["insert"]
-        r = self.edit(f"insert {self.noun}", lambda s: op(s, mode, xy), refused=f"cannot insert ({mode})")
+        r = self.edit(f"insert {self.noun}", self.insert_operation(mode, xy), refused=f"cannot insert ({mode})")
         if not r.ok:
             self.app.end_gesture()
         return r
+
+    def insert_operation(self, mode: str, xy: ArrayLike) -> Callable[["Scene"], EditResult]:
+        """The scene edit a click at ``xy`` makes in ``mode`` (also tried by the preview)."""
+        op = OPS[self.kind]["insert"]
+        p = np.array(xy, dtype=np.float64)
+        return lambda s: op(s, mode, p)
+
+    def click_insert(self, xy: ArrayLike, mode: str) -> EditResult:
+        """A click on empty canvas: insert there (one undo step) and select the new point."""
+        r = self.insert(xy, mode)
+        self.app.end_gesture()
+        if r.ok:
+            self.selected = r.index
+            self.say_done(f"inserted {self.noun} {r.index} ({mode})", r)
+        else:
+            self.selected = None
+        return r
+
+    def preview_blocked(self) -> bool:
+        """Where a click does something else than insert (the speed window's scrub zone)."""
+        return False
 
     def mode_for_click(self) -> str:
         io = imgui.get_io()
@@ -148,6 +204,7 @@ class CurveWindow:
         return MODE_KEYS[self.insert_mode]
 
     def end_drag(self) -> None:
+        self.guides, self._snapped_at = [], None
         if self.drag is not None:
             self.drag = None
             self.app.end_gesture()
@@ -203,6 +260,10 @@ class CurveWindow:
         if imgui.button(f"{L.BTN_FIT}##{self.kind}"):
             self.fit()
         imgui.set_item_tooltip("Fit the view (F)")
+        flow(imgui.get_frame_height() + text_w("Snap") + 8)
+        self.snap_on = imgui.checkbox(L.SNAP_TOGGLE.format(kind=self.kind), self.snap_on)[1]
+        imgui.set_item_tooltip("Snap drags to the grid and to other points' x / y"
+                               + (", time to frames" if self.kind == "speed" else "") + " (or hold Ctrl)")
 
     def gui(self) -> None:
         self.app.compositor.opaque_backdrop_if_floating()
@@ -228,9 +289,16 @@ class CurveWindow:
     def below_canvas(self) -> None:
         pass
 
+    def keys_target(self) -> bool:
+        """Keys go to this window: its canvas is hovered, or it is focused
+        and no other canvas is hovered (giving a window focus means a
+        click, which would insert a point)."""
+        focused = imgui.is_window_focused(imgui.FocusedFlags_.root_and_child_windows)
+        others_hovered = any(w is not self and w.canvas.hovered for w in self.app.windows())
+        return bool(self.canvas.hovered or (focused and not others_hovered))
+
     def handle_input(self) -> None:
         cv = self.canvas
-        focused = imgui.is_window_focused(imgui.FocusedFlags_.root_and_child_windows)
         io = imgui.get_io()
         hover_key = (self.app.scene_key(), cv.view_key())   # a zoom or pan moves points too
         if cv.hovered and (cv.mouse_moved or self._hover_key != hover_key):
@@ -238,56 +306,59 @@ class CurveWindow:
             self._hover_key = hover_key
         elif not cv.hovered:
             self.hover = None
+        sel.prune(self)
         if self.handle_press_special():
             pass
         elif cv.left_pressed:
             i = self.hit_test(cv.mouse_local)
             if i is not None:
-                self.selected = i
-                self.app.begin_gesture(f"move {self.noun}")
-                self.drag = (i, self.curve().points[i] - cv.mouse_world)
-                self.say(f"{self.noun} {i}: drag to move, Delete to remove, P to pin, right-click for more")
+                sel.press_point(self, i, toggle=io.key_shift)
             else:
-                mode = self.mode_for_click()
-                r = self.insert(cv.mouse_world, mode)
-                if r.ok:
-                    self.selected = r.index
-                    self.drag = (r.index, np.zeros(2)) if r.index is not None else None
-                    if self.drag is None:
-                        self.app.end_gesture()
-                    self.say(f"inserted {self.noun} {r.index} ({mode})")
-                else:
-                    self.selected = None
+                self.pending = {"local": cv.mouse_local.copy(), "world": cv.mouse_world.copy(),
+                                "mode": self.mode_for_click(), "add": io.key_shift}
+        sel.track_press_on_canvas(self)
         if self.drag is not None:
             if cv.left_down:
-                i, off = self.drag
-                if cv.mouse_moved:
-                    self.drag_to(i, cv.mouse_world + off)
+                self.drag_step()
             else:
                 self.end_drag()
         self.handle_drag_special()
         if cv.right_clicked:
             self.end_drag()
             context_menu.open_at(self, self.hit_test(cv.mouse_local), cv.mouse_world)
-        if focused and not io.want_text_input and self.selected is not None and (
-                imgui.is_key_pressed(imgui.Key.delete) or imgui.is_key_pressed(imgui.Key.backspace)):
-            if self.selected < len(self.curve().points):
-                self.remove(self.selected)
-        # F fits and P pins the canvas under the mouse (giving a window focus
-        # means a click, which would insert a point), else the focused one.
-        others_hovered = any(w is not self and w.canvas.hovered for w in self.app.windows())
-        if not io.want_text_input and not io.key_ctrl and (cv.hovered or (focused and not others_hovered)):
-            if imgui.is_key_pressed(imgui.Key.f, False):
+        if not io.want_text_input and self.keys_target():
+            sel.keys(self)
+            if io.key_ctrl and imgui.is_key_pressed(imgui.Key.c, False):
+                clipboard.copy(self)
+            if io.key_ctrl and imgui.is_key_pressed(imgui.Key.v, False):
+                clipboard.paste(self)
+            if not io.key_ctrl and imgui.is_key_pressed(imgui.Key.f, False):
                 self.fit()
-            if imgui.is_key_pressed(imgui.Key.p, False):
+            if not io.key_ctrl and imgui.is_key_pressed(imgui.Key.p, False):
                 target = self.hover if self.hover is not None else self.selected
                 if target is not None and target < len(self.curve().points):
                     self.toggle_pin(target)
-        if focused and not io.want_text_input:
-            if imgui.is_key_pressed(imgui.Key.escape):
-                self.selected = None
-        if self.selected is not None and self.selected >= len(self.curve().points):
-            self.selected = None
+        sel.prune(self)
+        self.preview.update(self)
+
+    def drag_step(self) -> None:
+        """One frame of a held drag: the grabbed point follows the mouse
+        (snapped when snapping is on), the rest of the selection with it."""
+        i, off = self.drag
+        target = self.canvas.mouse_world + off
+        snapping_now = snapping.active(self)
+        if snapping_now:
+            target, self.guides = snapping.snap(self, target, exclude=self.selection)
+        else:
+            self.guides = []
+        if not self.canvas.mouse_moved and (not snapping_now or (
+                self._snapped_at is not None and np.array_equal(self._snapped_at, target))):
+            return
+        self._snapped_at = np.array(target) if snapping_now else None
+        if len(self.selection) > 1:
+            sel.group_drag_to(self, i, target)
+        else:
+            self.drag_to(i, target)
 
     def drag_to(self, i: int, xy: ArrayLike) -> None:
         """Keyframe drags: as far toward ``xy`` as every pin holds, found to
@@ -311,9 +382,25 @@ class CurveWindow:
         app = self.app
         hover = self.hover if self.hover != self.selected else None
         self.painter.paint(self.canvas, app.scene, app.time, self.selected, hover)
+        self.paint_editing_overlays()
+
+    def paint_editing_overlays(self) -> None:
+        """Over the picture: the other selected points' rings, the rubber
+        band, snapping guides and the insert preview."""
+        dl = imgui.get_window_draw_list()
+        cv = self.canvas
+        dl.push_clip_rect(imgui.ImVec2(*cv.rect[:2]), imgui.ImVec2(*cv.rect[2:]), True)
+        self.rings_drawn = sel.draw_rings(self, dl)
+        sel.draw_box(self, dl)
+        if self.guides and self.drag is not None and self.drag[0] < len(self.curve().points):
+            snapping.draw_guides(self, dl, self.guides, self.curve().points[self.drag[0]])
+        self.preview.draw(self, dl)
+        dl.pop_clip_rect()
+
+    rings_drawn = 0
 
     def status_line(self) -> None:
-        full = self.status or self.hint
+        full = self.status or self.hint_text()
         text = fit_text(full, imgui.get_content_region_avail().x)
         if self.status:
             col = imgui.ImVec4(0.80, 0.12, 0.12, 1.0) if self.status_is_error else imgui.ImVec4(0.35, 0.35, 0.38, 1.0)
@@ -331,3 +418,16 @@ class CurveWindow:
                 imgui.text_disabled(s)
 
     hint = ""
+
+    def hint_text(self) -> str:
+        """What the mouse and keys do where the pointer is."""
+        if self.hover is not None and self.hover < len(self.curve().points):
+            return sel.describe(self, self.hover) + " · Shift+click: add / remove · Ctrl+drag: snap"
+        if self.canvas.hovered:
+            k = len(self.selection)
+            mode = MODE_KEYS[self.insert_mode]
+            what = (f"{k} selected: arrows nudge (Shift: 10 px), Del removes, Ctrl+C copies, Esc clears · "
+                    if k else "")
+            return (f"{what}click: insert ({mode}; Shift/Ctrl/Alt+click: start/end/nearest) · drag: box select"
+                    f" (Shift: add) · Ctrl+A: all · Ctrl+V: paste · " + self.hint)
+        return self.hint

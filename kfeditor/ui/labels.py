@@ -100,3 +100,7 @@ CHK_FRAME_DOTS = "Dots##path_dots"
 CHK_ARRIVALS = "Times##path_times"
 CHK_GHOSTS = "Ghosts##path_ghosts"
 GHOST_STEP_INPUT = "##ghost_step"
+
+# -- editing (issue 10): numeric fields, snap toggle -------------------------
+NUM_FIELD = "##num_{kind}_{name}"   # numeric_entry.field_id(kind, name)
+SNAP_TOGGLE = "Snap##snap_{kind}"

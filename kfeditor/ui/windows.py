@@ -112,6 +112,7 @@ class KeyframesWindow(CurveWindow):
             imgui.end_combo()
         imgui.set_item_tooltip("Catmull-Rom knot spacing (alpha)")
         timing_overlay.timing_toolbar(self.painter)      # frame dots, times, ghosts
+        self.numeric.gui(self)                           # x, y, arrival frame of the selection
 
     def paint(self) -> None:
         self.paint_scene()
@@ -182,6 +183,9 @@ class SpeedWindow(CurveWindow):
             return True
         return abs(m[0] - self.timeline_x()) <= TIMELINE_GRAB_PX
 
+    def preview_blocked(self) -> bool:
+        return self.in_scrub_zone()
+
     def handle_press_special(self) -> bool:
         cv = self.canvas
         if cv.left_pressed and self.hit_test(cv.mouse_local) is None and self.in_scrub_zone():
@@ -227,6 +231,7 @@ class SpeedWindow(CurveWindow):
         imgui.set_item_tooltip("The velocity plot (units/s) under the curve, on the same time axis")
         self.preset_combo()
         self.toolbar_edit_tools()               # a line of its own
+        self.numeric.gui(self)                  # time, distance of the selected point
 
     def paint(self) -> None:
         cv = self.canvas

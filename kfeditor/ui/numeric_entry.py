@@ -1,0 +1,127 @@
+"""Typed values for the selected point (issue 10 item 3), in each window's toolbar.
+
+Keyframes window: x, y and the keyframe's arrival frame -- typing a frame
+pins the keyframe there (``timed_edits.pin_at_time``: creates or moves its
+pin).  Speed Curve window: time and distance (distance read-only for a
+pinned point: it is its keyframe's).  A value applies when the field is
+left (Enter or focus loss), validated like any edit of that point: refused
+with the reason in the status line, one undo step each.  The fields show
+the primary selected point (the one last clicked).
+"""
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+from imgui_bundle import imgui
+
+from kfeditor.core import pins as pn
+from kfeditor.core import timed_edits as te
+from kfeditor.ui import labels as L
+from kfeditor.ui.toolbar import flow, text_w
+
+if TYPE_CHECKING:
+    from kfeditor.ui.curve_window import CurveWindow
+
+FIELDS = {"path": ("x", "y", "frame"), "speed": ("time", "distance")}
+
+
+def field_id(kind: str, name: str) -> str:
+    """The ImGui label of field ``name`` in window ``kind`` (for tests too)."""
+    return L.NUM_FIELD.format(kind=kind, name=name)
+
+
+class NumericFields:
+    """The fields of one window; ``typed`` holds values not applied yet."""
+
+    def __init__(self) -> None:
+        self.typed: dict[str, float] = {}
+        self._times_key = None
+        self._times: np.ndarray = np.zeros(0)
+
+    def arrival_frame(self, win: "CurveWindow", i: int) -> float | None:
+        """Arrival frame ``T * (N - 1)`` of control point ``i`` (None: virtual)."""
+        scene = win.app.scene
+        n = scene.path.n_points
+        if not 1 <= i <= n - 2:
+            return None
+        key = win.app.scene_key()
+        if key != self._times_key:
+            self._times_key, self._times = key, np.asarray(scene.keyframe_times())
+        if i - 1 >= len(self._times):
+            return None
+        return float(self._times[i - 1]) * (scene.frames - 1)
+
+    def values(self, win: "CurveWindow", i: int) -> dict[str, float | None]:
+        p = win.curve().points[i]
+        if win.kind == "path":
+            return {"x": float(p[0]), "y": float(p[1]), "frame": self.arrival_frame(win, i)}
+        return {"time": float(p[0]), "distance": float(p[1])}
+
+    def read_only(self, win: "CurveWindow", i: int | None, name: str, value) -> bool:
+        if i is None or value is None:
+            return True
+        if win.kind == "speed":
+            m = len(win.curve().points)
+            if i in (1, m - 2):
+                return True                       # (0, 0) and (1, 1) are fixed
+            return name == "distance" and pn.pin_of_point(win.app.scene.pins, i) is not None
+        return False
+
+    def apply(self, win: "CurveWindow", i: int, name: str, value: float) -> bool:
+        """Apply a typed value: one undo step, or a refusal with the reason."""
+        scene = win.app.scene
+        v = float(value)
+        if not np.isfinite(v):
+            win.say(f"cannot set {name}: {value} is not a finite number", error=True)
+            return False
+        if win.kind == "path" and name == "frame":
+            t = v / (scene.frames - 1)
+            r = win.edit(f"pin keyframe {i} at frame {v:g}", lambda s: te.pin_at_time(s, i, t),
+                         refused=f"cannot pin keyframe {i} at frame {v:g}")
+            if r:
+                win.say_done(f"keyframe {i} pinned at frame {v:g} (t = {t:.4g})", r)
+            return bool(r)
+        p = np.array(win.curve().points[i], dtype=np.float64)
+        axis = 0 if name in ("x", "time") else 1
+        p[axis] = v
+        if win.kind == "path":
+            r = win.edit(f"set keyframe {name}", lambda s: te.move_keyframe(s, i, p), refused=f"cannot set {name}")
+        else:
+            r = win.edit(f"set point {name}", lambda s: te.move_speed_point(s, i, p), refused=f"cannot set {name}")
+        if r:
+            win.say_done(f"{win.noun} {i}: {name} {v:g}", r)
+        return bool(r)
+
+    def gui(self, win: "CurveWindow") -> None:
+        """The fields, on the toolbar (disabled while nothing is selected)."""
+        i = win.selected
+        if i is not None and i >= len(win.curve().points):
+            i = None
+        vals = self.values(win, i) if i is not None else dict.fromkeys(FIELDS[win.kind])
+        sp = imgui.get_style().item_spacing.x
+        w = imgui.calc_text_size("-00000.000").x + 12
+        for name in FIELDS[win.kind]:
+            value = vals[name]
+            flow(text_w(name) + sp + w)
+            imgui.text_disabled(name) if i is None else imgui.text(name)
+            imgui.same_line()
+            imgui.set_next_item_width(w)
+            ro = self.read_only(win, i, name, value)
+            imgui.begin_disabled(ro)
+            shown = self.typed.get(name, value if value is not None else 0.0)
+            fmt = "%.4f" if win.kind == "speed" else ("%.2f" if name == "frame" else "%.2f")
+            changed, v = imgui.input_double(field_id(win.kind, name), float(shown), 0.0, 0.0, fmt)
+            if changed:
+                self.typed[name] = float(v)
+            if imgui.is_item_deactivated_after_edit() and name in self.typed and i is not None:
+                typed = self.typed.pop(name)
+                if value is None or typed != value:
+                    self.apply(win, i, name, typed)
+            elif not imgui.is_item_active():
+                self.typed.pop(name, None)
+            imgui.end_disabled()
+            tip = {"x": "x of the selected keyframe (Enter applies)", "y": "y of the selected keyframe",
+                   "frame": "arrival frame: typing one pins the keyframe there",
+                   "time": "time of the selected point", "distance": "distance (read-only when pinned)"}[name]
+            imgui.set_item_tooltip(tip)
