@@ -112,35 +112,26 @@ def remove_keyframes(scene: "Scene", indices: Sequence[int]) -> EditResult:
     if len(idx) == 0:
         return EditResult.refused("virtual keyframes cannot be removed (drag them to shape the ends)"
                                   if virtual else "nothing selected")
-    path = scene.path
-    old_P, old_alpha, old_pins = np.array(path.points), path.alpha, scene.pins
     keep = np.ones(n, dtype=bool)
     keep[idx] = False
-    P = old_P[keep] if keep.sum() > 2 else np.zeros((0, 2))
-    r = path.set_points(P, old_alpha)
+    P = np.array(scene.path.points)[keep] if keep.sum() > 2 else np.zeros((0, 2))
+
+    def remap(pins: pn.Pins, _r: EditResult) -> tuple[pn.Pins, int]:
+        if len(P) == 0:
+            return (), len(pins)
+        removed, m = 0, n
+        for i in sorted(idx.tolist(), reverse=True):    # later indices first: earlier ones stay put
+            m -= 1
+            pins, k = pn.after_keyframe_remove(pins, i, m)
+            removed += k
+        return pins, removed
+
+    r = te._path_edit(scene, lambda path: path.set_points(P, path.alpha), remap)
     if not r.ok:
-        return r
-    pins, removed = old_pins, 0
-    for i in sorted(idx.tolist(), reverse=True):        # later indices first: earlier ones stay put
-        n -= 1
-        pins, k = pn.after_keyframe_remove(pins, i, n)
-        removed += k
-    if len(P) == 0:
-        removed, pins = len(old_pins), ()
-    why, S = None, scene.speed.points
-    if pins:
-        if not path.length > 0.0:
-            why = "a path of length 0 cannot hold pins"
-        else:
-            why, S = te._held_reason(scene, pins, pn.pinned_distances(path, pins), np.asarray(scene.speed.points))
-    if why:
-        path.set_points(old_P, old_alpha)
-        return EditResult.refused(f"remove refused: {why}")
-    scene.pins = pins
-    te._set_speed(scene, S)
+        return EditResult.refused(f"remove refused: {r.reason}")
     note = f" ({len(virtual)} virtual keyframe{'s' if len(virtual) > 1 else ''} kept)" if virtual else ""
-    return te._with_removed(EditResult(True, f"removed {len(idx)} keyframe{'s' if len(idx) > 1 else ''}{note}"),
-                            removed)
+    done = f"removed {len(idx)} keyframe{'s' if len(idx) > 1 else ''}{note}"
+    return EditResult(True, f"{done}; {r.reason}" if r.reason else done, None, r.removed_pins)
 
 
 def paste_keyframes(scene: "Scene", points: ArrayLike, after: int | None = None) -> EditResult:
@@ -160,21 +151,14 @@ def paste_keyframes(scene: "Scene", points: ArrayLike, after: int | None = None)
     else:
         at = (n - 1) if after is None else int(np.clip(after + 1, 1, n - 1))
         P = np.insert(np.array(path.points), at, pts, axis=0)
-    old_P, old_alpha, old_pins = np.array(path.points), path.alpha, scene.pins
-    r = path.set_points(P, old_alpha)
+    def remap(pins: pn.Pins, _r: EditResult) -> tuple[pn.Pins, int]:
+        for _ in range(len(pts)):
+            pins = pn.after_keyframe_insert(pins, at)
+        return pins, 0
+
+    r = te._path_edit(scene, lambda path: path.set_points(P, path.alpha), remap)
     if not r.ok:
-        return r
-    pins = old_pins
-    for _ in range(len(pts)):
-        pins = pn.after_keyframe_insert(pins, at)
-    why, S = None, scene.speed.points
-    if pins:
-        why, S = te._held_reason(scene, pins, pn.pinned_distances(path, pins), np.asarray(scene.speed.points))
-    if why:
-        path.set_points(old_P, old_alpha)
-        return EditResult.refused(f"paste refused: {why}")
-    scene.pins = pins
-    te._set_speed(scene, S)
+        return EditResult.refused(f"paste refused: {r.reason}")
     return EditResult(True, f"pasted {len(pts)} keyframe{'s' if len(pts) > 1 else ''}", at)
 
 

@@ -49,8 +49,8 @@ def seg_lengths(C, pieces=256):
     return np.array([arc(C[k], 0.0, 1.0, pieces) for k in range(len(C))])
 
 
-def point_at_arclength(C, lengths, s, pieces=64):
-    """Exact-ish position at arc length s by bisection on the dense quadrature."""
+def _u_at_arclength(C, lengths, s, pieces):
+    """(segment, u) at arc length s, by bisection on the dense quadrature."""
     cum = np.concatenate([[0.0], np.cumsum(lengths)])
     k = int(np.clip(np.searchsorted(cum, s, "right") - 1, 0, len(C) - 1))
     target = s - cum[k]
@@ -61,24 +61,19 @@ def point_at_arclength(C, lengths, s, pieces=64):
             lo = mid
         else:
             hi = mid
-    u = (lo + hi) / 2
+    return k, (lo + hi) / 2
+
+
+def point_at_arclength(C, lengths, s, pieces=64):
+    """Exact-ish position at arc length s."""
+    k, u = _u_at_arclength(C, lengths, s, pieces)
     c = C[k]
     return ((c[3] * u + c[2]) * u + c[1]) * u + c[0]
 
 
 def tangent_at_arclength(C, lengths, s, pieces=64):
-    """``p'(u)`` of the exact cubic at arc length ``s`` (same bisection)."""
-    cum = np.concatenate([[0.0], np.cumsum(lengths)])
-    k = int(np.clip(np.searchsorted(cum, s, "right") - 1, 0, len(C) - 1))
-    target = s - cum[k]
-    lo, hi = 0.0, 1.0
-    for _ in range(60):
-        mid = (lo + hi) / 2
-        if arc(C[k], 0.0, mid, pieces) < target:
-            lo = mid
-        else:
-            hi = mid
-    u = (lo + hi) / 2
+    """``p'(u)`` of the exact cubic at arc length ``s``."""
+    k, u = _u_at_arclength(C, lengths, s, pieces)
     c = C[k]
     return (3 * c[3] * u + 2 * c[2]) * u + c[1]
 
