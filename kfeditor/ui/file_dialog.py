@@ -13,6 +13,7 @@ from typing import Callable
 from imgui_bundle import imgui
 
 from kfeditor.ui import labels as L
+from kfeditor.ui.popups import ERROR_TEXT, opaque_popup_style
 
 
 class FileDialog:
@@ -94,6 +95,7 @@ class FileDialog:
 
     def gui(self) -> None:
         """Call every frame at the same ID-stack level (the app's popups)."""
+        opaque_popup_style()
         if self._want_open:
             imgui.open_popup(self.title)
             self._want_open = False
@@ -101,7 +103,7 @@ class FileDialog:
         imgui.set_next_window_size(imgui.ImVec2(min(720, vp.size.x * 0.9), min(520, vp.size.y * 0.85)),
                                    imgui.Cond_.appearing)
         imgui.set_next_window_pos(vp.get_center(), imgui.Cond_.appearing, imgui.ImVec2(0.5, 0.5))
-        opened, _ = imgui.begin_popup_modal(self.title, None, 0)
+        opened, _ = imgui.begin_popup_modal(self.title, None, imgui.WindowFlags_.no_saved_settings)
         if not opened:
             return
         if imgui.button(L.FD_UP):
@@ -112,7 +114,9 @@ class FileDialog:
         if changed and os.path.isdir(os.path.expanduser(folder)):
             self.folder = os.path.abspath(os.path.expanduser(folder))
         self._list()
-        list_h = imgui.get_content_region_avail().y - 3 * imgui.get_frame_height_with_spacing()
+        wide = self.error and imgui.calc_text_size(self.error).x > imgui.get_content_region_avail().x
+        rows = 3 + (1 if self.error else 0) + (1 if wide else 0)      # below the list: error, All files, name, buttons
+        list_h = imgui.get_content_region_avail().y - rows * imgui.get_frame_height_with_spacing()
         if imgui.begin_child(L.FD_LIST, imgui.ImVec2(0, max(list_h, 60)), imgui.ChildFlags_.borders):
             for name, is_dir in self._entries:
                 label = f"[{name}]" if is_dir else name
@@ -131,7 +135,9 @@ class FileDialog:
         imgui.set_next_item_width(-imgui.calc_text_size(L.FD_NAME_INPUT).x - 12)
         entered, self.name = imgui.input_text(L.FD_NAME_INPUT, self.name, imgui.InputTextFlags_.enter_returns_true)
         if self.error:
-            imgui.text_colored(imgui.ImVec4(0.8, 0.1, 0.1, 1), self.error)
+            imgui.push_style_color(imgui.Col_.text, imgui.ImVec4(*ERROR_TEXT))
+            imgui.text_wrapped(self.error)
+            imgui.pop_style_color()
         ok_label = L.FD_OK_OPEN if self.mode == "open" else L.FD_OK_SAVE
         if imgui.button(ok_label, imgui.ImVec2(100, 0)) or entered:
             self._accept()

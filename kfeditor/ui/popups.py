@@ -20,6 +20,47 @@ if TYPE_CHECKING:
     from kfeditor.ui.app import EditorApp
 
 BUTTON = (110, 0)
+DIM_BACKDROP = (0.0, 0.0, 0.0, 0.45)     # over everything behind a modal, the blitted canvases too
+ERROR_TEXT = (1.0, 0.48, 0.45, 1.0)      # light red: readable on the dark pop-up background
+WRAP_PX = 560.0                          # long messages wrap at this width (or 80 % of the window)
+
+
+def opaque_popup_style() -> None:
+    """Pop-ups and modals get an opaque background and a dark backdrop.
+
+    The canvases are copied into the window *behind* the whole GUI (see
+    ``compositor``), so a translucent ``PopupBg`` (the theme's is) lets the
+    curves and their labels show through a dialog's text.  ImGui reads the
+    dim colour when it renders, after our code: it is set in the style, not
+    pushed.  Called every frame (a theme change cannot undo it)."""
+    style = imgui.get_style()
+    c = style.color_(imgui.Col_.popup_bg)
+    style.set_color_(imgui.Col_.popup_bg, imgui.ImVec4(c.x, c.y, c.z, 1.0))
+    style.set_color_(imgui.Col_.modal_window_dim_bg, imgui.ImVec4(*DIM_BACKDROP))
+
+
+def dim_canvases_behind_modal() -> None:
+    """While a modal is open, darken the canvases too: their pictures lie
+    behind every window, where ImGui's own backdrop (drawn with the windows)
+    does not reach, so it goes on the background draw list, over the blits."""
+    if imgui.internal.get_top_most_popup_modal() is None:
+        return
+    vp = imgui.get_main_viewport()
+    lo, size = vp.pos, vp.size
+    imgui.get_background_draw_list().add_rect_filled(
+        lo, imgui.ImVec2(lo.x + size.x, lo.y + size.y), imgui.get_color_u32(imgui.ImVec4(*DIM_BACKDROP)))
+
+
+def wrapped(text: str, color: tuple[float, float, float, float] | None = None) -> None:
+    """``text`` wrapped to the pop-up's width (``WRAP_PX`` or 80 % of the window)."""
+    width = min(WRAP_PX, imgui.get_main_viewport().size.x * 0.8)
+    imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + width)
+    if color is not None:
+        imgui.push_style_color(imgui.Col_.text, imgui.ImVec4(*color))
+    imgui.text_unformatted(text)
+    if color is not None:
+        imgui.pop_style_color()
+    imgui.pop_text_wrap_pos()
 
 
 def _centered_modal(name: str) -> bool:
@@ -52,6 +93,7 @@ class Popups:
         return None
 
     def gui(self) -> None:
+        opaque_popup_style()
         want = self.pending()
         if (want and not self.app.file_dialog.is_open
                 and not imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id)):
@@ -61,6 +103,7 @@ class Popups:
         self._error()
         self._exception()
         self._recovery()
+        dim_canvases_behind_modal()
 
     def _unsaved(self) -> None:
         s = self.app.session
@@ -91,7 +134,7 @@ class Popups:
             return
         imgui.text("The file was not opened; the current scene is unchanged.")
         imgui.separator()
-        imgui.text_colored(imgui.ImVec4(0.75, 0.1, 0.1, 1.0), s.error_text)
+        wrapped(s.error_text, ERROR_TEXT)
         if _button(L.BTN_OK) or imgui.is_key_pressed(imgui.Key.enter):
             s.error_text = ""
             imgui.close_current_popup()
@@ -100,7 +143,7 @@ class Popups:
     def _exception(self) -> None:
         if not _centered_modal(L.POPUP_EXCEPTION):
             return
-        imgui.text(self.app.exception_text)
+        wrapped(self.app.exception_text)
         if _button(L.BTN_OK):
             self.app.exception_text = ""
             imgui.close_current_popup()
