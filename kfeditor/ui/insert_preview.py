@@ -45,14 +45,18 @@ def segments_polyline(curve, segs: list[int]) -> list[np.ndarray]:
 
 
 def dashed(dl, pts: np.ndarray, col: int, width: float = 2.0) -> None:
-    """A polyline (screen pixels) drawn dashed by arc length."""
-    if len(pts) < 2:
+    """A polyline (screen pixels) drawn as dashes of ``DASH_PX`` by arc length."""
+    pts = np.asarray(pts, dtype=np.float64)
+    if len(pts) < 2 or not np.isfinite(pts).all():
         return
     seg = np.diff(pts, axis=0)
     run = np.concatenate([[0.0], np.cumsum(np.hypot(seg[:, 0], seg[:, 1]))])
-    for a, b, s in zip(pts[:-1], pts[1:], run[:-1]):
-        if int(s // DASH_PX) % 2 == 0:
-            dl.add_line(imgui.ImVec2(*a), imgui.ImVec2(*b), col, width)
+    marks = np.arange(0.0, run[-1] + DASH_PX, DASH_PX)
+    marks[-1] = min(marks[-1], run[-1])
+    xs, ys = np.interp(marks, run, pts[:, 0]), np.interp(marks, run, pts[:, 1])
+    for j in range(0, len(marks) - 1, 2):
+        dl.add_line(imgui.ImVec2(float(xs[j]), float(ys[j])), imgui.ImVec2(float(xs[j + 1]), float(ys[j + 1])),
+                    col, width)
 
 
 class InsertPreview:
@@ -68,6 +72,7 @@ class InsertPreview:
 
     def clear(self) -> None:
         self.key = None
+        self.ok = False
         self.point = None
         self.polylines = []
         self.reason = ""
