@@ -118,6 +118,11 @@ class CanvasKind:
     static_markers: tuple[MarkerStyle, ...] = ()
     sprite_group: str | None = None
 
+    def static_draws(self, geo: CanvasGeometry) -> list[tuple[int, int, MarkerStyle]]:
+        """``(first instance, count, style)`` of each marker draw of the static
+        layer, in order: by default each of ``static_markers``' whole group."""
+        return [(*geo.groups.get(st.group, (0, 0)), st) for st in self.static_markers]
+
     def curve_of(self, scene: Scene | Curve) -> Curve:
         """The curve this canvas shows of ``scene`` (or ``scene`` itself when it is a bare curve)."""
         raise NotImplementedError
@@ -244,11 +249,23 @@ class SpeedCanvas(CanvasKind):
         MarkerStyle("virtual", SQUARE, style.VIRTUAL_SIZE_PX, style.VIRTUAL_FILL, style.SPEED_POINT_BORDER),
         MarkerStyle("interior", CIRCLE, style.SPEED_POINT_SIZE_PX, style.SPEED_POINT_FILL, style.SPEED_POINT_BORDER),
     )
+    fixed = MarkerStyle("interior", SQUARE, style.FIXED_POINT_SIZE_PX, style.FIXED_POINT_FILL,
+                        style.FIXED_POINT_BORDER)
     line = LineStyle(style.SPEED_COLOR, style.SPEED_WIDTH_PX)
     box = (np.array([[0, 0], [1, 0], [1, 1], [0, 1]], np.float64), LineStyle(style.BOX_COLOR, style.BOX_WIDTH_PX))
 
     def curve_of(self, scene: Scene | SpeedCurve) -> SpeedCurve:
         return scene if isinstance(scene, Curve) else scene.speed
+
+    def static_draws(self, geo: CanvasGeometry) -> list[tuple[int, int, MarkerStyle]]:
+        """The first and last interior points are the fixed (0, 0) and (1, 1):
+        filled dark squares (anchors), unlike the free points' circles."""
+        virtual, interior = self.static_markers
+        first, count = geo.groups.get("interior", (0, 0))
+        out = [(*geo.groups.get("virtual", (0, 0)), virtual)]
+        if count < 2:
+            return out + [(first, count, interior)]
+        return out + [(first + 1, count - 2, interior), (first, 1, self.fixed), (first + count - 1, 1, self.fixed)]
 
     def build(self, curve: SpeedCurve, view: Ortho2D, previous: CanvasGeometry) -> CanvasGeometry:
         scale = _scale(view)

@@ -27,7 +27,9 @@ grid, curves, keyframe markers) is drawn into a *static layer* texture, redrawn
 only when the geometry or the view (pan, zoom, size) changes.  A frame copies
 that layer and redraws only the small rectangles around the dynamic items (the
 blue teapot, the rings, the speed window's time dot) through the multisampled
-buffer.  A frame whose inputs are all unchanged does no GL work at all.
+buffer, and then the editable markers under the moving object once more
+(:mod:`kfeditor.render.draw_order`: nothing the user edits is hidden).
+A frame whose inputs are all unchanged does no GL work at all.
 Counters: ``rebuild_count`` (VBO rebuilds), ``layer_count`` (static layer
 redraws), ``frame_count`` (frames composited).
 
@@ -40,18 +42,18 @@ canvas.  ``partial_layer_count`` counts those; the result equals a full redraw.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 from OpenGL import GL
 
 from kfeditor.core.curve import Curve
 from kfeditor.core.view import Ortho2D
-from kfeditor.render import shaders, style
+from kfeditor.render import draw_order, shaders, style
 from kfeditor.render.canvas_geometry import CanvasGeometry
 from kfeditor.render.canvas_kinds import KINDS as _KIND_CLASSES
-from kfeditor.render.canvas_kinds import UPRIGHT_TIE, ObjectPose, Spot, canvas_kind  # noqa: F401 (UPRIGHT_TIE: re-export)
-from kfeditor.render.geometry import STRIP_FLOATS, Rect, grid_steps, merge_rects, pixel_rect
+from kfeditor.render.canvas_kinds import UPRIGHT_TIE, canvas_kind  # noqa: F401 (UPRIGHT_TIE: re-export)
+from kfeditor.render.geometry import STRIP_FLOATS, Rect, grid_steps, merge_rects
 from kfeditor.render.gl import (
     Buffer,
     MultisampleTarget,
@@ -63,7 +65,7 @@ from kfeditor.render.gl import (
     blit,
 )
 from kfeditor.render.grid import draw_grid
-from kfeditor.render.markers import MarkerPainter, object_box
+from kfeditor.render.markers import MarkerPainter
 from kfeditor.render.timing_gl import PostLayer, TimingPainter
 from kfeditor.render.timing_marks import Overlay, TimingMarks, TimingOptions, split_key
 
@@ -73,7 +75,7 @@ if TYPE_CHECKING:
 KINDS = tuple(_KIND_CLASSES)
 __all__ = ["CanvasRenderer", "KINDS", "grid_steps"]
 
-_Item = tuple[Callable[[np.ndarray, int, int], None], Rect]
+_Item = draw_order.Item
 
 
 def _translate(origin: np.ndarray) -> np.ndarray:
@@ -179,8 +181,11 @@ class CanvasRenderer:
             frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
                          None if time is None else float(time), selected, hover)
             if frame_key != self._frame_key:
-                items = self._dynamic_items(scene, curve, view, time, selected, hover)
+                items, covers = draw_order.dynamic_items(kind, self.markers, self._geo, lambda: self._out.fbo,
+                                                         scene, curve, view, time, selected, hover)
                 self._compose(items, proj, width, height)
+                if self._dirty and covers:     # the editable points over the moving object
+                    draw_order.points_over(kind, self.markers, self._geo, view, covers, proj, width, height)
                 self._frame_key = frame_key
                 self.frame_count += 1
         return self._out.texture
@@ -329,8 +334,8 @@ class CanvasRenderer:
             tg.draw_ghosts(ov, geo.origin, self.markers, proj, w, h)
             GL.glBindVertexArray(0)
         self._draw_strips(proj, w, h)
-        for st in kind.static_markers:
-            self.markers.draw_group(*geo.groups.get(st.group, (0, 0)), st, proj, w, h)
+        for first, count, st in kind.static_draws(geo):
+            self.markers.draw_group(first, count, st, proj, w, h)
         post = post and ov is not None
         blit(self._ms.fbo, (self._post.ensure(w, h) if post else self._static).fbo, x0, y0, x1, y1)
         sprites = (lambda: self.markers.draw_sprites(*geo.groups.get(kind.sprite_group, (0, 0)), proj, w, h))
@@ -360,30 +365,6 @@ class CanvasRenderer:
             s.set_f("u_color", *color)
             s.set_f("u_half_width", width / 2.0)
             GL.glDrawArrays(GL.GL_TRIANGLE_STRIP, first, count)
-
-    # -- dynamic items ---------------------------------------------------------
-    def _dynamic_items(self, scene: Scene | Curve, curve: Curve, view: Ortho2D, time: float | None,
-                       selected: int | None, hover: int | None) -> list[_Item]:
-        """``[(draw callable, (x0, y0, x1, y1) framebuffer pixel rect)]``."""
-        o = self._geo.origin
-        h = view.height
-        items = []
-        mk = self.markers
-        for it in self.canvas.dynamic_items(scene, curve, time, selected, hover):
-            if isinstance(it, Spot):
-                items.append((lambda proj, w, hh, it=it: mk.draw_at(it.world - o, it.shape, it.size, it.fill,
-                                                                    it.border, it.border_px, proj, w, hh),
-                              pixel_rect(view, it.world, it.radius)))
-            elif isinstance(it, ObjectPose):
-                sx, sy = view.world_to_screen(it.world)
-                p = np.array([sx, h - sy])
-                size = object_box()
-                if np.isfinite(p).all() and (np.abs(p) < 1e7).all():
-                    lo = np.floor(p).astype(int) - size // 2
-                    items.append((lambda proj, w, hh, p=p, lo=lo, rot=it.rotation:
-                                  mk.draw_object(p, lo, rot, self._out.fbo, w, hh),
-                                  (int(lo[0]), int(lo[1]), int(lo[0]) + size, int(lo[1]) + size)))
-        return [(fn, r) for fn, r in items if r is not None]
 
     def _compose(self, items: list[_Item], proj: np.ndarray, w: int, h: int) -> None:
         """Output = static layer + the dynamic items drawn straight on top.

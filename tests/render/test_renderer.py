@@ -121,9 +121,10 @@ def test_blue_teapot_sits_at_the_animated_position(path_r):
     for t in (0.0, 0.37, 1.0):
         path_r.render(scene, view, 400, 300, time=t)
         ys, xs = np.nonzero(_blue_pixels(path_r.read_pixels()))
-        assert len(xs) > 200
+        assert len(xs) > 120          # at t = 0 and 1 the keyframe under it is drawn on top (draw_order)
         sx, sy = view.world_to_screen(scene.sample([t])[0])
-        assert abs(np.median(xs) - sx) < 8 and abs(np.median(ys) - sy) < 8
+        # the box of its pixels (its middle may be under the keyframe drawn on top)
+        assert abs((xs.min() + xs.max()) / 2 - sx) < 8 and abs((ys.min() + ys.max()) / 2 - sy) < 8
 
 
 def test_path_line_is_wider_than_one_pixel(path_r):
