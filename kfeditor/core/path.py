@@ -381,7 +381,8 @@ class Path:
         K = self._P[1:-1]
         i, _ = project_on_chords(K[:-1], K[1:], p)
         if i is None:
-            return EditResult.refused("the point lies beyond the ends of every segment; insert at the start or end instead")
+            return EditResult.refused("the point lies beyond the ends of every segment; "
+                                      "insert at the start or end instead")
         idx = i + 2  # between keyframe P[i+1] and P[i+2]
         self._replace(np.insert(self._P, idx, p, axis=0))
         return EditResult(True, "", idx)

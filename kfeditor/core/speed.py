@@ -537,7 +537,8 @@ class SpeedCurve:
         K = self._S[1:-1]
         i, _ = project_on_chords(K[:-1], K[1:], p)
         if i is None:
-            return EditResult.refused("the point lies beyond the ends of every segment; insert at the start or end instead")
+            return EditResult.refused("the point lies beyond the ends of every segment; "
+                                      "insert at the start or end instead")
         return self.insert_at(i + 2, p)
 
     def _movable(self, i: int, xy):
