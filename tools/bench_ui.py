@@ -336,6 +336,10 @@ def main(argv=None) -> int:
     d_1k, d_1k_app, _ = bench_timing(args.idle_keyframes, 1_000, True, F, W, data_dir)
     d_10m, d_10m_app, _ = bench_timing(args.idle_keyframes, 10_000_000, True, F, W, data_dir)
     drag_off, _, _, moved_off = bench_drag(args.drag_keyframes, F, W, data_dir, timing=False)
+    # issue 10: selections (tools/bench_select.py), as ratios to the 1-key drag above
+    from bench_select import selection_rows
+    select_rows = selection_rows(args.drag_keyframes, F, W, data_dir, med_ms(drag), med_ms(host), run_app,
+                                 wavy_scene, med_ms)
 
     e = med_ms(host)
     idle_ratio, drag_ms, play_ms = med_ms(idle) / e, med_ms(drag), med_ms(play)
@@ -357,6 +361,7 @@ def main(argv=None) -> int:
         (f"drag, {args.drag_keyframes} kf, timing off", med_ms(drag_off), med_ms(drag_off) / e,
          f"the drag row has the editor's defaults (dots, labels, guides on): {drag_ms / med_ms(drag_off):.2f}x this"
          f"{'' if moved_off else ' (did not move: FAIL)'}"),
+        *select_rows,
         ("diag: bare hello_imgui frame", med_ms(plain), med_ms(plain) / e, "opaque full-window ImGui window"),
         ("diag: bare, transparent WindowBg", med_ms(plain_clear), med_ms(plain_clear) / e, "same, no background fill"),
         ("diag: bare, no default window", med_ms(plain_none), med_ms(plain_none) / e, "nothing but the clear"),

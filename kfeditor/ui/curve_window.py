@@ -22,7 +22,7 @@ starts, its edits applied live, one undo step when it ends.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING, Callable, Iterable
 
 import numpy as np
 from imgui_bundle import imgui
@@ -31,7 +31,7 @@ from numpy.typing import ArrayLike
 from kfeditor.core import group_edits as ge
 from kfeditor.core import timed_edits as te
 from kfeditor.core.edits import EditResult
-from kfeditor.ui import clipboard, context_menu, snapping
+from kfeditor.ui import clipboard, context_menu
 from kfeditor.ui import labels as L
 from kfeditor.ui import selection as sel
 from kfeditor.ui.canvas import Canvas
@@ -137,7 +137,7 @@ class CurveWindow:
     def selected(self, i: int | None) -> None:
         sel.set_selection(self, [] if i is None else [i], i)
 
-    def set_selection(self, indices, primary: int | None = None) -> None:
+    def set_selection(self, indices: Iterable[int], primary: int | None = None) -> None:
         sel.set_selection(self, indices, primary)
 
     # -- helpers ---------------------------------------------------------------
@@ -342,23 +342,8 @@ class CurveWindow:
         self.preview.update(self)
 
     def drag_step(self) -> None:
-        """One frame of a held drag: the grabbed point follows the mouse
-        (snapped when snapping is on), the rest of the selection with it."""
-        i, off = self.drag
-        target = self.canvas.mouse_world + off
-        snapping_now = snapping.active(self)
-        if snapping_now:
-            target, self.guides = snapping.snap(self, target, exclude=self.selection)
-        else:
-            self.guides = []
-        if not self.canvas.mouse_moved and (not snapping_now or (
-                self._snapped_at is not None and np.array_equal(self._snapped_at, target))):
-            return
-        self._snapped_at = np.array(target) if snapping_now else None
-        if len(self.selection) > 1:
-            sel.group_drag_to(self, i, target)
-        else:
-            self.drag_to(i, target)
+        """One frame of a held drag (``selection.drag_step``)."""
+        sel.drag_step(self)
 
     def drag_to(self, i: int, xy: ArrayLike) -> None:
         """Keyframe drags: as far toward ``xy`` as every pin holds, found to
@@ -385,17 +370,8 @@ class CurveWindow:
         self.paint_editing_overlays()
 
     def paint_editing_overlays(self) -> None:
-        """Over the picture: the other selected points' rings, the rubber
-        band, snapping guides and the insert preview."""
-        dl = imgui.get_window_draw_list()
-        cv = self.canvas
-        dl.push_clip_rect(imgui.ImVec2(*cv.rect[:2]), imgui.ImVec2(*cv.rect[2:]), True)
-        self.rings_drawn = sel.draw_rings(self, dl)
-        sel.draw_box(self, dl)
-        if self.guides and self.drag is not None and self.drag[0] < len(self.curve().points):
-            snapping.draw_guides(self, dl, self.guides, self.curve().points[self.drag[0]])
-        self.preview.draw(self, dl)
-        dl.pop_clip_rect()
+        """Rings of the rest of the selection, rubber band, guides, insert preview."""
+        sel.paint_overlays(self)
 
     rings_drawn = 0
 
@@ -420,14 +396,5 @@ class CurveWindow:
     hint = ""
 
     def hint_text(self) -> str:
-        """What the mouse and keys do where the pointer is."""
-        if self.hover is not None and self.hover < len(self.curve().points):
-            return sel.describe(self, self.hover) + " · Shift+click: add / remove · Ctrl+drag: snap"
-        if self.canvas.hovered:
-            k = len(self.selection)
-            mode = MODE_KEYS[self.insert_mode]
-            what = (f"{k} selected: arrows nudge (Shift: 10 px), Del removes, Ctrl+C copies, Esc clears · "
-                    if k else "")
-            return (f"{what}click: insert ({mode}; Shift/Ctrl/Alt+click: start/end/nearest) · drag: box select"
-                    f" (Shift: add) · Ctrl+A: all · Ctrl+V: paste · " + self.hint)
-        return self.hint
+        """What the mouse and keys do where the pointer is (``selection.hint``)."""
+        return sel.hint(self)

@@ -23,6 +23,7 @@ from kfeditor.render import style
 from kfeditor.ui.canvas import rgba32
 
 if TYPE_CHECKING:
+    from kfeditor.core.speed import SpeedCurve
     from kfeditor.ui.curve_window import CurveWindow
 
 PIN_CHECK_MAX_POINTS = 2000
@@ -30,7 +31,7 @@ SAMPLES = 24
 DASH_PX = 6.0
 
 
-def segments_polyline(curve, segs: list[int]) -> list[np.ndarray]:
+def segments_polyline(curve: "Path | SpeedCurve", segs: list[int]) -> list[np.ndarray]:
     """World polylines of segments ``segs`` of ``curve`` (segment k uses
     points k..k+3); a path's are evaluated on a local sub-path (its
     coefficient table is not rebuilt for a preview)."""
@@ -44,7 +45,7 @@ def segments_polyline(curve, segs: list[int]) -> list[np.ndarray]:
     return [curve.evaluate(np.full(SAMPLES, k), u) for k in segs]
 
 
-def dashed(dl, pts: np.ndarray, col: int, width: float = 2.0) -> None:
+def dashed(dl: imgui.ImDrawList, pts: np.ndarray, col: int, width: float = 2.0) -> None:
     """A polyline (screen pixels) drawn as dashes of ``DASH_PX`` by arc length."""
     pts = np.asarray(pts, dtype=np.float64)
     if len(pts) < 2 or not np.isfinite(pts).all():
@@ -114,7 +115,7 @@ class InsertPreview:
         segs = [k for k in range(i - 3, i + 1) if 0 <= k < S]
         self.polylines = segments_polyline(curve, segs)
 
-    def draw(self, win: "CurveWindow", dl) -> None:
+    def draw(self, win: "CurveWindow", dl: imgui.ImDrawList) -> None:
         if self.key is None:
             return
         cv = win.canvas
@@ -134,7 +135,8 @@ class InsertPreview:
             draw_reason(dl, cv.mouse_local + cv.origin, self.reason.strip(), cv.rect, error=False)
 
 
-def draw_reason(dl, at: np.ndarray, text: str, rect, error: bool = True) -> None:
+def draw_reason(dl: imgui.ImDrawList, at: np.ndarray, text: str, rect: tuple[float, float, float, float],
+                error: bool = True) -> None:
     """``text`` in a small opaque box beside the cursor, wrapped to fit the canvas."""
     x0, y0, x1, y1 = rect
     wrap = max(min(360.0, x1 - x0 - 24.0), 80.0)

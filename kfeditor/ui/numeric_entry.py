@@ -58,7 +58,7 @@ class NumericFields:
             return {"x": float(p[0]), "y": float(p[1]), "frame": self.arrival_frame(win, i)}
         return {"time": float(p[0]), "distance": float(p[1])}
 
-    def read_only(self, win: "CurveWindow", i: int | None, name: str, value) -> bool:
+    def read_only(self, win: "CurveWindow", i: int | None, name: str, value: float | None) -> bool:
         if i is None or value is None:
             return True
         if win.kind == "speed":

@@ -12,13 +12,15 @@ at the last valid offset).
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Iterable
 
 import numpy as np
 from imgui_bundle import imgui
+from numpy.typing import ArrayLike
 
 from kfeditor.core import group_edits as ge
 from kfeditor.render import style
+from kfeditor.ui import snapping
 from kfeditor.ui.canvas import rgba32
 
 if TYPE_CHECKING:
@@ -40,7 +42,7 @@ def selectable(win: "CurveWindow") -> np.ndarray:
     return idx
 
 
-def set_selection(win: "CurveWindow", indices, primary: int | None = None) -> None:
+def set_selection(win: "CurveWindow", indices: Iterable[int], primary: int | None = None) -> None:
     win.selection = {int(i) for i in indices}
     if primary is None or primary not in win.selection:
         primary = max(win.selection) if win.selection else None
@@ -88,7 +90,7 @@ def press_point(win: "CurveWindow", i: int, toggle: bool) -> None:
     win.say(describe(win, i))
 
 
-def box_indices(win: "CurveWindow", a, b) -> np.ndarray:
+def box_indices(win: "CurveWindow", a: ArrayLike, b: ArrayLike) -> np.ndarray:
     """Selectable points inside the screen box with corners ``a``, ``b`` (canvas pixels)."""
     P = win.curve().points
     idx = selectable(win)
@@ -124,7 +126,7 @@ def track_press_on_canvas(win: "CurveWindow") -> None:
     win.click_insert(p["world"], p["mode"])
 
 
-def draw_box(win: "CurveWindow", dl) -> None:
+def draw_box(win: "CurveWindow", dl: imgui.ImDrawList) -> None:
     if win.box is None or "end" not in win.box:
         return
     o = win.canvas.origin
@@ -134,7 +136,7 @@ def draw_box(win: "CurveWindow", dl) -> None:
     dl.add_rect(imgui.ImVec2(*lo), imgui.ImVec2(*hi), rgba32(style.SELECTED_COLOR, 0.8), thickness=1.0)
 
 
-def draw_rings(win: "CurveWindow", dl) -> int:
+def draw_rings(win: "CurveWindow", dl: imgui.ImDrawList) -> int:
     """Rings around the selected points other than the primary one (the
     renderer rings that one), visible ones only, one per 2-pixel cell.
     Returns how many were drawn."""
@@ -180,7 +182,7 @@ def _group_drag_op(win: "CurveWindow"):
     return ge.drag_keyframes if win.kind == "path" else ge.drag_speed_points
 
 
-def group_drag_to(win: "CurveWindow", anchor: int, target) -> None:
+def group_drag_to(win: "CurveWindow", anchor: int, target: ArrayLike) -> None:
     """Drag the selection so point ``anchor`` goes to ``target`` (as far as it may)."""
     idx, prec = _sorted(win), _precision(win)
     off = np.asarray(target, dtype=np.float64) - win.curve().points[anchor]
@@ -251,3 +253,54 @@ def keys(win: "CurveWindow") -> None:
                 nudge(win, *d)
     if win.selection and (pressed(imgui.Key.delete) or pressed(imgui.Key.backspace)):
         remove_selection(win)
+
+
+# -- the window's per-frame parts ---------------------------------------------------------
+
+
+def drag_step(win: "CurveWindow") -> None:
+    """One frame of a held drag: the grabbed point follows the mouse
+    (snapped when snapping is on), the rest of the selection with it."""
+    i, off = win.drag
+    target = win.canvas.mouse_world + off
+    snapping_now = snapping.active(win)
+    if snapping_now:
+        target, win.guides = snapping.snap(win, target, exclude=win.selection)
+    else:
+        win.guides = []
+    if not win.canvas.mouse_moved and (not snapping_now or (
+            win._snapped_at is not None and np.array_equal(win._snapped_at, target))):
+        return
+    win._snapped_at = np.array(target) if snapping_now else None
+    if len(win.selection) > 1:
+        group_drag_to(win, i, target)
+    else:
+        win.drag_to(i, target)
+
+
+def paint_overlays(win: "CurveWindow") -> None:
+    """Over the picture: the other selected points' rings, the rubber band,
+    snapping guides and the insert preview."""
+    dl = imgui.get_window_draw_list()
+    cv = win.canvas
+    dl.push_clip_rect(imgui.ImVec2(*cv.rect[:2]), imgui.ImVec2(*cv.rect[2:]), True)
+    win.rings_drawn = draw_rings(win, dl)
+    draw_box(win, dl)
+    if win.guides and win.drag is not None and win.drag[0] < len(win.curve().points):
+        snapping.draw_guides(win, dl, win.guides, win.curve().points[win.drag[0]])
+    win.preview.draw(win, dl)
+    dl.pop_clip_rect()
+
+
+def hint(win: "CurveWindow") -> str:
+    """What the mouse and keys do where the pointer is."""
+    if win.hover is not None and win.hover < len(win.curve().points):
+        return describe(win, win.hover) + " · Shift+click: add / remove · Ctrl+drag: snap"
+    if win.canvas.hovered:
+        from kfeditor.ui.curve_window import MODE_KEYS
+        k = len(win.selection)
+        what = (f"{k} selected: arrows nudge (Shift: 10 px), Del removes, Ctrl+C copies, Esc clears · "
+                if k else "")
+        return (f"{what}click: insert ({MODE_KEYS[win.insert_mode]}; Shift/Ctrl/Alt+click: start/end/nearest)"
+                f" · drag: box select (Shift: add) · Ctrl+A: all · Ctrl+V: paste · " + win.hint)
+    return win.hint

@@ -65,7 +65,7 @@ def snap(win: "CurveWindow", xy: ArrayLike, exclude: set[int]) -> tuple[np.ndarr
     return p, guides
 
 
-def draw_guides(win: "CurveWindow", dl, guides: list[Guide], at: ArrayLike) -> None:
+def draw_guides(win: "CurveWindow", dl: imgui.ImDrawList, guides: list[Guide], at: ArrayLike) -> None:
     """Dashed-looking thin lines from the snapped point ``at`` to the points it lines up with."""
     col = rgba32(style.SELECTED_COLOR, 0.7)
     a = win.canvas.to_screen(np.asarray(at, dtype=np.float64))

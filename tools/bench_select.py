@@ -1,0 +1,93 @@
+"""Selection rows of ``tools/bench_ui.py`` (issue 10, "Speed"): box-selecting
+all of a big path, dragging 1,000 selected contiguous keyframes and 1,000
+scattered over the path, as ratios to the single-keyframe drag of the same
+run.  Imported by ``bench_ui.main`` (run that, not this)."""
+from __future__ import annotations
+
+import numpy as np
+from imgui_bundle import imgui
+
+from kfeditor.ui.app import EditorApp
+
+
+def bench_box_select(n: int, frames: int, warmup: int, data_dir: str, run_app, wavy_scene):
+    """A rubber band over the whole canvas, pressed, swept for 20 frames,
+    released (all ``n`` keyframes selected, their rings drawn), again."""
+    app = EditorApp(wavy_scene(n), data_dir=data_dir, offer_recovery=False)
+    seen = {"max": 0}
+
+    def per_frame(i: int) -> None:
+        io = imgui.get_io()
+        cv = app.keyframes.canvas
+        seen["max"] = max(seen["max"], len(app.keyframes.selection))
+        if i < 3:
+            return
+        x0, y0, x1, y1 = cv.rect
+        k = (i - 3) % 24
+        if k == 0:
+            io.add_mouse_pos_event(x0 + 2, y0 + 2)
+        elif k == 1:
+            io.add_mouse_button_event(0, True)
+        elif k < 22:
+            f = (k - 1) / 20.0
+            io.add_mouse_pos_event(x0 + 2 + f * (x1 - x0 - 4), y0 + 2 + f * (y1 - y0 - 4))
+        elif k == 22:
+            io.add_mouse_button_event(0, False)
+
+    dt, _clock = run_app(app, frames, warmup, per_frame)
+    return dt, app, seen["max"]
+
+
+def bench_group_drag(n: int, group: np.ndarray, frames: int, warmup: int, data_dir: str, run_app, wavy_scene):
+    """Drag keyframe ``group[len // 2]`` with ``group`` selected (the press
+    may grab a neighbour: it joins the selection)."""
+    app = EditorApp(wavy_scene(n), data_dir=data_dir, offer_recovery=False)
+    k = int(group[len(group) // 2])
+    state = {"start": None, "rebuilds": None}
+    w = app.keyframes
+
+    def per_frame(i: int) -> None:
+        io = imgui.get_io()
+        if i < 3:
+            return
+        if state["start"] is None:
+            state["start"] = w.canvas.to_screen(app.scene.path.points[k])
+            io.add_mouse_pos_event(*state["start"])
+            return
+        if i == 4:
+            io.add_mouse_button_event(0, True)
+            return
+        if i == 5 and w.drag is not None:
+            w.set_selection(set(group.tolist()) | {w.drag[0]}, w.drag[0])
+            state["rebuilds"] = w.painter.rebuild_count
+        a = 0.15 * (i - 4)
+        x, y = state["start"] + 30 * np.array([np.cos(a) - 1, np.sin(a)])
+        io.add_mouse_pos_event(float(x), float(y))
+
+    p0 = np.array(app.scene.path.points)
+    dt, _clock = run_app(app, frames, warmup, per_frame)
+    P = app.scene.path.points
+    moved = int(np.sum((P != p0).any(axis=1))) if len(P) == len(p0) else 0
+    rebuilds = w.painter.rebuild_count - (state["rebuilds"] or 0)
+    return dt, moved, rebuilds
+
+
+def selection_rows(n: int, frames: int, warmup: int, data_dir: str, one_key_ms: float, host_ms: float,
+                   run_app, wavy_scene, med_ms) -> list[tuple[str, float, float, str]]:
+    """The three rows, each against ``one_key_ms`` (the single-keyframe drag)."""
+    rows = []
+    box, box_app, most = bench_box_select(n, frames, warmup, data_dir, run_app, wavy_scene)
+    r = med_ms(box) / one_key_ms
+    rows.append((f"box-select all, {n} kf", med_ms(box), med_ms(box) / host_ms,
+                 f"{r:.2f}x 1-key drag (< 3x  {'OK' if r < 3 else 'FAIL'}); up to {most} selected, "
+                 f"{box_app.keyframes.rings_drawn} rings drawn last frame"))
+    mid = n // 2
+    contiguous = np.arange(mid - 500, mid + 500)
+    scattered = np.linspace(2, n - 1, 1000).astype(np.int64)
+    for name, group, bar in (("contiguous", contiguous, 3.0), ("scattered", scattered, 5.0)):
+        dt, moved, rebuilds = bench_group_drag(n, group, frames, warmup, data_dir, run_app, wavy_scene)
+        r = med_ms(dt) / one_key_ms
+        rows.append((f"drag 1,000 {name} kf of {n}", med_ms(dt), med_ms(dt) / host_ms,
+                     f"{r:.2f}x 1-key drag (< {bar:g}x  {'OK' if r < bar and moved >= 1000 else 'FAIL'}); "
+                     f"{moved} points moved, {rebuilds} full geometry rebuilds over {frames + warmup} frames"))
+    return rows
