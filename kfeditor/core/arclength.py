@@ -378,20 +378,37 @@ class ArcTable:
         start = self.seg_row_start
         old_counts = start[segs + 1] - start[segs]
         new_counts = np.bincount(new_rows["seg"], minlength=len(C))[segs]
+        # the rows of the touched segments in the old table
+        touched = np.repeat(start[segs], old_counts) + (np.arange(int(old_counts.sum()))
+                                                        - np.repeat(np.cumsum(old_counts) - old_counts, old_counts))
         if np.array_equal(old_counts, new_counts):
             # Same rows per segment: overwrite in place (rows are sorted by
             # segment, then ua, in both).
-            first = np.cumsum(old_counts) - old_counts
-            idx = np.repeat(start[segs], old_counts) + (np.arange(int(old_counts.sum()))
-                                                        - np.repeat(first, old_counts))
             for k, v in self.rows.items():
-                v[..., idx] = new_rows[k]
+                v[..., touched] = new_rows[k]
             rows = self.rows
         else:
-            keep = ~np.isin(self.rows["seg"], segs)
-            rows = {k: np.concatenate([v[..., keep], new_rows[k]], axis=-1) for k, v in self.rows.items()}
-            order = np.lexsort((rows["ua"], rows["seg"]))
-            rows = {k: np.ascontiguousarray(v[..., order]) for k, v in rows.items()}
+            # Merge without sorting: every segment's rows stay together, in
+            # order, so each row's new place is its segment's new start plus
+            # its rank within the segment.
+            counts = np.diff(start)
+            counts[segs] = new_counts
+            new_start = np.concatenate([[0], np.cumsum(counts)])
+            old_seg = self.rows["seg"]
+            keep = np.ones(len(old_seg), dtype=bool)
+            keep[touched] = False
+            kept = np.flatnonzero(keep)
+            dest_old = kept - start[old_seg[kept]] + new_start[old_seg[kept]]
+            ns = new_rows["seg"]
+            first_new = np.repeat(np.cumsum(new_counts) - new_counts, new_counts)
+            dest_new = new_start[ns] + (np.arange(len(ns)) - first_new)
+            total = int(new_start[-1])
+            rows = {}
+            for k, v in self.rows.items():
+                out = np.empty(v.shape[:-1] + (total,), dtype=v.dtype)
+                out[..., dest_old] = v[..., kept]
+                out[..., dest_new] = new_rows[k]
+                rows[k] = out
         self._set_rows(rows)
         target = self.rel_tol * self.length
         if self.tol > 2.0 * target or self.tol < target / 16.0:

@@ -104,15 +104,24 @@ def segment_coefficients(points: ArrayLike, alpha: float = 0.0) -> np.ndarray:
     P = np.asarray(points, dtype=np.float64)
     if len(P) < 4:
         return np.zeros((0, 4, 2))
-    P0, P1, P2, P3 = P[:-3], P[1:-2], P[2:-1], P[3:]
+    return _coefficients(P[:-3], P[1:-2], P[2:-1], P[3:], alpha)
+
+
+def window_coefficients(points: ArrayLike, segments: ArrayLike, alpha: float = 0.0) -> np.ndarray:
+    """:func:`segment_coefficients` of the given segments only (any order,
+    any spread): ``(len(segments), 4, 2)``, the same numbers bit for bit."""
+    P = np.asarray(points, dtype=np.float64)
+    k = np.asarray(segments, dtype=np.int64)
+    return _coefficients(P[k], P[k + 1], P[k + 2], P[k + 3], alpha)
+
+
+def _coefficients(P0: np.ndarray, P1: np.ndarray, P2: np.ndarray, P3: np.ndarray, alpha: float) -> np.ndarray:
     if alpha == 0.0:
         # Classic uniform Catmull-Rom: tangents (P2 - P0) / 2 and (P3 - P1) / 2.
         M1 = (P2 - P0) * 0.5
         M2 = (P3 - P1) * 0.5
     else:
-        chords = norms(np.diff(P, axis=0))
-        dt = chords ** float(alpha)
-        d0, d1, d2 = dt[:-2], dt[1:-1], dt[2:]
+        d0, d1, d2 = (norms(b - a) ** float(alpha) for a, b in ((P0, P1), (P1, P2), (P2, P3)))
         m1 = _safe_div(P1 - P0, d0) - _safe_div(P2 - P0, d0 + d1) + _safe_div(P2 - P1, d1)
         m2 = _safe_div(P2 - P1, d1) - _safe_div(P3 - P1, d1 + d2) + _safe_div(P3 - P2, d2)
         # Tangents with respect to u in [0, 1] (the knot span of this segment is d1).

@@ -156,10 +156,9 @@ class Path:
         if self._table is not None and self._dirty is not None:
             ranges = self._dirty
             C = self._C.copy()
-            for lo, hi in ranges:
-                C[lo:hi] = cr.segment_coefficients(self._P[lo:hi + 3], self._alpha)
-            self._C = C
             segs = np.concatenate([np.arange(lo, hi) for lo, hi in ranges]) if ranges else np.zeros(0, np.int64)
+            C[segs] = cr.window_coefficients(self._P, segs, self._alpha)     # one call, however scattered
+            self._C = C
             # Still of ordinary size when the rebuilt segments are (cheap);
             # otherwise the whole path decides.
             local = _measure_exponent(C[segs])

@@ -16,7 +16,7 @@ def test_ranges_merge_sorted_and_clipped():
     assert _merge_ranges([(3, 3)], 10) == []
 
 
-@pytest.mark.parametrize("pattern", ["scattered", "contiguous", "ends"])
+@pytest.mark.parametrize("pattern", ["scattered", "contiguous", "ends", "far"])
 def test_group_move_matches_a_fresh_build(pattern):
     P = walk(400, 1)
     path = Path(P, 0.5)
@@ -24,8 +24,10 @@ def test_group_move_matches_a_fresh_build(pattern):
     rng = np.random.default_rng(2)
     idx = {"scattered": rng.choice(400, 60, replace=False),
            "contiguous": np.arange(100, 160),
-           "ends": np.array([0, 1, 2, 397, 398, 399])}[pattern]
-    new = P[idx] + rng.normal(0, 5, (len(idx), 2))
+           "ends": np.array([0, 1, 2, 397, 398, 399]),
+           "far": rng.choice(400, 40, replace=False)}[pattern]
+    # "far": big moves change how many rows the touched segments need
+    new = P[idx] + rng.normal(0, 300 if pattern == "far" else 5, (len(idx), 2))
     before = path.full_rebuilds
     assert path.move_many(idx, new).ok
     _ = path.length
