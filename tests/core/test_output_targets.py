@@ -19,7 +19,7 @@ from pathlib import Path as FsPath
 import pytest
 
 from kfeditor.cli import main
-from kfeditor.core import output
+from kfeditor.core import output, tempfiles
 from kfeditor.core.errors import UsageError
 from kfeditor.core.output import (
     MAX_PIXELS,
@@ -277,7 +277,7 @@ def test_kill_9_leaves_nothing_a_later_write_does_not_remove(tmp_path):
 @pytest.mark.skipif(not LINUX, reason="uses /proc start times")
 def test_a_reused_pid_is_not_taken_for_the_writer(tmp_path):
     pid = os.getppid()                             # alive, and not the writer of these names
-    start = output._start_time(pid)
+    start = tempfiles._start_time(pid)
     assert start is not None
     reused = tmp_path / f".kf-{pid}-{start}0-0123abcd.tmp"    # another start time: pid reused
     alive = tmp_path / f".kf-{pid}-{start}-4567abcd.tmp"      # that very process
