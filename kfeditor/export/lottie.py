@@ -15,8 +15,10 @@ round).  Size grows with the frame count (~120 bytes a frame, ~250 with
 ``--orient``); refused above ``MAX_FRAME_KEYS`` frames.  Memory does not
 grow with the text: the per-frame keys are kept as arrays
 (:class:`FrameKeys`, ``build_lottie(..., compact=True)``), the text is
-written in blocks (:func:`document_chunks`) and the deviation replay reads
-the arrays, ~32 bytes a frame in all.
+written in blocks (:func:`document_chunks`; both in
+:mod:`kfeditor.export.lottie_keys`) and the deviation replay
+(:mod:`kfeditor.export.lottie_replay`) reads the arrays, ~32 bytes a frame
+in all.
 
 ``bezier``: keys only where a path segment or a speed-curve segment ends
 (and every ``BEZIER_PIECE_PX`` px of travel): each piece is the exact
@@ -46,11 +48,8 @@ position is where the object's centroid is drawn, at any rotation.
 """
 from __future__ import annotations
 
-import json
 import math
-import re
-import secrets
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -60,15 +59,12 @@ from numpy.typing import ArrayLike
 from kfeditor.core.bezier import bezier_from_coefficients, cubic_value
 from kfeditor.core.view import fit_box
 from kfeditor.export import teapot
-from kfeditor.export.bezier import (
-    cubic_derivatives,
-    cubic_points,
-    params_at_length_fraction,
-    path_bounds,
-    solve_ease,
-    solve_monotone,
-    split,
-)
+from kfeditor.export.bezier import params_at_length_fraction, path_bounds, solve_monotone, split
+
+# The streamed keys and the replay live in their own modules; their names are
+# re-exported here, where the export command and the tests import them.
+from kfeditor.export.lottie_keys import FRAME_BLOCK, FrameKeys, document_chunks, plain_document  # noqa: F401
+from kfeditor.export.lottie_replay import deviation_report, evaluate_property  # noqa: F401
 
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene
@@ -78,9 +74,6 @@ MAX_FRAME_KEYS = 1_000_000          # one keyframe per frame: keep files sane
 MOTIONS = ("frames", "bezier")
 BEZIER_PIECE_PX = 64.0              # longest piece of spatial Bezier (rlottie's arc length is approximate)
 MARGIN_PX = 8.0
-
-_LINEAR_IN = {"x": [1.0], "y": [1.0]}
-_LINEAR_OUT = {"x": [0.0], "y": [0.0]}
 
 
 @dataclass(frozen=True)
@@ -190,61 +183,6 @@ def shape_items(shape: str, k: float) -> tuple[list[dict], tuple[float, float]]:
 
 # -- motion ---------------------------------------------------------------
 
-class FrameKeys:
-    """The key list of a property with one linear keyframe per frame, kept
-    as one ``(N, D)`` float64 array instead of N Python dicts (a million
-    frames cost 8 bytes a value, not ~1 KB a key).  Key ``f`` is at frame
-    ``f`` holding ``values[f]`` followed by ``pad`` zeros (the position's
-    ``z``); every key but the last has the linear easing
-    ``o = {x: [0], y: [0]}``, ``i = {x: [1], y: [1]}``.
-
-    :meth:`chunks` writes the list's JSON text in blocks, byte for byte what
-    ``json.dumps(self.key_dicts(), separators=(",", ":"))`` gives;
-    :meth:`key_dicts` is the plain form (for small documents and tests)."""
-
-    def __init__(self, values: np.ndarray, pad: int = 0) -> None:
-        v = np.asarray(values, dtype=np.float64)
-        if v.ndim != 2 or len(v) < 2:
-            raise ValueError("FrameKeys needs an (N, D) array with N >= 2")
-        if not np.isfinite(v).all():
-            raise ValueError("Out of range float values are not JSON compliant")
-        self.values = v
-        self.pad = int(pad)
-
-    def __len__(self) -> int:
-        return len(self.values)
-
-    def key_dicts(self) -> list[dict]:
-        """The keys as Lottie keyframe dicts (what the JSON text holds)."""
-        keys = []
-        last = len(self.values) - 1
-        zeros = [0.0] * self.pad
-        for f, row in enumerate(self.values.tolist()):
-            key = {"t": f, "s": row + zeros}
-            if f != last:
-                key["i"] = _LINEAR_IN
-                key["o"] = _LINEAR_OUT
-            keys.append(key)
-        return keys
-
-    def chunks(self, block: int = 4096) -> Iterator[str]:
-        """The JSON text of the key list (``[{...},...,{...}]``, compact
-        separators) in pieces of ``block`` keys; only one block of values
-        is ever turned into Python objects."""
-        n = len(self.values)
-        tail = ",0.0" * self.pad
-        ease = ',"i":{"x":[1.0],"y":[1.0]},"o":{"x":[0.0],"y":[0.0]}}'
-        yield "["
-        for start in range(0, n, block):
-            rows = self.values[start:start + block].tolist()
-            parts = []
-            for f, row in enumerate(rows, start):
-                vals = ",".join([repr(x) for x in row])
-                parts.append(f'{{"t":{f},"s":[{vals}{tail}]' + (ease if f != n - 1 else "}"))
-            yield ("," if start else "") + ",".join(parts)
-        yield "]"
-
-
 def _frame_keys(values, pad: int = 0):
     """One linear keyframe per frame for ``values (N, D)`` (each key's value
     followed by ``pad`` zeros), as ``{"a": 1, "k": FrameKeys}``.  Constant
@@ -253,51 +191,6 @@ def _frame_keys(values, pad: int = 0):
     if len(v) == 1 or np.all(v == v[0]):
         return _static([float(x) for x in v[0]] + [0.0] * int(pad))
     return {"a": 1, "k": FrameKeys(v, pad)}
-
-
-def plain_document(doc: dict) -> dict:
-    """``doc`` with every :class:`FrameKeys` key list expanded into keyframe
-    dicts (a document ``json.dumps`` can write); ``doc`` is not changed."""
-    if isinstance(doc, dict):
-        return {k: plain_document(v) for k, v in doc.items()}
-    if isinstance(doc, list):
-        return [plain_document(v) for v in doc]
-    if isinstance(doc, FrameKeys):
-        return doc.key_dicts()
-    return doc
-
-
-def document_chunks(doc: dict) -> Iterator[str]:
-    """The compact JSON text of a Lottie document (a :func:`build_lottie`
-    result, plain or compact) in pieces: the same characters as
-    ``json.dumps(plain_document(doc), separators=(",", ":"),
-    allow_nan=False)``, with each :class:`FrameKeys` list written a block
-    at a time, so the text of a million keys is never whole in memory."""
-    lists: dict[str, FrameKeys] = {}
-    tag = secrets.token_hex(8)
-
-    def skeleton(node):
-        if isinstance(node, dict):
-            return {k: skeleton(v) for k, v in node.items()}
-        if isinstance(node, list):
-            return [skeleton(v) for v in node]
-        if isinstance(node, FrameKeys):
-            token = f"@kfeditor-frame-keys-{tag}-{len(lists)}@"
-            lists[token] = node
-            return token
-        return node
-
-    text = json.dumps(skeleton(doc), separators=(",", ":"), allow_nan=False)
-    if not lists:
-        yield text
-        return
-    pattern = "(" + "|".join(re.escape(json.dumps(t)) for t in lists) + ")"
-    for piece in re.split(pattern, text):
-        token = piece[1:-1] if piece.startswith('"@kfeditor-frame-keys-') else None
-        if token in lists:
-            yield from lists[token].chunks()
-        elif piece:
-            yield piece
 
 
 def _ease_pieces(q, ua, ub, max_dd, depth=0):
@@ -427,10 +320,6 @@ def unwrap_headings(angles: np.ndarray) -> np.ndarray:
     return out
 
 
-FRAME_BLOCK = 1 << 14
-"""Frames sampled at a time (bounds the trace's temporaries)."""
-
-
 def _frame_values(scene, fit: Fit, orient: bool) -> tuple[np.ndarray, np.ndarray | None]:
     """Composition positions ``(N, 2)`` and, with ``orient``, trace headings
     ``(N,)`` (radians) at the frame times, sampled ``FRAME_BLOCK`` frames at
@@ -501,183 +390,3 @@ def build_lottie(scene: Scene, *, width: int = 800, height: int = 600, orient: b
     doc["layers"].append({"ddd": 0, "ind": 1, "ty": 4, "nm": shape, "sr": 1, "ks": ks, "ao": auto_orient,
                           "shapes": items, "ip": 0, "op": frames, "st": 0, "bm": 0})
     return (doc if compact else plain_document(doc)), fit
-
-
-# -- a player-style evaluator ---------------------------------------------
-
-def _ease_value(e, key):
-    v = e[key]
-    return float(v[0] if isinstance(v, (list, tuple)) else v)
-
-
-@dataclass(frozen=True)
-class _Keys:
-    """An animatable property's keys as arrays (what a player reads).
-    ``t is None``: key ``j`` at frame ``j`` (a :class:`FrameKeys` list), all
-    linear and not spatial (``ease``, ``hold``, ``to``, ``ti`` are then
-    ``None``); ``s`` is then the stored values, ``pad`` zeros short."""
-
-    t: np.ndarray | None
-    s: np.ndarray
-    pad: int = 0
-    hold: np.ndarray | None = None
-    ease: np.ndarray | None = None
-    spatial: np.ndarray | None = None
-    to: np.ndarray | None = None
-    ti: np.ndarray | None = None
-
-
-def _read_keys(prop) -> _Keys | np.ndarray:
-    """The keys of ``prop`` as a :class:`_Keys`, or the value of a static one."""
-    if not prop.get("a"):
-        return np.atleast_1d(np.asarray(prop["k"], dtype=np.float64))
-    keys = prop["k"]
-    if isinstance(keys, FrameKeys):
-        return _Keys(None, keys.values, keys.pad)
-    K = len(keys)
-    t = np.array([float(kf["t"]) for kf in keys])
-    s = np.array([np.atleast_1d(np.asarray(kf["s"], dtype=np.float64)) for kf in keys])
-    D = s.shape[1]
-    hold = np.array([kf.get("h") == 1 for kf in keys])
-    ease = np.zeros((K, 4))
-    ease[:, 2:] = 1.0
-    spatial = np.zeros(K, dtype=bool)
-    to = np.zeros((K, 2))
-    ti = np.zeros((K, 2))
-    for j, kf in enumerate(keys[:-1]):
-        if hold[j]:
-            continue
-        ease[j] = (_ease_value(kf["o"], "x"), _ease_value(kf["o"], "y"),
-                   _ease_value(kf["i"], "x"), _ease_value(kf["i"], "y"))
-        if D >= 2 and ("to" in kf or "ti" in kf):
-            to[j] = np.asarray(kf.get("to", [0.0, 0.0]), dtype=np.float64)[:2]
-            ti[j] = np.asarray(kf.get("ti", [0.0, 0.0]), dtype=np.float64)[:2]
-            spatial[j] = bool(np.any(to[j] != 0) or np.any(ti[j] != 0))
-    return _Keys(t, s, 0, hold, ease, spatial, to, ti)
-
-
-def evaluate_property(prop: dict, frames: ArrayLike,
-                      tangents: bool = False) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
-    """Value of an animatable Lottie property at ``frames`` (array of frame
-    numbers), as a player computes it: before the first key its value,
-    after the last key its value; between keys ``a`` and ``b`` the progress
-    ``x = (f - t_a) / (t_b - t_a)`` goes through the easing Bezier
-    (``o`` of ``a``, ``i`` of ``a``) unless ``a`` is a hold key
-    (``h == 1``); a position with spatial tangents ``to``/``ti`` moves along
-    that Bezier at (exact) constant speed, otherwise along the straight line.
-    Returns ``(M, D)``; with ``tangents`` also ``(M, 2)`` directions of
-    motion (what auto-orient follows), NaN where there is none (static,
-    hold, outside the keys).  Written independently of :func:`build_lottie`;
-    vectorized over keys (a million frame keys evaluate in seconds).  The
-    key list may be plain dicts or a :class:`FrameKeys` array (read as the
-    dicts it writes, without making them)."""
-    return _evaluate(_read_keys(prop), frames, tangents)
-
-
-def _evaluate(keys: _Keys | np.ndarray, frames, tangents: bool = False):
-    f = np.asarray(frames, dtype=np.float64)
-    if not isinstance(keys, _Keys):
-        out = np.repeat(keys[None, :], len(f), axis=0)
-        return (out, np.full((len(f), 2), np.nan)) if tangents else out
-    s, t = keys.s, keys.t
-    K, d = s.shape
-    D = d + keys.pad
-    out = np.zeros((len(f), D))
-    tan = np.full((len(f), 2), np.nan)
-    if t is None:      # key j at frame j: the key before f is floor(f)
-        seg = np.floor(f)
-        seg = np.where(seg < 0, -1, np.minimum(seg, K - 1)).astype(np.intp)
-    else:
-        seg = np.searchsorted(t, f, side="right") - 1
-    out[seg < 0, :d] = s[0]
-    out[seg >= K - 1, :d] = s[-1]
-    inner = np.nonzero((seg >= 0) & (seg < K - 1))[0]
-    a = seg[inner]
-    if t is None:
-        x = (f[inner] - a) / 1.0
-        y = x
-        out[inner, :d] = s[a] + y[:, None] * (s[a + 1] - s[a])
-        if d >= 2:
-            tan[inner] = s[a + 1, :2] - s[a, :2]
-        tan[~(np.linalg.norm(tan, axis=1) > 0)] = np.nan
-        return (out, tan) if tangents else out
-    hold, spatial = keys.hold, keys.spatial
-    x = (f[inner] - t[a]) / (t[a + 1] - t[a])
-    e = keys.ease[a]
-    # controls on the diagonal give y == x exactly (linear keys): skip the solve
-    y = x.copy()
-    curved = (e[:, 0] != e[:, 1]) | (e[:, 2] != e[:, 3])
-    if curved.any():
-        c = e[curved]
-        y[curved] = solve_ease(c[:, 0], c[:, 1], c[:, 2], c[:, 3], x[curved])
-    y = np.where(hold[a], 0.0, y)
-    out[inner] = s[a] + y[:, None] * (s[a + 1] - s[a])
-    if D >= 2:
-        moving = ~hold[a]
-        tan[inner[moving]] = s[a + 1, :2][moving] - s[a, :2][moving]
-    for j in np.unique(a[spatial[a]]):
-        rows = np.nonzero(a == j)[0]
-        ctrl = np.stack([s[j, :2], s[j, :2] + keys.to[j], s[j + 1, :2] + keys.ti[j], s[j + 1, :2]])
-        u = params_at_length_fraction(ctrl, y[rows])
-        out[inner[rows], :2] = cubic_points(ctrl[None], u)[0]
-        tan[inner[rows]] = cubic_derivatives(ctrl[None], u)[0]
-    tan[~(np.linalg.norm(tan, axis=1) > 0)] = np.nan
-    return (out, tan) if tangents else out
-
-
-def deviation_report(doc: dict, fit: Fit, scene: Scene, orient: bool, chunk: int = FRAME_BLOCK) -> dict:
-    """Largest distance between the Lottie motion (the written keyframes
-    evaluated by :func:`evaluate_property` at every frame ``0 .. N-1``) and
-    kfeditor's trace (``scene.sample`` at the frame times), in scene units
-    and in composition px; with ``orient`` also the largest angle error
-    (rotation keys, or auto-orient's direction of motion where defined).
-    Works through the frames in blocks of ``chunk`` (bounded memory); the
-    keys are read once, a :class:`FrameKeys` list as its array."""
-    frames = int(scene.frames)
-    rep = {"format": "kfeditor-lottie-report", "version": 1, "frames": frames,
-           "fps": float(scene.fps), "fit": fit.as_dict()}
-    if not doc["layers"]:
-        rep.update({"encoding": "none", "max_deviation": 0.0, "max_deviation_px": 0.0,
-                    "worst_frame": None, "note": "empty path: no object"})
-        return rep
-    layer = doc["layers"][0]
-    ks = layer["ks"]
-    pk = ks["p"].get("k", ())
-    spatial = not isinstance(pk, FrameKeys) and any("to" in k for k in pk if isinstance(k, dict))
-    rep["encoding"] = "spatial Bezier keys at segment joins" if spatial else "one linear keyframe per frame"
-    p_keys = _read_keys(ks["p"])
-    r_keys = _read_keys(ks["r"]) if orient and not layer.get("ao") else None
-    worst_units = worst_px = worst_deg = 0.0
-    worst_frame = 0
-    undefined = 0
-    for start in range(0, frames, chunk):
-        f = np.arange(start, min(start + chunk, frames), dtype=np.float64)
-        times = f / (frames - 1)
-        got, tan = _evaluate(p_keys, f, tangents=True)
-        got_px = got[:, :2]
-        want = np.asarray(scene.sample(times), dtype=np.float64)
-        err_units = np.linalg.norm(fit.to_scene(got_px) - want, axis=1)
-        err_px = np.linalg.norm(got_px - fit.to_px(want), axis=1)
-        i = int(np.argmax(err_units))
-        if start == 0 or err_units[i] > worst_units:
-            worst_units, worst_frame = float(err_units[i]), start + i
-        worst_px = max(worst_px, float(err_px.max()))
-        if orient:
-            want_deg = -np.degrees(np.asarray(scene.angle_at(times), dtype=np.float64))
-            if layer.get("ao"):
-                got_deg = np.degrees(np.arctan2(tan[:, 1], tan[:, 0]))
-            else:
-                got_deg = _evaluate(r_keys, f)[:, 0]
-            diff = np.abs((got_deg - want_deg + 180.0) % 360.0 - 180.0)
-            defined = np.isfinite(diff)
-            undefined += int((~defined).sum())
-            if defined.any():
-                worst_deg = max(worst_deg, float(diff[defined].max()))
-    L = float(scene.path_length)
-    rep.update({"max_deviation": worst_units, "max_deviation_px": worst_px, "worst_frame": worst_frame,
-                "path_length": L, "max_deviation_relative": worst_units / L if L > 0 else 0.0})
-    if orient:
-        rep["max_angle_deviation_deg"] = worst_deg
-        if undefined:
-            rep["frames_without_direction"] = undefined
-    return rep

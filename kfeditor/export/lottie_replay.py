@@ -1,0 +1,200 @@
+"""A player-style replay of a Lottie document: :func:`evaluate_property`
+computes an animatable property at any frames as a player does (easing,
+hold keys, spatial Beziers at constant speed, auto-orient's direction), and
+:func:`deviation_report` measures how far the written motion is from
+kfeditor's trace at every frame.  Written independently of the builder
+(:mod:`kfeditor.export.lottie`), from the document alone; a
+:class:`~kfeditor.export.lottie_keys.FrameKeys` list is read as its array.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from kfeditor.export.bezier import cubic_derivatives, cubic_points, params_at_length_fraction, solve_ease
+from kfeditor.export.lottie_keys import FRAME_BLOCK, FrameKeys
+
+if TYPE_CHECKING:
+    from kfeditor.core.scene import Scene
+    from kfeditor.export.lottie import Fit
+
+
+def _ease_value(e, key):
+    v = e[key]
+    return float(v[0] if isinstance(v, (list, tuple)) else v)
+
+
+@dataclass(frozen=True)
+class _Keys:
+    """An animatable property's keys as arrays (what a player reads).
+    ``t is None``: key ``j`` at frame ``j`` (a :class:`FrameKeys` list), all
+    linear and not spatial (``ease``, ``hold``, ``to``, ``ti`` are then
+    ``None``); ``s`` is then the stored values, ``pad`` zeros short."""
+
+    t: np.ndarray | None
+    s: np.ndarray
+    pad: int = 0
+    hold: np.ndarray | None = None
+    ease: np.ndarray | None = None
+    spatial: np.ndarray | None = None
+    to: np.ndarray | None = None
+    ti: np.ndarray | None = None
+
+
+def _read_keys(prop) -> _Keys | np.ndarray:
+    """The keys of ``prop`` as a :class:`_Keys`, or the value of a static one."""
+    if not prop.get("a"):
+        return np.atleast_1d(np.asarray(prop["k"], dtype=np.float64))
+    keys = prop["k"]
+    if isinstance(keys, FrameKeys):
+        return _Keys(None, keys.values, keys.pad)
+    K = len(keys)
+    t = np.array([float(kf["t"]) for kf in keys])
+    s = np.array([np.atleast_1d(np.asarray(kf["s"], dtype=np.float64)) for kf in keys])
+    D = s.shape[1]
+    hold = np.array([kf.get("h") == 1 for kf in keys])
+    ease = np.zeros((K, 4))
+    ease[:, 2:] = 1.0
+    spatial = np.zeros(K, dtype=bool)
+    to = np.zeros((K, 2))
+    ti = np.zeros((K, 2))
+    for j, kf in enumerate(keys[:-1]):
+        if hold[j]:
+            continue
+        ease[j] = (_ease_value(kf["o"], "x"), _ease_value(kf["o"], "y"),
+                   _ease_value(kf["i"], "x"), _ease_value(kf["i"], "y"))
+        if D >= 2 and ("to" in kf or "ti" in kf):
+            to[j] = np.asarray(kf.get("to", [0.0, 0.0]), dtype=np.float64)[:2]
+            ti[j] = np.asarray(kf.get("ti", [0.0, 0.0]), dtype=np.float64)[:2]
+            spatial[j] = bool(np.any(to[j] != 0) or np.any(ti[j] != 0))
+    return _Keys(t, s, 0, hold, ease, spatial, to, ti)
+
+
+def evaluate_property(prop: dict, frames: ArrayLike,
+                      tangents: bool = False) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
+    """Value of an animatable Lottie property at ``frames`` (array of frame
+    numbers), as a player computes it: before the first key its value,
+    after the last key its value; between keys ``a`` and ``b`` the progress
+    ``x = (f - t_a) / (t_b - t_a)`` goes through the easing Bezier
+    (``o`` of ``a``, ``i`` of ``a``) unless ``a`` is a hold key
+    (``h == 1``); a position with spatial tangents ``to``/``ti`` moves along
+    that Bezier at (exact) constant speed, otherwise along the straight line.
+    Returns ``(M, D)``; with ``tangents`` also ``(M, 2)`` directions of
+    motion (what auto-orient follows), NaN where there is none (static,
+    hold, outside the keys).  Written independently of :func:`build_lottie`;
+    vectorized over keys (a million frame keys evaluate in seconds).  The
+    key list may be plain dicts or a :class:`FrameKeys` array (read as the
+    dicts it writes, without making them)."""
+    return _evaluate(_read_keys(prop), frames, tangents)
+
+
+def _evaluate(keys: _Keys | np.ndarray, frames, tangents: bool = False):
+    f = np.asarray(frames, dtype=np.float64)
+    if not isinstance(keys, _Keys):
+        out = np.repeat(keys[None, :], len(f), axis=0)
+        return (out, np.full((len(f), 2), np.nan)) if tangents else out
+    s, t = keys.s, keys.t
+    K, d = s.shape
+    D = d + keys.pad
+    out = np.zeros((len(f), D))
+    tan = np.full((len(f), 2), np.nan)
+    if t is None:      # key j at frame j: the key before f is floor(f)
+        seg = np.floor(f)
+        seg = np.where(seg < 0, -1, np.minimum(seg, K - 1)).astype(np.intp)
+    else:
+        seg = np.searchsorted(t, f, side="right") - 1
+    out[seg < 0, :d] = s[0]
+    out[seg >= K - 1, :d] = s[-1]
+    inner = np.nonzero((seg >= 0) & (seg < K - 1))[0]
+    a = seg[inner]
+    if t is None:
+        x = (f[inner] - a) / 1.0
+        y = x
+        out[inner, :d] = s[a] + y[:, None] * (s[a + 1] - s[a])
+        if d >= 2:
+            tan[inner] = s[a + 1, :2] - s[a, :2]
+        tan[~(np.linalg.norm(tan, axis=1) > 0)] = np.nan
+        return (out, tan) if tangents else out
+    hold, spatial = keys.hold, keys.spatial
+    x = (f[inner] - t[a]) / (t[a + 1] - t[a])
+    e = keys.ease[a]
+    # controls on the diagonal give y == x exactly (linear keys): skip the solve
+    y = x.copy()
+    curved = (e[:, 0] != e[:, 1]) | (e[:, 2] != e[:, 3])
+    if curved.any():
+        c = e[curved]
+        y[curved] = solve_ease(c[:, 0], c[:, 1], c[:, 2], c[:, 3], x[curved])
+    y = np.where(hold[a], 0.0, y)
+    out[inner] = s[a] + y[:, None] * (s[a + 1] - s[a])
+    if D >= 2:
+        moving = ~hold[a]
+        tan[inner[moving]] = s[a + 1, :2][moving] - s[a, :2][moving]
+    for j in np.unique(a[spatial[a]]):
+        rows = np.nonzero(a == j)[0]
+        ctrl = np.stack([s[j, :2], s[j, :2] + keys.to[j], s[j + 1, :2] + keys.ti[j], s[j + 1, :2]])
+        u = params_at_length_fraction(ctrl, y[rows])
+        out[inner[rows], :2] = cubic_points(ctrl[None], u)[0]
+        tan[inner[rows]] = cubic_derivatives(ctrl[None], u)[0]
+    tan[~(np.linalg.norm(tan, axis=1) > 0)] = np.nan
+    return (out, tan) if tangents else out
+
+
+def deviation_report(doc: dict, fit: Fit, scene: Scene, orient: bool, chunk: int = FRAME_BLOCK) -> dict:
+    """Largest distance between the Lottie motion (the written keyframes
+    evaluated by :func:`evaluate_property` at every frame ``0 .. N-1``) and
+    kfeditor's trace (``scene.sample`` at the frame times), in scene units
+    and in composition px; with ``orient`` also the largest angle error
+    (rotation keys, or auto-orient's direction of motion where defined).
+    Works through the frames in blocks of ``chunk`` (bounded memory); the
+    keys are read once, a :class:`FrameKeys` list as its array."""
+    frames = int(scene.frames)
+    rep = {"format": "kfeditor-lottie-report", "version": 1, "frames": frames,
+           "fps": float(scene.fps), "fit": fit.as_dict()}
+    if not doc["layers"]:
+        rep.update({"encoding": "none", "max_deviation": 0.0, "max_deviation_px": 0.0,
+                    "worst_frame": None, "note": "empty path: no object"})
+        return rep
+    layer = doc["layers"][0]
+    ks = layer["ks"]
+    pk = ks["p"].get("k", ())
+    spatial = not isinstance(pk, FrameKeys) and any("to" in k for k in pk if isinstance(k, dict))
+    rep["encoding"] = "spatial Bezier keys at segment joins" if spatial else "one linear keyframe per frame"
+    p_keys = _read_keys(ks["p"])
+    r_keys = _read_keys(ks["r"]) if orient and not layer.get("ao") else None
+    worst_units = worst_px = worst_deg = 0.0
+    worst_frame = 0
+    undefined = 0
+    for start in range(0, frames, chunk):
+        f = np.arange(start, min(start + chunk, frames), dtype=np.float64)
+        times = f / (frames - 1)
+        got, tan = _evaluate(p_keys, f, tangents=True)
+        got_px = got[:, :2]
+        want = np.asarray(scene.sample(times), dtype=np.float64)
+        err_units = np.linalg.norm(fit.to_scene(got_px) - want, axis=1)
+        err_px = np.linalg.norm(got_px - fit.to_px(want), axis=1)
+        i = int(np.argmax(err_units))
+        if start == 0 or err_units[i] > worst_units:
+            worst_units, worst_frame = float(err_units[i]), start + i
+        worst_px = max(worst_px, float(err_px.max()))
+        if orient:
+            want_deg = -np.degrees(np.asarray(scene.angle_at(times), dtype=np.float64))
+            if layer.get("ao"):
+                got_deg = np.degrees(np.arctan2(tan[:, 1], tan[:, 0]))
+            else:
+                got_deg = _evaluate(r_keys, f)[:, 0]
+            diff = np.abs((got_deg - want_deg + 180.0) % 360.0 - 180.0)
+            defined = np.isfinite(diff)
+            undefined += int((~defined).sum())
+            if defined.any():
+                worst_deg = max(worst_deg, float(diff[defined].max()))
+    L = float(scene.path_length)
+    rep.update({"max_deviation": worst_units, "max_deviation_px": worst_px, "worst_frame": worst_frame,
+                "path_length": L, "max_deviation_relative": worst_units / L if L > 0 else 0.0})
+    if orient:
+        rep["max_angle_deviation_deg"] = worst_deg
+        if undefined:
+            rep["frames_without_direction"] = undefined
+    return rep
