@@ -283,7 +283,7 @@ class Path:
         At a cusp (where the tangent vanishes) the heading is the direction
         of travel arriving there, at distance 0 the direction leaving; a
         distance within ``1e-12`` (of the path length) of a cusp counts as
-        the cusp (docs/mathematics.md, see :mod:`kfeditor.core.arclength`).  A
+        the cusp (docs/mathematics.md, see :mod:`kfeditor.core.stationary`).  A
         zero ``dy`` is taken as ``+0``, so travel along ``-x`` is ``pi``
         whatever sign rounding gave that zero."""
         d = np.atleast_1d(np.asarray(d, dtype=np.float64))

@@ -14,10 +14,10 @@ import math
 import numpy as np
 import pytest
 
-from kfeditor.core.arclength import CUSP_WINDOW
 from kfeditor.core.path import Path
 from kfeditor.core.scene import Scene, load_scene
 from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.stationary import CUSP_WINDOW
 from kfeditor.export import lottie as L
 from tests.render.golden_cases import SCENES
 

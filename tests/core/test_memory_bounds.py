@@ -5,7 +5,7 @@ import tracemalloc
 
 import numpy as np
 
-from kfeditor.core import arclength as A
+from kfeditor.core import arc_rows as A
 from kfeditor.core.path import Path
 
 

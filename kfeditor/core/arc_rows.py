@@ -1,0 +1,247 @@
+"""The rows of an arc-length table: position fitted by arc length, segment
+by segment, to a stated accuracy.
+
+Each segment is cut into *rows* (pieces ``[ua, ub]`` of its parameter).
+For every row the speed ``|p'(u)|`` is sampled at 17 Chebyshev-Lobatto
+nodes and integrated spectrally (its 9-node subset bounds the quadrature
+error), and the position is fitted as a degree-``DEG`` polynomial of the *local arc
+length* ``sigma`` in ``[0, 1]`` through Chebyshev-Lobatto nodes.  A row is
+accepted only when, at test points between the nodes,
+
+* the fitted position is within ``tol`` of the exact cubic, and
+* the 17-node and 9-node integrals agree within ``tol``;
+
+otherwise it is split in two and tried again (rows near cusps, where the
+speed has a kink, get small).  With ``tol = 1e-10 * path_length`` (the
+default) positions are accurate to about ``1e-10`` of the path length,
+well inside the promised ``1e-6`` (docs/mathematics.md, "Accuracy").
+
+:func:`build_rows` is pure numpy over the segment coefficients; the table
+that indexes and queries the rows is :class:`kfeditor.core.arclength.ArcTable`.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from kfeditor.core import catmull_rom as cr
+
+DEG = 7                      # polynomial degree of x(sigma), y(sigma) per row
+_NODES = (1.0 - np.cos(np.pi * np.arange(DEG + 1) / DEG)) / 2.0         # Chebyshev-Lobatto in [0, 1]
+_TESTS = (1.0 - np.cos(np.pi * (np.arange(DEG) + 0.5) / DEG)) / 2.0     # one between each pair of nodes
+_NQ = 16                     # speed sampled at _NQ + 1 Chebyshev-Lobatto points per row
+
+
+def _integration_matrix(n: int, targets: np.ndarray) -> np.ndarray:
+    """``W`` with ``W @ f(x) ~= integral_0^target f`` for the degree-``n``
+    interpolant of ``f`` at the ``n + 1`` Chebyshev-Lobatto points of [0, 1]
+    (spectral integration, exact for polynomials of degree ``n``)."""
+    from numpy.polynomial import chebyshev as ch
+    x = -np.cos(np.pi * np.arange(n + 1) / n)         # on [-1, 1], the order of _SAMPLE_U
+    V = ch.chebvander(x, n)                           # values = V @ coefs
+    inv = np.linalg.inv(V)                            # coefs = inv @ values
+    W = np.empty((len(targets), n + 1))
+    for i in range(n + 1):
+        c = ch.chebint(inv[:, i], lbnd=-1.0)          # basis i's antiderivative from -1
+        W[:, i] = ch.chebval(2.0 * targets - 1.0, c) / 2.0   # d(tau) = dx / 2
+    return W
+
+
+_SAMPLE_U = (1.0 - np.cos(np.pi * np.arange(_NQ + 1) / _NQ)) / 2.0
+_TARGETS = np.concatenate([_NODES, _TESTS])
+_W_FINE_T = _integration_matrix(_NQ, _TARGETS)                  # (targets, _NQ+1)
+# Every other point of the 17 is the 9-point Chebyshev-Lobatto set: a coarser
+# rule for free, whose disagreement bounds the quadrature error.
+_W_COARSE_T = np.zeros_like(_W_FINE_T)
+_W_COARSE_T[:, ::2] = _integration_matrix(_NQ // 2, _TARGETS)
+MAX_DEPTH = 36               # a row is never split below 2**-36 of its segment
+DEFAULT_RELATIVE_TOL = 1e-10
+
+
+def _fit_rows(C: np.ndarray, seg: np.ndarray, ua: np.ndarray, ub: np.ndarray):
+    """Fit candidate rows.  Returns ``(length, coef, err)``: row arc length
+    ``(R,)``, polynomial coefficients ``(2 * (DEG+1), R)`` in sigma (x
+    coefficients then y, lowest degree first), the coefficients
+    ``(DEG+1, R)`` of the segment parameter u(sigma), and the error
+    estimate ``(R,)`` in scene units.
+
+    Arc lengths come from the speed sampled at 17 Chebyshev-Lobatto points
+    of the row, integrated spectrally; the 9-point rule on every other
+    sample bounds the quadrature error.  The error estimate is the larger
+    of that bound and the misfit against the exact cubic at a test point
+    between every pair of nodes.
+
+    Arrays are laid out point-major, ``(points, R)``, so every step is a
+    contiguous vector operation over the rows.
+    """
+    a0, a1, a2, a3 = (np.ascontiguousarray(C[seg, j, 0]) for j in range(4))
+    b0, b1, b2, b3 = (np.ascontiguousarray(C[seg, j, 1]) for j in range(4))
+    w = ub - ua
+    # Speed |p'(u)| at the sample points.
+    u = ua + w * _SAMPLE_U[:, None]                      # (_NQ+1, R)
+    vx = (3.0 * a3 * u + 2.0 * a2) * u + a1
+    vy = (3.0 * b3 * u + 2.0 * b2) * u + b1
+    sp = cr.norm_xy(vx, vy)  # hypot-safe: no underflow of the squares on tiny paths
+    s_all = (_W_FINE_T @ sp) * w                         # arc length ua -> nodes, tests
+    quad_err = np.abs(s_all - (_W_COARSE_T @ sp) * w).max(axis=0)
+    n = DEG + 1
+    s_nodes = s_all[:n]
+    s_nodes[0] = 0.0
+    length = s_nodes[-1].copy()
+    safe = np.where(length > 0, length, 1.0)
+    sig_nodes = s_nodes / safe
+    sig_tests = s_all[n:] / safe
+    # Exact positions at the nodes and tests.
+    u_pts = ua + w * _TARGETS[:, None]                   # (2 DEG + 1, R)
+    px = ((a3 * u_pts + a2) * u_pts + a1) * u_pts + a0
+    py = ((b3 * u_pts + b2) * u_pts + b1) * u_pts + b0
+    gaps = np.diff(sig_nodes, axis=0).min(axis=0)
+    ok_fit = (length > 0) & (gaps > 1e-7)
+    xs = np.where(ok_fit, sig_nodes, _NODES[:, None])
+    coef = np.empty((2 * n, len(seg)))
+    coef[:n] = _interpolate_monomial(xs, px[:n])
+    coef[n:] = _interpolate_monomial(xs, py[:n])
+    # u(sigma) through the same nodes: headings come from the exact cubic's
+    # derivative at this u, not from the fitted polynomial's.
+    ucoef = _interpolate_monomial(xs, u_pts[:n])
+    bad = ~ok_fit
+    if bad.any():
+        ucoef[:, bad] = 0.0
+        ucoef[0, bad] = ua[bad]
+        ucoef[1, bad] = w[bad]
+        # No length, or nodes squeezed together by a near-zero speed: the
+        # straight line between the ends; the error estimate decides.
+        coef[:, bad] = 0.0
+        coef[0, bad] = px[0, bad]
+        coef[1, bad] = px[n - 1, bad] - px[0, bad]
+        coef[n, bad] = py[0, bad]
+        coef[n + 1, bad] = py[n - 1, bad] - py[0, bad]
+    ex = _horner(coef[:n], sig_tests) - px[n:]
+    ey = _horner(coef[n:], sig_tests) - py[n:]
+    err = np.maximum(cr.norm_xy(ex, ey).max(axis=0), quad_err)
+    err = np.where(np.isfinite(err), err, np.inf)
+    return length, coef, ucoef, err
+
+
+def _horner(coef: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Evaluate ``(D+1, R)`` monomial coefficients at ``x`` ``(Q, R)``."""
+    acc = np.broadcast_to(coef[-1], x.shape).copy()
+    for j in range(len(coef) - 2, -1, -1):
+        acc *= x
+        acc += coef[j]
+    return acc
+
+
+def _interpolate_monomial(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Interpolating polynomials through ``(x[j, r], y[j, r])`` for all rows
+    ``r`` at once: Newton divided differences, expanded to monomial
+    coefficients ``(D+1, R)`` (lowest degree first).  ``x`` strictly
+    increasing along axis 0."""
+    n = len(x)
+    if x.shape[1] <= 48:
+        # Few rows (an edit's rebuild): one batched solve beats n^2 tiny
+        # vector operations.
+        V = x.T[:, :, None] ** np.arange(n)
+        return np.linalg.solve(V, y.T[:, :, None])[:, :, 0].T
+    dd = y.copy()
+    for level in range(1, n):
+        for i in range(n - 1, level - 1, -1):
+            dd[i] -= dd[i - 1]
+            dd[i] /= x[i] - x[i - level]
+    # p = dd0 + (x - x0)(dd1 + (x - x1)(dd2 + ...)), expanded from the inside.
+    coef = np.zeros_like(y)
+    coef[0] = dd[n - 1]
+    for k in range(n - 2, -1, -1):
+        xk = x[k]
+        for j in range(n - 1 - k, 0, -1):
+            coef[j] *= -xk
+            coef[j] += coef[j - 1]
+        coef[0] *= -xk
+        coef[0] += dd[k]
+    return coef
+
+
+BUILD_CHUNK = 8192
+"""Segments fitted at once: the fit's work arrays (about 20 floats per
+sample point and row) then stay a few tens of MB however long the path is,
+instead of ~5 KB per keyframe for the whole path at once."""
+
+
+def _build_in_chunks(C: np.ndarray, segments: np.ndarray, tol: float | None, rel_tol: float):
+    """:func:`build_rows` for many segments, :data:`BUILD_CHUNK` at a time,
+    with the tolerance and noise floor of the whole set (as one call)."""
+    scale = float(np.abs(C[segments]).max())
+    parts = [segments[i:i + BUILD_CHUNK] for i in range(0, len(segments), BUILD_CHUNK)]
+    if tol is None:
+        lengths = np.concatenate([_fit_rows(C, p, np.zeros(len(p)), np.ones(len(p)))[0] for p in parts])
+        total = float(lengths.sum())
+        tol = rel_tol * total if total > 0 else 0.0
+    built = [build_rows(C, p, tol, rel_tol, _scale=scale)[0] for p in parts]
+    rows = {k: np.concatenate([b[k] for b in built], axis=-1) for k in built[0]}
+    rows["coef"] = np.ascontiguousarray(rows["coef"])
+    rows["ucoef"] = np.ascontiguousarray(rows["ucoef"])
+    return rows, float(tol or 0.0)
+
+
+def build_rows(C: np.ndarray, segments: np.ndarray, tol: float | None, rel_tol: float = DEFAULT_RELATIVE_TOL,
+               *, _scale: float | None = None) -> tuple[dict[str, np.ndarray], float]:
+    """Adaptive rows for the given segments (sorted segment indices).
+
+    ``tol``: absolute position tolerance in scene units, or None to derive
+    it as ``rel_tol`` times the total length of these segments.  Returns a
+    dict of row arrays sorted by (segment, ua) and the tolerance used.
+    More than :data:`BUILD_CHUNK` segments are built in chunks (bounded
+    memory).
+    """
+    segments = np.asarray(segments, dtype=np.int64)
+    if len(segments) > BUILD_CHUNK:
+        return _build_in_chunks(C, segments, tol, rel_tol)
+    seg = segments.copy()
+    ua = np.zeros(len(seg))
+    ub = np.ones(len(seg))
+    depth = 0
+    done = {k: [] for k in ("seg", "ua", "ub", "length", "coef", "ucoef")}
+    if _scale is not None:
+        scale = _scale
+    else:
+        scale = float(np.abs(C[segments]).max()) if len(segments) else 1.0
+    while len(seg):
+        length, coef, ucoef, err = _fit_rows(C, seg, ua, ub)
+        if tol is None:
+            total = float(length.sum())
+            tol = rel_tol * total if total > 0 else 0.0
+        # Below this, differences are floating-point noise of the coordinates.
+        floor = 64 * np.finfo(float).eps * max(scale, 1e-300)
+        accept = (err <= max(tol, floor)) | (depth >= MAX_DEPTH)
+        for key, arr in (("seg", seg), ("ua", ua), ("ub", ub), ("length", length)):
+            done[key].append(arr[accept])
+        n = DEG + 1
+        # Positions as complex numbers x + iy: one gather and one multiply-add
+        # per coefficient evaluates both coordinates (about 25% faster).
+        done["coef"].append(coef[:n, accept] + 1j * coef[n:, accept])
+        done["ucoef"].append(ucoef[:, accept])
+        rej = ~accept
+        if not rej.any():
+            break
+        # The fit error shrinks like h**(DEG+1): split a failing row into as
+        # many pieces as that predicts (a power of two, at least 2) at once
+        # instead of halving it level by level.
+        ratio = np.where(np.isfinite(err[rej]), err[rej] / max(tol, floor), 2.0 ** (DEG + 1))
+        levels = np.clip(np.ceil(np.log2(np.maximum(ratio, 2.0)) / (DEG + 1)), 1, 4).astype(np.int64)
+        levels = np.minimum(levels, MAX_DEPTH - depth)
+        pieces = 2 ** np.maximum(levels, 1)
+        seg_r, ua_r, w_r = seg[rej], ua[rej], (ub[rej] - ua[rej]) / pieces
+        idx = np.repeat(np.arange(len(seg_r)), pieces)
+        j = np.arange(len(idx)) - np.repeat(np.cumsum(pieces) - pieces, pieces)
+        seg = seg_r[idx]
+        ua = ua_r[idx] + j * w_r[idx]
+        ub = np.where(j == pieces[idx] - 1, ub[rej][idx], ua + w_r[idx])
+        depth += int(levels.max()) if len(levels) else 1
+    empty = {"coef": (DEG + 1, 0), "ucoef": (DEG + 1, 0)}
+    rows = {k: np.concatenate(v, axis=-1) if v else np.zeros(empty.get(k, 0), dtype=complex if k == "coef" else float)
+            for k, v in done.items()}
+    order = np.lexsort((rows["ua"], rows["seg"]))
+    rows = {k: v[..., order] for k, v in rows.items()}
+    rows["coef"] = np.ascontiguousarray(rows["coef"])
+    rows["ucoef"] = np.ascontiguousarray(rows["ucoef"])
+    return rows, float(tol or 0.0)
+
