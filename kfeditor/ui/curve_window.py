@@ -31,7 +31,7 @@ from numpy.typing import ArrayLike
 from kfeditor.core import group_edits as ge
 from kfeditor.core import timed_edits as te
 from kfeditor.core.edits import EditResult
-from kfeditor.ui import clipboard, context_menu
+from kfeditor.ui import canvas_labels, clipboard, context_menu
 from kfeditor.ui import labels as L
 from kfeditor.ui import selection as sel
 from kfeditor.ui.canvas import Canvas
@@ -60,11 +60,6 @@ OPS = {
 }
 
 MODE_KEYS = {L.MODE_START: "start", L.MODE_END: "end", L.MODE_NEAREST: "nearest"}
-MODE_TIPS = {
-    L.MODE_START: "Click inserts a keyframe before the first one (shortcut: Shift+click)",
-    L.MODE_END: "Click inserts a keyframe after the last one (shortcut: Ctrl+click)",
-    L.MODE_NEAREST: "Click inserts into the nearest segment (shortcut: Alt+click)",
-}
 
 
 class CurveWindow:
@@ -226,10 +221,12 @@ class CurveWindow:
             self.say_done(done, r)
 
     def clear(self) -> None:
-        self._whole_curve_edit("clear", OPS[self.kind]["clear"], "cleared")
+        self._whole_curve_edit("clear", OPS[self.kind]["clear"], L.WHOLE_EDITS[self.kind]["clear"][1])
+        self.fit()
 
     def reset(self) -> None:
-        self._whole_curve_edit("reset", OPS[self.kind]["reset"], "reset to the default")
+        self._whole_curve_edit("reset", OPS[self.kind]["reset"], L.WHOLE_EDITS[self.kind]["reset"][1])
+        self.fit()          # the restored points (virtual ones too) in view
 
     def toggle_pin(self, i: int) -> None:
         """P on point / keyframe ``i``: unpin it, or pin it (see ``context_menu``)."""
@@ -241,21 +238,22 @@ class CurveWindow:
     def toolbar_edit_tools(self, first_on_line: bool = True) -> None:
         """Insert mode, Clear, Reset, Fit; wraps (``flow``) in narrow windows."""
         for k, name in enumerate(L.INSERT_MODES):
+            shown = L.SPEED_MODE_NAMES[name] if self.kind == "speed" else name
             if k or not first_on_line:
-                flow(radio_w(name))
-            if imgui.radio_button(f"{name}##{self.kind}", self.insert_mode == name):
+                flow(radio_w(shown))
+            if imgui.radio_button(f"{shown}##{self.kind}", self.insert_mode == name):
                 self.insert_mode = name
-            imgui.set_item_tooltip(MODE_TIPS[name])
+            imgui.set_item_tooltip((L.SPEED_MODE_TIPS if self.kind == "speed" else L.MODE_TIPS)[name])
         flow(text_w("|"))
         imgui.text_disabled("|")
         flow(button_w(L.BTN_CLEAR))
         if imgui.button(f"{L.BTN_CLEAR}##{self.kind}"):
             self.clear()
-        imgui.set_item_tooltip(f"Remove every {self.noun}")
+        imgui.set_item_tooltip(L.WHOLE_EDITS[self.kind]["clear"][0])
         flow(button_w(L.BTN_RESET))
         if imgui.button(f"{L.BTN_RESET}##{self.kind}"):
             self.reset()
-        imgui.set_item_tooltip("Back to the default")
+        imgui.set_item_tooltip(L.WHOLE_EDITS[self.kind]["reset"][0])
         flow(button_w(L.BTN_FIT))
         if imgui.button(f"{L.BTN_FIT}##{self.kind}"):
             self.fit()
@@ -387,7 +385,7 @@ class CurveWindow:
             imgui.set_item_tooltip(full)           # a narrow window shows the whole message on hover
         if self.canvas.hovered:
             w = self.canvas.mouse_world
-            s = f"({w[0]:.3f}, {w[1]:.3f})" if self.kind == "speed" else f"({w[0]:.1f}, {w[1]:.1f})"
+            s = canvas_labels.readout(w, self.canvas.view)     # one pixel changes the last digit
             x = imgui.get_window_width() - imgui.calc_text_size(s).x - 16
             if x > imgui.calc_text_size(text).x + 40:     # only where it does not cover the message
                 imgui.same_line(x)

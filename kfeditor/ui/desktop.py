@@ -97,3 +97,42 @@ def display_problem(env: Mapping[str, str] | None = None, probe: bool = True) ->
 
 def no_window_message(reason: str) -> str:
     return f"kfeditor: cannot open a window: {reason}. {NO_WINDOW_HINT}"
+
+
+MIN_WINDOW_PX = 360.0
+"""A canvas window narrower than this (or a third of the app window) gets the default layout back."""
+
+
+def min_window_width(app_width: float) -> float:
+    """The narrowest a docked canvas window may get in an app window ``app_width`` wide."""
+    return min(MIN_WINDOW_PX, app_width / 3.0)
+
+
+class LayoutGuard:
+    """Dock sizes are kept in pixels (imgui.ini): a layout saved in a wide
+    window, opened in a small one, leaves the Keyframes window a sliver.
+    When the window's size has changed and a canvas window is narrower than
+    :func:`min_window_width`, the default side-by-side layout comes back
+    (checked once per window size, so a splitter the user drags stays)."""
+
+    def __init__(self) -> None:
+        self.checked_for: tuple[int, int] | None = None
+        self.resets = 0
+
+    def check(self, params: object, titles: list[str]) -> None:
+        """Once per window size: restore the default layout (``params``: the
+        hello_imgui runner parameters) when a ``titles`` window is too narrow."""
+        from imgui_bundle import imgui
+        vp = imgui.get_main_viewport().size
+        size = (int(vp.x), int(vp.y))
+        if size == self.checked_for or params is None:
+            return
+        found = [imgui.internal.find_window_by_name(t) for t in titles]
+        if any(w is None or not (w.active or w.was_active) or not w.dock_id for w in found):
+            return          # not both docked (a floating window may be any size)
+        if sum(w.size.x for w in found) < 0.9 * vp.x:
+            return          # not side by side across the window, or the layout is still being built
+        self.checked_for = size
+        if min(w.size.x for w in found) < min_window_width(vp.x):
+            params.docking_params.layout_reset = True
+            self.resets += 1

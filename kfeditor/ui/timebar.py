@@ -22,6 +22,7 @@ from imgui_bundle import imgui
 
 from kfeditor.core.edits import EditResult
 from kfeditor.render.geometry import nice_step
+from kfeditor.ui import canvas_labels
 from kfeditor.ui import labels as L
 from kfeditor.ui.toolbar import flow, text_w
 
@@ -79,7 +80,8 @@ def time_ticks(unit: str, frames: int, fps: float, px_per_t: float, lo: float = 
     out = []
     for k in range(k0, min(k1, k0 + 400) + 1):
         v = k * step
-        label = f"{v:g}" if unit != "seconds" else f"{v:g}s"
+        text = canvas_labels.fmt(v, step)     # as many decimals as the step needs (0.0001 apart at 1000x)
+        label = text if unit != "seconds" else f"{text}s"
         out.append((min(v / per_t, 1.0), label))
     return out
 
@@ -216,4 +218,4 @@ def hud_lines(win: "SpeedWindow") -> list[str]:
     vs = "inf" if math.isinf(v) else f"{v:.1f}"
     return [f"time {t:.3f}   {frame_label(t, scene.frames)}   {seconds_of(t, scene.frames, scene.fps):.3f} s",
             f"distance {scene.speed.distance(t):.3f}   velocity {vs} units/s",
-            f"segments {scene.speed.n_segments}"]
+            f"curve segments {scene.speed.n_segments}"]

@@ -30,7 +30,7 @@ from kfeditor.core import timed_edits as te
 from kfeditor.core.defaults import LOOP_MODES
 from kfeditor.core.edits import EditResult
 from kfeditor.render import style
-from kfeditor.ui import context_menu, timebar, timing_overlay
+from kfeditor.ui import canvas_labels, context_menu, timebar, timing_overlay
 from kfeditor.ui import labels as L
 from kfeditor.ui.canvas import rgba32
 from kfeditor.ui.curve_window import HIT_RADIUS_PX, CurveWindow
@@ -118,7 +118,8 @@ class KeyframesWindow(CurveWindow):
         self.paint_scene()
         dl = imgui.get_window_draw_list()
         dl.push_clip_rect(imgui.ImVec2(*self.canvas.rect[:2]), imgui.ImVec2(*self.canvas.rect[2:]), True)
-        hud(dl, self.canvas, self.hud_lines())
+        # the HUD clear of the points, grid coordinates, "click to add a keyframe"
+        self.hud_rect = canvas_labels.keyframes_overlays(self, dl, self.hud_lines())
         dl.pop_clip_rect()
 
     def hud_lines(self) -> list[str]:
@@ -128,8 +129,16 @@ class KeyframesWindow(CurveWindow):
             drawn = int(np.sum(path.subdivision_counts(self.canvas.view.px_per_unit))) if path.n_segments else 0
             self._hud_cache = (key, drawn)
         drawn = self._hud_cache[1]
-        return [f"path length {path.length:.1f}", f"keyframes {path.n_keyframes}   drawn segments {drawn}",
-                *timing_overlay.hud_lines(self.painter)]
+        lines = [f"path length {path.length:.1f}",
+                 f"keyframes {path.n_keyframes}   curve segments {path.n_segments}   lines drawn {drawn}"]
+        # the keyframe under the pointer (else the selected one): where it is
+        i = self.hover if self.hover is not None else self.selected
+        if i is not None and 0 <= i < path.n_points:
+            x, y = path.points[i]
+            what = "virtual keyframe" if i in (0, path.n_points - 1) else f"keyframe {i}"
+            digits = max(1, min(6, int(np.ceil(-np.log10(max(1.0 / self.canvas.view.px_per_unit, 1e-9)))) + 1))
+            lines.append(f"{what}: ({x:.{digits}f}, {y:.{digits}f})")
+        return [*lines, *timing_overlay.hud_lines(self.painter)]
 
 
 class SpeedWindow(CurveWindow):
@@ -148,14 +157,15 @@ class SpeedWindow(CurveWindow):
         self.show_velocity = True           # the velocity strip under the canvas
         self.time_fields = timebar.TimeFields()
         self.velocity = VelocityStrip()
+        self._hud_state: dict = {}              # the HUD's corner, kept between frames
 
     def curve_of(self, scene: "Scene"):
         return scene.speed
 
     def fit(self) -> None:
-        # Room at the top for the HUD (top-right corner) above the highest point.
+        # Room at the top for the HUD (top-right corner, three lines) above the highest point.
         lh = imgui.get_text_line_height_with_spacing()
-        top = max(SPEED_MARGIN_PX, 8 + 2 * lh + 12 + 12)
+        top = max(SPEED_MARGIN_PX, 8 + 3 * lh + 12 + 12)
         self.canvas.fit_box(*speed_fit_box(self.curve().points),
                             margin_px=(SPEED_MARGIN_PX, top, SPEED_MARGIN_PX, SPEED_MARGIN_PX))
 
@@ -238,39 +248,39 @@ class SpeedWindow(CurveWindow):
         self.paint_scene()
         dl = imgui.get_window_draw_list()
         dl.push_clip_rect(imgui.ImVec2(*cv.rect[:2]), imgui.ImVec2(*cv.rect[2:]), True)
-        self.axes(dl)
-        # the timeline: current time, full height of the unit box
-        x = self.timeline_x()
-        top, bottom = cv.to_screen((0.0, 1.0))[1], cv.to_screen((0.0, 0.0))[1]
-        strong = self.scrubbing or (cv.hovered and self.hover is None and self.in_scrub_zone())
-        dl.add_line(imgui.ImVec2(x, top - 6), imgui.ImVec2(x, bottom + 20),
-                    rgba32(style.OBJECT_COLOR, 0.95 if strong else 0.7), 3.0 if strong else 2.0)
-        dl.add_triangle_filled(imgui.ImVec2(x - 6, bottom + 26), imgui.ImVec2(x + 6, bottom + 26),
-                               imgui.ImVec2(x, bottom + 18), rgba32(style.OBJECT_COLOR))
-        hud(dl, cv, timebar.hud_lines(self), corner="top-right")
+        self.hud_rect = hud(dl, cv, timebar.hud_lines(self), corner="top-right",
+                            avoid=cv.to_screen(self.curve().points), state=self._hud_state)
+        self.axes(dl)                           # the playhead and both axes' labels (clear of the HUD)
         dl.pop_clip_rect()
 
     def axes(self, dl) -> None:
-        """Tick labels along both unit-box edges and the axis names."""
+        """The playhead, then tick labels along both unit-box edges and the axis
+        names (``canvas_labels.speed_axes``: nice steps, none overlapping, the
+        playhead's handle kept clear), on chips so they read over the playhead."""
         cv = self.canvas
-        col = rgba32((0.2, 0.2, 0.22, 1.0))
         sc = self.app.scene
         xmin, _, xmax, _ = cv.view.world_bounds()
-        for v, s in timebar.time_ticks(self.time_units, sc.frames, sc.fps, cv.view.scale[0], xmin, xmax):
-            p = cv.to_screen((v, 0.0))
-            dl.add_text(imgui.ImVec2(p[0] - imgui.calc_text_size(s).x / 2, p[1] + 4), col, s)
-        step_y = 0.1 if cv.view.scale[1] > 400 else (0.25 if cv.view.scale[1] > 160 else 0.5)
-        for v in np.arange(0.0, 1.0 + 1e-9, step_y):
-            p = cv.to_screen((0.0, v))
-            s = f"{v:g}"
-            sz = imgui.calc_text_size(s)
-            dl.add_text(imgui.ImVec2(p[0] - sz.x - 6, p[1] - sz.y / 2), col, s)
-        p = cv.to_screen((1.0, 0.0))
+        ticks = timebar.time_ticks(self.time_units, sc.frames, sc.fps, cv.view.scale[0], xmin, xmax)
         name = "time" if self.time_units == "normalized" else f"time ({self.time_units})"
-        line_h = imgui.get_text_line_height()
-        dl.add_text(imgui.ImVec2(p[0] - imgui.calc_text_size(name).x, p[1] + 4 + line_h), col, name)
-        p = cv.to_screen((0.0, 1.0))
-        dl.add_text(imgui.ImVec2(p[0] + 6, p[1] - imgui.get_text_line_height() - 4), col, "distance")
+        x = self.timeline_x()
+        ax = canvas_labels.speed_axes(cv.rect, cv.view, cv.origin, ticks, name, x,
+                                      lambda s: imgui.calc_text_size(s).x, imgui.get_text_line_height(),
+                                      keep_off=[getattr(self, "hud_rect", (0, 0, 0, 0))])
+        self._playhead(dl, x, ax.handle)
+        canvas_labels.draw_labels(dl, ax.labels)
+        self.axis_label_rects = [lab.rect for lab in ax.labels]
+        self.axis_handle_rect = ax.handle
+
+    def _playhead(self, dl, x: float, handle) -> None:
+        """The current time: a line over the unit box down to its handle (a
+        triangle under the time labels, where the scrub zone is)."""
+        cv = self.canvas
+        top = cv.to_screen((0.0, 1.0))[1]
+        strong = self.scrubbing or (cv.hovered and self.hover is None and self.in_scrub_zone())
+        dl.add_line(imgui.ImVec2(x, max(top - 6, cv.rect[1])), imgui.ImVec2(x, handle[1]),
+                    rgba32(style.OBJECT_COLOR, 0.95 if strong else 0.7), 3.0 if strong else 2.0)
+        dl.add_triangle_filled(imgui.ImVec2(handle[0], handle[3]), imgui.ImVec2(handle[2], handle[3]),
+                               imgui.ImVec2(x, handle[1]), rgba32(style.OBJECT_COLOR))
 
     def below_canvas_height(self) -> float:
         return VELOCITY_STRIP_PX if self.show_velocity else 0.0
