@@ -44,6 +44,8 @@ MODE_START = "Start"
 MODE_END = "End"
 MODE_NEAREST = "Nearest"
 INSERT_MODES = (MODE_START, MODE_END, MODE_NEAREST)
+#: the insert modes as the Speed Curve toolbar names them (its ends are fixed)
+SPEED_MODE_NAMES = {MODE_START: "After (0, 0)", MODE_END: "Before (1, 1)", MODE_NEAREST: "By time"}
 BTN_CLEAR = "Clear"
 BTN_RESET = "Reset"
 BTN_FIT = "Fit"
@@ -104,3 +106,22 @@ GHOST_STEP_INPUT = "##ghost_step"
 # -- editing (issue 10): numeric fields, snap toggle -------------------------
 NUM_FIELD = "##num_{kind}_{name}"   # numeric_entry.field_id(kind, name)
 SNAP_TOGGLE = "Snap##snap_{kind}"
+
+#: Clear and Reset, each one clear thing: (tooltip, what the status line says)
+WHOLE_EDITS = {
+    "path": {"clear": ("Remove every keyframe: an empty path (its pins go too)", "cleared: no keyframes"),
+             "reset": ("Back to the start-up path (the demo's keyframes)", "reset to the start-up path")},
+    "speed": {"clear": ("Linear timing: remove every point between (0, 0) and (1, 1) (their pins go too)",
+                        "cleared: linear timing"),
+              "reset": ("Back to the start-up curve (the demo's ease in and out)", "reset to the start-up curve")},
+}
+SPEED_MODE_TIPS = {
+    MODE_START: "Click inserts a point right after the fixed (0, 0) (shortcut: Shift+click)",
+    MODE_END: "Click inserts a point right before the fixed (1, 1) (shortcut: Ctrl+click)",
+    MODE_NEAREST: "Click inserts into the segment whose time span holds the click's time (shortcut: Alt+click)",
+}
+MODE_TIPS = {
+    MODE_START: "Click inserts a keyframe before the first one (shortcut: Shift+click)",
+    MODE_END: "Click inserts a keyframe after the last one (shortcut: Ctrl+click)",
+    MODE_NEAREST: "Click inserts into the nearest segment (shortcut: Alt+click)",
+}

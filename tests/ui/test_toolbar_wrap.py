@@ -10,7 +10,8 @@ pytestmark = needs_display
 KEYFRAMES_ITEMS = [f"{m}##path" for m in L.INSERT_MODES] \
     + [f"{b}##path" for b in (L.BTN_CLEAR, L.BTN_RESET, L.BTN_FIT)] + [L.ALPHA_COMBO]
 SPEED_ITEMS = [L.BTN_PLAY + L.BTN_PLAY_PAUSE, L.BTN_STOP, L.LOOP_COMBO, f"{L.FRAMES_INPUT}/-", f"{L.FRAMES_INPUT}/+"] \
-    + [f"{m}##speed" for m in L.INSERT_MODES] + [f"{b}##speed" for b in (L.BTN_CLEAR, L.BTN_RESET, L.BTN_FIT)]
+    + [f"{L.SPEED_MODE_NAMES[m]}##speed" for m in L.INSERT_MODES] \
+    + [f"{b}##speed" for b in (L.BTN_CLEAR, L.BTN_RESET, L.BTN_FIT)]
 
 
 def test_toolbars_wrap_in_a_narrow_window(tmp_path):
