@@ -18,6 +18,7 @@ Modules
 ``context``   ``OffscreenContext``: surfaceless EGL with no display, else a hidden glfw window.
 ``headless``  ``render_frame`` / ``render_frames``: scene -> RGBA arrays.
 ``command``   ``kfeditor render`` (PNG / GIF / MP4 / PNG directory).
+``writers``   the GIF / MP4 / PNG-directory writers: frames streamed to the output.
 """
 import os as _os
 

@@ -12,31 +12,25 @@ Output by ``OUT``:
                 or a path ending in ``/`` or with no extension
 
 Sizes are capped at ``MAX_SIDE`` pixels per side and ``MAX_PIXELS`` in all
-(``kfeditor.core.output.parse_size``, shared with ``export``).  Output goes
+(``kfeditor.core.size.parse_size``, shared with ``export``).  Output goes
 through ``kfeditor.core.output``: nothing half-written is ever left at
 ``OUT`` (a temporary name in the same folder, renamed into place; a folder
 of frames is filled in a temporary folder first; the last of two concurrent
 renders wins, whole); a FIFO or device named ``*.png`` / ``*.gif`` is
-written in place; the input scene is never overwritten.  Frames are
-streamed: GIF frames are encoded and written one at a time (only the
-previous frame is kept, to store what changed), MP4 frames are piped to
-ffmpeg, which dies with its parent (``PR_SET_PDEATHSIG``).  Output bytes are
-deterministic for the same scene on the same machine (PNG without
-timestamps, GIF with a per-frame adaptive palette, MP4 with bitexact flags).
+written in place; the input scene is never overwritten.  This module is the
+command (options, up-front checks, the frame loop, progress); the GIF, MP4
+and PNG-folder writers, which stream the frames and keep the output bytes
+deterministic, are :mod:`kfeditor.render.writers`.
 """
 from __future__ import annotations
 
 import argparse
-import errno
 import math
 import os
-import re
 import stat
-import subprocess
 import sys
 import time as _time
-from collections.abc import Sequence
-from typing import IO, TYPE_CHECKING
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -47,18 +41,29 @@ from kfeditor.core.output import (  # noqa: F401  (MAX_PIXELS, MAX_SIDE re-expor
     Target,
     check_output,
     open_output,
-    output_folder,
-    output_path,
     parse_size,
     writer_error,
+)
+
+# The writers moved to kfeditor.render.writers; the names below that the
+# bench and the tests import from here are re-exported.
+from kfeditor.render.writers import (  # noqa: F401
+    MIN_MP4_FPS,
+    PNG_COMPRESS_LEVEL,
+    SEQ_COMPRESS_LEVEL,
+    check_fps,
+    ffmpeg_command,
+    gif_delay_ms,
+    save_png,
+    start_ffmpeg,
+    write_dir,
+    write_gif,
+    write_mp4,
 )
 
 DEFAULT_SIZE = (800, 600)
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene
-
-PNG_COMPRESS_LEVEL = 6           # zlib level for single PNGs
-SEQ_COMPRESS_LEVEL = 1           # PNG sequences: much faster, ~1.5x larger files
 
 
 def output_kind(out: str) -> str:
@@ -134,11 +139,6 @@ class _Progress:
         sys.stderr.flush()
 
 
-def _save_png(rgba, filename, level):
-    from PIL import Image
-    Image.fromarray(rgba, "RGBA").convert("RGB").save(filename, format="PNG", compress_level=level)
-
-
 def render_to(scene: Scene, out: Target | str, kind: str, size: tuple[int, int], t: float = 0.0,
               progress: _Progress | None = None) -> dict[str, float]:
     """Write ``scene`` to ``out`` (a name or the ``Target`` that
@@ -176,218 +176,14 @@ def render_to(scene: Scene, out: Target | str, kind: str, size: tuple[int, int],
     if kind == "png":
         with open_output(out) as fh:
             for img in frames():
-                timed(_save_png, img, fh, PNG_COMPRESS_LEVEL)
+                timed(save_png, img, fh, PNG_COMPRESS_LEVEL)
     elif kind == "gif":
-        _write_gif(scene, out, frames(), timed)
+        write_gif(scene, out, frames(), timed)
     elif kind == "mp4":
-        _write_mp4(scene, out, frames(), (w, h), timed)
+        write_mp4(scene, out, frames(), (w, h), timed)
     else:
-        _write_dir(out, frames(), len(times), timed)
+        write_dir(out, frames(), len(times), timed)
     return stats
-
-
-def gif_delay_ms(fps: float) -> int:
-    """GIF frame delay: GIF stores 1/100 s and browsers slow delays under
-    2/100 s down to 1/10 s, so the delay is rounded to whole centiseconds,
-    at least 20 ms (a 60 fps scene plays at 50 fps as a GIF)."""
-    # (capped as a float first: 100 / 1e-310 is inf, which int() refuses)
-    return int(round(min(max(100.0 / float(fps), 2.0), 65535.0))) * 10   # GIF stores at most 65535 cs
-
-
-MIN_MP4_FPS = 1.0 / 65535
-"""The slowest MP4 frame rate written (the bundled ffmpeg writes 1/65535 fps
-and fails on 1e-6 fps; ``-r`` is passed as a fraction)."""
-
-
-def check_fps(kind: str, fps: float, scene_name: str) -> None:
-    """Refuse up front (``UsageError`` naming the scene file and
-    ``animation.fps``) a frame rate the output format cannot store.  MP4
-    needs at least :data:`MIN_MP4_FPS`; a GIF stores any rate, its delays
-    capped at 655.35 s (:func:`gif_delay_ms`, with a note on stderr)."""
-    if kind == "mp4" and not float(fps) >= MIN_MP4_FPS:
-        raise UsageError(f"{scene_name}: animation.fps: {float(fps)!r} is too slow to encode as MP4 "
-                         f"(at least 1/65535 = {MIN_MP4_FPS:.3g} fps)")
-
-
-def _write_gif(scene, out, frames, timed):
-    """Stream a GIF: each frame is quantized, compared with the one before
-    and written at once (the first in full, the others cropped to what
-    changed), so memory does not grow with the number of frames.  The bytes
-    are those Pillow's ``save(save_all=True, duration=..., loop=0,
-    optimize=False)`` writes for the same frames (tests/render checks it),
-    built from Pillow's public GIF helpers ``getheader`` / ``getdata``."""
-    from PIL import GifImagePlugin, ImageChops
-
-    delay = gif_delay_ms(scene.fps)
-    if abs(delay - 1000.0 / float(scene.fps)) > 0.5:
-        print(f"kfeditor render: note: GIF frame delays are whole 1/100 s of at least 2/100 s, "
-              f"so {getattr(out, 'name', out)} plays at {1000.0 / delay:.3g} fps instead of the "
-              f"scene's {float(scene.fps):g}", file=sys.stderr)
-    info = {"duration": delay, "loop": 0, "optimize": False}
-    with open_output(out) as fh:
-        previous = None
-        for frame in _gif_frames(frames, timed):
-            if previous is None:
-                header, _ = GifImagePlugin.getheader(frame, None, dict(info))
-                chunks = header + GifImagePlugin.getdata(frame, (0, 0), **info)
-            else:
-                # Pillow stores the bounding box of what changed, with a local
-                # colour table; a frame never equals the one before (see below).
-                bbox = ImageChops.subtract_modulo(frame, previous).getbbox(alpha_only=False)
-                part = frame if bbox == (0, 0, *frame.size) else frame.crop(bbox)
-                chunks = GifImagePlugin.getdata(part, bbox[:2], include_color_table=True, **info)
-            timed(fh.write, b"".join(chunks))
-            previous = frame
-        fh.write(b";")
-
-
-def _gif_frames(frames, timed):
-    """The animation's frames as palette images, one shared palette.
-
-    The palette comes from the first frame (which shows the path, every
-    keyframe teapot and the blue teapot): identical backgrounds then stay
-    identical, and only what changed is stored.  GIF players (and Pillow)
-    merge a frame identical to the one before, which would leave fewer
-    frames than the scene has (a pause in the speed curve, an empty path).
-    The palette keeps one spare entry, a copy of the colour of pixel (0, 0);
-    a repeated frame gets that index at (0, 0): a different frame, the same
-    picture."""
-    from PIL import Image
-
-    palette = None
-    previous = None
-    first = spare = 0
-    for img in frames:
-        rgb = Image.fromarray(np.ascontiguousarray(img[..., :3]), "RGB")
-        if palette is None:
-            palette = timed(rgb.quantize, colors=255, method=Image.Quantize.MEDIANCUT,
-                            dither=Image.Dither.NONE)
-            pal = palette.getpalette()[:255 * 3]
-            pal += [0] * (255 * 3 - len(pal))
-            first = palette.getpixel((0, 0))
-            palette.putpalette(pal + pal[3 * first:3 * first + 3])
-            spare = 255
-        # Every frame, the first too, is mapped to the palette the same way
-        # (nearest colour), so a still picture stays bit-identical.
-        frame = timed(rgb.quantize, palette=palette, dither=Image.Dither.NONE)
-        data = frame.tobytes()
-        if previous is not None and data == previous:
-            frame.putpixel((0, 0), spare if frame.getpixel((0, 0)) != spare else first)
-            data = frame.tobytes()
-        elif previous is None:
-            first = frame.getpixel((0, 0))
-        previous = data
-        yield frame
-
-
-def ffmpeg_command(size: Sequence[int], fps: float, path: str) -> list[str]:
-    """The ffmpeg command line for the MP4 (what imageio-ffmpeg's
-    ``write_frames`` builds for these options, so the bytes stay the same)."""
-    from fractions import Fraction
-
-    import imageio_ffmpeg
-
-    crf = int((1 - 8 / 10.0) * 51)            # imageio-ffmpeg's quality=8
-    return [imageio_ffmpeg.get_ffmpeg_exe(), "-y", "-f", "rawvideo", "-vcodec", "rawvideo",
-            "-s", f"{size[0]:d}x{size[1]:d}", "-pix_fmt", "rgb24",
-            "-r", str(Fraction(float(fps)).limit_denominator()), "-i", "-", "-an",
-            "-vcodec", "libx264", "-pix_fmt", "yuv420p", "-crf", str(crf), "-v", "error",
-            "-map_metadata", "-1", "-fflags", "+bitexact", "-flags:v", "+bitexact",
-            "-movflags", "+faststart", "-f", "mp4", path]
-
-
-def _tie_to_parent():
-    """``preexec_fn`` for ffmpeg: its own process group (a terminal's Ctrl+C
-    reaches kfeditor, which stops it), and on Linux SIGKILL when kfeditor
-    dies, however it dies (``kill -9`` included), so it never keeps writing
-    a temporary file nobody will rename."""
-    parent = os.getppid()
-    os.setpgrp()
-    if _PRCTL is not None:
-        _PRCTL(1, 9, 0, 0, 0)                   # PR_SET_PDEATHSIG, SIGKILL
-        if os.getppid() != parent:              # the parent died before prctl
-            os._exit(1)
-
-
-def _load_prctl():
-    if not sys.platform.startswith("linux"):
-        return None
-    try:
-        import ctypes
-        return ctypes.CDLL(None, use_errno=True).prctl
-    except (OSError, AttributeError):
-        return None
-
-
-_PRCTL = _load_prctl()
-
-
-def start_ffmpeg(cmd: Sequence[str]) -> tuple[subprocess.Popen, IO[bytes]]:
-    """Launch ffmpeg reading raw frames on stdin, tied to this process; its
-    messages go to an anonymous temporary file (read when it fails)."""
-    import tempfile
-    err = tempfile.TemporaryFile()
-    try:
-        return subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=err,
-                                preexec_fn=_tie_to_parent, close_fds=True), err
-    except BaseException:
-        err.close()
-        raise
-
-
-def _ffmpeg_error(err) -> str:
-    err.seek(0)
-    lines = [ln.strip() for ln in err.read().decode("utf-8", "replace").splitlines() if ln.strip()]
-    return lines[-1] if lines else "no message"
-
-
-def _write_mp4(scene, out, frames, size, timed):
-    with output_path(out) as tmp:
-        proc, err = start_ffmpeg(ffmpeg_command(size, scene.fps, tmp))
-        try:
-            try:
-                for img in frames:
-                    timed(proc.stdin.write, np.ascontiguousarray(img[..., :3]))
-            except BrokenPipeError:
-                proc.wait()
-                raise OSError(errno.EPIPE, f"ffmpeg stopped: {_ffmpeg_error(err)}") from None
-            timed(proc.stdin.close)
-            rc = timed(proc.wait)
-            if rc != 0:
-                raise OSError(errno.EIO, f"ffmpeg failed (exit {rc}): {_ffmpeg_error(err)}")
-            if os.path.getsize(tmp) == 0:
-                raise OSError(errno.EIO, "ffmpeg wrote an empty file")
-        finally:
-            if proc.poll() is None:
-                proc.kill()
-                proc.wait()
-            err.close()
-
-
-FRAME_NAME = re.compile(r"frame_[0-9]+\.png")
-"""The files a PNG sequence owns in its folder (older ones are removed)."""
-
-
-def _write_dir(out, frames, total, timed):
-    """Numbered PNGs, filled into a temporary folder and moved into place
-    (``output_folder``: a new folder by one rename, an existing one keeps
-    files that are not frames).  Encoding (zlib, which releases the GIL)
-    runs on a small thread pool while the next frames are drawn; at most a
-    few frames are in flight, so memory stays bounded."""
-    from concurrent.futures import ThreadPoolExecutor
-
-    digits = max(5, len(str(max(total - 1, 0))))
-    workers = max(1, min(4, (os.cpu_count() or 1)))
-    with output_folder(out, owned=FRAME_NAME) as tmpdir:
-        pending = []
-        with ThreadPoolExecutor(max_workers=workers) as pool:
-            for k, img in enumerate(frames):
-                name = f"frame_{k:0{digits}d}.png"
-                pending.append(pool.submit(_save_png, img, os.path.join(tmpdir, name), SEQ_COMPRESS_LEVEL))
-                if len(pending) > 2 * workers:
-                    timed(pending.pop(0).result)
-            for fut in pending:
-                timed(fut.result)
 
 
 def render_command(args: argparse.Namespace) -> int:

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from kfeditor.render.command import _gif_frames, _write_gif, gif_delay_ms
+from kfeditor.render.writers import _gif_frames, gif_delay_ms, write_gif
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -57,7 +57,7 @@ def pillow_reference(frames, fps):
 @pytest.mark.parametrize("n, size", [(2, (97, 61)), (3, (8, 8)), (17, (97, 61)), (41, (160, 120))])
 def test_streamed_gif_has_pillows_bytes(tmp_path, n, size):
     out = tmp_path / "a.gif"
-    _write_gif(types.SimpleNamespace(fps=25.0), str(out), synthetic(n, *size), _no_timing)
+    write_gif(types.SimpleNamespace(fps=25.0), str(out), synthetic(n, *size), _no_timing)
     assert out.read_bytes() == pillow_reference(synthetic(n, *size), 25.0)
     im = Image.open(out)
     assert im.n_frames == n and im.info["duration"] == 40        # repeated frames are kept
@@ -68,9 +68,9 @@ MEASURE = textwrap.dedent("""
     import resource, sys, types
     sys.path.insert(0, sys.argv[3])
     from tests.render.test_gif_stream import synthetic, _no_timing
-    from kfeditor.render.command import _write_gif
+    from kfeditor.render.writers import write_gif
     n = int(sys.argv[1])
-    _write_gif(types.SimpleNamespace(fps=25.0), sys.argv[2], synthetic(n, 160, 120, 50), _no_timing)
+    write_gif(types.SimpleNamespace(fps=25.0), sys.argv[2], synthetic(n, 160, 120, 50), _no_timing)
     print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
 """)
 
