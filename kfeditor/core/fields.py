@@ -25,7 +25,7 @@ import numpy as np
 
 from kfeditor.core import pins as pn
 from kfeditor.core.defaults import DEFAULT_ANIMATION, LOOP_MODES
-from kfeditor.core.speed import invalid_segments
+from kfeditor.core.speed_validity import invalid_segments
 
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene

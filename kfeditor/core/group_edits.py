@@ -18,7 +18,7 @@ from numpy.typing import ArrayLike
 from kfeditor.core import pins as pn
 from kfeditor.core import timed_edits as te
 from kfeditor.core.edits import EditResult
-from kfeditor.core.speed import _segment_reason, invalid_segments
+from kfeditor.core.speed_validity import _segment_reason, invalid_segments
 
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene

@@ -25,7 +25,7 @@ from kfeditor.core import catmull_rom as cr
 from kfeditor.core import pins as pn
 from kfeditor.core.edits import EditResult
 from kfeditor.core.path import BAD_POINT, _as_point
-from kfeditor.core.speed import _segment_reason, invalid_segments
+from kfeditor.core.speed_validity import _segment_reason, invalid_segments
 
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene

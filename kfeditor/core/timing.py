@@ -28,7 +28,8 @@ from numpy.typing import ArrayLike
 
 from kfeditor.core.chunks import for_each_chunk
 from kfeditor.core.path import Path
-from kfeditor.core.speed import SpeedCurve, _power_coefficients
+from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.speed_validity import _power_coefficients
 
 _TABLE = 64            # forward samples of y per segment, for the first guess
 _NEWTON = 2            # unguarded Newton steps before the convergence check

@@ -39,7 +39,7 @@ from kfeditor.core.jsonread import (
     format_location,
 )
 from kfeditor.core.path import Path
-from kfeditor.core.speed import problems as speed_problems
+from kfeditor.core.speed_validity import problems as speed_problems
 
 FORMAT = "kfeditor-scene"
 VERSION = 1

@@ -10,7 +10,8 @@ from kfeditor.core import group_edits as ge
 from kfeditor.core import timed_edits as te
 from kfeditor.core.path import Path
 from kfeditor.core.scene import Scene
-from kfeditor.core.speed import SpeedCurve, invalid_segments
+from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.speed_validity import invalid_segments
 
 XS = np.arange(-1, 9) * 100.0
 

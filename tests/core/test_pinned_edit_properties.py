@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from kfeditor.core import timed_edits as te
 from kfeditor.core.scene import Scene
-from kfeditor.core.speed import invalid_segments
+from kfeditor.core.speed_validity import invalid_segments
 
 coord = st.floats(-400, 400, allow_nan=False)
 edit = st.one_of(

@@ -8,7 +8,8 @@ import pytest
 from kfeditor.core import timed_edits as te
 from kfeditor.core.path import Path
 from kfeditor.core.pins import Pin
-from kfeditor.core.speed import SpeedCurve, invalid_segments
+from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.speed_validity import invalid_segments
 
 
 def straight_scene(n_key=6):

@@ -19,7 +19,7 @@ from kfeditor.core.defaults import DEFAULT_SPEED_POINTS, LOOP_MODES
 from kfeditor.core.path import Path
 from kfeditor.core.scene import Scene, load_scene
 from kfeditor.core.speed import SpeedCurve
-from kfeditor.core.speed import problems as speed_problems
+from kfeditor.core.speed_validity import problems as speed_problems
 
 ASSETS = FsPath(__file__).resolve().parents[2] / "assets" / "scenes"
 LINE = [[-1.0, 0.0], [0.0, 0.0], [10.0, 0.0], [11.0, 0.0]]  # uniform CR: x(u) stays monotone, length 10

@@ -7,7 +7,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from kfeditor.core.defaults import DEFAULT_SPEED_POINTS, DEMO_SPEED_POINTS
-from kfeditor.core.speed import SpeedCurve, problems
+from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.speed_validity import problems
 
 from .reference import exact_distance
 

@@ -11,7 +11,8 @@ import pytest
 from kfeditor.core import catmull_rom as cr
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS, DEFAULT_SPEED_POINTS, DEMO_SPEED_POINTS
 from kfeditor.core.path import Path
-from kfeditor.core.speed import SpeedCurve, invalid_segments
+from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.speed_validity import invalid_segments
 from kfeditor.core.timing import arrival_times, keyframe_distances, keyframe_times, velocity
 
 from .reference import dev, ev, exact_distance, exact_poly, exact_root, seg_lengths
