@@ -64,6 +64,12 @@ class Canvas:
         """World ``(N, 2)`` -> absolute screen pixels (for the draw list)."""
         return self.view.world_to_screen(world) + self.origin
 
+    def shows(self, world: ArrayLike) -> bool:
+        """Are all the world points ``(N, 2)`` inside the canvas rectangle?"""
+        x0, y0, x1, y1 = self.rect
+        p = self.to_screen(np.asarray(world, dtype=np.float64).reshape(-1, 2))
+        return bool(np.all((p[:, 0] >= x0) & (p[:, 0] <= x1) & (p[:, 1] >= y0) & (p[:, 1] <= y1)))
+
     def to_world(self, screen_abs: ArrayLike) -> np.ndarray:
         return self.view.screen_to_world(np.asarray(screen_abs, dtype=np.float64) - self.origin)
 

@@ -180,6 +180,11 @@ class CurveWindow:
         if r.ok:
             self.selected = r.index
             self.say_done(f"inserted {self.noun} {r.index} ({mode})", r)
+            curve = self.curve()
+            # A path's second keyframe places both virtual ones by reflection:
+            # keep them in view, so they can be seen and dragged.
+            if self.kind == "path" and curve.n_points == 4 and not self.canvas.shows(curve.points[[0, 3]]):
+                self.fit()
         else:
             self.selected = None
         return r

@@ -11,9 +11,7 @@ pytestmark = needs_display
 
 
 def _all_in_view(window, pts) -> bool:
-    x0, y0, x1, y1 = window.canvas.rect
-    s = window.canvas.to_screen(np.asarray(pts, dtype=np.float64))
-    return bool(np.all((s[:, 0] >= x0) & (s[:, 0] <= x1) & (s[:, 1] >= y0) & (s[:, 1] <= y1)))
+    return window.canvas.shows(pts)
 
 
 def test_clear_and_reset_each_do_one_thing_and_refit(tmp_path):
@@ -56,6 +54,25 @@ def test_huds_name_their_counts_and_show_the_hovered_keyframe(tmp_path):
         assert any(s.startswith("curve segments") for s in timebar.hud_lines(app.speed))
         for m in L.INSERT_MODES:          # the speed toolbar names its modes for the fixed ends
             assert ctx.item_exists(f"//{L.SPEED_WINDOW}/{L.SPEED_MODE_NAMES[m]}##speed")
+
+    app = run_app(body, tmp_path)
+    assert not app.exceptions
+
+
+def test_virtual_keyframes_placed_by_reflection_stay_in_view(tmp_path):
+    from tests.ui.harness import click
+
+    def body(ctx, app):
+        k = app.keyframes
+        ctx.item_click(f"//{L.KEYFRAMES_WINDOW}/{L.BTN_CLEAR}##path")
+        x0, y0, x1, y1 = k.canvas.rect
+        # two keyframes near opposite edges: their reflections fall outside
+        a = k.canvas.to_world(np.array([[x0 + 30.0, (y0 + y1) / 2]]))[0]
+        b = k.canvas.to_world(np.array([[x1 - 30.0, (y0 + y1) / 2]]))[0]
+        click(ctx, k, a)
+        click(ctx, k, b)
+        assert app.scene.path.n_points == 4
+        assert k.canvas.shows(app.scene.path.points)
 
     app = run_app(body, tmp_path)
     assert not app.exceptions
