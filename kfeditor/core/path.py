@@ -18,6 +18,7 @@ from kfeditor.core.arclength import ArcTable
 from kfeditor.core.bezier import bezier_from_coefficients
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS
 from kfeditor.core.edits import EditResult
+from kfeditor.core.point_input import BAD_POINT, COORD_LIMIT, _as_point, project_on_chords
 
 TINY_PATH = 2.0 ** -600
 """A path whose coefficients are all smaller than this (about 2.4e-181) is
@@ -33,42 +34,6 @@ def _measure_exponent(C: np.ndarray) -> int:
     if big == 0.0 or big >= TINY_PATH:
         return 0
     return -math.frexp(big)[1]
-
-COORD_LIMIT = 1e7
-"""Every coordinate lies within [-1e7, 1e7] (docs/scene-format.md)."""
-BAD_POINT = "the point must be finite and within [-1e7, 1e7]"
-
-
-def _as_point(xy) -> np.ndarray | None:
-    try:
-        p = np.asarray(xy, dtype=np.float64).reshape(2)
-    except (TypeError, ValueError):
-        return None
-    if not np.all(np.isfinite(p)) or np.any(np.abs(p) > COORD_LIMIT):
-        return None
-    return p
-
-
-def project_on_chords(A: np.ndarray, B: np.ndarray, p: np.ndarray) -> tuple[int | None, float]:
-    """Project ``p`` on every line ``A[i] B[i]``; keep projections that fall
-    inside the segment (parameter in ``[0, 1]``).  Returns the index of the
-    closest remaining chord and its distance, or ``(None, inf)``."""
-    d = B - A
-    # Scaled by each chord's largest component so that tiny chords (1e-170)
-    # do not underflow to a zero squared length.
-    scale = np.max(np.abs(d), axis=1)
-    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        ds = d / scale[:, None]
-        dd = np.einsum("ij,ij->i", ds, ds)
-        lam = np.einsum("ij,ij->i", (p - A) / scale[:, None], ds) / dd
-    inside = (scale > 0) & (lam >= 0.0) & (lam <= 1.0)
-    if not inside.any():
-        return None, math.inf
-    foot = A + lam[:, None] * d
-    dist = cr.norms(foot - p)
-    dist[~inside] = np.inf
-    i = int(np.argmin(dist))
-    return i, float(dist[i])
 
 
 def _merge_ranges(ranges, n: int) -> list[tuple[int, int]]:

@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike
 from kfeditor.core import catmull_rom as cr
 from kfeditor.core.defaults import DEFAULT_SPEED_POINTS, DEMO_SPEED_POINTS
 from kfeditor.core.edits import EditResult
-from kfeditor.core.path import BAD_POINT, _as_point, project_on_chords
+from kfeditor.core.point_input import BAD_POINT, _as_point, project_on_chords
 from kfeditor.core.speed_solve import TimeSolver
 from kfeditor.core.speed_validity import _segment_reason, invalid_segments, problems
 

@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike
 from kfeditor.core import catmull_rom as cr
 from kfeditor.core import pins as pn
 from kfeditor.core.edits import EditResult
-from kfeditor.core.path import BAD_POINT, _as_point
+from kfeditor.core.point_input import BAD_POINT, _as_point
 from kfeditor.core.speed_validity import _segment_reason, invalid_segments
 
 if TYPE_CHECKING:

@@ -39,11 +39,11 @@ from kfeditor.core.jsonread import (
     format_location,
 )
 from kfeditor.core.path import Path
+from kfeditor.core.point_input import COORD_LIMIT
 from kfeditor.core.speed_validity import problems as speed_problems
 
 FORMAT = "kfeditor-scene"
 VERSION = 1
-COORD_LIMIT = 1e7                   #: every coordinate lies in [-COORD_LIMIT, COORD_LIMIT]
 KNOWN_KEYS = ("format", "version", "path", "speed", "animation")
 
 _SCHEMA_FILE = "scene.schema.json"

@@ -9,7 +9,8 @@ import pytest
 
 from kfeditor.core import catmull_rom as cr
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS
-from kfeditor.core.path import Path, project_on_chords
+from kfeditor.core.path import Path
+from kfeditor.core.point_input import project_on_chords
 from kfeditor.core.scene import Scene
 from kfeditor.core.speed import SpeedCurve
 
