@@ -9,8 +9,9 @@ VBOs the renderer uploads them into keep their precision far from (0, 0).
 Besides the full :func:`build_geometry` there are the two things that make a
 keyframe drag cheap on a long path:
 
-* :func:`splice_curve_strip` re-tessellates only the touched segments and
-  splices them into the kept vertex array (bit-identical to a full build);
+* :func:`splice_curve_strip` re-tessellates only the touched segments (every
+  run of them, however many: a group drag) and splices them into the kept
+  vertex array (bit-identical to a full build);
 * :func:`changed_rect` is the framebuffer rectangle an edit can change, so
   the static layer is redrawn only inside it.
 
@@ -31,6 +32,8 @@ from kfeditor.render.geometry import STRIP_FLOATS, Rect, stroke_strip, topmost_p
 
 Color = tuple[float, ...]
 Scale = tuple[float, float]
+MAX_RANGE_UPLOADS = 16
+"""More spliced runs than this upload the whole strip (one call) instead of one range each."""
 
 
 @dataclass(frozen=True)
@@ -129,20 +132,35 @@ def build_geometry(curve: Curve, scale: Scale, px_per_unit: float, origin: np.nd
     return geo
 
 
+def _runs(segs: np.ndarray, starts: np.ndarray, counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """First and last segment of each run of the sorted touched ``segs``,
+    runs closer than four polyline samples apart merged (their re-tessellated
+    vertices would overlap: every vertex also depends on its two neighbours)."""
+    new_run = np.ones(len(segs), bool)
+    if len(segs) > 1:
+        gap = starts[segs[1:]] - (starts[segs[:-1]] + counts[segs[:-1]])   # untouched samples between
+        new_run[1:] = gap >= 4
+    first = np.flatnonzero(new_run)
+    last = np.concatenate([first[1:] - 1, [len(segs) - 1]])
+    return segs[first], segs[last]
+
+
 def splice_curve_strip(old: CanvasGeometry, curve: Curve, scale: Scale, px_per_unit: float, line: LineStyle,
                        feather_px: float, miter_limit: float, dedup_px: float = 0.0, alpha: float = 0.0,
-                       ) -> tuple[CanvasGeometry, tuple[int, np.ndarray] | None] | None:
-    """A few interior control points moved, the view scale did not (a drag):
-    re-evaluate only the touched segments' polyline samples, re-tessellate
-    just those points of the curve strip and splice them into the kept
-    vertex array.  Gives exactly the vertices a full build would.
+                       ) -> tuple[CanvasGeometry, list[tuple[int, np.ndarray]] | None] | None:
+    """Interior control points moved, the view scale did not (a drag, also of
+    a scattered selection): re-evaluate only the touched segments' polyline
+    samples, re-tessellate just those points of the curve strip (all runs of
+    touched segments in one ``stroke_strip`` call) and splice them into the
+    kept vertex array.  Gives exactly the vertices a full build would.
 
-    Returns ``(geometry, update)``: ``update`` is ``(first vertex, vertices)``
-    when the vertex count stayed (upload just that range), None when the
-    whole ``geometry.vertices`` must be uploaded (one memcpy; the cost was
-    the tessellation, not the bytes).  Returns None (nothing to splice) when
-    not applicable: other point count or alpha, an end or handle involved,
-    duplicate points, a wide range, an untracked curve strip."""
+    Returns ``(geometry, updates)``: ``updates`` lists ``(first vertex,
+    vertices)`` ranges to upload when every run kept its vertex count (a few
+    runs: upload just those), None when the whole ``geometry.vertices`` must
+    be uploaded (one memcpy; the cost was the tessellation, not the bytes).
+    Returns None (nothing to splice) when not applicable: other point count
+    or alpha, an end or handle involved, duplicate points, an untracked curve
+    strip."""
     if not old.built or old.line is None or old.line_vstart is None:
         return None
     P = np.asarray(curve.points, dtype=np.float64).reshape(-1, 2)
@@ -150,55 +168,95 @@ def splice_curve_strip(old: CanvasGeometry, curve: Curve, scale: Scale, px_per_u
     if len(old.points) != n or float(alpha) != old.alpha or n < 8:
         return None
     moved = np.flatnonzero((old.points != P).any(axis=1))
-    if len(moved) == 0 or len(moved) > 8 or moved.min() < 2 or moved.max() > n - 3:
+    if len(moved) == 0 or moved.min() < 2 or moved.max() > n - 3:
         return None
     counts = np.asarray(curve.subdivision_counts(px_per_unit), dtype=np.int64)
     S = n - 3
     if len(counts) != S or len(old.line_counts) != S:
         return None
     segs = touched_segments(moved, S)
-    j0, j1 = int(segs[0]), int(segs[-1])
     others = np.ones(S, bool)
-    others[j0:j1 + 1] = False
+    others[segs] = False
     if not np.array_equal(counts[others], old.line_counts[others]):
         return None
     starts = np.cumsum(counts) - counts
-    lo = int(starts[j0])                                   # == old start: counts before j0 are unchanged
-    hi_old = int(old.line_starts[j1] + old.line_counts[j1])
-    hi_new = int(starts[j1] + counts[j1])                  # samples [lo, hi) are new
-    if lo < 2 or hi_old + 2 > len(old.line) or hi_new - lo > 4096:
-        return None
-    c = counts[j0:j1 + 1]
+    j0, j1 = _runs(segs, old.line_starts, old.line_counts)
+    lo_old = old.line_starts[j0]                       # samples [lo, hi) of each run are new
+    hi_old = old.line_starts[j1] + old.line_counts[j1]
+    lo, hi = starts[j0], starts[j1] + counts[j1]
+    # every run's segments in one evaluation, then the new polyline: kept and fresh pieces in turn
+    run_segs = np.concatenate([np.arange(a, b + 1) for a, b in zip(j0.tolist(), j1.tolist())])
+    c = counts[run_segs]
     local = np.arange(int(c.sum())) - np.repeat(np.cumsum(c) - c, c)
-    fresh = curve.evaluate(np.repeat(np.arange(j0, j1 + 1), c), local / np.repeat(c, c))
-    polyline = np.concatenate([old.line[:lo], fresh, old.line[hi_old:]])
+    fresh = curve.evaluate(np.repeat(run_segs, c), local / np.repeat(c, c))
+    fresh_at = np.concatenate([[0], np.cumsum(hi - lo)])
+    keep_from = np.concatenate([[0], hi_old])
+    keep_to = np.concatenate([lo_old, [len(old.line)]])
+    pieces = [old.line[keep_from[0]:keep_to[0]]]
+    for r in range(len(j0)):
+        pieces += [fresh[fresh_at[r]:fresh_at[r + 1]], old.line[keep_from[r + 1]:keep_to[r + 1]]]
+    polyline = np.concatenate(pieces)
+    # Line points k0 .. k1 of a run get new vertices (they or a neighbour
+    # moved).  A vertex depends on its point and the two neighbours: the
+    # run's window ws .. we-1 adds one point each side (none past an end of
+    # the line, where the strip's caps are).  The windows strung together make
+    # one stroke; the context points' vertices (joined to the next window) are
+    # dropped.
+    M = len(polyline)
+    k0, k1 = np.maximum(lo - 1, 0), np.minimum(hi, M - 1)
+    ws, we = np.maximum(lo - 2, 0), np.minimum(hi + 2, M)
+    wlen = we - ws
+    wat = np.concatenate([[0], np.cumsum(wlen)])
+    widx = np.repeat(ws - wat[:-1], wlen) + np.arange(int(wat[-1]))
     o = old.origin
-    sub, st = stroke_strip(polyline[lo - 2:hi_new + 2] - o, scale, line.width_px, feather_px, miter_limit,
-                           return_starts=True)
+    sub, st = stroke_strip(polyline[widx] - o, scale, line.width_px, feather_px, miter_limit, return_starts=True)
     if st is None:
         return None
-    # line points lo-1 .. hi_new get new vertices (they or a neighbour moved); sub point q is line point lo-2+q
-    part = sub[st[1]:st[hi_new - lo + 3]]
-    vs = old.line_vstart
-    v0, v1 = int(vs[lo - 1]), int(vs[hi_old + 1])
-    f = old.line_first
+    qa, qb = wat[:-1] + (k0 - ws), wat[:-1] + (k1 - ws) + 1     # the kept points in the windows, [qa, qb)
+    vs, f = old.line_vstart, old.line_first
+    k0o, k1o = np.maximum(lo_old - 1, 0), np.minimum(hi_old, len(old.line) - 1)
+    v0_old, v1_old = vs[k0o], vs[k1o + 1]               # the old vertices of those points
+    verts, vst = [old.vertices[:f + int(v0_old[0])]], [vs[:k0o[0]]]
+    updates, shift = [], 0
+    for r in range(len(j0)):
+        a, b = int(st[qa[r]]), int(st[qb[r]])
+        part = sub[a:b]
+        v0 = int(v0_old[r]) + shift
+        if len(part) == v1_old[r] - v0_old[r]:
+            updates.append((f + v0, part))
+        verts.append(part)
+        vst.append(v0 + (st[qa[r]:qb[r]] - a))
+        shift += len(part) - int(v1_old[r] - v0_old[r])
+        last = r + 1 == len(j0)
+        verts.append(old.vertices[f + int(v1_old[r]):len(old.vertices) if last else f + int(v0_old[r + 1])])
+        vst.append(vs[k1o[r] + 1:len(vs) if last else k0o[r + 1]] + shift)
     geo = copy.copy(old)
-    geo.vertices = np.concatenate([old.vertices[:f + v0], part, old.vertices[f + v1:]])
+    geo.vertices = np.concatenate(verts)
     geo.strips = [*old.strips[:-1], (f, len(geo.vertices) - f, *old.strips[-1][2:])]
     geo.line, geo.line_counts, geo.line_starts = polyline, counts, starts
-    geo.line_vstart = np.concatenate([vs[:lo - 1], v0 + (st[1:hi_new - lo + 3] - st[1]),
-                                      vs[hi_old + 1:] + (len(part) - (v1 - v0))])
+    geo.line_vstart = np.concatenate(vst)
     geo.points = P.copy()
     geo.groups, geo.markers_drawn, geo.instances = marker_instances(P, o, scale, dedup_px)
-    return geo, ((f + v0, part) if len(part) == v1 - v0 else None)
+    whole = shift != 0 or len(updates) != len(j0) or len(updates) > MAX_RANGE_UPLOADS
+    return geo, (None if whole else updates)
+
+
+def _ranges(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """The integers of every ``[lo[k], hi[k])``, concatenated (no Python loop)."""
+    ln = np.maximum(hi - lo, 0)
+    at = np.cumsum(ln) - ln
+    return np.repeat(lo - at, ln) + np.arange(int(ln.sum()))
 
 
 def changed_rect(old: CanvasGeometry, new: CanvasGeometry, view: Ortho2D, w: int, h: int,
-                 marker_pad: float, line_pad: float, handle_pad: float) -> Rect | None:
+                 marker_pad: float, line_pad: float, handle_pad: float,
+                 max_fraction: float = 0.5) -> Rect | None:
     """Framebuffer rectangle ``(x0, y0, x1, y1)`` that holds every pixel the
-    edit from ``old`` to ``new`` geometry can change, or None when a full
-    redraw is simpler (other point count, other alpha, many points moved, a
-    large area, an untracked curve strip); ``(0, 0, 0, 0)`` when nothing moved.
+    edit from ``old`` to ``new`` geometry can change (the union of what every
+    moved point can reach: a group drag moves many), or None when a full
+    redraw is simpler (other point count, other alpha, an untracked curve
+    strip, or the union covers more than ``max_fraction`` of the canvas);
+    ``(0, 0, 0, 0)`` when nothing moved.
 
     Moving ``P[i]`` changes segments ``i-3 .. i`` (each uses four points),
     the handle lines when ``i`` is an end, the marker at ``P[i]`` and, by
@@ -213,8 +271,8 @@ def changed_rect(old: CanvasGeometry, new: CanvasGeometry, view: Ortho2D, w: int
     if len(P0) != n or n < 3 or old.alpha != new.alpha:
         return None
     moved = np.flatnonzero((P0 != P1).any(axis=1))
-    if len(moved) == 0 or len(moved) > 64:
-        return None if len(moved) else (0, 0, 0, 0)
+    if len(moved) == 0:
+        return (0, 0, 0, 0)
     groups = [(np.vstack([P0[moved], P1[moved]]), marker_pad)]     # (world points, pad in pixels)
     for a, b in ((0, 1), (n - 2, n - 1)):
         if np.any((moved == a) | (moved == b)):
@@ -227,7 +285,7 @@ def changed_rect(old: CanvasGeometry, new: CanvasGeometry, view: Ortho2D, w: int
                 return None
             lo = np.maximum(g.line_starts[segs] - 1, 0)
             hi = np.minimum(g.line_starts[segs] + g.line_counts[segs] + 2, len(g.line))
-            idx = np.concatenate([np.arange(a, b) for a, b in zip(lo, hi)]) if len(segs) else np.zeros(0, int)
+            idx = _ranges(lo, hi)
             if len(idx):
                 groups.append((g.line[idx], line_pad))
     box = None
@@ -243,6 +301,6 @@ def changed_rect(old: CanvasGeometry, new: CanvasGeometry, view: Ortho2D, w: int
     x1, y1 = min(w, math.ceil(box[2])), min(h, math.ceil(box[3]))
     if x1 <= x0 or y1 <= y0:
         return (0, 0, 0, 0)
-    if (x1 - x0) * (y1 - y0) > 0.5 * w * h:
+    if (x1 - x0) * (y1 - y0) > max_fraction * w * h:
         return None
     return (x0, y0, x1, y1)

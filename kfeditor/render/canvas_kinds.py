@@ -13,8 +13,8 @@ geometry origin        centre of the points (kept      centre of the unit box
 curve subdivision      ``view.px_per_unit``            the denser axis (non-uniform)
 extra lines            none                            the [0,1]x[0,1] box
 interior markers       teapot sprites, thinned         circles
-drag                   spliced in place, partial       full rebuild
-                       redraw of the changed rectangle
+drag (one keyframe     spliced in place, partial       full rebuild
+or a selection)        redraw of the changed rectangle
 rings                  teapot-sized round one          round / square ones
 the time ``t``         the blue teapot (pose,          a dot at ``(t, d(t))``
                        heading)
@@ -132,7 +132,7 @@ class CanvasKind:
         raise NotImplementedError
 
     def update_in_place(self, old: CanvasGeometry, curve: Curve, view: Ortho2D
-                        ) -> tuple[CanvasGeometry, tuple[int, np.ndarray] | None] | None:
+                        ) -> tuple[CanvasGeometry, list[tuple[int, np.ndarray]] | None] | None:
         """``old`` updated for an edit at the same view scale, or None: build afresh.
         See :func:`~kfeditor.render.canvas_geometry.splice_curve_strip`."""
         return None
@@ -198,7 +198,7 @@ class PathCanvas(CanvasKind):
                               dedup_px=style.MARKER_DEDUP_PX, alpha=curve.alpha)
 
     def update_in_place(self, old: CanvasGeometry, curve: Path, view: Ortho2D
-                        ) -> tuple[CanvasGeometry, tuple[int, np.ndarray] | None] | None:
+                        ) -> tuple[CanvasGeometry, list[tuple[int, np.ndarray]] | None] | None:
         return splice_curve_strip(old, curve, _scale(view), view.px_per_unit, self.line, style.FEATHER_PX,
                                   style.MITER_LIMIT, dedup_px=style.MARKER_DEDUP_PX, alpha=curve.alpha)
 

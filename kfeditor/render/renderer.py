@@ -288,8 +288,7 @@ class CanvasRenderer:
             self._geo, update = spliced
             if update is None:
                 self._strip_vbo.upload(self._geo.vertices)
-            else:
-                first, part = update
+            for first, part in update or ():
                 self._strip_vbo.update(first * STRIP_FLOATS * 4, part)
             self.in_place_count += 1
         else:

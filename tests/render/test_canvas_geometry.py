@@ -63,10 +63,20 @@ def test_drag_splice_equals_a_full_build(i, offset):
     geo, update = spliced
     fresh = kind.build(path, view, old)
     same_geometry(geo, fresh)
-    if update is not None:                       # a sub-range upload must carry exactly those vertices
-        first, part = update
+    check_updates(old, geo, update)
+
+
+def check_updates(old: CanvasGeometry, geo: CanvasGeometry, updates):
+    """Sub-range uploads must carry exactly those vertices and leave the rest
+    of the old buffer right: applied to the old array they give the new one."""
+    if updates is None:
+        return
+    assert len(geo.vertices) == len(old.vertices) and updates
+    buf = old.vertices.copy()
+    for first, part in updates:
         assert np.array_equal(geo.vertices[first:first + len(part)], part)
-        assert len(geo.vertices) == len(old.vertices)
+        buf[first:first + len(part)] = part
+    assert np.array_equal(buf, geo.vertices)
 
 
 def test_splice_declines_what_it_cannot_do():
@@ -74,13 +84,57 @@ def test_splice_declines_what_it_cannot_do():
     for edit in (lambda p: p.set_alpha(0.5),                       # every segment changes
                  lambda p: p.move(1, p.points[1] + (5.0, 5.0)),     # a handle end
                  lambda p: p.insert_end((400.0, 0.0)),              # the point count
-                 lambda p: [p.move(k, p.points[k] + (1.0, 0.0)) for k in range(10, 20)]):  # too many
+                 lambda p: p.move_many([40, p.n_points - 2], [p.points[40] + 1.0, p.points[-2] + 1.0])):
         path = dense_path()
         old = kind.build(path, view, CanvasGeometry())
         edit(path)
         assert kind.update_in_place(old, path, view) is None
     speed = SpeedCurve()
     assert SpeedCanvas().update_in_place(SpeedCanvas().build(speed, view, CanvasGeometry()), speed, view) is None
+
+
+def _group_moves():
+    n = 402
+    return {
+        "contiguous": (np.arange(150, 250), lambda k: (0.0, 4.0 * k)),           # one run, counts kept
+        "scattered": (np.arange(6, n - 6, 10), lambda k: (3.0 * k, -2.0 * k)),   # many runs, counts change
+        "two_far": (np.array([20, 370]), lambda k: (0.5 * k, 0.25)),             # two runs, few uploads
+        "close_pair": (np.array([200, 204]), lambda k: (-1.0, 2.0 * k)),        # runs that touch: merged
+        "every_other": (np.arange(10, 60, 2), lambda k: (0.0, 7.0 * (-1) ** k)),  # overlapping segments
+        "line_ends": (np.array([2, 3, 200, n - 4, n - 3]), lambda k: (1.5 * k, 2.0)),  # first / last segment
+    }
+
+
+@pytest.mark.parametrize("which", list(_group_moves()))
+def test_group_drag_splice_equals_a_full_build(which):
+    # a selection dragged over several frames: every frame's splice (many
+    # runs of touched segments) equals a full build of the same curve
+    idx, offset = _group_moves()[which]
+    kind, path, view = PathCanvas(), dense_path(), view_for()
+    geo = kind.build(path, view, CanvasGeometry())
+    p0 = np.array(path.points)
+    for k in range(1, 5):
+        assert path.move_many(idx, p0[idx] + offset(k)).ok
+        spliced = kind.update_in_place(geo, path, view)
+        assert spliced is not None, which
+        new, update = spliced
+        same_geometry(new, kind.build(path, view, geo))
+        check_updates(geo, new, update)
+        geo = new
+
+
+@pytest.mark.parametrize("idx, uploads", [([20, 370], 2), ([100, 200, 300], 3), (list(range(10, 390, 12)), None)])
+def test_a_nudge_uploads_each_run_or_the_whole_strip(idx, uploads):
+    # vertex counts kept (a nudge): one range upload per run, up to MAX_RANGE_UPLOADS runs
+    kind, path, view = PathCanvas(), dense_path(), view_for()
+    geo = kind.build(path, view, CanvasGeometry())
+    idx = np.array(idx)
+    assert path.move_many(idx, np.array(path.points)[idx] + (0.0, 0.01)).ok
+    new, update = kind.update_in_place(geo, path, view)
+    assert len(new.vertices) == len(geo.vertices)
+    assert (None if update is None else len(update)) == uploads
+    check_updates(geo, new, update)
+    same_geometry(new, kind.build(path, view, geo))
 
 
 def test_path_origin_is_kept_while_inside_the_points():
@@ -129,6 +183,30 @@ def test_changed_rect_covers_the_moved_point_and_nothing_far_away():
     path.set_alpha(0.5)
     assert kind.changed_rect(new, kind.build(path, view, new), view, w, h, (40, 30)) is None
     assert SpeedCanvas().changed_rect(old, new, view, w, h, (40, 30)) is None
+
+
+def test_changed_rect_of_a_group_is_the_union_or_a_full_redraw():
+    kind, path, view = PathCanvas(), dense_path(), view_for()
+    w, h = view.width, view.height
+    old = kind.build(path, view, CanvasGeometry())
+    idx = np.arange(180, 220)                          # 40 keyframes together: one rectangle
+    p0 = np.array(path.points)
+    assert path.move_many(idx, p0[idx] + (3.0, 5.0)).ok
+    new = kind.update_in_place(old, path, view)[0]
+    r = kind.changed_rect(old, new, view, w, h, (40, 30))
+    assert r is not None and (r[2] - r[0]) * (r[3] - r[1]) < 0.5 * w * h
+    for p in np.concatenate([p0[idx], np.array(path.points)[idx], new.line[new.line_starts[178]:new.line_starts[220]]]):
+        sx, sy = view.world_to_screen(p)
+        assert r[0] + 5 <= sx <= r[2] - 5 and r[1] + 5 <= h - sy <= r[3] - 5     # every moved pixel inside
+    two = Path(p0)
+    g2 = kind.build(two, view, CanvasGeometry())
+    assert two.move_many([20, 380], p0[[20, 380]] + 1.0).ok     # far apart: the union is most of the canvas
+    assert kind.changed_rect(g2, kind.update_in_place(g2, two, view)[0], view, w, h, (40, 30)) is None
+    # the same with a larger allowance: one rectangle over both ends
+    r2 = changed_rect(g2, kind.build(two, view, g2), view, w, h, 20.0, 5.0, 3.0, max_fraction=1.0)
+    for i in (20, 380):
+        sx, sy = view.world_to_screen(two.points[i])
+        assert r2[0] <= sx <= r2[2] and r2[1] <= h - sy <= r2[3]
 
 
 def test_markers_are_thinned_to_the_topmost_per_cell():

@@ -262,3 +262,32 @@ def test_drag_re_tessellates_in_place(gl, path_r):
         assert np.array_equal(a, fresh.read_pixels())
     finally:
         fresh.release()
+
+
+@pytest.mark.parametrize("which", ["contiguous", "scattered"])
+def test_group_drag_splices_and_equals_a_full_rebuild(gl, path_r, which):
+    # A selection dragged (many runs of touched segments): the strip is
+    # spliced in place every frame, a contiguous group redraws only its
+    # rectangle, and every picture equals that of a renderer that rebuilds
+    # all its geometry each frame (the same origin: a fresh renderer would
+    # centre its own and round differently).
+    scene = _dense_scene(3000)
+    view = fit_view(scene, 300, 200)
+    n = scene.path.n_points
+    idx = np.arange(1400, 1500) if which == "contiguous" else np.arange(10, n - 10, 30)
+    p0 = np.array(scene.path.points)
+    full = CanvasRenderer(kind="path")
+    full.canvas.update_in_place = lambda *a: None
+    try:
+        for r in (path_r, full):
+            r.render(scene, view, 300, 200, time=0.3)
+        placed, partial = path_r.in_place_count, path_r.partial_layer_count
+        for k in range(1, 6):
+            assert scene.path.move_many(idx, p0[idx] + (2.0 * k, -3.0 * k)).ok
+            for r in (path_r, full):
+                r.render(scene, view, 300, 200, time=0.3, selected=int(idx[0]))
+            assert np.array_equal(path_r.read_pixels(), full.read_pixels()), k
+        assert path_r.in_place_count - placed == 5 and full.in_place_count == 0
+        assert path_r.partial_layer_count - partial == (5 if which == "contiguous" else 0)
+    finally:
+        full.release()
