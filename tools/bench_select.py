@@ -43,11 +43,14 @@ def bench_group_drag(n: int, group: np.ndarray, frames: int, warmup: int, data_d
     may grab a neighbour: it joins the selection)."""
     app = EditorApp(wavy_scene(n), data_dir=data_dir, offer_recovery=False)
     k = int(group[len(group) // 2])
-    state = {"start": None, "rebuilds": None}
+    state = {"start": None, "counts": None, "last": (0, 0)}
     w = app.keyframes
 
     def per_frame(i: int) -> None:
         io = imgui.get_io()
+        r = w.painter.renderer
+        if r is not None:              # (released when the app closes: read the counters while it runs)
+            state["last"] = (r.rebuild_count, r.in_place_count)
         if i < 3:
             return
         if state["start"] is None:
@@ -59,7 +62,7 @@ def bench_group_drag(n: int, group: np.ndarray, frames: int, warmup: int, data_d
             return
         if i == 5 and w.drag is not None:
             w.set_selection(set(group.tolist()) | {w.drag[0]}, w.drag[0])
-            state["rebuilds"] = w.painter.rebuild_count
+            state["counts"] = state["last"]
         a = 0.15 * (i - 4)
         x, y = state["start"] + 30 * np.array([np.cos(a) - 1, np.sin(a)])
         io.add_mouse_pos_event(float(x), float(y))
@@ -68,8 +71,9 @@ def bench_group_drag(n: int, group: np.ndarray, frames: int, warmup: int, data_d
     dt, _clock = run_app(app, frames, warmup, per_frame)
     P = app.scene.path.points
     moved = int(np.sum((P != p0).any(axis=1))) if len(P) == len(p0) else 0
-    rebuilds = w.painter.rebuild_count - (state["rebuilds"] or 0)
-    return dt, moved, rebuilds
+    # rebuild_count counts every geometry update, in_place_count the spliced ones
+    (r0, p0_), (r1, p1) = state["counts"] or (0, 0), state["last"]
+    return dt, moved, (r1 - r0) - (p1 - p0_), p1 - p0_
 
 
 def selection_rows(n: int, frames: int, warmup: int, data_dir: str, one_key_ms: float, host_ms: float,
@@ -85,9 +89,9 @@ def selection_rows(n: int, frames: int, warmup: int, data_dir: str, one_key_ms: 
     contiguous = np.arange(mid - 500, mid + 500)
     scattered = np.linspace(2, n - 1, 1000).astype(np.int64)
     for name, group, bar in (("contiguous", contiguous, 3.0), ("scattered", scattered, 5.0)):
-        dt, moved, rebuilds = bench_group_drag(n, group, frames, warmup, data_dir, run_app, wavy_scene)
+        dt, moved, full, spliced = bench_group_drag(n, group, frames, warmup, data_dir, run_app, wavy_scene)
         r = med_ms(dt) / one_key_ms
         rows.append((f"drag 1,000 {name} kf of {n}", med_ms(dt), med_ms(dt) / host_ms,
                      f"{r:.2f}x 1-key drag (< {bar:g}x  {'OK' if r < bar and moved >= 1000 else 'FAIL'}); "
-                     f"{moved} points moved, {rebuilds} full geometry rebuilds over {frames + warmup} frames"))
+                     f"{moved} points moved; path geometry {spliced} spliced, {full} full rebuilds"))
     return rows

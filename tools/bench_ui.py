@@ -224,12 +224,15 @@ def bench_drag(n, frames, warmup, data_dir, timing: bool | None = None):
     app = EditorApp(wavy_scene(n), data_dir=data_dir, offer_recovery=False)
     if timing is not None:
         set_timing(app, timing)
-    state = {"start": None}
+    state = {"start": None, "counts": (0, 0)}
     k = n // 2
 
     def per_frame(i):
         io = imgui.get_io()
         cv = app.keyframes.canvas
+        r = app.keyframes.painter.renderer
+        if r is not None:   # geometry updates, and how many of them were spliced in place
+            state["counts"] = (r.rebuild_count, r.in_place_count)
         if i < 3:
             return  # layout settles first
         if state["start"] is None:
@@ -249,7 +252,7 @@ def bench_drag(n, frames, warmup, data_dir, timing: bool | None = None):
     P = app.scene.path.points
     # 10,000 keyframes are denser than a pixel: the press grabs k or a neighbour
     moved = len(P) == len(p0) and not np.array_equal(P, p0) and app.keyframes.drag is not None
-    return dt, app, clock, moved
+    return dt, app, clock, moved, state["counts"]
 
 
 def bench_playback(n, frames, warmup, data_dir):
@@ -309,23 +312,42 @@ def breakdown_line(name: str, clock: FrameClock) -> str:
     return f"{name:26s} {parts}   (sum {1000 * sum(m.values()):.2f})"
 
 
+def selection_only(n: int, frames: int, warmup: int, data_dir: str) -> int:
+    """``--selection-only``: the selection rows against the 1-key drag of the same run."""
+    from bench_select import selection_rows
+    host, _ = run_app(empty_host_app(data_dir), frames, warmup)
+    drag, _, _, moved, counts = bench_drag(n, frames, warmup, data_dir)
+    rows = [("empty editor host (baseline)", med_ms(host), 1.0, ""),
+            (f"drag, {n} keyframes", med_ms(drag), med_ms(drag) / med_ms(host),
+             f"moved: {moved}; path geometry {counts[1]} spliced, {counts[0] - counts[1]} full rebuilds"),
+            *selection_rows(n, frames, warmup, data_dir, med_ms(drag), med_ms(host), run_app, wavy_scene, med_ms)]
+    print(f"\nkfeditor selection bench ({WINDOW[0]}x{WINDOW[1]} window, medians of {frames} frames)")
+    for name, ms, ratio, note in rows:
+        print(f"{name:34s} {ms:10.2f} {ratio:7.2f}  {note}")
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--frames", type=int, default=150)
     ap.add_argument("--warmup", type=int, default=30)
     ap.add_argument("--idle-keyframes", type=int, default=1000)
     ap.add_argument("--drag-keyframes", type=int, default=10_000)
+    ap.add_argument("--selection-only", action="store_true",
+                    help="only the host, the 1-key drag and the selection rows (their ratios need one run)")
     args = ap.parse_args(argv)
     import tempfile
     data_dir = tempfile.mkdtemp(prefix="kfeditor-bench-")
     F, W = args.frames, args.warmup
+    if args.selection_only:
+        return selection_only(args.drag_keyframes, F, W, data_dir)
 
     plain = bench_plain(F, W)
     plain_clear = bench_plain(F, W, transparent=True)
     plain_none = bench_plain(F, W, window_type=hello_imgui.DefaultImGuiWindowType.no_default_window)
     host, host_clock = run_app(empty_host_app(data_dir), F, W)
     idle, idle_app, idle_clock = bench_idle(args.idle_keyframes, F, W, data_dir)
-    drag, drag_app, drag_clock, moved = bench_drag(args.drag_keyframes, F, W, data_dir)
+    drag, drag_app, drag_clock, moved, drag_counts = bench_drag(args.drag_keyframes, F, W, data_dir)
     play, play_app, play_clock, rate = bench_playback(args.idle_keyframes, F, W, data_dir)
     # the same two again with glFinish at each GL stage: where the pixels' time goes
     _, host_fin = run_app(empty_host_app(data_dir), F, W, finish=True)
@@ -335,7 +357,7 @@ def main(argv=None) -> int:
     t_on, t_on_app, have = bench_timing(args.idle_keyframes, 10_000, True, F, W, data_dir)
     d_1k, d_1k_app, _ = bench_timing(args.idle_keyframes, 1_000, True, F, W, data_dir)
     d_10m, d_10m_app, _ = bench_timing(args.idle_keyframes, 10_000_000, True, F, W, data_dir)
-    drag_off, _, _, moved_off = bench_drag(args.drag_keyframes, F, W, data_dir, timing=False)
+    drag_off, _, _, moved_off, _ = bench_drag(args.drag_keyframes, F, W, data_dir, timing=False)
     # issue 10: selections (tools/bench_select.py), as ratios to the 1-key drag above
     from bench_select import selection_rows
     select_rows = selection_rows(args.drag_keyframes, F, W, data_dir, med_ms(drag), med_ms(host), run_app,
@@ -385,7 +407,8 @@ def main(argv=None) -> int:
           f" (all at start-up), pictures composed {sum(w.painter.render_calls for w in idle_app.windows())}; "
           f"p90 idle {1000 * float(np.percentile(idle, 90)):.2f} ms")
     print(f"drag: keyframe moved: {moved}; p90 drag {1000 * float(np.percentile(drag, 90)):.2f} ms; "
-          f"path rebuilds (renderer) {drag_app.keyframes.painter.rebuild_count}")
+          f"path geometry updates {drag_counts[0]}, of them spliced in place {drag_counts[1]} "
+          f"(full rebuilds {drag_counts[0] - drag_counts[1]}: start-up and the first frames)")
     print(f"playback: {rate:.1f} animation frames/s stepped (scene fps {play_app.scene.fps:g}); "
           f"p90 frame {1000 * float(np.percentile(play, 90)):.2f} ms")
     return 0
