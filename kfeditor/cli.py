@@ -136,8 +136,10 @@ def main(argv: list[str] | None = None) -> int:
     except Exception as exc:  # an internal error: say so, keep it short, exit 1
         import traceback
         print(f"kfeditor: internal error: {type(exc).__name__}: {exc}", file=sys.stderr)
-        if "--debug" in argv or __import__("os").environ.get("KFEDITOR_DEBUG"):
+        if __import__("os").environ.get("KFEDITOR_DEBUG"):
             traceback.print_exc()
+        else:
+            print("kfeditor: set KFEDITOR_DEBUG=1 for the traceback", file=sys.stderr)
         return 1
 
 
