@@ -38,7 +38,7 @@ from kfeditor.ui.canvas import Canvas
 from kfeditor.ui.insert_preview import InsertPreview
 from kfeditor.ui.numeric_entry import NumericFields
 from kfeditor.ui.painter import Painter
-from kfeditor.ui.toolbar import button_w, fit_text, flow, radio_w, text_w
+from kfeditor.ui.toolbar import button_w, fit_text, flow, radio_w, text_w, wrap_text
 
 if TYPE_CHECKING:
     from kfeditor.core.path import Path
@@ -272,7 +272,8 @@ class CurveWindow:
         self.app.compositor.opaque_backdrop_if_floating()
         self.toolbar()
         avail = imgui.get_content_region_avail()
-        status_h = imgui.get_frame_height_with_spacing()
+        self._status_lines = self.status_lines(avail.x)
+        status_h = imgui.get_frame_height_with_spacing() + (len(self._status_lines) - 1) * imgui.get_text_line_height()
         extra_h = self.below_canvas_height()
         self.canvas.begin(avail.x, max(avail.y - status_h - extra_h, 16.0))
         if self.canvas.needs_fit:
@@ -378,16 +379,29 @@ class CurveWindow:
 
     rings_drawn = 0
 
+    def status_lines(self, width: float) -> list[str]:
+        """The status as it is shown: a message (a refusal's reason above all)
+        wraps onto up to three lines, so the reason is never cut off; the
+        hint stays one line."""
+        if not self.status:
+            return [fit_text(self.hint_text(), width)]
+        lines = wrap_text(self.status, width)
+        if len(lines) > 3:
+            lines = lines[:2] + [fit_text(" ".join(lines[2:]), width)]
+        return lines
+
     def status_line(self) -> None:
         full = self.status or self.hint_text()
-        text = fit_text(full, imgui.get_content_region_avail().x)
-        if self.status:
-            col = imgui.ImVec4(0.80, 0.12, 0.12, 1.0) if self.status_is_error else imgui.ImVec4(0.35, 0.35, 0.38, 1.0)
-            imgui.text_colored(col, text)
-        else:
-            imgui.text_disabled(text)
-        if text != full:
-            imgui.set_item_tooltip(full)           # a narrow window shows the whole message on hover
+        lines = getattr(self, "_status_lines", None) or self.status_lines(imgui.get_content_region_avail().x)
+        text = lines[-1]
+        for line in lines:
+            if self.status:
+                col = imgui.ImVec4(0.80, 0.12, 0.12, 1.0) if self.status_is_error else imgui.ImVec4(0.35, 0.35, 0.38, 1.0)
+                imgui.text_colored(col, line)
+            else:
+                imgui.text_disabled(line)
+        if " ".join(lines) != " ".join(full.split()):
+            imgui.set_item_tooltip(full)           # what still did not fit shows on hover
         if self.canvas.hovered:
             w = self.canvas.mouse_world
             s = canvas_labels.readout(w, self.canvas.view)     # one pixel changes the last digit

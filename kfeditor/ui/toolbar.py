@@ -26,6 +26,21 @@ def flow(width: float) -> None:
         imgui.new_line()
 
 
+def wrap_text(text: str, width: float) -> list[str]:
+    """``text`` broken at spaces into lines no wider than ``width`` pixels
+    (a single word wider than that gets a line of its own)."""
+    lines: list[str] = []
+    line = ""
+    for word in text.split():
+        trial = f"{line} {word}" if line else word
+        if line and text_w(trial) > width:
+            lines.append(line)
+            line = word
+        else:
+            line = trial
+    return lines + [line] if line or not lines else lines
+
+
 def fit_text(text: str, width: float) -> str:
     """``text``, or its start with "..." when it is wider than ``width`` pixels."""
     full_w = text_w(text)

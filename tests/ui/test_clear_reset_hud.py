@@ -76,3 +76,18 @@ def test_virtual_keyframes_placed_by_reflection_stay_in_view(tmp_path):
 
     app = run_app(body, tmp_path)
     assert not app.exceptions
+
+
+def test_a_long_refusal_wraps_instead_of_being_cut(tmp_path):
+    def body(ctx, app):
+        k = app.keyframes
+        why = ("move refused: speed.pins[0] (keyframe 3 at point 3) would not hold: the curve from "
+               "[0.5, 0.61] to [0.65, 0.7] overshoots: its distance goes down between the points")
+        k.say(why, error=True)
+        ctx.yield_(2)
+        lines = k._status_lines
+        assert len(lines) >= 2 and " ".join(lines) == why      # all of it, on more lines
+        screenshot(ctx, "status_wrapped")
+
+    app = run_app(body, tmp_path)
+    assert not app.exceptions
