@@ -394,9 +394,9 @@ class CurveWindow:
         full = self.status or self.hint_text()
         lines = getattr(self, "_status_lines", None) or self.status_lines(imgui.get_content_region_avail().x)
         text = lines[-1]
+        col = imgui.ImVec4(0.80, 0.12, 0.12, 1.0) if self.status_is_error else imgui.ImVec4(0.35, 0.35, 0.38, 1.0)
         for line in lines:
             if self.status:
-                col = imgui.ImVec4(0.80, 0.12, 0.12, 1.0) if self.status_is_error else imgui.ImVec4(0.35, 0.35, 0.38, 1.0)
                 imgui.text_colored(col, line)
             else:
                 imgui.text_disabled(line)
