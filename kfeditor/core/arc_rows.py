@@ -122,6 +122,23 @@ def _fit_rows(C: np.ndarray, seg: np.ndarray, ua: np.ndarray, ub: np.ndarray):
     return length, coef, ucoef, err
 
 
+FIT_CHUNK = 8192
+"""Candidate rows fitted per :func:`_fit_rows` call: a split level of a group
+move can hold 50,000 rows, whose ``(17, R)`` work arrays would not stay in
+cache (about 20% slower).  Chunks are balanced, so none is small enough to
+take the few-rows solve of :func:`_interpolate_monomial`."""
+
+
+def _fit_rows_in_chunks(C: np.ndarray, seg: np.ndarray, ua: np.ndarray, ub: np.ndarray):
+    """:func:`_fit_rows` over at most about :data:`FIT_CHUNK` rows at a time."""
+    R = len(seg)
+    if R <= FIT_CHUNK:
+        return _fit_rows(C, seg, ua, ub)
+    step = -(-R // -(-R // FIT_CHUNK))
+    parts = [_fit_rows(C, seg[i:i + step], ua[i:i + step], ub[i:i + step]) for i in range(0, R, step)]
+    return tuple(np.concatenate([q[j] for q in parts], axis=-1) for j in range(4))
+
+
 def _horner(coef: np.ndarray, x: np.ndarray) -> np.ndarray:
     """Evaluate ``(D+1, R)`` monomial coefficients at ``x`` ``(Q, R)``."""
     acc = np.broadcast_to(coef[-1], x.shape).copy()
@@ -205,7 +222,7 @@ def build_rows(C: np.ndarray, segments: np.ndarray, tol: float | None, rel_tol: 
     else:
         scale = float(np.abs(C[segments]).max()) if len(segments) else 1.0
     while len(seg):
-        length, coef, ucoef, err = _fit_rows(C, seg, ua, ub)
+        length, coef, ucoef, err = _fit_rows_in_chunks(C, seg, ua, ub)
         if tol is None:
             total = float(length.sum())
             tol = rel_tol * total if total > 0 else 0.0
