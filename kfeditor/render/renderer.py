@@ -33,10 +33,11 @@ A frame whose inputs are all unchanged does no GL work at all.
 Counters: ``rebuild_count`` (VBO rebuilds), ``layer_count`` (static layer
 redraws), ``frame_count`` (frames composited).
 
-An edit that moves a few control points (a keyframe drag) and leaves the view
-alone re-tessellates only the touched segments in place (``in_place_count``),
-redraws the static layer only inside the rectangle the change can reach
-(under a scissor), and copies only that rectangle to the output: a drag frame
+An edit that moves interior control points (a keyframe or a selection dragged)
+and leaves the view alone re-tessellates only the touched segments in place
+(``in_place_count``; ``rebuild_count`` counts these too), redraws the static
+layer only inside the rectangle the change can reach (under a scissor; all of
+it when that is most of the canvas), and copies only that rectangle: a drag frame
 on 10,000 keyframes then costs a small rectangle of fill, not the whole
 canvas.  ``partial_layer_count`` counts those; the result equals a full redraw.
 """
