@@ -15,6 +15,7 @@ root is bisected with the residual computed exactly (rational arithmetic).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from fractions import Fraction
 
 import numpy as np
@@ -25,6 +26,35 @@ from kfeditor.core.chunks import for_each_chunk
 from kfeditor.core.speed_validity import _power_coefficients
 
 _TABLE = 64        # inverse-table intervals per segment
+
+
+def bracketed_newton(residual: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
+                     u: np.ndarray) -> np.ndarray:
+    """Solve ``f(u) = 0`` on ``[0, 1]`` elementwise for an ``f`` that rises
+    through its root (negative below, positive above), from any start ``u``:
+    Newton steps kept inside a bisection bracket, to ``|du| <= 4e-16`` or
+    200 steps.  ``residual(u)`` returns ``(f(u), f'(u))``; the caller picks
+    how ``f`` is evaluated (e.g. about the nearer knot).  Serves
+    :meth:`TimeSolver._solve_safeguarded` (time to ``u``) and
+    :func:`kfeditor.core.timing._solve_safeguarded` (distance to ``u``)."""
+    lo = np.zeros_like(u)
+    hi = np.ones_like(u)
+    for _ in range(200):
+        f, fp = residual(u)
+        neg = f < 0
+        lo = np.where(neg, u, lo)
+        hi = np.where(neg | (f == 0), hi, u)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            un = u - f / fp
+        # Keep a Newton step inside the bracket; one that lands back on u
+        # has converged (u may equal the bound it just set).
+        un = np.where(((un > lo) & (un < hi)) | (un == u), un, 0.5 * (lo + hi))
+        un = np.where(f == 0, u, un)
+        step = np.abs(un - u)
+        u = un
+        if np.all(step <= 4e-16):
+            break
+    return u
 
 
 class TimeSolver:
@@ -148,27 +178,14 @@ class TimeSolver:
         t0, t1 = self._T[k], self._T[k + 1]
         b1 = b + 2.0 * c + 3.0 * d
         c1 = c + 3.0 * d
-        lo = np.zeros_like(u)
-        hi = np.ones_like(u)
-        for _ in range(200):
+
+        def residual(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
             v = u - 1.0
             near0 = u < 0.5
             f = np.where(near0, (t0 - t) + u * (b + u * (c + d * u)), (t1 - t) + v * (b1 + v * (c1 + d * v)))
-            neg = f < 0
-            lo = np.where(neg, u, lo)
-            hi = np.where(neg | (f == 0), hi, u)
-            fp = (3.0 * d * u + 2.0 * c) * u + b
-            with np.errstate(divide="ignore", invalid="ignore"):
-                un = u - f / fp
-            # Keep a Newton step inside the bracket; one that lands back on u
-            # has converged (u may equal the bound it just set).
-            un = np.where(((un > lo) & (un < hi)) | (un == u), un, 0.5 * (lo + hi))
-            un = np.where(f == 0, u, un)
-            step = np.abs(un - u)
-            u = un
-            if np.all(step <= 4e-16):
-                break
-        return u
+            return f, (3.0 * d * u + 2.0 * c) * u + b
+
+        return bracketed_newton(residual, u)
 
     def _refine_stationary(self, k, t, u):
         """Where the time slope vanishes inside a segment (x' has a double

@@ -29,6 +29,7 @@ from numpy.typing import ArrayLike
 from kfeditor.core.chunks import for_each_chunk
 from kfeditor.core.path import Path
 from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.speed_solve import bracketed_newton
 from kfeditor.core.speed_validity import _power_coefficients
 
 _TABLE = 64            # forward samples of y per segment, for the first guess
@@ -219,30 +220,18 @@ def _interval_of(y: np.ndarray, d: np.ndarray) -> np.ndarray:
 def _solve_safeguarded(taylor: np.ndarray, k: np.ndarray, target: np.ndarray, u: np.ndarray) -> np.ndarray:
     """Solve ``q_k(u) = target`` on ``[0, 1]`` for a non-decreasing cubic
     ``q_k`` (coefficients from :func:`_knot_taylor`): Newton kept inside a
-    bisection bracket, the residual about the nearer knot, to ``|du| <= 4e-16``
-    or 200 steps.  Any start ``u``."""
+    bisection bracket (:func:`kfeditor.core.speed_solve.bracketed_newton`),
+    the residual about the nearer knot.  Any start ``u``."""
     c0 = taylor[:, 2 * k]
     c1 = taylor[:, 2 * k + 1]
-    lo = np.zeros_like(u)
-    hi = np.ones_like(u)
-    for _ in range(200):
+
+    def residual(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         near0 = u < 0.5
-        w = np.where(near0, u, u - 1.0)
         coef = np.where(near0, c0, c1)
         coef[0] -= target
-        f, fp = _horner(coef, w)
-        neg = f < 0.0
-        lo = np.where(neg, u, lo)
-        hi = np.where(neg | (f == 0.0), hi, u)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            un = u - f / fp
-        un = np.where(((un > lo) & (un < hi)) | (un == u), un, 0.5 * (lo + hi))
-        un = np.where(f == 0.0, u, un)
-        step = np.abs(un - u)
-        u = un
-        if np.all(step <= 4e-16):
-            break
-    return u
+        return _horner(coef, np.where(near0, u, u - 1.0))
+
+    return bracketed_newton(residual, u)
 
 
 def keyframe_times(path: Path, speed: SpeedCurve) -> np.ndarray:
