@@ -104,24 +104,29 @@ void main() {
 }
 """
 
-MARKER_FS = """
-#version 330 core
-uniform float u_size;
+
+
+def marker_fs(uniforms: str, distance: str) -> str:
+    """Source of an antialiased marker fragment shader: ``uniforms`` declares
+    the size and shape uniforms, ``distance`` (statements in ``main``) sets
+    ``float d``, the signed pixel distance from ``v_local`` to the outline
+    (negative inside); the fill, the ``u_border_px`` border and the coverage
+    are shared.  Serves :data:`MARKER_FS` and
+    :data:`kfeditor.render.timing_gl.MARK_FS`."""
+    return ("\n#version 330 core\n" + uniforms
+            + "uniform vec4 u_fill;\nuniform vec4 u_border;\nuniform float u_border_px;\n"
+            "in vec2 v_local;\nout vec4 frag;\nvoid main() {\n" + distance
+            + "    float outer = clamp(0.5 - d, 0.0, 1.0);\n"
+            "    float inner = clamp(0.5 - (d + u_border_px), 0.0, 1.0);\n"
+            "    vec4 c = mix(u_border, u_fill, inner);\n"
+            "    frag = vec4(c.rgb, c.a * outer);\n}\n")
+
+
+MARKER_FS = marker_fs("""uniform float u_size;
 uniform int u_shape;          // 0 square, 1 circle
-uniform vec4 u_fill;
-uniform vec4 u_border;
-uniform float u_border_px;
-in vec2 v_local;
-out vec4 frag;
-void main() {
-    float h = u_size * 0.5;
+""", """    float h = u_size * 0.5;
     float d = (u_shape == 0) ? max(abs(v_local.x), abs(v_local.y)) - h : length(v_local) - h;
-    float outer = clamp(0.5 - d, 0.0, 1.0);
-    float inner = clamp(0.5 - (d + u_border_px), 0.0, 1.0);
-    vec4 c = mix(u_border, u_fill, inner);
-    frag = vec4(c.rgb, c.a * outer);
-}
-"""
+""")
 
 # The teapot mesh (view space, width 1) scaled to pixels, one instance per keyframe.
 TEAPOT_VS = """

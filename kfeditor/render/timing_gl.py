@@ -23,6 +23,7 @@ from kfeditor.render.canvas_kinds import object_rotation
 from kfeditor.render.geometry import Rect
 from kfeditor.render.gl import Buffer, Program, TextureTarget, blit
 from kfeditor.render.markers import LOC_CENTER, MarkerPainter
+from kfeditor.render.shaders import marker_fs
 from kfeditor.render.timing_marks import Overlay
 
 CIRCLE, DIAMOND, BAR = 0, 1, 2
@@ -45,28 +46,15 @@ void main() {
 }
 """
 
-MARK_FS = """
-#version 330 core
-uniform vec2 u_size;
+MARK_FS = marker_fs("""uniform vec2 u_size;
 uniform int u_shape;          // 0 circle, 1 diamond, 2 bar (a filled rectangle)
-uniform vec4 u_fill;
-uniform vec4 u_border;
-uniform float u_border_px;
-in vec2 v_local;
-out vec4 frag;
-void main() {
-    vec2 h = u_size * 0.5;
+""", """    vec2 h = u_size * 0.5;
     vec2 a = abs(v_local);
     float d;
     if (u_shape == 0) d = length(v_local) - h.x;
     else if (u_shape == 1) d = (a.x + a.y - h.x) * 0.70710678;
     else d = max(a.x - h.x, a.y - h.y);
-    float outer = clamp(0.5 - d, 0.0, 1.0);
-    float inner = clamp(0.5 - (d + u_border_px), 0.0, 1.0);
-    vec4 c = mix(u_border, u_fill, inner);
-    frag = vec4(c.rgb, c.a * outer);
-}
-"""
+""")
 
 # Horizontal one-line-per-instance guides: world y of instance i (a_center.y)
 # snapped to a pixel centre, across u_span (pixels) of the framebuffer.
