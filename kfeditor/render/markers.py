@@ -43,6 +43,18 @@ def object_box() -> int:
     return 2 * int(math.ceil(style.OBJECT_SIZE_PX * 0.6)) + 4
 
 
+def bind_centres(vao: int, vbo: Buffer, first: int) -> None:
+    """Bind ``vao`` with its per-instance centre attribute (:data:`LOC_CENTER`,
+    two floats, divisor 1) read from ``vbo`` from instance ``first`` on.
+    Serves :class:`MarkerPainter` and
+    :class:`kfeditor.render.timing_gl.TimingPainter`."""
+    GL.glBindVertexArray(vao)
+    GL.glBindBuffer(GL.GL_ARRAY_BUFFER, vbo.id)
+    GL.glEnableVertexAttribArray(LOC_CENTER)
+    GL.glVertexAttribPointer(LOC_CENTER, 2, GL.GL_FLOAT, GL.GL_FALSE, 8, ctypes.c_void_p(8 * first))
+    GL.glVertexAttribDivisor(LOC_CENTER, 1)
+
+
 class MarkerPainter:
     """The GL objects for markers: programs, the instance VBO, the teapot
     meshes, the sprite and the blue teapot's targets.  Create, use and
@@ -89,11 +101,7 @@ class MarkerPainter:
     # -- squares and circles ---------------------------------------------------
     def _bind_instances(self, first: int) -> None:
         """Point the per-instance centre attribute at instance ``first``."""
-        GL.glBindVertexArray(self._inst_vao)
-        GL.glBindBuffer(GL.GL_ARRAY_BUFFER, self._inst_vbo.id)
-        GL.glEnableVertexAttribArray(LOC_CENTER)
-        GL.glVertexAttribPointer(LOC_CENTER, 2, GL.GL_FLOAT, GL.GL_FALSE, 8, ctypes.c_void_p(8 * first))
-        GL.glVertexAttribDivisor(LOC_CENTER, 1)
+        bind_centres(self._inst_vao, self._inst_vbo, first)
 
     def _uniforms(self, shape: int, size: float, fill: Color, border: Color, border_px: float,
                   proj: np.ndarray, w: int, h: int) -> None:

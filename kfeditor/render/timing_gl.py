@@ -12,7 +12,6 @@ layer every frame, so keyframes and the object stay on top of the dots.
 """
 from __future__ import annotations
 
-import ctypes
 from collections.abc import Callable
 
 import numpy as np
@@ -22,7 +21,7 @@ from kfeditor.render import style
 from kfeditor.render.canvas_kinds import object_rotation
 from kfeditor.render.geometry import Rect
 from kfeditor.render.gl import Buffer, Program, TextureTarget, blit
-from kfeditor.render.markers import LOC_CENTER, MarkerPainter
+from kfeditor.render.markers import MarkerPainter, bind_centres
 from kfeditor.render.shaders import marker_fs
 from kfeditor.render.timing_marks import Overlay
 
@@ -125,11 +124,7 @@ class TimingPainter:
         self.ghosts_drawn = len(ov.ghost_xy)
 
     def _bind(self, first: int) -> None:
-        GL.glBindVertexArray(self._vao)
-        GL.glBindBuffer(GL.GL_ARRAY_BUFFER, self._vbo.id)
-        GL.glEnableVertexAttribArray(LOC_CENTER)
-        GL.glVertexAttribPointer(LOC_CENTER, 2, GL.GL_FLOAT, GL.GL_FALSE, 8, ctypes.c_void_p(8 * first))
-        GL.glVertexAttribDivisor(LOC_CENTER, 1)
+        bind_centres(self._vao, self._vbo, first)
 
     def _marks(self, name: str, shape: int, size: tuple[float, float], fill, border, border_px: float,
                proj: np.ndarray, w: int, h: int, offset: tuple[float, float] = (0.0, 0.0)) -> None:
