@@ -61,7 +61,6 @@ def missing_hints(pkg: Path) -> list[str]:
 # shrinks: a function hinted since must leave it, and any other function
 # without hints (here or anywhere else in the package) fails the test.
 NOT_YET_HINTED = {
-    "kfeditor/ui/windows.py scene_setting",
     "kfeditor/ui/windows.py speed_fit_box",
     "kfeditor/ui/windows.py KeyframesWindow.curve_of",
     "kfeditor/ui/windows.py KeyframesWindow.marker_radius",

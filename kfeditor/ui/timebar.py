@@ -15,6 +15,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -35,7 +36,10 @@ UNITS = ("normalized", "frames", "seconds")
 MAX_FRAMES = 10_000_000
 
 
-def _setting(name: str, value):
+def scene_setting(name: str, value: object) -> Callable[["Scene"], EditResult]:
+    """An edit operation that sets one animation setting of the scene
+    (``frames``, ``fps``, ``loop``); a value the scene refuses is a refusal.
+    Serves the time bar's fields and the Speed window's loop menu."""
     def operation(scene: "Scene") -> EditResult:
         try:
             setattr(scene, name, value)
@@ -135,7 +139,7 @@ class TimeFields:
     def _apply(self, win: "SpeedWindow", name: str, value) -> None:
         scene = win.app.scene
         if value != getattr(scene, name):
-            r = win.app.edit(name, _setting(name, value), window=win, refused=f"cannot set {name}")
+            r = win.app.edit(name, scene_setting(name, value), window=win, refused=f"cannot set {name}")
             if r:
                 win.say(f"{name} {value:g}: the animation lasts {seconds_of(1.0, scene.frames, scene.fps):.3f} s")
 

@@ -21,20 +21,20 @@ What they share (mouse rules, the edit and gesture calls) is
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 from imgui_bundle import imgui
 
 from kfeditor.core import timed_edits as te
 from kfeditor.core.defaults import LOOP_MODES
-from kfeditor.core.edits import EditResult
 from kfeditor.render import style
 from kfeditor.ui import canvas_labels, context_menu, timebar, timing_overlay
 from kfeditor.ui import labels as L
 from kfeditor.ui.canvas import rgba32
 from kfeditor.ui.curve_window import HIT_RADIUS_PX, CurveWindow
 from kfeditor.ui.painter import hud
+from kfeditor.ui.timebar import scene_setting
 from kfeditor.ui.toolbar import button_w, flow, text_w
 from kfeditor.ui.velocity_strip import HEIGHT_PX as VELOCITY_STRIP_PX
 from kfeditor.ui.velocity_strip import VelocityStrip
@@ -51,18 +51,6 @@ SPEED_MARGIN_PX = 56.0
 
 ALPHAS = (("uniform (0)", 0.0), ("centripetal (0.5)", 0.5), ("chordal (1)", 1.0))
 LOOP_NAMES = {"once": "once", "loop": "loop", "pingpong": "ping-pong"}
-
-
-def scene_setting(name: str, value) -> Callable[["Scene"], EditResult]:
-    """An edit operation that sets one animation setting of the scene
-    (``frames``, ``fps``, ``loop``); a value the scene refuses is a refusal."""
-    def operation(scene: "Scene") -> EditResult:
-        try:
-            setattr(scene, name, value)
-        except (TypeError, ValueError) as exc:
-            return EditResult.refused(str(exc))
-        return EditResult(True)
-    return operation
 
 
 def speed_fit_box(points) -> tuple[float, float, float, float]:
