@@ -19,6 +19,7 @@ change is a :mod:`kfeditor.core.timed_edits` operation through the window's
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -58,6 +59,19 @@ def _refusal(win: "CurveWindow", r: EditResult, what: str) -> None:
     win.say(r.reason if r.reason.startswith("cannot") else f"{what}: {r.reason}", error=True)
 
 
+def _edit_and_say(win: "CurveWindow", label: str, op: Callable[["Scene"], EditResult], what: str,
+                  done: Callable[[], str]) -> EditResult:
+    """Run ``op`` as the undoable edit ``label``; say ``done()`` (built after
+    the edit) when it is applied, the refusal prefixed with ``what`` when not.
+    Serves pinning a point, pinning a keyframe now and unpinning."""
+    r = win.edit(label, op, report=False)
+    if r:
+        win.say(done())
+    else:
+        _refusal(win, r, what)
+    return r
+
+
 def pin_point(win: "CurveWindow", j: int, i: int | None = None) -> EditResult:
     """Pin speed point ``j`` (to keyframe ``i``, default the candidate)."""
     scene = win.app.scene
@@ -66,34 +80,23 @@ def pin_point(win: "CurveWindow", j: int, i: int | None = None) -> EditResult:
         if i is None:
             win.say(why if why.startswith("cannot") else f"cannot pin: {why}", error=True)
             return EditResult.refused(why)
-    r = win.edit("pin", lambda s: te.pin(s, i, j), report=False)
-    if r:
-        win.say(f"point {j} pinned to keyframe {i}: the object reaches it at t = {scene.speed.points[j, 0]:.4g}")
-    else:
-        _refusal(win, r, "cannot pin")
-    return r
+    return _edit_and_say(win, "pin", lambda s: te.pin(s, i, j), "cannot pin",
+                         lambda: f"point {j} pinned to keyframe {i}: "
+                                 f"the object reaches it at t = {scene.speed.points[j, 0]:.4g}")
 
 
 def pin_keyframe_now(win: "CurveWindow", i: int) -> EditResult:
     """Pin keyframe ``i`` at the current time (``timed_edits.pin_at_time``)."""
     t = win.app.time
-    r = win.edit("pin at current time", lambda s: te.pin_at_time(s, i, t), report=False)
-    if r:
-        win.say(f"keyframe {i} pinned at t = {t:.4g}")
-    else:
-        _refusal(win, r, f"cannot pin keyframe {i}")
-    return r
+    return _edit_and_say(win, "pin at current time", lambda s: te.pin_at_time(s, i, t),
+                         f"cannot pin keyframe {i}", lambda: f"keyframe {i} pinned at t = {t:.4g}")
 
 
 def unpin(win: "CurveWindow", i: int) -> EditResult:
     """Remove the pin on keyframe / point ``i`` of the window's curve."""
     where = {"keyframe": i} if win.kind == "path" else {"point": i}
-    r = win.edit("unpin", lambda s: te.unpin(s, **where), report=False)
-    if r:
-        win.say(f"unpinned {win.noun} {i}")
-    else:
-        _refusal(win, r, f"cannot unpin {win.noun} {i}")
-    return r
+    return _edit_and_say(win, "unpin", lambda s: te.unpin(s, **where), f"cannot unpin {win.noun} {i}",
+                         lambda: f"unpinned {win.noun} {i}")
 
 
 def is_pinned(win: "CurveWindow", i: int) -> bool:
