@@ -56,32 +56,9 @@ def missing_hints(pkg: Path) -> list[str]:
     return out
 
 
-# TODO(issue 8 item 10): hint these UI functions.  They were left out while the
-# UI modules were being rewritten by others at the same time; the list only
-# shrinks: a function hinted since must leave it, and any other function
-# without hints (here or anywhere else in the package) fails the test.
-NOT_YET_HINTED = {
-    "kfeditor/ui/windows.py speed_fit_box",
-    "kfeditor/ui/windows.py KeyframesWindow.curve_of",
-    "kfeditor/ui/windows.py KeyframesWindow.marker_radius",
-    "kfeditor/ui/windows.py SpeedWindow.curve_of",
-    "kfeditor/ui/windows.py SpeedWindow.drag_to",
-    "kfeditor/ui/windows.py SpeedWindow.axes",
-}
-
-
-def _key(entry: str) -> str:
-    """``"kfeditor/m.py:12 C.f: a, return"`` -> ``"kfeditor/m.py C.f"``."""
-    where, name = entry.split(": ", 1)[0].split(" ", 1)
-    return f"{where.rsplit(':', 1)[0]} {name}"
-
-
 def test_public_functions_have_type_hints() -> None:
     missing = missing_hints(PKG)
-    new = [m for m in missing if _key(m) not in NOT_YET_HINTED]
-    assert not new, f"{len(new)} public functions lack hints:\n" + "\n".join(new)
-    stale = NOT_YET_HINTED - {_key(m) for m in missing}
-    assert not stale, "hinted (or gone) now, remove from NOT_YET_HINTED: " + ", ".join(sorted(stale))
+    assert not missing, f"{len(missing)} public functions lack hints:\n" + "\n".join(missing)
 
 
 def test_the_checker_sees_a_missing_hint(tmp_path: Path) -> None:
@@ -109,4 +86,3 @@ def test_the_checker_sees_a_missing_hint(tmp_path: Path) -> None:
     assert found == ["kfeditor/m.py:1 f: b", "kfeditor/m.py:4 C.__init__: z",
                      "kfeditor/m.py:6 C.h: return", "kfeditor/m.py:8 C.s: self",
                      "kfeditor/m.py:13 v: *args", "kfeditor/sub/n.py:1 g: return"]
-    assert [_key(m) for m in found[:2]] == ["kfeditor/m.py f", "kfeditor/m.py C.__init__"]

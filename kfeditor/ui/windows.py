@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 from imgui_bundle import imgui
+from numpy.typing import ArrayLike
 
 from kfeditor.core import timed_edits as te
 from kfeditor.core.defaults import LOOP_MODES
@@ -40,7 +41,9 @@ from kfeditor.ui.velocity_strip import HEIGHT_PX as VELOCITY_STRIP_PX
 from kfeditor.ui.velocity_strip import VelocityStrip
 
 if TYPE_CHECKING:
+    from kfeditor.core.path import Path
     from kfeditor.core.scene import Scene
+    from kfeditor.core.speed import SpeedCurve
     from kfeditor.ui.app import EditorApp
 
 __all__ = ["CurveWindow", "KeyframesWindow", "SpeedWindow", "scene_setting", "speed_fit_box"]
@@ -53,7 +56,7 @@ ALPHAS = (("uniform (0)", 0.0), ("centripetal (0.5)", 0.5), ("chordal (1)", 1.0)
 LOOP_NAMES = {"once": "once", "loop": "loop", "pingpong": "ping-pong"}
 
 
-def speed_fit_box(points) -> tuple[float, float, float, float]:
+def speed_fit_box(points: ArrayLike) -> tuple[float, float, float, float]:
     """World box the Speed Curve view fits: [0, 1] x [0, 1] (always framed)
     grown to every control point, the virtual ones too (they usually sit
     outside the unit box, e.g. at time -0.3 and 1.3, and a user must see
@@ -74,10 +77,10 @@ class KeyframesWindow(CurveWindow):
             " · P: pin at the current time · right-click: menu · wheel: zoom · right/middle drag: pan · F: fit"
             " · PgUp/PgDn, ←/→: frame · Home/End")
 
-    def curve_of(self, scene: "Scene"):
+    def curve_of(self, scene: "Scene") -> "Path":
         return scene.path
 
-    def marker_radius(self, i) -> float:
+    def marker_radius(self, i: int) -> float:
         n = len(self.curve().points)
         return HIT_RADIUS_PX if i in (0, n - 1) else TEAPOT_HIT_RADIUS_PX
 
@@ -147,7 +150,7 @@ class SpeedWindow(CurveWindow):
         self.velocity = VelocityStrip()
         self._hud_state: dict = {}              # the HUD's corner, kept between frames
 
-    def curve_of(self, scene: "Scene"):
+    def curve_of(self, scene: "Scene") -> "SpeedCurve":
         return scene.speed
 
     def fit(self) -> None:
@@ -157,7 +160,7 @@ class SpeedWindow(CurveWindow):
         self.canvas.fit_box(*speed_fit_box(self.curve().points),
                             margin_px=(SPEED_MARGIN_PX, top, SPEED_MARGIN_PX, SPEED_MARGIN_PX))
 
-    def drag_to(self, i: int, xy) -> None:
+    def drag_to(self, i: int, xy: ArrayLike) -> None:
         # A drag stops at the last valid position; what it says depends on how.
         r = self.edit("move point", lambda s: te.drag_speed_point(s, i, xy), report=False)
         if not r.ok and i in (1, len(self.curve().points) - 2):
@@ -241,7 +244,7 @@ class SpeedWindow(CurveWindow):
         self.axes(dl)                           # the playhead and both axes' labels (clear of the HUD)
         dl.pop_clip_rect()
 
-    def axes(self, dl) -> None:
+    def axes(self, dl: imgui.ImDrawList) -> None:
         """The playhead, then tick labels along both unit-box edges and the axis
         names (``canvas_labels.speed_axes``: nice steps, none overlapping, the
         playhead's handle kept clear), on chips so they read over the playhead."""
