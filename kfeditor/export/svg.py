@@ -133,20 +133,27 @@ def svg_document(path: Path, title: str = "kfeditor path") -> str:
     return "\n".join(lines) + "\n"
 
 
-def max_bezier_deviation(path: Path, samples_per_segment: int = 64) -> float:
+def max_bezier_deviation(path: Path, samples_per_segment: int = 64, d: str | None = None) -> float:
     """Largest distance (scene units) between the Beziers as written in
-    ``d`` (parsed back from the text) and ``Path.evaluate`` at the same
-    parameters: checks the conversion and the number formatting."""
+    ``d`` (parsed back from the text; built here when not given) and
+    ``Path.evaluate`` at the same parameters: checks the conversion and the
+    number formatting.  Parsed with numpy and compared in blocks of
+    segments, so memory stays small for long paths."""
     if path.n_segments == 0:
         return 0.0
-    nums = [float(t) for t in path_data(path).replace("M", " ").replace("C", " ").split()]
-    start, rest = np.array(nums[:2]), np.array(nums[2:]).reshape(-1, 3, 2)
+    text = path_data(path) if d is None else d
+    # numpy parses the numbers itself: no Python object per number
+    nums = np.fromstring(text.replace("M", " ").replace("C", " "), dtype=np.float64, sep=" ")
+    start, rest = nums[:2], nums[2:].reshape(-1, 3, 2)
     ends = np.concatenate([start[None], rest[:-1, 2]])
     ctrl = np.concatenate([ends[:, None], rest], axis=1)
     u = np.linspace(0.0, 1.0, samples_per_segment)
     worst = 0.0
-    for k, c in enumerate(ctrl):
-        b = cubic_points(c[None], u)[0]
-        e = np.asarray(path.evaluate(np.full(len(u), k), u), dtype=np.float64)
-        worst = max(worst, float(np.max(np.hypot(*(b - e).T))))
+    block = 4096
+    for lo in range(0, len(ctrl), block):
+        c = ctrl[lo:lo + block]
+        b = cubic_points(c, u)                                   # (B, S, 2)
+        k = np.repeat(np.arange(lo, lo + len(c)), len(u))
+        e = np.asarray(path.evaluate(k, np.tile(u, len(c))), dtype=np.float64).reshape(b.shape)
+        worst = max(worst, float(np.max(np.hypot(b[..., 0] - e[..., 0], b[..., 1] - e[..., 1]))))
     return worst
