@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike
 from kfeditor.core import catmull_rom as cr
 from kfeditor.core.arc_rows import DEFAULT_RELATIVE_TOL, DEG, build_rows
 from kfeditor.core.chunks import for_each_chunk
-from kfeditor.core.stationary import apply_cusp_rule, find_stationary_points
+from kfeditor.core.stationary import apply_cusp_rule, find_stationary_points, screen_segments
 
 _CHUNK = 1 << 15             # queries per vectorized chunk (fits the CPU cache)
 
@@ -36,6 +36,7 @@ class ArcTable:
         self.C = C
         self.rel_tol = rel_tol
         S = len(C)
+        self._screen = None        # segments with a stationary point, screened on first use
         rows, self.tol = build_rows(C, np.arange(S), None, rel_tol)
         self._set_rows(rows)
 
@@ -106,6 +107,7 @@ class ArcTable:
         else:
             rows = {k: np.concatenate([v[..., :a], new_rows[k], v[..., b:]], axis=-1) for k, v in self.rows.items()}
         self._set_rows(rows)
+        self._rescreen(np.arange(lo, hi))
         # The tolerance is relative to the path length: when edits have
         # shrunk (or grown) the path a lot, the old rows no longer meet (or
         # far exceed) it, so rebuild everything against the new length.
@@ -113,6 +115,7 @@ class ArcTable:
         if self.tol > 2.0 * target or self.tol < target / 16.0:
             rows, self.tol = build_rows(C, np.arange(len(C)), None, self.rel_tol)
             self._set_rows(rows)
+            self._screen = None
 
     def update_segment_set(self, C: np.ndarray, segs: np.ndarray) -> None:
         """Rebuild the rows of the (sorted, distinct) segments ``segs`` only,
@@ -157,10 +160,12 @@ class ArcTable:
                 out[..., dest_new] = new_rows[k]
                 rows[k] = out
         self._set_rows(rows)
+        self._rescreen(segs)
         target = self.rel_tol * self.length
         if self.tol > 2.0 * target or self.tol < target / 16.0:
             rows, self.tol = build_rows(C, np.arange(len(C)), None, self.rel_tol)
             self._set_rows(rows)
+            self._screen = None
 
     # -- queries ------------------------------------------------------------
     def rows_for(self, s: np.ndarray) -> np.ndarray:
@@ -238,6 +243,25 @@ class ArcTable:
         return out
 
     # -- stationary points (docs/mathematics.md, "Headings at a cusp") -------------------------------
+    def screen(self) -> tuple[np.ndarray, ...]:
+        """The segments with a stationary point (:func:`screen_segments`),
+        kept across edits: an incremental rebuild rescreens only the
+        segments it refitted."""
+        if self._screen is None:
+            self._screen = screen_segments(self.C, self.segment_lengths, np.arange(len(self.C)))
+        return self._screen
+
+    def _rescreen(self, segs: np.ndarray) -> None:
+        if self._screen is None:
+            return
+        segs = np.asarray(segs, dtype=np.int64)
+        old = self._screen
+        keep = ~np.isin(old[0], segs)
+        new = screen_segments(self.C, self.segment_lengths, segs)
+        merged = [np.concatenate([a[keep], b]) for a, b in zip(old, new)]
+        order = np.argsort(merged[0], kind="stable")
+        self._screen = tuple(m[order] for m in merged)
+
     def stationary_points(self) -> tuple[np.ndarray, np.ndarray]:
         """``(M,)`` sorted arc-length positions of the points where the
         path's tangent vanishes and ``(M, 2)`` the heading direction that

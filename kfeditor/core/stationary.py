@@ -90,38 +90,47 @@ def _stationary_candidates(C: np.ndarray) -> np.ndarray:
     return cand
 
 
-def find_stationary_points(table: ArcTable) -> tuple[np.ndarray, np.ndarray]:
-    """Stationary points of every segment of ``table`` with length, as
-    ``(positions (M,), directions (M, 2))`` sorted by position."""
-    C = table.C
-    lengths = table.segment_lengths
-    S = len(C)
-    none = (np.zeros(0), np.zeros((0, 2)))
-    if S == 0 or table.length <= 0.0:
-        return none
-    scale = _derivative_scale(C)
-    # Screen the candidates in chunks of segments (bounded memory); keep the
-    # few segments that have a stationary point.
+def screen_segments(C: np.ndarray, lengths: np.ndarray, segs: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The segments among ``segs`` (sorted) that have a stationary point:
+    ``(hit_segs (H,), cand (H, 8), speed (H, 8), ok (H, 8))``, the
+    candidate parameters, ``|p'|`` there and which candidates count.  Each
+    segment is screened on its own, so an edit rescreens only the segments
+    it touched (:meth:`ArcTable.update_screen`)."""
+    segs = np.asarray(segs, dtype=np.int64)
     found = []
-    for lo in range(0, S, _CHUNK):
-        hi = min(lo + _CHUNK, S)
-        Cc = C[lo:hi]
+    for lo in range(0, len(segs), _CHUNK):
+        k = segs[lo:lo + _CHUNK]
+        Cc = C[k]
+        scale = _derivative_scale(Cc)
         cand = _stationary_candidates(Cc)                          # (n, K)
         uu = np.nan_to_num(cand, nan=0.0)
         # p'(u), the same operations as catmull_rom.derivative
         dx = (3.0 * Cc[:, 3, 0, None] * uu + 2.0 * Cc[:, 2, 0, None]) * uu + Cc[:, 1, 0, None]
         dy = (3.0 * Cc[:, 3, 1, None] * uu + 2.0 * Cc[:, 2, 1, None]) * uu + Cc[:, 1, 1, None]
         speed = np.hypot(dx, dy)
-        ok = np.isfinite(cand) & (speed <= STATIONARY_REL * scale[lo:hi, None]) & (lengths[lo:hi, None] > 0.0)
+        ok = np.isfinite(cand) & (speed <= STATIONARY_REL * scale[:, None]) & (lengths[k, None] > 0.0)
         hit = np.flatnonzero(ok.any(axis=1))
         if len(hit):
-            found.append((hit + lo, cand[hit], speed[hit], ok[hit]))
+            found.append((k[hit], cand[hit], speed[hit], ok[hit]))
     if not found:
+        return np.zeros(0, np.int64), np.zeros((0, 8)), np.zeros((0, 8)), np.zeros((0, 8), bool)
+    return tuple(np.concatenate([f[i] for f in found]) for i in range(4))
+
+
+def find_stationary_points(table: ArcTable) -> tuple[np.ndarray, np.ndarray]:
+    """Stationary points of every segment of ``table`` with length, as
+    ``(positions (M,), directions (M, 2))`` sorted by position (from the
+    table's per-segment screen)."""
+    C = table.C
+    lengths = table.segment_lengths
+    S = len(C)
+    none = (np.zeros(0), np.zeros((0, 2)))
+    if S == 0 or table.length <= 0.0:
         return none
-    rows = np.concatenate([f[0] for f in found])
-    cand = np.concatenate([f[1] for f in found])
-    speed = np.concatenate([f[2] for f in found])
-    ok = np.concatenate([f[3] for f in found])
+    rows, cand, speed, ok = table.screen()
+    if not len(rows):
+        return none
+    scale = _derivative_scale(C)
     K = cand.shape[1]
     # One point per cluster of candidates (the roots of x' and y' at a cusp
     # agree only to rounding): sorted by u, a candidate within _SAME_ROOT_U
