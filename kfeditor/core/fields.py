@@ -180,9 +180,3 @@ FIELDS: tuple[Field, ...] = (
     Field("loop", ("animation", "loop"), DEFAULT_ANIMATION["loop"], check_loop,
           {"enum": list(LOOP_MODES)}, doc="how playback wraps"),
 )
-
-BY_NAME = {f.name: f for f in FIELDS}
-
-
-def section_fields(section: str) -> list[Field]:
-    return [f for f in FIELDS if f.where[0] == section]
