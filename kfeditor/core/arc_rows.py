@@ -97,12 +97,12 @@ def _fit_rows(C: np.ndarray, seg: np.ndarray, ua: np.ndarray, ub: np.ndarray):
     gaps = np.diff(sig_nodes, axis=0).min(axis=0)
     ok_fit = (length > 0) & (gaps > 1e-7)
     xs = np.where(ok_fit, sig_nodes, _NODES[:, None])
-    coef = np.empty((2 * n, len(seg)))
-    coef[:n] = _interpolate_monomial(xs, px[:n])
-    coef[n:] = _interpolate_monomial(xs, py[:n])
-    # u(sigma) through the same nodes: headings come from the exact cubic's
-    # derivative at this u, not from the fitted polynomial's.
-    ucoef = _interpolate_monomial(xs, u_pts[:n])
+    # x(sigma), y(sigma) and u(sigma) through the same nodes (headings come
+    # from the exact cubic's derivative at this u, not from the fitted
+    # polynomial's), interpolated together.
+    xyu = _interpolate_monomial_stack(xs, (px[:n], py[:n], u_pts[:n]))
+    coef = np.concatenate([xyu[:, 0], xyu[:, 1]])
+    ucoef = xyu[:, 2]
     bad = ~ok_fit
     if bad.any():
         ucoef[:, bad] = 0.0
@@ -146,6 +146,32 @@ def _horner(coef: np.ndarray, x: np.ndarray) -> np.ndarray:
         acc *= x
         acc += coef[j]
     return acc
+
+
+def _interpolate_monomial_stack(x: np.ndarray, ys: tuple[np.ndarray, ...]) -> np.ndarray:
+    """:func:`_interpolate_monomial` of several value sets ``ys`` (each
+    ``(D+1, R)``) through the same nodes ``x``, as ``(D+1, len(ys), R)``:
+    the node differences are formed once for all of them, and every
+    element goes through exactly the operations of a separate call."""
+    n, R = x.shape
+    if R <= 48:
+        return np.stack([_interpolate_monomial(x, y) for y in ys], axis=1)
+    dd = np.stack(ys, axis=1)                     # (n, m, R)
+    for level in range(1, n):
+        for i in range(n - 1, level - 1, -1):
+            dd[i] -= dd[i - 1]
+            dd[i] /= x[i] - x[i - level]
+    neg = -x
+    coef = np.zeros_like(dd)
+    coef[0] = dd[n - 1]
+    for k in range(n - 2, -1, -1):
+        nk = neg[k]
+        for j in range(n - 1 - k, 0, -1):
+            coef[j] *= nk
+            coef[j] += coef[j - 1]
+        coef[0] *= nk
+        coef[0] += dd[k]
+    return coef
 
 
 def _interpolate_monomial(x: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -256,9 +282,11 @@ def build_rows(C: np.ndarray, segments: np.ndarray, tol: float | None, rel_tol: 
     empty = {"coef": (DEG + 1, 0), "ucoef": (DEG + 1, 0)}
     rows = {k: np.concatenate(v, axis=-1) if v else np.zeros(empty.get(k, 0), dtype=complex if k == "coef" else float)
             for k, v in done.items()}
-    order = np.lexsort((rows["ua"], rows["seg"]))
-    rows = {k: v[..., order] for k, v in rows.items()}
-    rows["coef"] = np.ascontiguousarray(rows["coef"])
-    rows["ucoef"] = np.ascontiguousarray(rows["ucoef"])
+    # Sort by (segment, ua) on one float key, the segment's rank plus ua: exact
+    # (a rank below BUILD_CHUNK = 2**13 plus a dyadic ua of at most MAX_DEPTH
+    # bits fits a double), and distinct rows have distinct keys.
+    key = np.searchsorted(segments, rows["seg"]) + rows["ua"]
+    order = np.argsort(key, kind="stable")
+    rows = {k: np.take(v, order, axis=-1) for k, v in rows.items()}    # take: C-contiguous, fast
     return rows, float(tol or 0.0)
 
