@@ -6,7 +6,10 @@ pin).  Speed Curve window: time and distance (distance read-only for a
 pinned point: it is its keyframe's).  A value applies when the field is
 left (Enter or focus loss), validated like any edit of that point: refused
 with the reason in the status line, one undo step each.  The fields show
-the primary selected point (the one last clicked).
+the primary selected point (the one last clicked).  With several points
+selected, a typed x / y (time / distance) moves all of them by the amount
+it moves the primary, as dragging the primary would: one group edit, all
+or nothing.  A typed frame pins the primary keyframe only.
 """
 from __future__ import annotations
 
@@ -15,6 +18,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from imgui_bundle import imgui
 
+from kfeditor.core import group_edits as ge
 from kfeditor.core import pins as pn
 from kfeditor.core import timed_edits as te
 from kfeditor.ui import labels as L
@@ -84,6 +88,9 @@ class NumericFields:
             return bool(r)
         p = np.array(win.curve().points[i], dtype=np.float64)
         axis = 0 if name in ("x", "time") else 1
+        group = self.group(win, i)
+        if len(group) > 1:
+            return self._apply_group(win, group, name, axis, v - p[axis])
         p[axis] = v
         if win.kind == "path":
             r = win.edit(f"set keyframe {name}", lambda s: te.move_keyframe(s, i, p), refused=f"cannot set {name}")
@@ -91,6 +98,26 @@ class NumericFields:
             r = win.edit(f"set point {name}", lambda s: te.move_speed_point(s, i, p), refused=f"cannot set {name}")
         if r:
             win.say_done(f"{win.noun} {i}: {name} {v:g}", r)
+        return bool(r)
+
+    @staticmethod
+    def group(win: "CurveWindow", i: int) -> list[int]:
+        """The points a typed coordinate moves: the primary ``i`` first, then
+        the rest of the selection."""
+        m = len(win.curve().points)
+        return [i, *sorted(j for j in win.selection if j != i and 0 <= j < m)]
+
+    def _apply_group(self, win: "CurveWindow", group: list[int], name: str, axis: int, delta: float) -> bool:
+        off = np.zeros(2)
+        off[axis] = delta
+        if not np.isfinite(delta):
+            win.say(f"cannot set {name}: the move is too large", error=True)
+            return False
+        op = ge.move_keyframes if win.kind == "path" else ge.move_speed_points
+        what = f"{len(group)} {win.noun}s"
+        r = win.edit(f"move {what} ({name})", lambda s: op(s, group, off), refused=f"cannot move {what}")
+        if r:
+            win.say_done(f"moved {what} by {delta:+g} in {name}", r)
         return bool(r)
 
     def gui(self, win: "CurveWindow") -> None:
@@ -124,4 +151,6 @@ class NumericFields:
             tip = {"x": "x of the selected keyframe (Enter applies)", "y": "y of the selected keyframe",
                    "frame": "arrival frame: typing one pins the keyframe there",
                    "time": "time of the selected point", "distance": "distance (read-only when pinned)"}[name]
+            if i is not None and name != "frame" and len(win.selection) > 1:
+                tip += f"\n{len(win.selection)} selected: all move by the same amount"
             imgui.set_item_tooltip(tip)

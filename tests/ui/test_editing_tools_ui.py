@@ -71,6 +71,38 @@ def test_typed_speed_time_refused_and_distance_read_only_when_pinned(tmp_path):
     run_app(body, tmp_path)
 
 
+def test_typed_value_moves_a_multi_selection_as_one_edit(tmp_path):
+    def body(ctx, app):
+        w = app.keyframes
+        P = np.array(app.scene.path.points)
+        w.set_selection([2, 3, 4], 3)
+        ctx.yield_()
+        ctx.item_input_value(f"{KW}/{field_id('path', 'x')}", float(P[3, 0]) + 20.0)
+        ctx.yield_()
+        Q = np.array(app.scene.path.points)
+        moved = np.abs(Q - P).max(axis=1) > 0
+        assert moved.tolist() == [i in (2, 3, 4) for i in range(len(P))]
+        assert np.allclose(Q[[2, 3, 4], 0] - P[[2, 3, 4], 0], 20.0) and np.array_equal(Q[:, 1], P[:, 1])
+        assert app.doc.history.position == 1 and "moved 3 keyframes" in w.status
+        app.undo()
+        ctx.yield_()
+        assert np.array_equal(app.scene.path.points, P)                  # one undo step
+        # speed curve: a group time move that would break monotonicity is refused as a whole
+        s = app.speed
+        S = np.array(app.scene.speed.points)
+        s.set_selection([2, 3], 2)
+        ctx.yield_()
+        ctx.item_input_value(f"{SW}/{field_id('speed', 'time')}", float(S[2, 0]) + 0.5)
+        ctx.yield_()
+        assert np.array_equal(app.scene.speed.points, S) and s.status_is_error
+        assert s.status.startswith("cannot move 2 points")
+        ctx.item_input_value(f"{SW}/{field_id('speed', 'distance')}", float(S[2, 1]) + 0.05)
+        ctx.yield_()
+        T = np.array(app.scene.speed.points)
+        assert np.allclose(T[[2, 3], 1] - S[[2, 3], 1], 0.05) and np.array_equal(T[:, 0], S[:, 0])
+    run_app(body, tmp_path)
+
+
 def test_snapping_to_another_keyframe_to_the_grid_and_to_frames(tmp_path):
     scene = Scene.default()
     scene.frames = 21
