@@ -22,6 +22,7 @@ starts, its edits applied live, one undo step when it ends.
 """
 from __future__ import annotations
 
+import time
 from typing import TYPE_CHECKING, Callable, Iterable
 
 import numpy as np
@@ -89,6 +90,8 @@ class CurveWindow:
         self.preview = InsertPreview()
         self.status = ""
         self.status_is_error = False
+        self._status_at = 0.0
+        self.clock: Callable[[], float] = time.monotonic   # (tests step it)
         self._hover_key = None
         self._hud_cache = (None, None)
         self.menu: dict | None = None     # what the open context menu is about (context_menu)
@@ -136,8 +139,20 @@ class CurveWindow:
         sel.set_selection(self, indices, primary)
 
     # -- helpers ---------------------------------------------------------------
+    MESSAGE_SECONDS = 4.0
+    """A message gives the status line back to the hint after this long ..."""
+    ERROR_SECONDS = 12.0
+    """... and a refusal after this long (or at the next message)."""
+
     def say(self, text: str, error: bool = False) -> None:
         self.status, self.status_is_error = text, error
+        self._status_at = self.clock()
+
+    def _expire_status(self) -> None:
+        """Once a message has been up long enough, the hint returns."""
+        if self.status and self.clock() - self._status_at > (
+                self.ERROR_SECONDS if self.status_is_error else self.MESSAGE_SECONDS):
+            self.status, self.status_is_error = "", False
 
     def reset_interaction(self) -> None:
         self.selected = self.hover = None
@@ -272,6 +287,7 @@ class CurveWindow:
         self.app.compositor.opaque_backdrop_if_floating()
         self.toolbar()
         avail = imgui.get_content_region_avail()
+        self._expire_status()
         self._status_lines = self.status_lines(avail.x)
         status_h = imgui.get_frame_height_with_spacing() + (len(self._status_lines) - 1) * imgui.get_text_line_height()
         extra_h = self.below_canvas_height()

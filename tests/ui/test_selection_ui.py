@@ -168,3 +168,26 @@ def test_speed_nudge_is_clamped_like_a_drag(tmp_path):
         assert abs(Q[2, 0] - S[2, 0]) < 1e-12
         assert "stopped" in w.status or "cannot nudge" in w.status
     run_app(body, tmp_path)
+
+
+def test_status_message_gives_way_to_the_hint_after_a_while(tmp_path):
+    def body(ctx, app):
+        w = app.keyframes
+        now = [1000.0]
+        w.clock = lambda: now[0]
+        P = np.array(app.scene.path.points)
+        click(ctx, w, P[0])
+        key(ctx, imgui.Key.delete)                     # a virtual keyframe: refused
+        assert w.status_is_error and w.status
+        refusal = w.status
+        now[0] += w.MESSAGE_SECONDS + 1                # a refusal outlasts a plain message
+        ctx.yield_()
+        assert w.status == refusal and w.status_lines(400)[0].startswith(refusal[:10])
+        now[0] += w.ERROR_SECONDS
+        ctx.yield_()
+        assert w.status == "" and w.status_lines(2000) == [w.hint_text()]
+        w.say("saved")
+        now[0] += w.MESSAGE_SECONDS + 0.5
+        ctx.yield_()
+        assert w.status == ""
+    run_app(body, tmp_path)
