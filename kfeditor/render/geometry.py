@@ -22,14 +22,26 @@ from kfeditor.render import style
 STRIP_FLOATS = 5
 
 
+def _row_norms(v: np.ndarray) -> np.ndarray:
+    """``np.linalg.norm(v, axis=1)`` of ``(N, 2)`` rows, the same operations
+    (square, add, root), without its general-case overhead."""
+    x, y = v[:, 0], v[:, 1]
+    return np.sqrt(x * x + y * y)
+
+
 def _clean(points_px: np.ndarray, world: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Drop non-finite points and points closer than 1e-4 px to the previous one."""
+    """Drop non-finite points and points closer than 1e-4 px to the previous one
+    (no copy when nothing is dropped, the usual case)."""
     ok = np.isfinite(points_px).all(axis=1) & np.isfinite(world).all(axis=1)
-    points_px, world = points_px[ok], world[ok]
+    if not ok.all():
+        points_px, world = points_px[ok], world[ok]
     if len(points_px) < 2:
         return points_px, world
-    step = np.linalg.norm(np.diff(points_px, axis=0), axis=1)
-    keep = np.concatenate([[True], step > 1e-4])
+    keep = np.empty(len(points_px), dtype=bool)
+    keep[0] = True
+    np.greater(_row_norms(np.diff(points_px, axis=0)), 1e-4, out=keep[1:])
+    if keep.all():
+        return points_px, world
     return points_px[keep], world[keep]
 
 
@@ -68,7 +80,7 @@ def stroke_strip(world: np.ndarray, scale: Sequence[float] | np.ndarray, width_p
         return (empty, None) if return_starts else empty
     h = width_px / 2.0 + feather_px
     d = np.diff(px, axis=0)
-    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    d /= _row_norms(d)[:, None]
     nrm = np.stack([-d[:, 1], d[:, 0]], axis=1)          # left normal per segment (pixel space, y up)
 
     if closed:
@@ -82,7 +94,7 @@ def stroke_strip(world: np.ndarray, scale: Sequence[float] | np.ndarray, width_p
         pts = px
         wpts = world
     msum = n_in + n_out
-    mlen = np.linalg.norm(msum, axis=1)
+    mlen = _row_norms(msum)
     miter = msum / np.maximum(mlen, 1e-12)[:, None]
     cos_half = np.einsum("ij,ij->i", miter, n_out)      # cos of half the turn angle
     sharp = (mlen < 1e-9) | (cos_half < 1.0 / miter_limit)
