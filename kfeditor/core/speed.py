@@ -129,6 +129,12 @@ class SpeedCurve:
         self._ensure()
         return self._solver.locate(ts)
 
+    def distance_and_locate(self, ts: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(distance_at(ts), k, u)`` with ``(k, u) = locate(ts)``, from one
+        solve (the trace needs both): the same values, bit for bit."""
+        self._ensure()
+        return self._solver.distance_and_locate(ts)
+
     # -- edits -----------------------------------------------------------------------------
     def _try(self, S: np.ndarray, affected: range, index: int | None, what: str) -> EditResult:
         """Apply ``S`` if the segments it changed stay monotone."""

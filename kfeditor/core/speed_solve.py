@@ -241,12 +241,40 @@ class TimeSolver:
         u_out[nan] = np.nan
         return k_out, u_out
 
-    def _distance_chunk(self, t):
-        k, u = self._locate_chunk(t)
+    def distance_and_locate(self, ts: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(distance_at(ts), *locate(ts))`` from one solve: the same values,
+        bit for bit, as the two calls."""
+        t_all = np.clip(np.atleast_1d(np.asarray(ts, dtype=np.float64)).ravel(), 0.0, 1.0)
+        nan = np.isnan(t_all)
+        if nan.any():
+            t_all = np.where(nan, 0.0, t_all)
+        d_out = np.empty(len(t_all))
+        k_out = np.empty(len(t_all), dtype=np.int64)
+        u_out = np.empty(len(t_all))
+        self._inverse_table()
+
+        def work(lo, hi):
+            k, u = self._locate_chunk(t_all[lo:hi])
+            d_out[lo:hi] = self._distance_of(k, u)
+            k_out[lo:hi], u_out[lo:hi] = k, u
+        for_each_chunk(len(t_all), work)
+        d_out[t_all >= 1.0] = 1.0
+        d_out[t_all <= 0.0] = 0.0
+        u_out[t_all == self._T[k_out]] = 0.0
+        u_out[t_all == self._T[k_out + 1]] = 1.0
+        if nan.any():
+            d_out[nan] = np.nan
+            u_out[nan] = np.nan
+        return d_out, k_out, u_out
+
+    def _distance_of(self, k, u):
         ya, yb, yc, yd = (col[k] for col in self._cy)
         y = ((yd * u + yc) * u + yb) * u + ya
         np.clip(y, 0.0, 1.0, out=y)
         return y
+
+    def _distance_chunk(self, t):
+        return self._distance_of(*self._locate_chunk(t))
 
     def _locate_chunk(self, t):
         T = self._T

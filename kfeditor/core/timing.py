@@ -249,7 +249,8 @@ def keyframe_times(path: Path, speed: SpeedCurve) -> np.ndarray:
 # -- velocity --------------------------------------------------------------------------
 
 
-def velocity(path_length: float, speed: SpeedCurve, times: ArrayLike, frames: int, fps: float) -> np.ndarray:
+def velocity(path_length: float, speed: SpeedCurve, times: ArrayLike, frames: int, fps: float,
+             located: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """Speed of the object in scene units per second at each normalized time:
     ``(N,)`` times (clipped to [0, 1]; NaN gives NaN) -> ``(N,)``
     ``path_length * distance'(t) * fps / (frames - 1)`` (docs/mathematics.md, "Velocity").
@@ -276,6 +277,8 @@ def velocity(path_length: float, speed: SpeedCurve, times: ArrayLike, frames: in
     computed in exact rational arithmetic at ``u``, after checking whether a
     neighbouring float of ``u`` solves ``x(u) == t`` exactly.  A path of
     length 0 gives 0.  ``frames >= 2`` (an integer) and ``fps > 0``.
+    ``located``: ``speed.locate(times)`` when the caller has it already
+    (:meth:`SpeedCurve.distance_and_locate`), saving the solve.
     """
     if isinstance(frames, bool) or not isinstance(frames, (int, np.integer)) or frames < 2:
         raise ValueError(f"frames must be an integer >= 2, not {frames!r}")
@@ -290,7 +293,7 @@ def velocity(path_length: float, speed: SpeedCurve, times: ArrayLike, frames: in
     if path_length == 0.0:
         return np.where(nan, np.nan, 0.0)
     S = np.asarray(speed.points)
-    k, u = speed.locate(t)
+    k, u = speed.locate(t) if located is None else located
     T = S[1:-1, 0]
     # Derivative rows (b, 2c, 3e) of x then y about both knots of each segment.
     tx = _knot_taylor(np.ascontiguousarray(S[:, 0]))

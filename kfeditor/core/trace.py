@@ -36,7 +36,7 @@ def chunks(scene: "Scene", frames: int | None = None, chunk: int = CHUNK) -> Ite
     for start in range(0, n, chunk):
         k = np.arange(start, min(start + chunk, n))
         t = k.astype(np.float64) / (n - 1)
-        d = speed.distance_at(t)
+        d, seg, u = speed.distance_and_locate(t)      # one solve for distance and velocity
         if not np.isfinite(d).all():
             raise RuntimeError("non-finite distance evaluated")
         if empty:
@@ -46,7 +46,7 @@ def chunks(scene: "Scene", frames: int | None = None, chunk: int = CHUNK) -> Ite
             angle = path.angle_at_distance(d)
             if not (np.isfinite(xy).all() and np.isfinite(angle).all()):
                 raise RuntimeError("non-finite position or angle evaluated")
-            vel = timing.velocity(length, speed, t, n, scene.fps)
+            vel = timing.velocity(length, speed, t, n, scene.fps, located=(seg, u))
         yield k, t, d, xy, angle, vel
 
 

@@ -217,6 +217,20 @@ def test_locate_is_where_distance_at_evaluates():
     assert np.isnan(u[0])
 
 
+def test_distance_and_locate_is_both_calls_bit_for_bit():
+    rng = np.random.default_rng(4)
+    for S in (DEMO_SPEED_POINTS, VERTICAL_ENDS, CURVES[12]):
+        speed = SpeedCurve(S)
+        big = np.arange(600_000) / 599_999.0            # several chunks (threads)
+        for t in (np.concatenate([rng.random(500), speed.points[1:-1, 0], [0.0, 1.0, np.nan, -1.0, 2.0]]), big):
+            d, k, u = speed.distance_and_locate(t)
+            k2, u2 = speed.locate(t)
+            assert np.array_equal(d, speed.distance_at(t), equal_nan=True)
+            assert np.array_equal(k, k2) and np.array_equal(u, u2, equal_nan=True)
+            assert np.array_equal(velocity(L, speed, t, FRAMES, FPS, located=(k, u)),
+                                  velocity(L, speed, t, FRAMES, FPS), equal_nan=True)
+
+
 # -- velocity --------------------------------------------------------------------------------
 
 L, FRAMES, FPS = 250.0, 121, 30.0
