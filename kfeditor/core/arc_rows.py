@@ -225,6 +225,82 @@ def _build_in_chunks(C: np.ndarray, segments: np.ndarray, tol: float | None, rel
     return rows, float(tol or 0.0)
 
 
+def _split(seg: np.ndarray, ua: np.ndarray, ub: np.ndarray, err: np.ndarray, rej: np.ndarray, tol: float,
+           depth: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """The next level's candidate rows: the rejected rows ``rej``, each cut
+    into equal pieces.  The error shrinks like h**(DEG+1): a failing row is
+    split into as many pieces as that predicts (a power of two, at least 2)
+    at once instead of being halved level by level."""
+    ratio = np.where(np.isfinite(err[rej]), err[rej] / tol, 2.0 ** (DEG + 1))
+    levels = np.clip(np.ceil(np.log2(np.maximum(ratio, 2.0)) / (DEG + 1)), 1, 4).astype(np.int64)
+    levels = np.minimum(levels, MAX_DEPTH - depth)
+    pieces = 2 ** np.maximum(levels, 1)
+    seg_r, ua_r, w_r = seg[rej], ua[rej], (ub[rej] - ua[rej]) / pieces
+    idx = np.repeat(np.arange(len(seg_r)), pieces)
+    j = np.arange(len(idx)) - np.repeat(np.cumsum(pieces) - pieces, pieces)
+    ua_new = ua_r[idx] + j * w_r[idx]
+    ub_new = np.where(j == pieces[idx] - 1, ub[rej][idx], ua_new + w_r[idx])
+    return seg_r[idx], ua_new, ub_new, depth + (int(levels.max()) if len(levels) else 1)
+
+
+# Chebyshev coefficients of the 17 speed samples (values -> coefficients),
+# their last four rows: how much of the speed the samples do not resolve.
+_CHEB_TAIL = np.linalg.inv(np.polynomial.chebyshev.chebvander(-np.cos(np.pi * np.arange(_NQ + 1) / _NQ), _NQ))[-4:]
+TAIL_FACTOR = 10.0
+"""A length-only row is accepted when ``TAIL_FACTOR`` times the size of its
+speed samples' last Chebyshev coefficients (times the row's width) is
+within the tolerance, as well as the 17- and 9-point rules' difference:
+that difference alone is fooled near a near-cusp, where both rules miss
+the same narrow dip of the speed (2e-4 off on one segment of a test
+path, against 1.5e-8 with this test; tests/core/test_deferred_rows.py)."""
+
+
+def _fit_lengths(C: np.ndarray, seg: np.ndarray, ua: np.ndarray, ub: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Arc length of candidate rows and its error estimate, without the
+    position fit of :func:`_fit_rows` (same 17-point spectral rule)."""
+    a1, a2, a3 = (np.ascontiguousarray(C[seg, j, 0]) for j in (1, 2, 3))
+    b1, b2, b3 = (np.ascontiguousarray(C[seg, j, 1]) for j in (1, 2, 3))
+    w = ub - ua
+    u = ua + w * _SAMPLE_U[:, None]
+    sp = cr.norm_xy((3.0 * a3 * u + 2.0 * a2) * u + a1, (3.0 * b3 * u + 2.0 * b2) * u + b1)
+    length = (_W_FINE_T[DEG] @ sp) * w
+    coarse = (_W_COARSE_T[DEG] @ sp) * w
+    tail = np.abs(_CHEB_TAIL @ sp).max(axis=0) * w
+    err = np.maximum(np.abs(length - coarse), TAIL_FACTOR * tail)
+    return length, np.where(np.isfinite(err), err, np.inf)
+
+
+def build_lengths(C: np.ndarray, segments: np.ndarray, tol: float, *, _scale: float | None = None) -> np.ndarray:
+    """Arc lengths of the given (sorted) segments to about ``tol`` each, by
+    the rows' adaptive splitting without their position fit (about a third
+    of the work of :func:`build_rows`).  Each length is summed over its
+    pieces in order of ``ua``, so it depends on that segment alone."""
+    segments = np.asarray(segments, dtype=np.int64)
+    if len(segments) == 0:
+        return np.zeros(0)
+    seg, ua, ub = segments.copy(), np.zeros(len(segments)), np.ones(len(segments))
+    scale = _scale if _scale is not None else float(np.abs(C[segments]).max())
+    limit = max(tol, 64 * np.finfo(float).eps * max(scale, 1e-300))
+    depth = 0
+    parts = {"rank": [], "ua": [], "length": []}
+    while len(seg):
+        step = -(-len(seg) // -(-len(seg) // FIT_CHUNK))
+        fits = [_fit_lengths(C, seg[i:i + step], ua[i:i + step], ub[i:i + step]) for i in range(0, len(seg), step)]
+        length = np.concatenate([f[0] for f in fits])
+        err = np.concatenate([f[1] for f in fits])
+        accept = (err <= limit) | (depth >= MAX_DEPTH)
+        parts["rank"].append(np.searchsorted(segments, seg[accept]))
+        parts["ua"].append(ua[accept])
+        parts["length"].append(length[accept])
+        rej = ~accept
+        if not rej.any():
+            break
+        seg, ua, ub, depth = _split(seg, ua, ub, err, rej, limit, depth)
+    rank, ua, length = (np.concatenate(parts[k]) for k in ("rank", "ua", "length"))
+    order = np.argsort(rank + ua, kind="stable")      # the exact key of build_rows
+    return np.bincount(rank[order], weights=length[order], minlength=len(segments))
+
+
 def build_rows(C: np.ndarray, segments: np.ndarray, tol: float | None, rel_tol: float = DEFAULT_RELATIVE_TOL,
                *, _scale: float | None = None) -> tuple[dict[str, np.ndarray], float]:
     """Adaptive rows for the given segments (sorted segment indices).
@@ -265,20 +341,7 @@ def build_rows(C: np.ndarray, segments: np.ndarray, tol: float | None, rel_tol: 
         rej = ~accept
         if not rej.any():
             break
-        # The fit error shrinks like h**(DEG+1): split a failing row into as
-        # many pieces as that predicts (a power of two, at least 2) at once
-        # instead of halving it level by level.
-        ratio = np.where(np.isfinite(err[rej]), err[rej] / max(tol, floor), 2.0 ** (DEG + 1))
-        levels = np.clip(np.ceil(np.log2(np.maximum(ratio, 2.0)) / (DEG + 1)), 1, 4).astype(np.int64)
-        levels = np.minimum(levels, MAX_DEPTH - depth)
-        pieces = 2 ** np.maximum(levels, 1)
-        seg_r, ua_r, w_r = seg[rej], ua[rej], (ub[rej] - ua[rej]) / pieces
-        idx = np.repeat(np.arange(len(seg_r)), pieces)
-        j = np.arange(len(idx)) - np.repeat(np.cumsum(pieces) - pieces, pieces)
-        seg = seg_r[idx]
-        ua = ua_r[idx] + j * w_r[idx]
-        ub = np.where(j == pieces[idx] - 1, ub[rej][idx], ua + w_r[idx])
-        depth += int(levels.max()) if len(levels) else 1
+        seg, ua, ub, depth = _split(seg, ua, ub, err, rej, max(tol, floor), depth)
     empty = {"coef": (DEG + 1, 0), "ucoef": (DEG + 1, 0)}
     rows = {k: np.concatenate(v, axis=-1) if v else np.zeros(empty.get(k, 0), dtype=complex if k == "coef" else float)
             for k, v in done.items()}

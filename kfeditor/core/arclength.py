@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from kfeditor.core import catmull_rom as cr
-from kfeditor.core.arc_rows import DEFAULT_RELATIVE_TOL, DEG, build_rows
+from kfeditor.core.arc_rows import DEFAULT_RELATIVE_TOL, DEG, build_lengths, build_rows
 from kfeditor.core.chunks import for_each_chunk
 from kfeditor.core.stationary import apply_cusp_rule, find_stationary_points, screen_segments
 
@@ -37,6 +37,7 @@ class ArcTable:
         self.rel_tol = rel_tol
         S = len(C)
         self._screen = None        # segments with a stationary point, screened on first use
+        self._pending: np.ndarray | None = None   # segments whose rows wait for a query (deferred)
         rows, self.tol = build_rows(C, np.arange(S), None, rel_tol)
         self._set_rows(rows)
 
@@ -107,24 +108,37 @@ class ArcTable:
         else:
             rows = {k: np.concatenate([v[..., :a], new_rows[k], v[..., b:]], axis=-1) for k, v in self.rows.items()}
         self._set_rows(rows)
+        self._mark(np.arange(lo, hi), False)
         self._rescreen(np.arange(lo, hi))
-        # The tolerance is relative to the path length: when edits have
-        # shrunk (or grown) the path a lot, the old rows no longer meet (or
-        # far exceed) it, so rebuild everything against the new length.
+        self._retolerance()
+
+    def _retolerance(self) -> None:
+        """The tolerance is relative to the path length: when edits have
+        shrunk (or grown) the path a lot, the old rows no longer meet (or
+        far exceed) it, so rebuild everything against the new length."""
         target = self.rel_tol * self.length
         if self.tol > 2.0 * target or self.tol < target / 16.0:
-            rows, self.tol = build_rows(C, np.arange(len(C)), None, self.rel_tol)
+            rows, self.tol = build_rows(self.C, np.arange(len(self.C)), None, self.rel_tol)
+            self._pending = None
             self._set_rows(rows)
             self._screen = None
 
-    def update_segment_set(self, C: np.ndarray, segs: np.ndarray) -> None:
+    def update_segment_set(self, C: np.ndarray, segs: np.ndarray, defer: bool = False) -> None:
         """Rebuild the rows of the (sorted, distinct) segments ``segs`` only,
         in one fit and one re-index: a group move of keyframes scattered
-        over the path touches many small ranges."""
+        over the path touches many small ranges.
+
+        With ``defer`` only their lengths are measured now (to the same
+        tolerance, about a fifth of the work: :func:`build_lengths`); each
+        keeps one placeholder row until a query lands in it, which fits its
+        rows then (:meth:`materialize`).  Lengths, cumulative lengths and
+        every query answer as they would (to the tolerance); a drag of many
+        keyframes, whose frame asks for a hundred-odd positions, then fits
+        rows for a few segments instead of thousands."""
         assert len(C) == len(self.C)
         self.C = C
         segs = np.asarray(segs, dtype=np.int64)
-        new_rows, _ = build_rows(C, segs, self.tol, self.rel_tol)
+        new_rows = self._placeholders(segs) if defer else build_rows(C, segs, self.tol, self.rel_tol)[0]
         start = self.seg_row_start
         old_counts = start[segs + 1] - start[segs]
         new_counts = np.bincount(new_rows["seg"], minlength=len(C))[segs]
@@ -160,12 +174,64 @@ class ArcTable:
                 out[..., dest_new] = new_rows[k]
                 rows[k] = out
         self._set_rows(rows)
+        self._mark(segs, defer)
         self._rescreen(segs)
-        target = self.rel_tol * self.length
-        if self.tol > 2.0 * target or self.tol < target / 16.0:
-            rows, self.tol = build_rows(C, np.arange(len(C)), None, self.rel_tol)
-            self._set_rows(rows)
-            self._screen = None
+        self._retolerance()
+
+    # -- deferred rows --------------------------------------------------------
+    def _placeholders(self, segs: np.ndarray) -> dict[str, np.ndarray]:
+        """One row per segment, of the segment's measured length: the chord
+        as its position (never evaluated: a query fits the real rows first)."""
+        C = self.C[segs]
+        n = len(segs)
+        p0 = C[:, 0, 0] + 1j * C[:, 0, 1]
+        chord = (C[:, 1:, 0].sum(axis=1) + 1j * C[:, 1:, 1].sum(axis=1))
+        coef = np.zeros((DEG + 1, n), dtype=complex)
+        coef[0], coef[1] = p0, chord
+        ucoef = np.zeros((DEG + 1, n))
+        ucoef[1] = 1.0
+        scale = float(np.abs(self.C).max()) if len(self.C) else 1.0
+        return {"seg": segs.copy(), "ua": np.zeros(n), "ub": np.ones(n),
+                "length": build_lengths(self.C, segs, self.tol, _scale=scale), "coef": coef, "ucoef": ucoef}
+
+    def _mark(self, segs: np.ndarray, pending: bool) -> None:
+        if pending:
+            if self._pending is None:
+                self._pending = np.zeros(len(self.C), dtype=bool)
+            self._pending[segs] = True
+        elif self._pending is not None:
+            self._pending[segs] = False
+            if not self._pending.any():
+                self._pending = None
+
+    @property
+    def n_pending(self) -> int:
+        """Segments whose rows are deferred (0: the table is complete)."""
+        return 0 if self._pending is None else int(self._pending.sum())
+
+    def materialize(self, segs: np.ndarray | None = None) -> None:
+        """Fit the deferred rows of ``segs`` (None: of every segment)."""
+        if self._pending is None:
+            return
+        segs = np.flatnonzero(self._pending) if segs is None else np.asarray(segs, dtype=np.int64)
+        todo = np.unique(segs[self._pending[segs]])
+        if len(todo):
+            self.update_segment_set(self.C, todo)
+
+    def _materialize_for(self, s: np.ndarray) -> None:
+        """Fit the deferred rows of the segments the arc lengths ``s`` fall in.
+        Fitting changes a length by up to the tolerance, which can move a
+        query into a neighbouring deferred segment: repeat until none is hit."""
+        for _ in range(8):
+            if self._pending is None:
+                return
+            r = self.rows_for(np.clip(np.nan_to_num(s), 0.0, self.length))
+            segs = np.unique(self.rows["seg"][r])
+            hit = segs[self._pending[segs]]
+            if not len(hit):
+                return
+            self.materialize(hit)
+        self.materialize()
 
     # -- queries ------------------------------------------------------------
     def rows_for(self, s: np.ndarray) -> np.ndarray:
@@ -191,6 +257,7 @@ class ArcTable:
     def positions(self, s: ArrayLike) -> np.ndarray:
         """``(N,)`` arc lengths -> ``(N, 2)`` positions (in cache-sized chunks)."""
         s = np.asarray(s, dtype=np.float64)
+        self._materialize_for(s)            # (before the chunks, which may run in threads)
         out = np.empty((len(s), 2))
         for_each_chunk(len(s), lambda lo, hi: self._eval_chunk(s[lo:hi], out[lo:hi]))
         return out
@@ -214,6 +281,7 @@ class ArcTable:
         exact cubic (not normalized), at the parameter ``u`` the row's
         ``u(sigma)`` fit gives; exact at row ends."""
         s = np.clip(np.asarray(s, dtype=np.float64), 0.0, self.length)
+        self._materialize_for(s)
         out = np.empty((len(s), 2))
         rows = self.rows
         for lo in range(0, len(s), _CHUNK):
@@ -267,6 +335,8 @@ class ArcTable:
         path's tangent vanishes and ``(M, 2)`` the heading direction that
         holds there: the direction of travel arriving (the limit from
         earlier arc lengths), or leaving for a point at ``s = 0``."""
+        if self._pending is not None:        # their positions need the segments' rows
+            self.materialize(self.screen()[0])
         if self._stationary is None:
             self._stationary = find_stationary_points(self)
         return self._stationary

@@ -36,6 +36,10 @@ def _measure_exponent(C: np.ndarray) -> int:
     return -math.frexp(big)[1]
 
 
+DEFER_MIN = 64
+"""``defer_rows`` applies to edits that touch at least this many segments."""
+
+
 def _merge_ranges(ranges, n: int) -> list[tuple[int, int]]:
     """Sorted, disjoint, clipped to ``[0, n)``; touching ranges are merged."""
     out: list[list[int]] = []
@@ -82,6 +86,7 @@ class Path:
         self._dirty: list[tuple[int, int]] | None = None  # segment ranges awaiting an incremental rebuild
         self.full_rebuilds = 0
         self.partial_rebuilds = 0
+        self.defer_rows = False   # (an editor's group drag) see settle()
 
     # -- plain properties ----------------------------------------------------
     @property
@@ -133,7 +138,7 @@ class Path:
                 if len(ranges) == 1:
                     self._table.update_segments(Ck, *ranges[0])
                 else:
-                    self._table.update_segment_set(Ck, segs)
+                    self._table.update_segment_set(Ck, segs, defer=self.defer_rows and len(segs) >= DEFER_MIN)
                 self.partial_rebuilds += 1
             else:
                 self._k = k
@@ -164,6 +169,18 @@ class Path:
             self._table = None
             self._C = None
         self.revision += 1
+
+    def settle(self) -> None:
+        """Fit every arc-table row an edit under ``defer_rows`` left for
+        later (:meth:`ArcTable.update_segment_set`), and stop deferring.
+
+        ``defer_rows`` is for an editor's drag of many keyframes: each of its
+        edits then measures the segment lengths it changed and fits rows only
+        where a query lands, and the gesture's end settles the table."""
+        self.defer_rows = False
+        self._ensure()
+        if self._table is not None:
+            self._table.materialize()
 
     @property
     def coefficients(self) -> np.ndarray:

@@ -143,6 +143,8 @@ class EditorApp:
         self.gesture = label
 
     def end_gesture(self) -> None:
+        if self.scene.path.defer_rows:
+            self.scene.path.settle()      # the arc-table rows a group drag left for later
         if self.gesture is not None:
             label, self.gesture = self.gesture, None
             self.doc.commit(label)

@@ -187,6 +187,11 @@ def group_drag_to(win: "CurveWindow", anchor: int, target: ArrayLike) -> None:
     idx, prec = _sorted(win), _precision(win)
     off = np.asarray(target, dtype=np.float64) - win.curve().points[anchor]
     op = _group_drag_op(win)
+    if win.kind == "path" and not win.app.scene.pins:
+        # Each frame of the drag measures the lengths it changed and fits
+        # arc-table rows only where a query lands; the gesture's end settles
+        # the table (Path.settle).  Pins need exact lengths every frame.
+        win.app.scene.path.defer_rows = True
     r = win.edit(f"move {win.noun}s", lambda s: op(s, idx, off, prec), report=False)
     if not r.ok:
         why = r.reason.replace("move refused: ", "")

@@ -191,3 +191,37 @@ def test_status_message_gives_way_to_the_hint_after_a_while(tmp_path):
         ctx.yield_()
         assert w.status == ""
     run_app(body, tmp_path)
+
+
+def test_big_group_drag_defers_arc_rows_and_settles_on_release(tmp_path):
+    """A drag of many scattered keyframes fits arc-table rows only where a
+    query lands (Path.defer_rows); releasing the mouse completes the table,
+    and the result is the drag's, exactly."""
+    n = 400
+    t = np.linspace(0, 6 * np.pi, n + 2)
+    pts = np.stack([np.linspace(-300, 300, n + 2), 80 * np.sin(t)], axis=1)
+    scene = Scene.from_dict({"format": "kfeditor-scene", "version": 1, "path": {"points": pts.tolist()}})
+    seen = {}
+
+    def body(ctx, app):
+        w = app.keyframes
+        group = list(range(5, n - 3, 8))              # 50 keyframes, separate ranges: over 64 segments
+        w.set_selection(group, group[10])
+        ctx.yield_()
+        P = np.array(app.scene.path.points)
+        a = P[group[10]]
+        move_to(ctx, w, a)
+        ctx.mouse_down(0)
+        for k in range(1, 4):
+            move_to(ctx, w, a + (0.0, 12.0 * k))
+            seen.setdefault("pending", []).append(app.scene.path.arc_table.n_pending)
+        ctx.mouse_up(0)
+        ctx.yield_()
+        Q = np.array(app.scene.path.points)
+        assert np.allclose(Q[group] - P[group], Q[group[10]] - P[group[10]]) and Q[group[10], 1] > P[group[10], 1]
+        assert app.scene.path.arc_table.n_pending == 0 and not app.scene.path.defer_rows
+        fresh = Scene.from_dict({"format": "kfeditor-scene", "version": 1, "path": {"points": Q.tolist()}})
+        assert abs(app.scene.path_length - fresh.path_length) <= 1e-9 * fresh.path_length
+        assert app.doc.history.position == 1
+    run_app(body, tmp_path, scene=scene)
+    assert max(seen["pending"]) > 0                       # the frames of the drag deferred rows

@@ -1,0 +1,157 @@
+"""Deferred arc-table rows (``Path.defer_rows``, ``ArcTable.update_segment_set(defer=True)``):
+an edit measures the lengths it changed (``build_lengths``) and fits rows only
+where a query lands; every answer stays within the table's tolerance, and
+settling gives the complete table."""
+import numpy as np
+import pytest
+
+from kfeditor.core import arc_rows as ar
+from kfeditor.core import catmull_rom as cr
+from kfeditor.core import group_edits as ge
+from kfeditor.core.path import DEFER_MIN, Path
+
+
+def wavy(n: int) -> np.ndarray:
+    t = np.linspace(0, 12 * np.pi, n + 2)
+    return np.stack([np.linspace(-600, 600, n + 2), 200 * np.sin(t) + 40 * np.sin(7.3 * t)], axis=1)
+
+
+def spiky(alpha: float = 0.0, n: int = 2000, lift=(-5.0, 40.0)) -> tuple[Path, np.ndarray]:
+    """Every 10th keyframe lifted far off neighbours 0.6 apart: a near-cusp
+    (the speed dips almost to 0) next to each, the hard case for lengths."""
+    P = wavy(n)
+    idx = np.arange(5, n - 3, 10)
+    P[idx] += lift
+    return Path(P, alpha), idx
+
+
+def row_lengths(C: np.ndarray, segs: np.ndarray, tol: float) -> np.ndarray:
+    rows, _ = ar.build_rows(C, segs, tol)
+    return np.bincount(rows["seg"], weights=rows["length"], minlength=len(C))[segs]
+
+
+@pytest.mark.parametrize("alpha", [0.0, 0.5, 1.0])
+def test_lengths_alone_agree_with_the_rows_near_near_cusps(alpha):
+    path, _ = spiky(alpha)
+    C = path.coefficients
+    tol = 1e-10 * path.length
+    segs = np.arange(len(C))
+    diff = np.abs(ar.build_lengths(C, segs, tol) - row_lengths(C, segs, tol))
+    assert diff.max() <= 0.1 * tol
+
+
+def test_lengths_alone_agree_with_the_rows_on_random_paths():
+    rng = np.random.default_rng(5)
+    worst = 0.0
+    for trial in range(120):
+        m = int(rng.integers(4, 120))
+        P = rng.normal(size=(m, 2)) * 10
+        if trial % 3 == 0:
+            P[rng.integers(1, m - 1, m // 4)] += rng.normal(size=(m // 4, 2)) * 1e-3
+        if trial % 4 == 0:
+            P = np.round(P)                           # collinear runs, exact cusps
+        if trial % 5 == 0:
+            P[rng.integers(0, m, m // 3)] = P[1]      # coincident points
+        C = cr.segment_coefficients(P, float(rng.choice([0.0, 0.5, 1.0])))
+        tol = 1e-10 * max(float(np.sum(np.hypot(*np.diff(P, axis=0).T))), 1e-300)
+        segs = np.arange(len(C))
+        worst = max(worst, float(np.abs(ar.build_lengths(C, segs, tol) - row_lengths(C, segs, tol)).max()) / tol)
+    assert worst <= 0.1
+
+
+def test_the_difference_test_alone_would_miss_a_near_cusp():
+    """What TAIL_FACTOR is for: with it off, one segment's length is far off."""
+    path, _ = spiky()
+    C = path.coefficients
+    tol = 1e-10 * path.length
+    segs = np.arange(len(C))
+    exact = row_lengths(C, segs, tol)
+    saved = ar.TAIL_FACTOR
+    try:
+        ar.TAIL_FACTOR = 0.0
+        assert np.abs(ar.build_lengths(C, segs, tol) - exact).max() > 10 * tol
+    finally:
+        ar.TAIL_FACTOR = saved
+
+
+def _pair():
+    eager, idx = spiky()
+    lazy, _ = spiky()
+    assert eager.length > 0 and lazy.length > 0       # tables built before the edits
+    lazy.defer_rows = True
+    return eager, lazy, idx
+
+
+def test_a_deferred_group_move_answers_like_the_full_table():
+    eager, lazy, idx = _pair()
+    tol = eager.arc_table.tol
+    for k in range(3):
+        off = np.array([3.0 * np.cos(k), 5.0 * np.sin(k)])
+        for p in (eager, lazy):
+            p.move_many(idx, p.points[idx] + off)
+        assert lazy.arc_table.n_pending >= len(idx)          # rows wait for queries
+        assert abs(lazy.length - eager.length) <= tol
+        assert np.abs(lazy.cumulative_lengths - eager.cumulative_lengths).max() <= tol
+        d = np.linspace(0.0, 1.0, 121)                       # a frame's dots
+        assert np.abs(lazy.position_at_distance(d) - eager.position_at_distance(d)).max() <= tol
+        assert lazy.arc_table.n_pending > len(idx)            # ... and only those were fitted
+    d = np.random.default_rng(1).random(5000)
+    assert np.abs(lazy.position_at_distance(d) - eager.position_at_distance(d)).max() <= tol
+    ang = lazy.angle_at_distance(d) - eager.angle_at_distance(d)
+    assert np.abs(np.angle(np.exp(1j * ang))).max() <= 1e-6
+    lazy.settle()
+    assert lazy.arc_table.n_pending == 0 and not lazy.defer_rows
+    assert abs(lazy.length - eager.length) <= tol
+    assert np.abs(lazy.position_at_distance(d) - eager.position_at_distance(d)).max() <= tol
+
+
+def test_a_deferred_table_finds_the_cusps():
+    P = np.array([[0, 0], [0, 0], [10, 0], [20, 0], [10, 0], [10, 10], [10, 20], [20, 20], [20, 20]] * 30, float)
+    P += np.repeat(np.arange(30)[:, None] * [0.0, 40.0], 9, axis=0)
+    eager, lazy = Path(P), Path(P)
+    assert eager.length > 0 and lazy.length > 0       # tables built before the edits
+    lazy.defer_rows = True
+    idx = np.arange(2, len(P) - 3, 6)                  # separate ranges, >= DEFER_MIN segments
+    for p in (eager, lazy):
+        p.move_many(idx, p.points[idx] + (0.0, 1e-3))
+    assert lazy.arc_table.n_pending > 0
+    pe, de = eager.arc_table.stationary_points()
+    pl, dl = lazy.arc_table.stationary_points()
+    assert len(pe) == len(pl) and len(pe) > 0
+    assert np.abs(pe - pl).max() <= eager.arc_table.tol and np.allclose(de, dl, atol=1e-9)
+
+
+def test_deferral_is_for_big_edits_only_and_off_by_default():
+    path, idx = spiky()
+    assert path.length > 0
+    path.move_many(idx, path.points[idx] + 1.0)
+    assert path.length > 0
+    assert path.arc_table.n_pending == 0                  # off by default
+    path.defer_rows = True
+    few = idx[: DEFER_MIN // 8]                           # touches fewer than DEFER_MIN segments
+    path.move_many(few, path.points[few] + 1.0)
+    assert path.length > 0
+    assert path.arc_table.n_pending == 0
+    path.move_many(idx, path.points[idx] + 1.0)
+    assert path.length > 0
+    assert path.arc_table.n_pending > 0
+    path.move(int(idx[0]), path.points[idx[0]] + 2.0)    # a one-range edit fits at once
+    assert path.length > 0
+    assert not path.arc_table._pending[idx[0] - 2:idx[0] + 2].any()
+
+
+def test_group_edit_core_with_deferral_stays_within_tolerance():
+    """ge.move_keyframes under deferral: the same points, lengths within tolerance."""
+    from kfeditor.core.scene import Scene
+    pts = spiky()[0].points.tolist()
+    doc = {"format": "kfeditor-scene", "version": 1, "path": {"points": pts}}
+    a, b = Scene.from_dict(doc), Scene.from_dict(doc)
+    assert a.path_length > 0 and b.path_length > 0
+    b.path.defer_rows = True
+    sel = np.arange(7, len(pts) - 4, 9)
+    for s in (a, b):
+        assert ge.move_keyframes(s, sel, (2.0, -3.0))
+    assert np.array_equal(a.path.points, b.path.points)
+    assert abs(a.path_length - b.path_length) <= a.path.arc_table.tol
+    t = np.linspace(0, 1, 50)
+    assert np.abs(np.asarray(a.sample(t)) - np.asarray(b.sample(t))).max() <= a.path.arc_table.tol * 10
