@@ -216,29 +216,36 @@ def splice_curve_strip(old: CanvasGeometry, curve: Curve, scale: Scale, px_per_u
     vs, f = old.line_vstart, old.line_first
     k0o, k1o = np.maximum(lo_old - 1, 0), np.minimum(hi_old, len(old.line) - 1)
     v0_old, v1_old = vs[k0o], vs[k1o + 1]               # the old vertices of those points
-    verts, vst = [old.vertices[:f + int(v0_old[0])]], [vs[:k0o[0]]]
-    updates, shift = [], 0
-    for r in range(len(j0)):
-        a, b = int(st[qa[r]]), int(st[qb[r]])
-        part = sub[a:b]
-        v0 = int(v0_old[r]) + shift
-        if len(part) == v1_old[r] - v0_old[r]:
-            updates.append((f + v0, part))
-        verts.append(part)
-        vst.append(v0 + (st[qa[r]:qb[r]] - a))
-        shift += len(part) - int(v1_old[r] - v0_old[r])
-        last = r + 1 == len(j0)
-        verts.append(old.vertices[f + int(v1_old[r]):len(old.vertices) if last else f + int(v0_old[r + 1])])
-        vst.append(vs[k1o[r] + 1:len(vs) if last else k0o[r + 1]] + shift)
+    # Strung together: the kept vertices before run 0, run 0's new ones, the
+    # kept ones up to run 1, ... (no Python loop over the runs but the slicing).
+    a_new, b_new = st[qa], st[qb]                        # each run's new vertices in ``sub``
+    grow = (b_new - a_new) - (v1_old - v0_old)
+    shift_after = np.cumsum(grow)
+    v0 = v0_old + (shift_after - grow)                  # where each run's vertices now start
+    keep_lo = np.concatenate([[0], f + v1_old]).tolist()
+    keep_hi = np.concatenate([f + v0_old, [len(old.vertices)]]).tolist()
+    pieces = [old.vertices[keep_lo[0]:keep_hi[0]]]
+    for a, b, c, d in zip(a_new.tolist(), b_new.tolist(), keep_lo[1:], keep_hi[1:]):
+        pieces += [sub[a:b], old.vertices[c:d]]
+    # first strip vertex of every line point: kept points shift by the growth before them
+    pk_lo, pk_hi = np.concatenate([[0], k1o + 1]), np.concatenate([k0o, [len(vs)]])
+    lens = np.empty(2 * len(j0) + 1, dtype=np.int64)
+    lens[0::2], lens[1::2] = pk_hi - pk_lo, qb - qa
+    at = np.cumsum(lens) - lens
+    vstart = np.empty(int(lens.sum()), dtype=vs.dtype)
+    vstart[_ranges(at[0::2], at[0::2] + lens[0::2])] = (
+        vs[_ranges(pk_lo, pk_hi)] + np.repeat(np.concatenate([[0], shift_after]), lens[0::2]))
+    vstart[_ranges(at[1::2], at[1::2] + lens[1::2])] = st[_ranges(qa, qb)] + np.repeat(v0 - a_new, lens[1::2])
     geo = copy.copy(old)
-    geo.vertices = np.concatenate(verts)
+    geo.vertices = np.concatenate(pieces)
     geo.strips = [*old.strips[:-1], (f, len(geo.vertices) - f, *old.strips[-1][2:])]
     geo.line, geo.line_counts, geo.line_starts = polyline, counts, starts
-    geo.line_vstart = np.concatenate(vst)
+    geo.line_vstart = vstart
     geo.points = P.copy()
     geo.groups, geo.markers_drawn, geo.instances = marker_instances(P, o, scale, dedup_px)
-    whole = shift != 0 or len(updates) != len(j0) or len(updates) > MAX_RANGE_UPLOADS
-    return geo, (None if whole else updates)
+    if np.any(grow != 0) or len(j0) > MAX_RANGE_UPLOADS:
+        return geo, None                                # upload everything (one memcpy)
+    return geo, [(f + int(v), sub[a:b]) for v, a, b in zip(v0.tolist(), a_new.tolist(), b_new.tolist())]
 
 
 def _ranges(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:

@@ -120,19 +120,19 @@ def stroke_strip(world: np.ndarray, scale: Sequence[float] | np.ndarray, width_p
         cap = np.vstack([cap, cap[:1]])
         wv = np.vstack([wv, wv[:1]])
     k = len(off)
-    out = np.empty((2 * k, STRIP_FLOATS), np.float64)
+    out = np.empty((2 * k, STRIP_FLOATS), np.float32)   # values rounded once, as by astype
     out[0::2, 0:2] = wv
     out[1::2, 0:2] = wv
     out[0::2, 2:4] = off + cap
-    out[1::2, 2:4] = -off + cap
+    out[1::2, 2:4] = cap - off
     out[0::2, 4] = 1.0
     out[1::2, 4] = -1.0
     if not return_starts:
-        return out.astype(np.float32)
+        return out
     starts = None
     if not dropped and not closed:
         starts = np.concatenate([[0], 2 * np.cumsum(reps)]).astype(np.int64)
-    return out.astype(np.float32), starts
+    return out, starts
 
 
 def nice_step(min_world: float) -> float:
