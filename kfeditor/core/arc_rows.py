@@ -255,6 +255,9 @@ the same narrow dip of the speed (2e-4 off on one segment of a test
 path, against 1.5e-8 with this test; tests/core/test_deferred_rows.py)."""
 
 
+_LENGTH_ROWS = np.vstack([_W_FINE_T[DEG], _W_COARSE_T[DEG], _CHEB_TAIL])
+
+
 def _fit_lengths(C: np.ndarray, seg: np.ndarray, ua: np.ndarray, ub: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Arc length of candidate rows and its error estimate, without the
     position fit of :func:`_fit_rows` (same 17-point spectral rule)."""
@@ -263,10 +266,9 @@ def _fit_lengths(C: np.ndarray, seg: np.ndarray, ua: np.ndarray, ub: np.ndarray)
     w = ub - ua
     u = ua + w * _SAMPLE_U[:, None]
     sp = cr.norm_xy((3.0 * a3 * u + 2.0 * a2) * u + a1, (3.0 * b3 * u + 2.0 * b2) * u + b1)
-    length = (_W_FINE_T[DEG] @ sp) * w
-    coarse = (_W_COARSE_T[DEG] @ sp) * w
-    tail = np.abs(_CHEB_TAIL @ sp).max(axis=0) * w
-    err = np.maximum(np.abs(length - coarse), TAIL_FACTOR * tail)
+    m = _LENGTH_ROWS @ sp                     # fine and coarse integrals, tail coefficients
+    length = m[0] * w
+    err = np.maximum(np.abs(m[0] - m[1]) * w, (TAIL_FACTOR * np.abs(m[2:]).max(axis=0)) * w)
     return length, np.where(np.isfinite(err), err, np.inf)
 
 
