@@ -280,23 +280,28 @@ def changed_rect(old: CanvasGeometry, new: CanvasGeometry, view: Ortho2D, w: int
     moved = np.flatnonzero((P0 != P1).any(axis=1))
     if len(moved) == 0:
         return (0, 0, 0, 0)
-    groups = [(np.vstack([P0[moved], P1[moved]]), marker_pad)]     # (world points, pad in pixels)
-    for a, b in ((0, 1), (n - 2, n - 1)):
-        if np.any((moved == a) | (moved == b)):
-            groups.append((np.vstack([P0[[a, b]], P1[[a, b]]]), handle_pad))
     S = n - 3
     if S > 0:
-        segs = touched_segments(moved, S)
         for g in (old, new):
             if g.line is None or g.line_starts is None or len(g.line_starts) != S:
                 return None
-            lo = np.maximum(g.line_starts[segs] - 1, 0)
-            hi = np.minimum(g.line_starts[segs] + g.line_counts[segs] + 2, len(g.line))
-            idx = _ranges(lo, hi)
-            if len(idx):
-                groups.append((g.line[idx], line_pad))
+
+    def groups():                        # (world points, pad in pixels), the cheap ones first
+        yield np.vstack([P0[moved], P1[moved]]), marker_pad
+        for a, b in ((0, 1), (n - 2, n - 1)):
+            if np.any((moved == a) | (moved == b)):
+                yield np.vstack([P0[[a, b]], P1[[a, b]]]), handle_pad
+        if S > 0:
+            segs = touched_segments(moved, S)
+            for g in (old, new):
+                lo = np.maximum(g.line_starts[segs] - 1, 0)
+                hi = np.minimum(g.line_starts[segs] + g.line_counts[segs] + 2, len(g.line))
+                idx = _ranges(lo, hi)
+                if len(idx):
+                    yield g.line[idx], line_pad
+
     box = None
-    for world, pad in groups:
+    for world, pad in groups():
         sc = view.world_to_screen(world)
         if not np.isfinite(sc).all():
             return None
@@ -304,10 +309,10 @@ def changed_rect(old: CanvasGeometry, new: CanvasGeometry, view: Ortho2D, w: int
         fy0, fy1 = h - sc[:, 1].max() - pad, h - sc[:, 1].min() + pad
         box = (fx0, fy0, fx1, fy1) if box is None else (min(box[0], fx0), min(box[1], fy0),
                                                          max(box[2], fx1), max(box[3], fy1))
-    x0, y0 = max(0, math.floor(box[0])), max(0, math.floor(box[1]))
-    x1, y1 = min(w, math.ceil(box[2])), min(h, math.ceil(box[3]))
+        x0, y0 = max(0, math.floor(box[0])), max(0, math.floor(box[1]))
+        x1, y1 = min(w, math.ceil(box[2])), min(h, math.ceil(box[3]))
+        if x1 > x0 and y1 > y0 and (x1 - x0) * (y1 - y0) > max_fraction * w * h:
+            return None                  # most of the canvas already: a full redraw (the box only grows)
     if x1 <= x0 or y1 <= y0:
         return (0, 0, 0, 0)
-    if (x1 - x0) * (y1 - y0) > max_fraction * w * h:
-        return None
     return (x0, y0, x1, y1)
