@@ -25,6 +25,7 @@ import numpy as np
 from imgui_bundle import imgui
 
 from kfeditor.render import style
+from kfeditor.render.ring_sprite import RingSprites
 from kfeditor.render.timing_marks import TimingOptions
 from kfeditor.ui import canvas_labels
 from kfeditor.ui import timing_overlay as tov
@@ -58,6 +59,7 @@ class Painter:
         self._text_key = None
         self._released_timing = {"dots": 0, "dot_step": 0, "ghosts": 0, "ghost_step": 0, "badges": 0,
                                  "guides": 0, "evaluations": 0}
+        self.rings = RingSprites()            # selection-ring textures (selection.draw_rings)
 
     @property
     def renderer(self) -> CanvasRenderer | None:
@@ -171,6 +173,7 @@ class Painter:
             self._released_timing = self._renderer.timing_stats
             try:
                 self._renderer.release()
+                self.rings.release()
             except Exception:  # noqa: BLE001 - the context is going away anyway
                 pass
             self._renderer = None

@@ -20,6 +20,7 @@ from numpy.typing import ArrayLike
 
 from kfeditor.core import group_edits as ge
 from kfeditor.render import style
+from kfeditor.render.ring_sprite import ring_origin
 from kfeditor.ui import snapping
 from kfeditor.ui.canvas import rgba32
 
@@ -158,10 +159,17 @@ def draw_rings(win: "CurveWindow", dl: imgui.ImDrawList) -> int:
     col = rgba32(style.SELECTED_COLOR)
     big = 0.5 * (style.TEAPOT_SIZE_PX + 10.0) if win.kind == "path" else 0.5 * style.RING_SIZE_PX
     small = 0.5 * style.RING_SIZE_PX
+    # One textured quad per ring (render.ring_sprite): an ImGui circle is a
+    # hundred-odd triangles, which a thousand rings make slow on a software
+    # rasterizer; without a picture (no GL) the circles are drawn.
+    tex = None if win.painter.failure is not None else win.painter.rings.get(big, 2.0)
     for i, (x, y) in zip(idx.tolist(), S.tolist()):
-        virtual = i in (0, m - 1)
-        if virtual:
+        if i in (0, m - 1):                      # virtual keyframes: squares
             dl.add_rect(imgui.ImVec2(x - small, y - small), imgui.ImVec2(x + small, y + small), col, thickness=2.0)
+        elif tex is not None:
+            x0, y0 = ring_origin(x, y, tex[1])
+            dl.add_image(imgui.ImTextureRef(tex[0]), imgui.ImVec2(x0, y0), imgui.ImVec2(x0 + tex[1], y0 + tex[1]),
+                         imgui.ImVec2(0, 0), imgui.ImVec2(1, 1), col)
         else:
             dl.add_circle(imgui.ImVec2(x, y), big, col, thickness=2.0)
     return len(idx)

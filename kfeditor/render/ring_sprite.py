@@ -1,0 +1,68 @@
+"""Selection rings as one small texture each, drawn by the editor as ImGui
+images: a ring is then two triangles, where an antialiased ImGui circle of
+the same size is about a hundred (a thousand selected keyframes cost a
+software rasterizer some 20 ms a frame that way).
+
+The texture is white with the ring's coverage in alpha (straight alpha, as
+ImGui blends), tinted by the image colour; the band has the stroke
+shader's one-pixel ramp on both edges.  Draw it at whole pixels
+(:func:`ring_origin`): it is sampled ``GL_NEAREST``.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from OpenGL import GL
+
+
+def ring_alpha(radius_px: float, thickness_px: float) -> np.ndarray:
+    """``(S, S)`` float32 coverage of a ring of centre radius ``radius_px`` and
+    width ``thickness_px`` centred in an ``S x S`` square (``S`` even)."""
+    half = radius_px + thickness_px / 2.0 + 1.0
+    size = 2 * int(math.ceil(half))
+    c = (np.arange(size) + 0.5) - size / 2.0
+    d = np.hypot(c[None, :], c[:, None])
+    return np.clip(thickness_px / 2.0 + 0.5 - np.abs(d - radius_px), 0.0, 1.0).astype(np.float32)
+
+
+def ring_origin(x: float, y: float, size: int) -> tuple[float, float]:
+    """Top-left corner, at a whole pixel, of a ``size`` ring image centred at
+    ``(x, y)`` (within half a pixel)."""
+    return float(round(x - size / 2.0)), float(round(y - size / 2.0))
+
+
+class RingSprites:
+    """Ring textures by (radius, thickness), made on first use with the GL
+    context current; :meth:`release` frees them (same context)."""
+
+    def __init__(self) -> None:
+        self._textures: dict[tuple[float, float], tuple[int, int]] = {}
+
+    def get(self, radius_px: float, thickness_px: float = 2.0) -> tuple[int, int]:
+        """``(texture id, size in pixels)`` of the ring."""
+        key = (float(radius_px), float(thickness_px))
+        if key not in self._textures:
+            a = ring_alpha(*key)
+            size = a.shape[0]
+            rgba = np.empty((size, size, 4), np.uint8)
+            rgba[..., :3] = 255
+            rgba[..., 3] = np.round(a * 255.0).astype(np.uint8)
+            bound = int(GL.glGetIntegerv(GL.GL_TEXTURE_BINDING_2D))
+            align = int(GL.glGetIntegerv(GL.GL_UNPACK_ALIGNMENT))
+            tex = int(GL.glGenTextures(1))
+            GL.glBindTexture(GL.GL_TEXTURE_2D, tex)
+            GL.glPixelStorei(GL.GL_UNPACK_ALIGNMENT, 1)
+            GL.glTexImage2D(GL.GL_TEXTURE_2D, 0, GL.GL_RGBA8, size, size, 0, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE, rgba)
+            for p, v in ((GL.GL_TEXTURE_MIN_FILTER, GL.GL_NEAREST), (GL.GL_TEXTURE_MAG_FILTER, GL.GL_NEAREST),
+                         (GL.GL_TEXTURE_WRAP_S, GL.GL_CLAMP_TO_EDGE), (GL.GL_TEXTURE_WRAP_T, GL.GL_CLAMP_TO_EDGE)):
+                GL.glTexParameteri(GL.GL_TEXTURE_2D, p, v)
+            GL.glPixelStorei(GL.GL_UNPACK_ALIGNMENT, align)
+            GL.glBindTexture(GL.GL_TEXTURE_2D, bound)
+            self._textures[key] = (tex, size)
+        return self._textures[key]
+
+    def release(self) -> None:
+        if self._textures:
+            GL.glDeleteTextures(len(self._textures), [t for t, _ in self._textures.values()])
+        self._textures = {}
