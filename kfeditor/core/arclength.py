@@ -112,16 +112,24 @@ class ArcTable:
         self._rescreen(np.arange(lo, hi))
         self._retolerance()
 
-    def _retolerance(self) -> None:
+    def _retolerance(self, defer: bool = False) -> None:
         """The tolerance is relative to the path length: when edits have
         shrunk (or grown) the path a lot, the old rows no longer meet (or
-        far exceed) it, so rebuild everything against the new length."""
+        far exceed) it, so rebuild everything against the new length (with
+        ``defer``, every segment measured and its rows left for later)."""
         target = self.rel_tol * self.length
         if self.tol > 2.0 * target or self.tol < target / 16.0:
+            self._screen = None
+            if defer:
+                self.tol = target
+                every = np.arange(len(self.C))
+                self._set_rows(self._placeholders(every))
+                self._pending = None
+                self._mark(every, True)
+                return
             rows, self.tol = build_rows(self.C, np.arange(len(self.C)), None, self.rel_tol)
             self._pending = None
             self._set_rows(rows)
-            self._screen = None
 
     def update_segment_set(self, C: np.ndarray, segs: np.ndarray, defer: bool = False) -> None:
         """Rebuild the rows of the (sorted, distinct) segments ``segs`` only,
@@ -176,7 +184,7 @@ class ArcTable:
         self._set_rows(rows)
         self._mark(segs, defer)
         self._rescreen(segs)
-        self._retolerance()
+        self._retolerance(defer)
 
     # -- deferred rows --------------------------------------------------------
     def _placeholders(self, segs: np.ndarray) -> dict[str, np.ndarray]:

@@ -155,3 +155,20 @@ def test_group_edit_core_with_deferral_stays_within_tolerance():
     assert abs(a.path_length - b.path_length) <= a.path.arc_table.tol
     t = np.linspace(0, 1, 50)
     assert np.abs(np.asarray(a.sample(t)) - np.asarray(b.sample(t))).max() <= a.path.arc_table.tol * 10
+
+
+def test_a_deferred_edit_that_grows_the_path_many_times_re_derives_the_tolerance_lazily():
+    eager, lazy, idx = _pair()
+    tol0 = eager.arc_table.tol
+    for p in (eager, lazy):
+        p.move_many(idx, p.points[idx] + (0.0, 3000.0))     # spikes: the path grows far beyond 16x
+    assert eager.length > 16 * 1e10 * tol0
+    assert eager.arc_table.tol > 16 * tol0 and lazy.arc_table.tol > 16 * tol0   # both re-derived
+    assert lazy.arc_table.n_pending == len(lazy.coefficients)                    # every row waits
+    tol = eager.arc_table.tol
+    assert abs(lazy.length - eager.length) <= tol
+    d = np.random.default_rng(2).random(400)
+    assert np.abs(lazy.position_at_distance(d) - eager.position_at_distance(d)).max() <= 2 * tol
+    lazy.settle()
+    assert lazy.arc_table.n_pending == 0
+    assert np.abs(lazy.position_at_distance(d) - eager.position_at_distance(d)).max() <= 2 * tol
