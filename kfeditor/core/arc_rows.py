@@ -299,7 +299,10 @@ def build_lengths(C: np.ndarray, segments: np.ndarray, tol: float, *, _scale: fl
             break
         seg, ua, ub, depth = _split(seg, ua, ub, err, rej, limit, depth)
     rank, ua, length = (np.concatenate(parts[k]) for k in ("rank", "ua", "length"))
-    order = np.argsort(rank + ua, kind="stable")      # the exact key of build_rows
+    # In order of ua within each segment: one float key (the rank plus ua,
+    # exact while the rank needs at most 16 bits: 16 + MAX_DEPTH <= 53) or,
+    # for more segments, a two-key sort.
+    order = np.argsort(rank + ua, kind="stable") if len(segments) <= 1 << 16 else np.lexsort((ua, rank))
     return np.bincount(rank[order], weights=length[order], minlength=len(segments))
 
 

@@ -131,7 +131,8 @@ class ArcTable:
             self._pending = None
             self._set_rows(rows)
 
-    def update_segment_set(self, C: np.ndarray, segs: np.ndarray, defer: bool = False) -> None:
+    def update_segment_set(self, C: np.ndarray, segs: np.ndarray, defer: bool = False,
+                           _keep: np.ndarray | None = None) -> None:
         """Rebuild the rows of the (sorted, distinct) segments ``segs`` only,
         in one fit and one re-index: a group move of keyframes scattered
         over the path touches many small ranges.
@@ -139,14 +140,23 @@ class ArcTable:
         With ``defer`` only their lengths are measured now (to the same
         tolerance, about a fifth of the work: :func:`build_lengths`); each
         keeps one placeholder row until a query lands in it, which fits its
-        rows then (:meth:`materialize`).  Lengths, cumulative lengths and
-        every query answer as they would (to the tolerance); a drag of many
+        rows then, scaled to that length (:meth:`materialize`).  Lengths,
+        cumulative lengths and every query answer as they would (to the
+        tolerance), and no length moves under a query; a drag of many
         keyframes, whose frame asks for a hundred-odd positions, then fits
         rows for a few segments instead of thousands."""
         assert len(C) == len(self.C)
         self.C = C
         segs = np.asarray(segs, dtype=np.int64)
         new_rows = self._placeholders(segs) if defer else build_rows(C, segs, self.tol, self.rel_tol)[0]
+        if _keep is not None:
+            # Rows fitted for a query keep the length measured for their
+            # segment (they differ by up to a tenth of the tolerance), so no
+            # arc length moves under a query.
+            rank = np.searchsorted(segs, new_rows["seg"])
+            fitted = np.bincount(rank, weights=new_rows["length"], minlength=len(segs))
+            scale = np.where(fitted > 0, _keep / np.where(fitted > 0, fitted, 1.0), 1.0)
+            new_rows["length"] = new_rows["length"] * scale[rank]
         start = self.seg_row_start
         old_counts = start[segs + 1] - start[segs]
         new_counts = np.bincount(new_rows["seg"], minlength=len(C))[segs]
@@ -217,20 +227,24 @@ class ArcTable:
         """Segments whose rows are deferred (0: the table is complete)."""
         return 0 if self._pending is None else int(self._pending.sum())
 
-    def materialize(self, segs: np.ndarray | None = None) -> None:
-        """Fit the deferred rows of ``segs`` (None: of every segment)."""
+    def materialize(self, segs: np.ndarray | None = None, keep_lengths: bool = False) -> None:
+        """Fit the deferred rows of ``segs`` (None: of every segment).
+
+        ``keep_lengths`` (a query's own fit): the rows are scaled to the
+        lengths measured before, so the arc lengths the query was computed
+        from still hold; otherwise the segments get the rows' own lengths,
+        as an edit without deferral gives them (:meth:`Path.settle`)."""
         if self._pending is None:
             return
         segs = np.flatnonzero(self._pending) if segs is None else np.asarray(segs, dtype=np.int64)
         todo = np.unique(segs[self._pending[segs]])
         if len(todo):
-            self.update_segment_set(self.C, todo)
+            self.update_segment_set(self.C, todo, _keep=self.segment_lengths[todo].copy() if keep_lengths else None)
 
     def _materialize_for(self, s: np.ndarray) -> None:
-        """Fit the deferred rows of the segments the arc lengths ``s`` fall in.
-        Fitting changes a length by up to the tolerance, which can move a
-        query into a neighbouring deferred segment: repeat until none is hit."""
-        for _ in range(8):
+        """Fit the deferred rows of the segments the arc lengths ``s`` fall
+        in, keeping every length (a query's lengths hold throughout it)."""
+        for _ in range(4):           # (rounding can move a query at a segment's end into the next)
             if self._pending is None:
                 return
             r = self.rows_for(np.clip(np.nan_to_num(s), 0.0, self.length))
@@ -238,8 +252,7 @@ class ArcTable:
             hit = segs[self._pending[segs]]
             if not len(hit):
                 return
-            self.materialize(hit)
-        self.materialize()
+            self.materialize(hit, keep_lengths=True)
 
     # -- queries ------------------------------------------------------------
     def rows_for(self, s: np.ndarray) -> np.ndarray:
@@ -344,7 +357,7 @@ class ArcTable:
         holds there: the direction of travel arriving (the limit from
         earlier arc lengths), or leaving for a point at ``s = 0``."""
         if self._pending is not None:        # their positions need the segments' rows
-            self.materialize(self.screen()[0])
+            self.materialize(self.screen()[0], keep_lengths=True)
         if self._stationary is None:
             self._stationary = find_stationary_points(self)
         return self._stationary

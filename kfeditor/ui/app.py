@@ -118,13 +118,23 @@ class EditorApp:
 
     # -- edits and history -----------------------------------------------------
     def edit(self, label: str, operation: Operation, *, window: CurveWindow | None = None,
-             refused: str | None = None) -> EditResult:
+             refused: str | None = None, defer_rows: bool = False) -> EditResult:
         """Apply ``operation(scene)``, the one way the scene changes.
 
         Outside a gesture an applied edit is one undo step (``label``) at
         once; inside one it joins the gesture's step.  A refusal changes
         nothing; with ``window`` it is said in that window's status line as
-        ``"<refused>: <reason>"`` (``refused`` defaults to "cannot <label>")."""
+        ``"<refused>: <reason>"`` (``refused`` defaults to "cannot <label>").
+
+        ``defer_rows`` (a frame of a group drag): the path's arc-table rows
+        may wait for queries (``Path.defer_rows``), unless the scene has pins,
+        which are checked against complete lengths; any other edit (a pin
+        set mid-drag, a typed value) completes the table first."""
+        path = self.scene.path
+        if defer_rows and not self.scene.pins:
+            path.defer_rows = True
+        elif path.defer_rows:
+            path.settle()
         result = operation(self.scene)
         if result.ok:
             if self.gesture is None:

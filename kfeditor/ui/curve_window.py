@@ -108,11 +108,11 @@ class CurveWindow:
         return self.curve_of(self.app.scene)
 
     def edit(self, label: str, change: Callable[["Scene"], EditResult], refused: str | None = None,
-             report: bool = True) -> EditResult:
+             report: bool = True, defer_rows: bool = False) -> EditResult:
         """``change(scene)`` (a :mod:`~kfeditor.core.timed_edits` operation)
         as an edit of the app; refusals are said here when ``report``, and
-        so are the pins an applied edit removed."""
-        r = self.app.edit(label, change, window=self if report else None, refused=refused)
+        so are the pins an applied edit removed (``defer_rows``: ``App.edit``)."""
+        r = self.app.edit(label, change, window=self if report else None, refused=refused, defer_rows=defer_rows)
         if r.ok and r.removed_pins and report:
             self.say(r.reason)
         return r

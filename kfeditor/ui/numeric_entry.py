@@ -90,7 +90,7 @@ class NumericFields:
         axis = 0 if name in ("x", "time") else 1
         group = self.group(win, i)
         if len(group) > 1:
-            return self._apply_group(win, group, name, axis, v - p[axis])
+            return self._apply_group(win, group, name, axis, v)
         p[axis] = v
         if win.kind == "path":
             r = win.edit(f"set keyframe {name}", lambda s: te.move_keyframe(s, i, p), refused=f"cannot set {name}")
@@ -107,15 +107,29 @@ class NumericFields:
         m = len(win.curve().points)
         return [i, *sorted(j for j in win.selection if j != i and 0 <= j < m)]
 
-    def _apply_group(self, win: "CurveWindow", group: list[int], name: str, axis: int, delta: float) -> bool:
+    def _apply_group(self, win: "CurveWindow", group: list[int], name: str, axis: int, v: float) -> bool:
+        """Move ``group`` by what takes its first point's coordinate ``axis``
+        to ``v``; that point lands on ``v`` exactly (``p + (v - p)`` may not)."""
+        i = group[0]
+        delta = v - float(win.curve().points[i][axis])
         off = np.zeros(2)
         off[axis] = delta
         if not np.isfinite(delta):
             win.say(f"cannot set {name}: the move is too large", error=True)
             return False
-        op = ge.move_keyframes if win.kind == "path" else ge.move_speed_points
+        move = ge.move_keyframes if win.kind == "path" else ge.move_speed_points
+        place = te.move_keyframe if win.kind == "path" else te.move_speed_point
+
+        def op(s):
+            r = move(s, group, off)
+            pts = s.path.points if win.kind == "path" else s.speed.points
+            if r and pts[i][axis] != v:                 # the last bit: set the typed value itself
+                exact = np.array(pts[i], dtype=np.float64)
+                exact[axis] = v
+                place(s, i, exact)
+            return r
         what = f"{len(group)} {win.noun}s"
-        r = win.edit(f"move {what} ({name})", lambda s: op(s, group, off), refused=f"cannot move {what}")
+        r = win.edit(f"move {what} ({name})", op, refused=f"cannot move {what}")
         if r:
             win.say_done(f"moved {what} by {delta:+g} in {name}", r)
         return bool(r)

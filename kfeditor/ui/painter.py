@@ -60,6 +60,19 @@ class Painter:
         self._released_timing = {"dots": 0, "dot_step": 0, "ghosts": 0, "ghost_step": 0, "badges": 0,
                                  "guides": 0, "evaluations": 0}
         self.rings = RingSprites()            # selection-ring textures (selection.draw_rings)
+        self._rings_failed = False
+
+    def ring_texture(self, radius_px: float) -> tuple[int, int] | None:
+        """``(texture, size)`` of a selection ring, or None where there is no
+        GL picture or making the texture failed (then rings are drawn as
+        ImGui circles)."""
+        if self.failure is not None or self._rings_failed:
+            return None
+        try:
+            return self.rings.get(radius_px, 2.0)
+        except Exception:  # noqa: BLE001 - a GL error: the circles still show the selection
+            self._rings_failed = True
+            return None
 
     @property
     def renderer(self) -> CanvasRenderer | None:
@@ -173,10 +186,13 @@ class Painter:
             self._released_timing = self._renderer.timing_stats
             try:
                 self._renderer.release()
-                self.rings.release()
             except Exception:  # noqa: BLE001 - the context is going away anyway
                 pass
             self._renderer = None
+        try:
+            self.rings.release()
+        except Exception:  # noqa: BLE001 - likewise
+            pass
 
 
 # -- overlays (always the draw list) -------------------------------------------

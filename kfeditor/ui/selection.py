@@ -162,7 +162,7 @@ def draw_rings(win: "CurveWindow", dl: imgui.ImDrawList) -> int:
     # One textured quad per ring (render.ring_sprite): an ImGui circle is a
     # hundred-odd triangles, which a thousand rings make slow on a software
     # rasterizer; without a picture (no GL) the circles are drawn.
-    tex = None if win.painter.failure is not None else win.painter.rings.get(big, 2.0)
+    tex = win.painter.ring_texture(big)
     for i, (x, y) in zip(idx.tolist(), S.tolist()):
         if i in (0, m - 1):                      # virtual keyframes: squares
             dl.add_rect(imgui.ImVec2(x - small, y - small), imgui.ImVec2(x + small, y + small), col, thickness=2.0)
@@ -195,12 +195,10 @@ def group_drag_to(win: "CurveWindow", anchor: int, target: ArrayLike) -> None:
     idx, prec = _sorted(win), _precision(win)
     off = np.asarray(target, dtype=np.float64) - win.curve().points[anchor]
     op = _group_drag_op(win)
-    if win.kind == "path" and not win.app.scene.pins:
-        # Each frame of the drag measures the lengths it changed and fits
-        # arc-table rows only where a query lands; the gesture's end settles
-        # the table (Path.settle).  Pins need exact lengths every frame.
-        win.app.scene.path.defer_rows = True
-    r = win.edit(f"move {win.noun}s", lambda s: op(s, idx, off, prec), report=False)
+    # Each frame of a path drag measures the lengths it changed and fits
+    # arc-table rows only where a query lands; the gesture's end completes
+    # the table (App.edit, App.end_gesture).
+    r = win.edit(f"move {win.noun}s", lambda s: op(s, idx, off, prec), report=False, defer_rows=win.kind == "path")
     if not r.ok:
         why = r.reason.replace("move refused: ", "")
         win.say(f"cannot move the selection: {why}", error=True)

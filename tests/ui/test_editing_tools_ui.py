@@ -83,6 +83,7 @@ def test_typed_value_moves_a_multi_selection_as_one_edit(tmp_path):
         moved = np.abs(Q - P).max(axis=1) > 0
         assert moved.tolist() == [i in (2, 3, 4) for i in range(len(P))]
         assert np.allclose(Q[[2, 3, 4], 0] - P[[2, 3, 4], 0], 20.0) and np.array_equal(Q[:, 1], P[:, 1])
+        assert Q[3, 0] == float(P[3, 0]) + 20.0                          # the typed value, exactly
         assert app.doc.history.position == 1 and "moved 3 keyframes" in w.status
         app.undo()
         ctx.yield_()

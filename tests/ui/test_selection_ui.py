@@ -225,3 +225,37 @@ def test_big_group_drag_defers_arc_rows_and_settles_on_release(tmp_path):
         assert app.doc.history.position == 1
     run_app(body, tmp_path, scene=scene)
     assert max(seen["pending"]) > 0                       # the frames of the drag deferred rows
+
+
+def test_an_edit_during_a_group_drag_completes_the_table_and_pins_stop_deferral(tmp_path):
+    """A pin set mid-drag (P) is computed on complete lengths, and the rest
+    of the drag does not defer while the scene has pins."""
+    from kfeditor.core import timed_edits as te
+    n = 400
+    t = np.linspace(0, 6 * np.pi, n + 2)
+    pts = np.stack([np.linspace(-300, 300, n + 2), 80 * np.sin(t)], axis=1)
+    scene = Scene.from_dict({"format": "kfeditor-scene", "version": 1, "path": {"points": pts.tolist()}})
+    seen = {}
+
+    def body(ctx, app):
+        w = app.keyframes
+        group = list(range(5, n - 3, 8))
+        w.set_selection(group, group[10])
+        ctx.yield_()
+        a = np.array(app.scene.path.points[group[10]])
+        move_to(ctx, w, a)
+        ctx.mouse_down(0)
+        move_to(ctx, w, a + (0.0, 12.0))
+        seen["before"] = app.scene.path.arc_table.n_pending
+        k = 200                                           # a keyframe outside the selection
+        tk = float(app.scene.keyframe_times()[k - 1])
+        r = app.edit("pin keyframe", lambda s: te.pin_at_time(s, k, tk))
+        seen["pinned"] = (bool(r), app.scene.path.defer_rows, app.scene.path.arc_table.n_pending)
+        move_to(ctx, w, a + (0.0, 24.0))
+        seen["after"] = (app.scene.path.defer_rows, app.scene.path.arc_table.n_pending)
+        ctx.mouse_up(0)
+        ctx.yield_()
+    run_app(body, tmp_path, scene=scene)
+    assert seen["before"] > 0
+    assert seen["pinned"] == (True, False, 0)
+    assert seen["after"] == (False, 0)
