@@ -172,3 +172,29 @@ def test_a_deferred_edit_that_grows_the_path_many_times_re_derives_the_tolerance
     lazy.settle()
     assert lazy.arc_table.n_pending == 0
     assert np.abs(lazy.position_at_distance(d) - eager.position_at_distance(d)).max() <= 2 * tol
+
+
+def test_no_arc_length_moves_under_a_query_so_cusp_headings_hold():
+    """Keyframes on exact cusps (a point with both neighbours 3 units to its
+    left): one query of every keyframe's heading on a deferred table gives
+    the headings of the complete table (rows fitted inside the query keep
+    their segment's measured length; otherwise queries computed from the
+    old lengths miss the 1e-12 L cusp window and turn round)."""
+    from kfeditor.core import timing
+    base, idx = spiky(0.0, 2000)
+    P = np.array(base.points)
+    cusps = idx[150:] + 3
+    for k in cusps:
+        P[k - 1] = P[k] + (-3.0, 0.0)
+        P[k + 1] = P[k] + (-3.0, 0.0)
+    moved = np.unique(np.concatenate([idx, cusps - 1, cusps, cusps + 1]))
+    for trial in range(6):
+        eager, lazy = Path(P), Path(P)
+        assert eager.length > 0 and lazy.length > 0
+        lazy.defer_rows = True
+        off = np.random.default_rng(trial).normal(size=2) * (1.0, 3.0)
+        for p in (eager, lazy):
+            p.move_many(moved, p.points[moved] + off)
+        a_lazy = lazy.angle_at_distance(timing.keyframe_distances(lazy))[cusps - 1]
+        a_eager = eager.angle_at_distance(timing.keyframe_distances(eager))[cusps - 1]
+        assert np.abs(np.angle(np.exp(1j * (a_lazy - a_eager)))).max() <= 1e-6
