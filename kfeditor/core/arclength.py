@@ -38,6 +38,7 @@ class ArcTable:
         S = len(C)
         self._screen = None        # segments with a stationary point, screened on first use
         self._pending: np.ndarray | None = None   # segments whose rows wait for a query (deferred)
+        self._measured: np.ndarray | None = None  # segments whose length is build_lengths' (deferred)
         rows, self.tol = build_rows(C, np.arange(S), None, rel_tol)
         self._set_rows(rows)
 
@@ -108,7 +109,7 @@ class ArcTable:
         else:
             rows = {k: np.concatenate([v[..., :a], new_rows[k], v[..., b:]], axis=-1) for k, v in self.rows.items()}
         self._set_rows(rows)
-        self._mark(np.arange(lo, hi), False)
+        self._mark(np.arange(lo, hi), False, measured=False)
         self._rescreen(np.arange(lo, hi))
         self._retolerance()
 
@@ -124,11 +125,11 @@ class ArcTable:
                 self.tol = target
                 every = np.arange(len(self.C))
                 self._set_rows(self._placeholders(every))
-                self._pending = None
+                self._pending = self._measured = None
                 self._mark(every, True)
                 return
             rows, self.tol = build_rows(self.C, np.arange(len(self.C)), None, self.rel_tol)
-            self._pending = None
+            self._pending = self._measured = None
             self._set_rows(rows)
 
     def update_segment_set(self, C: np.ndarray, segs: np.ndarray, defer: bool = False,
@@ -192,7 +193,7 @@ class ArcTable:
                 out[..., dest_new] = new_rows[k]
                 rows[k] = out
         self._set_rows(rows)
-        self._mark(segs, defer)
+        self._mark(segs, defer, measured=defer or _keep is not None)
         self._rescreen(segs)
         self._retolerance(defer)
 
@@ -212,28 +213,44 @@ class ArcTable:
         return {"seg": segs.copy(), "ua": np.zeros(n), "ub": np.ones(n),
                 "length": build_lengths(self.C, segs, self.tol, _scale=scale), "coef": coef, "ucoef": ucoef}
 
-    def _mark(self, segs: np.ndarray, pending: bool) -> None:
-        if pending:
-            if self._pending is None:
-                self._pending = np.zeros(len(self.C), dtype=bool)
-            self._pending[segs] = True
-        elif self._pending is not None:
-            self._pending[segs] = False
-            if not self._pending.any():
-                self._pending = None
+    def _mark(self, segs: np.ndarray, pending: bool, measured: bool | None = None) -> None:
+        """Flag ``segs`` as holding placeholder rows (``pending``) and a
+        measured length (``measured``, default: as ``pending``)."""
+        for name, on in (("_pending", pending), ("_measured", pending if measured is None else measured)):
+            flags = getattr(self, name)
+            if on:
+                if flags is None:
+                    flags = np.zeros(len(self.C), dtype=bool)
+                flags[segs] = True
+            elif flags is not None:
+                flags[segs] = False
+                if not flags.any():
+                    flags = None
+            setattr(self, name, flags)
 
     @property
     def n_pending(self) -> int:
         """Segments whose rows are deferred (0: the table is complete)."""
         return 0 if self._pending is None else int(self._pending.sum())
 
+    def complete(self) -> None:
+        """Fit the rows of every segment still holding a placeholder or a
+        measured length, with the rows' own lengths: the table an edit
+        without deferral would have made (:meth:`Path.settle`)."""
+        if self._measured is None and self._pending is None:
+            return
+        flags = np.zeros(len(self.C), dtype=bool)
+        for f in (self._measured, self._pending):
+            if f is not None:
+                flags |= f
+        self.update_segment_set(self.C, np.flatnonzero(flags))
+
     def materialize(self, segs: np.ndarray | None = None, keep_lengths: bool = False) -> None:
         """Fit the deferred rows of ``segs`` (None: of every segment).
 
         ``keep_lengths`` (a query's own fit): the rows are scaled to the
         lengths measured before, so the arc lengths the query was computed
-        from still hold; otherwise the segments get the rows' own lengths,
-        as an edit without deferral gives them (:meth:`Path.settle`)."""
+        from still hold; otherwise the segments get the rows' own lengths."""
         if self._pending is None:
             return
         segs = np.flatnonzero(self._pending) if segs is None else np.asarray(segs, dtype=np.int64)

@@ -172,7 +172,9 @@ class Path:
 
     def settle(self) -> None:
         """Fit every arc-table row an edit under ``defer_rows`` left for
-        later (:meth:`ArcTable.update_segment_set`), and stop deferring.
+        later (:meth:`ArcTable.update_segment_set`), give every segment whose
+        length was measured its rows' own length (:meth:`ArcTable.complete`:
+        the table an edit without deferral makes), and stop deferring.
 
         ``defer_rows`` is for an editor's drag of many keyframes: each of its
         edits then measures the segment lengths it changed and fits rows only
@@ -180,7 +182,7 @@ class Path:
         self.defer_rows = False
         self._ensure()
         if self._table is not None:
-            self._table.materialize()
+            self._table.complete()
 
     @property
     def coefficients(self) -> np.ndarray:

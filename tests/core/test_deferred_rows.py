@@ -101,7 +101,8 @@ def test_a_deferred_group_move_answers_like_the_full_table():
     assert np.abs(np.angle(np.exp(1j * ang))).max() <= 1e-6
     lazy.settle()
     assert lazy.arc_table.n_pending == 0 and not lazy.defer_rows
-    assert abs(lazy.length - eager.length) <= tol
+    # every segment has its rows' own length again (measured ones are within a tenth of tol)
+    assert np.abs(lazy.segment_lengths - eager.segment_lengths).max() <= 1e-7 * tol
     assert np.abs(lazy.position_at_distance(d) - eager.position_at_distance(d)).max() <= tol
 
 
