@@ -57,6 +57,15 @@ MAX_DEPTH = 36               # a row is never split below 2**-36 of its segment
 DEFAULT_RELATIVE_TOL = 1e-10
 
 
+def _speed_samples(a: tuple, b: tuple, ua: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Speed ``|p'(u)|`` ``(_NQ+1, R)`` at the rows' 17 sample points, from the
+    rows' x and y coefficients 1..3 (hypot-safe: no underflow of the squares
+    on tiny paths)."""
+    (a1, a2, a3), (b1, b2, b3) = a, b
+    u = ua + w * _SAMPLE_U[:, None]
+    return cr.norm_xy((3.0 * a3 * u + 2.0 * a2) * u + a1, (3.0 * b3 * u + 2.0 * b2) * u + b1)
+
+
 def _fit_rows(C: np.ndarray, seg: np.ndarray, ua: np.ndarray, ub: np.ndarray):
     """Fit candidate rows.  Returns ``(length, coef, err)``: row arc length
     ``(R,)``, polynomial coefficients ``(2 * (DEG+1), R)`` in sigma (x
@@ -76,11 +85,7 @@ def _fit_rows(C: np.ndarray, seg: np.ndarray, ua: np.ndarray, ub: np.ndarray):
     a0, a1, a2, a3 = (np.ascontiguousarray(C[seg, j, 0]) for j in range(4))
     b0, b1, b2, b3 = (np.ascontiguousarray(C[seg, j, 1]) for j in range(4))
     w = ub - ua
-    # Speed |p'(u)| at the sample points.
-    u = ua + w * _SAMPLE_U[:, None]                      # (_NQ+1, R)
-    vx = (3.0 * a3 * u + 2.0 * a2) * u + a1
-    vy = (3.0 * b3 * u + 2.0 * b2) * u + b1
-    sp = cr.norm_xy(vx, vy)  # hypot-safe: no underflow of the squares on tiny paths
+    sp = _speed_samples((a1, a2, a3), (b1, b2, b3), ua, w)
     s_all = (_W_FINE_T @ sp) * w                         # arc length ua -> nodes, tests
     quad_err = np.abs(s_all - (_W_COARSE_T @ sp) * w).max(axis=0)
     n = DEG + 1
@@ -129,14 +134,25 @@ cache (about 20% slower).  Chunks are balanced, so none is small enough to
 take the few-rows solve of :func:`_interpolate_monomial`."""
 
 
-def _fit_rows_in_chunks(C: np.ndarray, seg: np.ndarray, ua: np.ndarray, ub: np.ndarray):
-    """:func:`_fit_rows` over at most about :data:`FIT_CHUNK` rows at a time."""
+def _fit_in_chunks(fit, C: np.ndarray, seg: np.ndarray, ua: np.ndarray, ub: np.ndarray) -> tuple:
+    """``fit`` (:func:`_fit_rows` or :func:`_fit_lengths`) over at most about
+    :data:`FIT_CHUNK` rows at a time, its outputs joined along the rows."""
     R = len(seg)
     if R <= FIT_CHUNK:
-        return _fit_rows(C, seg, ua, ub)
+        return fit(C, seg, ua, ub)
     step = -(-R // -(-R // FIT_CHUNK))
-    parts = [_fit_rows(C, seg[i:i + step], ua[i:i + step], ub[i:i + step]) for i in range(0, R, step)]
-    return tuple(np.concatenate([q[j] for q in parts], axis=-1) for j in range(4))
+    parts = [fit(C, seg[i:i + step], ua[i:i + step], ub[i:i + step]) for i in range(0, R, step)]
+    return tuple(np.concatenate([q[j] for q in parts], axis=-1) for j in range(len(parts[0])))
+
+
+def _row_order(rank: np.ndarray, ua: np.ndarray, n_segments: int) -> np.ndarray:
+    """The order that sorts rows by (segment rank, ua): one float key, the
+    rank plus ua, exact while the rank needs at most 16 bits (16 + a dyadic
+    ua of at most MAX_DEPTH bits fits a double; distinct rows have distinct
+    keys), else a two-key sort."""
+    if n_segments <= 1 << 16:
+        return np.argsort(rank + ua, kind="stable")
+    return np.lexsort((ua, rank))
 
 
 def _horner(coef: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -261,11 +277,9 @@ _LENGTH_ROWS = np.vstack([_W_FINE_T[DEG], _W_COARSE_T[DEG], _CHEB_TAIL])
 def _fit_lengths(C: np.ndarray, seg: np.ndarray, ua: np.ndarray, ub: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Arc length of candidate rows and its error estimate, without the
     position fit of :func:`_fit_rows` (same 17-point spectral rule)."""
-    a1, a2, a3 = (np.ascontiguousarray(C[seg, j, 0]) for j in (1, 2, 3))
-    b1, b2, b3 = (np.ascontiguousarray(C[seg, j, 1]) for j in (1, 2, 3))
     w = ub - ua
-    u = ua + w * _SAMPLE_U[:, None]
-    sp = cr.norm_xy((3.0 * a3 * u + 2.0 * a2) * u + a1, (3.0 * b3 * u + 2.0 * b2) * u + b1)
+    sp = _speed_samples(tuple(np.ascontiguousarray(C[seg, j, 0]) for j in (1, 2, 3)),
+                        tuple(np.ascontiguousarray(C[seg, j, 1]) for j in (1, 2, 3)), ua, w)
     m = _LENGTH_ROWS @ sp                     # fine and coarse integrals, tail coefficients
     length = m[0] * w
     err = np.maximum(np.abs(m[0] - m[1]) * w, (TAIL_FACTOR * np.abs(m[2:]).max(axis=0)) * w)
@@ -286,10 +300,7 @@ def build_lengths(C: np.ndarray, segments: np.ndarray, tol: float, *, _scale: fl
     depth = 0
     parts = {"rank": [], "ua": [], "length": []}
     while len(seg):
-        step = -(-len(seg) // -(-len(seg) // FIT_CHUNK))
-        fits = [_fit_lengths(C, seg[i:i + step], ua[i:i + step], ub[i:i + step]) for i in range(0, len(seg), step)]
-        length = np.concatenate([f[0] for f in fits])
-        err = np.concatenate([f[1] for f in fits])
+        length, err = _fit_in_chunks(_fit_lengths, C, seg, ua, ub)
         accept = (err <= limit) | (depth >= MAX_DEPTH)
         parts["rank"].append(np.searchsorted(segments, seg[accept]))
         parts["ua"].append(ua[accept])
@@ -299,10 +310,7 @@ def build_lengths(C: np.ndarray, segments: np.ndarray, tol: float, *, _scale: fl
             break
         seg, ua, ub, depth = _split(seg, ua, ub, err, rej, limit, depth)
     rank, ua, length = (np.concatenate(parts[k]) for k in ("rank", "ua", "length"))
-    # In order of ua within each segment: one float key (the rank plus ua,
-    # exact while the rank needs at most 16 bits: 16 + MAX_DEPTH <= 53) or,
-    # for more segments, a two-key sort.
-    order = np.argsort(rank + ua, kind="stable") if len(segments) <= 1 << 16 else np.lexsort((ua, rank))
+    order = _row_order(rank, ua, len(segments))        # summed in order of ua within each segment
     return np.bincount(rank[order], weights=length[order], minlength=len(segments))
 
 
@@ -329,7 +337,7 @@ def build_rows(C: np.ndarray, segments: np.ndarray, tol: float | None, rel_tol: 
     else:
         scale = float(np.abs(C[segments]).max()) if len(segments) else 1.0
     while len(seg):
-        length, coef, ucoef, err = _fit_rows_in_chunks(C, seg, ua, ub)
+        length, coef, ucoef, err = _fit_in_chunks(_fit_rows, C, seg, ua, ub)
         if tol is None:
             total = float(length.sum())
             tol = rel_tol * total if total > 0 else 0.0
@@ -350,11 +358,7 @@ def build_rows(C: np.ndarray, segments: np.ndarray, tol: float | None, rel_tol: 
     empty = {"coef": (DEG + 1, 0), "ucoef": (DEG + 1, 0)}
     rows = {k: np.concatenate(v, axis=-1) if v else np.zeros(empty.get(k, 0), dtype=complex if k == "coef" else float)
             for k, v in done.items()}
-    # Sort by (segment, ua) on one float key, the segment's rank plus ua: exact
-    # (a rank below BUILD_CHUNK = 2**13 plus a dyadic ua of at most MAX_DEPTH
-    # bits fits a double), and distinct rows have distinct keys.
-    key = np.searchsorted(segments, rows["seg"]) + rows["ua"]
-    order = np.argsort(key, kind="stable")
+    order = _row_order(np.searchsorted(segments, rows["seg"]), rows["ua"], len(segments))
     rows = {k: np.take(v, order, axis=-1) for k, v in rows.items()}    # take: C-contiguous, fast
     return rows, float(tol or 0.0)
 

@@ -47,6 +47,6 @@ def test_chunks_are_balanced(monkeypatch):
     monkeypatch.setattr(arc_rows, "FIT_CHUNK", 256)
     seg = np.arange(len(C))
     assert len(seg) == 599
-    length, coef, ucoef, err = arc_rows._fit_rows_in_chunks(C, seg, np.zeros(599), np.ones(599))
+    length, coef, ucoef, err = arc_rows._fit_in_chunks(arc_rows._fit_rows, C, seg, np.zeros(599), np.ones(599))
     assert calls == [200, 200, 199]
     assert length.shape == (599,) and coef.shape == (2 * (arc_rows.DEG + 1), 599) and err.shape == (599,)
