@@ -134,21 +134,39 @@ class TimeSolver:
 
     def distance_at(self, ts: ArrayLike) -> np.ndarray:
         """:meth:`SpeedCurve.distance_at <kfeditor.core.speed.SpeedCurve.distance_at>`."""
+        return self._solve(ts, distance=True, location=False)[0]
+
+    def _solve(self, ts: ArrayLike, distance: bool, location: bool) -> tuple:
+        """The solve behind :meth:`distance_at`, :meth:`locate` and
+        :meth:`distance_and_locate`: ``(d, k, u)``, each None unless asked
+        for.  Times are clipped to [0, 1]; NaN in, NaN out (never an index
+        error); at a knot ``u`` is exactly 0 or 1."""
         t_all = np.clip(np.atleast_1d(np.asarray(ts, dtype=np.float64)).ravel(), 0.0, 1.0)
         nan = np.isnan(t_all)
-        if nan.any():  # NaN in, NaN out (never an index error)
+        if nan.any():
             t_all = np.where(nan, 0.0, t_all)
-        out = np.empty(len(t_all))
+        n = len(t_all)
+        d_out = np.empty(n) if distance else None
+        k_out = np.empty(n, dtype=np.int64) if location else None
+        u_out = np.empty(n) if location else None
         self._inverse_table()            # built once, before chunks may run in threads
 
         def work(lo, hi):
-            out[lo:hi] = self._distance_chunk(t_all[lo:hi])
-        for_each_chunk(len(t_all), work)
-        out[t_all >= 1.0] = 1.0
-        out[t_all <= 0.0] = 0.0
-        if nan.any():
-            out[nan] = np.nan
-        return out
+            k, u = self._locate_chunk(t_all[lo:hi])
+            if distance:
+                d_out[lo:hi] = self._distance_of(k, u)
+            if location:
+                k_out[lo:hi], u_out[lo:hi] = k, u
+        for_each_chunk(n, work)
+        if distance:
+            d_out[t_all >= 1.0] = 1.0
+            d_out[t_all <= 0.0] = 0.0
+            d_out[nan] = np.nan
+        if location:
+            u_out[t_all == self._T[k_out]] = 0.0
+            u_out[t_all == self._T[k_out + 1]] = 1.0
+            u_out[nan] = np.nan
+        return d_out, k_out, u_out
 
     def _inverse_table(self):
         """``u`` at ``_TABLE + 1`` equally spaced times of every segment."""
@@ -225,56 +243,18 @@ class TimeSolver:
 
     def locate(self, ts: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`SpeedCurve.locate <kfeditor.core.speed.SpeedCurve.locate>`."""
-        t_all = np.clip(np.atleast_1d(np.asarray(ts, dtype=np.float64)).ravel(), 0.0, 1.0)
-        nan = np.isnan(t_all)
-        if nan.any():
-            t_all = np.where(nan, 0.0, t_all)
-        k_out = np.empty(len(t_all), dtype=np.int64)
-        u_out = np.empty(len(t_all))
-        self._inverse_table()
-
-        def work(lo, hi):
-            k_out[lo:hi], u_out[lo:hi] = self._locate_chunk(t_all[lo:hi])
-        for_each_chunk(len(t_all), work)
-        u_out[t_all == self._T[k_out]] = 0.0
-        u_out[t_all == self._T[k_out + 1]] = 1.0
-        u_out[nan] = np.nan
-        return k_out, u_out
+        return self._solve(ts, distance=False, location=True)[1:]
 
     def distance_and_locate(self, ts: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(distance_at(ts), *locate(ts))`` from one solve: the same values,
         bit for bit, as the two calls."""
-        t_all = np.clip(np.atleast_1d(np.asarray(ts, dtype=np.float64)).ravel(), 0.0, 1.0)
-        nan = np.isnan(t_all)
-        if nan.any():
-            t_all = np.where(nan, 0.0, t_all)
-        d_out = np.empty(len(t_all))
-        k_out = np.empty(len(t_all), dtype=np.int64)
-        u_out = np.empty(len(t_all))
-        self._inverse_table()
-
-        def work(lo, hi):
-            k, u = self._locate_chunk(t_all[lo:hi])
-            d_out[lo:hi] = self._distance_of(k, u)
-            k_out[lo:hi], u_out[lo:hi] = k, u
-        for_each_chunk(len(t_all), work)
-        d_out[t_all >= 1.0] = 1.0
-        d_out[t_all <= 0.0] = 0.0
-        u_out[t_all == self._T[k_out]] = 0.0
-        u_out[t_all == self._T[k_out + 1]] = 1.0
-        if nan.any():
-            d_out[nan] = np.nan
-            u_out[nan] = np.nan
-        return d_out, k_out, u_out
+        return self._solve(ts, distance=True, location=True)
 
     def _distance_of(self, k, u):
         ya, yb, yc, yd = (col[k] for col in self._cy)
         y = ((yd * u + yc) * u + yb) * u + ya
         np.clip(y, 0.0, 1.0, out=y)
         return y
-
-    def _distance_chunk(self, t):
-        return self._distance_of(*self._locate_chunk(t))
 
     def _locate_chunk(self, t):
         T = self._T
