@@ -15,18 +15,12 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
+from kfeditor.core.catmull_rom import norms
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 
 # Strip vertex layout (float32): world x, world y, offset px x, offset px y, edge coordinate.
 STRIP_FLOATS = 5
-
-
-def _row_norms(v: np.ndarray) -> np.ndarray:
-    """``np.linalg.norm(v, axis=1)`` of ``(N, 2)`` rows, the same operations
-    (square, add, root), without its general-case overhead."""
-    x, y = v[:, 0], v[:, 1]
-    return np.sqrt(x * x + y * y)
 
 
 def _clean(points_px: np.ndarray, world: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -39,7 +33,7 @@ def _clean(points_px: np.ndarray, world: np.ndarray) -> tuple[np.ndarray, np.nda
         return points_px, world
     keep = np.empty(len(points_px), dtype=bool)
     keep[0] = True
-    np.greater(_row_norms(np.diff(points_px, axis=0)), 1e-4, out=keep[1:])
+    np.greater(norms(np.diff(points_px, axis=0)), 1e-4, out=keep[1:])
     if keep.all():
         return points_px, world
     return points_px[keep], world[keep]
@@ -80,7 +74,7 @@ def stroke_strip(world: np.ndarray, scale: Sequence[float] | np.ndarray, width_p
         return (empty, None) if return_starts else empty
     h = width_px / 2.0 + feather_px
     d = np.diff(px, axis=0)
-    d /= _row_norms(d)[:, None]
+    d /= norms(d)[:, None]
     nrm = np.stack([-d[:, 1], d[:, 0]], axis=1)          # left normal per segment (pixel space, y up)
 
     if closed:
@@ -94,7 +88,7 @@ def stroke_strip(world: np.ndarray, scale: Sequence[float] | np.ndarray, width_p
         pts = px
         wpts = world
     msum = n_in + n_out
-    mlen = _row_norms(msum)
+    mlen = norms(msum)
     miter = msum / np.maximum(mlen, 1e-12)[:, None]
     cos_half = np.einsum("ij,ij->i", miter, n_out)      # cos of half the turn angle
     sharp = (mlen < 1e-9) | (cos_half < 1.0 / miter_limit)
