@@ -121,14 +121,19 @@ def attrib(index: int, size: int, stride_floats: int, offset_floats: int, diviso
     GL.glVertexAttribDivisor(index, divisor)
 
 
-def _new_texture(w: int, h: int) -> int:
-    tex = GL.glGenTextures(1)
+def new_texture(w: int, h: int, filter: int = GL.GL_LINEAR, rgba: np.ndarray | None = None) -> int:
+    """An RGBA8 texture, clamped at the edges, ``filter`` both ways, holding
+    ``rgba`` (``(h, w, 4)`` uint8, first row at the texture's origin) or
+    undefined; the 2D texture binding is left as it was."""
+    bound = int(GL.glGetIntegerv(GL.GL_TEXTURE_BINDING_2D))
+    tex = int(GL.glGenTextures(1))
     GL.glBindTexture(GL.GL_TEXTURE_2D, tex)
-    GL.glTexImage2D(GL.GL_TEXTURE_2D, 0, GL.GL_RGBA8, w, h, 0, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE, None)
-    for p, v in ((GL.GL_TEXTURE_MIN_FILTER, GL.GL_LINEAR), (GL.GL_TEXTURE_MAG_FILTER, GL.GL_LINEAR),
+    data = None if rgba is None else np.ascontiguousarray(rgba, dtype=np.uint8)   # rows of 4w bytes: aligned
+    GL.glTexImage2D(GL.GL_TEXTURE_2D, 0, GL.GL_RGBA8, w, h, 0, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE, data)
+    for p, v in ((GL.GL_TEXTURE_MIN_FILTER, filter), (GL.GL_TEXTURE_MAG_FILTER, filter),
                  (GL.GL_TEXTURE_WRAP_S, GL.GL_CLAMP_TO_EDGE), (GL.GL_TEXTURE_WRAP_T, GL.GL_CLAMP_TO_EDGE)):
         GL.glTexParameteri(GL.GL_TEXTURE_2D, p, v)
-    GL.glBindTexture(GL.GL_TEXTURE_2D, 0)
+    GL.glBindTexture(GL.GL_TEXTURE_2D, bound)
     return tex
 
 
@@ -144,12 +149,7 @@ class TextureTarget:
 
     def __init__(self, width: int, height: int, depth: bool = False, filter: int = GL.GL_LINEAR) -> None:
         self.width, self.height = int(width), int(height)
-        self.texture = _new_texture(self.width, self.height)
-        if filter != GL.GL_LINEAR:
-            GL.glBindTexture(GL.GL_TEXTURE_2D, self.texture)
-            GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MIN_FILTER, filter)
-            GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAG_FILTER, filter)
-            GL.glBindTexture(GL.GL_TEXTURE_2D, 0)
+        self.texture = new_texture(self.width, self.height, filter)
         self.fbo = GL.glGenFramebuffers(1)
         GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self.fbo)
         GL.glFramebufferTexture2D(GL.GL_FRAMEBUFFER, GL.GL_COLOR_ATTACHMENT0, GL.GL_TEXTURE_2D, self.texture, 0)

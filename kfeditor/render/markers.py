@@ -141,11 +141,7 @@ class MarkerPainter:
         sw = 2 * int(math.ceil(size / 2)) + 4
         sh = 2 * int(math.ceil(size * self._mesh_half_height)) + 4
         ms = MultisampleTarget(sw, sh, max(self.samples, 4))
-        self._sprite = TextureTarget(sw, sh)
-        GL.glBindTexture(GL.GL_TEXTURE_2D, self._sprite.texture)
-        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MIN_FILTER, GL.GL_NEAREST)
-        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAG_FILTER, GL.GL_NEAREST)
-        GL.glBindTexture(GL.GL_TEXTURE_2D, 0)
+        self._sprite = TextureTarget(sw, sh, filter=GL.GL_NEAREST)
         GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, ms.fbo)
         GL.glViewport(0, 0, sw, sh)
         GL.glDisable(GL.GL_SCISSOR_TEST)

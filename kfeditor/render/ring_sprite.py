@@ -15,6 +15,8 @@ import math
 import numpy as np
 from OpenGL import GL
 
+from kfeditor.render.gl import new_texture
+
 
 def ring_alpha(radius_px: float, thickness_px: float) -> np.ndarray:
     """``(S, S)`` float32 coverage of a ring of centre radius ``radius_px`` and
@@ -48,17 +50,7 @@ class RingSprites:
             rgba = np.empty((size, size, 4), np.uint8)
             rgba[..., :3] = 255
             rgba[..., 3] = np.round(a * 255.0).astype(np.uint8)
-            bound = int(GL.glGetIntegerv(GL.GL_TEXTURE_BINDING_2D))
-            align = int(GL.glGetIntegerv(GL.GL_UNPACK_ALIGNMENT))
-            tex = int(GL.glGenTextures(1))
-            GL.glBindTexture(GL.GL_TEXTURE_2D, tex)
-            GL.glPixelStorei(GL.GL_UNPACK_ALIGNMENT, 1)
-            GL.glTexImage2D(GL.GL_TEXTURE_2D, 0, GL.GL_RGBA8, size, size, 0, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE, rgba)
-            for p, v in ((GL.GL_TEXTURE_MIN_FILTER, GL.GL_NEAREST), (GL.GL_TEXTURE_MAG_FILTER, GL.GL_NEAREST),
-                         (GL.GL_TEXTURE_WRAP_S, GL.GL_CLAMP_TO_EDGE), (GL.GL_TEXTURE_WRAP_T, GL.GL_CLAMP_TO_EDGE)):
-                GL.glTexParameteri(GL.GL_TEXTURE_2D, p, v)
-            GL.glPixelStorei(GL.GL_UNPACK_ALIGNMENT, align)
-            GL.glBindTexture(GL.GL_TEXTURE_2D, bound)
+            tex = new_texture(size, size, GL.GL_NEAREST, rgba)      # (the ring is symmetric: no flip)
             self._textures[key] = (tex, size)
         return self._textures[key]
 
