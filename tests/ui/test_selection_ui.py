@@ -193,14 +193,20 @@ def test_status_message_gives_way_to_the_hint_after_a_while(tmp_path):
     run_app(body, tmp_path)
 
 
+def sine_scene(n: int) -> Scene:
+    """``n`` keyframes 1.5 units apart along a sine: a group drag of every
+    8th one touches more than ``DEFER_MIN`` segments in separate ranges."""
+    t = np.linspace(0, 6 * np.pi, n + 2)
+    pts = np.stack([np.linspace(-300, 300, n + 2), 80 * np.sin(t)], axis=1)
+    return Scene.from_dict({"format": "kfeditor-scene", "version": 1, "path": {"points": pts.tolist()}})
+
+
 def test_big_group_drag_defers_arc_rows_and_settles_on_release(tmp_path):
     """A drag of many scattered keyframes fits arc-table rows only where a
     query lands (Path.defer_rows); releasing the mouse completes the table,
     and the result is the drag's, exactly."""
     n = 400
-    t = np.linspace(0, 6 * np.pi, n + 2)
-    pts = np.stack([np.linspace(-300, 300, n + 2), 80 * np.sin(t)], axis=1)
-    scene = Scene.from_dict({"format": "kfeditor-scene", "version": 1, "path": {"points": pts.tolist()}})
+    scene = sine_scene(n)
     seen = {}
 
     def body(ctx, app):
@@ -232,9 +238,7 @@ def test_an_edit_during_a_group_drag_completes_the_table_and_pins_stop_deferral(
     of the drag does not defer while the scene has pins."""
     from kfeditor.core import timed_edits as te
     n = 400
-    t = np.linspace(0, 6 * np.pi, n + 2)
-    pts = np.stack([np.linspace(-300, 300, n + 2), 80 * np.sin(t)], axis=1)
-    scene = Scene.from_dict({"format": "kfeditor-scene", "version": 1, "path": {"points": pts.tolist()}})
+    scene = sine_scene(n)
     seen = {}
 
     def body(ctx, app):
