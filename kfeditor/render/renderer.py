@@ -24,7 +24,14 @@ Layers
 ------
 What does not depend on the time, the selection or the hover (background,
 grid, curves, keyframe markers) is drawn into a *static layer* texture, redrawn
-only when the geometry or the view (pan, zoom, size) changes.  A frame copies
+only when the geometry or the view (pan, zoom, size) changes.  Only what
+needs multisampling goes through the multisampled buffer: the background,
+the grid and the ghost meshes.  The curve strips and the point markers are
+antialiased in their own fragment shaders (an alpha ramp inside geometry that
+reaches a pixel further), so they are drawn after the resolve, at one sample
+per pixel: on the golden scenes that moves no path-canvas pixel by more than
+1 level in 255 and 4 pixels of a speed canvas (its box corners) by 9 or 10,
+and llvmpipe rasterizes a strip about 3 times faster than into 4 samples.  A frame copies
 that layer and redraws only the small rectangles around the dynamic items (the
 blue teapot, the rings, the speed window's time dot) through the multisampled
 buffer, and then the editable markers under the moving object once more
@@ -333,11 +340,14 @@ class CanvasRenderer:
         if ov is not None:                     # under the curves: ghosts
             tg.draw_ghosts(ov, geo.origin, self.markers, proj, w, h)
             GL.glBindVertexArray(0)
+        post = post and ov is not None
+        target = (self._post.ensure(w, h) if post else self._static).fbo
+        blit(self._ms.fbo, target, x0, y0, x1, y1)
+        # Strips and markers antialias themselves: one sample per pixel (module docstring, "Layers").
+        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, target)
         self._draw_strips(proj, w, h)
         for first, count, st in kind.static_draws(geo):
             self.markers.draw_group(first, count, st, proj, w, h)
-        post = post and ov is not None
-        blit(self._ms.fbo, (self._post.ensure(w, h) if post else self._static).fbo, x0, y0, x1, y1)
         sprites = (lambda: self.markers.draw_sprites(*geo.groups.get(kind.sprite_group, (0, 0)), proj, w, h))
         if post:                               # dots under the keyframe sprites (timing_gl.PostLayer)
             self._post.finish(self._static.fbo, rect, w, h, self.markers,
