@@ -118,6 +118,8 @@ def _terminate(signum, frame):
 
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
+    from kfeditor.core.allocator import keep_large_blocks
+    keep_large_blocks()          # large numpy temporaries (dump, render, the editor) without page faults
     import signal
     import threading
     if threading.current_thread() is threading.main_thread():

@@ -233,17 +233,20 @@ class ArcTable:
         """Segments whose rows are deferred (0: the table is complete)."""
         return 0 if self._pending is None else int(self._pending.sum())
 
-    def complete(self) -> None:
+    def complete(self) -> bool:
         """Fit the rows of every segment still holding a placeholder or a
         measured length, with the rows' own lengths: the table an edit
-        without deferral would have made (:meth:`Path.settle`)."""
+        without deferral would have made (:meth:`Path.settle`).  Returns
+        whether there was any (lengths may then have moved, by up to a
+        tenth of the tolerance)."""
         if self._measured is None and self._pending is None:
-            return
+            return False
         flags = np.zeros(len(self.C), dtype=bool)
         for f in (self._measured, self._pending):
             if f is not None:
                 flags |= f
         self.update_segment_set(self.C, np.flatnonzero(flags))
+        return True
 
     def materialize(self, segs: np.ndarray | None = None, keep_lengths: bool = False) -> None:
         """Fit the deferred rows of ``segs`` (None: of every segment).

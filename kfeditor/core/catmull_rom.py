@@ -75,6 +75,8 @@ def norm_xy(x: ArrayLike, y: ArrayLike) -> np.ndarray:
     y = np.asarray(y, dtype=np.float64)
     q = x * x + y * y
     out = np.sqrt(q)
+    if q.size and q.min() >= _SQUARES_SAFE[0] and q.max() <= _SQUARES_SAFE[1]:
+        return out                  # the usual case, told by two reductions (a NaN fails both)
     redo = ~((q >= _SQUARES_SAFE[0]) & (q <= _SQUARES_SAFE[1]))
     if redo.any():
         if out.ndim == 0:

@@ -126,7 +126,9 @@ class Path:
         if self._table is not None and self._dirty is not None:
             ranges = self._dirty
             C = self._C.copy()
-            segs = np.concatenate([np.arange(lo, hi) for lo, hi in ranges]) if ranges else np.zeros(0, np.int64)
+            lo, hi = (np.array([r[k] for r in ranges], dtype=np.int64) for k in (0, 1))
+            at = np.cumsum(hi - lo) - (hi - lo)           # every range's integers, strung together
+            segs = np.repeat(lo - at, hi - lo) + np.arange(int((hi - lo).sum()), dtype=np.int64)
             C[segs] = cr.window_coefficients(self._P, segs, self._alpha)     # one call, however scattered
             self._C = C
             # Still of ordinary size when the rebuilt segments are (cheap);
@@ -178,11 +180,17 @@ class Path:
 
         ``defer_rows`` is for an editor's drag of many keyframes: each of its
         edits then measures the segment lengths it changed and fits rows only
-        where a query lands, and the gesture's end settles the table."""
+        where a query lands, and the gesture's end settles the table.
+
+        When that changed the table, ``revision`` moves on (the points did
+        not): lengths, keyframe times and frame positions may have moved by
+        a tenth of the tolerance, and whatever was cached on the revision
+        (timing marks, labels) must be computed again."""
         self.defer_rows = False
         self._ensure()
-        if self._table is not None:
-            self._table.complete()
+        if self._table is not None and self._table.complete():
+            self.revision += 1
+            self._built_for = self.revision     # the table is the new revision's
 
     @property
     def coefficients(self) -> np.ndarray:

@@ -158,6 +158,8 @@ def splice_curve_strip(old: CanvasGeometry, curve: Curve, scale: Scale, px_per_u
     vertices)`` ranges to upload when every run kept its vertex count (a few
     runs: upload just those), None when the whole ``geometry.vertices`` must
     be uploaded (one memcpy; the cost was the tessellation, not the bytes).
+    Returns ``(old, [])`` when no point moved (a new revision of the same
+    points: :meth:`~kfeditor.core.path.Path.settle`).
     Returns None (nothing to splice) when not applicable: other point count
     or alpha, an end or handle involved, duplicate points, an untracked curve
     strip."""
@@ -168,7 +170,9 @@ def splice_curve_strip(old: CanvasGeometry, curve: Curve, scale: Scale, px_per_u
     if len(old.points) != n or float(alpha) != old.alpha or n < 8:
         return None
     moved = np.flatnonzero((old.points != P).any(axis=1))
-    if len(moved) == 0 or moved.min() < 2 or moved.max() > n - 3:
+    if len(moved) == 0:
+        return old, []          # a new revision of the same points (Path.settle): nothing to draw anew
+    if moved.min() < 2 or moved.max() > n - 3:
         return None
     counts = np.asarray(curve.subdivision_counts(px_per_unit), dtype=np.int64)
     S = n - 3
@@ -185,7 +189,7 @@ def splice_curve_strip(old: CanvasGeometry, curve: Curve, scale: Scale, px_per_u
     hi_old = old.line_starts[j1] + old.line_counts[j1]
     lo, hi = starts[j0], starts[j1] + counts[j1]
     # every run's segments in one evaluation, then the new polyline: kept and fresh pieces in turn
-    run_segs = np.concatenate([np.arange(a, b + 1) for a, b in zip(j0.tolist(), j1.tolist())])
+    run_segs = _ranges(j0, j1 + 1)
     c = counts[run_segs]
     local = np.arange(int(c.sum())) - np.repeat(np.cumsum(c) - c, c)
     fresh = curve.evaluate(np.repeat(run_segs, c), local / np.repeat(c, c))
@@ -302,7 +306,10 @@ def changed_rect(old: CanvasGeometry, new: CanvasGeometry, view: Ortho2D, w: int
 
     box = None
     for world, pad in groups():
-        sc = view.world_to_screen(world)
+        # The view maps x up and y down monotonically (every rounding step
+        # too), so the extremes' images are exactly the images' extremes.
+        x, y = world[:, 0], world[:, 1]               # (column by column: numpy's axis=0 min is slow)
+        sc = view.world_to_screen(np.array([[x.min(), y.max()], [x.max(), y.min()]]))
         if not np.isfinite(sc).all():
             return None
         fx0, fx1 = sc[:, 0].min() - pad, sc[:, 0].max() + pad

@@ -23,20 +23,23 @@ from kfeditor.render import style
 STRIP_FLOATS = 5
 
 
-def _clean(points_px: np.ndarray, world: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _clean(points_px: np.ndarray, world: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """Drop non-finite points and points closer than 1e-4 px to the previous one
-    (no copy when nothing is dropped, the usual case)."""
-    ok = np.isfinite(points_px).all(axis=1) & np.isfinite(world).all(axis=1)
-    if not ok.all():
+    (no copy when nothing is dropped, the usual case).  Also returns the
+    pixel steps of the cleaned points when only non-finite ones were dropped
+    (None when a close point was: the steps around it change)."""
+    if not (np.isfinite(points_px).all() and np.isfinite(world).all()):
+        ok = np.isfinite(points_px).all(axis=1) & np.isfinite(world).all(axis=1)
         points_px, world = points_px[ok], world[ok]
     if len(points_px) < 2:
-        return points_px, world
+        return points_px, world, None
+    d = np.diff(points_px, axis=0)
     keep = np.empty(len(points_px), dtype=bool)
     keep[0] = True
-    np.greater(norms(np.diff(points_px, axis=0)), 1e-4, out=keep[1:])
+    np.greater(norms(d), 1e-4, out=keep[1:])
     if keep.all():
-        return points_px, world
-    return points_px[keep], world[keep]
+        return points_px, world, d
+    return points_px[keep], world[keep], None
 
 
 def stroke_strip(world: np.ndarray, scale: Sequence[float] | np.ndarray, width_px: float, feather_px: float = 1.0,
@@ -58,27 +61,34 @@ def stroke_strip(world: np.ndarray, scale: Sequence[float] | np.ndarray, width_p
     cleaning dropped a point (then input and strip points do not correspond).
     A vertex depends only on its point and the two neighbours, which is what
     lets the renderer re-tessellate a few segments in place.
+
+    (Written for a few hundred thousand points a frame, a scattered group
+    drag: no pass is made twice and nothing is copied that is not changed.)
     """
     world = np.asarray(world, dtype=np.float64).reshape(-1, 2)
     scale = np.asarray(scale, dtype=np.float64).reshape(2)
     px = world * scale
     m_in = len(px)
-    px, world = _clean(px, world)
+    px, world, d = _clean(px, world)
     dropped = len(px) != m_in
     if closed and len(px) > 2 and np.linalg.norm(px[0] - px[-1]) > 1e-4:
         px = np.vstack([px, px[:1]])
         world = np.vstack([world, world[:1]])
+        d = None
     m = len(px)
     if m < 2:
         empty = np.zeros((0, STRIP_FLOATS), np.float32)
         return (empty, None) if return_starts else empty
     h = width_px / 2.0 + feather_px
-    d = np.diff(px, axis=0)
+    if d is None:
+        d = np.diff(px, axis=0)
     d /= norms(d)[:, None]
-    nrm = np.stack([-d[:, 1], d[:, 0]], axis=1)          # left normal per segment (pixel space, y up)
+    nrm = np.empty_like(d)                                # left normal per segment (pixel space, y up)
+    np.negative(d[:, 1], out=nrm[:, 0])
+    nrm[:, 1] = d[:, 0]
 
     if closed:
-        n_in = np.vstack([nrm[-1:], nrm[:-1]])           # segment arriving at each vertex
+        n_in = np.vstack([nrm[-1:], nrm])[:-1]           # segment arriving at each vertex
         n_out = nrm
         pts = px[:-1]
         wpts = world[:-1]
@@ -92,40 +102,49 @@ def stroke_strip(world: np.ndarray, scale: Sequence[float] | np.ndarray, width_p
     miter = msum / np.maximum(mlen, 1e-12)[:, None]
     cos_half = np.einsum("ij,ij->i", miter, n_out)      # cos of half the turn angle
     sharp = (mlen < 1e-9) | (cos_half < 1.0 / miter_limit)
-    mvec = miter * (h / np.maximum(cos_half, 1e-6))[:, None]
+    mvec = miter
+    mvec *= (h / np.maximum(cos_half, 1e-6))[:, None]
 
     # Each vertex emits one strip pair (mitre) or two (bevel: incoming normal, then outgoing).
+    bevels = bool(sharp.any())
     reps = np.where(sharp, 2, 1)
-    idx = np.repeat(np.arange(len(pts)), reps)
-    starts = np.cumsum(reps) - reps
-    off = mvec[idx].copy()
-    first_of_bevel = starts[sharp]
-    off[first_of_bevel] = n_in[sharp] * h
-    off[first_of_bevel + 1] = n_out[sharp] * h
-    wv = wpts[idx]
-    cap = np.zeros_like(off)
-    if not closed:
-        # Square caps: push both end vertices out along the segment direction.
-        cap[0] = -d[0] * (width_px / 2.0)
-        cap[-1] = d[-1] * (width_px / 2.0)
+    if bevels:
+        idx = np.repeat(np.arange(len(pts)), reps)
+        starts = np.cumsum(reps) - reps
+        off = mvec[idx]
+        first_of_bevel = starts[sharp]
+        off[first_of_bevel] = n_in[sharp] * h
+        off[first_of_bevel + 1] = n_out[sharp] * h
+        wv = wpts[idx]
     else:
+        off, wv = mvec, wpts
+    if closed:
         # Close the loop by repeating the first vertex pair.
         off = np.vstack([off, off[:1]])
-        cap = np.vstack([cap, cap[:1]])
         wv = np.vstack([wv, wv[:1]])
     k = len(off)
     out = np.empty((2 * k, STRIP_FLOATS), np.float32)   # values rounded once, as by astype
     out[0::2, 0:2] = wv
     out[1::2, 0:2] = wv
-    out[0::2, 2:4] = off + cap
-    out[1::2, 2:4] = cap - off
+    # The two sides: off + cap and cap - off, the cap zero but at the ends of
+    # an open strip (x + 0.0 and 0.0 - x, as written, so zeros keep their sign).
+    np.add(off, 0.0, out=out[0::2, 2:4])
+    np.subtract(0.0, off, out=out[1::2, 2:4])
+    if not closed:
+        # Square caps: push both end vertices out along the segment direction.
+        for v, cap in ((0, -d[0] * (width_px / 2.0)), (k - 1, d[-1] * (width_px / 2.0))):
+            out[2 * v, 2:4] = off[v] + cap
+            out[2 * v + 1, 2:4] = cap - off[v]
     out[0::2, 4] = 1.0
     out[1::2, 4] = -1.0
     if not return_starts:
         return out
     starts = None
     if not dropped and not closed:
-        starts = np.concatenate([[0], 2 * np.cumsum(reps)]).astype(np.int64)
+        starts = np.empty(len(reps) + 1, dtype=np.int64)
+        starts[0] = 0
+        np.cumsum(reps, out=starts[1:])
+        starts[1:] *= 2
     return out, starts
 
 

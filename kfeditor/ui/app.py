@@ -31,6 +31,7 @@ from typing import Callable
 
 from imgui_bundle import hello_imgui, imgui, immapp
 
+from kfeditor.core.allocator import keep_large_blocks
 from kfeditor.core.edits import EditResult
 from kfeditor.core.playback import Playback
 from kfeditor.core.scene import Scene, load_scene
@@ -61,6 +62,7 @@ class EditorApp:
     def __init__(self, scene: Scene | None = None, filename: str | None = None, *,
                  data_dir: str | None = None, offer_recovery: bool = True,
                  window_size: tuple[int, int] = (1500, 860)):
+        keep_large_blocks()             # per-frame numpy temporaries without page faults (core/allocator.py)
         self.doc = Document(scene if scene is not None else Scene.default(), filename)
         self.playback = Playback(self.scene)
         self.compositor = Compositor()

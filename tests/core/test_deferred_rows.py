@@ -106,6 +106,28 @@ def test_a_deferred_group_move_answers_like_the_full_table():
     assert np.abs(lazy.position_at_distance(d) - eager.position_at_distance(d)).max() <= tol
 
 
+def test_settle_moves_the_revision_on_when_it_changed_the_table():
+    # Caches keyed on the revision (timing marks, arrival labels) must not
+    # keep the last drag frame's lengths once the table is complete.
+    eager, lazy, idx = _pair()
+    for p in (eager, lazy):
+        p.move_many(idx, p.points[idx] + (2.0, -3.0))
+    before = lazy.cumulative_lengths.copy()
+    r = lazy.revision
+    lazy.settle()
+    assert lazy.revision == r + 1
+    after = lazy.cumulative_lengths
+    assert np.abs(after - eager.cumulative_lengths).max() <= 1e-7 * eager.arc_table.tol
+    assert not np.array_equal(before, after)                 # (what a stale cache would have kept)
+    r = lazy.revision
+    lazy.settle()                                            # nothing left to complete
+    assert lazy.revision == r
+    plain = Path(eager.points)
+    assert plain.length > 0
+    plain.settle()                                           # a path that never deferred
+    assert plain.revision == 0
+
+
 def test_a_deferred_table_finds_the_cusps():
     P = np.array([[0, 0], [0, 0], [10, 0], [20, 0], [10, 0], [10, 10], [10, 20], [20, 20], [20, 20]] * 30, float)
     P += np.repeat(np.arange(30)[:, None] * [0.0, 40.0], 9, axis=0)

@@ -79,6 +79,21 @@ def check_updates(old: CanvasGeometry, geo: CanvasGeometry, updates):
     assert np.array_equal(buf, geo.vertices)
 
 
+def test_a_new_revision_of_the_same_points_keeps_the_geometry():
+    # Path.settle moves the revision on without moving a point (a group drag's end)
+    kind, path, view = PathCanvas(), dense_path(), view_for()
+    old = kind.build(path, view, CanvasGeometry())
+    path.defer_rows = True
+    assert path.move_many(np.arange(6, 396, 5), path.points[np.arange(6, 396, 5)] + (0.0, 2.0)).ok
+    moved = kind.update_in_place(old, path, view)[0]
+    r = path.revision
+    path.settle()
+    assert path.revision == r + 1
+    geo, update = kind.update_in_place(moved, path, view)
+    assert geo is moved and update == []
+    same_geometry(geo, kind.build(path, view, moved))
+
+
 def test_splice_declines_what_it_cannot_do():
     kind, view = PathCanvas(), view_for()
     for edit in (lambda p: p.set_alpha(0.5),                       # every segment changes
