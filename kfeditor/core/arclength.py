@@ -143,7 +143,8 @@ class ArcTable:
         keeps one placeholder row until a query lands in it, which fits its
         rows then, scaled to that length (:meth:`materialize`).  Lengths,
         cumulative lengths and every query answer as they would (to the
-        tolerance), and no length moves under a query; a drag of many
+        tolerance), and no length moves under a query by more than its
+        rounding (a few ulps: the scaled rows' sum); a drag of many
         keyframes, whose frame asks for a hundred-odd positions, then fits
         rows for a few segments instead of thousands."""
         assert len(C) == len(self.C)
@@ -153,7 +154,7 @@ class ArcTable:
         if _keep is not None:
             # Rows fitted for a query keep the length measured for their
             # segment (they differ by up to a tenth of the tolerance), so no
-            # arc length moves under a query.
+            # arc length moves under a query by more than a few ulps.
             rank = np.searchsorted(segs, new_rows["seg"])
             fitted = np.bincount(rank, weights=new_rows["length"], minlength=len(segs))
             scale = np.where(fitted > 0, _keep / np.where(fitted > 0, fitted, 1.0), 1.0)

@@ -41,6 +41,7 @@ from kfeditor.ui.desktop import FileDrops, LayoutGuard, WindowTitle, display_pro
 from kfeditor.ui.document import Document, RecentFiles, RecoveryStore
 from kfeditor.ui.file_dialog import FileDialog
 from kfeditor.ui.menus import menus, shortcuts
+from kfeditor.ui.message_log import MessageLog, log_window
 from kfeditor.ui.popups import Popups
 from kfeditor.ui.sessions import FileSession
 from kfeditor.ui.windows import CurveWindow, KeyframesWindow, SpeedWindow
@@ -63,6 +64,7 @@ class EditorApp:
                  data_dir: str | None = None, offer_recovery: bool = True,
                  window_size: tuple[int, int] = (1500, 860)):
         keep_large_blocks()             # per-frame numpy temporaries without page faults (core/allocator.py)
+        self.log = MessageLog()         # everything the status lines and pop-ups said (View > Messages)
         self.doc = Document(scene if scene is not None else Scene.default(), filename)
         self.playback = Playback(self.scene)
         self.compositor = Compositor()
@@ -71,7 +73,8 @@ class EditorApp:
         self.file_dialog = FileDialog()
         self.session = FileSession(self.doc, RecoveryStore(data_dir), RecentFiles(data_dir),
                                    choose_file=self.file_dialog.open, on_replace=self._after_replace,
-                                   note=self.keyframes.say, offer_recovery=offer_recovery)
+                                   note=self.keyframes.say, offer_recovery=offer_recovery,
+                                   on_error=lambda text: self.log.add("File", text, error=True))
         self.popups = Popups(self)
         self.title_bar = WindowTitle()
         self.drops = FileDrops()
@@ -257,6 +260,7 @@ class EditorApp:
         self.exceptions.append(text)
         self._cancel_gestures()
         self.session.write_recovery()
+        self.log.add("Editor", f"{type(exc).__name__} in {where}: {exc}", error=True)
         if not self.exception_text:
             self.exception_text = (f"{type(exc).__name__} in {where}: {exc}\n\n"
                                    f"Your scene is kept. A recovery copy was written to\n{self.recovery.file}")
@@ -330,6 +334,7 @@ class EditorApp:
         self.layout_guard.check(self.params, [w.title for w in self.windows()])
         shortcuts(self)
         self.popups.gui()
+        log_window(self.log)
 
     # -- hello_imgui wiring ------------------------------------------------------------
     def runner_params(self, *, ini_disable: bool = False) -> hello_imgui.RunnerParams:

@@ -147,6 +147,7 @@ class CurveWindow:
     def say(self, text: str, error: bool = False) -> None:
         self.status, self.status_is_error = text, error
         self._status_at = self.clock()
+        self.app.log.add(self.title, text, error)       # kept after the line gives way (View > Messages)
 
     def _expire_status(self) -> None:
         """Once a message has been up long enough, the hint returns."""

@@ -38,6 +38,10 @@ MENU_FIT_ALL = "Fit Both Views"
 MENU_FIT_PATH = "Fit Keyframes"
 MENU_FIT_SPEED = "Fit Speed Curve"
 MENU_RESTORE_LAYOUT = "Restore Default Layout"
+MENU_MESSAGES = "Messages"
+WINDOW_MESSAGES = "Messages"
+BTN_COPY_LOG = "Copy"
+BTN_CLEAR_LOG = "Clear##log"
 
 # -- toolbars (the window suffix keeps IDs unique per window) --------------
 MODE_START = "Start"

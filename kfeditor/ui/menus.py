@@ -90,6 +90,10 @@ def menus(app: "EditorApp") -> None:
         if _item(L.MENU_FIT_SPEED):
             app.speed.fit()
         imgui.separator()
+        if imgui.menu_item(L.MENU_MESSAGES, "", app.log.open)[0]:
+            app.log.open = not app.log.open
+        imgui.set_item_tooltip("every message and refusal of this session, with Copy and Clear")
+        imgui.separator()
         if _item(L.MENU_RESTORE_LAYOUT) and app.params is not None:
             app.params.docking_params.layout_reset = True
         imgui.end_menu()

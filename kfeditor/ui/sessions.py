@@ -35,13 +35,15 @@ class FileSession:
 
     def __init__(self, doc: Document, recovery: RecoveryStore, recent: RecentFiles, *,
                  choose_file: ChooseFile, on_replace: Callable[[], None] = lambda: None,
-                 note: Callable[[str], None] = lambda text: None, offer_recovery: bool = True):
+                 note: Callable[[str], None] = lambda text: None,
+                 on_error: Callable[[str], None] = lambda text: None, offer_recovery: bool = True):
         self.doc = doc
         self.recovery = recovery
         self.recent = recent
         self.choose_file = choose_file
         self.on_replace = on_replace
         self.note_fn = note
+        self.error_fn = on_error
         self.messages: list[str] = []      # every note and error, in order (for tests)
         self.question: tuple[str, Action] | None = None   # (what, action) waiting for Save / Discard / Cancel
         self.error_text = ""               # why the last file operation failed (the error pop-up)
@@ -143,6 +145,7 @@ class FileSession:
     def fail(self, text: str) -> None:
         self.error_text = text
         self.messages.append("error: " + text)
+        self.error_fn(text)
 
     # -- the recovery file ----------------------------------------------------------
     def restore_recovery(self) -> None:

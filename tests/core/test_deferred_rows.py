@@ -221,3 +221,32 @@ def test_no_arc_length_moves_under_a_query_so_cusp_headings_hold():
         a_lazy = lazy.angle_at_distance(timing.keyframe_distances(lazy))[cusps - 1]
         a_eager = eager.angle_at_distance(timing.keyframe_distances(eager))[cusps - 1]
         assert np.abs(np.angle(np.exp(1j * (a_lazy - a_eager)))).max() <= 1e-6
+
+
+def test_a_query_on_a_deferred_table_moves_no_length():
+    # The mechanism behind the cusp test above, without sampling at a
+    # singularity: rows fitted inside a query are scaled to their segment's
+    # measured length, so lengths (and the distances the query was computed
+    # from) move by rounding only, a few ulps: far inside the cusp rule's
+    # 1e-12 L window.  Rows with their own lengths move them thousands of ulps.
+    from kfeditor.core import timing
+    eager, lazy, idx = _pair()
+    other = Path(lazy.points)
+    assert other.length > 0
+    other.defer_rows = True
+    for p in (eager, lazy, other):
+        p.move_many(idx, p.points[idx] + (4.0, -2.5))
+    L = lazy.length
+    pending = lazy.arc_table.n_pending
+    before, cum = lazy.segment_lengths.copy(), lazy.cumulative_lengths.copy()
+    d = np.random.default_rng(3).random(400)
+    lazy.position_at_distance(d)
+    lazy.angle_at_distance(d)
+    lazy.angle_at_distance(timing.keyframe_distances(lazy))
+    assert lazy.arc_table.n_pending < pending                # rows were fitted inside the queries
+    ulps = np.abs(lazy.segment_lengths - before) / np.spacing(before)
+    assert ulps.max() <= 8
+    assert np.abs(lazy.cumulative_lengths - cum).max() <= 8 * np.spacing(L)
+    own = other.segment_lengths.copy()
+    other.arc_table.materialize(keep_lengths=False)          # what the queries must not do
+    assert (np.abs(other.segment_lengths - own) / np.spacing(own)).max() > 1000
