@@ -163,6 +163,25 @@ def pin_of_point(pins: Pins, j: int) -> int | None:
 # -- rules ------------------------------------------------------------------------------------------
 
 
+_KEYFRAME_FIXED = ("the first and last keyframes (and the virtual ones) cannot be pinned: "
+                   "distance 0 and 1 are held by the fixed points")
+_POINT_FIXED = "the fixed points (0, 0), (1, 1) and the virtual points cannot be pinned"
+
+
+def _index_problem(out: list[Problem], where: str, value: int, size: int, seen: dict[int, int], k: int,
+                   noun: str, fixed: str) -> None:
+    """Pin ``k``'s keyframe or point index ``value`` (of ``size``): one that
+    does not exist, cannot be pinned (``fixed`` says why) or is pinned
+    already goes into ``out``; a good one into ``seen``."""
+    if not 2 <= value <= size - 3:
+        what = f"there is no such {noun}" if not 0 <= value < size else fixed
+        out.append(Problem(where, f"{value}: {what} (pinnable: 2 .. {size - 3})"))
+    elif value in seen:
+        out.append(Problem(where, f"{noun} {value} is already pinned by speed.pins[{seen[value]}]"))
+    else:
+        seen[value] = k
+
+
 def structure_problems(pins: Sequence[Pin], n: int, m: int, path_length: float,
                        locations: Sequence[str] | None = None) -> list[Problem]:
     """Every index rule of the pins (not the curve's validity).  ``pins`` in
@@ -175,25 +194,8 @@ def structure_problems(pins: Sequence[Pin], n: int, m: int, path_length: float,
     seen_i: dict[int, int] = {}
     seen_j: dict[int, int] = {}
     for k, p in enumerate(pins):
-        if not 2 <= p.keyframe <= n - 3:
-            what = ("there is no such keyframe" if not 0 <= p.keyframe < n else
-                    "the first and last keyframes (and the virtual ones) cannot be pinned: "
-                    "distance 0 and 1 are held by the fixed points")
-            out.append(Problem(f"{loc[k]}.keyframe", f"{p.keyframe}: {what} (pinnable: 2 .. {n - 3})"))
-        elif p.keyframe in seen_i:
-            out.append(Problem(f"{loc[k]}.keyframe",
-                               f"keyframe {p.keyframe} is already pinned by speed.pins[{seen_i[p.keyframe]}]"))
-        else:
-            seen_i[p.keyframe] = k
-        if not 2 <= p.point <= m - 3:
-            what = ("there is no such point" if not 0 <= p.point < m else
-                    "the fixed points (0, 0), (1, 1) and the virtual points cannot be pinned")
-            out.append(Problem(f"{loc[k]}.point", f"{p.point}: {what} (pinnable: 2 .. {m - 3})"))
-        elif p.point in seen_j:
-            out.append(Problem(f"{loc[k]}.point",
-                               f"point {p.point} is already pinned by speed.pins[{seen_j[p.point]}]"))
-        else:
-            seen_j[p.point] = k
+        _index_problem(out, f"{loc[k]}.keyframe", p.keyframe, n, seen_i, k, "keyframe", _KEYFRAME_FIXED)
+        _index_problem(out, f"{loc[k]}.point", p.point, m, seen_j, k, "point", _POINT_FIXED)
     if out:
         return out
     order = sorted(range(len(pins)), key=lambda k: pins[k].keyframe)

@@ -49,6 +49,15 @@ class Program:
     def use(self) -> None:
         GL.glUseProgram(self.id)
 
+    def use_on_canvas(self, proj: np.ndarray, w: int, h: int) -> "Program":
+        """Use it with the canvas uniforms every canvas program takes: the
+        projection ``u_proj`` and the framebuffer size ``u_viewport``
+        (``w x h`` pixels); returns the program, for the rest of its uniforms."""
+        self.use()
+        self.set_mat4("u_proj", proj)
+        self.set_f("u_viewport", w, h)
+        return self
+
     # Uniform setters (the program must be in use).
     def set_f(self, name: str, *v: float) -> None:
         loc = self.loc(name)

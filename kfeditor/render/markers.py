@@ -106,9 +106,7 @@ class MarkerPainter:
     def _uniforms(self, shape: int, size: float, fill: Color, border: Color, border_px: float,
                   proj: np.ndarray, w: int, h: int) -> None:
         m = self._marker
-        m.use()
-        m.set_mat4("u_proj", proj)
-        m.set_f("u_viewport", w, h)
+        m.use_on_canvas(proj, w, h)
         m.set_f("u_size", size)
         m.set_i("u_shape", shape)
         m.set_f("u_fill", *fill)
@@ -161,9 +159,7 @@ class MarkerPainter:
         if count == 0:
             return
         sp = self._sprite_prog
-        sp.use()
-        sp.set_mat4("u_proj", proj)
-        sp.set_f("u_viewport", w, h)
+        sp.use_on_canvas(proj, w, h)
         sp.set_f("u_sprite", *self.sprite_size)
         sp.set_i("u_tex", 0)
         GL.glActiveTexture(GL.GL_TEXTURE0)
@@ -267,9 +263,7 @@ class MarkerPainter:
         """The shaded teapot mesh, ``size`` pixels wide, at a constant-attribute position."""
         vao, _, _, count = self._mesh(self._object_segments if segments is None else segments)
         t = self._teapot
-        t.use()
-        t.set_mat4("u_proj", proj)
-        t.set_f("u_viewport", w, h)
+        t.use_on_canvas(proj, w, h)
         t.set_f("u_size", size)
         t.set_mat2("u_rot", rot)
         t.set_f("u_z0", z0)

@@ -366,9 +366,7 @@ class CanvasRenderer:
         if not self._geo.strips:
             return
         s = self._stroke
-        s.use()
-        s.set_mat4("u_proj", proj)
-        s.set_f("u_viewport", w, h)
+        s.use_on_canvas(proj, w, h)
         s.set_f("u_feather", style.FEATHER_PX)
         GL.glBindVertexArray(self._stroke_vao)
         for first, count, color, width in self._geo.strips:

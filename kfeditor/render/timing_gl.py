@@ -132,9 +132,7 @@ class TimingPainter:
         if count == 0:
             return
         m = self._mark
-        m.use()
-        m.set_mat4("u_proj", proj)
-        m.set_f("u_viewport", w, h)
+        m.use_on_canvas(proj, w, h)
         m.set_f("u_size", *size)
         m.set_f("u_offset", *offset)
         m.set_i("u_shape", shape)
@@ -180,9 +178,7 @@ class TimingPainter:
             first, count = self._ranges.get(name, (0, 0))
             if not count:
                 continue
-            gp.use()
-            gp.set_mat4("u_proj", proj)
-            gp.set_f("u_viewport", w, h)
+            gp.use_on_canvas(proj, w, h)
             gp.set_f("u_span", 0.0, float(w))
             gp.set_f("u_width", width)
             gp.set_f("u_color", *color)
