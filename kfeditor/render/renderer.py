@@ -46,7 +46,11 @@ and leaves the view alone re-tessellates only the touched segments in place
 layer only inside the rectangle the change can reach (under a scissor; all of
 it when that is most of the canvas), and copies only that rectangle: a drag frame
 on 10,000 keyframes then costs a small rectangle of fill, not the whole
-canvas.  ``partial_layer_count`` counts those; the result equals a full redraw.
+canvas.  When only marks drawn after the resolve change (frame dots, pin
+badges, the speed canvas's keyframe guides: a speed-curve edit seen on the
+path canvas, a path edit seen on the speed canvas), the multisampled picture
+under them is not drawn again at all, only the marks on it.
+``partial_layer_count`` counts both; the result equals a full redraw.
 """
 from __future__ import annotations
 
@@ -173,10 +177,14 @@ class CanvasRenderer:
             static_key = (self._key, float(view.center[0]), float(view.center[1]), width, height, mkey, dkey)
             if static_key != self._static_key:
                 rect = None
+                post = dkey is not None
                 if (old_static is not None and old_geo is not self._geo and old_key is not None
                         and old_key[1:] == self._key[1:] and old_static[1:6] == static_key[1:6]):
                     rect = kind.changed_rect(old_geo, self._geo, view, width, height, self.markers.sprite_size)
-                post = dkey is not None
+                elif post and old_static is not None and old_static[:6] == static_key[:6]:
+                    # Only marks drawn after the resolve changed (the speed canvas's guides
+                    # in a path drag, the dots in a speed drag): the picture under them stands.
+                    rect = (0, 0, 0, 0)
                 if not (post and self._post.ok):
                     self._post.ok = False      # a partial redraw needs the full picture it patches
                     rect = None if post else rect
@@ -326,28 +334,29 @@ class CanvasRenderer:
         resolved picture + dots + keyframe sprites + badges."""
         kind, geo = self.canvas, self._geo
         x0, y0, x1, y1 = rect if rect is not None else (0, 0, w, h)
+        ov, tg = self._overlay, self.timing_gl
+        post = post and ov is not None
+        target = (self._post.ensure(w, h) if post else self._static).fbo
         self._begin(self._ms.fbo, w, h)
         if rect is None:
             GL.glDisable(GL.GL_SCISSOR_TEST)
         else:
             GL.glEnable(GL.GL_SCISSOR_TEST)
-            GL.glScissor(x0, y0, x1 - x0, y1 - y0)
-        GL.glClearColor(*kind.clear_color)
-        GL.glClearDepth(1.0)
-        GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
-        draw_grid(self._grid, self._rect, self._empty_vao, view, w, h, kind.background_box)
-        ov, tg = self._overlay, self.timing_gl
-        if ov is not None:                     # under the curves: ghosts
-            tg.draw_ghosts(ov, geo.origin, self.markers, proj, w, h)
-            GL.glBindVertexArray(0)
-        post = post and ov is not None
-        target = (self._post.ensure(w, h) if post else self._static).fbo
-        blit(self._ms.fbo, target, x0, y0, x1, y1)
-        # Strips and markers antialias themselves: one sample per pixel (module docstring, "Layers").
-        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, target)
-        self._draw_strips(proj, w, h)
-        for first, count, st in kind.static_draws(geo):
-            self.markers.draw_group(first, count, st, proj, w, h)
+            GL.glScissor(x0, y0, max(x1 - x0, 0), max(y1 - y0, 0))
+        if x1 > x0 and y1 > y0:                # (an empty rectangle: only the post layer changes)
+            GL.glClearColor(*kind.clear_color)
+            GL.glClearDepth(1.0)
+            GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
+            draw_grid(self._grid, self._rect, self._empty_vao, view, w, h, kind.background_box)
+            if ov is not None:                 # under the curves: ghosts
+                tg.draw_ghosts(ov, geo.origin, self.markers, proj, w, h)
+                GL.glBindVertexArray(0)
+            blit(self._ms.fbo, target, x0, y0, x1, y1)
+            # Strips and markers antialias themselves: one sample per pixel (module docstring, "Layers").
+            GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, target)
+            self._draw_strips(proj, w, h)
+            for first, count, st in kind.static_draws(geo):
+                self.markers.draw_group(first, count, st, proj, w, h)
         sprites = (lambda: self.markers.draw_sprites(*geo.groups.get(kind.sprite_group, (0, 0)), proj, w, h))
         if post:                               # dots under the keyframe sprites (timing_gl.PostLayer)
             self._post.finish(self._static.fbo, rect, w, h, self.markers,

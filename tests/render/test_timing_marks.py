@@ -124,3 +124,35 @@ def test_drag_with_dots_matches_a_full_redraw(gl):
     assert r.timing_stats["dots"] == fresh.timing_stats["dots"] > 100
     for x in (r, fresh):
         x.release()
+
+
+def test_marks_alone_changing_leave_the_multisampled_picture_as_it_is(gl):
+    # A speed-curve edit moves the path canvas's frame dots and nothing else
+    # on it; a path edit moves the speed canvas's keyframe guides and nothing
+    # else there.  Neither redraws the multisampled picture (no curve strip
+    # drawn again), and both equal a fresh render.
+    from kfeditor.core.view import Ortho2D
+    from kfeditor.render import headless
+    from kfeditor.render.renderer import CanvasRenderer
+    s = wavy(40, frames=600)
+    cases = (("path", headless.fit_view(s, 400, 300), TimingOptions(frame_dots=True),
+              lambda: s.speed.move(2, s.speed.points[2] + (0.0, 0.01))),
+             ("speed", Ortho2D(400, 300, center=(0.5, 0.5), scale=(300, 220)), TimingOptions(guides=True),
+              lambda: s.path.move(20, s.path.points[20] + (3.0, -2.0))))
+    for kind, view, opt, edit in cases:
+        r = CanvasRenderer(kind=kind)
+        r.timing = opt
+        r.render(s, view, 400, 300, time=0.37)
+        strips = []
+        r._draw_strips = lambda *a, _f=r._draw_strips, _seen=strips: (_seen.append(1), _f(*a))
+        partial0, layers0 = r.partial_layer_count, r.layer_count
+        for _ in range(3):
+            assert edit().ok
+            r.render(s, view, 400, 300, time=0.37)
+        assert r.layer_count == layers0 + 3 and r.partial_layer_count == partial0 + 3 and not strips, kind
+        fresh = CanvasRenderer(kind=kind)
+        fresh.timing = opt
+        fresh.render(s, view, 400, 300, time=0.37)
+        assert np.array_equal(r.read_pixels(), fresh.read_pixels()), kind
+        for x in (r, fresh):
+            x.release()
