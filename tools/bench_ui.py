@@ -17,6 +17,8 @@ baseline measured in the same run:
              (synthetic mouse events: press on a keyframe, move every frame)
   playback   the editor playing a 1,000-keyframe scene; also reports the
              animation frames stepped per second against the scene's 60 fps
+  speed drag (diagnostic) a speed point dragged on the 10,000-keyframe
+             scene: the path stands, every frame dot on it moves
 
 Three diagnostic rows time a bare hello_imgui frame whose GUI draws
 nothing.  It used to be the baseline and was slower than the editor's host
@@ -255,6 +257,34 @@ def bench_drag(n, frames, warmup, data_dir, timing: bool | None = None):
     return dt, app, clock, moved, state["counts"]
 
 
+def bench_speed_drag(n, frames, warmup, data_dir):
+    """A speed point dragged round a small circle on an ``n``-keyframe
+    scene: the path does not change, every frame dot on it does."""
+    app = EditorApp(wavy_scene(n), data_dir=data_dir, offer_recovery=False)
+    state = {"start": None}
+
+    def per_frame(i):
+        io = imgui.get_io()
+        if i < 3:
+            return
+        if state["start"] is None:
+            state["start"] = app.speed.canvas.to_screen(app.scene.speed.points[3])
+            io.add_mouse_pos_event(*state["start"])
+            return
+        if i == 4:
+            io.add_mouse_button_event(0, True)
+            return
+        a = 0.3 * (i - 4)
+        x, y = state["start"] + 6 * np.array([np.cos(a) - 1, np.sin(a)])
+        io.add_mouse_pos_event(float(x), float(y))
+
+    p0 = np.array(app.scene.speed.points)
+    dt, clock = run_app(app, frames, warmup, per_frame)
+    S = app.scene.speed.points
+    moved = len(S) == len(p0) and not np.array_equal(S, p0)
+    return dt, moved
+
+
 def bench_playback(n, frames, warmup, data_dir):
     app = EditorApp(wavy_scene(n), data_dir=data_dir, offer_recovery=False)
     app.scene.frames = 100_000          # long timeline: no wrap while measuring
@@ -358,6 +388,7 @@ def main(argv=None) -> int:
     d_1k, d_1k_app, _ = bench_timing(args.idle_keyframes, 1_000, True, F, W, data_dir)
     d_10m, d_10m_app, _ = bench_timing(args.idle_keyframes, 10_000_000, True, F, W, data_dir)
     drag_off, _, _, moved_off, _ = bench_drag(args.drag_keyframes, F, W, data_dir, timing=False)
+    sdrag, s_moved = bench_speed_drag(args.drag_keyframes, F, W, data_dir)
     # issue 10: selections (tools/bench_select.py), as ratios to the 1-key drag above
     from bench_select import selection_rows
     select_rows = selection_rows(args.drag_keyframes, F, W, data_dir, med_ms(drag), med_ms(host), run_app,
@@ -383,6 +414,8 @@ def main(argv=None) -> int:
         (f"drag, {args.drag_keyframes} kf, timing off", med_ms(drag_off), med_ms(drag_off) / e,
          f"the drag row has the editor's defaults (dots, labels, guides on): {drag_ms / med_ms(drag_off):.2f}x this"
          f"{'' if moved_off else ' (did not move: FAIL)'}"),
+        (f"drag a speed point, {args.drag_keyframes} kf", med_ms(sdrag), med_ms(sdrag) / e,
+         "diagnostic: the path stands, its frame dots move" + ("" if s_moved else " (did not move: FAIL)")),
         *select_rows,
         ("diag: bare hello_imgui frame", med_ms(plain), med_ms(plain) / e, "opaque full-window ImGui window"),
         ("diag: bare, transparent WindowBg", med_ms(plain_clear), med_ms(plain_clear) / e, "same, no background fill"),
