@@ -178,7 +178,7 @@ class CanvasRenderer:
             if static_key != self._static_key:
                 rect = None
                 post = dkey is not None
-                if (old_static is not None and old_geo is not self._geo and old_key is not None
+                if (old_static is not None and old_key is not None and old_key != self._key
                         and old_key[1:] == self._key[1:] and old_static[1:6] == static_key[1:6]):
                     rect = kind.changed_rect(old_geo, self._geo, view, width, height, self.markers.sprite_size)
                 elif post and old_static is not None and old_static[:6] == static_key[:6]:

@@ -82,6 +82,7 @@ class EditorApp:
         self.params: hello_imgui.RunnerParams | None = None
 
         self.gesture: str | None = None     # label of the open gesture's undo step
+        self.gesture_id = 0                 # counts gestures (the message log groups a drag's messages)
         self.frame_index = 0                # frames begun (for tests and the bench)
         self.seconds = dict.fromkeys(TIMED, 0.0)   # time spent in each of our callbacks (for the bench)
         self.exceptions: list[str] = []     # every exception caught inside a frame
@@ -156,7 +157,7 @@ class EditorApp:
         if self.gesture is not None:
             self.end_gesture()
         self.gesture = label
-
+        self.gesture_id += 1
     def end_gesture(self) -> None:
         if self.scene.path.defer_rows:
             self.scene.path.settle()      # the arc-table rows a group drag left for later

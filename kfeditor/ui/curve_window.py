@@ -147,7 +147,8 @@ class CurveWindow:
     def say(self, text: str, error: bool = False) -> None:
         self.status, self.status_is_error = text, error
         self._status_at = self.clock()
-        self.app.log.add(self.title, text, error)       # kept after the line gives way (View > Messages)
+        # kept after the line gives way (View > Messages); a drag's messages as one entry
+        self.app.log.add(self.title, text, error, self.app.gesture_id if self.app.gesture is not None else None)
 
     def _expire_status(self) -> None:
         """Once a message has been up long enough, the hint returns."""

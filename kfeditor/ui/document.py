@@ -186,6 +186,10 @@ class Document:
         filename = filename or self.filename
         if not filename:
             raise ValueError("no file name")
+        if self.scene.path.defer_rows:
+            # Saved in the middle of a group drag: complete the arc table now,
+            # so that releasing the mouse (which would) changes nothing saved.
+            self.scene.path.settle()
         self.commit("edit")
         self.scene.save(filename)
         self.filename = filename

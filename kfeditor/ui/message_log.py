@@ -27,6 +27,7 @@ class Entry:
     source: str          # the window (or "File", "Editor") that said it
     text: str
     error: bool
+    gesture: int | None = None   # said during this gesture (a drag): see MessageLog.add
 
     def line(self, mark_errors: bool = True) -> str:
         """``HH:MM:SS  source: text``; ``mark_errors``: refusals and errors
@@ -41,22 +42,31 @@ class MessageLog:
     def __init__(self, limit: int = 500, clock: Callable[[], float] = time.time) -> None:
         self.entries: deque[Entry] = deque(maxlen=limit)
         self.clock = clock
-        self.added = 0            # entries ever added (a window scrolls to the end when it grows)
+        self.added = 0            # entries added or refreshed (the window scrolls to the end on a change)
         self.open = False         # the Messages window is shown
         self.shown = -1           # ``added`` when the window last scrolled to the end
 
-    def add(self, source: str, text: str, error: bool = False) -> None:
-        """Keep ``text``; an empty one, or the same as the last entry from
-        the same place within a second (a message said every frame), is not
-        kept again."""
+    def add(self, source: str, text: str, error: bool = False, gesture: int | None = None) -> None:
+        """Keep ``text`` (an empty one is not kept).
+
+        A drag says where the point is, or why it stopped, every frame:
+        messages said during one ``gesture`` (an id) keep only the latest of
+        each kind (message, refusal) per window, so a long drag is one or two
+        entries and does not push older ones out.  The same text again
+        within a second from the same place only refreshes its time."""
         text = " ".join(str(text).split())
         if not text:
             return
         now = self.clock()
-        last = self.entries[-1] if self.entries else None
-        if last is not None and (last.source, last.text, last.error) == (source, text, error) and now - last.when < 1.0:
-            return
-        self.entries.append(Entry(now, source, text, error))
+        n = len(self.entries)
+        for k in range(n - 1, max(n - 8, 0) - 1, -1):    # (a gesture's entries are among the last few)
+            e = self.entries[k]
+            same_gesture = gesture is not None and e.gesture == gesture
+            repeat = k == n - 1 and e.text == text and now - e.when < 1.0
+            if e.source == source and e.error == error and (same_gesture or repeat):
+                del self.entries[k]                      # replaced by the latest word, at the end
+                break
+        self.entries.append(Entry(now, source, text, error, gesture))
         self.added += 1
 
     def errors(self) -> int:

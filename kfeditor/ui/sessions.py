@@ -165,6 +165,7 @@ class FileSession:
             self.doc.mark_recovery_written()
         except Exception as exc:  # noqa: BLE001
             print(f"kfeditor: could not write the recovery file: {exc}", file=sys.stderr)
+            self.error_fn(f"could not write the recovery file: {exc}")
 
     def tick(self, now: float | None = None) -> None:
         """Once a frame: write the recovery copy when it is due; drop it when

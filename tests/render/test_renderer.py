@@ -291,3 +291,25 @@ def test_group_drag_splices_and_equals_a_full_rebuild(gl, path_r, which):
         assert path_r.partial_layer_count - partial == (5 if which == "contiguous" else 0)
     finally:
         full.release()
+
+
+def test_settle_after_a_group_drag_redraws_no_pixel_of_the_layer(gl, path_r):
+    # Path.settle gives a new revision of the same points: the geometry is
+    # kept and the changed rectangle is empty (no full redraw on release).
+    n = 1000
+    t = np.linspace(0, 12 * np.pi, n + 2)
+    s = Scene.default()
+    assert s.path.set_points(np.stack([np.linspace(-600, 600, n + 2), 200 * np.sin(t)], axis=1)).ok
+    view = fit_view(s, 400, 300)
+    path_r.render(s, view, 400, 300, time=0.3)
+    idx = np.arange(5, n - 3, 5)
+    s.path.defer_rows = True
+    assert s.path.move_many(idx, s.path.points[idx] + (0.0, 3.0)).ok
+    path_r.render(s, view, 400, 300, time=0.3)
+    before = path_r.read_pixels()
+    layers, partial, rebuilds = path_r.layer_count, path_r.partial_layer_count, path_r.rebuild_count
+    s.path.settle()
+    path_r.render(s, view, 400, 300, time=0.3)
+    assert path_r.layer_count == layers + 1 and path_r.partial_layer_count == partial + 1
+    assert path_r.rebuild_count == rebuilds + 1 and path_r.in_place_count >= 1
+    assert np.array_equal(path_r.read_pixels(), before)

@@ -129,3 +129,27 @@ def test_a_refusal_is_said_once(tmp_path):
     app = make_app(tmp_path)
     r = app.edit("insert", lambda s: EditResult.refused("insert refused: the curve goes down"), window=app.speed)
     assert not r.ok and app.speed.status == "cannot insert: the curve goes down"
+
+
+def test_a_save_in_the_middle_of_a_group_drag_stays_saved_after_the_release(tmp_path):
+    # Ctrl+S while a group drag still holds the mouse: releasing it completes
+    # the deferred arc table (Path.settle), which must not make the saved
+    # document dirty again or add an undo step that changes nothing.
+    from kfeditor.core import group_edits as ge
+    n = 1000
+    t = np.linspace(0, 12 * np.pi, n + 2)
+    scene = Scene.default()
+    assert scene.path.set_points(np.stack([np.linspace(-600, 600, n + 2), 200 * np.sin(t)], axis=1)).ok
+    app = EditorApp(scene, data_dir=str(tmp_path / "data"), offer_recovery=False)
+    app.doc.save(str(tmp_path / "a.json"))
+    assert app.scene.path.length > 0
+    idx = list(range(5, n - 3, 5))
+    app.begin_gesture("move keyframes")
+    assert app.edit("move keyframes", lambda s: ge.drag_keyframes(s, idx, (0.0, 3.0)), defer_rows=True).ok
+    assert app.scene.path.arc_table.n_pending > 0              # the drag deferred its rows
+    app.session.save()
+    assert not app.doc.dirty
+    steps = app.doc.history.position
+    app.end_gesture()                                          # released without moving further
+    assert not app.doc.dirty and app.doc.history.position == steps
+    assert app.scene.path.arc_table.n_pending == 0

@@ -17,13 +17,36 @@ def test_the_log_keeps_entries_in_order_and_drops_repeats():
     log.add("Keyframes", "inserted keyframe 3")            # a second later it is news again
     log.add("Speed Curve", "cannot insert: time goes back", error=True)
     assert [e.text for e in log.entries] == ["inserted keyframe 3"] * 2 + ["cannot insert: time goes back"]
-    assert log.errors() == 1 and log.added == 3
+    assert log.errors() == 1 and log.added == 4             # (a refreshed repeat counts: the window scrolls)
     log.add("File", "saved a.json")                        # the limit drops the oldest
     assert len(log.entries) == 3 and log.entries[-1].source == "File"
     lines = log.as_text().splitlines()
     assert len(lines) == 3 and "Speed Curve: refused/error: cannot insert" in lines[1]
     log.clear()
     assert not log.entries and log.as_text() == ""
+
+
+def test_a_drag_is_one_entry_per_kind_and_does_not_push_older_ones_out():
+    now = [0.0]
+    log = MessageLog(limit=20, clock=lambda: now[0])
+    log.add("File", "could not open walk.json: not a scene", error=True)
+    for frame in range(600):                                # two drags, every frame a new position
+        now[0] += 0.016
+        gesture = 1 if frame < 300 else 2
+        log.add("Speed Curve", f"point 2 at time {frame / 600:.3f}, distance 0.5", gesture=gesture)
+        if frame % 7 == 0:
+            log.add("Speed Curve", f"stopped at the last valid position ({frame})", error=True, gesture=gesture)
+        if frame == 100:
+            log.add("Keyframes", "saved a.json")              # another window meanwhile: kept
+    texts = [e.text for e in log.entries]
+    assert texts[0] == "could not open walk.json: not a scene"  # still there
+    assert "saved a.json" in texts
+    assert len(log.entries) == 6                            # the error, saved, 2 drags x (position, refusal)
+    assert texts[-2:] == ["stopped at the last valid position (595)", "point 2 at time 0.998, distance 0.5"]
+    for _ in range(100):                                    # one message said every frame: one entry
+        now[0] += 0.016
+        log.add("Keyframes", "nothing to paste")
+    assert len(log.entries) == 7 and log.entries[-1].when == now[0]
 
 
 @needs_display
