@@ -144,6 +144,26 @@ def evaluate(C: np.ndarray, u: ArrayLike) -> np.ndarray:
     return ((C[..., 3, :] * u + C[..., 2, :]) * u + C[..., 1, :]) * u + C[..., 0, :]
 
 
+def evaluate_segments(C: np.ndarray, k: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """``evaluate(C[k], u)`` bit for bit (the same Horner steps), for many
+    queries on ``C`` ``(S, 4, 2)``: each coefficient is taken as a column
+    instead of gathering a ``(N, 4, 2)`` block, about twice as fast."""
+    k = np.asarray(k, dtype=np.int64)
+    u = np.asarray(u, dtype=np.float64)
+    out = np.empty(u.shape + (2,))
+    for j in range(2):
+        c0, c1, c2, c3 = (np.ascontiguousarray(C[:, i, j]) for i in range(4))
+        r = np.take(c3, k)
+        r *= u
+        r += np.take(c2, k)
+        r *= u
+        r += np.take(c1, k)
+        r *= u
+        r += np.take(c0, k)
+        out[..., j] = r
+    return out
+
+
 def derivative(C: np.ndarray, u: ArrayLike) -> np.ndarray:
     """``dp/du``, same shapes as :func:`evaluate`."""
     u = np.asarray(u, dtype=np.float64)[..., None]

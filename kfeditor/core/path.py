@@ -222,8 +222,8 @@ class Path:
     def evaluate(self, k: ArrayLike, u: ArrayLike) -> np.ndarray:
         """Positions on segment(s) ``k`` at parameters ``u``; ``(N, 2)``."""
         C = self.coefficients
-        k = np.broadcast_to(np.asarray(k, dtype=np.int64), np.shape(np.atleast_1d(u)))
-        return cr.evaluate(C[k], np.atleast_1d(np.asarray(u, dtype=np.float64)))
+        u = np.atleast_1d(np.asarray(u, dtype=np.float64))
+        return cr.evaluate_segments(C, np.broadcast_to(np.asarray(k, dtype=np.int64), u.shape), u)
 
     def derivative(self, k: ArrayLike, u: ArrayLike) -> np.ndarray:
         C = self.coefficients

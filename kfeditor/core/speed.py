@@ -80,7 +80,7 @@ class SpeedCurve:
         C = self.coefficients
         u = np.atleast_1d(np.asarray(u, dtype=np.float64))
         k = np.broadcast_to(np.asarray(k, dtype=np.int64), u.shape)
-        return cr.evaluate(C[k], u)
+        return cr.evaluate_segments(C, k, u)
 
     def subdivision_counts(self, px_per_unit: float, cap: int = 512) -> np.ndarray:
         return cr.subdivision_counts(self._S, px_per_unit, cap)
