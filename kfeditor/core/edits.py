@@ -1,7 +1,10 @@
 """The result of an edit: applied, or refused with a reason a person can read."""
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
+
+_REFUSED_PREFIX = re.compile(r"^[a-z]+ refused: ")
 
 
 @dataclass(frozen=True)
@@ -18,6 +21,12 @@ class EditResult:
 
     def __bool__(self) -> bool:
         return self.ok
+
+    @property
+    def why(self) -> str:
+        """``reason`` without the core's leading "<what> refused: " (for a
+        message whose own prefix already says what was refused)."""
+        return _REFUSED_PREFIX.sub("", self.reason, count=1)
 
     @staticmethod
     def refused(reason: str) -> "EditResult":

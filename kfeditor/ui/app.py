@@ -23,7 +23,6 @@ of the first frame in which no item is active any more.
 from __future__ import annotations
 
 import os
-import re
 import sys
 import time
 import traceback
@@ -51,9 +50,6 @@ __all__ = ["EditorApp", "run_editor", "display_problem", "no_window_message"]
 Operation = Callable[[Scene], EditResult]
 TIMED = ("frame start", "gui", "frame end", "background")
 """Our callbacks, as ``EditorApp.seconds`` times them."""
-
-
-_REFUSED_PREFIX = re.compile(r"^[a-z]+ refused: ")
 
 
 class EditorApp:
@@ -148,8 +144,7 @@ class EditorApp:
         elif window is not None:
             # The core says "insert refused: <why>"; the window's own prefix
             # already says what was refused, so say it once.
-            reason = _REFUSED_PREFIX.sub("", result.reason, count=1)
-            window.say(f"{refused or 'cannot ' + label}: {reason}", error=True)
+            window.say(f"{refused or 'cannot ' + label}: {result.why}", error=True)
         return result
 
     def begin_gesture(self, label: str) -> None:

@@ -104,7 +104,7 @@ class InsertPreview:
         r = win.insert_operation(mode, win.canvas.mouse_world)(trial)
         self.ok, self.point, self.polylines = r.ok, None, []
         if not r.ok:
-            self.reason = f"cannot insert ({mode}): {r.reason}"
+            self.reason = f"cannot insert ({mode}): {r.why}"      # said once, as the click would
             return
         self.reason = note
         curve = win.curve_of(trial)

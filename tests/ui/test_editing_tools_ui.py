@@ -237,7 +237,11 @@ def test_insert_preview_shows_the_click_and_the_refusal_before_it(tmp_path):
         move_to(ctx, sw, (0.5, 0.95))
         ctx.yield_(2)
         assert not sw.preview.ok and "cannot insert" in sw.preview.reason
+        assert "refused" not in sw.preview.reason                # said once ("cannot insert ...: why")
         screenshot(ctx, "insert_preview_speed_refused")
+        click(ctx, sw, (0.5, 0.95))
+        # the click says what the preview said (its numbers from the click's own point)
+        assert sw.status.split("[")[0] == sw.preview.reason.split("[")[0] and "refused" not in sw.status
     run_app(body, tmp_path)
 
 
