@@ -239,3 +239,17 @@ def test_points_view_is_read_only():
     path = Path(walk(5))
     with pytest.raises(ValueError):
         path.points[0, 0] = 1.0
+
+
+def test_evaluate_segments_is_evaluate_of_the_gathered_blocks_bit_for_bit():
+    rng = np.random.default_rng(11)
+    for trial in range(300):
+        S, N = int(rng.integers(1, 40)), int(rng.integers(0, 200))
+        C = rng.normal(size=(S, 4, 2)) * 10.0 ** rng.uniform(-100, 100)
+        if trial % 5 == 0:
+            C[rng.integers(0, S)] = np.nan
+        k, u = rng.integers(0, S, N), rng.random(N)
+        if trial % 7 == 0:
+            u[: N // 3] = rng.choice([0.0, 1.0, -0.0])
+        a, b = cr.evaluate(C[k], u), cr.evaluate_segments(C, k, u)
+        assert a.shape == b.shape == (N, 2) and a.tobytes() == b.tobytes()
