@@ -222,34 +222,45 @@ def bench_idle(n, frames, warmup, data_dir, finish=False):
     return dt, app, clock
 
 
-def bench_drag(n, frames, warmup, data_dir, timing: bool | None = None):
-    app = EditorApp(wavy_scene(n), data_dir=data_dir, offer_recovery=False)
-    if timing is not None:
-        set_timing(app, timing)
-    state = {"start": None, "counts": (0, 0)}
-    k = n // 2
+def circle_drag(grab, radius: float, step: float, before=None):
+    """A ``per_frame`` for :func:`measure`: after the layout settles, press
+    on the screen point ``grab()`` and move round a ``radius`` px circle,
+    ``step`` radians a frame (``before(i)`` first, every frame, when given)."""
+    state = {"start": None}
 
     def per_frame(i):
+        if before is not None:
+            before(i)
         io = imgui.get_io()
-        cv = app.keyframes.canvas
-        r = app.keyframes.painter.renderer
-        if r is not None:   # geometry updates, and how many of them were spliced in place
-            state["counts"] = (r.rebuild_count, r.in_place_count)
         if i < 3:
             return  # layout settles first
         if state["start"] is None:
-            state["start"] = cv.to_screen(app.scene.path.points[k])
+            state["start"] = grab()
             io.add_mouse_pos_event(*state["start"])
             return
         if i == 4:
             io.add_mouse_button_event(0, True)
             return
-        # a small circle around the start point, a new position every frame
-        a = 0.15 * (i - 4)
-        x, y = state["start"] + 30 * np.array([np.cos(a) - 1, np.sin(a)])
+        a = step * (i - 4)          # a new position every frame
+        x, y = state["start"] + radius * np.array([np.cos(a) - 1, np.sin(a)])
         io.add_mouse_pos_event(float(x), float(y))
+    return per_frame
+
+
+def bench_drag(n, frames, warmup, data_dir, timing: bool | None = None):
+    app = EditorApp(wavy_scene(n), data_dir=data_dir, offer_recovery=False)
+    if timing is not None:
+        set_timing(app, timing)
+    state = {"counts": (0, 0)}
+    k = n // 2
+
+    def counts(i):
+        r = app.keyframes.painter.renderer
+        if r is not None:   # geometry updates, and how many of them were spliced in place
+            state["counts"] = (r.rebuild_count, r.in_place_count)
 
     p0 = np.array(app.scene.path.points)
+    per_frame = circle_drag(lambda: app.keyframes.canvas.to_screen(app.scene.path.points[k]), 30.0, 0.15, counts)
     dt, clock = run_app(app, frames, warmup, per_frame)
     P = app.scene.path.points
     # 10,000 keyframes are denser than a pixel: the press grabs k or a neighbour
@@ -261,24 +272,8 @@ def bench_speed_drag(n, frames, warmup, data_dir):
     """A speed point dragged round a small circle on an ``n``-keyframe
     scene: the path does not change, every frame dot on it does."""
     app = EditorApp(wavy_scene(n), data_dir=data_dir, offer_recovery=False)
-    state = {"start": None}
-
-    def per_frame(i):
-        io = imgui.get_io()
-        if i < 3:
-            return
-        if state["start"] is None:
-            state["start"] = app.speed.canvas.to_screen(app.scene.speed.points[3])
-            io.add_mouse_pos_event(*state["start"])
-            return
-        if i == 4:
-            io.add_mouse_button_event(0, True)
-            return
-        a = 0.3 * (i - 4)
-        x, y = state["start"] + 6 * np.array([np.cos(a) - 1, np.sin(a)])
-        io.add_mouse_pos_event(float(x), float(y))
-
     p0 = np.array(app.scene.speed.points)
+    per_frame = circle_drag(lambda: app.speed.canvas.to_screen(app.scene.speed.points[3]), 6.0, 0.3)
     dt, clock = run_app(app, frames, warmup, per_frame)
     S = app.scene.speed.points
     moved = len(S) == len(p0) and not np.array_equal(S, p0)
