@@ -19,6 +19,7 @@ from numpy.typing import ArrayLike
 from kfeditor.core import catmull_rom as cr
 from kfeditor.core.arc_rows import DEFAULT_RELATIVE_TOL, DEG, build_lengths, build_rows
 from kfeditor.core.chunks import for_each_chunk
+from kfeditor.core.ranges import concat_ranges
 from kfeditor.core.stationary import apply_cusp_rule, find_stationary_points, screen_segments
 
 _CHUNK = 1 << 15             # queries per vectorized chunk (fits the CPU cache)
@@ -163,8 +164,7 @@ class ArcTable:
         old_counts = start[segs + 1] - start[segs]
         new_counts = np.bincount(new_rows["seg"], minlength=len(C))[segs]
         # the rows of the touched segments in the old table
-        touched = np.repeat(start[segs], old_counts) + (np.arange(int(old_counts.sum()))
-                                                        - np.repeat(np.cumsum(old_counts) - old_counts, old_counts))
+        touched = concat_ranges(start[segs], start[segs + 1])
         if np.array_equal(old_counts, new_counts):
             # Same rows per segment: overwrite in place (rows are sorted by
             # segment, then ua, in both).

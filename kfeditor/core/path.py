@@ -19,6 +19,7 @@ from kfeditor.core.bezier import bezier_from_coefficients
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS
 from kfeditor.core.edits import EditResult
 from kfeditor.core.point_input import BAD_POINT, COORD_LIMIT, _as_point, project_on_chords
+from kfeditor.core.ranges import concat_ranges
 
 TINY_PATH = 2.0 ** -600
 """A path whose coefficients are all smaller than this (about 2.4e-181) is
@@ -126,9 +127,7 @@ class Path:
         if self._table is not None and self._dirty is not None:
             ranges = self._dirty
             C = self._C.copy()
-            lo, hi = (np.array([r[k] for r in ranges], dtype=np.int64) for k in (0, 1))
-            at = np.cumsum(hi - lo) - (hi - lo)           # every range's integers, strung together
-            segs = np.repeat(lo - at, hi - lo) + np.arange(int((hi - lo).sum()), dtype=np.int64)
+            segs = concat_ranges(*(np.array([r[k] for r in ranges], dtype=np.int64) for k in (0, 1)))
             C[segs] = cr.window_coefficients(self._P, segs, self._alpha)     # one call, however scattered
             self._C = C
             # Still of ordinary size when the rebuilt segments are (cheap);

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from kfeditor.core.curve import Curve
+from kfeditor.core.ranges import concat_ranges
 from kfeditor.core.view import Ortho2D
 from kfeditor.render.geometry import STRIP_FLOATS, Rect, stroke_strip, topmost_per_cell, touched_segments
 
@@ -189,7 +190,7 @@ def splice_curve_strip(old: CanvasGeometry, curve: Curve, scale: Scale, px_per_u
     hi_old = old.line_starts[j1] + old.line_counts[j1]
     lo, hi = starts[j0], starts[j1] + counts[j1]
     # every run's segments in one evaluation, then the new polyline: kept and fresh pieces in turn
-    run_segs = _ranges(j0, j1 + 1)
+    run_segs = concat_ranges(j0, j1 + 1)
     c = counts[run_segs]
     local = np.arange(int(c.sum())) - np.repeat(np.cumsum(c) - c, c)
     fresh = curve.evaluate(np.repeat(run_segs, c), local / np.repeat(c, c))
@@ -237,9 +238,10 @@ def splice_curve_strip(old: CanvasGeometry, curve: Curve, scale: Scale, px_per_u
     lens[0::2], lens[1::2] = pk_hi - pk_lo, qb - qa
     at = np.cumsum(lens) - lens
     vstart = np.empty(int(lens.sum()), dtype=vs.dtype)
-    vstart[_ranges(at[0::2], at[0::2] + lens[0::2])] = (
-        vs[_ranges(pk_lo, pk_hi)] + np.repeat(np.concatenate([[0], shift_after]), lens[0::2]))
-    vstart[_ranges(at[1::2], at[1::2] + lens[1::2])] = st[_ranges(qa, qb)] + np.repeat(v0 - a_new, lens[1::2])
+    vstart[concat_ranges(at[0::2], at[0::2] + lens[0::2])] = (
+        vs[concat_ranges(pk_lo, pk_hi)] + np.repeat(np.concatenate([[0], shift_after]), lens[0::2]))
+    vstart[concat_ranges(at[1::2], at[1::2] + lens[1::2])] = (
+        st[concat_ranges(qa, qb)] + np.repeat(v0 - a_new, lens[1::2]))
     geo = copy.copy(old)
     geo.vertices = np.concatenate(pieces)
     geo.strips = [*old.strips[:-1], (f, len(geo.vertices) - f, *old.strips[-1][2:])]
@@ -250,13 +252,6 @@ def splice_curve_strip(old: CanvasGeometry, curve: Curve, scale: Scale, px_per_u
     if np.any(grow != 0) or len(j0) > MAX_RANGE_UPLOADS:
         return geo, None                                # upload everything (one memcpy)
     return geo, [(f + int(v), sub[a:b]) for v, a, b in zip(v0.tolist(), a_new.tolist(), b_new.tolist())]
-
-
-def _ranges(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    """The integers of every ``[lo[k], hi[k])``, concatenated (no Python loop)."""
-    ln = np.maximum(hi - lo, 0)
-    at = np.cumsum(ln) - ln
-    return np.repeat(lo - at, ln) + np.arange(int(ln.sum()))
 
 
 def changed_rect(old: CanvasGeometry, new: CanvasGeometry, view: Ortho2D, w: int, h: int,
@@ -300,7 +295,7 @@ def changed_rect(old: CanvasGeometry, new: CanvasGeometry, view: Ortho2D, w: int
             for g in (old, new):
                 lo = np.maximum(g.line_starts[segs] - 1, 0)
                 hi = np.minimum(g.line_starts[segs] + g.line_counts[segs] + 2, len(g.line))
-                idx = _ranges(lo, hi)
+                idx = concat_ranges(lo, hi)
                 if len(idx):
                     yield g.line[idx], line_pad
 

@@ -31,8 +31,9 @@ antialiased in their own fragment shaders (an alpha ramp inside geometry that
 reaches a pixel further), so they are drawn after the resolve, at one sample
 per pixel: on the golden scenes that moves no path-canvas pixel by more than
 1 level in 255 and 4 pixels of a speed canvas (its box corners) by 9 or 10,
-and llvmpipe rasterizes a strip about 3 times faster than into 4 samples.  A frame copies
-that layer and redraws only the small rectangles around the dynamic items (the
+and llvmpipe rasterizes a strip about 3 times faster than into 4 samples.
+
+A frame copies that layer and redraws only the small rectangles around the dynamic items (the
 blue teapot, the rings, the speed window's time dot) through the multisampled
 buffer, and then the editable markers under the moving object once more
 (:mod:`kfeditor.render.draw_order`: nothing the user edits is hidden).

@@ -196,9 +196,10 @@ class TimingPainter:
 class PostLayer:
     """How the path canvas's static layer is put together when it has frame
     dots or pin badges: the resolved multisampled picture with the curves and
-    point markers drawn on it (``base``), the keyframe sprites in a transparent layer of their own (``sprites``), then
-    ``base`` + dots + ``sprites`` + badges.  A keyframe drag moves every dot
-    but only a rectangle of the rest, so it redraws only that rectangle of
+    point markers drawn on it (``base``), the keyframe sprites in a
+    transparent layer of their own (``sprites``), then ``base`` + dots +
+    ``sprites`` + badges.  A keyframe drag moves every dot but only a
+    rectangle of the rest, so it redraws only that rectangle of
     ``base`` and ``sprites`` and pays three full-canvas copies, not a full
     multisampled redraw and every sprite again."""
 

@@ -153,6 +153,7 @@ class EditorApp:
             self.end_gesture()
         self.gesture = label
         self.gesture_id += 1
+
     def end_gesture(self) -> None:
         if self.scene.path.defer_rows:
             self.scene.path.settle()      # the arc-table rows a group drag left for later

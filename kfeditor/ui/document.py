@@ -188,7 +188,7 @@ class Document:
             raise ValueError("no file name")
         if self.scene.path.defer_rows:
             # Saved in the middle of a group drag: complete the arc table now,
-            # so that releasing the mouse (which would) changes nothing saved.
+            # or releasing the mouse would (a new revision: dirty again).
             self.scene.path.settle()
         self.commit("edit")
         self.scene.save(filename)

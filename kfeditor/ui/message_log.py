@@ -4,7 +4,7 @@ its time and where it was said.  A status line gives way to the hint after a
 few seconds (``CurveWindow.MESSAGE_SECONDS``); View > Messages shows the
 log, newest last, with Copy and Clear.
 
-:class:`MessageLog` holds the entries and knows no imgui (tested on its
+:class:`MessageLog` holds the entries and uses no imgui (tested on its
 own); :func:`log_window` draws it.
 """
 from __future__ import annotations

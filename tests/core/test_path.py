@@ -253,3 +253,10 @@ def test_evaluate_segments_is_evaluate_of_the_gathered_blocks_bit_for_bit():
             u[: N // 3] = rng.choice([0.0, 1.0, -0.0])
         a, b = cr.evaluate(C[k], u), cr.evaluate_segments(C, k, u)
         assert a.shape == b.shape == (N, 2) and a.tobytes() == b.tobytes()
+
+
+def test_concat_ranges_strings_the_ranges_together_in_order():
+    from kfeditor.core.ranges import concat_ranges
+    got = concat_ranges(np.array([5, 0, 9, 3]), np.array([8, 2, 9, 1]))     # empty and reversed add nothing
+    assert got.dtype == np.int64 and got.tolist() == [5, 6, 7, 0, 1]
+    assert concat_ranges(np.zeros(0, np.int64), np.zeros(0, np.int64)).tolist() == []
