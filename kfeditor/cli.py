@@ -42,6 +42,8 @@ def build_parser() -> argparse.ArgumentParser:
     d = sub.add_parser("dump", help="write the motion trace as JSON")
     d.add_argument("scene")
     d.add_argument("--frames", type=int, default=None, help="override animation.frames (>= 2)")
+    d.add_argument("--object", action="append", default=None, metavar="NAME", dest="objects",
+                   help="dump only this object (repeatable; names compared after NFC); default: every object")
     d.add_argument("-o", "--output", default=None,
                    help="output file (default stdout; - or /dev/stdout also mean stdout; never the input scene)")
 

@@ -137,7 +137,7 @@ def test_check_dump_export(installed):
     assert p.returncode == 0, p.stderr
     trace = json.loads((work / "trace.json").read_text())
     assert trace["format"] == "kfeditor-trace"
-    assert len(trace["frames"]) == json.loads(DEMO.read_text())["animation"]["frames"]
+    assert len(trace["objects"][0]["frames"]) == json.loads(DEMO.read_text())["animation"]["frames"]
     p = run(installed, kf, "export", "demo.json", "-o", "path.svg")
     assert p.returncode == 0, p.stderr
     assert ET.parse(work / "path.svg").getroot().tag.endswith("svg")

@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
-"""Write every declared scene field's JSON Schema (kfeditor/core/fields.py)
-into the published schema, kfeditor/data/scene.schema.json.
+"""Write every declared field's JSON Schema (the ``Field`` declarations of
+``Scene`` and ``SceneObject``, kfeditor/core/fields.py) into the published
+schema, kfeditor/data/scene.schema.json: a scene field at
+``$defs.<section>.properties.<key>`` (``animation.frames``), an object field
+at ``$defs.object.properties...`` (``span``; ``speed.pins`` inside
+``$defs.speed``, which version 1 files share).
 
-Run after adding or changing a Field; tests/core/test_pins_file.py
-(test_the_published_schema_declares_every_field) fails until the file and
-the declarations agree."""
+Run after adding or changing a Field; tests/core/test_fields.py fails until
+the file and the declarations agree."""
 import json
 import sys
 from pathlib import Path
@@ -12,7 +15,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from kfeditor.core.fields import FIELDS  # noqa: E402
+from kfeditor.core.fields import fields_of, schema_slot  # noqa: E402
+from kfeditor.core.scene import Scene, SceneObject  # noqa: E402
 
 SCHEMA = ROOT / "kfeditor" / "data" / "scene.schema.json"
 
@@ -20,12 +24,12 @@ SCHEMA = ROOT / "kfeditor" / "data" / "scene.schema.json"
 def main() -> int:
     doc = json.loads(SCHEMA.read_text(encoding="utf-8"))
     changed = []
-    for f in FIELDS:
-        section, key = f.where
-        props = doc["properties"][section]["properties"]
-        if props.get(key) != f.schema:
-            props[key] = f.schema
-            changed.append(f.location)
+    for owner in (Scene, SceneObject):
+        for f in fields_of(owner):
+            holder, key = schema_slot(doc, owner.__name__, f)
+            if holder.get(key) != f.schema:
+                holder[key] = f.schema
+                changed.append(f"{owner.__name__}.{f.name}")
     SCHEMA.write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
     print("updated: " + ", ".join(changed) if changed else "already up to date")
     return 0

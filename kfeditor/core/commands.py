@@ -6,9 +6,10 @@
     (``FILE: LOCATION: message``), on stdout and on stderr (once when both
     are the same terminal), and exits 2.
 
-``dump SCENE [--frames N] [-o FILE]``
-    Writes the motion trace (docs/trace.md) to stdout or, atomically, to
-    FILE.  Bad input (the scene, ``--frames`` outside [2, 10_000_000], an
+``dump SCENE [--frames N] [--object NAME ...] [-o FILE]``
+    Writes the motion trace (docs/trace.md, version 2) of every object, or
+    of the named ones, to stdout or, atomically, to FILE.  Bad input (the
+    scene, ``--frames`` outside [2, 10_000_000], an unknown ``--object``, an
     unwritable FILE) raises SceneError / UsageError, which ``cli.main`` turns
     into a message on stderr and exit 2; FILE is then neither created nor
     changed.
@@ -20,6 +21,7 @@ import sys
 
 from kfeditor.core.errors import SceneError, UsageError
 from kfeditor.core.scene import MAX_FRAMES, MIN_FRAMES, load_scene
+from kfeditor.core.trace import check_rows, selected
 
 
 def check_command(args: argparse.Namespace) -> int:
@@ -48,9 +50,17 @@ def dump_command(args: argparse.Namespace) -> int:
     # /, the input scene itself through any link) writes nothing.
     target = check_output("-" if output is None else output, inputs=[args.scene])
     scene = load_scene(args.scene)
+    names = getattr(args, "objects", None)
+    try:
+        objs = selected(scene, names)
+    except KeyError as exc:
+        raise UsageError(f"kfeditor dump: --object: {exc.args[0]}") from None
+    why = check_rows(scene.frames if frames is None else frames, len(objs))
+    if why:
+        raise UsageError(f"kfeditor dump: {why}")
     try:
         with open_output(target, "w") as f:
-            scene.write_trace(f, frames)
+            scene.write_trace(f, frames, names)
     except BrokenPipeError:  # `kfeditor dump x -o /dev/stdout | head`: not an error
         raise
     except OSError as exc:

@@ -17,9 +17,10 @@ run once the curves are built.
 """
 from __future__ import annotations
 
+import json
 import operator
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Callable
+import unicodedata
+from typing import TYPE_CHECKING, Any, Callable, Generic, TypeVar, overload
 
 import numpy as np
 
@@ -30,8 +31,14 @@ from kfeditor.core.speed_validity import invalid_segments
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene
 
+T = TypeVar("T")
+
 MIN_FRAMES, MAX_FRAMES = 2, 10_000_000
 MAX_FPS = 1000.0
+
+
+def _same(v: Any) -> Any:
+    return v
 
 
 def _num(x) -> str:
@@ -39,39 +46,98 @@ def _num(x) -> str:
     return str(int(x)) if x.is_integer() and abs(x) < 1e16 else repr(x)
 
 
-@dataclass(frozen=True)
-class Field:
-    """One scene value.
+class Field(Generic[T]):
+    """One declared value of a model class, a typed descriptor.
 
-    ``name``: the :class:`Scene` attribute; ``where``: ``(section, key)`` in
-    the file; ``default``; ``check(value) -> value``: the API setter's
-    validation (raises ``ValueError``), also applied to a file's value after
-    the schema; ``read(JSON value)`` converts a schema-checked file value
-    before ``check`` (``12.0`` frames is the integer 12); ``write(value) -> JSON value``; ``schema``: its JSON Schema;
-    ``omit_default``: not written while equal to the default (so files
-    without it stay readable by older readers); ``rows``: write a list one
-    item per line; ``cross_check(scene, value)``: rules that need the
-    curves, run by the scene's setter after ``check`` (raises
-    ``ValueError``; may adjust the curves, as pins heal their distances).
-    A file's cross-field rules are checked by
-    :mod:`kfeditor.core.validation` with locations.
+    Declared in the class body (``frames: Field[int] = Field(...)`` or just
+    ``frames = Field(...)``, the type following ``check``'s return type), so
+    ``scene.frames`` is an ``int`` to a type checker and every assignment
+    goes through ``check``.  :func:`fields_of` gathers a class's fields in
+    declaration order; loading, saving, validation, the published schema,
+    undo snapshots and the editor's generic field widget all read them.
+
+    ``where``: the key path inside the model's own JSON object (``("animation",
+    "frames")`` for the scene, ``("span",)`` for an object); ``default``;
+    ``check(value) -> value``: the setter's validation (raises
+    ``ValueError``), also applied to a file's value after the schema;
+    ``read(JSON value)`` converts a schema-checked file value before
+    ``check`` (``12.0`` frames is the integer 12); ``write(value) -> JSON
+    value``; ``schema``: its JSON Schema; ``omit_default``: not written while
+    equal to the default; ``rows``: a list written one item per line;
+    ``cross_check(owner, value)``: rules that need the curves, run by the
+    setter after ``check`` (raises ``ValueError``; may adjust the curves, as
+    pins heal their distances).  For the editor: ``label``, ``widget``
+    (``"int"``, ``"float"``, ``"choice"``, ``"bool"``, ``"span"``), ``step``
+    and ``tooltip``.
+
+    The owner keeps values in ``self._values`` and counts changes in
+    ``self._own_revision``.
     """
 
-    name: str
-    where: tuple[str, str]
-    default: Any
-    check: Callable[[Any], Any]
-    schema: dict
-    write: Callable[[Any], Any] = lambda v: v
-    read: Callable[[Any], Any] = lambda v: v
-    omit_default: bool = False
-    rows: bool = False
-    cross_check: Callable | None = None
-    doc: str = ""
+    def __init__(self, where: tuple[str, ...], default: T, check: Callable[[Any], T], schema: dict, *,
+                 write: Callable[[Any], Any] = _same, read: Callable[[Any], Any] = _same,
+                 omit_default: bool = False, rows: bool = False, cross_check: Callable | None = None,
+                 doc: str = "", label: str = "", widget: str = "", step: float | None = None,
+                 tooltip: str = "", choices: tuple = ()):
+        self.name = ""
+        self.where = tuple(where)
+        self.default = default
+        self.check = check
+        self.schema = schema
+        self.write = write
+        self.read = read
+        self.omit_default = omit_default
+        self.rows = rows
+        self.cross_check = cross_check
+        self.doc = doc
+        self.__doc__ = doc
+        self.label = label
+        self.widget = widget
+        self.step = step
+        self.tooltip = tooltip
+        self.choices = tuple(choices)
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.name = name
+
+    @overload
+    def __get__(self, obj: None, owner: type | None = None) -> "Field[T]": ...
+    @overload
+    def __get__(self, obj: object, owner: type | None = None) -> T: ...
+
+    def __get__(self, obj, owner=None):
+        if obj is None:
+            return self
+        return obj._values[self.name]
+
+    def __set__(self, obj: Any, value: T) -> None:
+        value = self.check(value)
+        if self.cross_check is not None:
+            self.cross_check(obj, value)
+        if obj._values.get(self.name, _UNSET) != value:
+            obj._values[self.name] = value
+            obj._own_revision += 1
 
     @property
     def location(self) -> str:
         return ".".join(self.where)
+
+    def __repr__(self) -> str:
+        return f"Field({self.name!r}, where={self.location!r})"
+
+
+_UNSET = object()
+
+
+def fields_of(cls: type) -> tuple[Field, ...]:
+    """Every :class:`Field` declared on ``cls`` (and its bases), in
+    declaration order, bases first."""
+    seen: dict[str, Field] = {}
+    for klass in reversed(cls.__mro__):
+        for name, value in vars(klass).items():
+            if isinstance(value, Field):
+                seen[name] = value
+    return tuple(seen.values())
 
 
 # -- checks ------------------------------------------------------------------------------
@@ -157,26 +223,169 @@ def pins_cross_check(scene: Scene, pins: pn.Pins) -> None:
         scene.speed.assign_checked(S)
 
 
+# -- object fields (version 2: docs/scene-format.md, "Objects") --------------------------
+
+MAX_NAME_LENGTH = 64
+#: Unicode White_Space (a name may not start or end with one)
+WHITE_SPACE = frozenset("\t\n\v\f\r \x85\xa0\u1680\u2000\u2001\u2002\u2003\u2004\u2005\u2006"
+                        "\u2007\u2008\u2009\u200a\u2028\u2029\u202f\u205f\u3000")
+
+
+def name_problem(value: object) -> str | None:
+    """Why ``value`` cannot be an object's name, or None (docs/scene-format.md)."""
+    if not isinstance(value, str):
+        return f"a name must be a string, not {value!r}"
+    n = len(value)
+    if not 1 <= n <= MAX_NAME_LENGTH:
+        return f"a name has 1 to {MAX_NAME_LENGTH} characters, not {n}"
+    for k, ch in enumerate(value):
+        cat = unicodedata.category(ch)
+        if cat in ("Cc", "Cf"):
+            return f"a name may not hold control or format characters (U+{ord(ch):04X} at {k})"
+        if cat == "Cs":
+            return f"a name may not hold a lone surrogate (U+{ord(ch):04X} at {k})"
+    if value[0] in WHITE_SPACE or value[-1] in WHITE_SPACE:
+        return "a name may not start or end with white space"
+    return None
+
+
+def name_key(name: str) -> str:
+    """The key names are compared by (unique after NFC normalization)."""
+    return unicodedata.normalize("NFC", name)
+
+
+def check_name(value: object) -> str:
+    why = name_problem(value)
+    if why:
+        raise ValueError(why)
+    return str(value)
+
+
+def check_span(value: object) -> tuple[float, float]:
+    try:
+        a, b = value  # type: ignore[misc]
+    except (TypeError, ValueError):
+        raise ValueError(f"a span is [t_in, t_out], not {value!r}") from None
+    for v in (a, b):
+        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
+            raise ValueError(f"a span is two numbers [t_in, t_out], not {value!r}")
+    try:
+        a, b = float(a), float(b)
+    except OverflowError:
+        raise ValueError(f"a span needs 0 <= t_in < t_out <= 1, not {value!r}") from None
+    if not (0.0 <= a < b <= 1.0):      # also refuses NaN
+        raise ValueError(f"a span needs 0 <= t_in < t_out <= 1, not [{_num(a)}, {_num(b)}]")
+    return (a, b)
+
+
+def _check_bool(what: str) -> Callable[[Any], bool]:
+    def check(value: object) -> bool:
+        if not isinstance(value, (bool, np.bool_)):
+            raise ValueError(f"{what} must be true or false, not {value!r}")
+        return bool(value)
+    check.__name__ = f"check_{what}"
+    return check
+
+
+check_visible = _check_bool("visible")
+check_locked = _check_bool("locked")
+
+
+def _write_span(span: tuple[float, float]) -> list:
+    return [float(span[0]), float(span[1])]
+
+
 def _write_pins(pins: pn.Pins) -> list:
     return [p.to_json() for p in sorted(pins)]
 
 
-FIELDS: tuple[Field, ...] = (
-    Field("pins", ("speed", "pins"), (), check_pins,
-          {"description": "Keyframes tied to times: the distance of speed point S[point] is always "
-                          "that of path keyframe P[keyframe].",
-           "type": "array",
-           "items": {"type": "object",
-                     "properties": {"keyframe": {"type": "integer"}, "point": {"type": "integer"}},
-                     "required": ["keyframe", "point"], "additionalProperties": False}},
-          write=_write_pins, read=pn.as_pins, omit_default=True, rows=True, cross_check=pins_cross_check,
-          doc="pinned keyframes (kept while the path is reshaped)"),
-    Field("frames", ("animation", "frames"), DEFAULT_ANIMATION["frames"], check_frames,
-          {"type": "integer", "minimum": MIN_FRAMES, "maximum": MAX_FRAMES}, read=int,
-          doc="frame k is at t = k / (frames - 1)"),
-    Field("fps", ("animation", "fps"), float(DEFAULT_ANIMATION["fps"]), check_fps,
-          {"type": "number", "exclusiveMinimum": 0, "maximum": MAX_FPS}, write=float, read=float,
-          doc="playback rate"),
-    Field("loop", ("animation", "loop"), DEFAULT_ANIMATION["loop"], check_loop,
-          {"enum": list(LOOP_MODES)}, doc="how playback wraps"),
-)
+_PINS_SCHEMA = {
+    "description": "Keyframes tied to times: the distance of speed point S[point] is always "
+                   "that of path keyframe P[keyframe].",
+    "type": "array",
+    "items": {"type": "object",
+              "properties": {"keyframe": {"type": "integer"}, "point": {"type": "integer"}},
+              "required": ["keyframe", "point"], "additionalProperties": False}}
+
+
+def pins_field() -> Field[pn.Pins]:
+    """An object's ``speed.pins``."""
+    return Field(("speed", "pins"), (), check_pins, _PINS_SCHEMA,
+                 write=_write_pins, read=pn.as_pins, omit_default=True, rows=True, cross_check=pins_cross_check,
+                 doc="pinned keyframes (kept while the path is reshaped)")
+
+
+def name_unique(owner: Any, name: str) -> None:
+    """An object's name is unique in its scene (``owner.timeline``) after NFC."""
+    timeline = getattr(owner, "timeline", None)
+    if timeline is None:
+        return
+    key = name_key(name)
+    for k, other in enumerate(timeline.objects):
+        if other is not owner and name_key(other.name) == key:
+            raise ValueError(f"{json.dumps(name, ensure_ascii=False)} is already the name of objects[{k}]")
+
+
+def name_field() -> Field[str]:
+    return Field(("name",), "object", check_name,
+                 {"type": "string", "minLength": 1, "maxLength": MAX_NAME_LENGTH},
+                 cross_check=name_unique,
+                 doc="the object's name: unique in its scene (after NFC normalization)",
+                 label="Name", widget="text")
+
+
+def span_field() -> Field[tuple[float, float]]:
+    return Field(("span",), (0.0, 1.0), check_span,
+                 {"description": "[t_in, t_out] in normalized global time, 0 <= t_in < t_out <= 1",
+                  "type": "array", "prefixItems": [{"type": "number", "minimum": 0, "maximum": 1},
+                                                   {"type": "number", "minimum": 0, "maximum": 1}],
+                  "minItems": 2, "maxItems": 2},
+                 write=_write_span, read=tuple, omit_default=True,
+                 doc="when the object moves (global time)", label="Span", widget="span", step=0.01,
+                 tooltip="the object moves from t_in to t_out and waits at its path's ends outside")
+
+
+def visible_field() -> Field[bool]:
+    return Field(("visible",), True, check_visible, {"type": "boolean"}, omit_default=True,
+                 doc="drawn by render and export", label="Visible", widget="bool")
+
+
+def locked_field() -> Field[bool]:
+    return Field(("locked",), False, check_locked, {"type": "boolean"}, omit_default=True,
+                 doc="the editor refuses every change", label="Locked", widget="bool")
+
+
+# -- scene fields (the shared timeline) ---------------------------------------------------
+
+def frames_field() -> Field[int]:
+    return Field(("animation", "frames"), DEFAULT_ANIMATION["frames"], check_frames,
+                 {"type": "integer", "minimum": MIN_FRAMES, "maximum": MAX_FRAMES}, read=int,
+                 doc="frame k is at t = k / (frames - 1)", label="Frames", widget="int", step=1,
+                 tooltip="frames in the timeline (frame k at t = k / (frames - 1)); applies on Enter")
+
+
+def fps_field() -> Field[float]:
+    return Field(("animation", "fps"), float(DEFAULT_ANIMATION["fps"]), check_fps,
+                 {"type": "number", "exclusiveMinimum": 0, "maximum": MAX_FPS}, write=float, read=float,
+                 doc="playback rate", label="fps", widget="float", step=1.0,
+                 tooltip="playback rate in frames per second; applies on Enter")
+
+
+def loop_field() -> Field[str]:
+    return Field(("animation", "loop"), DEFAULT_ANIMATION["loop"], check_loop,
+                 {"enum": list(LOOP_MODES)}, doc="how playback wraps", label="Loop", widget="choice",
+                 choices=tuple(LOOP_MODES))
+
+
+def schema_slot(schema: dict, owner: str, field: Field) -> tuple[dict, str]:
+    """Where ``field`` of the model class named ``owner`` (``"Scene"`` or
+    ``"SceneObject"``; another model's fields sit like an object's) lives in
+    the published schema: ``(properties dict, key)``.  A field in a section
+    (``("animation", "frames")``, ``("speed", "pins")``) goes into that
+    section's shared definition; an object's own key into ``$defs.object``."""
+    defs = schema["$defs"]
+    if len(field.where) > 1:
+        return defs[field.where[0]]["properties"], field.where[-1]
+    if owner == "Scene":
+        return defs["v2"]["properties"], field.where[0]
+    return defs["object"]["properties"], field.where[0]

@@ -12,17 +12,21 @@ the file text :mod:`kfeditor.core.scene_json`, the motion trace
 from __future__ import annotations
 
 import copy as _copy
+import json
 import os
+import weakref
 from dataclasses import dataclass
-from typing import Any, Iterator, TextIO
+from typing import Any, Iterable, Iterator, TextIO
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from kfeditor.core import timing
-from kfeditor.core.defaults import DEFAULT_PATH_POINTS, DEFAULT_SPEED_POINTS, DEMO_SPEED_POINTS
+from kfeditor.core import fields as fl
+from kfeditor.core import pins as pn
+from kfeditor.core.defaults import DEFAULT_PATH_POINTS, DEMO_SPEED_POINTS
+from kfeditor.core.edits import EditResult
 from kfeditor.core.errors import Problem, SceneError
-from kfeditor.core.fields import FIELDS, MAX_FPS, MAX_FRAMES, MIN_FRAMES, check_frames
+from kfeditor.core.fields import MAX_FPS, MAX_FRAMES, MIN_FRAMES, Field, check_frames, fields_of, name_key
 from kfeditor.core.jsonread import (  # noqa: F401  (re-exported: the file limits)
     MAX_DEPTH,
     MAX_FILE_BYTES,
@@ -34,6 +38,7 @@ from kfeditor.core.jsonread import (  # noqa: F401  (re-exported: the file limit
 )
 from kfeditor.core.output import open_output
 from kfeditor.core.path import Path
+from kfeditor.core.scene_object import ObjectState, SceneObject, as_times, unique_name
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.validation import (  # noqa: F401  (re-exported)
     COORD_LIMIT,
@@ -44,107 +49,90 @@ from kfeditor.core.validation import (  # noqa: F401  (re-exported)
     validate_document,
 )
 
-__all__ = ["Scene", "SceneState", "load_scene", "MIN_FRAMES", "MAX_FRAMES", "MAX_FPS"]
+__all__ = ["Scene", "SceneState", "SceneObject", "load_scene", "MIN_FRAMES", "MAX_FRAMES", "MAX_FPS",
+           "MAX_OBJECTS"]
 
-TIME_TOLERANCE = 1e-9               #: times this far outside [0, 1] are clipped, further is an error
+MAX_OBJECTS = 1000                  #: objects in one scene
 
 
 @dataclass(frozen=True)
 class SceneState:
     """An immutable snapshot of everything the user can edit (undo, recovery):
-    the curves' points and every declared field's value."""
+    every object's state, in drawing order, and the scene's declared fields."""
 
-    path_points: np.ndarray
-    alpha: float
-    speed_points: np.ndarray
+    objects: tuple[ObjectState, ...]
     values: tuple
 
 
-def _is_time_scalar(x) -> bool:
-    return (isinstance(x, (int, float, np.integer, np.floating))
-            and not isinstance(x, (bool, np.bool_)))
-
-
-_NUMBER_TYPES = frozenset([int, float] + [np.dtype(c).type for c in "bhilqpBHILQPefdg"])
-
-
-def _first_non_time(times):
-    """The first value found in ``times`` (a scalar, nested lists/tuples, or
-    an array) that is not a number -- a boolean, a string, None, a complex,
-    any other object -- as ``(True, value)``, or ``(False, None)`` when all
-    are numbers.  Numeric numpy arrays are accepted without looking at
-    their items; a list of plain numbers costs one ``set(map(type, ...))``."""
-    if isinstance(times, np.ndarray):
-        if times.dtype.kind in "iuf":
-            return False, None
-        if times.dtype.kind != "O":
-            return (True, times.reshape(-1)[0].item()) if times.size else (False, None)
-        times = times.reshape(-1).tolist()
-    elif not isinstance(times, (list, tuple)):
-        return (False, None) if _is_time_scalar(times) else (True, times)
-    stack = [times]
-    while stack:
-        seq = stack.pop()
-        if set(map(type, seq)) <= _NUMBER_TYPES:
-            continue
-        for x in seq:
-            if isinstance(x, (list, tuple)):
-                stack.append(x)
-            elif isinstance(x, np.ndarray):
-                if x.dtype.kind not in "iuf":
-                    stack.append(x.reshape(-1).tolist() if x.dtype.kind == "O" else x.reshape(-1)[:1].tolist())
-            elif not _is_time_scalar(x):
-                return True, x
-    return False, None
-
-
-def _field_property(f):
-    def get(self):
-        return self._values[f.name]
-
-    def set(self, value):
-        value = f.check(value)
-        if f.cross_check is not None:
-            f.cross_check(self, value)
-        if self._values.get(f.name, _UNSET) != value:
-            self._values[f.name] = value
-            self._own_revision += 1
-
-    return property(get, set, doc=f.doc)
-
-
-_UNSET = object()
+def _locked(obj: SceneObject) -> EditResult:
+    return EditResult.refused(f"{json.dumps(obj.name, ensure_ascii=False)} is locked: unlock it to change it")
 
 
 class Scene:
-    """A path, a speed curve and the declared fields.
+    """Animated objects on one shared timeline.
 
-    ``path`` (:class:`Path`), ``speed`` (:class:`SpeedCurve`), ``pins``
-    (tuple of :class:`~kfeditor.core.pins.Pin`, sorted by keyframe),
-    ``frames`` (int in [2, 10_000_000]), ``fps`` (float in (0, 1000]),
-    ``loop`` (one of ``LOOP_MODES``) and ``extra`` (dict of unknown top-level
-    keys, written back on save).  Setting any attribute validates it
-    (``ValueError``); pins are checked against the curves and their
-    distances healed into the speed points.
+    ``objects`` (list of :class:`SceneObject`, drawing order: the first is
+    drawn first), the declared timeline fields ``frames`` (int in [2,
+    10_000_000]), ``fps`` (float in (0, 1000]) and ``loop`` (one of
+    ``LOOP_MODES``), and ``extra`` (dict of unknown top-level keys, written
+    back on save).  Setting a field validates it (``ValueError``).
 
-    ``revision`` changes whenever the path, the speed curve or a field
-    changes (edits of the curves included), so caches can compare it.
+    ``Scene(path, speed, pins=...)`` makes a scene of one object named
+    ``"object"`` (version 1's model); ``Scene(objects=[...])`` one of those
+    objects (each detached object is attached; names must be unique).  For a
+    scene of exactly one object the version 1 names (``path``, ``speed``,
+    ``pins``, ``path_length``, ``distance_at``, ``sample``, ``angle_at``,
+    ``keyframe_times``, ``keyframe_distances``, ``velocity_at``) pass through
+    to it, span applied; otherwise they raise ``ValueError`` naming
+    :meth:`object`.
+
+    ``revision`` changes whenever an object, the list of objects or a field
+    changes, so caches can compare it.
     """
 
+    frames: Field[int] = fl.frames_field()
+    fps: Field[float] = fl.fps_field()
+    loop: Field[str] = fl.loop_field()
+
     def __init__(self, path: Path | None = None, speed: SpeedCurve | None = None, *,
-                 extra: dict | None = None, **values: Any):
+                 objects: Iterable[SceneObject] | None = None, extra: dict | None = None, **values: Any):
         self._own_revision = 0
         self._revision = 0
-        self._revision_key = None
+        self._revision_key: tuple | None = None
         self._values: dict = {}
-        self.path = path if path is not None else Path()
-        self.speed = speed if speed is not None else SpeedCurve(DEFAULT_SPEED_POINTS)
-        unknown = set(values) - {f.name for f in FIELDS}
+        self._objects: list[SceneObject] = []
+        # objects deleted from this scene, while something still holds them:
+        # an undo brings the same instance back (caches keyed on it stay right)
+        self._retired: weakref.WeakValueDictionary[int, SceneObject] = weakref.WeakValueDictionary()
+        scene_names = {f.name for f in fields_of(Scene)}
+        object_names = {f.name for f in fields_of(SceneObject)}
+        unknown = set(values) - scene_names - object_names
         if unknown:
             raise TypeError(f"Scene() got unknown settings: {', '.join(sorted(unknown))}")
-        for f in FIELDS:
+        for f in fields_of(Scene):
             setattr(self, f.name, values.get(f.name, f.default))
+        if objects is not None:
+            if path is not None or speed is not None or set(values) & object_names:
+                raise TypeError("Scene(objects=...) takes no path, speed or object settings")
+            for obj in objects:
+                self._attach(obj, len(self._objects))
+        else:
+            obj = SceneObject(path=path, speed=speed, **{k: v for k, v in values.items() if k in object_names})
+            self._attach(obj, 0)
         self.extra = dict(extra) if extra else {}
+
+    def _attach(self, obj: SceneObject, index: int) -> None:
+        """Put a detached object into the list at ``index`` (its name checked)."""
+        if not isinstance(obj, SceneObject):
+            raise TypeError(f"objects are SceneObject, not {type(obj).__name__}")
+        if obj.member:
+            raise ValueError(f"object {obj.name!r} already belongs to a scene (add a copy)")
+        if len(self._objects) >= MAX_OBJECTS:
+            raise ValueError(f"a scene holds at most {MAX_OBJECTS} objects")
+        fl.name_unique(_Probe(self), obj.name)
+        obj.timeline = self
+        self._objects.insert(index, obj)
+        self._own_revision += 1
 
     # -- construction ------------------------------------------------------
     @classmethod
@@ -154,7 +142,8 @@ class Scene:
 
     @classmethod
     def from_dict(cls, data: Any, source: str | None = None, *, _clean: bool | None = None) -> "Scene":
-        """Build a scene from decoded JSON data, validating everything first.
+        """Build a scene from decoded JSON data (version 1 or 2), validating
+        everything first.
 
         Raises :class:`SceneError` (a ``ValueError``) listing every problem,
         each with its JSON location; ``source`` (a file name) prefixes every
@@ -164,22 +153,34 @@ class Scene:
         if problems:
             raise SceneError(problems, source=source)
         built: list[Problem] = []
-        path = parts.get("path_object")
-        try:
-            if path is None:
-                path = Path(parts["path"][0], alpha=parts["path"][1])
-        except ValueError as exc:
-            built.append(Problem("path", str(exc)))
-        try:
-            speed = SpeedCurve(parts["speed"])
-        except ValueError as exc:
-            built.append(Problem("speed.points", str(exc)))
+        objects = []
+        for op in parts["objects"]:
+            pre = op["prefix"]
+            path = op.get("path_object")
+            try:
+                if path is None:
+                    path = Path(op["path"][0], alpha=op["path"][1])
+            except ValueError as exc:
+                built.append(Problem(pre + "path", str(exc)))
+            try:
+                speed = SpeedCurve(op["speed"])
+            except ValueError as exc:
+                built.append(Problem(pre + "speed.points", str(exc)))
+            if not built:
+                objects.append(SceneObject(path=path, speed=speed,
+                                           **{f.name: op[f.name] for f in fields_of(SceneObject)}))
         if built:
             raise SceneError(built, source=source)
-        return cls(path, speed, extra=_copy.deepcopy(parts["extra"]), **{f.name: parts[f.name] for f in FIELDS})
+        scene = cls(objects=objects, extra=_copy.deepcopy(parts["extra"]),
+                    **{f.name: parts[f.name] for f in fields_of(Scene)})
+        scene.read_version = parts["version"]
+        return scene
+
+    #: the file version a scene was read from (2 for one made in memory)
+    read_version: int = VERSION
 
     def to_dict(self) -> dict:
-        """The scene as plain JSON data, keys in file order."""
+        """The scene as plain JSON data (version 2), keys in file order."""
         from kfeditor.core.scene_json import scene_dict
         return scene_dict(self)
 
@@ -201,59 +202,238 @@ class Scene:
 
     def copy(self) -> "Scene":
         """An independent deep copy."""
-        return Scene(self.path.copy(), self.speed.copy(), extra=_copy.deepcopy(self.extra),
-                     **{f.name: getattr(self, f.name) for f in FIELDS})
+        scene = Scene(objects=[o.copy() for o in self._objects], extra=_copy.deepcopy(self.extra),
+                      **{f.name: getattr(self, f.name) for f in fields_of(Scene)})
+        scene.read_version = self.read_version
+        return scene
 
     def snapshot(self) -> SceneState:
         """Everything editable, immutable (undo steps, recovery)."""
-        pp = np.array(self.path.points, dtype=np.float64)
-        sp = np.array(self.speed.points, dtype=np.float64)
-        pp.flags.writeable = False
-        sp.flags.writeable = False
-        return SceneState(pp, float(self.path.alpha), sp, tuple((f.name, getattr(self, f.name)) for f in FIELDS))
+        return SceneState(tuple(o.snapshot() for o in self._objects),
+                          tuple((f.name, getattr(self, f.name)) for f in fields_of(Scene)))
 
     def restore(self, state: SceneState) -> None:
-        """Put ``state`` back in place (the scene object and its revision
-        counters live on, so caches keyed on them stay right)."""
-        r = self.path.set_points(state.path_points, alpha=state.alpha)
-        if not r.ok:
-            raise RuntimeError(f"could not restore the path: {r.reason}")
-        self._values["pins"] = ()          # the old pins may not fit the restored curves
-        r = self.speed.set_points(state.speed_points)
-        if not r.ok:
-            raise RuntimeError(f"could not restore the speed curve: {r.reason}")
+        """Put ``state`` back in place.  The scene object lives on, and so does
+        every object instance the state was taken from that is still here
+        (matched by ``uid``), so caches keyed on them stay right."""
+        by_uid = {o.uid: o for o in self._objects}
+        for uid, gone in list(self._retired.items()):
+            by_uid.setdefault(uid, gone)
+        new = []
+        for st in state.objects:
+            obj = by_uid.pop(st.uid, None)
+            if obj is None:
+                obj = SceneObject()
+                obj.uid = st.uid
+            obj.timeline = None
+            obj.restore(st)
+            new.append(obj)
+        for gone in by_uid.values():
+            if gone.timeline is self:
+                gone.timeline = None
+                self._retired[gone.uid] = gone
+        for obj in new:
+            self._retired.pop(obj.uid, None)
+            obj.timeline = self
+        self._objects = new
         for name, value in state.values:
             setattr(self, name, value)
         self._own_revision += 1
 
-    # -- the curves ------------------------------------------------------------
+    # -- the objects ---------------------------------------------------------------
+    @property
+    def objects(self) -> list[SceneObject]:
+        """The objects in drawing order (a new list: change the scene through
+        its methods)."""
+        return list(self._objects)
+
+    def object(self, name: str) -> SceneObject:
+        """The object named ``name`` (compared after NFC normalization);
+        ``KeyError`` listing the known names."""
+        key = name_key(name) if isinstance(name, str) else None
+        for obj in self._objects:
+            if obj.key == key:
+                return obj
+        known = ", ".join(json.dumps(o.name, ensure_ascii=False) for o in self._objects) or "none"
+        raise KeyError(f"no object named {json.dumps(name, ensure_ascii=False) if key else repr(name)} "
+                       f"(objects: {known})")
+
+    def index_of(self, obj: SceneObject) -> int:
+        for k, o in enumerate(self._objects):
+            if o is obj:
+                return k
+        raise ValueError(f"{obj!r} is not an object of this scene")
+
+    def _only(self, what: str) -> SceneObject:
+        if len(self._objects) == 1:
+            return self._objects[0]
+        names = ", ".join(json.dumps(o.name, ensure_ascii=False) for o in self._objects[:10])
+        more = ", ..." if len(self._objects) > 10 else ""
+        raise ValueError(f"scene.{what} needs a scene of exactly one object, and this one has "
+                         f"{len(self._objects)}: use scene.object(name).{what}"
+                         + (f" (objects: {names}{more})" if names else ""))
+
+    def taken_names(self) -> set[str]:
+        return {o.key for o in self._objects}
+
+    def _index(self, index: int) -> int | EditResult:
+        if isinstance(index, bool) or not isinstance(index, (int, np.integer)):
+            return EditResult.refused(f"an object index is an integer, not {index!r}")
+        if not 0 <= index < len(self._objects):
+            return EditResult.refused(f"no object {index} (the scene has {len(self._objects)})")
+        return int(index)
+
+    # -- edits of the object list (each one undo step in the editor) -------------------
+    def add_object(self, obj: SceneObject | None = None, *, name: str | None = None,
+                   index: int | None = None) -> EditResult:
+        """Add ``obj`` (a detached object; default: an empty one) at ``index``
+        (default: on top).  ``name`` (default: the object's own, or "object")
+        is made unique ("NAME 2", ...) only when none was asked for; a taken
+        or invalid asked-for name is refused.  ``result.index`` is where it went."""
+        if len(self._objects) >= MAX_OBJECTS:
+            return EditResult.refused(f"add refused: a scene holds at most {MAX_OBJECTS} objects")
+        if obj is None:
+            obj = SceneObject()
+        elif obj.member:
+            return EditResult.refused("add refused: the object belongs to a scene (add a copy)")
+        if name is not None:
+            why = fl.name_problem(name)
+            if why:
+                return EditResult.refused(f"add refused: {why}")
+            if name_key(name) in self.taken_names():
+                return EditResult.refused(f"add refused: {json.dumps(name, ensure_ascii=False)} is already "
+                                          f"the name of objects[{self.index_of(self.object(name))}]")
+        else:
+            name = unique_name(obj.name, self.taken_names())
+        at = len(self._objects) if index is None else max(0, min(int(index), len(self._objects)))
+        obj.timeline = None                  # (a copy reading this timeline) the name is checked on attach
+        obj.name = name
+        self._attach(obj, at)
+        return EditResult(True, f"added {json.dumps(name, ensure_ascii=False)}", at)
+
+    def duplicate_object(self, index: int) -> EditResult:
+        """A copy of object ``index`` just above it, named "NAME 2" (or the
+        next free number).  Allowed on a locked object (the copy is locked too)."""
+        i = self._index(index)
+        if isinstance(i, EditResult):
+            return i
+        if len(self._objects) >= MAX_OBJECTS:
+            return EditResult.refused(f"duplicate refused: a scene holds at most {MAX_OBJECTS} objects")
+        src = self._objects[i]
+        copy = src.copy(name=unique_name(src.name, self.taken_names()))
+        self._attach(copy, i + 1)
+        return EditResult(True, f"duplicated {json.dumps(src.name, ensure_ascii=False)} as "
+                                f"{json.dumps(copy.name, ensure_ascii=False)}", i + 1)
+
+    def delete_object(self, index: int) -> EditResult:
+        i = self._index(index)
+        if isinstance(i, EditResult):
+            return i
+        obj = self._objects[i]
+        if obj.locked:
+            return _locked(obj)
+        del self._objects[i]
+        obj.timeline = None
+        self._retired[obj.uid] = obj
+        self._own_revision += 1
+        return EditResult(True, f"deleted {json.dumps(obj.name, ensure_ascii=False)}", i)
+
+    def rename_object(self, index: int, name: str) -> EditResult:
+        i = self._index(index)
+        if isinstance(i, EditResult):
+            return i
+        obj = self._objects[i]
+        if obj.locked:
+            return _locked(obj)
+        if name == obj.name:
+            return EditResult(True, "", i)
+        try:
+            obj.name = name
+        except ValueError as exc:
+            return EditResult.refused(f"rename refused: {exc}")
+        self._own_revision += 1
+        return EditResult(True, f"renamed to {json.dumps(name, ensure_ascii=False)}", i)
+
+    def move_object(self, index: int, to: int) -> EditResult:
+        """Move object ``index`` to position ``to`` in the drawing order."""
+        i = self._index(index)
+        if isinstance(i, EditResult):
+            return i
+        j = self._index(to)
+        if isinstance(j, EditResult):
+            return j
+        obj = self._objects[i]
+        if obj.locked:
+            return _locked(obj)
+        if i != j:
+            self._objects.insert(j, self._objects.pop(i))
+            self._own_revision += 1
+        return EditResult(True, f"moved {json.dumps(obj.name, ensure_ascii=False)} to {j}", j)
+
+    def set_span(self, index: int, span: Any) -> EditResult:
+        i = self._index(index)
+        if isinstance(i, EditResult):
+            return i
+        obj = self._objects[i]
+        if obj.locked:
+            return _locked(obj)
+        try:
+            obj.span = span
+        except ValueError as exc:
+            return EditResult.refused(f"span refused: {exc}")
+        return EditResult(True, "", i)
+
+    def set_visible(self, index: int, visible: bool) -> EditResult:
+        """Hide or show an object (allowed while it is locked)."""
+        i = self._index(index)
+        if isinstance(i, EditResult):
+            return i
+        try:
+            self._objects[i].visible = visible
+        except ValueError as exc:
+            return EditResult.refused(str(exc))
+        return EditResult(True, "", i)
+
+    def set_locked(self, index: int, locked: bool) -> EditResult:
+        i = self._index(index)
+        if isinstance(i, EditResult):
+            return i
+        try:
+            self._objects[i].locked = locked
+        except ValueError as exc:
+            return EditResult.refused(str(exc))
+        return EditResult(True, "", i)
+
+    # -- version 1's names, for a scene of one object ------------------------------
     @property
     def path(self) -> Path:
-        return self._path
+        return self._only("path").path
 
     @path.setter
-    def path(self, value: Path):
-        if not isinstance(value, Path):
-            raise TypeError(f"scene.path must be a Path, not {type(value).__name__}")
-        self._path = value
-        self._own_revision += 1
+    def path(self, value: Path) -> None:
+        self._only("path").path = value
 
     @property
     def speed(self) -> SpeedCurve:
-        return self._speed
+        return self._only("speed").speed
 
     @speed.setter
-    def speed(self, value: SpeedCurve):
-        if not isinstance(value, SpeedCurve):
-            raise TypeError(f"scene.speed must be a SpeedCurve, not {type(value).__name__}")
-        self._speed = value
-        self._own_revision += 1
+    def speed(self, value: SpeedCurve) -> None:
+        self._only("speed").speed = value
+
+    @property
+    def pins(self) -> pn.Pins:
+        return self._only("pins").pins
+
+    @pins.setter
+    def pins(self, value: Any) -> None:
+        self._only("pins").pins = value
 
     @property
     def revision(self) -> int:
         """Monotonic counter; differs from every earlier value after any change
-        of path, speed curve or a field."""
-        key = (self._path.revision, self._speed.revision, self._own_revision)
+        of an object, the list of objects or a field."""
+        key = (self._own_revision, tuple(o.revision for o in self._objects))
         if key != self._revision_key:
             self._revision_key = key
             self._revision += 1
@@ -262,66 +442,36 @@ class Scene:
     # -- evaluation ----------------------------------------------------------
     @property
     def path_length(self) -> float:
-        """Exact arc length of the path in scene units (0 for empty / one keyframe)."""
-        return float(self._path.length)
+        """The one object's exact arc length in scene units."""
+        return self._only("path_length").path_length
 
     @staticmethod
     def _times(times) -> np.ndarray:
-        """``times`` as a flat float64 array in [0, 1]; values within
-        ``TIME_TOLERANCE`` outside are clipped, others raise ``ValueError``.
-        Only numbers are times: booleans, strings, ``None`` and other objects
-        raise ``ValueError`` (as in scene files), and so does an integer too
-        large for a float (``10**400``; not an ``OverflowError``)."""
-        found, bad = _first_non_time(times)
-        if found:
-            raise ValueError(f"times must be numbers in [0, 1], not {_describe(bad)}")
-        try:
-            t = np.asarray(times, dtype=np.float64).reshape(-1)
-        except OverflowError:
-            raise ValueError("times must be in [0, 1], not an integer too large for a float") from None
-        except (TypeError, ValueError):
-            raise ValueError(f"times must be numbers in [0, 1], not {_describe(times)}") from None
-        if t.size:
-            lo, hi = t.min(), t.max()  # NaN propagates and fails the test below
-            if not (lo >= -TIME_TOLERANCE and hi <= 1.0 + TIME_TOLERANCE):
-                bad = t[~((t >= -TIME_TOLERANCE) & (t <= 1.0 + TIME_TOLERANCE))][0]
-                raise ValueError(f"times must be finite and in [0, 1], got {float(bad)!r}")
-            if lo < 0.0 or hi > 1.0:
-                t = np.clip(t, 0.0, 1.0)
-        return t
+        return as_times(times)
 
     def distance_at(self, times: ArrayLike) -> np.ndarray:
-        """``(N,)`` normalized distance ``d`` in [0, 1] at normalized times
-        ``times`` (any array-like in [0, 1], flattened)."""
-        return self._speed.distance_at(self._times(times))
+        """``(N,)`` the one object's normalized distance at global ``times``."""
+        return self._only("distance_at").distance_at(times)
 
     def sample(self, times: ArrayLike) -> np.ndarray:
-        """``(N, 2)`` positions at ``times``: the point at arc length
-        ``distance_at(t) * path_length``.  NaN rows for an empty path; the
-        keyframe itself for a one-keyframe path."""
-        return self._path.position_at_distance(self.distance_at(times))
+        """``(N, 2)`` the one object's positions at global ``times``."""
+        return self._only("sample").sample(times)
 
     def angle_at(self, times: ArrayLike) -> np.ndarray:
-        """``(N,)`` heading in radians (``atan2`` of the tangent) at ``times``;
-        0 for a one-keyframe path, NaN for an empty one."""
-        return self._path.angle_at_distance(self.distance_at(times))
+        """``(N,)`` the one object's heading in radians at global ``times``."""
+        return self._only("angle_at").angle_at(times)
 
     def keyframe_times(self) -> np.ndarray:
-        """``(K,)`` arrival time of every interpolated keyframe (docs/mathematics.md,
-        "Keyframe times"): the first at 0, the last at 1; empty for an empty path."""
-        return timing.keyframe_times(self._path, self._speed)
+        """``(K,)`` the one object's global keyframe arrival times."""
+        return self._only("keyframe_times").keyframe_times()
 
     def keyframe_distances(self) -> np.ndarray:
-        """``(K,)`` normalized arc length of every interpolated keyframe."""
-        return timing.keyframe_distances(self._path)
+        """``(K,)`` the one object's keyframe distances."""
+        return self._only("keyframe_distances").keyframe_distances()
 
     def velocity_at(self, times: ArrayLike, frames: int | None = None, fps: float | None = None) -> np.ndarray:
-        """``(N,)`` speed of the object in scene units per second at ``times``
-        (``inf`` where the speed curve is vertical); ``frames`` and ``fps``
-        default to the scene's."""
-        n = self.frames if frames is None else check_frames(frames)
-        return timing.velocity(self.path_length, self._speed, self._times(times), n,
-                               self.fps if fps is None else float(fps))
+        """``(N,)`` the one object's speed in scene units per second."""
+        return self._only("velocity_at").velocity_at(times, frames, fps)
 
     def frame_times(self, frames: int | None = None) -> np.ndarray:
         """``(N,)`` times of the frames: ``t = k / (N - 1)``, ``N = frames``
@@ -330,29 +480,31 @@ class Scene:
         return np.arange(n, dtype=np.float64) / (n - 1)
 
     # -- the trace (kfeditor.core.trace) ------------------------------------------
-    def trace(self, frames: int | None = None) -> dict:
+    def trace(self, frames: int | None = None, names: Iterable[str] | None = None) -> dict:
         """The motion trace (docs/trace.md) as a dict; for millions of frames use
         :meth:`write_trace`."""
         from kfeditor.core import trace
-        return trace.trace(self, frames)
+        return trace.trace(self, frames, names)
 
     def trace_chunks(self, frames: int | None = None, chunk: int = 65536) -> Iterator[tuple]:
-        """Blocks of ``(k, t, d, xy, angle, velocity)`` arrays (:func:`kfeditor.core.trace.chunks`)."""
-        from kfeditor.core import trace
-        return trace.chunks(self, frames, chunk)
+        """The one object's blocks of ``(k, t, d, xy, angle, velocity)`` arrays."""
+        return self._only("trace_chunks").trace_chunks(frames, chunk)
 
-    def write_trace(self, out: TextIO, frames: int | None = None) -> None:
+    def write_trace(self, out: TextIO, frames: int | None = None, names: Iterable[str] | None = None) -> None:
         """Write the trace JSON to the text stream ``out`` in blocks."""
         from kfeditor.core import trace
-        trace.write_trace(self, out, frames)
+        trace.write_trace(self, out, frames, names)
 
     def __repr__(self) -> str:
-        return (f"Scene({self._path.n_keyframes} keyframes, {self._speed.points.shape[0]} speed points, "
-                f"{len(self.pins)} pins, frames={self.frames}, fps={self.fps!r}, loop={self.loop!r})")
+        return (f"Scene({len(self._objects)} objects, frames={self.frames}, fps={self.fps!r}, "
+                f"loop={self.loop!r})")
 
 
-for _f in FIELDS:
-    setattr(Scene, _f.name, _field_property(_f))
+class _Probe:
+    """Stands for a new object while its name is checked against a scene."""
+
+    def __init__(self, scene: Scene):
+        self.timeline = scene
 
 
 def load_scene(filename: str | bytes | os.PathLike) -> Scene:

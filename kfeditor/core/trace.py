@@ -1,4 +1,5 @@
-"""The motion trace that ``kfeditor dump`` writes (docs/trace.md).
+"""The motion trace that ``kfeditor dump`` writes (docs/trace.md), version 2:
+every object's frames on the scene's one timeline.
 
 One frame per line, written in blocks of frames so memory stays bounded for
 millions of frames; :func:`trace` is the same text parsed back, so there is
@@ -10,33 +11,41 @@ from __future__ import annotations
 
 import io
 import json
-from typing import TYPE_CHECKING, Iterator, TextIO
+from typing import TYPE_CHECKING, Iterable, Iterator, TextIO
 
 import numpy as np
 
 from kfeditor.core import timing
 from kfeditor.core.fields import check_frames
+from kfeditor.core.scene_object import local_times
 
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene
+    from kfeditor.core.scene_object import SceneObject
 
 TRACE_FORMAT = "kfeditor-trace"
-TRACE_VERSION = 1
+TRACE_VERSION = 2
 CHUNK = 65536
+MAX_ROWS = 100_000_000      #: frames x dumped objects in one trace
 
 
-def chunks(scene: "Scene", frames: int | None = None, chunk: int = CHUNK) -> Iterator[tuple]:
+def object_chunks(obj: "SceneObject", frames: int | None = None, chunk: int = CHUNK) -> Iterator[tuple]:
     """Yield ``(k, t, d, xy, angle, velocity)`` arrays for consecutive blocks
-    of frames (``xy`` / ``angle`` / ``velocity`` are None for an empty path).
-    Playback order keeps the speed curve's segment cursor warm."""
-    n = scene.frames if frames is None else check_frames(frames)
-    path, speed = scene.path, scene.speed
+    of frames of one object (``t`` global time; ``xy`` / ``angle`` /
+    ``velocity`` are None for an empty path).  Outside its span the object
+    waits at its path's ends with velocity 0.  Playback order keeps the
+    speed curve's segment cursor warm."""
+    n = obj.frames if frames is None else check_frames(frames)
+    path, speed = obj.path, obj.speed
     empty = path.n_points == 0
-    length = scene.path_length
+    length = obj.path_length
+    a, b = obj.span
+    whole = a == 0.0 and b == 1.0
     for start in range(0, n, chunk):
         k = np.arange(start, min(start + chunk, n))
         t = k.astype(np.float64) / (n - 1)
-        d, seg, u = speed.distance_and_locate(t)      # one solve for distance and velocity
+        tau = local_times(t, obj.span)
+        d, seg, u = speed.distance_and_locate(tau)      # one solve for distance and velocity
         if not np.isfinite(d).all():
             raise RuntimeError("non-finite distance evaluated")
         if empty:
@@ -46,7 +55,10 @@ def chunks(scene: "Scene", frames: int | None = None, chunk: int = CHUNK) -> Ite
             angle = path.angle_at_distance(d)
             if not (np.isfinite(xy).all() and np.isfinite(angle).all()):
                 raise RuntimeError("non-finite position or angle evaluated")
-            vel = timing.velocity(length, speed, t, n, scene.fps, located=(seg, u))
+            vel = timing.velocity(length, speed, tau, n, obj.fps, located=(seg, u))
+            if not whole:
+                vel = vel / (b - a)
+                vel[(t < a) | (t > b)] = 0.0
         yield k, t, d, xy, angle, vel
 
 
@@ -54,36 +66,82 @@ def _json_float(v: float) -> str:
     return repr(v) if v == v and v not in (float("inf"), float("-inf")) else "null"
 
 
-def write_trace(scene: "Scene", out: TextIO, frames: int | None = None) -> None:
-    """Write the trace JSON to the text stream ``out``, one frame per line."""
-    times = scene.keyframe_times().tolist()
-    out.write("{\n"
-              f'  "format": "{TRACE_FORMAT}",\n'
-              f'  "version": {TRACE_VERSION},\n'
-              f'  "path_length": {scene.path_length!r},\n'
-              f'  "keyframes": {int(scene.path.n_keyframes)},\n'
-              f'  "keyframe_times": [{", ".join(repr(v) for v in times)}],\n'
-              '  "frames": [\n')
+def selected(scene: "Scene", names: Iterable[str] | None) -> list["SceneObject"]:
+    """The objects named in ``names`` (compared after NFC), in scene order;
+    all of them for None.  An unknown name raises ``KeyError`` listing the
+    known ones."""
+    objs = scene.objects
+    if names is None:
+        return objs
+    keys = set()
+    for name in names:
+        keys.add(scene.object(name).key)
+    return [o for o in objs if o.key in keys]
+
+
+def check_rows(n_frames: int, n_objects: int) -> str | None:
+    """Why a trace of this size is refused, or None."""
+    if n_frames * n_objects > MAX_ROWS:
+        return (f"{n_frames} frames x {n_objects} objects = {n_frames * n_objects} rows is over the limit of "
+                f"{MAX_ROWS}: use --frames for fewer frames or --object for fewer objects")
+    return None
+
+
+def _write_object(obj: "SceneObject", out: TextIO, frames: int) -> None:
+    times = obj.keyframe_times().tolist()
+    a, b = obj.span
+    out.write("    {\n"
+              f'      "name": {json.dumps(obj.name, ensure_ascii=False)},\n'
+              f'      "span": [{a!r}, {b!r}],\n'
+              f'      "path_length": {obj.path_length!r},\n'
+              f'      "keyframes": {int(obj.path.n_keyframes)},\n'
+              f'      "keyframe_times": [{", ".join(repr(v) for v in times)}],\n'
+              '      "frames": [\n')
     first = True
-    for k, t, d, xy, angle, vel in scene.trace_chunks(frames):
+    for k, t, d, xy, angle, vel in object_chunks(obj, frames):
         if xy is None:
-            lines = [f'    {{"frame": {kk}, "time": {tt!r}, "distance": {dd!r}, '
+            lines = [f'        {{"frame": {kk}, "time": {tt!r}, "distance": {dd!r}, '
                      f'"x": null, "y": null, "angle": null, "velocity": null}}'
                      for kk, tt, dd in zip(k.tolist(), t.tolist(), d.tolist())]
         else:
-            lines = [f'    {{"frame": {kk}, "time": {tt!r}, "distance": {dd!r}, '
-                     f'"x": {x!r}, "y": {y!r}, "angle": {a!r}, "velocity": {_json_float(v)}}}'
-                     for kk, tt, dd, (x, y), a, v in zip(k.tolist(), t.tolist(), d.tolist(),
-                                                        xy.tolist(), angle.tolist(), vel.tolist())]
+            lines = [f'        {{"frame": {kk}, "time": {tt!r}, "distance": {dd!r}, '
+                     f'"x": {x!r}, "y": {y!r}, "angle": {an!r}, "velocity": {_json_float(v)}}}'
+                     for kk, tt, dd, (x, y), an, v in zip(k.tolist(), t.tolist(), d.tolist(),
+                                                         xy.tolist(), angle.tolist(), vel.tolist())]
         if not first:
             out.write(",\n")
         out.write(",\n".join(lines))
         first = False
+    out.write("\n      ]\n    }")
+
+
+def write_trace(scene: "Scene", out: TextIO, frames: int | None = None,
+                names: Iterable[str] | None = None) -> None:
+    """Write the trace JSON (version 2) of the objects named in ``names``
+    (all for None) to the text stream ``out``, one frame per line."""
+    n = scene.frames if frames is None else check_frames(frames)
+    objs = selected(scene, names)
+    why = check_rows(n, len(objs))
+    if why:
+        raise ValueError(why)
+    out.write("{\n"
+              f'  "format": "{TRACE_FORMAT}",\n'
+              f'  "version": {TRACE_VERSION},\n'
+              f'  "frame_count": {n},\n'
+              f'  "fps": {float(scene.fps)!r},\n')
+    if not objs:
+        out.write('  "objects": []\n}\n')
+        return
+    out.write('  "objects": [\n')
+    for k, obj in enumerate(objs):
+        if k:
+            out.write(",\n")
+        _write_object(obj, out, n)
     out.write("\n  ]\n}\n")
 
 
-def trace(scene: "Scene", frames: int | None = None) -> dict:
+def trace(scene: "Scene", frames: int | None = None, names: Iterable[str] | None = None) -> dict:
     """The trace as a dict: :func:`write_trace`'s text, parsed."""
     buf = io.StringIO()
-    write_trace(scene, buf, frames)
+    write_trace(scene, buf, frames, names)
     return json.loads(buf.getvalue())

@@ -27,7 +27,7 @@ from kfeditor import data as _data
 from kfeditor.core import pins as pn
 from kfeditor.core.defaults import DEFAULT_SPEED_POINTS
 from kfeditor.core.errors import Problem
-from kfeditor.core.fields import FIELDS
+from kfeditor.core.fields import fields_of, name_key, name_problem
 from kfeditor.core.jsonread import (
     MAX_DEPTH,
     MAX_REPORTED,
@@ -43,11 +43,14 @@ from kfeditor.core.point_input import COORD_LIMIT
 from kfeditor.core.speed_validity import problems as speed_problems
 
 FORMAT = "kfeditor-scene"
-VERSION = 1
-KNOWN_KEYS = ("format", "version", "path", "speed", "animation")
+VERSION = 2                         #: the version kfeditor writes
+READS = (1, 2)                      #: the versions it reads
+KNOWN_KEYS = ("format", "version", "animation", "objects")          #: version 2's top-level keys
+V1_KEYS = ("format", "version", "path", "speed", "animation")       #: version 1's
+OBJECT_KEYS = ("name", "path", "speed", "span", "visible", "locked")
 
 _SCHEMA_FILE = "scene.schema.json"
-_validator = None
+_validators: dict = {}
 _point_validator = None
 
 def schema() -> dict:
@@ -55,9 +58,11 @@ def schema() -> dict:
     return json.loads(_data.read_text(_SCHEMA_FILE))   # missing: DataFileError, naming it
 
 
-def _get_validator():
-    global _validator
-    if _validator is None:
+def _get_validator(name: str = "v2"):
+    """The validator of one ``$defs`` entry of the published schema
+    (``v1``, ``v2``: a whole document of that version; ``point``)."""
+    global _point_validator
+    if not _validators:
         from jsonschema import Draft202012Validator, validators
 
         # Tuples are arrays too (Scene.from_dict on Python data).
@@ -65,16 +70,19 @@ def _get_validator():
             "array", lambda _checker, x: isinstance(x, (list, tuple)))
         cls = validators.extend(Draft202012Validator, type_checker=checker)
         root = schema()
-        _validator = cls(root)
-        global _point_validator
-        _point_validator = cls({"$defs": root["$defs"], "$ref": "#/$defs/point"})
-    return _validator
+        for key in ("v1", "v2", "point"):
+            _validators[key] = cls({"$defs": root["$defs"], "$ref": f"#/$defs/{key}"})
+        _point_validator = _validators["point"]
+    return _validators[name]
 
 
 _TYPE_NAMES = {"number": "a number", "integer": "an integer", "object": "an object",
                "array": "an array", "string": "a string", "boolean": "a boolean", "null": "null"}
 
 _SHAPE_HINTS = {
+    (): 'an object like {"name": "ball", "path": {...}, "speed": {...}}',
+    ("objects",): 'an array of objects like {"name": "ball", "path": {...}, "speed": {...}}',
+    ("span",): "an array [t_in, t_out]",
     ("path",): 'an object like {"alpha": 0.0, "points": [[x, y], ...]}',
     ("speed",): 'an object like {"points": [[time, distance], ...]}',
     ("animation",): 'an object like {"frames": 120, "fps": 60, "loop": "loop"}',
@@ -98,12 +106,14 @@ def _schema_problem(err, prefix=()) -> Problem:
     parts = tuple(prefix) + tuple(err.absolute_path)
     loc = format_location(parts)
     kind, inst, sch = err.validator, err.instance, err.schema
+    # inside an object, the same hints as at version 1's top level
+    rel = parts[2:] if len(parts) >= 2 and parts[0] == "objects" and isinstance(parts[1], int) else parts
     if kind == "type":
         want = err.validator_value
         want = [want] if isinstance(want, str) else list(want)
         want_text = " or ".join(_TYPE_NAMES.get(w, w) for w in want)
-        if parts in _SHAPE_HINTS:
-            want_text = _SHAPE_HINTS[parts]
+        if rel in _SHAPE_HINTS and (rel != () or parts != ()):
+            want_text = _SHAPE_HINTS[rel]
         if want == ["integer"] and isinstance(inst, float):
             return Problem(loc, f"must be an integer, not {inst!r}")
         if not parts:
@@ -119,8 +129,9 @@ def _schema_problem(err, prefix=()) -> Problem:
     if kind == "const" and parts == ("version",):
         if isinstance(inst, (int, float)) and not isinstance(inst, bool) and inst > VERSION:
             return Problem(loc, f"this file was written by a newer kfeditor (version {_num(inst)}); "
-                                f"this kfeditor reads version {VERSION}")
-        return Problem(loc, f"unsupported version {_describe(inst)} (this kfeditor reads version {VERSION})")
+                                f"this kfeditor reads versions {READS[0]} and {READS[1]}")
+        return Problem(loc, f"unsupported version {_describe(inst)} "
+                            f"(this kfeditor reads versions {READS[0]} and {READS[1]})")
     if kind == "enum":
         allowed = ", ".join(json.dumps(v) for v in err.validator_value)
         what = "loop mode" if parts[-1:] == ("loop",) else "value"
@@ -128,15 +139,19 @@ def _schema_problem(err, prefix=()) -> Problem:
         return Problem(loc, f"unknown {what} {shown} (allowed: {allowed})")
     if kind in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"):
         what = "must be an integer" if parts == ("animation", "frames") else "must be"
-        if len(parts) >= 2 and isinstance(parts[-1], int):
+        if len(rel) >= 3 and rel[-3] == "points" and isinstance(parts[-1], int):
             what = "coordinate must be"
         return Problem(loc, f"{what} {_range_text(sch)}, not {_describe(inst)}")
+    if kind in ("minItems", "maxItems") and rel == ("span",):
+        return Problem(loc, f"a span is [t_in, t_out] (2 numbers), not {_describe(inst)}")
+    if kind == "maxItems" and parts == ("objects",):
+        return Problem(loc, f"a scene holds at most {err.validator_value} objects, not {len(inst)}")
     if kind in ("minItems", "maxItems") and "prefixItems" in sch:
         return Problem(loc, f"a point must be [x, y] (2 numbers), not {_describe(inst)}")
-    if kind == "minItems" and parts == ("speed", "points"):
+    if kind == "minItems" and rel == ("speed", "points"):
         return Problem(loc, f"a speed curve needs at least {err.validator_value} control points "
                             f"(virtual, (0, 0), ..., (1, 1), virtual), got {len(inst)}")
-    if kind == "not" and parts == ("path", "points"):
+    if kind == "not" and rel == ("path", "points"):
         return Problem(loc, f"a path has 0 control points (empty) or at least 3 (the first and last are "
                             f"virtual keyframes), got {len(inst)}")
     if kind == "additionalProperties":
@@ -187,31 +202,45 @@ def _sort_key(problem: Problem):
     if not loc:
         return (-1, "", ())
     head = re.match(r"[A-Za-z_][A-Za-z0-9_-]*", loc)
-    rank = KNOWN_KEYS.index(head.group()) if head and head.group() in KNOWN_KEYS else len(KNOWN_KEYS)
+    order = V1_KEYS + ("objects",)
+    rank = order.index(head.group()) if head and head.group() in order else len(order)
     nums = tuple(int(n) for n in re.findall(r"\[(\d+)\]", loc))
-    return (rank, loc.split("[")[0], nums)
+    return (rank, nums[:1] if loc.startswith("objects[") else (), re.sub(r"\[\d+\]", "[]", loc), nums)
+
+
+_SECTION = re.compile(r"(objects\[\d+\]\.)?([A-Za-z_][A-Za-z0-9_-]*)?")
 
 
 def _section(problem: Problem) -> str:
-    return re.split(r"[.\[]", problem.location, maxsplit=1)[0]
+    """The part of the document a problem breaks: ``speed``, ``animation``,
+    ``objects[2].speed``, ``objects[2].`` (the object itself), ``objects``."""
+    loc = problem.location
+    m = _SECTION.match(loc)
+    obj, key = m.group(1), m.group(2)
+    if obj:
+        return obj + (key or "")
+    if key == "objects" and loc[len("objects"):len("objects") + 1] == "[":
+        return loc.split("]", 1)[0] + "]."
+    return key or ""
 
 
-def _held_pins(S: np.ndarray, path_parts, pins_raw, problems: list[Problem]):
+def _held_pins(S: np.ndarray, path_parts, pins_raw, problems: list[Problem], pre: str = ""):
     """Check the pins against the path and heal the pinned distances.
     Returns (speed points to check, the built path, the pins sorted)."""
     path = Path(path_parts[0], alpha=path_parts[1])
     pins = tuple(pn.Pin(int(p["keyframe"]), int(p["point"])) for p in pins_raw)
-    probs = pn.structure_problems(pins, path.n_points, len(S), path.length)
+    names = [f"{pre}speed.pins[{k}]" for k in range(len(pins))]
+    probs = pn.structure_problems(pins, path.n_points, len(S), path.length, names)
     if not probs:
         d = pn.pinned_distances(path, pins)
-        probs = pn.equal_distance_problems(pins, d)
+        probs = pn.equal_distance_problems(pins, d, names)
         if not probs:
             S = pn.healed(S, pins, d, keep_within=pn.HEAL_TOLERANCE)
     problems.extend(probs)
     return S, path, pn.as_pins(pins)
 
 
-def _speed_problem(p: Problem, pins, pins_raw) -> Problem:
+def _speed_problem(p: Problem, pins, pins_raw, pre: str = "") -> Problem:
     """A speed-curve problem, naming the pin whose held distance shapes
     the failing segment (``speed.points[k]`` names its first point)."""
     loc = p.location
@@ -221,22 +250,161 @@ def _speed_problem(p: Problem, pins, pins_raw) -> Problem:
         for n, raw in enumerate(pins_raw):
             j = int(raw["point"])
             if k <= j <= k + 3:
-                return Problem(f"speed.pins[{n}]", f"with keyframe {int(raw['keyframe'])}'s distance held at point "
-                                                  f"{j}, {p.message}")
+                return Problem(f"{pre}speed.pins[{n}]", f"with keyframe {int(raw['keyframe'])}'s distance held at "
+                                                        f"point {j}, {p.message}")
     sep = "" if (not loc or loc.startswith("[")) else "."
-    return Problem(f"speed.points{sep}{loc}", p.message)
+    return Problem(f"{pre}speed.points{sep}{loc}", p.message)
+
+
+def _fast_points(holder: dict, where: tuple, problems: list[Problem], point_errors: list, fast: dict) -> dict:
+    """Check the point lists of ``holder``'s ``path`` and ``speed`` with numpy
+    (jsonschema's per-item cost would take seconds for 100k points) and
+    return a shallow copy of ``holder`` with short stand-ins of the same
+    count for the schema.  ``where``: ``holder``'s location parts."""
+    out = dict(holder)
+    loc = format_location(where)
+    pre = loc + "." if loc else ""
+    for section in ("path", "speed"):
+        sec = holder.get(section)
+        if isinstance(sec, dict) and isinstance(sec.get("points"), (list, tuple)):
+            pts = sec["points"]
+            arr, index, bad = _split_points(pts)
+            _range_problems(arr, index, f"{pre}{section}.points", problems)
+            for i in bad[: MAX_REPORTED + 1]:
+                point_errors.extend((where + (section, "points", i), err)
+                                    for err in itertools.islice(_point_validator.iter_errors(pts[i]), 4))
+            if not bad:
+                fast[(where, section)] = arr
+            out[section] = dict(sec, points=[[0, 0]] * min(len(pts), 4))
+    return out
+
+
+def _curve_parts(holder: dict, where: tuple, broken: set, fast: dict, problems: list[Problem]) -> dict | None:
+    """The semantic checks of one object's curves (or a version 1 file's):
+    speed validity, the fixed points, the pins.  Returns the object's parts
+    (``path``, ``speed``, ``pins``, maybe ``path_object``), or None when its
+    structure was already found broken."""
+    loc = format_location(where)
+    pre = loc + "." if loc else ""
+    if pre and pre in broken:
+        return None
+    parts: dict = {"prefix": pre}
+    if pre + "path" not in broken:
+        sec = holder.get("path", {})
+        pts = fast.get((where, "path"))
+        if pts is None:
+            pts = np.asarray(sec.get("points", []), dtype=np.float64).reshape(-1, 2)
+        parts["path"] = (pts, float(sec.get("alpha", 0.0)))
+    if pre + "speed" not in broken:
+        sec = holder.get("speed", {})
+        pts = fast.get((where, "speed"))
+        if pts is None:
+            pts = np.asarray(sec.get("points", DEFAULT_SPEED_POINTS), dtype=np.float64).reshape(-1, 2)
+        pins_raw = sec.get("pins", [])
+        if pins_raw and "path" in parts:
+            pts, path, pins = _held_pins(pts, parts["path"], pins_raw, problems, pre)
+            parts["path_object"] = path
+            parts["pins"] = pins
+        elif pins_raw:
+            parts["pins"] = ()            # the path's own problems are reported instead
+        for p in speed_problems(pts):
+            problems.append(_speed_problem(p, parts.get("pins", ()), pins_raw, pre))
+        parts["speed"] = pts
+    return parts
+
+
+def _field_values(fields, holder: dict, pre: str, broken: set, parts: dict) -> None:
+    """Each declared field's value from a schema-checked ``holder`` (its
+    default when absent), into ``parts``; a value the field's own check
+    refuses is a problem at its location (raised as ``_FieldProblem``)."""
+    for f in fields:
+        if f.name in parts:
+            continue
+        *outer, key = f.where
+        sec = holder
+        for k in outer:
+            sec = sec.get(k, {}) if isinstance(sec, dict) else {}
+        section = pre + (f.where[0] if len(f.where) > 1 else "")
+        if len(f.where) > 1 and section in broken:
+            continue
+        if key in sec:
+            try:
+                parts[f.name] = f.check(f.read(sec[key]))
+            except ValueError as exc:
+                raise _FieldProblem(Problem(pre + f.location, _plain(str(exc)))) from None
+        else:
+            parts[f.name] = f.default
+
+
+class _FieldProblem(Exception):
+    def __init__(self, problem: Problem):
+        self.problem = problem
+
+
+def _plain(message: str) -> str:
+    """A field check's message without its own leading "<name> " ("frames
+    must be ..." at ``animation.frames`` reads "must be ...")."""
+    return re.sub(r"^(a span|a name|frames|fps|loop|visible|locked) (must|needs|has|is|may)", r"\2", message)
+
+
+def _structure(doc: dict, version: int, problems: list[Problem], fast: dict) -> None:
+    """Layer 1 for a whole document of ``version``: the published schema,
+    point lists checked by numpy."""
+    point_errors: list = []
+    stand_in = _fast_points(doc, (), problems, point_errors, fast) if version == 1 else dict(doc)
+    if version == 2 and isinstance(doc.get("objects"), (list, tuple)):
+        stand_in["objects"] = [_fast_points(o, ("objects", i), problems, point_errors, fast)
+                               if isinstance(o, dict) else o for i, o in enumerate(doc["objects"])]
+    validator = _get_validator(f"v{version}")
+    errors = point_errors + [((), e) for e in itertools.islice(validator.iter_errors(stand_in), MAX_REPORTED + 1)]
+    # a value of the wrong type gets one line, not one per rule it then fails
+    mistyped = {pre + tuple(e.absolute_path) for pre, e in errors if e.validator == "type"}
+    for pre, err in errors:
+        if err.validator == "type" or pre + tuple(err.absolute_path) not in mistyped:
+            problems.append(_schema_problem(err, pre))
+
+
+def _v2_rules(doc: dict, problems: list[Problem]) -> None:
+    """Version 2's rules beyond the schema: no top-level curves, unique names."""
+    for key, where in (("path", "path"), ("speed", "speed")):
+        if key in doc:
+            problems.append(Problem(key, f"in version 2 a {key} belongs to an object: objects[i].{where}"))
+    seen: dict[str, int] = {}
+    objs = doc.get("objects")
+    if isinstance(objs, (list, tuple)):
+        for i, o in enumerate(objs):
+            name = o.get("name") if isinstance(o, dict) else None
+            if isinstance(name, str):
+                why = name_problem(name)
+                if why:
+                    problems.append(Problem(f"objects[{i}].name", _plain(why)))
+                    continue
+                key = name_key(name)
+                if key in seen:
+                    problems.append(Problem(f"objects[{i}].name", f"{json.dumps(name, ensure_ascii=False)} is "
+                                                                  f"already the name of objects[{seen[key]}]"))
+                else:
+                    seen[key] = i
 
 
 def validate_document(data: Any, *, clean: bool | None = None) -> tuple[list[Problem], dict | None]:
-    """Check a decoded scene document completely.
+    """Check a decoded scene document (version 1 or 2) completely.
 
     Returns ``(problems, parts)``; when ``problems`` is empty, ``parts`` holds
-    the validated values ready to build a scene (numpy points, python scalars).
+    the validated values ready to build a scene: ``version``, the scene's
+    fields, ``extra`` (unknown top-level keys) and ``objects``, a list of
+    dicts with each object's ``prefix`` (its location, ``"objects[2]."``;
+    ``""`` for version 1's one object), ``path``, ``speed``, ``pins`` (maybe
+    ``path_object``) and its declared fields.  A version 1 file's object is
+    named ``"object"``.
     ``clean``: True when ``data`` came from :func:`parse_json_bytes` with
     nothing flagged (no whole-document scan needed), False when it flagged
     something (scan it), None for Python data of unknown origin (a fast
     ``json.dumps`` probe decides whether to scan).
     """
+    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene_object import SceneObject
+
     problems: list[Problem] = []
     if not isinstance(data, dict):
         return [Problem("", f"the top level must be a JSON object (a kfeditor scene), not {_describe(data)}")], None
@@ -262,71 +430,53 @@ def validate_document(data: Any, *, clean: bool | None = None) -> tuple[list[Pro
             if clean_copy is None or rest:
                 return _limit(problems), None
             data = clean_copy
+    v = data.get("version")
+    version = 2 if (type(v) in (int, float) and v == 2) else 1
+    known = KNOWN_KEYS if version == 2 else V1_KEYS
     # nesting: only the kept extra keys can hold arbitrary structure (the
     # schema fixes everything else and stops at the first wrong level)
     refused = len(problems)
     for key, value in data.items():
-        if key not in KNOWN_KEYS and isinstance(value, (dict, list, tuple)):
+        if key not in known and key not in ("path", "speed") and isinstance(value, (dict, list, tuple)):
             _scan_values(value, problems, (key,), MAX_DEPTH - 1)
     if len(problems) > refused:
         return _limit(problems), None
+    if version == 1 and "objects" in data:
+        problems.append(Problem("objects", "objects is a version 2 key (this file says \"version\": 1)"))
 
     # 2. structure: the schema, with the (usually long) point lists checked
     #    by numpy and replaced by short stand-ins of the same count.
-    validator = _get_validator()
-    doc = dict(data)
-    fast = {}
-    point_errors = []
-    for section in ("path", "speed"):
-        sec = doc.get(section)
-        if isinstance(sec, dict) and isinstance(sec.get("points"), (list, tuple)):
-            pts = sec["points"]
-            arr, index, bad = _split_points(pts)
-            _range_problems(arr, index, f"{section}.points", problems)
-            for i in bad[: MAX_REPORTED + 1]:
-                point_errors.extend(((section, "points", i), err)
-                                    for err in itertools.islice(_point_validator.iter_errors(pts[i]), 4))
-            if not bad:
-                fast[section] = arr
-            doc[section] = dict(sec, points=[[0, 0]] * min(len(pts), 4))
-    errors = point_errors + [((), e) for e in itertools.islice(validator.iter_errors(doc), MAX_REPORTED + 1)]
-    # a value of the wrong type gets one line, not one per rule it then fails
-    mistyped = {pre + tuple(e.absolute_path) for pre, e in errors if e.validator == "type"}
-    for pre, err in errors:
-        if err.validator == "type" or pre + tuple(err.absolute_path) not in mistyped:
-            problems.append(_schema_problem(err, pre))
+    fast: dict = {}
+    _structure(data, version, problems, fast)
+    if version == 2:
+        _v2_rules(data, problems)
 
     # 3. semantics, for every section whose structure is right
     broken = {_section(p) for p in problems}
-    parts = {}
-    if "path" not in broken:
-        sec = data.get("path", {})
-        pts = fast.get("path")
-        if pts is None:
-            pts = np.asarray(sec.get("points", []), dtype=np.float64).reshape(-1, 2)
-        parts["path"] = (pts, float(sec.get("alpha", 0.0)))
-    if "speed" not in broken:
-        sec = data.get("speed", {})
-        pts = fast.get("speed")
-        if pts is None:
-            pts = np.asarray(sec.get("points", DEFAULT_SPEED_POINTS), dtype=np.float64).reshape(-1, 2)
-        pins_raw = sec.get("pins", [])
-        if pins_raw and "path" in parts:
-            pts, path, pins = _held_pins(pts, parts["path"], pins_raw, problems)
-            parts["path_object"] = path
-            parts["pins"] = pins
-        elif pins_raw:
-            parts["pins"] = ()            # the path's own problems are reported instead
-        for p in speed_problems(pts):
-            problems.append(_speed_problem(p, parts.get("pins", ()), pins_raw))
-        parts["speed"] = pts
-    for f in FIELDS:
-        section, key = f.where
-        if section not in broken and f.name not in parts:
-            sec = data.get(section, {})
-            parts[f.name] = f.check(f.read(sec[key])) if key in sec else f.default
-    parts["extra"] = {k: v for k, v in data.items() if k not in KNOWN_KEYS}
+    parts: dict = {"version": version, "objects": []}
+    try:
+        _field_values(fields_of(Scene), data, "", broken, parts)
+        if version == 1:
+            obj = _curve_parts(data, (), broken, fast, problems)
+            if obj is not None:
+                obj.update(name="object", span=(0.0, 1.0), visible=True, locked=False)
+                _field_values(fields_of(SceneObject), data, "", broken, obj)
+                parts["objects"].append(obj)
+        elif "objects" not in broken or isinstance(data.get("objects"), (list, tuple)):
+            for i, o in enumerate(data.get("objects", [])):
+                if not isinstance(o, dict):
+                    continue
+                obj = _curve_parts(o, ("objects", i), broken, fast, problems)
+                if obj is not None:
+                    try:
+                        _field_values(fields_of(SceneObject), o, obj["prefix"], broken, obj)
+                    except _FieldProblem as exc:
+                        if all(p.location != exc.problem.location for p in problems):
+                            problems.append(exc.problem)
+                        continue
+                    parts["objects"].append(obj)
+    except _FieldProblem as exc:
+        problems.append(exc.problem)
+    parts["extra"] = {k: v for k, v in data.items() if k not in known}
     problems.sort(key=_sort_key)
     return _limit(problems), (None if problems else parts)
-
-

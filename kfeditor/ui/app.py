@@ -22,6 +22,7 @@ of the first frame in which no item is active any more.
 """
 from __future__ import annotations
 
+import json
 import os
 import sys
 import time
@@ -33,7 +34,7 @@ from imgui_bundle import hello_imgui, imgui, immapp
 from kfeditor.core.allocator import keep_large_blocks
 from kfeditor.core.edits import EditResult
 from kfeditor.core.playback import Playback
-from kfeditor.core.scene import Scene, load_scene
+from kfeditor.core.scene import Scene, SceneObject, load_scene
 from kfeditor.ui import labels as L
 from kfeditor.ui.compositor import Compositor
 from kfeditor.ui.desktop import FileDrops, LayoutGuard, WindowTitle, display_problem, no_window_message
@@ -62,7 +63,7 @@ class EditorApp:
         keep_large_blocks()             # per-frame numpy temporaries without page faults (core/allocator.py)
         self.log = MessageLog()         # everything the status lines and pop-ups said (View > Messages)
         self.doc = Document(scene if scene is not None else Scene.default(), filename)
-        self.playback = Playback(self.scene)
+        self.playback = Playback(self.doc.scene)
         self.compositor = Compositor()
         self.keyframes = KeyframesWindow(self)
         self.speed = SpeedWindow(self)
@@ -89,8 +90,11 @@ class EditorApp:
 
     # -- small accessors ---------------------------------------------------------
     @property
-    def scene(self) -> Scene:
-        return self.doc.scene
+    def scene(self) -> SceneObject:
+        """The object being edited (the scene's first one, for now): it has
+        the path, the speed curve, the pins, and reads and sets the shared
+        timeline's frames, fps and loop.  The whole scene is ``doc.scene``."""
+        return self.doc.active
 
     @property
     def time(self) -> float:
@@ -132,13 +136,21 @@ class EditorApp:
         may wait for queries (``Path.defer_rows``), unless the scene has pins,
         which are checked against complete lengths; any other edit (a pin
         set mid-drag, a typed value) completes the table first."""
-        path = self.scene.path
-        if defer_rows and not self.scene.pins:
+        obj = self.scene
+        if obj.locked and not getattr(operation, "timeline_only", False):
+            result = EditResult.refused(f"{json.dumps(obj.name, ensure_ascii=False)} is locked: "
+                                        f"unlock it to change it")
+            if window is not None:
+                window.say(f"{refused or 'cannot ' + label}: {result.reason}", error=True)
+            return result
+        path = obj.path
+        if defer_rows and not obj.pins:
             path.defer_rows = True
         elif path.defer_rows:
             path.settle()
-        result = operation(self.scene)
+        result = operation(obj)
         if result.ok:
+            self.doc.adopt(obj)
             if self.gesture is None:
                 self.doc.commit(label)
         elif window is not None:
@@ -222,7 +234,7 @@ class EditorApp:
 
     def _after_replace(self) -> None:
         self.gesture = None
-        self.playback = Playback(self.scene)
+        self.playback = Playback(self.doc.scene)
         self._update_idling()
         for w in self.windows():
             w.reset_interaction()

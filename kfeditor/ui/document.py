@@ -15,7 +15,7 @@ import platformdirs
 
 from kfeditor.core.history import History
 from kfeditor.core.output import open_output
-from kfeditor.core.scene import Scene, SceneState
+from kfeditor.core.scene import Scene, SceneObject, SceneState
 
 RECOVERY_DELAY_S = 3.0
 """Seconds of unsaved changes after which the recovery file is written."""
@@ -113,6 +113,8 @@ class Document:
 
     def __init__(self, scene: Scene, filename: str | None = None):
         self.scene = scene
+        self._placeholder: SceneObject | None = None
+        self.read_version = scene.read_version    # 1: the first save says older kfeditors cannot read it
         self.filename = filename
         self.history: History[SceneState] = History(scene.snapshot(), "open")
         self.saved_id: int | None = self.history.current_id
@@ -120,6 +122,27 @@ class Document:
         self.last_change_time: float | None = None   # monotonic time of the latest unsaved change
         self.recovery_written_for: int | None = None  # history id the recovery file holds
         self.generation = 0                           # bumps when a different scene object is loaded
+
+    # -- the object being edited -------------------------------------------------
+    @property
+    def active(self) -> SceneObject:
+        """The object the editor works on: the scene's first object or, in a
+        scene of none, an empty object named "object" that is not part of
+        the scene until an edit changes it (:meth:`adopt`)."""
+        objs = self.scene.objects
+        if objs:
+            return objs[0]
+        ph = self._placeholder
+        if ph is None or ph.timeline is not self.scene:
+            ph = self._placeholder = SceneObject("object")
+            ph.timeline = self.scene            # reads the scene's frames, fps and loop
+        return ph
+
+    def adopt(self, obj: SceneObject) -> None:
+        """After an edit: the placeholder becomes the scene's first object."""
+        if obj is self._placeholder and not self.scene.objects:
+            self._placeholder = None
+            self.scene.add_object(obj)
 
     # -- state ---------------------------------------------------------------
     @property
@@ -174,6 +197,8 @@ class Document:
     def replace(self, scene: Scene, filename: str | None, dirty: bool = False) -> None:
         """Start over on another scene (New, Open, recovery)."""
         self.scene = scene
+        self._placeholder = None
+        self.read_version = scene.read_version
         self.filename = filename
         self.history.reset(scene.snapshot(), "open")
         self.saved_id = None if dirty else self.history.current_id
@@ -186,10 +211,10 @@ class Document:
         filename = filename or self.filename
         if not filename:
             raise ValueError("no file name")
-        if self.scene.path.defer_rows:
+        if self.active.path.defer_rows:
             # Saved in the middle of a group drag: complete the arc table now,
             # or releasing the mouse would (a new revision: dirty again).
-            self.scene.path.settle()
+            self.active.path.settle()
         self.commit("edit")
         self.scene.save(filename)
         self.filename = filename

@@ -18,7 +18,7 @@ from kfeditor.core.errors import SceneError
 from kfeditor.core.scene import Scene, load_scene
 from kfeditor.ui.document import Document, RecentFiles, RecoveryStore
 
-NEW_SCENE = {"format": "kfeditor-scene", "version": 1}
+NEW_SCENE = {"format": "kfeditor-scene", "version": 2}
 
 Action = Callable[[], object]
 ChooseFile = Callable[[str, Callable[[str], None], "str | None"], None]
@@ -134,7 +134,12 @@ class FileSession:
             return False
         self.recent.add(filename)
         self.recovery.clear()
-        self.note(f"saved {filename}")
+        if self.doc.read_version < 2:
+            self.doc.read_version = 2
+            self.note(f"saved {filename} as scene version 2: kfeditor 0.1 and other version 1 readers "
+                      f"cannot open it any more")
+        else:
+            self.note(f"saved {filename}")
         return True
 
     # -- reports -------------------------------------------------------------------

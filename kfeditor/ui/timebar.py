@@ -46,6 +46,7 @@ def scene_setting(name: str, value: object) -> Callable[["Scene"], EditResult]:
         except (TypeError, ValueError) as exc:
             return EditResult.refused(str(exc))
         return EditResult(True)
+    operation.timeline_only = True      # type: ignore[attr-defined]  # allowed while the object is locked
     return operation
 
 

@@ -34,7 +34,7 @@ def test_check_ok_subprocess():
 def test_check_invalid_subprocess(tmp_path):
     f = tmp_path / "bad.json"
     doc = Scene.default().to_dict()
-    doc["speed"]["points"][3] = [0.6, 0.1]     # the curve goes down
+    doc["objects"][0]["speed"]["points"][3] = [0.6, 0.1]     # the curve goes down
     doc["animation"]["frames"] = True
     f.write_text(json.dumps(doc))
     r = run("check", f)
@@ -42,8 +42,8 @@ def test_check_invalid_subprocess(tmp_path):
     assert "Traceback" not in r.stdout + r.stderr
     lines = r.stdout.splitlines()
     assert any(ln.startswith(f"{f}: animation.frames: ") for ln in lines), r.stdout
-    assert any(ln.startswith(f"{f}: speed.points[") for ln in lines), r.stdout
-    assert str(f) in r.stderr and "speed.points[" in r.stderr
+    assert any(ln.startswith(f"{f}: objects[0].speed.points[") for ln in lines), r.stdout
+    assert str(f) in r.stderr and "objects[0].speed.points[" in r.stderr
 
 
 @pytest.mark.parametrize("content", [b"", b"\x00\x01\x02garbage", b"[1, 2]", b'{"format": "kfeditor-scene", '
@@ -74,7 +74,7 @@ def test_dump_subprocess_stdout_and_file(tmp_path):
     out = tmp_path / "t.json"
     r = run("dump", DEMO, "-o", out)
     assert r.returncode == 0 and r.stdout == ""
-    assert len(json.loads(out.read_text())["frames"]) == 120
+    assert len(json.loads(out.read_text())["objects"][0]["frames"]) == 120
 
 
 def test_dump_into_closed_pipe_is_quiet():
@@ -100,7 +100,7 @@ def test_dump_bad_frames(tmp_path, capsys, frames):
 @pytest.mark.parametrize("frames", ["2", "10000000"])
 def test_dump_frames_limits_accepted(tmp_path, capsys, frames, monkeypatch):
     seen = {}
-    monkeypatch.setattr(Scene, "write_trace", lambda self, out, frames=None: seen.setdefault("n", frames))
+    monkeypatch.setattr(Scene, "write_trace", lambda self, out, frames=None, names=None: seen.setdefault("n", frames))
     assert main(["dump", str(DEMO), "--frames", frames, "-o", str(tmp_path / "t.json")]) == 0
     assert seen["n"] == int(frames)
 
@@ -108,7 +108,7 @@ def test_dump_frames_limits_accepted(tmp_path, capsys, frames, monkeypatch):
 def test_dump_default_frames_and_stdout(capsys):
     assert main(["dump", str(DEMO)]) == 0
     o, e = capsys.readouterr()
-    data = json.loads(o)
+    data = json.loads(o)["objects"][0]
     assert e == "" and len(data["frames"]) == 120 and data["keyframes"] == 5
     assert data["frames"][-1]["time"] == 1.0
 
@@ -117,7 +117,7 @@ def test_dump_output_is_atomic(tmp_path, capsys, monkeypatch):
     out = tmp_path / "t.json"
     out.write_text("previous")
 
-    def fail(self, stream, frames=None):
+    def fail(self, stream, frames=None, names=None):
         stream.write("partial")
         raise OSError(28, "No space left on device")
     monkeypatch.setattr(Scene, "write_trace", fail)

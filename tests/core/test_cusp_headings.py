@@ -91,7 +91,7 @@ def test_golden_cusp_scene_at_its_singular_time():
     assert abs(scene.path.angle_at_distance([0.5 + 1e-9])[0] - math.atan2(-500.0, -400.0)) < 1e-6
     # The trace (what dump writes) says the same at the frame on the cusp.
     scene.frames = 3
-    frames = scene.trace()["frames"]
+    frames = scene.trace()["objects"][0]["frames"]
     assert frames[1]["time"] == 0.5 and angle_close(frames[1]["angle"], arriving)
 
 
@@ -119,7 +119,7 @@ def test_cusp_at_the_start_takes_the_leaving_direction():
     assert angle_close(path.angle_at_distance(d), leaving)
     scene = Scene(path, SpeedCurve(LINEAR), frames=5)
     assert angle_close(scene.angle_at([0.0]), leaving)
-    assert angle_close(scene.trace()["frames"][0]["angle"], leaving)
+    assert angle_close(scene.trace()["objects"][0]["frames"][0]["angle"], leaving)
 
 
 def test_cusp_at_the_end_takes_the_arriving_direction():

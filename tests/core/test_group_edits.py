@@ -22,7 +22,7 @@ def line_scene():
 
 def snap(sc):
     s = sc.snapshot()
-    return (s.path_points.tobytes(), s.alpha, s.speed_points.tobytes(), s.values)
+    return tuple((o.path_points.tobytes(), o.alpha, o.speed_points.tobytes(), o.values) for o in s.objects) + s.values
 
 
 def test_group_move_and_pins_follow():

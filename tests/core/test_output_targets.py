@@ -132,7 +132,7 @@ def test_dump_to_stdout_into_head_is_no_error(scene_file, target):
 def test_dev_stdout_gets_the_trace(scene_file):
     r = subprocess.run([sys.executable, "-m", "kfeditor", "dump", str(scene_file), "--frames", "3",
                         "-o", "/dev/stdout"], capture_output=True, env=child_env(), timeout=60)
-    assert r.returncode == 0 and len(json.loads(r.stdout)["frames"]) == 3
+    assert r.returncode == 0 and len(json.loads(r.stdout)["objects"][0]["frames"]) == 3
 
 
 # -- never onto the input -------------------------------------------------------

@@ -31,7 +31,7 @@ def test_heading_is_exact_at_the_ends_and_accurate_inside():
 
 def test_heading_where_the_cubic_stops_at_a_coincident_point():
     for pts in ([(0, -1), (0, 0), (0, 1), (0, 1), (0, 2)], [(0, -1), (0, 0), (0, 0), (0, 1), (0, 2)]):
-        angles = [f["angle"] for f in Scene(Path(pts, 0.5)).trace(3)["frames"]]
+        angles = [f["angle"] for f in Scene(Path(pts, 0.5)).trace(3)["objects"][0]["frames"]]
         assert np.allclose(angles, np.pi / 2), (pts, angles)
 
 

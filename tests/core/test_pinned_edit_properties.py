@@ -52,7 +52,7 @@ def apply(sc, e):
 
 def snapshot(sc):
     s = sc.snapshot()
-    return (s.path_points.tobytes(), s.alpha, s.speed_points.tobytes(), s.values)
+    return tuple((o.path_points.tobytes(), o.alpha, o.speed_points.tobytes(), o.values) for o in s.objects) + s.values
 
 
 def check(sc):

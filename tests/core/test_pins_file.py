@@ -11,9 +11,9 @@ from hypothesis import strategies as st
 
 from kfeditor.cli import main
 from kfeditor.core.errors import SceneError
-from kfeditor.core.fields import FIELDS
+from kfeditor.core.fields import fields_of, schema_slot
 from kfeditor.core.pins import Pin
-from kfeditor.core.scene import Scene, load_scene
+from kfeditor.core.scene import Scene, SceneObject, load_scene
 from kfeditor.core.validation import schema
 
 XS = np.arange(-1, 7) * 100.0     # P[1..6] at x = 0 .. 500 on a line: d_i = (i - 1) / 5
@@ -107,7 +107,7 @@ def test_dump_render_export_refuse_a_bad_pin(tmp_path, capsys):
 
 def test_the_trace_has_keyframe_times_and_velocity():
     s = Scene.from_dict(doc([{"keyframe": 3, "point": 2}]))
-    tr = s.trace(frames=11)
+    tr = s.trace(frames=11)["objects"][0]
     assert tr["keyframe_times"][2] == 0.3 and tr["keyframe_times"][0] == 0.0 and tr["keyframe_times"][-1] == 1.0
     v = np.array([f["velocity"] for f in tr["frames"]])
     t = np.array([f["time"] for f in tr["frames"]])
@@ -117,9 +117,10 @@ def test_the_trace_has_keyframe_times_and_velocity():
 
 def test_the_published_schema_declares_every_field():
     sch = schema()
-    for f in FIELDS:
-        sec, key = f.where
-        assert sch["properties"][sec]["properties"][key] == f.schema, f.name
+    for owner in (Scene, SceneObject):
+        for f in fields_of(owner):
+            holder, key = schema_slot(sch, owner.__name__, f)
+            assert holder[key] == f.schema, f.name
 
 
 @settings(max_examples=25, deadline=None)

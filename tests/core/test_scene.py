@@ -147,8 +147,11 @@ def test_revision_changes_on_every_edit():
 
 def test_trace_frames_and_format():
     s = line_scene(frames=5)
-    tr = s.trace()
-    assert tr["format"] == "kfeditor-trace" and tr["version"] == 1
+    whole = s.trace()
+    assert whole["format"] == "kfeditor-trace" and whole["version"] == 2
+    assert whole["frame_count"] == s.frames and whole["fps"] == s.fps and len(whole["objects"]) == 1
+    tr = whole["objects"][0]
+    assert tr["name"] == "object" and tr["span"] == [0.0, 1.0]
     assert tr["keyframes"] == 2 and tr["path_length"] == pytest.approx(10.0)
     fr = tr["frames"]
     assert [f["frame"] for f in fr] == [0, 1, 2, 3, 4]
@@ -156,17 +159,17 @@ def test_trace_frames_and_format():
     assert fr[-1]["time"] == 1.0 and fr[-1]["distance"] == pytest.approx(1.0, abs=1e-12)
     assert fr[2]["x"] == pytest.approx(5.0, abs=1e-8) and fr[2]["angle"] == pytest.approx(0.0, abs=1e-12)
     assert list(fr[0]) == ["frame", "time", "distance", "x", "y", "angle", "velocity"]
-    assert len(s.trace(frames=7)["frames"]) == 7
+    assert len(s.trace(frames=7)["objects"][0]["frames"]) == 7
     with pytest.raises(ValueError):
         s.trace(frames=1)
 
 
 def test_trace_empty_and_one_keyframe():
-    tr = Scene(frames=3).trace()
+    tr = Scene(frames=3).trace()["objects"][0]
     assert tr["keyframes"] == 0 and tr["path_length"] == 0.0
     assert all(f["x"] is None and f["y"] is None and f["angle"] is None for f in tr["frames"])
     assert [f["distance"] for f in tr["frames"]] == pytest.approx([0, 0.5, 1])
-    tr = Scene(Path([[0, 0], [3, 4], [9, 9]]), frames=3).trace()
+    tr = Scene(Path([[0, 0], [3, 4], [9, 9]]), frames=3).trace()["objects"][0]
     assert tr["keyframes"] == 1
     assert all((f["x"], f["y"], f["angle"]) == (3.0, 4.0, 0) for f in tr["frames"])
 
@@ -184,10 +187,11 @@ def test_write_trace_equals_trace(scene):
 def test_write_trace_chunks_join(monkeypatch):
     s = Scene.default()
     buf = io.StringIO()
-    orig = Scene.trace_chunks
-    monkeypatch.setattr(Scene, "trace_chunks", lambda self, frames=None: orig(self, frames, chunk=7))
+    from kfeditor.core import trace
+    orig = trace.object_chunks
+    monkeypatch.setattr(trace, "object_chunks", lambda obj, frames=None, chunk=None: orig(obj, frames, chunk=7))
     s.write_trace(buf, frames=50)
-    data = json.loads(buf.getvalue())
+    data = json.loads(buf.getvalue())["objects"][0]
     assert [f["frame"] for f in data["frames"]] == list(range(50))
 
 
@@ -208,9 +212,11 @@ def test_saved_file_layout(tmp_path):
     s.save(f)
     text = f.read_text(encoding="utf-8")
     data = json.loads(text)
-    assert list(data) == ["format", "version", "path", "speed", "animation", "alpha_tool", "zeta"]
-    assert list(data["path"]) == ["alpha", "points"] and list(data["animation"]) == ["frames", "fps", "loop"]
-    assert '    "points": [\n      [-380.0, -120.0],\n' in text     # one point per line
+    assert list(data) == ["format", "version", "animation", "objects", "alpha_tool", "zeta"]
+    obj = data["objects"][0]
+    assert list(obj) == ["name", "path", "speed"]
+    assert list(obj["path"]) == ["alpha", "points"] and list(data["animation"]) == ["frames", "fps", "loop"]
+    assert '        "points": [\n          [-380.0, -120.0],\n' in text     # one point per line
     assert text.endswith("}\n") and "é" in text
     s.save(f)
     assert f.read_text(encoding="utf-8") == text                   # stable
@@ -362,9 +368,9 @@ def test_sample_scene_loads_and_is_canonical(f):
     s = load_scene(f)
     assert s.to_json() == f.read_text(encoding="utf-8")   # written by Scene.save
     tr = s.trace(frames=50)
-    assert len(tr["frames"]) == 50
+    assert len(tr["objects"][0]["frames"]) == 50
     if s.path.n_keyframes >= 2:
-        assert all(math.isfinite(fr["x"]) for fr in tr["frames"])
+        assert all(math.isfinite(fr["x"]) for fr in tr["objects"][0]["frames"])
 
 
 def test_utf8_bom_and_crlf_accepted(tmp_path):

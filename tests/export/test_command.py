@@ -196,7 +196,7 @@ def test_rlottie_plays_export_where_dump_says(scene_file, tmp_path):
     assert run("dump", scene_file, "-o", trace) == 0
     r = json.loads(rep.read_text())
     fit = Fit(r["fit"]["width"], r["fit"]["height"], r["fit"]["scale"], *r["fit"]["center"])
-    frames = json.loads(trace.read_text())["frames"]
+    frames = json.loads(trace.read_text())["objects"][0]["frames"]
     anim = rlottie.LottieAnimation.from_file(str(out))
     for f in (0, 7, 13, 20, 26, 33, 39):
         img = np.asarray(anim.render_pillow_frame(frame_num=f), dtype=np.float64)

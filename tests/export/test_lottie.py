@@ -34,7 +34,7 @@ SCENES = {
 
 def trace_px(scene, fit):
     """kfeditor's own trace (what `dump` writes), mapped by the fit."""
-    tr = scene.trace()
+    tr = scene.trace()["objects"][0]
     xy = np.array([[f["x"], f["y"]] for f in tr["frames"]], dtype=np.float64)
     return fit.to_px(xy), tr
 

@@ -116,7 +116,7 @@ def test_pinned_scene_exports_the_dump_positions(tmp_path, capsys):
     out, rep, trace = tmp_path / "anim.json", tmp_path / "rep.json", tmp_path / "trace.json"
     assert main(["export", str(scene), "-o", str(out), "--orient", "--report", str(rep)]) == 0
     assert main(["dump", str(scene), "-o", str(trace)]) == 0
-    doc, r, tr = json.loads(out.read_text()), json.loads(rep.read_text()), json.loads(trace.read_text())
+    doc, r, tr = json.loads(out.read_text()), json.loads(rep.read_text()), json.loads(trace.read_text())["objects"][0]
     f = r["fit"]
     fit = L.Fit(f["width"], f["height"], f["scale"], f["center"][0], f["center"][1])
     keys = doc["layers"][0]["ks"]["p"]["k"]

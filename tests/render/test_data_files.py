@@ -51,7 +51,7 @@ def test_missing_teapot_file_is_an_internal_error(gl, fresh_teapot, tmp_path, mo
 
 def test_missing_schema_file_is_an_internal_error(tmp_path, monkeypatch, capsys):
     lose_data_file("scene.schema.json", tmp_path, monkeypatch)
-    monkeypatch.setattr(validation, "_validator", None)
+    monkeypatch.setattr(validation, "_validators", {})
     f = tmp_path / "s.json"
     f.write_text(json.dumps({"format": "kfeditor-scene", "version": 1}))
     rc = main(["check", str(f)])

@@ -60,7 +60,7 @@ def test_new_on_a_clean_document_happens_at_once(tmp_path):
     s, doc, _, replaced, notes = make(tmp_path)
     s.new()
     assert s.question is None and replaced == [1] and notes == ["new scene"]
-    assert doc.scene.path.n_points == 0 and doc.filename is None and not doc.dirty
+    assert doc.scene.objects == [] and doc.active.path.n_points == 0 and doc.filename is None and not doc.dirty
 
 
 def test_unsaved_changes_are_asked_about_cancel_keeps_them(tmp_path):
