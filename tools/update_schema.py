@@ -17,19 +17,21 @@ sys.path.insert(0, str(ROOT))
 
 from kfeditor.core.fields import fields_of, schema_slot  # noqa: E402
 from kfeditor.core.scene import Scene, SceneObject  # noqa: E402
+from kfeditor.core.validation import generated_schema  # noqa: E402
 
 SCHEMA = ROOT / "kfeditor" / "data" / "scene.schema.json"
 
 
 def main() -> int:
     doc = json.loads(SCHEMA.read_text(encoding="utf-8"))
+    new = generated_schema(Scene, SceneObject)
     changed = []
     for owner in (Scene, SceneObject):
         for f in fields_of(owner):
             holder, key = schema_slot(doc, owner.__name__, f)
             if holder.get(key) != f.schema:
-                holder[key] = f.schema
                 changed.append(f"{owner.__name__}.{f.name}")
+    doc = new
     SCHEMA.write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
     print("updated: " + ", ".join(changed) if changed else "already up to date")
     return 0

@@ -20,16 +20,13 @@ from __future__ import annotations
 import json
 import operator
 import unicodedata
-from typing import TYPE_CHECKING, Any, Callable, Generic, TypeVar, overload
+from typing import Any, Callable, Generic, TypeVar, overload
 
 import numpy as np
 
 from kfeditor.core import pins as pn
 from kfeditor.core.defaults import DEFAULT_ANIMATION, LOOP_MODES
 from kfeditor.core.speed_validity import invalid_segments
-
-if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
 
 T = TypeVar("T")
 
@@ -68,7 +65,9 @@ class Field(Generic[T]):
     setter after ``check`` (raises ``ValueError``; may adjust the curves, as
     pins heal their distances).  For the editor: ``label``, ``widget``
     (``"int"``, ``"float"``, ``"choice"``, ``"bool"``, ``"span"``), ``step``
-    and ``tooltip``.
+    and ``tooltip``.  ``example`` and ``bad``: a valid non-default file value
+    and one the field refuses, which the field tests run over every
+    declared field (tests/core/test_fields.py).
 
     The owner keeps values in ``self._values`` and counts changes in
     ``self._own_revision``.
@@ -78,7 +77,7 @@ class Field(Generic[T]):
                  write: Callable[[Any], Any] = _same, read: Callable[[Any], Any] = _same,
                  omit_default: bool = False, rows: bool = False, cross_check: Callable | None = None,
                  doc: str = "", label: str = "", widget: str = "", step: float | None = None,
-                 tooltip: str = "", choices: tuple = ()):
+                 tooltip: str = "", choices: tuple = (), example: Any = None, bad: Any = None):
         self.name = ""
         self.where = tuple(where)
         self.default = default
@@ -96,6 +95,8 @@ class Field(Generic[T]):
         self.step = step
         self.tooltip = tooltip
         self.choices = tuple(choices)
+        self.example = example          # a valid file value other than the default (for the tests)
+        self.bad = bad                  # a file value the field refuses (for the tests)
 
     def __set_name__(self, owner: type, name: str) -> None:
         self.name = name
@@ -201,7 +202,7 @@ def check_pins(value: object) -> pn.Pins:
     return pn.as_pins(out)
 
 
-def pins_cross_check(scene: Scene, pins: pn.Pins) -> None:
+def pins_cross_check(scene: Any, pins: pn.Pins) -> None:
     """Pins set through the API follow the file's rules: raise ``ValueError``
     unless they hold on this path and speed curve; then heal the pinned
     distances into the speed points."""
@@ -312,7 +313,8 @@ def pins_field() -> Field[pn.Pins]:
     """An object's ``speed.pins``."""
     return Field(("speed", "pins"), (), check_pins, _PINS_SCHEMA,
                  write=_write_pins, read=pn.as_pins, omit_default=True, rows=True, cross_check=pins_cross_check,
-                 doc="pinned keyframes (kept while the path is reshaped)")
+                 doc="pinned keyframes (kept while the path is reshaped)",
+                 example=[{"keyframe": 2, "point": 2}], bad=[{"keyframe": 1, "point": 2}])
 
 
 def name_unique(owner: Any, name: str) -> None:
@@ -331,7 +333,7 @@ def name_field() -> Field[str]:
                  {"type": "string", "minLength": 1, "maxLength": MAX_NAME_LENGTH},
                  cross_check=name_unique,
                  doc="the object's name: unique in its scene (after NFC normalization)",
-                 label="Name", widget="text")
+                 label="Name", widget="text", example="ball", bad=" ball")
 
 
 def span_field() -> Field[tuple[float, float]]:
@@ -342,17 +344,18 @@ def span_field() -> Field[tuple[float, float]]:
                   "minItems": 2, "maxItems": 2},
                  write=_write_span, read=tuple, omit_default=True,
                  doc="when the object moves (global time)", label="Span", widget="span", step=0.01,
-                 tooltip="the object moves from t_in to t_out and waits at its path's ends outside")
+                 tooltip="the object moves from t_in to t_out and waits at its path's ends outside",
+                 example=[0.25, 0.75], bad=[0.75, 0.25])
 
 
 def visible_field() -> Field[bool]:
     return Field(("visible",), True, check_visible, {"type": "boolean"}, omit_default=True,
-                 doc="drawn by render and export", label="Visible", widget="bool")
+                 doc="drawn by render and export", label="Visible", widget="bool", example=False, bad=0)
 
 
 def locked_field() -> Field[bool]:
     return Field(("locked",), False, check_locked, {"type": "boolean"}, omit_default=True,
-                 doc="the editor refuses every change", label="Locked", widget="bool")
+                 doc="the editor refuses every change", label="Locked", widget="bool", example=True, bad="yes")
 
 
 # -- scene fields (the shared timeline) ---------------------------------------------------
@@ -361,20 +364,35 @@ def frames_field() -> Field[int]:
     return Field(("animation", "frames"), DEFAULT_ANIMATION["frames"], check_frames,
                  {"type": "integer", "minimum": MIN_FRAMES, "maximum": MAX_FRAMES}, read=int,
                  doc="frame k is at t = k / (frames - 1)", label="Frames", widget="int", step=1,
-                 tooltip="frames in the timeline (frame k at t = k / (frames - 1)); applies on Enter")
+                 tooltip="frames in the timeline (frame k at t = k / (frames - 1)); applies on Enter",
+                 example=48, bad=1)
 
 
 def fps_field() -> Field[float]:
     return Field(("animation", "fps"), float(DEFAULT_ANIMATION["fps"]), check_fps,
                  {"type": "number", "exclusiveMinimum": 0, "maximum": MAX_FPS}, write=float, read=float,
                  doc="playback rate", label="fps", widget="float", step=1.0,
-                 tooltip="playback rate in frames per second; applies on Enter")
+                 tooltip="playback rate in frames per second; applies on Enter", example=24.0, bad=0)
 
 
 def loop_field() -> Field[str]:
     return Field(("animation", "loop"), DEFAULT_ANIMATION["loop"], check_loop,
                  {"enum": list(LOOP_MODES)}, doc="how playback wraps", label="Loop", widget="choice",
-                 choices=tuple(LOOP_MODES))
+                 choices=tuple(LOOP_MODES), example="pingpong", bad="bounce")
+
+
+class TimelineFields:
+    """The shared timeline's declared fields (``frames``, ``fps``,
+    ``loop``), a base of :class:`~kfeditor.core.scene.Scene` and of the
+    playback clock's stand-alone :class:`~kfeditor.core.playback.Timeline`,
+    so both check them alike.  Keeps values in ``_values``."""
+
+    frames: Field[int] = frames_field()
+    fps: Field[float] = fps_field()
+    loop: Field[str] = loop_field()
+
+    _values: dict
+    _own_revision: int
 
 
 def schema_slot(schema: dict, owner: str, field: Field) -> tuple[dict, str]:

@@ -24,10 +24,9 @@ continues from the nearest frame at the same time.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Protocol
 
-from kfeditor.core.defaults import LOOP_MODES
+from kfeditor.core.fields import TimelineFields
 
 
 class TimelineSettings(Protocol):
@@ -43,21 +42,16 @@ class TimelineSettings(Protocol):
     def loop(self) -> str: ...
 
 
-@dataclass
-class Timeline:
-    """Stand-alone timeline settings, checked like the scene's."""
+class Timeline(TimelineFields):
+    """Stand-alone timeline settings, declared and checked exactly as the
+    scene's (the same :class:`~kfeditor.core.fields.Field` declarations)."""
 
-    frames: int = 120
-    fps: float = 60.0
-    loop: str = "loop"
-
-    def __post_init__(self) -> None:
-        if int(self.frames) < 2:
-            raise ValueError(f"frames must be >= 2, got {self.frames}")
-        if not (float(self.fps) > 0 and math.isfinite(float(self.fps))):
-            raise ValueError(f"fps must be > 0, got {self.fps}")
-        if self.loop not in LOOP_MODES:
-            raise ValueError(f"loop must be one of {', '.join(LOOP_MODES)}, got {self.loop!r}")
+    def __init__(self, frames: int = 120, fps: float = 60.0, loop: str = "loop"):
+        self._values: dict = {}
+        self._own_revision = 0
+        self.frames = frames
+        self.fps = fps
+        self.loop = loop
 
 
 class Playback:

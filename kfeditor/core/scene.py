@@ -23,10 +23,11 @@ from numpy.typing import ArrayLike
 
 from kfeditor.core import fields as fl
 from kfeditor.core import pins as pn
+from kfeditor.core import scene_json, trace
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS, DEMO_SPEED_POINTS
 from kfeditor.core.edits import EditResult
 from kfeditor.core.errors import Problem, SceneError
-from kfeditor.core.fields import MAX_FPS, MAX_FRAMES, MIN_FRAMES, Field, check_frames, fields_of, name_key
+from kfeditor.core.fields import MAX_FPS, MAX_FRAMES, MIN_FRAMES, TimelineFields, check_frames, fields_of, name_key
 from kfeditor.core.jsonread import (  # noqa: F401  (re-exported: the file limits)
     MAX_DEPTH,
     MAX_FILE_BYTES,
@@ -68,7 +69,7 @@ def _locked(obj: SceneObject) -> EditResult:
     return EditResult.refused(f"{json.dumps(obj.name, ensure_ascii=False)} is locked: unlock it to change it")
 
 
-class Scene:
+class Scene(TimelineFields):
     """Animated objects on one shared timeline.
 
     ``objects`` (list of :class:`SceneObject`, drawing order: the first is
@@ -89,10 +90,6 @@ class Scene:
     ``revision`` changes whenever an object, the list of objects or a field
     changes, so caches can compare it.
     """
-
-    frames: Field[int] = fl.frames_field()
-    fps: Field[float] = fl.fps_field()
-    loop: Field[str] = fl.loop_field()
 
     def __init__(self, path: Path | None = None, speed: SpeedCurve | None = None, *,
                  objects: Iterable[SceneObject] | None = None, extra: dict | None = None, **values: Any):
@@ -149,7 +146,7 @@ class Scene:
         each with its JSON location; ``source`` (a file name) prefixes every
         line.  Tuples are accepted where arrays belong.
         """
-        problems, parts = validate_document(data, clean=_clean)
+        problems, parts = validate_document(data, clean=_clean, scene_model=cls)
         if problems:
             raise SceneError(problems, source=source)
         built: list[Problem] = []
@@ -181,13 +178,11 @@ class Scene:
 
     def to_dict(self) -> dict:
         """The scene as plain JSON data (version 2), keys in file order."""
-        from kfeditor.core.scene_json import scene_dict
-        return scene_dict(self)
+        return scene_json.scene_dict(self)
 
     def to_json(self, ensure_ascii: bool = False) -> str:
         """The file text: indent 2, stable key order, one point (or pin) per line."""
-        from kfeditor.core.scene_json import scene_text
-        return scene_text(self, ensure_ascii=ensure_ascii)
+        return scene_json.scene_text(self, ensure_ascii=ensure_ascii)
 
     def save(self, filename: str | bytes | os.PathLike) -> None:
         """Write the scene to ``filename`` atomically: the complete file or
@@ -483,7 +478,6 @@ class Scene:
     def trace(self, frames: int | None = None, names: Iterable[str] | None = None) -> dict:
         """The motion trace (docs/trace.md) as a dict; for millions of frames use
         :meth:`write_trace`."""
-        from kfeditor.core import trace
         return trace.trace(self, frames, names)
 
     def trace_chunks(self, frames: int | None = None, chunk: int = 65536) -> Iterator[tuple]:
@@ -492,7 +486,6 @@ class Scene:
 
     def write_trace(self, out: TextIO, frames: int | None = None, names: Iterable[str] | None = None) -> None:
         """Write the trace JSON to the text stream ``out`` in blocks."""
-        from kfeditor.core import trace
         trace.write_trace(self, out, frames, names)
 
     def __repr__(self) -> str:

@@ -11,16 +11,13 @@ from __future__ import annotations
 
 import copy as _copy
 import json
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from kfeditor.core.fields import fields_of
 from kfeditor.core.scene_object import SceneObject
 from kfeditor.core.validation import FORMAT, KNOWN_KEYS, VERSION
-
-if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
 
 #: lists written one item per line, by their key path inside an object
 _ROWS = {("path", "points"), ("speed", "points")} | {f.where for f in fields_of(SceneObject) if f.rows}
@@ -48,8 +45,9 @@ def object_dict(obj: SceneObject) -> dict:
     return d
 
 
-def scene_dict(scene: "Scene") -> dict:
-    """The scene as plain JSON data (version 2), keys in file order."""
+def scene_dict(scene: Any) -> dict:
+    """The scene (a :class:`~kfeditor.core.scene.Scene`) as plain JSON data
+    (version 2), keys in file order."""
     d: dict = {"format": FORMAT, "version": VERSION, "animation": {}}
     for f in fields_of(type(scene)):
         _put(d, f.where, f.write(getattr(scene, f.name)))      # the animation, always in full
@@ -116,7 +114,7 @@ def format_scene(d: dict, ensure_ascii: bool = False) -> str:
     return "{\n" + ",\n".join(lines) + "\n}\n"
 
 
-def scene_text(scene: "Scene", ensure_ascii: bool = False) -> str:
+def scene_text(scene: Any, ensure_ascii: bool = False) -> str:
     """The file text of ``scene``; refuses (``ValueError``) non-finite points."""
     for k, obj in enumerate(scene.objects):
         for name, pts in (("path", obj.path.points), ("speed", obj.speed.points)):

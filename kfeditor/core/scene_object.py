@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Iterator
+from typing import Any, Iterator, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -35,8 +35,18 @@ from kfeditor.core.jsonread import _describe
 from kfeditor.core.path import Path
 from kfeditor.core.speed import SpeedCurve
 
-if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
+
+class Timeline(Protocol):
+    """What an object reads of the scene it belongs to."""
+
+    frames: int
+    fps: float
+    loop: str
+    _own_revision: int
+
+    @property
+    def objects(self) -> list: ...
+
 
 __all__ = ["SceneObject", "ObjectState", "TIME_TOLERANCE", "as_times"]
 
@@ -140,10 +150,6 @@ def global_times(tau: np.ndarray, span: tuple[float, float]) -> np.ndarray:
     return (1.0 - tau) * a + tau * b
 
 
-def _checked_fps(fps: object) -> float:
-    return fl.check_fps(fps)
-
-
 class SceneObject:
     """An animated object: ``path`` (:class:`Path`), ``speed``
     (:class:`SpeedCurve`), ``pins`` (tuple of :class:`~kfeditor.core.pins.Pin`
@@ -162,7 +168,7 @@ class SceneObject:
     locked: Field[bool] = fl.locked_field()
 
     def __init__(self, name: str = "object", path: Path | None = None, speed: SpeedCurve | None = None, *,
-                 timeline: "Scene | None" = None, **values: Any):
+                 timeline: Timeline | None = None, **values: Any):
         self.uid = next(_uids)
         self._own_revision = 0
         self._revision = 0
@@ -291,7 +297,7 @@ class SceneObject:
     @property
     def member(self) -> bool:
         """Whether this object is one of its timeline's objects."""
-        return self.timeline is not None and any(o is self for o in self.timeline._objects)
+        return self.timeline is not None and any(o is self for o in self.timeline.objects)
 
     def frame_times(self, frames: int | None = None) -> np.ndarray:
         """``(N,)`` global times of the timeline's frames (``t = k / (N - 1)``)."""
@@ -348,7 +354,7 @@ class SceneObject:
         from inside at its ends.  ``frames`` and ``fps`` default to the
         timeline's."""
         n = self.frames if frames is None else check_frames(frames)
-        f = self.fps if fps is None else _checked_fps(fps)
+        f = self.fps if fps is None else fl.check_fps(fps)
         t = as_times(times)
         a, b = self.span
         tau = local_times(t, self.span)
@@ -360,10 +366,36 @@ class SceneObject:
         return v
 
     def trace_chunks(self, frames: int | None = None, chunk: int = 65536) -> Iterator[tuple]:
-        """Blocks of ``(k, t, d, xy, angle, velocity)`` arrays over the frames
-        (global ``t``); see :func:`kfeditor.core.trace.object_chunks`."""
-        from kfeditor.core import trace
-        return trace.object_chunks(self, frames, chunk)
+        """Yield ``(k, t, d, xy, angle, velocity)`` arrays for consecutive
+        blocks of frames (``t`` global time; ``xy`` / ``angle`` / ``velocity``
+        are None for an empty path): what the trace writes.  Outside its span
+        the object waits at its path's ends with velocity 0.  Playback order
+        keeps the speed curve's segment cursor warm."""
+        n = self.frames if frames is None else check_frames(frames)
+        path, speed = self._path, self._speed
+        empty = path.n_points == 0
+        length = self.path_length
+        a, b = self.span
+        whole = a == 0.0 and b == 1.0
+        for start in range(0, n, chunk):
+            k = np.arange(start, min(start + chunk, n))
+            t = k.astype(np.float64) / (n - 1)
+            tau = local_times(t, self.span)
+            d, seg, u = speed.distance_and_locate(tau)      # one solve for distance and velocity
+            if not np.isfinite(d).all():
+                raise RuntimeError("non-finite distance evaluated")
+            if empty:
+                xy = angle = vel = None
+            else:
+                xy = path.position_at_distance(d)
+                angle = path.angle_at_distance(d)
+                if not (np.isfinite(xy).all() and np.isfinite(angle).all()):
+                    raise RuntimeError("non-finite position or angle evaluated")
+                vel = timing.velocity(length, speed, tau, n, self.fps, located=(seg, u))
+                if not whole:
+                    vel = vel / (b - a)
+                    vel[(t < a) | (t > b)] = 0.0
+            yield k, t, d, xy, angle, vel
 
     def __repr__(self) -> str:
         a, b = self.span

@@ -15,14 +15,34 @@ longer matters: the same scene heads the same way on every CPU.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 
 from kfeditor.core import catmull_rom as cr
 
-if TYPE_CHECKING:
-    from kfeditor.core.arclength import ArcTable
+
+class ArcTable(Protocol):
+    """What this module reads of an arc-length table
+    (:class:`kfeditor.core.arclength.ArcTable`, which imports this module):
+    the segments' power-basis coefficients ``C`` ``(S, 4, 2)``, their
+    ``segment_lengths`` and ``cumulative`` lengths, the total ``length``,
+    the fitted ``rows`` (their ``ua`` column) with each segment's first row
+    ``seg_row_start`` and each row's start length ``row_s0``, the kept
+    stationary-point screen (``screen()``) and the points themselves
+    (``stationary_points()``)."""
+
+    C: np.ndarray
+    segment_lengths: np.ndarray
+    cumulative: np.ndarray
+    length: float
+    rows: np.ndarray
+    seg_row_start: np.ndarray
+    row_s0: np.ndarray
+
+    def screen(self) -> tuple: ...
+
+    def stationary_points(self) -> tuple[np.ndarray, np.ndarray]: ...
 
 _CHUNK = 1 << 15             # segments screened at once (bounded memory)
 CUSP_WINDOW = 1e-12

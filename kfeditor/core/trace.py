@@ -11,17 +11,22 @@ from __future__ import annotations
 
 import io
 import json
-from typing import TYPE_CHECKING, Iterable, Iterator, TextIO
+from typing import Iterable, Iterator, Protocol, TextIO
 
-import numpy as np
-
-from kfeditor.core import timing
 from kfeditor.core.fields import check_frames
-from kfeditor.core.scene_object import local_times
+from kfeditor.core.scene_object import SceneObject
 
-if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
-    from kfeditor.core.scene_object import SceneObject
+
+class TracedScene(Protocol):
+    """What the trace reads of a scene."""
+
+    frames: int
+    fps: float
+
+    @property
+    def objects(self) -> list[SceneObject]: ...
+
+    def object(self, name: str) -> SceneObject: ...
 
 TRACE_FORMAT = "kfeditor-trace"
 TRACE_VERSION = 2
@@ -29,44 +34,16 @@ CHUNK = 65536
 MAX_ROWS = 100_000_000      #: frames x dumped objects in one trace
 
 
-def object_chunks(obj: "SceneObject", frames: int | None = None, chunk: int = CHUNK) -> Iterator[tuple]:
-    """Yield ``(k, t, d, xy, angle, velocity)`` arrays for consecutive blocks
-    of frames of one object (``t`` global time; ``xy`` / ``angle`` /
-    ``velocity`` are None for an empty path).  Outside its span the object
-    waits at its path's ends with velocity 0.  Playback order keeps the
-    speed curve's segment cursor warm."""
-    n = obj.frames if frames is None else check_frames(frames)
-    path, speed = obj.path, obj.speed
-    empty = path.n_points == 0
-    length = obj.path_length
-    a, b = obj.span
-    whole = a == 0.0 and b == 1.0
-    for start in range(0, n, chunk):
-        k = np.arange(start, min(start + chunk, n))
-        t = k.astype(np.float64) / (n - 1)
-        tau = local_times(t, obj.span)
-        d, seg, u = speed.distance_and_locate(tau)      # one solve for distance and velocity
-        if not np.isfinite(d).all():
-            raise RuntimeError("non-finite distance evaluated")
-        if empty:
-            xy = angle = vel = None
-        else:
-            xy = path.position_at_distance(d)
-            angle = path.angle_at_distance(d)
-            if not (np.isfinite(xy).all() and np.isfinite(angle).all()):
-                raise RuntimeError("non-finite position or angle evaluated")
-            vel = timing.velocity(length, speed, tau, n, obj.fps, located=(seg, u))
-            if not whole:
-                vel = vel / (b - a)
-                vel[(t < a) | (t > b)] = 0.0
-        yield k, t, d, xy, angle, vel
+def object_chunks(obj: SceneObject, frames: int | None = None, chunk: int = CHUNK) -> Iterator[tuple]:
+    """One object's rows in blocks (:meth:`SceneObject.trace_chunks`)."""
+    return obj.trace_chunks(frames, chunk)
 
 
 def _json_float(v: float) -> str:
     return repr(v) if v == v and v not in (float("inf"), float("-inf")) else "null"
 
 
-def selected(scene: "Scene", names: Iterable[str] | None) -> list["SceneObject"]:
+def selected(scene: TracedScene, names: Iterable[str] | None) -> list[SceneObject]:
     """The objects named in ``names`` (compared after NFC), in scene order;
     all of them for None.  An unknown name raises ``KeyError`` listing the
     known ones."""
@@ -87,7 +64,7 @@ def check_rows(n_frames: int, n_objects: int) -> str | None:
     return None
 
 
-def _write_object(obj: "SceneObject", out: TextIO, frames: int) -> None:
+def _write_object(obj: SceneObject, out: TextIO, frames: int) -> None:
     times = obj.keyframe_times().tolist()
     a, b = obj.span
     out.write("    {\n"
@@ -115,7 +92,7 @@ def _write_object(obj: "SceneObject", out: TextIO, frames: int) -> None:
     out.write("\n      ]\n    }")
 
 
-def write_trace(scene: "Scene", out: TextIO, frames: int | None = None,
+def write_trace(scene: TracedScene, out: TextIO, frames: int | None = None,
                 names: Iterable[str] | None = None) -> None:
     """Write the trace JSON (version 2) of the objects named in ``names``
     (all for None) to the text stream ``out``, one frame per line."""
@@ -140,7 +117,7 @@ def write_trace(scene: "Scene", out: TextIO, frames: int | None = None,
     out.write("\n  ]\n}\n")
 
 
-def trace(scene: "Scene", frames: int | None = None, names: Iterable[str] | None = None) -> dict:
+def trace(scene: TracedScene, frames: int | None = None, names: Iterable[str] | None = None) -> dict:
     """The trace as a dict: :func:`write_trace`'s text, parsed."""
     buf = io.StringIO()
     write_trace(scene, buf, frames, names)

@@ -27,7 +27,7 @@ from kfeditor import data as _data
 from kfeditor.core import pins as pn
 from kfeditor.core.defaults import DEFAULT_SPEED_POINTS
 from kfeditor.core.errors import Problem
-from kfeditor.core.fields import fields_of, name_key, name_problem
+from kfeditor.core.fields import TimelineFields, fields_of, name_key, name_problem, schema_slot
 from kfeditor.core.jsonread import (
     MAX_DEPTH,
     MAX_REPORTED,
@@ -40,6 +40,7 @@ from kfeditor.core.jsonread import (
 )
 from kfeditor.core.path import Path
 from kfeditor.core.point_input import COORD_LIMIT
+from kfeditor.core.scene_object import SceneObject
 from kfeditor.core.speed_validity import problems as speed_problems
 
 FORMAT = "kfeditor-scene"
@@ -58,22 +59,37 @@ def schema() -> dict:
     return json.loads(_data.read_text(_SCHEMA_FILE))   # missing: DataFileError, naming it
 
 
-def _get_validator(name: str = "v2"):
-    """The validator of one ``$defs`` entry of the published schema
-    (``v1``, ``v2``: a whole document of that version; ``point``)."""
+def generated_schema(scene_model: type = TimelineFields, object_model: type = SceneObject) -> dict:
+    """The published schema with every declared field's own schema put in
+    its place (:func:`~kfeditor.core.fields.schema_slot`): what kfeditor
+    validates with, so declaring a field is all a new key needs.  The file
+    ``kfeditor/data/scene.schema.json`` is this, written by
+    ``tools/update_schema.py`` (a test keeps the two equal)."""
+    doc = schema()
+    for owner, slot in ((scene_model, "Scene"), (object_model, "SceneObject")):
+        for f in fields_of(owner):
+            holder, key = schema_slot(doc, slot, f)
+            holder[key] = f.schema
+    return doc
+
+
+def _get_validator(name: str = "v2", models: tuple[type, type] = (TimelineFields, SceneObject)):
+    """The validator of one ``$defs`` entry of the generated schema (``v1``,
+    ``v2``: a whole document of that version; ``point``) for the declared
+    fields of ``models`` (the scene's and the object's classes)."""
     global _point_validator
-    if not _validators:
+    if models not in _validators:
         from jsonschema import Draft202012Validator, validators
 
         # Tuples are arrays too (Scene.from_dict on Python data).
         checker = Draft202012Validator.TYPE_CHECKER.redefine(
             "array", lambda _checker, x: isinstance(x, (list, tuple)))
         cls = validators.extend(Draft202012Validator, type_checker=checker)
-        root = schema()
-        for key in ("v1", "v2", "point"):
-            _validators[key] = cls({"$defs": root["$defs"], "$ref": f"#/$defs/{key}"})
-        _point_validator = _validators["point"]
-    return _validators[name]
+        root = generated_schema(*models)
+        _validators[models] = {key: cls({"$defs": root["$defs"], "$ref": f"#/$defs/{key}"})
+                               for key in ("v1", "v2", "point")}
+        _point_validator = _validators[models]["point"]
+    return _validators[models][name]
 
 
 _TYPE_NAMES = {"number": "a number", "integer": "an integer", "object": "an object",
@@ -347,15 +363,16 @@ def _plain(message: str) -> str:
     return re.sub(r"^(a span|a name|frames|fps|loop|visible|locked) (must|needs|has|is|may)", r"\2", message)
 
 
-def _structure(doc: dict, version: int, problems: list[Problem], fast: dict) -> None:
+def _structure(doc: dict, version: int, problems: list[Problem], fast: dict,
+               models: tuple[type, type] = (TimelineFields, SceneObject)) -> None:
     """Layer 1 for a whole document of ``version``: the published schema,
     point lists checked by numpy."""
+    validator = _get_validator(f"v{version}", models)
     point_errors: list = []
     stand_in = _fast_points(doc, (), problems, point_errors, fast) if version == 1 else dict(doc)
     if version == 2 and isinstance(doc.get("objects"), (list, tuple)):
         stand_in["objects"] = [_fast_points(o, ("objects", i), problems, point_errors, fast)
                                if isinstance(o, dict) else o for i, o in enumerate(doc["objects"])]
-    validator = _get_validator(f"v{version}")
     errors = point_errors + [((), e) for e in itertools.islice(validator.iter_errors(stand_in), MAX_REPORTED + 1)]
     # a value of the wrong type gets one line, not one per rule it then fails
     mistyped = {pre + tuple(e.absolute_path) for pre, e in errors if e.validator == "type"}
@@ -387,7 +404,8 @@ def _v2_rules(doc: dict, problems: list[Problem]) -> None:
                     seen[key] = i
 
 
-def validate_document(data: Any, *, clean: bool | None = None) -> tuple[list[Problem], dict | None]:
+def validate_document(data: Any, *, clean: bool | None = None, scene_model: type = TimelineFields,
+                      object_model: type = SceneObject) -> tuple[list[Problem], dict | None]:
     """Check a decoded scene document (version 1 or 2) completely.
 
     Returns ``(problems, parts)``; when ``problems`` is empty, ``parts`` holds
@@ -400,11 +418,9 @@ def validate_document(data: Any, *, clean: bool | None = None) -> tuple[list[Pro
     ``clean``: True when ``data`` came from :func:`parse_json_bytes` with
     nothing flagged (no whole-document scan needed), False when it flagged
     something (scan it), None for Python data of unknown origin (a fast
-    ``json.dumps`` probe decides whether to scan).
+    ``json.dumps`` probe decides whether to scan).  ``scene_model`` and
+    ``object_model``: the classes whose declared fields are read.
     """
-    from kfeditor.core.scene import Scene
-    from kfeditor.core.scene_object import SceneObject
-
     problems: list[Problem] = []
     if not isinstance(data, dict):
         return [Problem("", f"the top level must be a JSON object (a kfeditor scene), not {_describe(data)}")], None
@@ -447,7 +463,7 @@ def validate_document(data: Any, *, clean: bool | None = None) -> tuple[list[Pro
     # 2. structure: the schema, with the (usually long) point lists checked
     #    by numpy and replaced by short stand-ins of the same count.
     fast: dict = {}
-    _structure(data, version, problems, fast)
+    _structure(data, version, problems, fast, (scene_model, object_model))
     if version == 2:
         _v2_rules(data, problems)
 
@@ -455,12 +471,12 @@ def validate_document(data: Any, *, clean: bool | None = None) -> tuple[list[Pro
     broken = {_section(p) for p in problems}
     parts: dict = {"version": version, "objects": []}
     try:
-        _field_values(fields_of(Scene), data, "", broken, parts)
+        _field_values(fields_of(scene_model), data, "", broken, parts)
         if version == 1:
             obj = _curve_parts(data, (), broken, fast, problems)
             if obj is not None:
                 obj.update(name="object", span=(0.0, 1.0), visible=True, locked=False)
-                _field_values(fields_of(SceneObject), data, "", broken, obj)
+                _field_values(fields_of(object_model), data, "", broken, obj)
                 parts["objects"].append(obj)
         elif "objects" not in broken or isinstance(data.get("objects"), (list, tuple)):
             for i, o in enumerate(data.get("objects", [])):
@@ -469,7 +485,7 @@ def validate_document(data: Any, *, clean: bool | None = None) -> tuple[list[Pro
                 obj = _curve_parts(o, ("objects", i), broken, fast, problems)
                 if obj is not None:
                     try:
-                        _field_values(fields_of(SceneObject), o, obj["prefix"], broken, obj)
+                        _field_values(fields_of(object_model), o, obj["prefix"], broken, obj)
                     except _FieldProblem as exc:
                         if all(p.location != exc.problem.location for p in problems):
                             problems.append(exc.problem)

@@ -50,11 +50,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-from numpy.typing import ArrayLike
 
 from kfeditor.core.bezier import bezier_from_coefficients, cubic_value
 from kfeditor.core.view import fit_box
@@ -63,7 +61,7 @@ from kfeditor.export.bezier import params_at_length_fraction, path_bounds, solve
 
 # The streamed keys and the replay live in their own modules; their names are
 # re-exported here, where the export command and the tests import them.
-from kfeditor.export.lottie_keys import FRAME_BLOCK, FrameKeys, document_chunks, plain_document  # noqa: F401
+from kfeditor.export.lottie_keys import FRAME_BLOCK, Fit, FrameKeys, document_chunks, plain_document  # noqa: F401
 from kfeditor.export.lottie_replay import deviation_report, evaluate_property  # noqa: F401
 
 if TYPE_CHECKING:
@@ -74,48 +72,6 @@ MAX_FRAME_KEYS = 1_000_000          # one keyframe per frame: keep files sane
 MOTIONS = ("frames", "bezier")
 BEZIER_PIECE_PX = 64.0              # longest piece of spatial Bezier (rlottie's arc length is approximate)
 MARGIN_PX = 8.0
-
-
-@dataclass(frozen=True)
-class Fit:
-    """Scene units (y up) -> composition pixels (y down)."""
-
-    width: int
-    height: int
-    scale: float          # px per scene unit (times 2**exp2)
-    cx: float             # scene point drawn at the composition centre
-    cy: float
-    exp2: int = 0         # nonzero only for paths too small for a finite px-per-unit scale
-
-    def to_px(self, xy: ArrayLike) -> np.ndarray:
-        p = np.asarray(xy, dtype=np.float64)
-        dx, dy = p[..., 0] - self.cx, p[..., 1] - self.cy
-        if self.exp2:
-            dx, dy = np.ldexp(dx, self.exp2), np.ldexp(dy, self.exp2)
-        return np.stack([self.width / 2 + self.scale * dx,
-                         self.height / 2 - self.scale * dy], axis=-1)
-
-    def to_scene(self, XY: ArrayLike) -> np.ndarray:
-        p = np.asarray(XY, dtype=np.float64)
-        dx, dy = (p[..., 0] - self.width / 2) / self.scale, (p[..., 1] - self.height / 2) / self.scale
-        if self.exp2:
-            dx, dy = np.ldexp(dx, -self.exp2), np.ldexp(dy, -self.exp2)
-        return np.stack([self.cx + dx, self.cy - dy], axis=-1)
-
-    def length_px(self, length: float) -> float:
-        """A length in scene units as composition px."""
-        return self.scale * math.ldexp(float(length), self.exp2)
-
-    def as_dict(self) -> dict:
-        if self.exp2:
-            return {"width": self.width, "height": self.height, "scale": self.scale,
-                    "scale_exp2": self.exp2, "center": [self.cx, self.cy],
-                    "x_px": "width/2 + scale*2**scale_exp2*(x - center[0])",
-                    "y_px": "height/2 - scale*2**scale_exp2*(y - center[1])"}
-        return {"width": self.width, "height": self.height, "scale": self.scale,
-                "center": [self.cx, self.cy],
-                "x_px": "width/2 + scale*(x - center[0])",
-                "y_px": "height/2 - scale*(y - center[1])"}
 
 
 def shape_scale(width: int, height: int) -> float:

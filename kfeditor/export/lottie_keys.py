@@ -9,17 +9,63 @@ never whole in memory.  :mod:`kfeditor.export.lottie` builds the documents,
 from __future__ import annotations
 
 import json
+import math
 import re
 import secrets
 from collections.abc import Iterator
+from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 _LINEAR_IN = {"x": [1.0], "y": [1.0]}
 _LINEAR_OUT = {"x": [0.0], "y": [0.0]}
 
 FRAME_BLOCK = 1 << 14
 """Frames sampled at a time (bounds the trace's temporaries)."""
+
+
+@dataclass(frozen=True)
+class Fit:
+    """Scene units (y up) -> composition pixels (y down)."""
+
+    width: int
+    height: int
+    scale: float          # px per scene unit (times 2**exp2)
+    cx: float             # scene point drawn at the composition centre
+    cy: float
+    exp2: int = 0         # nonzero only for paths too small for a finite px-per-unit scale
+
+    def to_px(self, xy: ArrayLike) -> np.ndarray:
+        p = np.asarray(xy, dtype=np.float64)
+        dx, dy = p[..., 0] - self.cx, p[..., 1] - self.cy
+        if self.exp2:
+            dx, dy = np.ldexp(dx, self.exp2), np.ldexp(dy, self.exp2)
+        return np.stack([self.width / 2 + self.scale * dx,
+                         self.height / 2 - self.scale * dy], axis=-1)
+
+    def to_scene(self, XY: ArrayLike) -> np.ndarray:
+        p = np.asarray(XY, dtype=np.float64)
+        dx, dy = (p[..., 0] - self.width / 2) / self.scale, (p[..., 1] - self.height / 2) / self.scale
+        if self.exp2:
+            dx, dy = np.ldexp(dx, -self.exp2), np.ldexp(dy, -self.exp2)
+        return np.stack([self.cx + dx, self.cy - dy], axis=-1)
+
+    def length_px(self, length: float) -> float:
+        """A length in scene units as composition px."""
+        return self.scale * math.ldexp(float(length), self.exp2)
+
+    def as_dict(self) -> dict:
+        if self.exp2:
+            return {"width": self.width, "height": self.height, "scale": self.scale,
+                    "scale_exp2": self.exp2, "center": [self.cx, self.cy],
+                    "x_px": "width/2 + scale*2**scale_exp2*(x - center[0])",
+                    "y_px": "height/2 - scale*2**scale_exp2*(y - center[1])"}
+        return {"width": self.width, "height": self.height, "scale": self.scale,
+                "center": [self.cx, self.cy],
+                "x_px": "width/2 + scale*(x - center[0])",
+                "y_px": "height/2 - scale*(y - center[1])"}
+
 
 
 class FrameKeys:

@@ -15,11 +15,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from kfeditor.export.bezier import cubic_derivatives, cubic_points, params_at_length_fraction, solve_ease
-from kfeditor.export.lottie_keys import FRAME_BLOCK, FrameKeys
+from kfeditor.export.lottie_keys import FRAME_BLOCK, Fit, FrameKeys
 
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene
-    from kfeditor.export.lottie import Fit
 
 
 def _ease_value(e, key):
