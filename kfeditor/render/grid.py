@@ -13,8 +13,9 @@ from kfeditor.render.gl import Program
 
 
 def draw_grid(grid: Program, rect: Program, empty_vao: int, view: Ortho2D, w: int, h: int,
-              box: tuple[float, float, float, float] | None) -> None:
-    """The background ``box`` (world rectangle, or None), minor / major grid lines and the axes."""
+              box: tuple[float, float, float, float] | None, lines: bool = True) -> None:
+    """The background ``box`` (world rectangle, or None), then, with ``lines``,
+    the minor / major grid lines and the axes."""
     sx, sy = float(view.scale[0]), float(view.scale[1])
     cx, cy = float(view.center[0]), float(view.center[1])
 
@@ -32,6 +33,8 @@ def draw_grid(grid: Program, rect: Program, empty_vao: int, view: Ortho2D, w: in
         rp.set_f("u_rect", fb_x(box[0]), fb_y(box[1]), fb_x(box[2]), fb_y(box[3]))
         rp.set_f("u_color", *style.BACKGROUND)
         GL.glDrawArrays(GL.GL_TRIANGLE_STRIP, 0, 4)
+    if not lines:
+        return
     g = grid
     g.use()
     g.set_f("u_viewport", w, h)

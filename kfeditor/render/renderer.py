@@ -78,6 +78,7 @@ from kfeditor.render.gl import (
     blit,
 )
 from kfeditor.render.grid import draw_grid
+from kfeditor.render.look import DEFAULT_LOOK, Look
 from kfeditor.render.markers import MarkerPainter
 from kfeditor.render.timing_gl import PostLayer, TimingPainter
 from kfeditor.render.timing_marks import Overlay, TimingMarks, TimingOptions, split_key
@@ -124,6 +125,7 @@ class CanvasRenderer:
         self._dirty: list[Rect] = []   # output rectangles drawn over by the last frame
         self._layer_rect = None    # the last static redraw was only this rectangle (None: all of it)
         self.timing = TimingOptions()  # frame dots, ghosts, pins, guides (all off by default)
+        self.look: Look = DEFAULT_LOOK  # which layers, on what background (render --show / --background)
         self.marks = TimingMarks()     # their arrays, cached per scene revision
         self._overlay: Overlay | None = None
         with SavedState():
@@ -175,11 +177,15 @@ class CanvasRenderer:
             self._ensure_overlay(scene, okey)
             proj = view.projection_matrix() @ _translate(self._geo.origin)
             mkey, dkey = split_key(okey)
-            static_key = (self._key, float(view.center[0]), float(view.center[1]), width, height, mkey, dkey)
+            static_key = (self._key, float(view.center[0]), float(view.center[1]), width, height, mkey, dkey,
+                          self.look)
             if static_key != self._static_key:
                 rect = None
                 post = dkey is not None
-                if (old_static is not None and old_key is not None and old_key != self._key
+                same_look = old_static is not None and old_static[7:] == static_key[7:]
+                if not same_look:
+                    pass                       # another look: a full redraw
+                elif (old_static is not None and old_key is not None and old_key != self._key
                         and old_key[1:] == self._key[1:] and old_static[1:6] == static_key[1:6]):
                     rect = kind.changed_rect(old_geo, self._geo, view, width, height, self.markers.sprite_size)
                 elif post and old_static is not None and old_static[:6] == static_key[:6]:
@@ -198,10 +204,11 @@ class CanvasRenderer:
             frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
                          None if time is None else float(time), selected, hover)
             if frame_key != self._frame_key:
+                shown_time = time if self.look.shows("objects") else None
                 items, covers = draw_order.dynamic_items(kind, self.markers, self._geo, lambda: self._out.fbo,
-                                                         scene, curve, view, time, selected, hover)
+                                                         scene, curve, view, shown_time, selected, hover)
                 self._compose(items, proj, width, height)
-                if self._dirty and covers:     # the editable points over the moving object
+                if self._dirty and covers and self.look.shows("keyframes"):   # the editable points over the object
                     draw_order.points_over(kind, self.markers, self._geo, view, covers, proj, width, height)
                 self._frame_key = frame_key
                 self.frame_count += 1
@@ -215,7 +222,7 @@ class CanvasRenderer:
         key = (int(curve.revision), float(view.scale[0]), float(view.scale[1]))
         if self._built_for is not curve or self._key != key:
             return False
-        static_key = (key, float(view.center[0]), float(view.center[1]), width, height, *split_key(okey))
+        static_key = (key, float(view.center[0]), float(view.center[1]), width, height, *split_key(okey), self.look)
         frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
                      None if time is None else float(time), selected, hover)
         return static_key == self._static_key and frame_key == self._frame_key
@@ -333,7 +340,7 @@ class CanvasRenderer:
         pixels come out exactly as in a full redraw.  With ``post`` (frame
         dots or pin badges) the picture is assembled by ``timing_gl.PostLayer``:
         resolved picture + dots + keyframe sprites + badges."""
-        kind, geo = self.canvas, self._geo
+        kind, geo, look = self.canvas, self._geo, self.look
         x0, y0, x1, y1 = rect if rect is not None else (0, 0, w, h)
         ov, tg = self._overlay, self.timing_gl
         post = post and ov is not None
@@ -345,26 +352,30 @@ class CanvasRenderer:
             GL.glEnable(GL.GL_SCISSOR_TEST)
             GL.glScissor(x0, y0, max(x1 - x0, 0), max(y1 - y0, 0))
         if x1 > x0 and y1 > y0:                # (an empty rectangle: only the post layer changes)
-            GL.glClearColor(*kind.clear_color)
+            GL.glClearColor(*look.clear_color(kind.clear_color))
             GL.glClearDepth(1.0)
             GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
-            draw_grid(self._grid, self._rect, self._empty_vao, view, w, h, kind.background_box)
+            draw_grid(self._grid, self._rect, self._empty_vao, view, w, h, kind.background_box,
+                      lines=look.shows("grid"))
             if ov is not None:                 # under the curves: ghosts
                 tg.draw_ghosts(ov, geo.origin, self.markers, proj, w, h)
                 GL.glBindVertexArray(0)
             blit(self._ms.fbo, target, x0, y0, x1, y1)
             # Strips and markers antialias themselves: one sample per pixel (module docstring, "Layers").
             GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, target)
-            self._draw_strips(proj, w, h)
-            for first, count, st in kind.static_draws(geo):
-                self.markers.draw_group(first, count, st, proj, w, h)
+            if look.shows("path"):
+                self._draw_strips(proj, w, h)
+            if look.shows("keyframes"):
+                for first, count, st in kind.static_draws(geo):
+                    self.markers.draw_group(first, count, st, proj, w, h)
         sprites = (lambda: self.markers.draw_sprites(*geo.groups.get(kind.sprite_group, (0, 0)), proj, w, h))
+        has_sprites = kind.sprite_group is not None and look.shows("keyframes")
         if post:                               # dots under the keyframe sprites (timing_gl.PostLayer)
             self._post.finish(self._static.fbo, rect, w, h, self.markers,
-                              sprites if kind.sprite_group is not None else None,
+                              sprites if has_sprites else None,
                               lambda: tg.draw_under(proj, w, h),
                               lambda: tg.draw_path_badges(proj, w, h) if kind.name == "path" else None)
-        elif kind.sprite_group is not None:
+        elif has_sprites:
             # Sprites are pixel-aligned and pre-antialiased: MSAA adds nothing
             # but cost, so they go on top of the resolved layer.
             GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self._static.fbo)
