@@ -1,6 +1,7 @@
 """Command-line front door (docs/cli.md).  The GUI is one subcommand.
 
-Exit codes: 0 success, 2 bad input (scene file, option), 1 internal error.
+Exit codes: 0 success, 2 bad input (scene file, option), 1 internal error,
+3 ``render --expect`` found a difference, 130 / 143 interrupted.
 Bad input never prints a traceback; it prints one line per problem naming
 the file and the JSON location.
 """
@@ -54,6 +55,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--size", default="800x600",
                    help="WxH in px (default 800x600), 1 to 8192 per side, at most 16 Mpx in all")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
+    _add_render_look_options(r)
 
     e = sub.add_parser("export", help="export the path as SVG or the animation as Lottie")
     e.add_argument("scene")
@@ -71,6 +73,22 @@ def build_parser() -> argparse.ArgumentParser:
     ed = sub.add_parser("edit", help="open the editor (same as giving just SCENE)")
     ed.add_argument("scene", nargs="?")
     return p
+
+
+def _add_render_look_options(r: argparse.ArgumentParser) -> None:
+    """``render``'s picture and regression-test options (docs/cli.md); their
+    values are checked by ``kfeditor.render.command`` (one-line exit 2)."""
+    r.add_argument("--show", default=None, metavar="LIST",
+                   help="layers to draw, comma-separated: grid,path,keyframes,objects (default all four)")
+    r.add_argument("--background", default=None, metavar="COLOR",
+                   help="#rrggbb, or transparent (PNG, PNG folder, GIF; not MP4); default the editor's paper")
+    r.add_argument("--expect", default=None, metavar="GOLDEN",
+                   help="compare the rendered pixels with a golden PNG (a folder of frame_*.png for "
+                        "a GIF, MP4 or folder render); exit 3 when they differ")
+    r.add_argument("--tolerance", default=None, metavar="N",
+                   help="with --expect: largest per-channel difference allowed, 0 to 255 (default 0)")
+    r.add_argument("--diff", default=None, metavar="DIFF",
+                   help="with --expect: write an image of the differences (a folder of them for several frames)")
 
 
 def _unknown_command(word: str) -> None:

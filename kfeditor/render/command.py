@@ -30,7 +30,8 @@ import os
 import stat
 import sys
 import time as _time
-from typing import TYPE_CHECKING
+from collections.abc import Callable, Iterable
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -44,6 +45,7 @@ from kfeditor.core.output import (  # noqa: F401  (MAX_PIXELS, MAX_SIDE re-expor
     parse_size,
     writer_error,
 )
+from kfeditor.render.look import DEFAULT_LOOK, Look, parse_background, parse_show
 
 # The writers moved to kfeditor.render.writers; the names below that the
 # bench and the tests import from here are re-exported.
@@ -62,8 +64,11 @@ from kfeditor.render.writers import (  # noqa: F401
 )
 
 DEFAULT_SIZE = (800, 600)
+EXIT_DIFFERS = 3
+"""``render --expect``: the render differs from the golden."""
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene
+    from kfeditor.render.compare import Expectation
 
 
 def output_kind(out: str) -> str:
@@ -139,30 +144,74 @@ class _Progress:
         sys.stderr.flush()
 
 
-def render_to(scene: Scene, out: Target | str, kind: str, size: tuple[int, int], t: float = 0.0,
-              progress: _Progress | None = None) -> dict[str, float]:
-    """Write ``scene`` to ``out`` (a name or the ``Target`` that
-    ``check_output`` gave) and return timing stats
-    ``{"frames", "draw_s", "encode_s"}`` (used by the bench)."""
-    from kfeditor.render.headless import fit_view, render_frames
-
+def frame_size(kind: str, size: tuple[int, int]) -> tuple[int, int]:
+    """The size frames are drawn at for output ``kind``: ``size``, one pixel
+    larger per odd side for MP4 (yuv420p needs even sizes)."""
     w, h = size
     if kind == "mp4":
         w, h = w + (w % 2), h + (h % 2)
+    return w, h
+
+
+def check_look(kind: str, look: Look) -> None:
+    """Refuse what output ``kind`` cannot store: MP4 has no alpha."""
+    if kind == "mp4" and look.transparent:
+        raise UsageError("--background transparent: MP4 (H.264 yuv420p) has no alpha channel; "
+                         "render a PNG sequence (a folder) or a .gif, or give a colour #rrggbb")
+
+
+def write_frames(scene: Scene, out: Target | str, kind: str, frames: Iterable[np.ndarray], size: tuple[int, int],
+                 total: int, timed: Callable[..., Any], transparent: bool = False) -> None:
+    """Encode ``frames`` (``total`` of them, each ``size = (w, h)`` RGBA as
+    :func:`frame_size` gives) to ``out`` as output ``kind``: the one writing
+    step of ``kfeditor render`` and of the editor's Export.  ``timed(fn,
+    *args)`` calls ``fn`` and counts it as encoding; ``transparent`` keeps
+    the alpha channel (PNG, PNG folder; a GIF's transparent index)."""
+    if kind == "png":
+        with open_output(out) as fh:
+            for img in frames:
+                timed(save_png, img, fh, PNG_COMPRESS_LEVEL, transparent)
+    elif kind == "gif":
+        write_gif(scene, out, frames, timed, transparent=transparent)
+    elif kind == "mp4":
+        write_mp4(scene, out, frames, size, timed)
+    else:
+        write_dir(out, frames, total, timed, alpha=transparent)
+
+
+def render_to(scene: Scene, out: Target | str, kind: str, size: tuple[int, int], t: float = 0.0,
+              progress: _Progress | None = None, look: Look | None = None,
+              expect: Expectation | None = None) -> dict[str, float]:
+    """Write ``scene`` to ``out`` (a name or the ``Target`` that
+    ``check_output`` gave) and return timing stats
+    ``{"frames", "draw_s", "compare_s", "encode_s"}`` (used by the bench).
+    ``look``: the layers and background (:mod:`kfeditor.render.look`);
+    ``expect``: an :class:`~kfeditor.render.compare.Expectation` each frame
+    is checked against as it is drawn, before any encoding (its verdict is
+    the caller's to read)."""
+    from kfeditor.render.headless import fit_view, render_frames
+
+    look = DEFAULT_LOOK if look is None else look
+    check_look(kind, look)
+    w, h = frame_size(kind, size)
     view = fit_view(scene, w, h)
-    stats = {"frames": 0, "draw_s": 0.0, "encode_s": 0.0}
+    stats = {"frames": 0, "draw_s": 0.0, "compare_s": 0.0, "encode_s": 0.0}
     times = np.array([t]) if kind == "png" else scene.frame_times()
     progress = progress or _Progress(len(times), False)
 
     def frames():
-        it = render_frames(scene, times, w, h, view=view)
+        it = render_frames(scene, times, w, h, view=view, look=look)
         while True:
             t0 = _time.perf_counter()
             try:
                 img = next(it)
             except StopIteration:
                 return
-            stats["draw_s"] += _time.perf_counter() - t0
+            t1 = _time.perf_counter()
+            stats["draw_s"] += t1 - t0
+            if expect is not None:
+                expect.check(stats["frames"], img)
+                stats["compare_s"] += _time.perf_counter() - t1
             stats["frames"] += 1
             yield img
             progress.update(stats["frames"])
@@ -173,16 +222,7 @@ def render_to(scene: Scene, out: Target | str, kind: str, size: tuple[int, int],
         stats["encode_s"] += _time.perf_counter() - t0
         return r
 
-    if kind == "png":
-        with open_output(out) as fh:
-            for img in frames():
-                timed(save_png, img, fh, PNG_COMPRESS_LEVEL)
-    elif kind == "gif":
-        write_gif(scene, out, frames(), timed)
-    elif kind == "mp4":
-        write_mp4(scene, out, frames(), (w, h), timed)
-    else:
-        write_dir(out, frames(), len(times), timed)
+    write_frames(scene, out, kind, frames(), (w, h), len(times), timed, transparent=look.transparent)
     return stats
 
 
@@ -195,7 +235,9 @@ def render_command(args: argparse.Namespace) -> int:
     out = str(args.output)
     if not out:
         raise UsageError("-o/--output must not be empty")
+    look, golden, tolerance, diff = _look_and_expect(args)
     kind = output_kind(out)
+    check_look(kind, look)
     size = parse_size(args.size, DEFAULT_SIZE)
     multi = kind != "png"
     if multi and (args.time is not None or args.frame is not None):
@@ -209,13 +251,64 @@ def render_command(args: argparse.Namespace) -> int:
     progress = _Progress(n, multi and not getattr(args, "quiet", False) and sys.stderr.isatty())
 
     from kfeditor.render.context import ContextError
+    expect = None
+    if golden is not None:
+        from kfeditor.render.compare import Expectation
+        _check_diff_apart(diff, golden, out, args.scene)
+        expect = Expectation(golden, n, tolerance, diff, inputs=(args.scene, golden, out))
     try:
-        render_to(scene, target, kind, size, t=t, progress=progress)
+        with expect if expect is not None else _nothing():
+            render_to(scene, target, kind, size, t=t, progress=progress, look=look, expect=expect)
     except ContextError as exc:
         print(f"kfeditor render: {exc}", file=sys.stderr)
         return 1
     except BrokenPipeError:  # a GIF into `| head -c`: not an error
         raise
     except OSError as exc:  # the disk filled up, the folder went away, ffmpeg failed ...
-        raise writer_error(out, exc) from None
+        failed = diff if diff is not None and exc.filename is not None and os.fsdecode(exc.filename) == diff else out
+        raise writer_error(failed, exc) from None
+    if expect is not None and not expect.ok:
+        for line in expect.report(out):
+            print(f"kfeditor render: {line}", file=sys.stderr)
+        return EXIT_DIFFERS
     return 0
+
+
+def _nothing():
+    import contextlib
+    return contextlib.nullcontext()
+
+
+def _look_and_expect(args: argparse.Namespace) -> tuple[Look, str | None, int, str | None]:
+    """``--show``, ``--background``, ``--expect``, ``--tolerance``, ``--diff``
+    checked before anything is read (each a one-line ``UsageError``)."""
+    show = getattr(args, "show", None)
+    background = getattr(args, "background", None)
+    look = Look(parse_show(show) if show is not None else DEFAULT_LOOK.show,
+                parse_background(background) if background is not None else None)
+    golden = getattr(args, "expect", None)
+    tol_text = getattr(args, "tolerance", None)
+    diff = getattr(args, "diff", None)
+    from kfeditor.render.compare import parse_tolerance
+    tolerance = parse_tolerance(tol_text) if tol_text is not None else 0
+    if golden is None:
+        if diff is not None:
+            raise UsageError(f"--diff {diff}: needs --expect GOLDEN (a diff image shows where the render "
+                             "differs from a golden)")
+        if tol_text is not None:
+            raise UsageError(f"--tolerance {tol_text}: needs --expect GOLDEN")
+    elif str(golden) == "":
+        raise UsageError("--expect: must not be empty (give a golden PNG, or a folder of them)")
+    if diff is not None and str(diff) == "":
+        raise UsageError("--diff: must not be empty (give a file or folder name)")
+    return look, golden, tolerance, diff
+
+
+def _check_diff_apart(diff: str | None, golden: str, out: str, scene_file: str) -> None:
+    """The diff must not land on the golden, the output or the scene."""
+    if diff is None:
+        return
+    real = os.path.realpath(diff)
+    for other, what in ((golden, "the golden"), (out, "the output"), (scene_file, "the input scene")):
+        if other and os.path.realpath(other) == real:
+            raise UsageError(f"--diff {diff}: is {what}; writing there would destroy it, choose another name")

@@ -35,11 +35,13 @@ PNG_COMPRESS_LEVEL = 6           # zlib level for single PNGs
 SEQ_COMPRESS_LEVEL = 1           # PNG sequences: much faster, ~1.5x larger files
 
 
-def save_png(rgba: np.ndarray, filename: str | IO[bytes], level: int) -> None:
+def save_png(rgba: np.ndarray, filename: str | IO[bytes], level: int, alpha: bool = False) -> None:
     """One RGBA frame as an RGB PNG (zlib ``level``, no timestamps) into a
-    file name or an open binary file."""
+    file name or an open binary file; with ``alpha`` an RGBA PNG (straight
+    alpha, a transparent background)."""
     from PIL import Image
-    Image.fromarray(rgba, "RGBA").convert("RGB").save(filename, format="PNG", compress_level=level)
+    im = Image.fromarray(rgba, "RGBA")
+    (im if alpha else im.convert("RGB")).save(filename, format="PNG", compress_level=level)
 
 
 def gif_delay_ms(fps: float) -> int:
@@ -66,14 +68,24 @@ def check_fps(kind: str, fps: float, scene_name: str) -> None:
 
 
 def write_gif(scene: Scene, out: Target | str, frames: Iterable[np.ndarray],
-              timed: Callable[..., Any]) -> None:
+              timed: Callable[..., Any], transparent: bool = False) -> None:
     """Stream a GIF: each frame is quantized, compared with the one before
     and written at once (the first in full, the others cropped to what
     changed), so memory does not grow with the number of frames.  The bytes
     are those Pillow's ``save(save_all=True, duration=..., loop=0,
     optimize=False)`` writes for the same frames (tests/render checks it),
-    built from Pillow's public GIF helpers ``getheader`` / ``getdata``."""
+    built from Pillow's public GIF helpers ``getheader`` / ``getdata``.
+
+    With ``transparent`` (a transparent background) palette index 255 is
+    the transparent colour, given to every pixel whose alpha is below 128,
+    and each frame is stored whole with disposal 2 (its area cleared before
+    the next frame), since a frame's transparent pixels must not show the
+    frame before."""
     from PIL import GifImagePlugin, ImageChops
+
+    if transparent:
+        _write_transparent_gif(scene, out, frames, timed)
+        return
 
     delay = gif_delay_ms(scene.fps)
     if abs(delay - 1000.0 / float(scene.fps)) > 0.5:
@@ -135,6 +147,44 @@ def _gif_frames(frames, timed):
             first = frame.getpixel((0, 0))
         previous = data
         yield frame
+
+
+GIF_TRANSPARENT = 255
+"""The palette index of the transparent colour in a transparent GIF."""
+
+
+def _write_transparent_gif(scene, out, frames, timed):
+    from PIL import GifImagePlugin, Image
+
+    info = {"duration": gif_delay_ms(scene.fps), "loop": 0, "optimize": False, "disposal": 2,
+            "transparency": GIF_TRANSPARENT, "background": GIF_TRANSPARENT}
+    with open_output(out) as fh:
+        palette = full = None
+        first = True
+        for img in frames:
+            rgb = Image.fromarray(np.ascontiguousarray(img[..., :3]), "RGB")
+            if palette is None:
+                # 255 colours from the first frame; the mapping palette has exactly
+                # those, so no opaque pixel can land on the transparent index.
+                palette = timed(rgb.quantize, colors=255, method=Image.Quantize.MEDIANCUT,
+                                dither=Image.Dither.NONE)
+                pal = palette.getpalette()[:255 * 3]
+                pal += [0] * (255 * 3 - len(pal))
+                palette.putpalette(pal)
+                full = pal + [0, 0, 0]
+            mapped = timed(rgb.quantize, palette=palette, dither=Image.Dither.NONE)
+            idx = np.array(mapped, dtype=np.uint8)
+            idx[img[..., 3] < 128] = GIF_TRANSPARENT
+            frame = Image.fromarray(idx, "P")
+            frame.putpalette(full)
+            if first:
+                header, _ = GifImagePlugin.getheader(frame, None, dict(info))
+                chunks = header + GifImagePlugin.getdata(frame, (0, 0), **info)
+                first = False
+            else:
+                chunks = GifImagePlugin.getdata(frame, (0, 0), **info)
+            timed(fh.write, b"".join(chunks))
+        fh.write(b";")
 
 
 def ffmpeg_command(size: Sequence[int], fps: float, path: str) -> list[str]:
@@ -230,12 +280,13 @@ FRAME_NAME = re.compile(r"frame_[0-9]+\.png")
 
 
 def write_dir(out: Target | str, frames: Iterable[np.ndarray], total: int,
-              timed: Callable[..., Any]) -> None:
+              timed: Callable[..., Any], alpha: bool = False) -> None:
     """Numbered PNGs, filled into a temporary folder and moved into place
     (``output_folder``: a new folder by one rename, an existing one keeps
     files that are not frames).  Encoding (zlib, which releases the GIL)
     runs on a small thread pool while the next frames are drawn; at most a
-    few frames are in flight, so memory stays bounded."""
+    few frames are in flight, so memory stays bounded.  With ``alpha`` the
+    PNGs keep the frames' alpha channel (a transparent background)."""
     from concurrent.futures import ThreadPoolExecutor
 
     digits = max(5, len(str(max(total - 1, 0))))
@@ -245,7 +296,7 @@ def write_dir(out: Target | str, frames: Iterable[np.ndarray], total: int,
         with ThreadPoolExecutor(max_workers=workers) as pool:
             for k, img in enumerate(frames):
                 name = f"frame_{k:0{digits}d}.png"
-                pending.append(pool.submit(save_png, img, os.path.join(tmpdir, name), SEQ_COMPRESS_LEVEL))
+                pending.append(pool.submit(save_png, img, os.path.join(tmpdir, name), SEQ_COMPRESS_LEVEL, alpha))
                 if len(pending) > 2 * workers:
                     timed(pending.pop(0).result)
             for fut in pending:
