@@ -67,6 +67,8 @@ def read_png(path: str, what: str = "--expect") -> np.ndarray:
             if im.format != "PNG":
                 raise UsageError(f"{what} {path}: is a {im.format or 'non-PNG'} image, not a PNG")
             return np.asarray(im.convert("RGBA"))
+    except UsageError:
+        raise
     except FileNotFoundError:
         raise UsageError(f"{what} {path}: no such golden image") from None
     except (UnidentifiedImageError, SyntaxError, ValueError, EOFError) as exc:

@@ -97,10 +97,41 @@ def speed_view(w, h):
     return v
 
 
+def _subsets():
+    from itertools import combinations
+
+    from kfeditor.render.look import LAYERS
+    return [frozenset(c) for n in range(len(LAYERS) + 1) for c in combinations(LAYERS, n)]
+
+
+def look_cases():
+    """``name -> (scene factory, (w, h), time, show, background)``: ``render
+    --show`` (every subset of the four layers) and ``--background`` (issue 19)."""
+    from kfeditor.render.look import LAYERS, format_show
+
+    cases = {}
+    for show in _subsets():
+        label = format_show(show).replace(",", "-") or "none"
+        cases[f"look_show_{label}"] = (lambda: _scene_file("demo"), (240, 160), 0.4, show, None)
+    cases["look_transparent_objects"] = (lambda: _scene_file("demo"), (320, 240), 0.4, frozenset({"objects"}),
+                                         "transparent")
+    cases["look_transparent_all"] = (lambda: _scene_file("loop"), (320, 240), 0.55, frozenset(LAYERS), "transparent")
+    cases["look_background_color"] = (lambda: _scene_file("demo"), (240, 160), 0.4, frozenset(LAYERS), "#203040")
+    return cases
+
+
+def look_of(show, background):
+    from kfeditor.render.look import Look, parse_background
+    return Look(show, None if background is None else parse_background(background))
+
+
 def render_case(name):
     """Render one case with the production renderer: ``(H, W, 4)`` uint8."""
     from kfeditor.render import headless
-    pc, sc, tc = path_cases(), speed_cases(), timing_cases()
+    pc, sc, tc, lc = path_cases(), speed_cases(), timing_cases(), look_cases()
+    if name in lc:
+        factory, (w, h), t, show, background = lc[name]
+        return headless.render_frame(factory(), w, h, time=t, look=look_of(show, background))
     if name in tc:
         from kfeditor.render.timing_marks import TimingOptions
         kind, factory, (w, h), t, opts = tc[name]
@@ -137,4 +168,4 @@ def speed_renderer():
 
 
 def all_cases():
-    return sorted(path_cases()) + sorted(speed_cases()) + sorted(timing_cases())
+    return sorted(path_cases()) + sorted(speed_cases()) + sorted(timing_cases()) + sorted(look_cases())
