@@ -9,6 +9,10 @@
 * ``encode_s``  PNG encoding of that frame (the PNG-sequence compression level);
 
 and the ratios ``draw_s / clear_s`` and ``(draw_s + encode_s) / clear_s``.
+
+``bench_looks`` times drawing + read-back of ``--show objects`` and a
+transparent background against the full picture; ``bench_expect`` a
+120-frame PNG-folder render with and without ``--expect``.
 """
 from __future__ import annotations
 
@@ -99,6 +103,85 @@ def bench_animation(kind: str, n_keyframes: int = 100, size: tuple[int, int] = (
     return stats
 
 
+def bench_looks(n_keyframes: int = 100, size: tuple[int, int] = (800, 600), frames: int = 40,
+                warmup: int = 5) -> dict:
+    """Drawing + read-back per frame (median, no encoding) of the full
+    picture, ``--show objects``, a transparent background and both, frames
+    interleaved so every look sees the same machine; ratios to the full
+    picture."""
+    from kfeditor.render import headless
+    from kfeditor.render.look import LAYERS, Look
+
+    scene = scene_with_keyframes(n_keyframes)
+    w, h = size
+    r = headless._renderer()
+    view = headless.fit_view(scene, w, h)
+    clear = (0.0, 0.0, 0.0, 0.0)
+    looks = {"full": Look(), "objects": Look(frozenset({"objects"})),
+             "transparent": Look(frozenset(LAYERS), clear), "objects_transparent": Look(frozenset({"objects"}), clear)}
+    # one renderer per look, as a render keeps one look for all its frames (switching would redraw the static layer)
+    from kfeditor.render.renderer import CanvasRenderer
+    renderers = {name: (r if name == "full" else CanvasRenderer(kind="path")) for name in looks}
+    for name, look in looks.items():
+        renderers[name].look = look
+    samples: dict[str, list[float]] = {name: [] for name in looks}
+    straight = {name: headless.StraightFrames() for name in looks}
+    try:
+        for i, t in enumerate(np.linspace(0, 1, frames + warmup)):
+            for name, look in looks.items():
+                rr = renderers[name]
+                t0 = time.perf_counter()
+                rr.render(scene, view, w, h, time=float(t))
+                if look.transparent:
+                    straight[name].read(rr)
+                else:
+                    rr.read_pixels()
+                if i >= warmup:
+                    samples[name].append(time.perf_counter() - t0)
+    finally:
+        r.look = Look()
+        for rr in renderers.values():
+            if rr is not r:
+                rr.release()
+    med = {name: statistics.median(v) for name, v in samples.items()}
+    return {"keyframes": n_keyframes, "size": f"{w}x{h}", "frames": frames,
+            **{f"{k}_s": v for k, v in med.items()},
+            **{f"{k}_ratio": v / med["full"] for k, v in med.items() if k != "full"}}
+
+
+def bench_expect(n_keyframes: int = 100, size: tuple[int, int] = (800, 600), frames: int = 120,
+                 repeats: int = 3) -> dict:
+    """A ``frames``-frame PNG-folder render with and without ``--expect``
+    (the golden: the same render's folder), runs interleaved, medians of
+    the total time; and the time the comparison itself took."""
+    import os
+    import tempfile
+
+    from kfeditor.render import command
+    from kfeditor.render.compare import Expectation
+
+    scene = scene_with_keyframes(n_keyframes)
+    scene.frames = frames
+    plain, expect, compare = [], [], []
+    with tempfile.TemporaryDirectory() as d:
+        golden = os.path.join(d, "golden")
+        command.render_to(scene, golden, "dir", size)
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            command.render_to(scene, os.path.join(d, "plain"), "dir", size)
+            plain.append(time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            with Expectation(golden, frames) as ex:
+                stats = command.render_to(scene, os.path.join(d, "checked"), "dir", size, expect=ex)
+            expect.append(time.perf_counter() - t0)
+            compare.append(stats["compare_s"])
+            if not ex.ok:
+                raise RuntimeError("the render differs from itself: " + "; ".join(ex.report("bench")))
+    p, e = statistics.median(plain), statistics.median(expect)
+    return {"frames": frames, "size": f"{size[0]}x{size[1]}", "plain_s": p, "expect_s": e, "ratio": e / p,
+            "compare_s": statistics.median(compare)}
+
+
 def main() -> None:
     from OpenGL import GL
 
@@ -111,6 +194,16 @@ def main() -> None:
           "draw+readback {d:.2f} ms ({dr:.2f}x), PNG encode {e:.2f} ms, draw+encode {der:.2f}x".format(
               c=r["clear_s"] * 1e3, d=r["draw_s"] * 1e3, e=r["encode_s"] * 1e3,
               dr=r["draw_ratio"], der=r["draw_encode_ratio"], **r))
+    lk = bench_looks()
+    print("looks, {keyframes} keyframes, {size}, draw+readback per frame (no encoding): full {f:.2f} ms, "
+          "--show objects {o:.2f} ms ({or_:.2f}x), transparent {t:.2f} ms ({tr:.2f}x), "
+          "objects on transparent {ot:.2f} ms ({otr:.2f}x)".format(
+              f=lk["full_s"] * 1e3, o=lk["objects_s"] * 1e3, or_=lk["objects_ratio"], t=lk["transparent_s"] * 1e3,
+              tr=lk["transparent_ratio"], ot=lk["objects_transparent_s"] * 1e3,
+              otr=lk["objects_transparent_ratio"], **lk))
+    ex = bench_expect()
+    print(f"--expect, {ex['frames']}-frame PNG folder, {ex['size']}: without {ex['plain_s']:.2f} s, "
+          f"with {ex['expect_s']:.2f} s ({ex['ratio']:.3f}x; comparing took {ex['compare_s']:.3f} s of it)")
     for kind in ("gif", "mp4", "dir"):
         s = bench_animation(kind)
         print(f"{kind}: {s['frames']} frames, total {s['total_s']:.2f} s, draw {s['draw_s']:.2f} s, "

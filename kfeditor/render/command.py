@@ -161,12 +161,15 @@ def check_look(kind: str, look: Look) -> None:
 
 
 def write_frames(scene: Scene, out: Target | str, kind: str, frames: Iterable[np.ndarray], size: tuple[int, int],
-                 total: int, timed: Callable[..., Any], transparent: bool = False) -> None:
+                 total: int, timed: Callable[..., Any], transparent: bool = False,
+                 written: Callable[[int, np.ndarray, bytes], None] | None = None) -> None:
     """Encode ``frames`` (``total`` of them, each ``size = (w, h)`` RGBA as
     :func:`frame_size` gives) to ``out`` as output ``kind``: the one writing
     step of ``kfeditor render`` and of the editor's Export.  ``timed(fn,
     *args)`` calls ``fn`` and counts it as encoding; ``transparent`` keeps
-    the alpha channel (PNG, PNG folder; a GIF's transparent index)."""
+    the alpha channel (PNG, PNG folder; a GIF's transparent index);
+    ``written(k, frame, png_bytes)`` (PNG folder only) is called as each
+    frame is written."""
     if kind == "png":
         with open_output(out) as fh:
             for img in frames:
@@ -176,7 +179,7 @@ def write_frames(scene: Scene, out: Target | str, kind: str, frames: Iterable[np
     elif kind == "mp4":
         write_mp4(scene, out, frames, size, timed)
     else:
-        write_dir(out, frames, total, timed, alpha=transparent)
+        write_dir(out, frames, total, timed, alpha=transparent, written=written)
 
 
 def render_to(scene: Scene, out: Target | str, kind: str, size: tuple[int, int], t: float = 0.0,
@@ -209,7 +212,7 @@ def render_to(scene: Scene, out: Target | str, kind: str, size: tuple[int, int],
                 return
             t1 = _time.perf_counter()
             stats["draw_s"] += t1 - t0
-            if expect is not None:
+            if expect is not None and kind != "dir":
                 expect.check(stats["frames"], img)
                 stats["compare_s"] += _time.perf_counter() - t1
             stats["frames"] += 1
@@ -222,7 +225,15 @@ def render_to(scene: Scene, out: Target | str, kind: str, size: tuple[int, int],
         stats["encode_s"] += _time.perf_counter() - t0
         return r
 
-    write_frames(scene, out, kind, frames(), (w, h), len(times), timed, transparent=look.transparent)
+    def written(k, img, data):
+        # a PNG sequence: its golden is checked against the bytes just written (same bytes:
+        # same pixels, no decoding), else pixel by pixel
+        t0 = _time.perf_counter()
+        expect.check(k, img, data)
+        stats["compare_s"] += _time.perf_counter() - t0
+
+    write_frames(scene, out, kind, frames(), (w, h), len(times), timed, transparent=look.transparent,
+                 written=written if expect is not None and kind == "dir" else None)
     return stats
 
 

@@ -287,12 +287,27 @@ class Expectation:
         fut = self._ahead.pop(k, None)
         return None if fut is None else fut.result()
 
-    def check(self, k: int, img: np.ndarray) -> None:
+    def check(self, k: int, img: np.ndarray, encoded: bytes | None = None) -> None:
         """Compare frame ``k`` (``(H, W, 4)`` uint8 RGBA as rendered) with
         its golden frame; a missing golden frame is a frame-count mismatch,
-        reported at the end."""
+        reported at the end.  ``encoded``: the PNG bytes this frame was just
+        written as, when it was (a PNG-sequence render): a golden file with
+        the very same bytes holds the very same pixels, so it matches
+        without being decoded (a golden made by the same kind of render);
+        any other is decoded and compared pixel by pixel."""
         self.checked += 1
-        expected = self._golden(k)
+        if encoded is not None:
+            if k not in self._paths:
+                return
+            try:
+                with open(self._paths[k], "rb") as fh:
+                    if fh.read(len(encoded) + 1) == encoded:
+                        return
+            except OSError as exc:
+                raise UsageError(f"--expect {self._paths[k]}: cannot read: {exc.strerror or exc}") from None
+            expected = read_png(self._paths[k])
+        else:
+            expected = self._golden(k)
         if expected is None:
             return
         d = compare_frames(img, expected, self.tolerance)

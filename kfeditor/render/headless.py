@@ -96,6 +96,34 @@ def render_frame(scene: Scene, width: int = 800, height: int = 600, time: float 
     return unpremultiply(img) if look.transparent else img
 
 
+class StraightFrames:
+    """Transparent frames read back with straight alpha, frame after frame
+    of one renderer.  Un-premultiplying a whole frame costs more than
+    drawing it, so after the first frame only the rectangles the renderer
+    says it changed (``changed_rects``: where the moving object was and
+    is) are read back and converted; the rest is the previous frame's.
+    Falls back to the whole frame whenever the renderer was used in
+    between, resized or redrew its static layer."""
+
+    def __init__(self) -> None:
+        self._prev: np.ndarray | None = None
+        self._calls = -1
+
+    def read(self, r: CanvasRenderer) -> np.ndarray:
+        """The last render of ``r`` as straight-alpha RGBA (a new array)."""
+        rects = r.changed_rects
+        prev = self._prev
+        if prev is None or rects is None or r.render_calls != self._calls + 1 \
+                or prev.shape[:2] != (r._out.height, r._out.width):
+            prev = unpremultiply(r.read_pixels())
+        else:
+            h = prev.shape[0]
+            for x0, y0, x1, y1 in rects:
+                prev[h - y1:h - y0, x0:x1] = unpremultiply(r.read_rect((x0, y0, x1, y1)))
+        self._prev, self._calls = prev, r.render_calls
+        return prev.copy()
+
+
 def render_frames(scene: Scene, times: Iterable[float] | None = None, width: int = 800, height: int = 600,
                   view: Ortho2D | None = None, look: Look | None = None) -> Iterator[np.ndarray]:
     """Yield one ``(H, W, 4)`` uint8 frame per time in ``times`` (default the
@@ -107,12 +135,12 @@ def render_frames(scene: Scene, times: Iterable[float] | None = None, width: int
     look = DEFAULT_LOOK if look is None else look
     r = _renderer()
     saved = r.look
+    straight = StraightFrames() if look.transparent else None
     try:
         for t in times:
             _state["ctx"].make_current()
             r.look = look
             r.render(scene, view, width, height, time=float(t))
-            img = r.read_pixels()
-            yield unpremultiply(img) if look.transparent else img
+            yield r.read_pixels() if straight is None else straight.read(r)
     finally:
         r.look = saved

@@ -112,9 +112,11 @@ def unpremultiply(img: np.ndarray) -> np.ndarray:
     """Turn an ``(H, W, 4)`` uint8 premultiplied RGBA frame into straight
     alpha, in place, and return it.  Only partly covered pixels change
     (``rgb * 255 / a``, rounded, at most 255); a fully transparent pixel
-    becomes ``(0, 0, 0, 0)``; an opaque one stays as it is.  The partly
-    covered pixels are found first, so a frame that is mostly empty or
-    mostly opaque costs about one pass over its alpha channel."""
+    keeps the colour 0 it has (premultiplied colour never exceeds alpha:
+    every blend step and every average keeps ``rgb <= a``, and rounding is
+    monotonic); an opaque one stays as it is.  The partly covered pixels
+    are found first, so a frame that is mostly empty or mostly opaque costs
+    about one pass over its alpha channel."""
     flat = img.reshape(-1, 4)
     a = flat[:, 3]
     # (a - 1) wraps 0 to 255: one comparison finds 0 < a < 255
@@ -124,5 +126,4 @@ def unpremultiply(img: np.ndarray) -> np.ndarray:
         alpha = px[:, 3:4]
         rgb = np.minimum(np.floor(px[:, :3] * (255.0 / alpha) + 0.5), 255.0)
         flat[part, :3] = rgb.astype(np.uint8)
-    flat[a == 0, :3] = 0
     return img

@@ -123,6 +123,8 @@ class CanvasRenderer:
         self._post = PostLayer()   # the path canvas's layer with frame dots (timing_gl.PostLayer)
         self._out_layer = -1       # layer_count the output texture was last fully copied from
         self._dirty: list[Rect] = []   # output rectangles drawn over by the last frame
+        self.changed_rects: list[Rect] | None = None   # where the last render changed the output (None: anywhere)
+        self.render_calls = 0      # every render() call, idle ones too (changed_rects is relative to the one before)
         self._layer_rect = None    # the last static redraw was only this rectangle (None: all of it)
         self.timing = TimingOptions()  # frame dots, ghosts, pins, guides (all off by default)
         self.look: Look = DEFAULT_LOOK  # which layers, on what background (render --show / --background)
@@ -166,8 +168,11 @@ class CanvasRenderer:
         kind = self.canvas
         curve = kind.curve_of(scene)
         okey = self.marks.key(self.kind, scene, curve, view, self.timing)
+        self.render_calls += 1
         if self._unchanged(scene, curve, view, width, height, time, selected, hover, okey):
+            self.changed_rects = []
             return self._out.texture      # an idle frame: no GL state saved, nothing drawn
+        self.changed_rects = None
         with SavedState():
             self._ensure_targets(width, height)
             if kind.sprite_group is not None:
@@ -203,7 +208,9 @@ class CanvasRenderer:
                 self._frame_key = None
             frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
                          None if time is None else float(time), selected, hover)
-            if frame_key != self._frame_key:
+            if frame_key == self._frame_key:
+                self.changed_rects = []
+            else:
                 shown_time = time if self.look.shows("objects") else None
                 items, covers = draw_order.dynamic_items(kind, self.markers, self._geo, lambda: self._out.fbo,
                                                          scene, curve, view, shown_time, selected, hover)
@@ -395,6 +402,19 @@ class CanvasRenderer:
             s.set_f("u_half_width", width / 2.0)
             GL.glDrawArrays(GL.GL_TRIANGLE_STRIP, first, count)
 
+    def read_rect(self, rect: Rect) -> np.ndarray:
+        """The rectangle ``(x0, y0, x1, y1)`` (framebuffer pixels, origin
+        bottom-left) of the last render as ``(y1 - y0, x1 - x0, 4)`` uint8
+        RGBA, top row first."""
+        x0, y0, x1, y1 = rect
+        read_fbo = int(GL.glGetIntegerv(GL.GL_READ_FRAMEBUFFER_BINDING))
+        align = int(GL.glGetIntegerv(GL.GL_PACK_ALIGNMENT))
+        try:
+            return self._out.read(x0, y0, x1 - x0, y1 - y0)
+        finally:
+            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, read_fbo)
+            GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, align)
+
     def _compose(self, items: list[_Item], proj: np.ndarray, w: int, h: int) -> None:
         """Output = static layer + the dynamic items drawn straight on top.
 
@@ -404,7 +424,9 @@ class CanvasRenderer:
         few small rectangles, not a full-screen pass.  Rings and dots are
         antialiased in their shader; the blue teapot is supersampled in a
         small offscreen target (see ``MarkerPainter.draw_object``)."""
-        if self._out_layer != self.layer_count:
+        full = self._out_layer != self.layer_count
+        self.changed_rects = None if full else list(self._dirty)
+        if full:
             r = self._layer_rect
             if r is not None and self._out_layer == self.layer_count - 1:
                 # only a rectangle of the layer changed: copy it and undo the last frame's items
@@ -418,6 +440,8 @@ class CanvasRenderer:
             for x0, y0, x1, y1 in self._dirty:
                 blit(self._static.fbo, self._out.fbo, x0, y0, x1, y1)
         self._dirty = merge_rects([r for _, r in items], w, h)
+        if self.changed_rects is not None:
+            self.changed_rects += self._dirty
         if not self._dirty:
             return
         self._begin(self._out.fbo, w, h)

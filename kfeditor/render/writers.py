@@ -44,6 +44,17 @@ def save_png(rgba: np.ndarray, filename: str | IO[bytes], level: int, alpha: boo
     (im if alpha else im.convert("RGB")).save(filename, format="PNG", compress_level=level)
 
 
+def _save_png_keeping_bytes(rgba: np.ndarray, filename: str, level: int, alpha: bool) -> bytes:
+    """:func:`save_png` to ``filename``, returning the bytes written."""
+    import io
+    buf = io.BytesIO()
+    save_png(rgba, buf, level, alpha)
+    data = buf.getvalue()
+    with open(filename, "wb") as fh:
+        fh.write(data)
+    return data
+
+
 def gif_delay_ms(fps: float) -> int:
     """GIF frame delay: GIF stores 1/100 s and browsers slow delays under
     2/100 s down to 1/10 s, so the delay is rounded to whole centiseconds,
@@ -280,13 +291,16 @@ FRAME_NAME = re.compile(r"frame_[0-9]+\.png")
 
 
 def write_dir(out: Target | str, frames: Iterable[np.ndarray], total: int,
-              timed: Callable[..., Any], alpha: bool = False) -> None:
+              timed: Callable[..., Any], alpha: bool = False,
+              written: Callable[[int, np.ndarray, bytes], None] | None = None) -> None:
     """Numbered PNGs, filled into a temporary folder and moved into place
     (``output_folder``: a new folder by one rename, an existing one keeps
     files that are not frames).  Encoding (zlib, which releases the GIL)
     runs on a small thread pool while the next frames are drawn; at most a
     few frames are in flight, so memory stays bounded.  With ``alpha`` the
-    PNGs keep the frames' alpha channel (a transparent background)."""
+    PNGs keep the frames' alpha channel (a transparent background).
+    ``written(k, frame, png_bytes)``, when given, is called in frame order
+    once frame ``k`` is written (``render --expect`` compares those bytes)."""
     from concurrent.futures import ThreadPoolExecutor
 
     digits = max(5, len(str(max(total - 1, 0))))
@@ -294,10 +308,18 @@ def write_dir(out: Target | str, frames: Iterable[np.ndarray], total: int,
     with output_folder(out, owned=FRAME_NAME) as tmpdir:
         pending = []
         with ThreadPoolExecutor(max_workers=workers) as pool:
+            def done(item):
+                k, img, fut = item
+                data = timed(fut.result)
+                if written is not None:
+                    written(k, img, data)
+
             for k, img in enumerate(frames):
                 name = f"frame_{k:0{digits}d}.png"
-                pending.append(pool.submit(save_png, img, os.path.join(tmpdir, name), SEQ_COMPRESS_LEVEL, alpha))
+                task = _save_png_keeping_bytes if written is not None else save_png
+                pending.append((k, img, pool.submit(task, img, os.path.join(tmpdir, name), SEQ_COMPRESS_LEVEL,
+                                                    alpha)))
                 if len(pending) > 2 * workers:
-                    timed(pending.pop(0).result)
-            for fut in pending:
-                timed(fut.result)
+                    done(pending.pop(0))
+            for item in pending:
+                done(item)

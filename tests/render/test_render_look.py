@@ -54,11 +54,11 @@ def test_parse_background():
 
 
 def test_unpremultiply_exact_cases():
-    px = np.array([[[0, 0, 0, 0], [3, 1, 0, 0], [10, 20, 30, 255], [64, 32, 0, 128], [255, 255, 255, 255]]],
+    px = np.array([[[0, 0, 0, 0], [1, 1, 0, 1], [10, 20, 30, 255], [64, 32, 0, 128], [255, 255, 255, 255]]],
                   np.uint8)
     out = unpremultiply(px.copy())
     assert out[0, 0].tolist() == [0, 0, 0, 0]
-    assert out[0, 1].tolist() == [0, 0, 0, 0]             # nothing under alpha 0
+    assert out[0, 1].tolist() == [255, 255, 0, 1]
     assert out[0, 2].tolist() == [10, 20, 30, 255]        # opaque: unchanged
     assert out[0, 3].tolist() == [128, 64, 0, 128]        # 64 * 255 / 128 = 127.5 -> 128
     assert out[0, 4].tolist() == [255, 255, 255, 255]
@@ -114,6 +114,36 @@ def test_transparent_edges_keep_straight_alpha(gl):
     wrong = clear[..., :3] + paper * (1 - a)
     assert np.abs(wrong - opaque[..., :3]).max(axis=2)[edge].max() > 20
     assert np.all(clear[clear[..., 3] == 0][:, :3] == 0)
+
+
+def test_premultiplied_colour_never_exceeds_alpha(gl):
+    # what unpremultiply relies on (a pixel of alpha 0 holds colour 0)
+    from kfeditor.render.headless import _renderer, fit_view
+    scene = _scene_file("loop")
+    r = _renderer()
+    r.look = Look(frozenset(LAYERS), (0.0, 0.0, 0.0, 0.0))
+    try:
+        r.render(scene, fit_view(scene, 320, 240), 320, 240, time=0.55)
+        raw = r.read_pixels()
+    finally:
+        r.look = Look()
+    assert (raw[..., :3] <= raw[..., 3:]).all()
+    assert ((raw[..., 3] > 0) & (raw[..., 3] < 255)).sum() > 100
+
+
+def test_transparent_frames_patched_per_frame_equal_whole_frames(gl):
+    """A transparent animation converts only what each frame changed
+    (headless.StraightFrames); every frame equals the whole frame converted."""
+    from kfeditor.render.headless import fit_view, render_frame, render_frames
+    scene = _scene_file("demo")
+    times = [0.0, 0.1, 0.1, 0.35, 0.6, 1.0]
+    for show in (frozenset(LAYERS), frozenset({"objects", "path"})):
+        look = Look(show, (0.0, 0.0, 0.0, 0.0))
+        view = fit_view(scene, 240, 160)
+        seq = list(render_frames(scene, times, 240, 160, view=view, look=look))
+        for t, img in zip(times, seq):
+            assert np.array_equal(img, render_frame(scene, 240, 160, t, view=view, look=look)), t
+        assert not np.array_equal(seq[0], seq[3])
 
 
 def test_transparent_goldens_are_transparent_around_the_object():
