@@ -118,6 +118,12 @@ class StraightFrames:
             prev = unpremultiply(r.read_pixels())
         else:
             h = prev.shape[0]
+            if len(rects) > 1:
+                # where the object was and is usually overlap: one read of both is cheaper
+                box = (min(r[0] for r in rects), min(r[1] for r in rects),
+                       max(r[2] for r in rects), max(r[3] for r in rects))
+                if (box[2] - box[0]) * (box[3] - box[1]) <= 2 * sum((r[2] - r[0]) * (r[3] - r[1]) for r in rects):
+                    rects = [box]
             for x0, y0, x1, y1 in rects:
                 prev[h - y1:h - y0, x0:x1] = unpremultiply(r.read_rect((x0, y0, x1, y1)))
         self._prev, self._calls = prev, r.render_calls
