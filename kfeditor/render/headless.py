@@ -131,20 +131,25 @@ class StraightFrames:
 
 
 def render_frames(scene: Scene, times: Iterable[float] | None = None, width: int = 800, height: int = 600,
-                  view: Ortho2D | None = None, look: Look | None = None) -> Iterator[np.ndarray]:
+                  view: Ortho2D | None = None, look: Look | None = None,
+                  renderer: CanvasRenderer | None = None) -> Iterator[np.ndarray]:
     """Yield one ``(H, W, 4)`` uint8 frame per time in ``times`` (default the
     scene's frame times ``k / (frames - 1)``), all with the same fitted view
     and ``look`` (as :func:`render_frame`).  A generator, so long animations
-    are never all in memory."""
+    are never all in memory.  ``renderer``: a ``"path"`` renderer of the
+    caller's own, in the GL context current when each frame is drawn (the
+    editor's Export), instead of the shared offscreen one."""
     times = scene.frame_times() if times is None else np.asarray(times, dtype=np.float64).reshape(-1)
     view = view if view is not None else fit_view(scene, width, height)
     look = DEFAULT_LOOK if look is None else look
-    r = _renderer()
+    own = renderer is None
+    r = _renderer() if own else renderer
     saved = r.look
     straight = StraightFrames() if look.transparent else None
     try:
         for t in times:
-            _state["ctx"].make_current()
+            if own:
+                _state["ctx"].make_current()
             r.look = look
             r.render(scene, view, width, height, time=float(t))
             yield r.read_pixels() if straight is None else straight.read(r)

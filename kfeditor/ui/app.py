@@ -38,6 +38,7 @@ from kfeditor.ui import labels as L
 from kfeditor.ui.compositor import Compositor
 from kfeditor.ui.desktop import FileDrops, LayoutGuard, WindowTitle, display_problem, no_window_message
 from kfeditor.ui.document import Document, RecentFiles, RecoveryStore
+from kfeditor.ui.export_dialog import ExportDialog
 from kfeditor.ui.file_dialog import FileDialog
 from kfeditor.ui.menus import menus, shortcuts
 from kfeditor.ui.message_log import MessageLog, log_window
@@ -72,6 +73,7 @@ class EditorApp:
                                    note=self.keyframes.say, offer_recovery=offer_recovery,
                                    on_error=lambda text: self.log.add("File", text, error=True))
         self.popups = Popups(self)
+        self.export_dialog = ExportDialog(self)    # File > Export animation...
         self.title_bar = WindowTitle()
         self.drops = FileDrops()
         self.window_size = window_size
@@ -196,6 +198,10 @@ class EditorApp:
     def scrub(self, t: float) -> None:
         self.playback.scrub(t)
 
+    def stop_idling_override(self) -> None:
+        """An export ended: idle again unless playing."""
+        self._update_idling()
+
     def _update_idling(self) -> None:
         if self.params is not None:
             # Playback must run at full rate; idle at a few fps otherwise.
@@ -247,6 +253,7 @@ class EditorApp:
 
     def before_exit(self) -> None:
         self.session.before_exit()
+        self.export_dialog.release()
         for w in self.windows():
             w.painter.release()
 

@@ -82,7 +82,24 @@ FD_OK_SAVE = "Save##fd"
 FD_CANCEL = "Cancel##fd"
 FD_SHOW_ALL = "All files"
 FD_LIST = "##fd_list"
-MAIN_MENU_BAR = "##MainMenuBar"  # hello_imgui draws its menu bar with BeginMainMenuBar
+MAIN_MENU_BAR = "##MainMenuBar"
+
+# -- File > Export animation... (kfeditor.ui.export_dialog) -------------------
+MENU_EXPORT = "Export animation..."
+EXPORT_DIALOG = "Export animation"
+EXPORT_FORMAT = "Format##export_format"
+EXPORT_PATH = "Output##export_path"
+EXPORT_WIDTH = "Width##export_w"
+EXPORT_HEIGHT = "Height##export_h"
+EXPORT_SHOW_GRID = "Grid##export_show_grid"
+EXPORT_SHOW_PATH = "Path##export_show_path"
+EXPORT_SHOW_KEYFRAMES = "Keyframes##export_show_keyframes"
+EXPORT_SHOW_OBJECTS = "Objects##export_show_objects"
+EXPORT_BACKGROUND = "##export_bg{index}"   # the radio buttons: Paper, Colour, Transparent
+EXPORT_COLOR = "##export_color"
+BTN_EXPORT = "Export##export"
+BTN_EXPORT_CANCEL = "Cancel##export"
+BTN_EXPORT_CLOSE = "Close##export"  # hello_imgui draws its menu bar with BeginMainMenuBar
 
 # -- context menus (right-click on a canvas) and pins -----------------------
 CTX_MENU = "##context_menu"      # the popup's id inside each window

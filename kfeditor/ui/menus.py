@@ -60,6 +60,9 @@ def menus(app: "EditorApp") -> None:
         if _item(L.MENU_SAVE_AS, "Ctrl+Shift+S"):
             app.save_as()
         imgui.separator()
+        if _item(L.MENU_EXPORT):
+            app.export_dialog.open()
+        imgui.separator()
         if _item(L.MENU_QUIT, "Ctrl+Q"):
             app.quit()
         imgui.end_menu()

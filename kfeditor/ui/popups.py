@@ -95,10 +95,11 @@ class Popups:
     def gui(self) -> None:
         opaque_popup_style()
         want = self.pending()
-        if (want and not self.app.file_dialog.is_open
+        if (want and not self.app.file_dialog.is_open and not self.app.export_dialog.is_open
                 and not imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id)):
             imgui.open_popup(want)
         self.app.file_dialog.gui()
+        self.app.export_dialog.gui()
         self._unsaved()
         self._error()
         self._exception()
