@@ -56,6 +56,7 @@ class ExportDialog:
         self.job: ExportJob | None = None
         self._renderer: CanvasRenderer | None = None
         self._want_open = False
+        self._visible = False        # the modal was drawn in the last frame
 
     # -- the choices ------------------------------------------------------------
     @property
@@ -97,7 +98,7 @@ class ExportDialog:
 
     @property
     def is_open(self) -> bool:
-        return self._want_open or imgui.is_popup_open(L.EXPORT_DIALOG)
+        return self._want_open or self._visible
 
     # -- the job ------------------------------------------------------------------
     def start(self) -> bool:
@@ -164,7 +165,8 @@ class ExportDialog:
             self._want_open = False
         imgui.set_next_window_pos(imgui.get_main_viewport().get_center(), imgui.Cond_.appearing,
                                   imgui.ImVec2(0.5, 0.5))
-        if not imgui.begin_popup_modal(L.EXPORT_DIALOG, None, imgui.WindowFlags_.always_auto_resize)[0]:
+        self._visible = imgui.begin_popup_modal(L.EXPORT_DIALOG, None, imgui.WindowFlags_.always_auto_resize)[0]
+        if not self._visible:
             return
         running = self.job is not None
         imgui.begin_disabled(running)
