@@ -19,6 +19,9 @@ Modules
 ``headless``  ``render_frame`` / ``render_frames``: scene -> RGBA arrays.
 ``command``   ``kfeditor render`` (PNG / GIF / MP4 / PNG directory).
 ``writers``   the GIF / MP4 / PNG-directory writers: frames streamed to the output.
+``look``      which layers on which background (``render --show`` / ``--background``), un-premultiplying (no GL).
+``compare``   rendered frames against golden PNGs (``render --expect``, ``kfeditor.testing``; no GL).
+``export_job``  the editor's Export: ``kfeditor render`` stepped from a GUI thread.
 """
 import os as _os
 

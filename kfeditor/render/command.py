@@ -1,4 +1,5 @@
-"""``kfeditor render SCENE -o OUT [--time T | --frame K] [--size WxH] [--quiet]``
+"""``kfeditor render SCENE -o OUT [--time T | --frame K] [--size WxH] [--quiet]
+[--show LIST] [--background COLOR] [--expect GOLDEN [--tolerance N] [--diff DIFF]]``
 
 Output by ``OUT``:
   ``*.png``     one frame (``--time T`` in [0, 1], or ``--frame K`` in
@@ -21,6 +22,12 @@ written in place; the input scene is never overwritten.  This module is the
 command (options, up-front checks, the frame loop, progress); the GIF, MP4
 and PNG-folder writers, which stream the frames and keep the output bytes
 deterministic, are :mod:`kfeditor.render.writers`.
+
+``--show`` / ``--background`` are a :class:`~kfeditor.render.look.Look`
+(MP4 refuses a transparent one); ``--expect`` checks every frame, as drawn
+and before encoding, against a golden
+(:class:`~kfeditor.render.compare.Expectation`), writes the output all the
+same and exits :data:`EXIT_DIFFERS` (3) when they differ.
 """
 from __future__ import annotations
 

@@ -10,6 +10,10 @@ draws is built as arrays in :mod:`kfeditor.render.canvas_geometry`; markers,
 the keyframe sprite and the blue teapot are drawn by
 :class:`~kfeditor.render.markers.MarkerPainter`.
 
+What is drawn, and on what, is the renderer's ``look``
+(:class:`~kfeditor.render.look.Look`: the layers grid / path / keyframes /
+objects, the background); the default is the editor's picture.
+
 Retained geometry
 -----------------
 Curve strips and marker instance positions live in VBOs built for a key
