@@ -245,6 +245,7 @@ class Expectation:
                                      "folder)") from None
         self._stack = contextlib.ExitStack()
         self._diff_dir: str | None = None
+        self._diff_pic: np.ndarray | None = None      # a one-frame render's diff, written at the end
         self._pool = None
         self._ahead: dict[int, object] = {}
 
@@ -268,11 +269,20 @@ class Expectation:
         return self
 
     def __exit__(self, *exc: object) -> bool:
+        """Diff images are committed only when the render itself succeeded
+        (an interrupted render leaves none)."""
         if self._pool is not None:
             for fut in self._ahead.values():
                 fut.cancel()
             self._pool.shutdown(wait=True)
             self._pool = None
+        if exc[0] is None and self._diff_pic is not None:
+            pic, self._diff_pic = self._diff_pic, None
+            try:
+                save_diff(pic, self._diff_target)
+            except BaseException:
+                self._stack.close()
+                raise
         return bool(self._stack.__exit__(*exc))
 
     def _golden(self, k: int) -> np.ndarray | None:
@@ -317,7 +327,7 @@ class Expectation:
         if self._diff_target is not None and not d.size_differs:
             pic = diff_image(img, expected, self.tolerance)
             if self.single:
-                save_diff(pic, self._diff_target)
+                self._diff_pic = pic
             else:
                 if self._diff_dir is None:
                     self._diff_dir = self._stack.enter_context(

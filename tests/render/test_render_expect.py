@@ -227,3 +227,28 @@ def test_bad_expect_input_exits_2(tmp_path, scene_file, capsys, out, extra, mess
     assert rc == 2, err
     assert len(err.strip().splitlines()) == 1 and err.startswith(message.format(d=tmp_path))
     assert sorted(os.listdir(tmp_path)) == before
+
+
+def test_an_interrupted_render_writes_neither_output_nor_diff(gl, scene_file, tmp_path, capsys, monkeypatch):
+    from kfeditor.render import compare
+    golden = tmp_path / "golden"
+    assert run([scene_file, "-o", f"{golden}/", *SMALL, "--quiet"], capsys)[0] == 0
+    for k in range(5):
+        p = golden / frame_name(k, 5)
+        img = np.asarray(Image.open(p)).copy()
+        img[0, 0] = (1, 2, 3)
+        Image.fromarray(img).save(p)
+    check = compare.Expectation.check
+
+    def interrupted(self, k, img, encoded=None):
+        check(self, k, img, encoded)          # frames 0.. differ: diff images are on their way
+        if k == 3:
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(compare.Expectation, "check", interrupted)
+    before = sorted(os.listdir(tmp_path))
+    for out, diff in (("o/", "d"), ("o.gif", "d")):
+        rc, _ = run([scene_file, "-o", tmp_path / out, *SMALL, "--quiet", "--expect", golden, "--diff",
+                     tmp_path / diff], capsys)
+        assert rc == 130
+        assert sorted(os.listdir(tmp_path)) == before
