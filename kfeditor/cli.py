@@ -78,8 +78,9 @@ def build_parser() -> argparse.ArgumentParser:
 def _add_render_look_options(r: argparse.ArgumentParser) -> None:
     """``render``'s picture and regression-test options (docs/cli.md); their
     values are checked by ``kfeditor.render.command`` (one-line exit 2)."""
-    r.add_argument("--show", default=None, metavar="LIST",
-                   help="layers to draw, comma-separated: grid,path,keyframes,objects (default all four)")
+    r.add_argument("--show", default=None, metavar="LIST", action="append",
+                   help="layers to draw, comma-separated (or repeated): grid,path,keyframes,objects "
+                        "(default all four)")
     r.add_argument("--background", default=None, metavar="COLOR",
                    help="#rrggbb, or transparent (PNG, PNG folder, GIF; not MP4); default the editor's paper")
     r.add_argument("--expect", default=None, metavar="GOLDEN",

@@ -32,6 +32,7 @@ same and exits :data:`EXIT_DIFFERS` (3) when they differ.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import os
 import stat
@@ -275,7 +276,7 @@ def render_command(args: argparse.Namespace) -> int:
         _check_diff_apart(diff, golden, out, args.scene)
         expect = Expectation(golden, n, tolerance, diff, inputs=(args.scene, golden, out))
     try:
-        with expect if expect is not None else _nothing():
+        with expect if expect is not None else contextlib.nullcontext():
             render_to(scene, target, kind, size, t=t, progress=progress, look=look, expect=expect)
     except ContextError as exc:
         print(f"kfeditor render: {exc}", file=sys.stderr)
@@ -292,15 +293,12 @@ def render_command(args: argparse.Namespace) -> int:
     return 0
 
 
-def _nothing():
-    import contextlib
-    return contextlib.nullcontext()
-
-
 def _look_and_expect(args: argparse.Namespace) -> tuple[Look, str | None, int, str | None]:
     """``--show``, ``--background``, ``--expect``, ``--tolerance``, ``--diff``
     checked before anything is read (each a one-line ``UsageError``)."""
     show = getattr(args, "show", None)
+    if isinstance(show, list):           # --show may be repeated: --show grid --show path
+        show = ",".join(show)
     background = getattr(args, "background", None)
     look = Look(parse_show(show) if show is not None else DEFAULT_LOOK.show,
                 parse_background(background) if background is not None else None)

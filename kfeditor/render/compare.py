@@ -214,22 +214,23 @@ class Expectation:
         self.golden = str(golden)
         self.frames = int(frames)
         self.tolerance = int(tolerance)
-        self.single = self.frames == 1 and not os.path.isdir(self.golden)
+        self.single = self.frames == 1
         self.diffs: dict[int, FrameDiff] = {}
         self.checked = 0
-        if self.frames == 1 and not os.path.isdir(self.golden) or self.frames > 1 and os.path.isfile(self.golden):
-            if self.frames > 1:
-                raise UsageError(f"--expect {self.golden}: is a file, but this render draws {self.frames} "
-                                 "frames: give a folder of PNGs named frame_00000.png, ... (as a PNG-sequence "
-                                 "render writes them)")
+        is_folder = os.path.isdir(self.golden)
+        self._first: np.ndarray | None = None
+        if self.single:
+            if is_folder:
+                raise UsageError(f"--expect {self.golden}: is a folder, but this render draws one frame: "
+                                 "give a PNG file")
             self._first = read_png(self.golden)          # read now: an unreadable golden is bad input
             self._paths: dict[int, str] = {0: self.golden}
         else:
-            if self.frames == 1:
-                raise UsageError(f"--expect {self.golden}: is a folder, but this render draws one frame: "
-                                 "give a PNG file")
+            if os.path.exists(self.golden) and not is_folder:
+                raise UsageError(f"--expect {self.golden}: is a file, but this render draws {self.frames} "
+                                 "frames: give a folder of PNGs named frame_00000.png, ... (as a PNG-sequence "
+                                 "render writes them)")
             self._paths = golden_frames(self.golden)
-            self._first = None
             self._check_headers()
         self.golden_count = len(self._paths)
         self._diff_name = diff

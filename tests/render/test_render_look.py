@@ -201,3 +201,10 @@ def test_bad_look_options_exit_2_with_one_line(scene_file, tmp_path, capsys, ext
     rc, err = run([scene_file, "-o", tmp_path / "a.png", *extra], capsys)
     assert rc == 2 and err.strip().splitlines() == [err.strip()] and err.startswith(message)
     assert list(tmp_path.iterdir()) == [scene_file]
+
+
+def test_show_may_be_repeated(gl, scene_file, tmp_path, capsys):
+    a, b = tmp_path / "a.png", tmp_path / "b.png"
+    assert run([scene_file, "-o", a, "--size", "96x64", "--show", "path,objects"], capsys)[0] == 0
+    assert run([scene_file, "-o", b, "--size", "96x64", "--show", "objects", "--show", "path"], capsys)[0] == 0
+    assert a.read_bytes() == b.read_bytes()
