@@ -215,7 +215,9 @@ class Expectation:
         self.frames = int(frames)
         self.tolerance = int(tolerance)
         self.single = self.frames == 1
-        self.diffs: dict[int, FrameDiff] = {}
+        self.diffs: dict[int, FrameDiff] = {}    # the first MAX_LISTED differing frames (memory stays bounded)
+        self.diff_count = 0                       # all differing frames
+        self._worst: tuple[int, FrameDiff] | None = None
         self.checked = 0
         is_folder = os.path.isdir(self.golden)
         self._first: np.ndarray | None = None
@@ -324,7 +326,11 @@ class Expectation:
         d = compare_frames(img, expected, self.tolerance)
         if d is None:
             return
-        self.diffs[k] = d
+        self.diff_count += 1
+        if len(self.diffs) < MAX_LISTED:
+            self.diffs[k] = d
+        if self._worst is None or (d.size_differs, d.worst) > (self._worst[1].size_differs, self._worst[1].worst):
+            self._worst = (k, d)
         if self._diff_target is not None and not d.size_differs:
             pic = diff_image(img, expected, self.tolerance)
             if self.single:
@@ -338,12 +344,14 @@ class Expectation:
     # -- the verdict -----------------------------------------------------------
     @property
     def count_differs(self) -> bool:
-        return not self.single and set(self._paths) != set(range(self.checked))
+        """The golden's frame numbers are not exactly ``0 .. checked - 1``."""
+        n = self.checked
+        return not self.single and not (len(self._paths) == n and (n == 0 or max(self._paths) == n - 1))
 
     @property
     def ok(self) -> bool:
         """Every frame within the tolerance and the frame counts equal."""
-        return not self.diffs and not self.count_differs
+        return not self.diff_count and not self.count_differs
 
     def report(self, output: str) -> list[str]:
         """The lines that say how ``output`` differs from the golden (none when it matches)."""
@@ -358,25 +366,23 @@ class Expectation:
         parts = []
         if self.count_differs:
             s = f"the render has {self.checked} frames, the golden {self.golden_count}"
-            missing = sorted(set(range(self.checked)) - set(self._paths))
+            missing = [k for k in range(self.checked) if k not in self._paths]
             if missing and self.golden_count:
                 s += f" (none for frame {_ranges(missing)})"
             parts.append(s)
-        if self.diffs:
-            worst_k = max(self.diffs, key=lambda j: (self.diffs[j].size_differs, self.diffs[j].worst))
-            wd = self.diffs[worst_k]
-            s = f"{len(self.diffs)} of {self.checked} frames differ (tolerance {self.tolerance})"
+        if self._worst is not None:
+            worst_k, wd = self._worst
+            s = f"{self.diff_count} of {self.checked} frames differ (tolerance {self.tolerance})"
             if not wd.size_differs:
                 s += f", by up to {wd.worst} at frame {worst_k} pixel ({wd.at[0]}, {wd.at[1]})"
             parts.append(s)
         if self._diff_dir is not None:
             parts.append(f"diff images in {self._diff_name}")
         lines.append(f"{head} {'; '.join(parts)}")
-        for n, (k, d) in enumerate(sorted(self.diffs.items())):
-            if n == MAX_LISTED:
-                lines.append(f"  ... and {len(self.diffs) - MAX_LISTED} more frames")
-                break
+        for k, d in sorted(self.diffs.items()):
             lines.append(f"  frame {k}: {d.describe()}")
+        if self.diff_count > len(self.diffs):
+            lines.append(f"  ... and {self.diff_count - len(self.diffs)} more frames")
         return lines
 
 

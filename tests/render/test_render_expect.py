@@ -252,3 +252,25 @@ def test_an_interrupted_render_writes_neither_output_nor_diff(gl, scene_file, tm
                      tmp_path / diff], capsys)
         assert rc == 130
         assert sorted(os.listdir(tmp_path)) == before
+
+
+def test_a_report_lists_ten_frames_and_counts_the_rest(tmp_path):
+    from kfeditor.render.compare import Expectation
+    golden = tmp_path / "golden"
+    golden.mkdir()
+    frames = [np.full((6, 8, 4), k, np.uint8) for k in range(15)]
+    for k, f in enumerate(frames):
+        Image.fromarray(f[..., :3]).save(golden / frame_name(k, 15))     # RGB: compares as opaque
+    with Expectation(str(golden), 15, tolerance=1) as ex:
+        for k, f in enumerate(frames):
+            g = f.copy()
+            g[..., 3] = 255
+            if k % 5 != 0:
+                g[2, 3, 0] += 2 + k                                      # 12 frames differ, by 3 .. 16
+            ex.check(k, g)
+    assert not ex.ok and ex.diff_count == 12
+    lines = ex.report("out")
+    assert lines[0] == (f"out differs from {golden}: 12 of 15 frames differ (tolerance 1), "
+                        "by up to 16 at frame 14 pixel (3, 2)")
+    assert len(lines) == 12 and lines[-1] == "  ... and 2 more frames"
+    assert lines[1].startswith("  frame 1: 1 pixel differs (of 48) by up to 3 (tolerance 1), in x 3..3, y 2..2")
