@@ -83,3 +83,24 @@ def test_export_a_transparent_gif_of_the_object(tmp_path):
     with Image.open(out) as im:
         frames = [np.asarray(f.convert("RGBA")) for f in ImageSequence.Iterator(im)]
     assert len(frames) == 90 and frames[0][0, 0, 3] == 0 and (frames[5][..., 3] == 255).sum() > 200
+
+
+def test_the_file_name_follows_the_format(tmp_path):
+    from types import SimpleNamespace
+
+    from kfeditor.ui.export_dialog import FORMATS, ExportDialog
+    d = ExportDialog(SimpleNamespace(doc=SimpleNamespace(filename=str(tmp_path / "walk.json"))))
+    d.path = d._default_path()
+    assert d.path == str(tmp_path / "walk.gif") and FORMATS[d.format][1] == "gif"
+    names = []
+    for i in (2, 3, 1, 0):
+        d.set_format(i)
+        names.append(os.path.basename(d.path))
+    assert names == ["walk_frames", "walk.png", "walk.mp4", "walk.gif"]
+    d.path = str(tmp_path / "clip")                  # a name of the user's own keeps its stem
+    d.set_format(3)
+    assert d.path == str(tmp_path / "clip.png")
+    d.show["grid"] = False
+    d.background, d.color = 1, [1.0, 0.5, 0.0]
+    look = d.look()
+    assert look.show == {"path", "keyframes", "objects"} and look.background == (1.0, 128 / 255, 0.0, 1.0)
