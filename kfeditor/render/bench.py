@@ -127,8 +127,10 @@ def bench_looks(n_keyframes: int = 100, size: tuple[int, int] = (800, 600), fram
     samples: dict[str, list[float]] = {name: [] for name in looks}
     straight = {name: headless.StraightFrames() for name in looks}
     try:
+        names = list(looks)
         for i, t in enumerate(np.linspace(0, 1, frames + warmup)):
-            for name, look in looks.items():
+            for name in names[i % 4:] + names[:i % 4]:      # each look first in turn: no order bias
+                look = looks[name]
                 rr = renderers[name]
                 t0 = time.perf_counter()
                 rr.render(scene, view, w, h, time=float(t))
@@ -194,7 +196,7 @@ def main() -> None:
           "draw+readback {d:.2f} ms ({dr:.2f}x), PNG encode {e:.2f} ms, draw+encode {der:.2f}x".format(
               c=r["clear_s"] * 1e3, d=r["draw_s"] * 1e3, e=r["encode_s"] * 1e3,
               dr=r["draw_ratio"], der=r["draw_encode_ratio"], **r))
-    lk = bench_looks()
+    lk = bench_looks(frames=120)
     print("looks, {keyframes} keyframes, {size}, draw+readback per frame (no encoding): full {f:.2f} ms, "
           "--show objects {o:.2f} ms ({or_:.2f}x), transparent {t:.2f} ms ({tr:.2f}x), "
           "objects on transparent {ot:.2f} ms ({otr:.2f}x)".format(
