@@ -17,11 +17,24 @@ MAX_BAD_FRACTION = 0.0025
 ARTIFACTS = ROOT / "test-artifacts" / "goldens"
 
 
+def shown(img):
+    """What a picture shows: colour weighted by alpha, and alpha (opaque
+    pictures unchanged).  A transparent golden's faint edge pixels keep
+    straight colour, which one level of alpha swings by many levels; their
+    weighted colour does not."""
+    img = img.astype(np.int16)
+    if (img[..., 3] == 255).all():
+        return img
+    out = img.copy()
+    out[..., :3] = (img[..., :3] * img[..., 3:] + 127) // 255
+    return out
+
+
 def compare(actual, expected):
-    """``(fraction of differing pixels, max channel difference)``."""
+    """``(fraction of differing pixels, max channel difference)`` of what they show."""
     if actual.shape != expected.shape:
         return 1.0, 255
-    d = np.abs(actual.astype(np.int16) - expected.astype(np.int16))
+    d = np.abs(shown(actual) - shown(expected))
     return float((d.max(axis=2) > CHANNEL_TOL).mean()), int(d.max())
 
 
@@ -34,6 +47,16 @@ def test_compare_detects_a_change():
     c = a.copy()
     c[..., 1] += CHANNEL_TOL         # within tolerance everywhere
     assert compare(a, c)[0] == 0.0
+    # transparent pictures: faint pixels compare by what they show, alpha itself exactly as any channel
+    t = np.zeros((50, 50, 4), np.uint8)
+    t[..., 3] = 3
+    t[..., 2] = 255
+    u = t.copy()
+    u[..., 2] = 100                  # straight colour far off at alpha 3: shows the same
+    assert compare(t, u)[0] == 0.0
+    v = t.copy()
+    v[:10, :10, 3] = 3 + CHANNEL_TOL + 1
+    assert compare(t, v)[0] > MAX_BAD_FRACTION
 
 
 @pytest.mark.parametrize("name", all_cases())
