@@ -133,7 +133,8 @@ def test_the_docs_example_fails_with_a_diff_when_the_animation_changes(gl, tmp_p
     assert (tmp_path / "goldens" / "walk.png").exists()
     env.pop(UPDATE_ENV)
     assert pytest_run(env).returncode == 0
-    data["path"]["points"][3][1] += 40.0          # the user moves a keyframe
+    path = (data["objects"][0] if "objects" in data else data)["path"]     # scene version 2 or 1
+    path["points"][3][1] += 40.0                  # the user moves a keyframe
     (tmp_path / "walk.json").write_text(json.dumps(data))
     failed = pytest_run(env)
     assert failed.returncode == 1
