@@ -39,7 +39,7 @@ def _path_group_check(scene: "Scene", heal: bool) -> str | None:
         return None
     if not scene.path.length > 0.0:
         return "a path of length 0 cannot hold pins (every keyframe would be at distance 0)"
-    why, S = te._held_reason(scene, pins, pn.pinned_distances(scene.path, pins), np.asarray(scene.speed.points))
+    why, S = te._held_reason(pins, pn.pinned_distances(scene.path, pins), np.asarray(scene.speed.points))
     if why is None and heal:
         te._set_speed(scene, S)
     return why

@@ -58,7 +58,7 @@ def _curve_reason(S: np.ndarray, pins: pn.Pins, ks: list[int]) -> str | None:
     return why
 
 
-def _held_reason(scene: Scene, pins: pn.Pins, d: np.ndarray, S_old: np.ndarray) -> tuple[str | None, np.ndarray]:
+def _held_reason(pins: pn.Pins, d: np.ndarray, S_old: np.ndarray) -> tuple[str | None, np.ndarray]:
     """Can the speed curve hold ``pins`` at distances ``d``?  Returns
     (refusal or None, healed points)."""
     if not pins:
@@ -106,7 +106,7 @@ def _move_check(scene: Scene, i: int, p: np.ndarray) -> tuple[str | None, np.nda
     if not seg.sum() > 0.0:
         return "a path of length 0 cannot hold pins (every keyframe would be at distance 0)", scene.speed.points
     d = pn.distances_from_lengths(seg, np.array([q.keyframe for q in pins]))
-    return _held_reason(scene, pins, d, np.asarray(scene.speed.points))
+    return _held_reason(pins, d, np.asarray(scene.speed.points))
 
 
 def _reheal(scene, i: int, old: np.ndarray) -> str | None:
@@ -118,7 +118,7 @@ def _reheal(scene, i: int, old: np.ndarray) -> str | None:
     if not pins:
         return None
     d = pn.pinned_distances(scene.path, pins)
-    why, S = _held_reason(scene, pins, d, np.asarray(scene.speed.points))
+    why, S = _held_reason(pins, d, np.asarray(scene.speed.points))
     if why is not None:
         scene.path.move(i, old)
         return why
@@ -206,7 +206,7 @@ def _path_edit(scene: Scene, apply, remap) -> EditResult:
         if not path.length > 0.0:
             why = "a path of length 0 cannot hold pins (every keyframe would be at distance 0)"
         else:
-            why, S = _held_reason(scene, pins, pn.pinned_distances(path, pins), np.asarray(scene.speed.points))
+            why, S = _held_reason(pins, pn.pinned_distances(path, pins), np.asarray(scene.speed.points))
     if why:
         path.set_points(old_P, old_alpha)
         return EditResult.refused(why)
@@ -329,7 +329,7 @@ def pin(scene: Scene, i: int, j: int) -> EditResult:
     probs = pn.structure_problems(pins, scene.path.n_points, scene.speed.n_points, scene.path.length)
     if probs:
         return EditResult.refused(f"cannot pin: {probs[0].message}")
-    why, S = _held_reason(scene, pins, pn.pinned_distances(scene.path, pins), np.asarray(scene.speed.points))
+    why, S = _held_reason(pins, pn.pinned_distances(scene.path, pins), np.asarray(scene.speed.points))
     if why:
         return EditResult.refused(f"cannot pin: {why}")
     scene.pins = pins

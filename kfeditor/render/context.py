@@ -38,7 +38,6 @@ EGL_HINT = f"install Mesa's EGL and OpenGL drivers (Debian/Ubuntu: apt-get insta
 GLFW_HINT = ("check that the display works, or render without it: "
              "env -u DISPLAY kfeditor render ... (draws through EGL)")
 # Kept for callers that print the general advice.
-HEADLESS_HINT = f"no OpenGL context: {EGL_HINT}"
 
 _PLATFORM_SURFACELESS_MESA = 0x31DD
 _PLATFORM_DEVICE_EXT = 0x313F

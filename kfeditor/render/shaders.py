@@ -6,15 +6,6 @@
                 markers a constant size in pixels at any zoom).
 """
 
-# Full-screen triangle (used by the texture copy below).
-GRID_VS = """
-#version 330 core
-void main() {
-    vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
-    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
-}
-"""
-
 # Grid lines without any vertex buffer: instance i is the 1-pixel-wide line
 # at u_first + i * u_spacing (framebuffer pixels) across the whole viewport,
 # so panning and zooming only change uniforms.
@@ -201,14 +192,6 @@ void main() {
     if (c.a == 0.0) discard;
     frag = c;
 }
-"""
-
-# Copy a same-size texture into the bound framebuffer (under a scissor).
-COPY_FS = """
-#version 330 core
-uniform sampler2D u_tex;
-out vec4 frag;
-void main() { frag = texelFetch(u_tex, ivec2(gl_FragCoord.xy), 0); }
 """
 
 # A textured rectangle given in framebuffer pixels (the blue teapot image).

@@ -12,7 +12,6 @@ GRID_MINOR = (0.0, 0.0, 0.0, 0.055)
 GRID_MAJOR = (0.0, 0.0, 0.0, 0.12)
 GRID_AXIS = (0.0, 0.0, 0.0, 0.28)
 GRID_MIN_SPACING_PX = 24.0                     # minor grid lines at least this far apart
-GRID_MAJOR_EVERY = 5                           # a major line every N minor steps
 
 # -- curves ---------------------------------------------------------------
 PATH_COLOR = (0.16, 0.20, 0.28, 1.0)           # dark slate

@@ -281,12 +281,6 @@ class EditorApp:
             self.exception_text = (f"{type(exc).__name__} in {where}: {exc}\n\n"
                                    f"Your scene is kept. A recovery copy was written to\n{self.recovery.file}")
 
-    @property
-    def gui_seconds(self) -> float:
-        """Seconds in our frame callbacks (start, windows and menus, end), not the background."""
-        s = self.seconds
-        return s["frame start"] + s["gui"] + s["frame end"]
-
     def guarded(self, where: str, fn: Callable[[], None]) -> None:
         """Run one part of the GUI; an exception is shown, never fatal."""
         t0 = time.perf_counter()
