@@ -9,17 +9,20 @@ from kfeditor.core import catmull_rom as cr
 from kfeditor.core.path import Path
 from tests.core import reference as ref
 
-RNG = np.random.default_rng(12345)
+def rng_for(name: str) -> np.random.Generator:
+    """Each test's own seeded generator: a test sees the same data alone
+    (``-k``) as in the whole run."""
+    return np.random.default_rng(sum(map(ord, name)) + 12345)
 
 
-def walk(n, rng=RNG, turn=0.5):
+def walk(n, rng, turn=0.5):
     ang = np.cumsum(rng.normal(0, turn, n))
     step = rng.uniform(10, 40, n)
     return np.cumsum(np.stack([np.cos(ang) * step, np.sin(ang) * step], 1), 0)
 
 
 def test_uniform_matches_closed_form_matrix():
-    P = RNG.normal(0, 50, (7, 2))
+    P = rng_for("closed form").normal(0, 50, (7, 2))
     C = cr.segment_coefficients(P, 0.0)
     M = 0.5 * np.array([[0, 2, 0, 0], [-1, 0, 1, 0], [2, -5, 4, -1], [-1, 3, -3, 1]])
     for k in range(len(C)):
@@ -31,7 +34,7 @@ def test_uniform_matches_closed_form_matrix():
 
 @pytest.mark.parametrize("alpha", [0.0, 0.25, 0.5, 1.0])
 def test_interpolates_keyframes_and_bezier_is_exact(alpha):
-    P = walk(12)
+    P = walk(12, rng_for("test_interpolates_keyframes_and_bezier_is_exact"))
     path = Path(P, alpha)
     C = path.coefficients
     assert np.allclose(path.evaluate(np.arange(len(C)), np.zeros(len(C))), P[1:-2])
@@ -47,7 +50,7 @@ def test_interpolates_keyframes_and_bezier_is_exact(alpha):
 
 def test_centripetal_matches_barry_goldman_pyramid():
     """Non-uniform Catmull-Rom evaluated the textbook way (Barry-Goldman)."""
-    P = walk(4)
+    P = walk(4, rng_for("test_centripetal_matches_barry_goldman_pyramid"))
     alpha = 0.5
     t = [0.0]
     for i in range(3):
@@ -81,12 +84,13 @@ def test_straight_line_exact_length_and_positions():
     assert np.allclose(pos2, np.stack([2.5 * d, 2.5 * d], 1), atol=1e-9)
 
 
-def _check_against_reference(path, n_queries=60, rel=1e-9):
+def _check_against_reference(path, n_queries=60, rel=1e-9, rng=None):
     C = path.coefficients
     lengths = ref.seg_lengths(C)
     L = lengths.sum()
     assert path.length == pytest.approx(L, rel=1e-11, abs=1e-12)
-    s = np.concatenate([[0.0, L], RNG.uniform(0, L, n_queries)])
+    rng = rng if rng is not None else rng_for("reference queries")
+    s = np.concatenate([[0.0, L], rng.uniform(0, L, n_queries)])
     got = path.position_at_arclength(s)
     worst = 0.0
     for si, gi in zip(s, got):
@@ -97,12 +101,12 @@ def _check_against_reference(path, n_queries=60, rel=1e-9):
 
 @pytest.mark.parametrize("alpha", [0.0, 0.5, 1.0, 0.3])
 def test_random_walk_against_dense_quadrature(alpha):
-    _check_against_reference(Path(walk(20), alpha))
+    _check_against_reference(Path(walk(20, rng_for("test_random_walk_against_dense_quadrature")), alpha))
 
 
 def test_loops():
     # Wild random points: uniform Catmull-Rom loops between them.
-    _check_against_reference(Path(RNG.uniform(-500, 500, (12, 2))))
+    _check_against_reference(Path(rng_for("loops").uniform(-500, 500, (12, 2))))
 
 
 def test_cusp_collinear_reversal():
@@ -151,7 +155,7 @@ def test_one_and_two_keyframes_and_empty():
 
 
 def test_ends_are_exact():
-    P = walk(30)
+    P = walk(30, rng_for("test_ends_are_exact"))
     path = Path(P, 0.5)
     e = path.position_at_distance([0.0, 1.0])
     assert np.array_equal(e[0], P[1]) and np.array_equal(e[1], P[-2])
@@ -178,7 +182,7 @@ def test_ten_thousand_keyframes_accuracy():
 
 
 def test_angle_is_tangent_heading():
-    P = walk(10)
+    P = walk(10, rng_for("test_angle_is_tangent_heading"))
     path = Path(P)
     d = np.linspace(0.01, 0.99, 25)
     ang = path.angle_at_distance(d)
@@ -192,10 +196,10 @@ def test_angle_is_tangent_heading():
 def test_tighter_tolerance_is_never_worse():
     """Metamorphic: the arc table's error bound holds as it is tightened."""
     from kfeditor.core.arclength import ArcTable
-    P = walk(8)
+    P = walk(8, rng_for("test_tighter_tolerance_is_never_worse"))
     C = cr.segment_coefficients(P, 0.0)
     lengths = ref.seg_lengths(C)
-    s = RNG.uniform(0, lengths.sum(), 25)
+    s = rng_for("tighter").uniform(0, lengths.sum(), 25)
     exact = np.array([ref.point_at_arclength(C, lengths, x) for x in s])
     prev = None
     for tol in (1e-4, 1e-6, 1e-8, 1e-10):
@@ -215,7 +219,7 @@ def test_subdivision_counts_formula_and_cap():
     assert list(counts) == [math.ceil((20 + 80 + 12) / 6), math.ceil((20 + 48 + 8) / 6)]
     assert path.subdivision_counts(1e-6).tolist() == [1, 1]
     assert path.subdivision_counts(1e9).max() <= 512
-    big = Path(walk(10_002))
+    big = Path(walk(10_002, rng_for("test_subdivision_counts_formula_and_cap")))
     assert big.subdivision_counts(1e9).sum() <= 1_000_000
     assert len(path.polyline(2.0)) == counts.sum() + 1
 
@@ -236,7 +240,7 @@ def test_incremental_move_equals_fresh_build():
 
 
 def test_points_view_is_read_only():
-    path = Path(walk(5))
+    path = Path(walk(5, rng_for("test_points_view_is_read_only")))
     with pytest.raises(ValueError):
         path.points[0, 0] = 1.0
 
