@@ -114,7 +114,7 @@ class StraightFrames:
         rects = r.changed_rects
         prev = self._prev
         if prev is None or rects is None or r.render_calls != self._calls + 1 \
-                or prev.shape[:2] != (r._out.height, r._out.width):
+                or prev.shape[1::-1] != r.size:
             prev = unpremultiply(r.read_pixels())
         else:
             h = prev.shape[0]

@@ -260,6 +260,11 @@ class CanvasRenderer:
         return self._out.texture if self._out else 0
 
     @property
+    def size(self) -> tuple[int, int]:
+        """``(width, height)`` of the last render (``(0, 0)`` before the first)."""
+        return (self._out.width, self._out.height) if self._out else (0, 0)
+
+    @property
     def output_framebuffer(self) -> int:
         """The framebuffer object holding the last render (its colour
         attachment is :attr:`texture`), for ``glBlitFramebuffer``; 0 before

@@ -144,6 +144,11 @@ def test_transparent_frames_patched_per_frame_equal_whole_frames(gl):
         for t, img in zip(times, seq):
             assert np.array_equal(img, render_frame(scene, 240, 160, t, view=view, look=look)), t
         assert not np.array_equal(seq[0], seq[3])
+        # another render in between (the shared renderer, another look and size): never a stale patch
+        it = render_frames(scene, times, 240, 160, view=view, look=look)
+        for k, img in enumerate(it):
+            assert np.array_equal(img, seq[k]), k
+            render_frame(scene, 200, 100, 0.9)
 
 
 def test_transparent_goldens_are_transparent_around_the_object():
