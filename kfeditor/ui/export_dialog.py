@@ -170,7 +170,9 @@ class ExportDialog:
             return
         running = self.job is not None
         imgui.begin_disabled(running)
-        width = 420.0
+        em = imgui.get_font_size()             # sizes follow the font (a HiDPI screen's too)
+        width = 32.0 * em
+        button = imgui.ImVec2(7.5 * em, 0)
         imgui.set_next_item_width(width)
         if imgui.begin_combo(L.EXPORT_FORMAT, FORMATS[self.format][0]):
             for i, (label, _, _) in enumerate(FORMATS):
@@ -220,12 +222,12 @@ class ExportDialog:
             imgui.text_unformatted(self.result)
             imgui.pop_text_wrap_pos()
         if running:
-            if imgui.button(L.BTN_EXPORT_CANCEL, imgui.ImVec2(100, 0)) or imgui.is_key_pressed(imgui.Key.escape):
+            if imgui.button(L.BTN_EXPORT_CANCEL, button) or imgui.is_key_pressed(imgui.Key.escape):
                 self.cancel()
         else:
-            if imgui.button(L.BTN_EXPORT, imgui.ImVec2(100, 0)):
+            if imgui.button(L.BTN_EXPORT, button):
                 self.start()
             imgui.same_line()
-            if imgui.button(L.BTN_EXPORT_CLOSE, imgui.ImVec2(100, 0)) or imgui.is_key_pressed(imgui.Key.escape):
+            if imgui.button(L.BTN_EXPORT_CLOSE, button) or imgui.is_key_pressed(imgui.Key.escape):
                 imgui.close_current_popup()
         imgui.end_popup()
