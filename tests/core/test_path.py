@@ -9,6 +9,7 @@ from kfeditor.core import catmull_rom as cr
 from kfeditor.core.path import Path
 from tests.core import reference as ref
 
+
 def rng_for(name: str) -> np.random.Generator:
     """Each test's own seeded generator: a test sees the same data alone
     (``-k``) as in the whole run."""
