@@ -262,27 +262,66 @@ def check_name(value: object) -> str:
     return str(value)
 
 
-def check_span(value: object) -> tuple[float, float]:
+class Span(tuple):
+    """An object's ``(t_in, t_out)``: a tuple of two floats that also
+    compares equal to a list of the same numbers (as the file writes it)."""
+
+    __slots__ = ()
+
+    def __new__(cls, t_in: float, t_out: float) -> "Span":
+        return super().__new__(cls, (float(t_in), float(t_out)))
+
+    @property
+    def t_in(self) -> float:
+        return self[0]
+
+    @property
+    def t_out(self) -> float:
+        return self[1]
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, (list, tuple)):
+            return tuple(self) == tuple(other)
+        return NotImplemented
+
+    def __ne__(self, other: object) -> bool:
+        eq = self.__eq__(other)
+        return eq if eq is NotImplemented else not eq
+
+    __hash__ = tuple.__hash__
+
+    def __repr__(self) -> str:
+        return f"({self[0]!r}, {self[1]!r})"
+
+
+def _json_text(value: object) -> str:
+    try:
+        return json.dumps(list(value) if isinstance(value, tuple) else value)   # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        return repr(value)
+
+
+def check_span(value: object) -> Span:
     try:
         a, b = value  # type: ignore[misc]
     except (TypeError, ValueError):
-        raise ValueError(f"a span is [t_in, t_out], not {value!r}") from None
+        raise ValueError(f"a span must be [t_in, t_out] (2 numbers), not {_json_text(value)}") from None
     for v in (a, b):
         if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
-            raise ValueError(f"a span is two numbers [t_in, t_out], not {value!r}")
+            raise ValueError(f"a span must be [t_in, t_out] (2 numbers), not {_json_text(value)}")
     try:
         a, b = float(a), float(b)
     except OverflowError:
-        raise ValueError(f"a span needs 0 <= t_in < t_out <= 1, not {value!r}") from None
+        raise ValueError(f"a span needs 0 <= t_in < t_out <= 1, not {_json_text(value)}") from None
     if not (0.0 <= a < b <= 1.0):      # also refuses NaN
         raise ValueError(f"a span needs 0 <= t_in < t_out <= 1, not [{_num(a)}, {_num(b)}]")
-    return (a, b)
+    return Span(a, b)
 
 
 def _check_bool(what: str) -> Callable[[Any], bool]:
     def check(value: object) -> bool:
         if not isinstance(value, (bool, np.bool_)):
-            raise ValueError(f"{what} must be true or false, not {value!r}")
+            raise ValueError(f"{what} must be a boolean (true or false), not {_json_text(value)}")
         return bool(value)
     check.__name__ = f"check_{what}"
     return check
@@ -336,13 +375,13 @@ def name_field() -> Field[str]:
                  label="Name", widget="text", example="ball", bad=" ball")
 
 
-def span_field() -> Field[tuple[float, float]]:
-    return Field(("span",), (0.0, 1.0), check_span,
+def span_field() -> Field[Span]:
+    return Field(("span",), Span(0.0, 1.0), check_span,
                  {"description": "[t_in, t_out] in normalized global time, 0 <= t_in < t_out <= 1",
                   "type": "array", "prefixItems": [{"type": "number", "minimum": 0, "maximum": 1},
                                                    {"type": "number", "minimum": 0, "maximum": 1}],
                   "minItems": 2, "maxItems": 2},
-                 write=_write_span, read=tuple, omit_default=True,
+                 write=_write_span, omit_default=True,
                  doc="when the object moves (global time)", label="Span", widget="span", step=0.01,
                  tooltip="the object moves from t_in to t_out and waits at its path's ends outside",
                  example=[0.25, 0.75], bad=[0.75, 0.25])

@@ -53,6 +53,9 @@ def scene_dict(scene: Any) -> dict:
         _put(d, f.where, f.write(getattr(scene, f.name)))      # the animation, always in full
     d["objects"] = [object_dict(o) for o in scene.objects]
     for key in sorted(scene.extra, key=str):
+        if key in ("path", "speed"):
+            raise ValueError(f"extra key {key!r}: in version 2 a {key} belongs to an object (objects[i].{key}); "
+                             f"refusing to save")
         if key not in KNOWN_KEYS:
             d[key] = _copy.deepcopy(scene.extra[key])
     return d

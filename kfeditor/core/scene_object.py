@@ -138,7 +138,8 @@ def local_times(t: np.ndarray, span: tuple[float, float]) -> np.ndarray:
     a, b = span
     if a == 0.0 and b == 1.0:
         return t
-    return np.clip((t - a) / (b - a), 0.0, 1.0)
+    with np.errstate(over="ignore"):           # a span narrower than ~1e-300: the step is infinite
+        return np.clip((t - a) / (b - a), 0.0, 1.0)
 
 
 def global_times(tau: np.ndarray, span: tuple[float, float]) -> np.ndarray:
@@ -163,7 +164,7 @@ class SceneObject:
 
     name: Field[str] = fl.name_field()
     pins = fl.pins_field()
-    span: Field[tuple[float, float]] = fl.span_field()
+    span: Field[fl.Span] = fl.span_field()
     visible: Field[bool] = fl.visible_field()
     locked: Field[bool] = fl.locked_field()
 
@@ -361,7 +362,8 @@ class SceneObject:
         v = timing.velocity(self.path_length, self._speed, tau, n, f)
         if a == 0.0 and b == 1.0:
             return v
-        v = v / (b - a)
+        with np.errstate(over="ignore"):       # too narrow a span: the speed is no float (inf, null in a trace)
+            v = v / (b - a)
         v[(t < a) | (t > b)] = 0.0
         return v
 
@@ -393,7 +395,8 @@ class SceneObject:
                     raise RuntimeError("non-finite position or angle evaluated")
                 vel = timing.velocity(length, speed, tau, n, self.fps, located=(seg, u))
                 if not whole:
-                    vel = vel / (b - a)
+                    with np.errstate(over="ignore"):
+                        vel = vel / (b - a)
                     vel[(t < a) | (t > b)] = 0.0
             yield k, t, d, xy, angle, vel
 

@@ -302,8 +302,6 @@ def _curve_parts(holder: dict, where: tuple, broken: set, fast: dict, problems: 
     structure was already found broken."""
     loc = format_location(where)
     pre = loc + "." if loc else ""
-    if pre and pre in broken:
-        return None
     parts: dict = {"prefix": pre}
     if pre + "path" not in broken:
         sec = holder.get("path", {})
@@ -329,10 +327,11 @@ def _curve_parts(holder: dict, where: tuple, broken: set, fast: dict, problems: 
     return parts
 
 
-def _field_values(fields, holder: dict, pre: str, broken: set, parts: dict) -> None:
+def _field_values(fields, holder: dict, pre: str, broken: set, parts: dict) -> list[Problem]:
     """Each declared field's value from a schema-checked ``holder`` (its
-    default when absent), into ``parts``; a value the field's own check
-    refuses is a problem at its location (raised as ``_FieldProblem``)."""
+    default when absent), into ``parts``; returns the problems of values a
+    field's own check refuses, each at its location."""
+    found = []
     for f in fields:
         if f.name in parts:
             continue
@@ -343,18 +342,57 @@ def _field_values(fields, holder: dict, pre: str, broken: set, parts: dict) -> N
         section = pre + (f.where[0] if len(f.where) > 1 else "")
         if len(f.where) > 1 and section in broken:
             continue
-        if key in sec:
+        if isinstance(sec, dict) and key in sec:
             try:
                 parts[f.name] = f.check(f.read(sec[key]))
-            except ValueError as exc:
-                raise _FieldProblem(Problem(pre + f.location, _plain(str(exc)))) from None
+            except (ValueError, TypeError) as exc:
+                found.append(Problem(pre + f.location, _plain(str(exc))))
         else:
             parts[f.name] = f.default
+    return found
 
 
-class _FieldProblem(Exception):
-    def __init__(self, problem: Problem):
-        self.problem = problem
+_OBJECT = re.compile(r"objects\[(\d+)\]")
+
+
+def _limit_each_object(problems: list[Problem]) -> list[Problem]:
+    """At most ``MAX_REPORTED`` lines for the file's top level and as many
+    for each object (``check`` reports the problems of every object), each
+    group's rest summed up in one line."""
+    groups: dict[int, list[Problem]] = {}
+    for p in dict.fromkeys(problems):
+        m = _OBJECT.match(p.location)
+        groups.setdefault(int(m.group(1)) if m else -1, []).append(p)
+    out = []
+    for k, ps in groups.items():
+        if len(ps) > MAX_REPORTED:
+            where = f" in objects[{k}]" if k >= 0 else ""
+            ps = ps[:MAX_REPORTED] + [Problem(f"objects[{k}]" if k >= 0 else "",
+                                              f"... and {len(ps) - MAX_REPORTED} more problem(s){where} not shown")]
+        out.extend(ps)
+    return out
+
+
+def _within(loc: str, outer: str) -> bool:
+    """``loc`` is ``outer`` or inside it (``objects[0].span[1]`` in ``objects[0].span``)."""
+    return loc == outer or loc.startswith(outer + "[") or loc.startswith(outer + ".")
+
+
+def _one_line_each(scanned: list[Problem], schema_probs: list[Problem], rules: list[Problem]) -> list[Problem]:
+    """One line per problem: a refused number (``scanned``) stands alone
+    where it is (no rule then judges its stand-in 0); the plain rules of a
+    field (a name's, a span's) replace the schema's words at and below
+    their location; the rest of the schema's problems stay."""
+    rules = [r for r in rules if not any(_within(s.location, r.location) for s in scanned)]
+    seen: set[str] = set()
+    kept_rules = []
+    for r in rules:
+        if r.location not in seen:
+            seen.add(r.location)
+            kept_rules.append(r)
+    stronger = scanned + kept_rules
+    schema_probs = [p for p in schema_probs if not any(_within(p.location, x.location) for x in stronger)]
+    return scanned + schema_probs + kept_rules
 
 
 def _plain(message: str) -> str:
@@ -373,7 +411,9 @@ def _structure(doc: dict, version: int, problems: list[Problem], fast: dict,
     if version == 2 and isinstance(doc.get("objects"), (list, tuple)):
         stand_in["objects"] = [_fast_points(o, ("objects", i), problems, point_errors, fast)
                                if isinstance(o, dict) else o for i, o in enumerate(doc["objects"])]
-    errors = point_errors + [((), e) for e in itertools.islice(validator.iter_errors(stand_in), MAX_REPORTED + 1)]
+    n_objects = len(doc["objects"]) if version == 2 and isinstance(doc.get("objects"), (list, tuple)) else 0
+    cap = (MAX_REPORTED + 1) * (1 + n_objects)        # every object's problems are reported
+    errors = point_errors + [((), e) for e in itertools.islice(validator.iter_errors(stand_in), cap)]
     # a value of the wrong type gets one line, not one per rule it then fails
     mistyped = {pre + tuple(e.absolute_path) for pre, e in errors if e.validator == "type"}
     for pre, err in errors:
@@ -457,42 +497,37 @@ def validate_document(data: Any, *, clean: bool | None = None, scene_model: type
             _scan_values(value, problems, (key,), MAX_DEPTH - 1)
     if len(problems) > refused:
         return _limit(problems), None
-    if version == 1 and "objects" in data:
-        problems.append(Problem("objects", "objects is a version 2 key (this file says \"version\": 1)"))
+    scanned = problems
+    rules: list[Problem] = []
+    if type(v) in (int, float) and v == 1 and "objects" in data:
+        rules.append(Problem("objects", "objects is a version 2 key (this file says \"version\": 1)"))
 
     # 2. structure: the schema, with the (usually long) point lists checked
     #    by numpy and replaced by short stand-ins of the same count.
     fast: dict = {}
-    _structure(data, version, problems, fast, (scene_model, object_model))
+    schema_probs: list[Problem] = []
+    _structure(data, version, schema_probs, fast, (scene_model, object_model))
     if version == 2:
-        _v2_rules(data, problems)
+        _v2_rules(data, rules)
 
     # 3. semantics, for every section whose structure is right
-    broken = {_section(p) for p in problems}
+    broken = {_section(p) for p in scanned + schema_probs + rules}
+    semantic: list[Problem] = []
     parts: dict = {"version": version, "objects": []}
-    try:
-        _field_values(fields_of(scene_model), data, "", broken, parts)
-        if version == 1:
-            obj = _curve_parts(data, (), broken, fast, problems)
-            if obj is not None:
-                obj.update(name="object", span=(0.0, 1.0), visible=True, locked=False)
-                _field_values(fields_of(object_model), data, "", broken, obj)
-                parts["objects"].append(obj)
-        elif "objects" not in broken or isinstance(data.get("objects"), (list, tuple)):
-            for i, o in enumerate(data.get("objects", [])):
-                if not isinstance(o, dict):
-                    continue
-                obj = _curve_parts(o, ("objects", i), broken, fast, problems)
-                if obj is not None:
-                    try:
-                        _field_values(fields_of(object_model), o, obj["prefix"], broken, obj)
-                    except _FieldProblem as exc:
-                        if all(p.location != exc.problem.location for p in problems):
-                            problems.append(exc.problem)
-                        continue
-                    parts["objects"].append(obj)
-    except _FieldProblem as exc:
-        problems.append(exc.problem)
+    rules += _field_values(fields_of(scene_model), data, "", broken, parts)
+    if version == 1:
+        obj = _curve_parts(data, (), broken, fast, semantic)
+        obj.update(name="object", span=(0.0, 1.0), visible=True, locked=False)
+        rules += _field_values(fields_of(object_model), data, "", broken, obj)
+        parts["objects"].append(obj)
+    elif isinstance(data.get("objects"), (list, tuple)):
+        for i, o in enumerate(data["objects"]):
+            if not isinstance(o, dict):
+                continue
+            obj = _curve_parts(o, ("objects", i), broken, fast, semantic)
+            rules += _field_values(fields_of(object_model), o, obj["prefix"], broken, obj)
+            parts["objects"].append(obj)
+    problems = _one_line_each(scanned, schema_probs, rules) + semantic
     parts["extra"] = {k: v for k, v in data.items() if k not in known}
     problems.sort(key=_sort_key)
-    return _limit(problems), (None if problems else parts)
+    return _limit_each_object(problems), (None if problems else parts)

@@ -132,9 +132,10 @@ def test_an_empty_object_list_and_defaults():
     (doc(obj(5)), "objects[0].name", "string"),
     (doc({"path": {}}), "objects[0]", 'missing required key "name"'),
     (doc(obj("a", span=[0.5, 0.5])), "objects[0].span", "t_in < t_out"),
-    (doc(obj("a", span=[-0.1, 0.5])), "objects[0].span[0]", ""),
+    (doc(obj("a", span=[-0.1, 0.5])), "objects[0].span", "0 <= t_in"),
+    (doc(obj("a", span=[False, 1])), "objects[0].span", "[false, 1]"),
     (doc(obj("a", span=[0.2])), "objects[0].span", "2 numbers"),
-    (doc(obj("a", span="all")), "objects[0].span", "array"),
+    (doc(obj("a", span="all")), "objects[0].span", "2 numbers"),
     (doc(obj("a", visible=1)), "objects[0].visible", "boolean"),
     (doc(obj("a", locked=None)), "objects[0].locked", "boolean"),
     (doc(obj("a", color="red")), "objects[0]", 'unknown key "color"'),
@@ -415,3 +416,66 @@ def test_a_detached_object_uses_the_default_timeline():
     o = SceneObject("o", Path([[0, 0], [0, 0], [1, 0], [1, 0]]), SpeedCurve(EASE))
     assert (o.frames, o.fps, o.loop) == (120, 60.0, "loop")
     assert o.velocity_at([0.5]).shape == (1,)
+
+
+@pytest.mark.parametrize("data, location", [
+    (doc(obj("x" * 65)), "objects[0].name"),
+    (doc(obj("")), "objects[0].name"),
+    (doc(obj("a", span=[-0.1, 0.5])), "objects[0].span"),
+    (doc(obj("a", span=[False, 1])), "objects[0].span"),
+])
+def test_one_problem_is_one_line(data, location):
+    found = problems(data)
+    assert [loc for loc, _ in found] == [location], found
+    assert "'" not in found[0][1] and "False" not in found[0][1]        # plain words, JSON values
+
+
+def test_a_refused_number_is_said_once_where_it_is():
+    text = '{"format": "kfeditor-scene", "version": 2, "animation": {"frames": 1e400},' \
+           ' "objects": [{"name": "a", "span": [0, 1e400]}]}'
+    from kfeditor.core.jsonread import parse_json_bytes
+    data, clean = parse_json_bytes(text.encode())
+    with pytest.raises(kfeditor.SceneError) as err:
+        Scene.from_dict(data, _clean=clean)
+    locs = [p.location for p in err.value.problems]
+    assert locs == ["animation.frames", "objects[0].span[1]"], str(err.value)
+
+
+@pytest.mark.parametrize("version", [3, "2", True])
+def test_a_file_that_is_not_version_1_is_not_told_it_is(version):
+    found = problems({"format": "kfeditor-scene", "version": version, "objects": []})
+    assert [loc for loc, _ in found] == ["version"], found
+
+
+def test_an_object_with_an_unknown_key_still_has_its_curves_checked():
+    bad = {"points": [[-0.25, -0.25], [0, 0], [0.5, 0.6], [0.6, 0.1], [1, 1], [1.25, 1.25]]}
+    found = problems(doc(obj("a", zz=1, speed=bad), {"speed": bad}))
+    locs = [loc for loc, _ in found]
+    assert "objects[0]" in locs and "objects[0].speed.points[2]" in locs
+    assert "objects[1]" in locs and "objects[1].speed.points[2]" in locs
+
+
+def test_extra_keys_never_write_a_file_that_is_refused(tmp_path):
+    s = Scene(extra={"path": {"points": []}})
+    with pytest.raises(ValueError, match="belongs to an object"):
+        s.save(tmp_path / "a.json")
+    assert not (tmp_path / "a.json").exists()
+
+
+def test_a_span_compares_equal_to_its_list():
+    o = Scene.from_dict(doc(obj("a", span=[0.25, 0.75]))).objects[0]
+    assert o.span == [0.25, 0.75] and o.span == (0.25, 0.75) and [0.25, 0.75] == o.span
+    assert o.span != [0.25, 0.5] and (o.span.t_in, o.span.t_out) == (0.25, 0.75)
+
+
+def test_a_very_narrow_span_warns_nothing(recwarn):
+    s = Scene.from_dict(doc(obj("a", span=[0, 5e-324])))
+    s.trace(frames=5)
+    s.objects[0].velocity_at([0.0, 0.5])
+    assert not [w for w in recwarn.list if issubclass(w.category, RuntimeWarning)]
+
+
+def test_check_reports_the_problems_of_every_object():
+    bad = [obj(f"o{k}", span=[0.5, 0.1]) for k in range(60)]
+    found = problems(doc(*bad))
+    assert [loc for loc, _ in found] == [f"objects[{k}].span" for k in range(60)]
