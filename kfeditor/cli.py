@@ -56,6 +56,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--size", default="800x600",
                    help="WxH in px (default 800x600), 1 to 8192 per side, at most 16 Mpx in all")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.add_argument("--object", action="append", default=None, metavar="NAME", dest="objects",
+                   help="draw only this object, even when hidden (repeatable; names compared after NFC); "
+                        "default: every visible object")
 
     e = sub.add_parser("export", help="export the path as SVG or the animation as Lottie")
     e.add_argument("scene")
@@ -69,6 +72,9 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--motion", choices=("frames", "bezier"), default="frames",
                    help="Lottie: one keyframe per frame (exact in any player, the default) or "
                         "spatial Bezier keys at segment joins (compact; players approximate arc length)")
+    e.add_argument("--object", action="append", default=None, metavar="NAME", dest="objects",
+                   help="export only this object, even when hidden (repeatable; names compared after NFC); "
+                        "default: every visible object")
 
     ed = sub.add_parser("edit", help="open the editor (same as giving just SCENE)")
     ed.add_argument("scene", nargs="?")

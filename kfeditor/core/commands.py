@@ -20,8 +20,18 @@ import argparse
 import sys
 
 from kfeditor.core.errors import SceneError, UsageError
-from kfeditor.core.scene import MAX_FRAMES, MIN_FRAMES, load_scene
-from kfeditor.core.trace import check_rows, selected
+from kfeditor.core.scene import MAX_FRAMES, MIN_FRAMES, Scene, SceneObject, load_scene
+from kfeditor.core.trace import check_rows, drawn, selected
+
+
+def drawn_option(scene: Scene, names: list[str] | None, command: str) -> list[SceneObject]:
+    """The objects ``render`` / ``export`` draw: the visible ones, or those
+    ``--object`` names (hidden ones too); an unknown name is bad input
+    (``UsageError``, exit 2) listing the known names."""
+    try:
+        return drawn(scene, names)
+    except KeyError as exc:
+        raise UsageError(f"kfeditor {command}: --object: {exc.args[0]}") from None
 
 
 def check_command(args: argparse.Namespace) -> int:

@@ -79,6 +79,15 @@ def selected(scene: "Scene", names: Iterable[str] | None) -> list["SceneObject"]
     return [o for o in objs if o.key in keys]
 
 
+def drawn(scene: "Scene", names: Iterable[str] | None = None) -> list["SceneObject"]:
+    """The objects ``render`` and ``export`` draw, in drawing order: the
+    visible ones, or with ``names`` the named ones (hidden ones too;
+    :func:`selected`'s ``KeyError`` for an unknown name)."""
+    if names is None:
+        return [o for o in scene.objects if o.visible]
+    return selected(scene, names)
+
+
 def check_rows(n_frames: int, n_objects: int) -> str | None:
     """Why a trace of this size is refused, or None."""
     if n_frames * n_objects > MAX_ROWS:

@@ -1,5 +1,9 @@
 """``kfeditor export SCENE -o FILE [--format svg|lottie] [--orient]
-[--report FILE] [--size WxH] [--motion frames|bezier]``.
+[--report FILE] [--size WxH] [--motion frames|bezier] [--object NAME ...]``.
+
+Exports every visible object (one SVG group, or one Lottie layer, each),
+or with ``--object NAME`` (repeatable, compared after NFC) the named ones,
+hidden or not.  The report is per object.
 
 The format comes from ``--format`` or else the output's extension
 (``.svg``; ``.json`` for Lottie JSON).  Outputs are written through
@@ -53,10 +57,14 @@ def parse_size(text: str | None) -> tuple[int, int]:
 
 def _summary(rep: dict) -> str:
     if rep.get("worst_frame") is None:
-        return f"lottie: {rep['frames']} frames, empty path (no object), deviation 0"
-    line = (f"lottie: {rep['frames']} frames at {rep['fps']:g} fps, max deviation from the trace "
-            f"{rep['max_deviation']:.3g} scene units ({rep['max_deviation_px']:.3g} px) "
-            f"at frame {rep['worst_frame']}")
+        return f"lottie: {rep['frames']} frames, no object with a path (no layer), deviation 0"
+    n = len(rep.get("objects", ()))
+    where = f"at frame {rep['worst_frame']}"
+    if n > 1:
+        where += f" of {json.dumps(rep['worst_object'], ensure_ascii=False)}"
+    line = (f"lottie: {f'{n} layers, ' if n > 1 else ''}{rep['frames']} frames at {rep['fps']:g} fps, "
+            f"max deviation from the trace {rep['max_deviation']:.3g} scene units "
+            f"({rep['max_deviation_px']:.3g} px) {where}")
     if "max_angle_deviation_deg" in rep:
         line += f", max angle deviation {rep['max_angle_deviation_deg']:.3g} deg"
     return line
@@ -81,20 +89,21 @@ def export_command(args: argparse.Namespace) -> int:
             raise UsageError(f"--report {report_file}: same file as the output or the scene")
         report = check_output(report_file, inputs=[args.scene], what="--report ")
     scene = load_scene(args.scene)
+    from kfeditor.core.commands import drawn_option
+    objects = drawn_option(scene, getattr(args, "objects", None), "export")
     name = os.path.splitext(os.path.basename(args.scene))[0]
 
     if fmt == "svg":
-        from kfeditor.export.svg import max_bezier_deviation, svg_document
-        text = svg_document(scene.path, title=name)
-        rep = {"format": "kfeditor-svg-report", "version": 1, "segments": int(scene.path.n_segments),
-               "path_length": float(scene.path_length),
-               "max_bezier_deviation": max_bezier_deviation(scene.path)}
+        from kfeditor.export.svg import svg_document
+        text = svg_document(objects, title=name)
+        rep = svg_report(objects)
         _write(target, text)
     else:
         from kfeditor.export.lottie import build_lottie, deviation_report, document_chunks
         # compact: per-frame keys stay arrays, the text is written in blocks
         doc, fit = build_lottie(scene, width=size[0], height=size[1], orient=orient, name=name,
-                                motion=getattr(args, "motion", None) or "frames", compact=True)
+                                motion=getattr(args, "motion", None) or "frames", compact=True,
+                                objects=objects)
         rep = deviation_report(doc, fit, scene, orient)
         rep["keyframes"] = sum(len(p["k"]) for lay in doc["layers"] for p in (lay["ks"]["p"], lay["ks"]["r"])
                                if p.get("a"))
@@ -103,6 +112,19 @@ def export_command(args: argparse.Namespace) -> int:
     if report is not None:
         _write(report, json.dumps(rep, indent=2, allow_nan=False) + "\n")
     return 0
+
+
+def svg_report(objects: list) -> dict:
+    """The SVG fidelity report (version 2): per exported object (those with
+    a non-empty path, drawing order) its ``index`` in the scene, ``name``,
+    ``segments``, ``path_length`` and ``max_bezier_deviation`` (the written
+    Beziers against the core's evaluation); at the top the largest."""
+    from kfeditor.export.svg import max_bezier_deviation, svg_objects
+    per = [{"index": k, "name": name, "segments": int(path.n_segments), "path_length": float(path.length),
+            "max_bezier_deviation": max_bezier_deviation(path)} for k, name, path in svg_objects(objects)]
+    return {"format": "kfeditor-svg-report", "version": 2,
+            "max_bezier_deviation": max((r["max_bezier_deviation"] for r in per), default=0.0),
+            "objects": per}
 
 
 def _write_chunks(target, chunks: Iterable[str]) -> int:

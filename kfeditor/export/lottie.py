@@ -1,5 +1,13 @@
-"""The animation as Lottie JSON (bodymovin 5.x): one shape layer, the teapot,
-moving along the path with the speed curve's timing.
+"""The animation as Lottie JSON (bodymovin 5.x): one shape layer per drawn
+object, the teapot, moving along the object's path with its speed curve's
+timing during its span and holding still at the path's start before it and
+at its end after it.
+
+Layers: one per drawn object with a non-empty path (a scene's visible
+objects, or those ``export --object`` names), named (``nm``) exactly as the
+object, ``ind`` its index in ``objects`` plus one, visible the whole
+animation; Lottie lists the topmost layer first, so ``layers[0]`` is the
+last object drawn.  All share one fit transform (below), of all their paths.
 
 Two motion encodings:
 
@@ -36,8 +44,8 @@ pixels, y down) by a *fit transform*::
 
     X = w / 2 + scale * (x - cx)        Y = h / 2 - scale * (y - cy)
 
-where ``(cx, cy)`` is the centre of the bounding box of the path (all its
-Bezier control points, which contain the curve, and the virtual
+where ``(cx, cy)`` is the centre of the bounding box of the paths (all their
+Bezier control points, which contain the curves, and the virtual
 keyframes), and ``scale`` (px per scene unit) makes that box fit inside the
 composition less a margin of the teapot's radius plus 8 px.  A one-keyframe
 path gets ``scale = 1``.  Rotation: Lottie's ``r`` is degrees clockwise on
@@ -67,7 +75,7 @@ from kfeditor.export.lottie_keys import FRAME_BLOCK, FrameKeys, document_chunks,
 from kfeditor.export.lottie_replay import deviation_report, evaluate_property  # noqa: F401
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene import Scene, SceneObject
 
 LOTTIE_VERSION = "5.7.4"
 MAX_FRAME_KEYS = 1_000_000          # one keyframe per frame: keep files sane
@@ -228,8 +236,19 @@ def _bezier_motion(scene, fit: Fit, max_piece_px: float = BEZIER_PIECE_PX, tail:
     robustness) is a hold key.  ``tail`` adds 0.01 px straight
     spatial pieces along the heading before frame 0 (from frame -1) and
     after frame N-1 (to frame N), never shown, because rlottie's
-    auto-orient has no direction exactly at the first and last key."""
+    auto-orient has no direction exactly at the first and last key.
+
+    An object moving during a span ``[t_in, t_out]`` other than ``[0, 1]``
+    gets its keys at the global frames of their local times, a hold key at
+    frame 0 before ``t_in`` and one from ``t_out`` to the last frame (no
+    ``tail``: its orientation is given by rotation keys instead)."""
     path, n = scene.path, int(scene.frames)
+    t_in, t_out = getattr(scene, "span", (0.0, 1.0))
+    whole = t_in == 0.0 and t_out == 1.0
+
+    def frame_of(tau):
+        return float(tau * (n - 1)) if whole else float(((1.0 - tau) * t_in + tau * t_out) * (n - 1))
+
     L = float(path.length)
     cum = np.asarray(path.cumulative_lengths, dtype=np.float64)
     seg_len = np.asarray(path.segment_lengths, dtype=np.float64)
@@ -262,7 +281,7 @@ def _bezier_motion(scene, fit: Fit, max_piece_px: float = BEZIER_PIECE_PX, tail:
         sub = fit.to_px(split(ctrl[i], ua, ub))
         if start is None:
             start = sub[0]
-        key = {"t": float(ta * (n - 1)), "s": [float(start[0]), float(start[1]), 0.0]}
+        key = {"t": frame_of(ta), "s": [float(start[0]), float(start[1]), 0.0]}
         if db > da:
             key.update({"i": {"x": [float(x2)], "y": [float(y2)]}, "o": {"x": [float(x1)], "y": [float(y1)]},
                         "to": [float(sub[1, 0] - start[0]), float(sub[1, 1] - start[1]), 0.0],
@@ -271,9 +290,15 @@ def _bezier_motion(scene, fit: Fit, max_piece_px: float = BEZIER_PIECE_PX, tail:
             key["h"] = 1
         keys.append(key)
         start = sub[3]
-    last = {"t": float(n - 1), "s": [float(start[0]), float(start[1]), 0.0]}
+    last = {"t": frame_of(1.0), "s": [float(start[0]), float(start[1]), 0.0]}
     keys.append(last)
-    if tail:
+    if not whole:
+        if keys[0]["t"] > 0.0:
+            keys.insert(0, {"t": 0.0, "s": list(keys[0]["s"]), "h": 1})
+        if last["t"] < n - 1:
+            last["h"] = 1
+            keys.append({"t": float(n - 1), "s": list(last["s"])})
+    elif tail:
         heading = -float(scene.angle_at([0.0])[0])
         step = 0.01 * np.array([math.cos(heading), math.sin(heading)])
         first = keys[0]["s"]
@@ -336,10 +361,25 @@ def _frame_values(scene, fit: Fit, orient: bool) -> tuple[np.ndarray, np.ndarray
     return pos, heading
 
 
-def build_lottie(scene: Scene, *, width: int = 800, height: int = 600, orient: bool = False,
+def lottie_objects(scene: Scene | SceneObject, objects: Sequence[SceneObject] | None = None
+                   ) -> list[SceneObject]:
+    """The objects that get a layer, in drawing order: ``objects`` (default
+    a scene's visible ones, or the one object) with a non-empty path."""
+    if objects is None:
+        if hasattr(scene, "objects"):
+            from kfeditor.core.trace import drawn
+            objects = drawn(scene)
+        else:
+            objects = [scene]
+    return [o for o in objects if o.path.n_points]
+
+
+def build_lottie(scene: Scene | SceneObject, *, width: int = 800, height: int = 600, orient: bool = False,
                  shape: str = "teapot", name: str = "kfeditor", motion: str = "frames",
-                 compact: bool = False) -> tuple[dict, Fit]:
-    """The Lottie document (a dict) for ``scene`` and the :class:`Fit` used.
+                 compact: bool = False, objects: Sequence[SceneObject] | None = None) -> tuple[dict, Fit]:
+    """The Lottie document (a dict) for ``scene`` and the :class:`Fit` used:
+    one layer per object of ``objects`` (default the scene's visible ones;
+    see :func:`lottie_objects`), the last drawn first.
 
     With ``compact`` the per-frame key lists stay :class:`FrameKeys` arrays
     (write the text with :func:`document_chunks`; :func:`deviation_report`
@@ -350,7 +390,7 @@ def build_lottie(scene: Scene, *, width: int = 800, height: int = 600, orient: b
     tests).  ``motion`` is ``"frames"`` (one key per frame, exact at every
     frame in any player) or ``"bezier"`` (keys only at segment joins, see
     :func:`_bezier_motion`; orientation then uses Lottie's auto-orient).
-    An empty path gives a composition with no layers."""
+    No object with a non-empty path gives a composition with no layers."""
     if motion not in MOTIONS:
         raise ValueError(f"unknown motion encoding {motion!r}")
     frames = int(scene.frames)
@@ -358,35 +398,47 @@ def build_lottie(scene: Scene, *, width: int = 800, height: int = 600, orient: b
         from kfeditor.core.errors import UsageError
         raise UsageError(f"Lottie export with one keyframe per frame: animation.frames = {frames} "
                          f"is more than {MAX_FRAME_KEYS}; use --motion bezier")
-    path = scene.path
+    objs = lottie_objects(scene, objects)
     fps = float(scene.fps)
     doc = {"v": LOTTIE_VERSION, "fr": fps, "ip": 0, "op": frames, "w": int(width), "h": int(height),
            "nm": name, "ddd": 0, "assets": [], "layers": [], "markers": [],
            "meta": {"g": "kfeditor"}}
     margin = shape_radius_px(shape, width, height) + MARGIN_PX
-    if path.n_points == 0:
+    if not objs:
         return doc, fit_transform((0, 0, 0, 0), width, height, margin)
-    fit = fit_transform(path_bounds(path), width, height, margin)
+    b = np.asarray([path_bounds(o.path) for o in objs], dtype=np.float64)
+    fit = fit_transform((b[:, 0].min(), b[:, 1].min(), b[:, 2].max(), b[:, 3].max()), width, height, margin)
     k = shape_scale(width, height)
+    for obj in reversed(objs):                  # Lottie: the topmost layer first
+        doc["layers"].append(_object_layer(obj, fit, shape, k, orient, motion, frames))
+    return (doc if compact else plain_document(doc)), fit
+
+
+def _object_layer(obj, fit: Fit, shape: str, k: float, orient: bool, motion: str, frames: int) -> dict:
+    """One object's shape layer: the teapot (or dot) moving as the object does."""
     items, anchor = shape_items(shape, k)
     auto_orient = 0
-    if motion == "bezier" and path.length > 0:
-        p = _bezier_motion(scene, fit, tail=orient)
+    whole = tuple(getattr(obj, "span", (0.0, 1.0))) == (0.0, 1.0)
+    if motion == "bezier" and obj.path.length > 0:
+        p = _bezier_motion(obj, fit, tail=orient and whole)
         r = _static(0)
-        auto_orient = int(orient)
+        auto_orient = int(orient and whole)
+        if orient and not whole:       # auto-orient has no direction while the object waits
+            r = _rotation_keys(_frame_values(obj, fit, True)[1])
     else:
-        pos, heading = _frame_values(scene, fit, orient)
+        pos, heading = _frame_values(obj, fit, orient)
         p = _frame_keys(pos, pad=1)
-        if orient:
-            rot = unwrap_headings(heading)
-            del heading
-            np.degrees(rot, out=rot)
-            np.negative(rot, out=rot)
-            r = _frame_keys(rot[:, None])
-        else:
-            r = _static(0)
+        r = _rotation_keys(heading) if orient else _static(0)
     ks = {"o": _static(100), "r": r, "p": p,
           "a": _static([anchor[0], anchor[1], 0.0]), "s": _static([100, 100, 100])}
-    doc["layers"].append({"ddd": 0, "ind": 1, "ty": 4, "nm": shape, "sr": 1, "ks": ks, "ao": auto_orient,
-                          "shapes": items, "ip": 0, "op": frames, "st": 0, "bm": 0})
-    return (doc if compact else plain_document(doc)), fit
+    index = obj.timeline.index_of(obj) if getattr(obj, "member", False) else 0
+    return {"ddd": 0, "ind": index + 1, "ty": 4, "nm": obj.name, "sr": 1, "ks": ks, "ao": auto_orient,
+            "shapes": items, "ip": 0, "op": frames, "st": 0, "bm": 0}
+
+
+def _rotation_keys(heading: np.ndarray) -> dict:
+    """Rotation keys (one per frame) from the trace headings (radians)."""
+    rot = unwrap_headings(heading)
+    np.degrees(rot, out=rot)
+    np.negative(rot, out=rot)
+    return _frame_keys(rot[:, None])

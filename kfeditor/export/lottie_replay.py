@@ -18,7 +18,7 @@ from kfeditor.export.bezier import cubic_derivatives, cubic_points, params_at_le
 from kfeditor.export.lottie_keys import FRAME_BLOCK, FrameKeys
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene import Scene, SceneObject
     from kfeditor.export.lottie import Fit
 
 
@@ -142,26 +142,60 @@ def _evaluate(keys: _Keys | np.ndarray, frames, tangents: bool = False):
     return (out, tan) if tangents else out
 
 
-def deviation_report(doc: dict, fit: Fit, scene: Scene, orient: bool, chunk: int = FRAME_BLOCK) -> dict:
-    """Largest distance between the Lottie motion (the written keyframes
-    evaluated by :func:`evaluate_property` at every frame ``0 .. N-1``) and
-    kfeditor's trace (``scene.sample`` at the frame times), in scene units
+def deviation_report(doc: dict, fit: Fit, scene: Scene | SceneObject, orient: bool,
+                     chunk: int = FRAME_BLOCK) -> dict:
+    """How far the Lottie motion is from kfeditor's trace, per object: for
+    every layer, the object of ``scene`` named as the layer (``nm``), the
+    written keyframes evaluated by :func:`evaluate_property` at every frame
+    ``0 .. N-1`` against ``object.sample`` at the frame times, in scene units
     and in composition px; with ``orient`` also the largest angle error
     (rotation keys, or auto-orient's direction of motion where defined).
-    Works through the frames in blocks of ``chunk`` (bounded memory); the
-    keys are read once, a :class:`FrameKeys` list as its array."""
+
+    The report (version 2) lists ``objects`` (one entry per layer, in
+    drawing order: ``name``, ``layer`` index, ``encoding``,
+    ``max_deviation``, ``max_deviation_px``, ``worst_frame``,
+    ``path_length``, ``max_deviation_relative``, with ``orient``
+    ``max_angle_deviation_deg``), and at its top the worst of them
+    (``worst_object`` names it).  Works through the frames in blocks of
+    ``chunk`` (bounded memory); the keys are read once, a
+    :class:`FrameKeys` list as its array."""
     frames = int(scene.frames)
-    rep = {"format": "kfeditor-lottie-report", "version": 1, "frames": frames,
+    rep = {"format": "kfeditor-lottie-report", "version": 2, "frames": frames,
            "fps": float(scene.fps), "fit": fit.as_dict()}
     if not doc["layers"]:
         rep.update({"encoding": "none", "max_deviation": 0.0, "max_deviation_px": 0.0,
-                    "worst_frame": None, "note": "empty path: no object"})
+                    "worst_frame": None, "objects": [], "note": "no object with a path: no layer"})
         return rep
-    layer = doc["layers"][0]
+    objs = {o.name: o for o in (scene.objects if hasattr(scene, "objects") else [scene])}
+    per = []
+    for j in reversed(range(len(doc["layers"]))):     # layers[0] is the topmost, the last drawn
+        layer = doc["layers"][j]
+        obj = objs.get(layer.get("nm"))
+        if obj is None:
+            raise ValueError(f"layer {j} ({layer.get('nm')!r}) is no object of the scene")
+        per.append({"name": obj.name, "layer": j, **_layer_deviation(layer, fit, obj, frames, orient, chunk)})
+    worst = max(per, key=lambda r: r["max_deviation"])
+    encodings = sorted({r["encoding"] for r in per})
+    rep.update({"encoding": encodings[0] if len(encodings) == 1 else ", ".join(encodings),
+                "max_deviation": worst["max_deviation"],
+                "max_deviation_px": max(r["max_deviation_px"] for r in per),
+                "worst_frame": worst["worst_frame"], "worst_object": worst["name"],
+                "path_length": worst["path_length"], "max_deviation_relative": worst["max_deviation_relative"]})
+    if orient:
+        rep["max_angle_deviation_deg"] = max(r["max_angle_deviation_deg"] for r in per)
+        undefined = sum(r.get("frames_without_direction", 0) for r in per)
+        if undefined:
+            rep["frames_without_direction"] = undefined
+    rep["objects"] = per
+    return rep
+
+
+def _layer_deviation(layer: dict, fit: Fit, obj: SceneObject, frames: int, orient: bool, chunk: int) -> dict:
+    """One layer's motion against its object's trace (see :func:`deviation_report`)."""
     ks = layer["ks"]
     pk = ks["p"].get("k", ())
     spatial = not isinstance(pk, FrameKeys) and any("to" in k for k in pk if isinstance(k, dict))
-    rep["encoding"] = "spatial Bezier keys at segment joins" if spatial else "one linear keyframe per frame"
+    out: dict = {"encoding": "spatial Bezier keys at segment joins" if spatial else "one linear keyframe per frame"}
     p_keys = _read_keys(ks["p"])
     r_keys = _read_keys(ks["r"]) if orient and not layer.get("ao") else None
     worst_units = worst_px = worst_deg = 0.0
@@ -172,7 +206,7 @@ def deviation_report(doc: dict, fit: Fit, scene: Scene, orient: bool, chunk: int
         times = f / (frames - 1)
         got, tan = _evaluate(p_keys, f, tangents=True)
         got_px = got[:, :2]
-        want = np.asarray(scene.sample(times), dtype=np.float64)
+        want = np.asarray(obj.sample(times), dtype=np.float64)
         err_units = np.linalg.norm(fit.to_scene(got_px) - want, axis=1)
         err_px = np.linalg.norm(got_px - fit.to_px(want), axis=1)
         i = int(np.argmax(err_units))
@@ -180,7 +214,7 @@ def deviation_report(doc: dict, fit: Fit, scene: Scene, orient: bool, chunk: int
             worst_units, worst_frame = float(err_units[i]), start + i
         worst_px = max(worst_px, float(err_px.max()))
         if orient:
-            want_deg = -np.degrees(np.asarray(scene.angle_at(times), dtype=np.float64))
+            want_deg = -np.degrees(np.asarray(obj.angle_at(times), dtype=np.float64))
             if layer.get("ao"):
                 got_deg = np.degrees(np.arctan2(tan[:, 1], tan[:, 0]))
             else:
@@ -190,11 +224,11 @@ def deviation_report(doc: dict, fit: Fit, scene: Scene, orient: bool, chunk: int
             undefined += int((~defined).sum())
             if defined.any():
                 worst_deg = max(worst_deg, float(diff[defined].max()))
-    L = float(scene.path_length)
-    rep.update({"max_deviation": worst_units, "max_deviation_px": worst_px, "worst_frame": worst_frame,
+    L = float(obj.path_length)
+    out.update({"max_deviation": worst_units, "max_deviation_px": worst_px, "worst_frame": worst_frame,
                 "path_length": L, "max_deviation_relative": worst_units / L if L > 0 else 0.0})
     if orient:
-        rep["max_angle_deviation_deg"] = worst_deg
+        out["max_angle_deviation_deg"] = worst_deg
         if undefined:
-            rep["frames_without_direction"] = undefined
-    return rep
+            out["frames_without_direction"] = undefined
+    return out

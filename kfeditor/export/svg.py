@@ -1,29 +1,35 @@
-"""The path as SVG: every Catmull-Rom segment as its exact cubic Bezier.
+"""The paths as SVG: every Catmull-Rom segment as its exact cubic Bezier,
+one group per drawn object.
 
 Coordinates are scene units written verbatim (full precision, ``repr``),
 with no transform anywhere.  SVG's y axis points down while kfeditor's
 points up, so the drawing appears mirrored top-to-bottom compared with the
 editor; flipping it would need a transform, which would break "the numbers
 in the file are the scene's numbers".  The ``viewBox`` is the bounding box
-of the curve's control points and all keyframes plus a margin.
+of every drawn curve's control points and all keyframes plus a margin.
 
-Document structure (ids are stable, for tools)::
+Document structure (ids are stable, for tools; ``K`` is the object's index
+in the scene's ``objects``, ``NAME`` its name, XML-escaped)::
 
     <svg viewBox=...>
-      <g id="path"><path id="kf-path" d="M x y C ... C ..."/></g>
-      <g id="markers">
-        <g id="guides">  dashed lines virtual keyframe -> neighbour </g>
-        <g id="keyframes"> <circle/> per interpolated keyframe </g>
-        <g id="virtual-keyframes"> <rect/> per virtual keyframe </g>
+      <g id="obj-K" data-name="NAME">         one per drawn object, drawing order
+        <path id="obj-K-path" d="M x y C ... C ..."/>
+        <g id="obj-K-markers">
+          <g id="obj-K-guides">  dashed lines virtual keyframe -> neighbour </g>
+          <g id="obj-K-keyframes"> <circle id="obj-K-kf-i"/> per interpolated keyframe </g>
+          <g id="obj-K-virtual-keyframes"> <rect id="obj-K-kf-i"/> per virtual keyframe </g>
+        </g>
       </g>
     </svg>
 
-An empty path has no ``<path>``; a one-keyframe path has ``d="M x y"``
-(a degenerate path of length 0).
+An object with an empty path has no group (an SVG of no such object has
+no ``<path>``); a one-keyframe path has ``d="M x y"`` (a degenerate path of
+length 0).
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Union
 from xml.sax.saxutils import escape, quoteattr
 
 import numpy as np
@@ -34,6 +40,9 @@ from kfeditor.export.bezier import path_bounds
 
 if TYPE_CHECKING:
     from kfeditor.core.path import Path
+    from kfeditor.core.scene import Scene, SceneObject
+
+Source = Union["Path", "SceneObject", "Scene", Sequence["SceneObject"]]
 
 
 def num(v: float) -> str:
@@ -58,13 +67,19 @@ def path_data(path: Path) -> str:
     return " ".join(out)
 
 
-def view_box(path: Path, pad_fraction: float = 0.05) -> tuple[float, float, float, float]:
+def view_box(path: Path | Sequence[Path], pad_fraction: float = 0.05) -> tuple[float, float, float, float]:
     """``(x, y, w, h)``: bounds of the control points (virtual keyframes
-    included) and all Bezier control points, plus a margin of
-    ``pad_fraction`` of the larger side (50 units for a point; an empty path
-    is the point at the origin).  The view's fit (:func:`fit_box`) with the
-    viewport sized to the box at one px per scene unit."""
-    box = path_bounds(path) if path.n_points else (0.0, 0.0, 0.0, 0.0)
+    included) and all Bezier control points of ``path`` (or of every path
+    of a list), plus a margin of ``pad_fraction`` of the larger side (50
+    units for a point; no points is the point at the origin).  The view's
+    fit (:func:`fit_box`) with the viewport sized to the box at one px per
+    scene unit."""
+    boxes = [path_bounds(p) for p in ((path,) if hasattr(path, "n_points") else path) if p.n_points]
+    if boxes:
+        b = np.asarray(boxes, dtype=np.float64)
+        box = (float(b[:, 0].min()), float(b[:, 1].min()), float(b[:, 2].max()), float(b[:, 3].max()))
+    else:
+        box = (0.0, 0.0, 0.0, 0.0)
     extent = float(max(box[2] - box[0], box[3] - box[1]))
     pad = pad_fraction * extent if extent > 0 else 50.0
     return fit_box(box, margins=pad, scale=1.0).rect
@@ -85,14 +100,38 @@ def display_size(vw: float, vh: float) -> tuple[float, float]:
     return 1000.0 * (vw / big), 1000.0 * (vh / big)
 
 
-def svg_document(path: Path, title: str = "kfeditor path") -> str:
-    """The SVG text for ``path`` (a ``kfeditor.core.path.Path``)."""
-    vx, vy, vw, vh = view_box(path)
+def svg_objects(source: Source) -> list[tuple[int, str, Path]]:
+    """``(index in objects, name, path)`` of what an SVG of ``source`` draws:
+    a ``Scene``'s visible objects, a list of objects, one object, or a bare
+    ``Path`` (one object ``"object"`` at index 0); objects with an empty
+    path left out."""
+    if hasattr(source, "n_points"):                   # a Path
+        items = [(0, "object", source)]
+    else:
+        if hasattr(source, "objects"):                # a Scene
+            from kfeditor.core.trace import drawn
+            source = drawn(source)
+        objs = [source] if hasattr(source, "span") else list(source)
+        items = [(_index(o), o.name, o.path) for o in objs]
+    return [it for it in items if it[2].n_points]
+
+
+def _index(obj: SceneObject) -> int:
+    return obj.timeline.index_of(obj) if obj.member else 0
+
+
+def svg_document(source: Source, title: str = "kfeditor path") -> str:
+    """The SVG text for ``source``: a ``Scene`` (its visible objects), a list
+    of objects (``export --object``), one ``SceneObject``, or a
+    ``kfeditor.core.path.Path`` (as one object ``"object"``, index 0)."""
+    items = svg_objects(source)
+    vx, vy, vw, vh = view_box([p for _, _, p in items])
     big = max(vw, vh)
     unit = big / 110.0          # marker and stroke sizes follow the drawing's size
     # (kept positive for a drawing only a few subnormal steps across)
     stroke, radius = max(0.35 * unit, _TINIEST), max(0.9 * unit, _TINIEST)
     disp_w, disp_h = display_size(vw, vh)
+    alphas = sorted({float(p.alpha) for _, _, p in items}) or [0.0]
     lines = [
         '<?xml version="1.0" encoding="UTF-8"?>',
         f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" '
@@ -100,37 +139,43 @@ def svg_document(path: Path, title: str = "kfeditor path") -> str:
         f'width="{num(disp_w)}" height="{num(disp_h)}">',
         f"  <title>{escape(title)}</title>",
         "  <desc>kfeditor export: Catmull-Rom path as exact cubic Beziers, coordinates in scene "
-        f"units (alpha = {num(path.alpha)}; y as in the scene, so the image is mirrored "
+        f"units (alpha = {', '.join(num(a) for a in alphas)}; y as in the scene, so the image is mirrored "
         "top-to-bottom compared with the editor).</desc>",
     ]
-    d = path_data(path)
-    lines.append('  <g id="path">')
-    if d:
-        lines.append(f'    <path id="kf-path" d={quoteattr(d)} fill="none" stroke="#222222" '
-                     f'stroke-width="{num(stroke)}" stroke-linejoin="round" stroke-linecap="round"/>')
-    lines.append("  </g>")
-    lines.append('  <g id="markers">')
-    pts = np.asarray(path.points, dtype=np.float64).reshape(-1, 2)
-    n = len(pts)
-    lines.append(f'    <g id="guides" fill="none" stroke="#888888" stroke-width="{num(stroke * 0.6)}" '
-                 f'stroke-dasharray="{num(2 * unit)} {num(unit)}">')
-    if n:
-        for a, b in ((0, 1), (n - 1, n - 2)):
-            lines.append(f'      <line x1="{num(pts[a, 0])}" y1="{num(pts[a, 1])}" '
-                         f'x2="{num(pts[b, 0])}" y2="{num(pts[b, 1])}"/>')
-    lines.append("    </g>")
-    lines.append(f'    <g id="keyframes" fill="#2563eb" stroke="#ffffff" stroke-width="{num(stroke * 0.5)}">')
-    for i in range(1, n - 1):
-        lines.append(f'      <circle id="kf-{i}" cx="{num(pts[i, 0])}" cy="{num(pts[i, 1])}" r="{num(radius)}"/>')
-    lines.append("    </g>")
-    lines.append(f'    <g id="virtual-keyframes" fill="none" stroke="#888888" stroke-width="{num(stroke)}">')
-    for i in ((0, n - 1) if n else ()):
-        lines.append(f'      <rect id="kf-{i}" x="{num(pts[i, 0] - radius)}" y="{num(pts[i, 1] - radius)}" '
-                     f'width="{num(2 * radius)}" height="{num(2 * radius)}"/>')
-    lines.append("    </g>")
-    lines.append("  </g>")
+    for k, name, path in items:
+        lines += _object_group(k, name, path, stroke, radius, unit)
     lines.append("</svg>")
     return "\n".join(lines) + "\n"
+
+
+def _object_group(k: int, name: str, path: Path, stroke: float, radius: float, unit: float) -> list[str]:
+    """The lines of one object's ``<g id="obj-K">``: its path, then its markers."""
+    o = f"obj-{k}"
+    lines = [f'  <g id="{o}" data-name={quoteattr(name)}>',
+             f'    <path id="{o}-path" d={quoteattr(path_data(path))} fill="none" stroke="#222222" '
+             f'stroke-width="{num(stroke)}" stroke-linejoin="round" stroke-linecap="round"/>',
+             f'    <g id="{o}-markers">']
+    pts = np.asarray(path.points, dtype=np.float64).reshape(-1, 2)
+    n = len(pts)
+    lines.append(f'      <g id="{o}-guides" fill="none" stroke="#888888" stroke-width="{num(stroke * 0.6)}" '
+                 f'stroke-dasharray="{num(2 * unit)} {num(unit)}">')
+    for a, b in ((0, 1), (n - 1, n - 2)):
+        lines.append(f'        <line x1="{num(pts[a, 0])}" y1="{num(pts[a, 1])}" '
+                     f'x2="{num(pts[b, 0])}" y2="{num(pts[b, 1])}"/>')
+    lines.append("      </g>")
+    lines.append(f'      <g id="{o}-keyframes" fill="#2563eb" stroke="#ffffff" stroke-width="{num(stroke * 0.5)}">')
+    for i in range(1, n - 1):
+        lines.append(f'        <circle id="{o}-kf-{i}" cx="{num(pts[i, 0])}" cy="{num(pts[i, 1])}" '
+                     f'r="{num(radius)}"/>')
+    lines.append("      </g>")
+    lines.append(f'      <g id="{o}-virtual-keyframes" fill="none" stroke="#888888" stroke-width="{num(stroke)}">')
+    for i in (0, n - 1):
+        lines.append(f'        <rect id="{o}-kf-{i}" x="{num(pts[i, 0] - radius)}" y="{num(pts[i, 1] - radius)}" '
+                     f'width="{num(2 * radius)}" height="{num(2 * radius)}"/>')
+    lines.append("      </g>")
+    lines.append("    </g>")
+    lines.append("  </g>")
+    return lines
 
 
 def max_bezier_deviation(path: Path, samples_per_segment: int = 64, d: str | None = None) -> float:

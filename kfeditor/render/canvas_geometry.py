@@ -64,6 +64,7 @@ class CanvasGeometry:
     line_counts: np.ndarray | None = None   # (S,) samples per segment
     line_vstart: np.ndarray | None = None   # (M + 1,) first strip vertex of each polyline point (None: not spliceable)
     line_first: int = 0                     # vertex index where the curve strip starts (the last strip)
+    parts: list["CanvasGeometry"] | None = None   # several objects' builds in one (merge_geometries)
 
     @property
     def built(self) -> bool:
@@ -130,6 +131,32 @@ def build_geometry(curve: Curve, scale: Scale, px_per_unit: float, origin: np.nd
         geo.line_vstart = None        # the curve strip is not the last one, or cleaning dropped points
     geo.points = pts.copy()
     geo.groups, geo.markers_drawn, geo.instances = marker_instances(pts, o, scale, dedup_px)
+    return geo
+
+
+def merge_geometries(parts: list[CanvasGeometry], origin: np.ndarray) -> CanvasGeometry:
+    """Several builds made with the same ``origin`` (one per object, in
+    drawing order) as one geometry: their vertices and marker instances
+    concatenated (one upload each), each part's ``strips`` and ``groups``
+    shifted to index into them and kept in ``parts``, so a renderer draws
+    part after part from the same two buffers.  Not spliceable, not
+    ``built`` (a later single build starts afresh)."""
+    geo = CanvasGeometry(origin=np.asarray(origin, np.float64).copy(), parts=[])
+    verts, inst = [], []
+    v0 = i0 = 0
+    for p in parts:
+        q = CanvasGeometry(origin=geo.origin, alpha=p.alpha, markers_drawn=p.markers_drawn)
+        q.strips = [(first + v0, count, color, width) for first, count, color, width in p.strips]
+        q.groups = {name: (first + i0, count) for name, (first, count) in p.groups.items()}
+        geo.parts.append(q)
+        verts.append(p.vertices)
+        inst.append(p.instances)
+        v0 += len(p.vertices)
+        i0 += len(p.instances)
+        geo.markers_drawn += p.markers_drawn
+    if verts:
+        geo.vertices = np.concatenate(verts)
+        geo.instances = np.concatenate(inst)
     return geo
 
 

@@ -39,6 +39,7 @@ from kfeditor.render.canvas_geometry import (
     LineStyle,
     build_geometry,
     changed_rect,
+    merge_geometries,
     splice_curve_strip,
 )
 from kfeditor.render.geometry import Rect, bounds_of
@@ -196,6 +197,17 @@ class PathCanvas(CanvasKind):
         return build_geometry(curve, _scale(view), view.px_per_unit, origin, self.line, _HANDLE,
                               style.FEATHER_PX, style.MITER_LIMIT, track_line=True,
                               dedup_px=style.MARKER_DEDUP_PX, alpha=curve.alpha)
+
+    def build_many(self, curves: list[Path], view: Ortho2D) -> CanvasGeometry:
+        """One build of several paths (several objects, drawing order) around
+        one origin, the centre of all their points: each path's geometry is
+        one of the result's ``parts`` (:func:`merge_geometries`)."""
+        pts = [np.asarray(c.points, dtype=np.float64).reshape(-1, 2) for c in curves]
+        b = bounds_of(np.concatenate(pts)) if pts else None
+        origin = np.zeros(2) if b is None else np.array([(b[0] + b[2]) / 2, (b[1] + b[3]) / 2])
+        parts = [build_geometry(c, _scale(view), view.px_per_unit, origin, self.line, _HANDLE, style.FEATHER_PX,
+                                style.MITER_LIMIT, dedup_px=style.MARKER_DEDUP_PX, alpha=c.alpha) for c in curves]
+        return merge_geometries(parts, origin)
 
     def update_in_place(self, old: CanvasGeometry, curve: Path, view: Ortho2D
                         ) -> tuple[CanvasGeometry, list[tuple[int, np.ndarray]] | None] | None:

@@ -1,4 +1,8 @@
-"""``kfeditor render SCENE -o OUT [--time T | --frame K] [--size WxH] [--quiet]``
+"""``kfeditor render SCENE -o OUT [--time T | --frame K] [--size WxH] [--object NAME ...] [--quiet]``
+
+Draws every visible object of the scene in drawing order, or with
+``--object NAME`` (repeatable, compared after NFC) only the named ones,
+hidden or not; the view fit covers what is drawn.
 
 Output by ``OUT``:
   ``*.png``     one frame (``--time T`` in [0, 1], or ``--frame K`` in
@@ -140,22 +144,24 @@ class _Progress:
 
 
 def render_to(scene: Scene, out: Target | str, kind: str, size: tuple[int, int], t: float = 0.0,
-              progress: _Progress | None = None) -> dict[str, float]:
+              progress: _Progress | None = None, objects: list | None = None) -> dict[str, float]:
     """Write ``scene`` to ``out`` (a name or the ``Target`` that
     ``check_output`` gave) and return timing stats
-    ``{"frames", "draw_s", "encode_s"}`` (used by the bench)."""
-    from kfeditor.render.headless import fit_view, render_frames
+    ``{"frames", "draw_s", "encode_s"}`` (used by the bench).  ``objects``:
+    the objects to draw (default the scene's visible ones)."""
+    from kfeditor.render.headless import drawn_objects, fit_view, render_frames
 
     w, h = size
     if kind == "mp4":
         w, h = w + (w % 2), h + (h % 2)
-    view = fit_view(scene, w, h)
+    objs = drawn_objects(scene) if objects is None else list(objects)
+    view = fit_view(objs, w, h)
     stats = {"frames": 0, "draw_s": 0.0, "encode_s": 0.0}
     times = np.array([t]) if kind == "png" else scene.frame_times()
     progress = progress or _Progress(len(times), False)
 
     def frames():
-        it = render_frames(scene, times, w, h, view=view)
+        it = render_frames(objs, times, w, h, view=view)
         while True:
             t0 = _time.perf_counter()
             try:
@@ -202,6 +208,8 @@ def render_command(args: argparse.Namespace) -> int:
         raise UsageError("--time / --frame select one frame and apply to .png output only")
     target = _check_writable(out, kind, args.scene)
     scene = load_scene(args.scene)
+    from kfeditor.core.commands import drawn_option
+    objects = drawn_option(scene, getattr(args, "objects", None), "render")
     from kfeditor.core.scene import display_name
     check_fps(kind, scene.fps, display_name(args.scene))
     t = _frame_time(args, scene)
@@ -210,7 +218,7 @@ def render_command(args: argparse.Namespace) -> int:
 
     from kfeditor.render.context import ContextError
     try:
-        render_to(scene, target, kind, size, t=t, progress=progress)
+        render_to(scene, target, kind, size, t=t, progress=progress, objects=objects)
     except ContextError as exc:
         print(f"kfeditor render: {exc}", file=sys.stderr)
         return 1

@@ -1,10 +1,14 @@
 """Scene -> RGBA images without an editor: one process-wide hidden context
-and one path renderer, reused across calls (``kfeditor render``, goldens)."""
+and one path renderer, reused across calls (``kfeditor render``, goldens).
+
+What is drawn: a ``Scene``'s visible objects (:func:`drawn_objects`), one
+``SceneObject``, or a list of objects (``kfeditor render --object``), in
+drawing order; the view fit covers what is drawn."""
 from __future__ import annotations
 
 import atexit
-from collections.abc import Iterable, Iterator
-from typing import TYPE_CHECKING
+from collections.abc import Iterable, Iterator, Sequence
+from typing import TYPE_CHECKING, Union
 
 import numpy as np
 
@@ -14,8 +18,10 @@ from kfeditor.render.geometry import bounds_of
 from kfeditor.render.timing_marks import TimingOptions
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene import Scene, SceneObject
     from kfeditor.render.renderer import CanvasRenderer
+
+Drawable = Union["Scene", "SceneObject", Sequence["SceneObject"]]
 
 _state = {"ctx": None, "renderer": None}
 
@@ -49,55 +55,82 @@ def shutdown() -> None:
         ctx.close()
 
 
-def fit_view(scene: Scene, width: int, height: int, margin_px: float = style.FIT_MARGIN_PX) -> Ortho2D:
-    """An ``Ortho2D`` of ``width x height`` showing the whole path (the curve,
-    which may overshoot its control points, and the virtual keyframes) with
-    ``margin_px`` pixels of margin, however small the path; an empty or
-    one-point path gets a 100-unit box around it (the origin for an empty
-    path)."""
+def drawn_objects(scene: Drawable) -> list[SceneObject]:
+    """The objects drawn of ``scene``: a ``Scene``'s visible ones, a list as
+    it is, one object alone."""
+    if isinstance(scene, (list, tuple)):
+        return list(scene)
+    if hasattr(scene, "objects"):
+        from kfeditor.core.trace import drawn
+        return drawn(scene)
+    return [scene]
+
+
+def _target(objs: list[SceneObject]):
+    """What the renderer is given: one object as itself (the single-object
+    picture, bit for bit the editor's), else the list (grid only for none)."""
+    return objs[0] if len(objs) == 1 else objs
+
+
+def fit_view(scene: Drawable, width: int, height: int, margin_px: float = style.FIT_MARGIN_PX) -> Ortho2D:
+    """An ``Ortho2D`` of ``width x height`` showing every drawn object's whole
+    path (the curve, which may overshoot its control points, and the virtual
+    keyframes; hidden objects of a ``Scene`` left out) with ``margin_px``
+    pixels of margin, however small the paths; when there is only one point
+    or none, a 100-unit box around it (the origin for none)."""
     view = Ortho2D(width, height)
-    pts = np.asarray(scene.path.points, dtype=np.float64).reshape(-1, 2)
+    paths = [o.path for o in drawn_objects(scene)]
+    pts = np.concatenate([np.asarray(p.points, dtype=np.float64).reshape(-1, 2) for p in paths]
+                         ) if paths else np.zeros((0, 2))
     # A path smaller than the default 100-unit box is zoomed to fit too (only
     # an empty or one-point path has nothing to fit); a flat one gets 5% of
     # its length across.
     extent = float(np.ptp(pts, axis=0).max()) if len(pts) else 0.0
     min_extent = 100.0 if extent == 0.0 else min(100.0, max(0.05 * extent, 1e-9))
     view.fit_points(pts, margin_px=margin_px, min_extent=min_extent)
-    if len(pts) >= 4:
-        line = scene.path.polyline(view.px_per_unit)
-        b = bounds_of(np.vstack([pts, line]))
+    lines = [p.polyline(view.px_per_unit) for p in paths if len(p.points) >= 4]
+    if lines:
+        b = bounds_of(np.vstack([pts, *lines]))
         if b is not None:
             view.fit_points(np.array([[b[0], b[1]], [b[2], b[3]]]), margin_px=margin_px, min_extent=min_extent)
     return view
 
 
-def render_frame(scene: Scene, width: int = 800, height: int = 600, time: float | None = 0.0,
+def render_frame(scene: Drawable, width: int = 800, height: int = 600, time: float | None = 0.0,
                  view: Ortho2D | None = None, selected: int | None = None, hover: int | None = None,
                  timing: TimingOptions | None = None) -> np.ndarray:
     """Render ``scene`` at normalized ``time`` (None: no animated object) into a
     ``(height, width, 4)`` uint8 RGBA array, top row first.  ``view`` defaults
     to ``fit_view(scene, width, height)``; ``timing``: which timing marks
-    (frame dots, ghosts, pins) to draw, none by default."""
+    (frame dots, ghosts, pins) to draw, none by default.  ``selected``,
+    ``hover`` and ``timing`` apply when one object is drawn."""
+    target = _target(drawn_objects(scene))
     r = _renderer()
     view = view if view is not None else fit_view(scene, width, height)
     saved = r.timing
     r.timing = timing if timing is not None else TimingOptions()
     try:
-        r.render(scene, view, width, height, time=time, selected=selected, hover=hover)
+        r.render(target, view, width, height, time=time, selected=selected, hover=hover)
     finally:
         r.timing = saved
     return r.read_pixels()
 
 
-def render_frames(scene: Scene, times: Iterable[float] | None = None, width: int = 800, height: int = 600,
+def render_frames(scene: Drawable, times: Iterable[float] | None = None, width: int = 800, height: int = 600,
                   view: Ortho2D | None = None) -> Iterator[np.ndarray]:
     """Yield one ``(H, W, 4)`` uint8 frame per time in ``times`` (default the
     scene's frame times ``k / (frames - 1)``), all with the same fitted view.
     A generator, so long animations are never all in memory."""
-    times = scene.frame_times() if times is None else np.asarray(times, dtype=np.float64).reshape(-1)
-    view = view if view is not None else fit_view(scene, width, height)
+    objs = drawn_objects(scene)
+    if times is None:
+        if isinstance(scene, (list, tuple)) and not objs:
+            raise ValueError("render_frames of no objects needs the times")
+        times = (objs[0] if isinstance(scene, (list, tuple)) else scene).frame_times()
+    times = np.asarray(times, dtype=np.float64).reshape(-1)
+    view = view if view is not None else fit_view(objs, width, height)
+    target = _target(objs)
     r = _renderer()
     for t in times:
         _state["ctx"].make_current()
-        r.render(scene, view, width, height, time=float(t))
+        r.render(target, view, width, height, time=float(t))
         yield r.read_pixels()

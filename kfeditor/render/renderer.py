@@ -115,6 +115,7 @@ class CanvasRenderer:
         self.in_place_count = 0        # rebuilds done by re-tessellating a few segments in place
         self._key = None
         self._built_for = None
+        self._many_paths: tuple | None = None    # the paths of the last build of several objects
         self._static_key = None
         self._frame_key = None
         self._geo = CanvasGeometry()
@@ -148,8 +149,9 @@ class CanvasRenderer:
         ``width x height`` framebuffer and return the GL texture id (RGBA8,
         origin bottom-left: show it with flipped V).
 
-        ``scene``: a ``Scene`` (or, for ``"path"``, a ``Path``; for
-        ``"speed"``, a ``SpeedCurve``).  ``time``: normalized time of the
+        ``scene``: a ``Scene`` or a ``SceneObject`` (or, for ``"path"``, a
+        ``Path``; for ``"speed"``, a ``SpeedCurve``); on the path canvas also
+        a list of objects, drawn in order (see :meth:`_render_many`).  ``time``: normalized time of the
         animated object (blue teapot on the path, blue dot on the speed
         curve), or None for none.  ``selected`` / ``hover``: control point
         indices (virtual ones included) to ring, or None.  The view is resized
@@ -161,6 +163,8 @@ class CanvasRenderer:
             raise ValueError(f"framebuffer size must be positive, not {width}x{height}")
         if view.width != width or view.height != height:
             view.resize(width, height)
+        if isinstance(scene, (list, tuple)):
+            return self._render_many(list(scene), view, width, height, time)
         kind = self.canvas
         curve = kind.curve_of(scene)
         okey = self.marks.key(self.kind, scene, curve, view, self.timing)
@@ -203,6 +207,56 @@ class CanvasRenderer:
                 self._compose(items, proj, width, height)
                 if self._dirty and covers:     # the editable points over the moving object
                     draw_order.points_over(kind, self.markers, self._geo, view, covers, proj, width, height)
+                self._frame_key = frame_key
+                self.frame_count += 1
+        return self._out.texture
+
+    def _render_many(self, objs: list, view: Ortho2D, width: int, height: int, time: float | None) -> int:
+        """Several objects (``kfeditor render`` of a scene of many, or of
+        none): the static layer holds every object's curve, handle lines and
+        keyframe markers, object after object in drawing order (the first
+        drawn first, under the others); a frame draws every object's moving
+        teapot over it, in the same order, so no path hides a moving object.
+        No rings and no timing marks; the geometry is rebuilt when a path
+        changes or the zoom does, the static layer when the view does."""
+        kind = self.canvas
+        if kind.name != "path":
+            raise ValueError("several objects are drawn on the path canvas only")
+        paths = tuple(o.path for o in objs)
+        key = ("many", tuple(int(p.revision) for p in paths), float(view.scale[0]), float(view.scale[1]))
+        same = (self._many_paths is not None and len(self._many_paths) == len(paths)
+                and all(a is b for a, b in zip(self._many_paths, paths)) and self._key == key)
+        static_key = (key, float(view.center[0]), float(view.center[1]), width, height, None, None)
+        frame_key = (static_key, self.layer_count, tuple(int(o.revision) for o in objs),
+                     None if time is None else float(time), None, None)
+        if (same and self._out is not None and (self._out.width, self._out.height) == (width, height)
+                and static_key == self._static_key and frame_key == self._frame_key):
+            return self._out.texture
+        with SavedState():
+            self._ensure_targets(width, height)
+            self.markers.ensure_sprite()
+            if not same:
+                self._geo = kind.build_many(list(paths), view)
+                self._strip_vbo.upload(self._geo.vertices)
+                self.markers.upload_instances(self._geo.instances)
+                self._built_for, self._key, self._many_paths = None, key, paths
+                self._static_key = None
+                self.rebuild_count += 1
+            self._overlay = None
+            proj = view.projection_matrix() @ _translate(self._geo.origin)
+            if static_key != self._static_key:
+                self._draw_static(view, proj, width, height)
+                self._layer_rect = None
+                self._static_key = static_key
+                self.layer_count += 1
+                self._frame_key = None
+            frame_key = (static_key, self.layer_count, *frame_key[2:])
+            if frame_key != self._frame_key:
+                items: list[_Item] = []
+                for o in objs:
+                    items += draw_order.dynamic_items(kind, self.markers, self._geo, lambda: self._out.fbo,
+                                                      o, o.path, view, time, None, None)[0]
+                self._compose(items, proj, width, height)
                 self._frame_key = frame_key
                 self.frame_count += 1
         return self._out.texture
@@ -355,16 +409,19 @@ class CanvasRenderer:
             blit(self._ms.fbo, target, x0, y0, x1, y1)
             # Strips and markers antialias themselves: one sample per pixel (module docstring, "Layers").
             GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, target)
-            self._draw_strips(proj, w, h)
-            for first, count, st in kind.static_draws(geo):
-                self.markers.draw_group(first, count, st, proj, w, h)
+            for part in geo.parts if geo.parts is not None else (geo,):
+                self._draw_strips(proj, w, h, part.strips)
+                for first, count, st in kind.static_draws(part):
+                    self.markers.draw_group(first, count, st, proj, w, h)
+                if part is not geo and kind.sprite_group is not None:   # several objects: one after another
+                    self.markers.draw_sprites(*part.groups.get(kind.sprite_group, (0, 0)), proj, w, h)
         sprites = (lambda: self.markers.draw_sprites(*geo.groups.get(kind.sprite_group, (0, 0)), proj, w, h))
         if post:                               # dots under the keyframe sprites (timing_gl.PostLayer)
             self._post.finish(self._static.fbo, rect, w, h, self.markers,
                               sprites if kind.sprite_group is not None else None,
                               lambda: tg.draw_under(proj, w, h),
                               lambda: tg.draw_path_badges(proj, w, h) if kind.name == "path" else None)
-        elif kind.sprite_group is not None:
+        elif kind.sprite_group is not None and geo.parts is None:
             # Sprites are pixel-aligned and pre-antialiased: MSAA adds nothing
             # but cost, so they go on top of the resolved layer.
             GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self._static.fbo)
@@ -372,14 +429,15 @@ class CanvasRenderer:
         GL.glDisable(GL.GL_SCISSOR_TEST)
         GL.glBindVertexArray(0)
 
-    def _draw_strips(self, proj: np.ndarray, w: int, h: int) -> None:
-        if not self._geo.strips:
+    def _draw_strips(self, proj: np.ndarray, w: int, h: int, strips: list | None = None) -> None:
+        strips = self._geo.strips if strips is None else strips
+        if not strips:
             return
         s = self._stroke
         s.use_on_canvas(proj, w, h)
         s.set_f("u_feather", style.FEATHER_PX)
         GL.glBindVertexArray(self._stroke_vao)
-        for first, count, color, width in self._geo.strips:
+        for first, count, color, width in strips:
             s.set_f("u_color", *color)
             s.set_f("u_half_width", width / 2.0)
             GL.glDrawArrays(GL.GL_TRIANGLE_STRIP, first, count)

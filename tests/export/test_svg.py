@@ -72,8 +72,8 @@ def test_svgpathtools_points_match_core_evaluation():
 def test_markers_and_view_box():
     p = Path(DEFAULT_PATH_POINTS, 0.0)
     root = _parse(svg_document(p))
-    kf = root.find(".//s:g[@id='keyframes']", NS)
-    virt = root.find(".//s:g[@id='virtual-keyframes']", NS)
+    kf = root.find(".//s:g[@id='obj-0-keyframes']", NS)
+    virt = root.find(".//s:g[@id='obj-0-virtual-keyframes']", NS)
     circles = kf.findall("s:circle", NS)
     rects = virt.findall("s:rect", NS)
     P = np.asarray(DEFAULT_PATH_POINTS)
@@ -83,8 +83,9 @@ def test_markers_and_view_box():
         cx = float(r.get("x")) + float(r.get("width")) / 2
         cy = float(r.get("y")) + float(r.get("height")) / 2
         assert math.isclose(cx, q[0], abs_tol=1e-9) and math.isclose(cy, q[1], abs_tol=1e-9)
-    # markers are not inside the path group; no transform anywhere
-    assert root.find(".//s:g[@id='path']//s:circle", NS) is None
+    # the markers are the object's, beside its path; no transform anywhere
+    assert root.find("s:g[@id='obj-0']/s:path[@id='obj-0-path']", NS) is not None
+    assert root.find("s:g[@id='obj-0']/s:g[@id='obj-0-markers']//s:circle", NS) is not None
     assert all(el.get("transform") is None for el in root.iter())
     # the viewBox contains every control point and the whole curve
     vx, vy, vw, vh = map(float, root.get("viewBox").split())
