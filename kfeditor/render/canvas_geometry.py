@@ -157,6 +157,8 @@ def merge_geometries(parts: list[CanvasGeometry], origin: np.ndarray) -> CanvasG
     if verts:
         geo.vertices = np.concatenate(verts)
         geo.instances = np.concatenate(inst)
+    for q in geo.parts:
+        q.instances = geo.instances          # (shared: a part's groups index into it)
     return geo
 
 

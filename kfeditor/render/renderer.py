@@ -216,7 +216,9 @@ class CanvasRenderer:
         none): the static layer holds every object's curve, handle lines and
         keyframe markers, object after object in drawing order (the first
         drawn first, under the others); a frame draws every object's moving
-        teapot over it, in the same order, so no path hides a moving object.
+        teapot over it, in the same order, so no path hides a moving object,
+        and then each object's keyframes under its own teapot once more (as
+        for one object: :mod:`~kfeditor.render.draw_order`).
         No rings and no timing marks; the geometry is rebuilt when a path
         changes or the zoom does, the static layer when the view does."""
         kind = self.canvas
@@ -253,10 +255,16 @@ class CanvasRenderer:
             frame_key = (static_key, self.layer_count, *frame_key[2:])
             if frame_key != self._frame_key:
                 items: list[_Item] = []
-                for o in objs:
-                    items += draw_order.dynamic_items(kind, self.markers, self._geo, lambda: self._out.fbo,
-                                                      o, o.path, view, time, None, None)[0]
+                covered = []
+                for o, part in zip(objs, self._geo.parts):
+                    its, covers = draw_order.dynamic_items(kind, self.markers, part, lambda: self._out.fbo,
+                                                           o, o.path, view, time, None, None)
+                    items += its
+                    covered.append((part, covers))
                 self._compose(items, proj, width, height)
+                for part, covers in covered if self._dirty else ():
+                    if covers:       # each object's keyframes over its own moving teapot, as for one object
+                        draw_order.points_over(kind, self.markers, part, view, covers, proj, width, height)
                 self._frame_key = frame_key
                 self.frame_count += 1
         return self._out.texture

@@ -368,9 +368,11 @@ def test_sample_scene_loads_and_is_canonical(f):
     s = load_scene(f)
     assert s.to_json() == f.read_text(encoding="utf-8")   # written by Scene.save
     tr = s.trace(frames=50)
-    assert len(tr["objects"][0]["frames"]) == 50
-    if s.path.n_keyframes >= 2:
-        assert all(math.isfinite(fr["x"]) for fr in tr["objects"][0]["frames"])
+    assert len(tr["objects"]) == len(s.objects)
+    for obj, got in zip(s.objects, tr["objects"]):
+        assert len(got["frames"]) == 50
+        if obj.path.n_keyframes >= 2:
+            assert all(math.isfinite(fr["x"]) for fr in got["frames"])
 
 
 def test_utf8_bom_and_crlf_accepted(tmp_path):

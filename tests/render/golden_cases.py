@@ -37,6 +37,17 @@ def _thousand():
     return scene
 
 
+def _many():
+    """Three staggered objects, a hidden fourth far away (left out of the
+    fit), drawn at a time when each is somewhere else along its span."""
+    from kfeditor.core.path import Path
+    from kfeditor.core.scene import SceneObject
+    scene = _scene_file("three-dots")
+    far = SceneObject("far", Path([[5000, 5000], [5100, 5000], [5200, 5100], [5300, 5000]]), visible=False)
+    scene.add_object(far)
+    return scene
+
+
 def _with_speed(scene, points):
     result = scene.speed.set_points(points)
     assert result.ok, result.reason          # a refused curve would silently test the old one
@@ -54,10 +65,17 @@ def path_cases():
         "path_cusp": (lambda: _scene_file("cusp"), (320, 240), 0.45),
         "path_ease_in_out": (lambda: _scene_file("ease-in-out"), (480, 320), 0.25),
         "path_1000_keyframes": (_thousand, (480, 480), 0.3),
+        "path_three_objects": (_many, (480, 320), 0.45),
+        "path_no_objects": (lambda: _objects([]), (320, 240), 0.5),
         # Same path and time, different speed curves: the blue teapot moves.
         **{f"path_speed_{k}": (lambda v=v: _with_speed(_scene_file("demo"), v), (320, 240), 0.3)
            for k, v in SPEED_CURVES.items()},
     }
+
+
+def _objects(objs):
+    from kfeditor.core.scene import Scene
+    return Scene(objects=objs)
 
 
 def _frames(scene, n):
