@@ -2,7 +2,7 @@
 """kfeditor benchmarks: medians and ratios measured in one run.
 
     .venv/bin/python tools/bench.py            # core (issue 2) + render + ui where available
-    .venv/bin/python tools/bench.py core       # one section: core | timing | memory | render | ui
+    .venv/bin/python tools/bench.py core       # one section: core | timing | pins | objects | memory | render | ui
 
 Times are medians of repeated runs; every speed target is a ratio to a
 baseline measured in the same run (machines here are noisy), so the table
@@ -276,15 +276,95 @@ def bench_pins(quick=False):
     return tab
 
 
+# -- many objects (issue 20) -------------------------------------------------------------
+
+def objects_doc(objects: int, keyframes: int, frames: int, seed: int = 11) -> dict:
+    """A version 2 scene document of ``objects`` objects of ``keyframes``
+    keyframes each (random walks, staggered spans) over ``frames`` frames."""
+    objs = []
+    for k in range(objects):
+        pts = walk(keyframes + 2, seed=seed + k)
+        obj = {"name": f"object {k + 1}", "path": {"alpha": 0.5, "points": pts.tolist()},
+               "speed": {"points": [list(p) for p in DEMO_SPEED_POINTS]}}
+        if objects > 1:
+            a = 0.5 * k / (objects - 1)
+            obj["span"] = [a, a + 0.5]
+        objs.append(obj)
+    return {"format": "kfeditor-scene", "version": 2,
+            "animation": {"frames": int(frames), "fps": 60.0, "loop": "loop"}, "objects": objs}
+
+
+def _interleaved(a, b, rounds: int) -> tuple[float, float]:
+    """Medians of ``a()`` and ``b()`` (each returns seconds) measured in turn,
+    so a busy machine slows both alike."""
+    ta, tb = [], []
+    for _ in range(rounds):
+        ta.append(a())
+        tb.append(b())
+    return float(np.median(ta)), float(np.median(tb))
+
+
+class _Sink:
+    """A text stream that keeps nothing (the trace's formatting is timed, not the disk)."""
+
+    def write(self, text: str) -> int:
+        return len(text)
+
+
+def bench_objects(quick=False):
+    """Issue 20, "Speed": in-process ratios in one run.  Tracing 50 objects
+    of 200 keyframes over 1,000 frames against one object of 10,000
+    keyframes over 50,000 frames (the same 50,000 rows), each from a scene
+    just loaded (no cache warm: what ``kfeditor dump`` does after loading);
+    loading and validating a 50-object file against one object with the
+    same total of points.  The two sides are measured in turn (a busy
+    machine slows both alike)."""
+    import json
+    import tempfile
+
+    from kfeditor.core.scene import Scene, load_scene
+    tab = Table("many objects (issue 20)")
+    one, many = objects_doc(1, 10_000, 50_000), objects_doc(50, 200, 1_000)
+
+    def traced(doc):
+        scene = Scene.from_dict(doc)          # loaded afresh: no cache warm
+        t0 = time.perf_counter()
+        scene.write_trace(_Sink())
+        return time.perf_counter() - t0
+
+    traced(one), traced(many)                 # warm-up (imports, allocator)
+    t1, t50 = _interleaved(lambda: traced(one), lambda: traced(many), 3 if quick else 9)
+    tab.add("trace: 1 object, 10,000 keyframes, 50,000 frames", fmt_ms(t1), "1.0x")
+    tab.add("trace: 50 objects x 200 keyframes, 1,000 frames", fmt_ms(t50), f"{t50 / t1:.2f}x", "<= 1.3x",
+            t50 / t1 <= 1.3)
+    one = objects_doc(1, 50 * 202 - 2, 1_000)         # the same 10,100 points as 50 x (200 + 2 virtual)
+    with tempfile.TemporaryDirectory(prefix="kf-objects-") as tmp:
+        f1, f50 = Path(tmp) / "one.json", Path(tmp) / "many.json"
+        f1.write_text(json.dumps(one))
+        f50.write_text(json.dumps(many))
+        l1, l50 = _interleaved(lambda: median_time(lambda: load_scene(f1), repeat=3),
+                               lambda: median_time(lambda: load_scene(f50), repeat=3), 5 if quick else 31)
+    tab.add("load + validate: 1 object, 10,098 keyframes (10,100 points)", fmt_ms(l1), "1.0x")
+    tab.add("load + validate: 50 objects x 200 keyframes", fmt_ms(l50), f"{l50 / l1:.2f}x", "<= 1.3x",
+            l50 / l1 <= 1.3)
+    tab.print()
+    return tab
+
+
 # -- memory (issue 7, item 8) ----------------------------------------------------------
 
 MEMORY_BOUND_PER_FRAME = 1024       # bytes of peak memory a frame may add, beyond a fixed base
 MEMORY_BOUND_PER_KEYFRAME = 2048    # bytes a keyframe may add
 
 
-def _memory_scene(path, keyframes: int, frames: int) -> None:
-    """A scene file with ``keyframes`` keyframes of :func:`walk` and ``frames`` frames."""
+def _memory_scene(path, keyframes: int, frames: int, objects: int = 1) -> None:
+    """A scene file with ``keyframes`` keyframes of :func:`walk` and ``frames``
+    frames: a version 1 file of one object, or ``objects`` objects sharing
+    the keyframes (:func:`objects_doc`)."""
     import json
+    if objects > 1:
+        Path(path).write_text(json.dumps(objects_doc(objects, keyframes // objects, frames, seed=7)))
+        return
     pts = walk(keyframes + 2, seed=7)
     doc = {"format": "kfeditor-scene", "version": 1, "path": {"alpha": 0.0, "points": pts.tolist()},
            "speed": {"points": [list(p) for p in DEMO_SPEED_POINTS]},
@@ -324,9 +404,12 @@ def bench_memory(quick=False):
     processes at 10k and 100k frames (100 keyframes) and at 10k and 100k
     keyframes (120 frames); the growth per frame / per keyframe between the
     two sizes is checked against the issue's bounds (1 KB / 2 KB).  The
-    base (interpreter, numpy, the first sizes) is what the 10k run costs."""
+    base (interpreter, numpy, the first sizes) is what the 10k run costs.
+    Then the same for a scene of 50 objects (issue 20): the keyframes shared
+    among them, 1k and 10k frames (50 trace rows a frame: the bound is per
+    frame of each object, 1 KB)."""
     import tempfile
-    tab = Table("peak memory (issue 7, item 8): growth beyond a fixed base")
+    tab = Table("peak memory (issues 7 and 20): growth beyond a fixed base")
     sizes = (2_000, 20_000) if quick else (10_000, 100_000)
     commands = {
         "dump": lambda f, d: ["dump", f, "-o", str(d / "trace.json")],
@@ -335,26 +418,32 @@ def bench_memory(quick=False):
         "export lottie": lambda f, d: ["export", f, "-o", str(d / "anim.json")],
         "export lottie --orient": lambda f, d: ["export", f, "-o", str(d / "anim.json"), "--orient"],
     }
+    many_frames = (200, 2_000) if quick else (1_000, 10_000)
     with tempfile.TemporaryDirectory(prefix="kf-mem-") as tmp:
         d = Path(tmp)
-        for what, bound, make in (("frame", MEMORY_BOUND_PER_FRAME, lambda n: (100, n)),
-                                  ("keyframe", MEMORY_BOUND_PER_KEYFRAME, lambda n: (n, 120))):
+        for objects, what, bound, make, ns in (
+                (1, "frame", MEMORY_BOUND_PER_FRAME, lambda n: (100, n), sizes),
+                (1, "keyframe", MEMORY_BOUND_PER_KEYFRAME, lambda n: (n, 120), sizes),
+                (50, "frame", MEMORY_BOUND_PER_FRAME, lambda n: (100, n), many_frames),
+                (50, "keyframe", MEMORY_BOUND_PER_KEYFRAME, lambda n: (n, 120), sizes)):
             files = []
-            for n in sizes:
-                f = d / f"scene_{what}_{n}.json"
-                _memory_scene(f, *make(n))
+            for n in ns:
+                f = d / f"scene_{objects}_{what}_{n}.json"
+                _memory_scene(f, *make(n), objects=objects)
                 files.append(str(f))
+            rows = objects if what == "frame" else 1          # a frame of 50 objects is 50 rows
+            unit = f"{what}{' x object' if rows > 1 else ''}"
             for name, argv in commands.items():
+                label = f"{objects} object{'s' if objects > 1 else ''}, {name}: {what}s {ns[0]:,} -> {ns[1]:,}"
                 try:
                     kb = [peak_rss_kb(argv(f, d), gl=name.startswith("render")) for f in files]
                 except RuntimeError as exc:
-                    tab.add(f"{name}: {what}s {sizes[0]:,} -> {sizes[1]:,}", "n/a", "", f"<= {bound} B",
-                            None)
+                    tab.add(label, "n/a", "", f"<= {bound} B", None)
                     print(f"  ({name}: {exc})", file=sys.stderr)
                     continue
-                per = (kb[1] - kb[0]) * 1024 / (sizes[1] - sizes[0])
-                tab.add(f"{name}: {what}s {sizes[0]:,} -> {sizes[1]:,} ({kb[0] / 1024:.0f} -> {kb[1] / 1024:.0f} MB)",
-                        f"{per:.0f} B/{what}", "", f"<= {bound} B", per <= bound)
+                per = (kb[1] - kb[0]) * 1024 / ((ns[1] - ns[0]) * rows)
+                tab.add(f"{label} ({kb[0] / 1024:.0f} -> {kb[1] / 1024:.0f} MB)",
+                        f"{per:.0f} B/{unit}", "", f"<= {bound} B", per <= bound)
     tab.print()
     return tab
 
@@ -362,7 +451,7 @@ def bench_memory(quick=False):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("section", nargs="?", default="all",
-                    choices=["all", "core", "timing", "pins", "memory", "render", "ui"])
+                    choices=["all", "core", "timing", "pins", "objects", "memory", "render", "ui"])
     ap.add_argument("--quick", action="store_true", help="fewer repetitions (smoke run)")
     args = ap.parse_args(argv)
     if args.section in ("all", "core"):
@@ -371,6 +460,8 @@ def main(argv=None):
         bench_timing(args.quick)
     if args.section in ("all", "pins"):
         bench_pins(args.quick)
+    if args.section in ("all", "objects"):
+        bench_objects(args.quick)
     if args.section in ("all", "memory"):
         bench_memory(args.quick)
     # The GL sections run in their own process (a GL context and, without a

@@ -129,15 +129,24 @@ class Field(Generic[T]):
 _UNSET = object()
 
 
+_FIELDS: dict[type, tuple[Field, ...]] = {}
+
+
 def fields_of(cls: type) -> tuple[Field, ...]:
     """Every :class:`Field` declared on ``cls`` (and its bases), in
-    declaration order, bases first."""
+    declaration order, bases first.  Remembered per class (fields are
+    declared in class bodies; loading a scene asks several times an object)."""
+    hit = _FIELDS.get(cls)
+    if hit is not None:
+        return hit
     seen: dict[str, Field] = {}
     for klass in reversed(cls.__mro__):
         for name, value in vars(klass).items():
             if isinstance(value, Field):
                 seen[name] = value
-    return tuple(seen.values())
+    out = tuple(seen.values())
+    _FIELDS[cls] = out
+    return out
 
 
 # -- checks ------------------------------------------------------------------------------
@@ -238,7 +247,8 @@ def name_problem(value: object) -> str | None:
     n = len(value)
     if not 1 <= n <= MAX_NAME_LENGTH:
         return f"a name has 1 to {MAX_NAME_LENGTH} characters, not {n}"
-    for k, ch in enumerate(value):
+    # printable ASCII holds no Cc, Cf or Cs character: only the ends to look at
+    for k, ch in enumerate(() if value.isascii() and value.isprintable() else value):
         cat = unicodedata.category(ch)
         if cat in ("Cc", "Cf"):
             return f"a name may not hold control or format characters (U+{ord(ch):04X} at {k})"

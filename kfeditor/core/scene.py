@@ -114,22 +114,28 @@ class Scene:
         if objects is not None:
             if path is not None or speed is not None or set(values) & object_names:
                 raise TypeError("Scene(objects=...) takes no path, speed or object settings")
+            taken: set[str] = set()
             for obj in objects:
-                self._attach(obj, len(self._objects))
+                self._attach(obj, len(self._objects), taken)
         else:
             obj = SceneObject(path=path, speed=speed, **{k: v for k, v in values.items() if k in object_names})
             self._attach(obj, 0)
         self.extra = dict(extra) if extra else {}
 
-    def _attach(self, obj: SceneObject, index: int) -> None:
-        """Put a detached object into the list at ``index`` (its name checked)."""
+    def _attach(self, obj: SceneObject, index: int, taken: set[str] | None = None) -> None:
+        """Put a detached object into the list at ``index`` (its name checked;
+        against ``taken``, the keys of the names so far, when given: a scene
+        of many objects is then built in linear time)."""
         if not isinstance(obj, SceneObject):
             raise TypeError(f"objects are SceneObject, not {type(obj).__name__}")
         if obj.member:
             raise ValueError(f"object {obj.name!r} already belongs to a scene (add a copy)")
         if len(self._objects) >= MAX_OBJECTS:
             raise ValueError(f"a scene holds at most {MAX_OBJECTS} objects")
-        fl.name_unique(_Probe(self), obj.name)
+        if taken is None or obj.key in taken:
+            fl.name_unique(_Probe(self), obj.name)       # (raises, saying where the name is taken)
+        if taken is not None:
+            taken.add(obj.key)
         obj.timeline = self
         self._objects.insert(index, obj)
         self._own_revision += 1
@@ -163,7 +169,7 @@ class Scene:
             except ValueError as exc:
                 built.append(Problem(pre + "path", str(exc)))
             try:
-                speed = SpeedCurve(op["speed"])
+                speed = SpeedCurve.checked(op["speed"])      # validate_document checked it
             except ValueError as exc:
                 built.append(Problem(pre + "speed.points", str(exc)))
             if not built:

@@ -47,6 +47,17 @@ class SpeedCurve:
         self.revision = 0
         self._built_for = -1
 
+    @classmethod
+    def checked(cls, points: np.ndarray) -> "SpeedCurve":
+        """A curve of ``points`` that :func:`problems` has already found valid
+        (the scene loader's, which checked them with their JSON locations):
+        the same curve as ``SpeedCurve(points)`` without checking twice."""
+        curve = cls.__new__(cls)
+        curve._S = np.array(points, dtype=np.float64)
+        curve.revision = 0
+        curve._built_for = -1
+        return curve
+
     # -- properties ------------------------------------------------------------------
     @property
     def points(self) -> np.ndarray:

@@ -107,6 +107,48 @@ def invalid_segments(S: np.ndarray, ks: Iterable[int] | None = None) -> list[int
     return sorted(out)
 
 
+def surely_valid(curves: list[np.ndarray]) -> np.ndarray:
+    """For each ``(m, 2)`` float64 array of ``curves``: True when it is
+    certainly a valid speed curve (finite, the fixed points in place, every
+    segment one of :func:`invalid_segments`' clear cases), decided for all
+    of them in one vectorized pass; False means "ask :func:`problems`",
+    which then explains.  (A scene of many objects checks its curves at once.)"""
+    ok = np.zeros(len(curves), dtype=bool)
+    use = [j for j, S in enumerate(curves) if S.ndim == 2 and S.shape[1] == 2 and len(S) >= 4]
+    if not use:
+        return ok
+    S = np.concatenate([curves[j] for j in use])
+    sizes = np.array([len(curves[j]) for j in use])
+    starts = np.cumsum(sizes) - sizes
+    fixed = (S[starts + 1] == 0.0).all(axis=1) & (S[starts + sizes - 2] == 1.0).all(axis=1)
+    finite = np.logical_and.reduceat(np.isfinite(S).all(axis=1), starts)
+    seg_counts = sizes - 3
+    ks = np.concatenate([np.arange(st, st + c) for st, c in zip(starts, seg_counts)])   # first point of each
+    with np.errstate(all="ignore"):          # (a non-finite curve is not ok whatever its segments say)
+        clear_ok = _clear_ok(S, ks)
+    seg_starts = np.cumsum(seg_counts) - seg_counts
+    segs_ok = np.logical_and.reduceat(clear_ok, seg_starts)
+    ok[use] = fixed & finite & segs_ok
+    return ok
+
+
+def _clear_ok(S: np.ndarray, ks: np.ndarray) -> np.ndarray:
+    """Per segment starting at point ``ks``: one of the clear valid cases of
+    :func:`invalid_segments` (the same float operations)."""
+    q = np.stack([S[ks + r] for r in range(4)])            # (4, K, 2), as in invalid_segments
+    m1 = (q[2] - q[0]) / 2
+    m2 = (q[3] - q[1]) / 2
+    c = 3 * (q[2] - q[1]) - 2 * m1 - m2
+    d = 2 * (q[1] - q[2]) + m1 + m2
+    A, B, C = 3 * d, 2 * c, m1
+    scale = np.maximum(np.maximum(np.abs(A), np.abs(B)), np.maximum(np.abs(C), 1e-300))
+    margin = 1e-9 * scale
+    end = A + B + C
+    no_dip = (A <= 0) | ~((0 < -B) & (-B < 2 * A)) | (4 * A * C - B * B > margin * scale * 8)
+    floor_ok = C + np.minimum(B, 0) + np.minimum(A, 0) > margin
+    return (((C > margin) & (end > margin) & no_dip) | floor_ok).all(axis=1)
+
+
 def problems(points: ArrayLike) -> list[Problem]:
     """Every reason ``points`` is not a valid speed curve; empty if valid.
     Locations are relative (``"[3]"``); the scene loader prefixes them."""

@@ -41,6 +41,7 @@ from kfeditor.core.jsonread import (
 from kfeditor.core.path import Path
 from kfeditor.core.point_input import COORD_LIMIT
 from kfeditor.core.speed_validity import problems as speed_problems
+from kfeditor.core.speed_validity import surely_valid
 
 FORMAT = "kfeditor-scene"
 VERSION = 2                         #: the version kfeditor writes
@@ -70,7 +71,7 @@ def _get_validator(name: str = "v2"):
             "array", lambda _checker, x: isinstance(x, (list, tuple)))
         cls = validators.extend(Draft202012Validator, type_checker=checker)
         root = schema()
-        for key in ("v1", "v2", "point"):
+        for key in ("v1", "v2", "point", "object"):
             _validators[key] = cls({"$defs": root["$defs"], "$ref": f"#/$defs/{key}"})
         _point_validator = _validators["point"]
     return _validators[name]
@@ -189,6 +190,8 @@ def _split_points(value):
 
 
 def _range_problems(arr, index, prefix, problems):
+    if not arr.size or (arr.min() >= -COORD_LIMIT and arr.max() <= COORD_LIMIT):
+        return                                  # (NaN and inf fall through to the search below)
     bad = np.argwhere(np.abs(arr) > COORD_LIMIT)
     for r, j in bad[: MAX_REPORTED + 1]:
         i = index[r]
@@ -279,11 +282,13 @@ def _fast_points(holder: dict, where: tuple, problems: list[Problem], point_erro
     return out
 
 
-def _curve_parts(holder: dict, where: tuple, broken: set, fast: dict, problems: list[Problem]) -> dict | None:
+def _curve_parts(holder: dict, where: tuple, broken: set, fast: dict, problems: list[Problem],
+                 speed_ok: bool = False) -> dict | None:
     """The semantic checks of one object's curves (or a version 1 file's):
     speed validity, the fixed points, the pins.  Returns the object's parts
     (``path``, ``speed``, ``pins``, maybe ``path_object``), or None when its
-    structure was already found broken."""
+    structure was already found broken.  ``speed_ok``: its speed points (no
+    pins) were already found valid (:func:`_valid_speeds`)."""
     loc = format_location(where)
     pre = loc + "." if loc else ""
     if pre and pre in broken:
@@ -307,10 +312,25 @@ def _curve_parts(holder: dict, where: tuple, broken: set, fast: dict, problems: 
             parts["pins"] = pins
         elif pins_raw:
             parts["pins"] = ()            # the path's own problems are reported instead
-        for p in speed_problems(pts):
+        for p in () if speed_ok and not pins_raw else speed_problems(pts):
             problems.append(_speed_problem(p, parts.get("pins", ()), pins_raw, pre))
         parts["speed"] = pts
     return parts
+
+
+def _valid_speeds(objects: list, fast: dict) -> set[int]:
+    """Indices of the objects whose speed points (numpy-read, no pins) are
+    certainly valid, found for all objects in one vectorized pass
+    (:func:`~kfeditor.core.speed_validity.surely_valid`); the others are
+    checked one by one, with their messages."""
+    idx, curves = [], []
+    for i, o in enumerate(objects):
+        arr = fast.get((("objects", i), "speed"))
+        sec = o.get("speed") if isinstance(o, dict) else None
+        if arr is not None and isinstance(sec, dict) and not sec.get("pins"):
+            idx.append(i)
+            curves.append(arr)
+    return {i for i, ok in zip(idx, surely_valid(curves)) if ok} if curves else set()
 
 
 def _field_values(fields, holder: dict, pre: str, broken: set, parts: dict) -> None:
@@ -347,14 +367,62 @@ def _plain(message: str) -> str:
     return re.sub(r"^(a span|a name|frames|fps|loop|visible|locked) (must|needs|has|is|may)", r"\2", message)
 
 
+_OBJECT_KEYS = frozenset(("name", "path", "speed", "span", "visible", "locked"))
+_MAX_OBJECTS = 1000             # the schema's objects.maxItems
+
+
+def _unit_number(x) -> bool:
+    return (type(x) is float or type(x) is int) and 0 <= x <= 1
+
+
+def _plain_object(o) -> bool:
+    """Whether the schema's ``object`` accepts ``o`` (an object whose point
+    lists ``_fast_points`` already replaced), decided in a few dict looks;
+    False only means "ask jsonschema" (which then explains any problem).
+    jsonschema costs milliseconds an object, most of a 50-object load."""
+    if type(o) is not dict or not o.keys() <= _OBJECT_KEYS:
+        return False
+    name = o.get("name")
+    if type(name) is not str or not 1 <= len(name) <= 64:
+        return False
+    path = o.get("path", {})
+    if type(path) is not dict or not path.keys() <= {"alpha", "points"}:
+        return False
+    if ("alpha" in path and not _unit_number(path["alpha"])) or \
+            ("points" in path and not (type(path["points"]) is list and len(path["points"]) not in (1, 2))):
+        return False
+    speed = o.get("speed", {})
+    if type(speed) is not dict or not speed.keys() <= {"points", "pins"}:
+        return False
+    if "points" in speed and not (type(speed["points"]) is list and len(speed["points"]) >= 4):
+        return False
+    pins = speed.get("pins", [])
+    if type(pins) is not list or not all(type(p) is dict and p.keys() == {"keyframe", "point"}
+                                         and type(p["keyframe"]) is int and type(p["point"]) is int for p in pins):
+        return False
+    span = o.get("span", [0, 1])
+    if type(span) is not list or len(span) != 2 or not (_unit_number(span[0]) and _unit_number(span[1])):
+        return False
+    return all(type(o.get(k, True)) is bool for k in ("visible", "locked"))
+
+
 def _structure(doc: dict, version: int, problems: list[Problem], fast: dict) -> None:
     """Layer 1 for a whole document of ``version``: the published schema,
-    point lists checked by numpy."""
+    point lists checked by numpy; the objects that :func:`_plain_object`
+    cannot pass alone are checked by the schema's ``object``, located."""
     point_errors: list = []
     stand_in = _fast_points(doc, (), problems, point_errors, fast) if version == 1 else dict(doc)
     if version == 2 and isinstance(doc.get("objects"), (list, tuple)):
-        stand_in["objects"] = [_fast_points(o, ("objects", i), problems, point_errors, fast)
-                               if isinstance(o, dict) else o for i, o in enumerate(doc["objects"])]
+        objs = [_fast_points(o, ("objects", i), problems, point_errors, fast)
+                if isinstance(o, dict) else o for i, o in enumerate(doc["objects"])]
+        stand_in["objects"] = objs
+        if len(objs) <= _MAX_OBJECTS:
+            stand_in["objects"] = []            # the top level alone, then each object that needs it
+            object_validator = _get_validator("object")
+            for i, o in enumerate(objs):
+                if not _plain_object(o):
+                    point_errors.extend((("objects", i), e)
+                                        for e in itertools.islice(object_validator.iter_errors(o), MAX_REPORTED + 1))
     validator = _get_validator(f"v{version}")
     errors = point_errors + [((), e) for e in itertools.islice(validator.iter_errors(stand_in), MAX_REPORTED + 1)]
     # a value of the wrong type gets one line, not one per rule it then fails
@@ -463,10 +531,11 @@ def validate_document(data: Any, *, clean: bool | None = None) -> tuple[list[Pro
                 _field_values(fields_of(SceneObject), data, "", broken, obj)
                 parts["objects"].append(obj)
         elif "objects" not in broken or isinstance(data.get("objects"), (list, tuple)):
+            speed_ok = _valid_speeds(data.get("objects", []), fast)
             for i, o in enumerate(data.get("objects", [])):
                 if not isinstance(o, dict):
                     continue
-                obj = _curve_parts(o, ("objects", i), broken, fast, problems)
+                obj = _curve_parts(o, ("objects", i), broken, fast, problems, i in speed_ok)
                 if obj is not None:
                     try:
                         _field_values(fields_of(SceneObject), o, obj["prefix"], broken, obj)

@@ -218,12 +218,16 @@ def test_no_golden_renders_the_object_on_a_cusp_or_a_join():
     # segment join and from a stationary point (t = 0 on a smooth start is fine).
     from tests.render.golden_cases import path_cases
     for name, (factory, _size, t) in path_cases().items():
-        scene = factory()
-        path = scene.path
-        if path.n_segments == 0 or path.length == 0.0:
-            continue
-        d = float(scene.distance_at([t])[0])
-        cusps = path.arc_table.stationary_points()[0] / path.arc_table.length
-        assert np.all(np.abs(cusps - d) > 1e-6), (name, t)
-        if 0.0 < d < 1.0:
-            assert np.abs(path.cumulative_lengths[1:-1] / path.length - d).min() > 1e-6, (name, t)
+        for obj in factory().objects:           # every object of a scene of several
+            _check_not_singular(name, obj, t)
+
+
+def _check_not_singular(name, obj, t):
+    path = obj.path
+    if path.n_segments == 0 or path.length == 0.0:
+        return
+    d = float(obj.distance_at([t])[0])
+    cusps = path.arc_table.stationary_points()[0] / path.arc_table.length
+    assert np.all(np.abs(cusps - d) > 1e-6), (name, obj.name, t)
+    if 0.0 < d < 1.0 and path.n_segments > 1:       # (one segment has no join)
+        assert np.abs(path.cumulative_lengths[1:-1] / path.length - d).min() > 1e-6, (name, obj.name, t)
