@@ -88,6 +88,13 @@ def drawn(scene: "Scene", names: Iterable[str] | None = None) -> list["SceneObje
     return selected(scene, names)
 
 
+def object_index(obj: "SceneObject", position: int) -> int:
+    """``obj``'s index in its scene's ``objects`` (what export ids and layer
+    numbers say); ``position``, its place in the list given, for an object
+    of no scene."""
+    return obj.timeline.index_of(obj) if obj.member else position
+
+
 def check_rows(n_frames: int, n_objects: int) -> str | None:
     """Why a trace of this size is refused, or None."""
     if n_frames * n_objects > MAX_ROWS:

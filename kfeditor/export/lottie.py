@@ -409,12 +409,14 @@ def build_lottie(scene: Scene | SceneObject, *, width: int = 800, height: int = 
     b = np.asarray([path_bounds(o.path) for o in objs], dtype=np.float64)
     fit = fit_transform((b[:, 0].min(), b[:, 1].min(), b[:, 2].max(), b[:, 3].max()), width, height, margin)
     k = shape_scale(width, height)
-    for obj in reversed(objs):                  # Lottie: the topmost layer first
-        doc["layers"].append(_object_layer(obj, fit, shape, k, orient, motion, frames))
+    from kfeditor.core.trace import object_index
+    for j in reversed(range(len(objs))):        # Lottie: the topmost layer first
+        doc["layers"].append(_object_layer(objs[j], object_index(objs[j], j), fit, shape, k, orient, motion,
+                                           frames))
     return (doc if compact else plain_document(doc)), fit
 
 
-def _object_layer(obj, fit: Fit, shape: str, k: float, orient: bool, motion: str, frames: int) -> dict:
+def _object_layer(obj, index: int, fit: Fit, shape: str, k: float, orient: bool, motion: str, frames: int) -> dict:
     """One object's shape layer: the teapot (or dot) moving as the object does."""
     items, anchor = shape_items(shape, k)
     auto_orient = 0
@@ -431,7 +433,6 @@ def _object_layer(obj, fit: Fit, shape: str, k: float, orient: bool, motion: str
         r = _rotation_keys(heading) if orient else _static(0)
     ks = {"o": _static(100), "r": r, "p": p,
           "a": _static([anchor[0], anchor[1], 0.0]), "s": _static([100, 100, 100])}
-    index = obj.timeline.index_of(obj) if getattr(obj, "member", False) else 0
     return {"ddd": 0, "ind": index + 1, "ty": 4, "nm": obj.name, "sr": 1, "ks": ks, "ao": auto_orient,
             "shapes": items, "ip": 0, "op": frames, "st": 0, "bm": 0}
 

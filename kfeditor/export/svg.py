@@ -104,20 +104,16 @@ def svg_objects(source: Source) -> list[tuple[int, str, Path]]:
     """``(index in objects, name, path)`` of what an SVG of ``source`` draws:
     a ``Scene``'s visible objects, a list of objects, one object, or a bare
     ``Path`` (one object ``"object"`` at index 0); objects with an empty
-    path left out."""
+    path left out.  An object of no scene takes its place in the list."""
     if hasattr(source, "n_points"):                   # a Path
         items = [(0, "object", source)]
     else:
+        from kfeditor.core.trace import drawn, object_index
         if hasattr(source, "objects"):                # a Scene
-            from kfeditor.core.trace import drawn
             source = drawn(source)
         objs = [source] if hasattr(source, "span") else list(source)
-        items = [(_index(o), o.name, o.path) for o in objs]
+        items = [(object_index(o, j), o.name, o.path) for j, o in enumerate(objs)]
     return [it for it in items if it[2].n_points]
-
-
-def _index(obj: SceneObject) -> int:
-    return obj.timeline.index_of(obj) if obj.member else 0
 
 
 def svg_document(source: Source, title: str = "kfeditor path") -> str:

@@ -91,6 +91,15 @@ def test_svg_of_named_objects_and_of_none():
     assert vw > 0 and vh > 0
 
 
+def test_objects_of_no_scene_take_their_place_in_the_list():
+    a = SceneObject("a", Path([[0, 0], [1, 0], [2, 1], [3, 0]]))
+    b = SceneObject("b", Path([[0, 5], [1, 5], [2, 6], [3, 5]]))
+    root = parse(svg_document([a, b]))
+    assert [g.get("id") for g in root.findall("s:g", NS)] == ["obj-0", "obj-1"]
+    doc, _ = L.build_lottie(a, objects=[a, b])
+    assert [(lay["nm"], lay["ind"]) for lay in doc["layers"]] == [("b", 2), ("a", 1)]
+
+
 # -- Lottie ------------------------------------------------------------------------------
 
 def test_lottie_layers_named_and_topmost_first():
