@@ -56,6 +56,22 @@ def selected(scene: TracedScene, names: Iterable[str] | None) -> list[SceneObjec
     return [o for o in objs if o.key in keys]
 
 
+def drawn(scene: TracedScene, names: Iterable[str] | None = None) -> list[SceneObject]:
+    """The objects ``render`` and ``export`` draw, in drawing order: the
+    visible ones, or with ``names`` the named ones (hidden ones too;
+    :func:`selected`'s ``KeyError`` for an unknown name)."""
+    if names is None:
+        return [o for o in scene.objects if o.visible]
+    return selected(scene, names)
+
+
+def object_index(obj: SceneObject, position: int) -> int:
+    """``obj``'s index in its scene's ``objects`` (what export ids and layer
+    numbers say); ``position``, its place in the list given, for an object
+    of no scene."""
+    return obj.timeline.index_of(obj) if obj.member else position
+
+
 def check_rows(n_frames: int, n_objects: int) -> str | None:
     """Why a trace of this size is refused, or None."""
     if n_frames * n_objects > MAX_ROWS:

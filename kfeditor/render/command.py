@@ -1,5 +1,10 @@
-"""``kfeditor render SCENE -o OUT [--time T | --frame K] [--size WxH] [--quiet]
+"""``kfeditor render SCENE -o OUT [--time T | --frame K] [--size WxH] [--object NAME ...] [--quiet]
 [--show LIST] [--background COLOR] [--expect GOLDEN [--tolerance N] [--diff DIFF]]``
+
+Draws every visible object of the scene in drawing order, or with
+``--object NAME`` (repeatable, compared after NFC) only the named ones,
+hidden or not; the view fit covers what is drawn.
+
 
 Output by ``OUT``:
   ``*.png``     one frame (``--time T`` in [0, 1], or ``--frame K`` in
@@ -192,26 +197,28 @@ def write_frames(scene: Scene, out: Target | str, kind: str, frames: Iterable[np
 
 def render_to(scene: Scene, out: Target | str, kind: str, size: tuple[int, int], t: float = 0.0,
               progress: _Progress | None = None, look: Look | None = None,
-              expect: Expectation | None = None) -> dict[str, float]:
+              expect: Expectation | None = None, objects: list | None = None) -> dict[str, float]:
     """Write ``scene`` to ``out`` (a name or the ``Target`` that
     ``check_output`` gave) and return timing stats
     ``{"frames", "draw_s", "compare_s", "encode_s"}`` (used by the bench).
     ``look``: the layers and background (:mod:`kfeditor.render.look`);
     ``expect``: an :class:`~kfeditor.render.compare.Expectation` each frame
     is checked against as it is drawn, before any encoding (its verdict is
-    the caller's to read)."""
-    from kfeditor.render.headless import fit_view, render_frames
+    the caller's to read); ``objects``: the objects to draw (default the
+    scene's visible ones)."""
+    from kfeditor.render.headless import drawn_objects, fit_view, render_frames
 
     look = DEFAULT_LOOK if look is None else look
     check_look(kind, look)
     w, h = frame_size(kind, size)
-    view = fit_view(scene, w, h)
+    objs = drawn_objects(scene) if objects is None else list(objects)
+    view = fit_view(objs, w, h)
     stats = {"frames": 0, "draw_s": 0.0, "compare_s": 0.0, "encode_s": 0.0}
     times = np.array([t]) if kind == "png" else scene.frame_times()
     progress = progress or _Progress(len(times), False)
 
     def frames():
-        it = render_frames(scene, times, w, h, view=view, look=look)
+        it = render_frames(objs, times, w, h, view=view, look=look)
         while True:
             t0 = _time.perf_counter()
             try:
@@ -263,6 +270,8 @@ def render_command(args: argparse.Namespace) -> int:
         raise UsageError("--time / --frame select one frame and apply to .png output only")
     target = _check_writable(out, kind, args.scene)
     scene = load_scene(args.scene)
+    from kfeditor.core.commands import drawn_option
+    objects = drawn_option(scene, getattr(args, "objects", None), "render")
     from kfeditor.core.scene import display_name
     check_fps(kind, scene.fps, display_name(args.scene))
     t = _frame_time(args, scene)
@@ -277,7 +286,8 @@ def render_command(args: argparse.Namespace) -> int:
         expect = Expectation(golden, n, tolerance, diff, inputs=(args.scene, golden, out))
     try:
         with expect if expect is not None else contextlib.nullcontext():
-            render_to(scene, target, kind, size, t=t, progress=progress, look=look, expect=expect)
+            render_to(scene, target, kind, size, t=t, progress=progress, look=look, expect=expect,
+                      objects=objects)
     except ContextError as exc:
         print(f"kfeditor render: {exc}", file=sys.stderr)
         return 1
