@@ -246,7 +246,7 @@ class CanvasRenderer:
         key = ("many", tuple(int(p.revision) for p in paths), float(view.scale[0]), float(view.scale[1]))
         same = (self._many_paths is not None and len(self._many_paths) == len(paths)
                 and all(a is b for a, b in zip(self._many_paths, paths)) and self._key == key)
-        static_key = (key, float(view.center[0]), float(view.center[1]), width, height, None, None)
+        static_key = (key, float(view.center[0]), float(view.center[1]), width, height, None, None, self.look)
         frame_key = (static_key, self.layer_count, tuple(int(o.revision) for o in objs),
                      None if time is None else float(time), None, None)
         if (same and self._out is not None and (self._out.width, self._out.height) == (width, height)
@@ -274,13 +274,14 @@ class CanvasRenderer:
             if frame_key != self._frame_key:
                 items: list[_Item] = []
                 covered = []
+                shown_time = time if self.look.shows("objects") else None
                 for o, part in zip(objs, self._geo.parts):
                     its, covers = draw_order.dynamic_items(kind, self.markers, part, lambda: self._out.fbo,
-                                                           o, o.path, view, time, None, None)
+                                                           o, o.path, view, shown_time, None, None)
                     items += its
                     covered.append((part, covers))
                 self._compose(items, proj, width, height)
-                for part, covers in covered if self._dirty else ():
+                for part, covers in covered if self._dirty and self.look.shows("keyframes") else ():
                     if covers:       # each object's keyframes over its own moving teapot, as for one object
                         draw_order.points_over(kind, self.markers, part, view, covers, proj, width, height)
                 self._frame_key = frame_key

@@ -188,3 +188,27 @@ def test_render_unknown_object_exits_2_listing_names(scene_file, tmp_path, capsy
     assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
     assert "--object" in err and json.dumps(names[-1]) in err
     assert all(json.dumps(n) in err for n in ("dot 1", "far", "dot 2", "dot 3"))
+
+
+@pytest.mark.parametrize("show", ["path", "keyframes", "grid,path,keyframes"])
+def test_show_without_objects_draws_no_moving_object_of_any_object(gl, show):
+    """Of several objects, a --show without "objects" is the same picture at
+    every time (only the moving objects move), and one with "objects" alone
+    changes with the time and holds no path or keyframe (SPEC section 7)."""
+    from kfeditor.render.look import Look, parse_show
+    look = Look(show=parse_show(show))
+    a = headless.render_frame(three(), 480, 320, time=0.2, look=look)
+    b = headless.render_frame(three(), 480, 320, time=0.8, look=look)
+    assert np.array_equal(a, b)
+
+
+def test_show_objects_alone_of_several_objects(gl):
+    from kfeditor.render.look import Look, parse_show
+    only = Look(show=parse_show("objects"))
+    a = headless.render_frame(three(), 480, 320, time=0.2, look=only)
+    b = headless.render_frame(three(), 480, 320, time=0.8, look=only)
+    assert not np.array_equal(a, b)
+    nothing = headless.render_frame(three(), 480, 320, time=None, look=only)
+    assert ink(nothing) == 0                        # no path, no keyframe: the moving objects are all
+    full = headless.render_frame(three(), 480, 320, time=0.2)
+    assert ink(a) < ink(full)
