@@ -171,6 +171,7 @@ class CanvasRenderer:
             if kind.sprite_group is not None:
                 self.markers.ensure_sprite()
             old_geo, old_key, old_static = self._geo, self._key, self._static_key
+            same_curve = self._built_for is curve      # (another object's curve: redraw it all)
             self._ensure_geometry(curve, view)
             self._ensure_overlay(scene, okey)
             proj = view.projection_matrix() @ _translate(self._geo.origin)
@@ -179,10 +180,10 @@ class CanvasRenderer:
             if static_key != self._static_key:
                 rect = None
                 post = dkey is not None
-                if (old_static is not None and old_key is not None and old_key != self._key
+                if (same_curve and old_static is not None and old_key is not None and old_key != self._key
                         and old_key[1:] == self._key[1:] and old_static[1:6] == static_key[1:6]):
                     rect = kind.changed_rect(old_geo, self._geo, view, width, height, self.markers.sprite_size)
-                elif post and old_static is not None and old_static[:6] == static_key[:6]:
+                elif same_curve and post and old_static is not None and old_static[:6] == static_key[:6]:
                     # Only marks drawn after the resolve changed (the speed canvas's guides
                     # in a path drag, the dots in a speed drag): the picture under them stands.
                     rect = (0, 0, 0, 0)

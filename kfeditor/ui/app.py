@@ -42,6 +42,7 @@ from kfeditor.ui.document import Document, RecentFiles, RecoveryStore
 from kfeditor.ui.file_dialog import FileDialog
 from kfeditor.ui.menus import menus, shortcuts
 from kfeditor.ui.message_log import MessageLog, log_window
+from kfeditor.ui.object_list import ObjectList
 from kfeditor.ui.popups import Popups
 from kfeditor.ui.sessions import FileSession
 from kfeditor.ui.windows import CurveWindow, KeyframesWindow, SpeedWindow
@@ -67,6 +68,7 @@ class EditorApp:
         self.compositor = Compositor()
         self.keyframes = KeyframesWindow(self)
         self.speed = SpeedWindow(self)
+        self.objects = ObjectList(self)     # the Objects window (issue 21)
         self.file_dialog = FileDialog()
         self.session = FileSession(self.doc, RecoveryStore(data_dir), RecentFiles(data_dir),
                                    choose_file=self.file_dialog.open, on_replace=self._after_replace,
@@ -116,8 +118,11 @@ class EditorApp:
     def title(self) -> str:
         return self.title_bar.text
 
-    def scene_key(self) -> tuple[int, int]:
-        return (self.doc.generation, self.scene.revision)
+    def scene_key(self) -> tuple[int, int, int]:
+        """Changes with the active object's every change, a switch to another
+        object, and a New / Open."""
+        obj = self.scene
+        return (self.doc.generation, obj.uid, obj.revision)
 
     def windows(self) -> tuple[CurveWindow, CurveWindow]:
         return (self.keyframes, self.speed)
@@ -159,6 +164,46 @@ class EditorApp:
             window.say(f"{refused or 'cannot ' + label}: {result.why}", error=True)
         return result
 
+    def edit_objects(self, label: str, operation: Callable[[Scene], EditResult], *,
+                     window: CurveWindow | None = None, refused: str | None = None,
+                     activate: bool = True) -> EditResult:
+        """Apply ``operation(doc.scene)``, an edit of the whole scene (the
+        object list: add, delete, rename, reorder, span, visible, locked):
+        one undo step like :meth:`edit` (or part of the open gesture).  The
+        core refuses what a locked object does not allow.  With ``activate``
+        the object the result names (``result.index``) becomes the active one."""
+        self.doc.remember_active()
+        result = operation(self.doc.scene)
+        if result.ok:
+            if activate and result.index is not None:
+                self.doc.set_active(result.index)
+            if self.gesture is None:
+                self.doc.commit(label)
+        else:
+            reason = result.reason
+            self.log.add(L.OBJECTS_WINDOW, f"{refused or 'cannot ' + label}: {reason}", True)
+            if window is not None:
+                window.say(f"{refused or 'cannot ' + label}: {reason}", error=True)
+        return result
+
+    def set_active(self, index: int) -> None:
+        """Make object ``index`` the one the windows edit (not an edit: no undo step)."""
+        before = self.scene
+        if self.doc.set_active(index) is not before:
+            self._active_changed()
+
+    def cycle_active(self, step: int = 1) -> None:
+        """Tab / Shift+Tab."""
+        before = self.scene
+        if self.doc.cycle_active(step) is not before:
+            self._active_changed()
+            self.keyframes.say(f"editing {json.dumps(self.scene.name, ensure_ascii=False)}")
+
+    def _active_changed(self) -> None:
+        self.end_gesture()
+        for w in self.windows():
+            w.reset_interaction()
+
     def begin_gesture(self, label: str) -> None:
         """Edits from now on make one undo step, ``label``, when the gesture ends."""
         if self.gesture is not None:
@@ -186,6 +231,7 @@ class EditorApp:
             self._after_restore(f"redid {label}")
 
     def _after_restore(self, note: str) -> None:
+        self.objects.reset_interaction()
         for w in self.windows():
             w.selected = w.hover = None
             w.say(note)
@@ -234,6 +280,7 @@ class EditorApp:
 
     def _after_replace(self) -> None:
         self.gesture = None
+        self.objects.reset_interaction()
         self.playback = Playback(self.doc.scene)
         self._update_idling()
         for w in self.windows():
@@ -362,7 +409,12 @@ class EditorApp:
         split.new_dock = L.DOCK_RIGHT
         split.direction = imgui.Dir.right
         split.ratio = 0.5
-        p.docking_params.docking_splits = [split]
+        left = hello_imgui.DockingSplit()         # the Objects list, left of the Keyframes window
+        left.initial_dock = L.DOCK_MAIN
+        left.new_dock = L.DOCK_LEFT
+        left.direction = imgui.Dir.left
+        left.ratio = 0.16
+        p.docking_params.docking_splits = [left, split]
         # No window background: the canvas picture covers it anyway, and on a
         # software rasterizer every full-window layer costs real time.
         flags = (imgui.WindowFlags_.no_scrollbar | imgui.WindowFlags_.no_scroll_with_mouse
@@ -376,6 +428,12 @@ class EditorApp:
             dw.imgui_window_flags = flags
             dw.can_be_closed = False
             wins.append(dw)
+        ow = hello_imgui.DockableWindow()
+        ow.label = self.objects.title
+        ow.dock_space_name = L.DOCK_LEFT
+        ow.gui_function = lambda: self.guarded(self.objects.title, self.objects.gui)
+        ow.can_be_closed = False
+        wins.append(ow)
         p.docking_params.dockable_windows = wins
         p.docking_params.layout_condition = hello_imgui.DockingLayoutCondition.first_use_ever
 

@@ -114,6 +114,8 @@ class Document:
     def __init__(self, scene: Scene, filename: str | None = None):
         self.scene = scene
         self._placeholder: SceneObject | None = None
+        self._active_obj: SceneObject | None = None   # the object being edited (``active``)
+        self._active_index = 0                        # where it was: who takes over when it goes
         self.read_version = scene.read_version    # 1: the first save says older kfeditors cannot read it
         self.filename = filename
         self.history: History[SceneState] = History(scene.snapshot(), "open")
@@ -126,23 +128,63 @@ class Document:
     # -- the object being edited -------------------------------------------------
     @property
     def active(self) -> SceneObject:
-        """The object the editor works on: the scene's first object or, in a
-        scene of none, an empty object named "object" that is not part of
-        the scene until an edit changes it (:meth:`adopt`)."""
+        """The object the editor works on (``set_active``; the first one at
+        the start) or, in a scene of none, an empty object named "object"
+        that is not part of the scene until an edit changes it (:meth:`adopt`).
+
+        The active object is kept by instance, so it stays active when the
+        list is reordered and across undo / redo (a restore keeps object
+        instances); when it leaves the scene (deleted, or an undo removes
+        it) the object now at its last index, or the last one, takes over."""
+        obj = self._active_obj
+        if obj is not None and obj.timeline is self.scene and obj is not self._placeholder:
+            return obj
         objs = self.scene.objects
         if objs:
-            return objs[0]
+            k = min(max(self._active_index, 0), len(objs) - 1)
+            self._active_obj, self._active_index = objs[k], k
+            return objs[k]
         ph = self._placeholder
         if ph is None or ph.timeline is not self.scene:
             ph = self._placeholder = SceneObject("object")
             ph.timeline = self.scene            # reads the scene's frames, fps and loop
         return ph
 
+    @property
+    def active_index(self) -> int | None:
+        """Index of the active object in the scene (None: the placeholder of an empty scene)."""
+        obj = self.active
+        return None if obj is self._placeholder else self.scene.index_of(obj)
+
+    def set_active(self, index: int) -> SceneObject:
+        """Make object ``index`` (clamped to the list) the active one."""
+        objs = self.scene.objects
+        if objs:
+            k = min(max(int(index), 0), len(objs) - 1)
+            self._active_obj, self._active_index = objs[k], k
+        return self.active
+
+    def remember_active(self) -> None:
+        """Note where the active object is now (before an edit of the list:
+        if it goes, the object that comes to its place takes over)."""
+        k = self.active_index
+        if k is not None:
+            self._active_index = k
+
+    def cycle_active(self, step: int = 1) -> SceneObject:
+        """Tab / Shift+Tab: the next (``step`` 1) or previous (-1) object, round the list."""
+        n = len(self.scene.objects)
+        k = self.active_index
+        if n and k is not None:
+            self.set_active((k + step) % n)
+        return self.active
+
     def adopt(self, obj: SceneObject) -> None:
         """After an edit: the placeholder becomes the scene's first object."""
         if obj is self._placeholder and not self.scene.objects:
             self._placeholder = None
             self.scene.add_object(obj)
+            self._active_obj, self._active_index = obj, 0
 
     # -- state ---------------------------------------------------------------
     @property
@@ -198,6 +240,7 @@ class Document:
         """Start over on another scene (New, Open, recovery)."""
         self.scene = scene
         self._placeholder = None
+        self._active_obj, self._active_index = None, 0
         self.read_version = scene.read_version
         self.filename = filename
         self.history.reset(scene.snapshot(), "open")

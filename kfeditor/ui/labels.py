@@ -129,3 +129,16 @@ MODE_TIPS = {
     MODE_END: "Click inserts a keyframe after the last one (shortcut: Ctrl+click)",
     MODE_NEAREST: "Click inserts into the nearest segment (shortcut: Alt+click)",
 }
+
+# -- many objects (issue 21) --------------------------------------------------------------
+OBJECTS_WINDOW = "Objects"
+DOCK_LEFT = "ObjectsSpace"
+OBJ_ADD = "+ Empty##objects"
+OBJ_ADD_PATH = "+ Path##objects"
+OBJ_DUPLICATE = "Dup##objects"
+OBJ_DELETE = "Del##objects"
+OBJ_UP = "Up##objects"
+OBJ_DOWN = "Down##objects"
+OBJ_COPY = "Copy##objects"
+OBJ_PASTE = "Paste##objects"
+OBJ_RENAME_FIELD = "##rename_object"

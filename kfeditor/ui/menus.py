@@ -34,6 +34,8 @@ def shortcuts(app: "EditorApp") -> None:
         app.quit()
     elif not ctrl and imgui.is_key_pressed(imgui.Key.space, False) and not imgui.is_any_item_active():
         app.toggle_play()
+    elif not ctrl and imgui.is_key_pressed(imgui.Key.tab, False) and not imgui.is_any_item_active():
+        app.cycle_active(-1 if io.key_shift else 1)       # the next / previous object (issue 21)
     else:
         frame_keys(app)
 

@@ -34,6 +34,7 @@ from kfeditor.ui import canvas_labels, context_menu, timebar, timing_overlay
 from kfeditor.ui import labels as L
 from kfeditor.ui.canvas import rgba32
 from kfeditor.ui.curve_window import HIT_RADIUS_PX, CurveWindow
+from kfeditor.ui.object_canvas import OtherObjects
 from kfeditor.ui.painter import hud
 from kfeditor.ui.timebar import scene_setting
 from kfeditor.ui.toolbar import button_w, flow, text_w
@@ -68,6 +69,20 @@ def speed_fit_box(points: ArrayLike) -> tuple[float, float, float, float]:
     return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
 
 
+def object_label(obj) -> str:
+    """An object's name as the editor says it, with "hidden" / "locked"."""
+    import json
+    flags = [w for w, on in (("hidden", not obj.visible), ("locked", obj.locked)) if on]
+    return json.dumps(obj.name, ensure_ascii=False) + (f" ({', '.join(flags)})" if flags else "")
+
+
+def active_lines(app: "EditorApp") -> list[str]:
+    """The HUD's first line naming the active object, in a scene of several."""
+    if len(app.doc.scene.objects) < 2:
+        return []
+    return [f"object {object_label(app.scene)}"]
+
+
 class KeyframesWindow(CurveWindow):
     title = L.KEYFRAMES_WINDOW
     kind = "path"
@@ -77,8 +92,25 @@ class KeyframesWindow(CurveWindow):
             " · P: pin at the current time · right-click: menu · wheel: zoom · right/middle drag: pan · F: fit"
             " · PgUp/PgDn, ←/→: frame · Home/End")
 
+    def __init__(self, app: "EditorApp"):
+        super().__init__(app)
+        self.others = OtherObjects()        # the scene's other objects, dimmed (issue 21)
+
     def curve_of(self, scene: "Scene") -> "Path":
         return scene.path
+
+    def handle_press_special(self) -> bool:
+        """A press on another object's path or keyframe (none of the active
+        one's points under it) makes that object the active one."""
+        cv = self.canvas
+        if not cv.left_pressed or len(self.app.doc.scene.objects) < 2 or self.hit_test(cv.mouse_local) is not None:
+            return False
+        k = self.others.pick(self, cv.mouse_local)
+        if k is None:
+            return False
+        self.app.set_active(k)
+        self.say(f"editing {object_label(self.app.scene)}")
+        return True
 
     def marker_radius(self, i: int) -> float:
         n = len(self.curve().points)
@@ -109,6 +141,7 @@ class KeyframesWindow(CurveWindow):
         self.paint_scene()
         dl = imgui.get_window_draw_list()
         dl.push_clip_rect(imgui.ImVec2(*self.canvas.rect[:2]), imgui.ImVec2(*self.canvas.rect[2:]), True)
+        self.others.paint(self, dl)                      # the other objects, dimmed, moving with the time
         # the HUD clear of the points, grid coordinates, "click to add a keyframe"
         self.hud_rect = canvas_labels.keyframes_overlays(self, dl, self.hud_lines())
         dl.pop_clip_rect()
@@ -120,7 +153,8 @@ class KeyframesWindow(CurveWindow):
             drawn = int(np.sum(path.subdivision_counts(self.canvas.view.px_per_unit))) if path.n_segments else 0
             self._hud_cache = (key, drawn)
         drawn = self._hud_cache[1]
-        lines = [f"path length {path.length:.1f}",
+        lines = [*active_lines(self.app),
+                 f"path length {path.length:.1f}",
                  f"keyframes {path.n_keyframes}   curve segments {path.n_segments}   lines drawn {drawn}"]
         # the keyframe under the pointer (else the selected one): where it is
         i = self.hover if self.hover is not None else self.selected

@@ -1,0 +1,166 @@
+"""Many objects in the editor (issue 21): the Objects window, the active
+object, Tab cycling, locked refusals, copy / paste of whole objects."""
+import json
+
+import numpy as np
+from imgui_bundle import imgui
+
+from kfeditor.core.scene import Scene
+from kfeditor.ui import labels as L
+from tests.ui.harness import click, key, needs_display, run_app, screenshot
+from tests.ui.objects_scene import three_objects
+
+pytestmark = needs_display
+OW = f"//{L.OBJECTS_WINDOW}"
+
+
+def names(app) -> list[str]:
+    return [o.name for o in app.doc.scene.objects]
+
+
+def test_object_list_add_duplicate_delete_reorder_each_one_undo_step(tmp_path):
+    def body(ctx, app):
+        assert names(app) == ["ball", "shadow", "bird"] and app.scene.name == "ball"
+        ctx.item_click(f"{OW}/{L.OBJ_ADD_PATH}")
+        ctx.yield_(2)
+        assert names(app) == ["ball", "object", "shadow", "bird"]      # above the active one
+        assert app.scene.name == "object" and app.scene.path.n_keyframes == 3
+        ctx.item_click(f"{OW}/{L.OBJ_DUPLICATE}")
+        ctx.yield_(2)
+        assert names(app) == ["ball", "object", "object 2", "shadow", "bird"] and app.scene.name == "object 2"
+        ctx.item_click(f"{OW}/{L.OBJ_UP}")
+        ctx.yield_(2)
+        assert names(app) == ["ball", "object", "shadow", "object 2", "bird"] and app.scene.name == "object 2"
+        screenshot(ctx, "objects_list_added")
+        ctx.item_click(f"{OW}/{L.OBJ_DELETE}")
+        ctx.yield_(2)
+        assert names(app) == ["ball", "object", "shadow", "bird"]
+        assert app.scene.name == "bird"                 # the one that came to its place
+        for expect in (["ball", "object", "shadow", "object 2", "bird"],
+                       ["ball", "object", "object 2", "shadow", "bird"],
+                       ["ball", "object", "shadow", "bird"],
+                       ["ball", "shadow", "bird"]):
+            key(ctx, imgui.Key.mod_ctrl | imgui.Key.z)
+            assert names(app) == expect
+        key(ctx, imgui.Key.mod_ctrl | imgui.Key.y)
+        assert names(app) == ["ball", "object", "shadow", "bird"]
+
+    app = run_app(body, tmp_path, scene=three_objects())
+    assert not app.exceptions
+
+
+def test_tab_cycles_the_active_object_and_the_canvases_follow(tmp_path):
+    def body(ctx, app):
+        seen = [app.scene.name]
+        ctx.mouse_move_to_pos(imgui.ImVec2(*[float(v) for v in app.keyframes.canvas.rect[:2]]) + imgui.ImVec2(50, 50))
+        for _ in range(3):
+            key(ctx, imgui.Key.tab)
+            seen.append(app.scene.name)
+        assert seen == ["ball", "shadow", "bird", "ball"]
+        key(ctx, imgui.Key.mod_shift | imgui.Key.tab)
+        assert app.scene.name == "bird"
+        assert app.speed.curve() is app.doc.scene.object("bird").speed
+        screenshot(ctx, "objects_tab_bird")
+
+    app = run_app(body, tmp_path, scene=three_objects())
+    assert not app.exceptions
+
+
+def test_locked_object_refuses_edits_but_hides_and_unlocks(tmp_path):
+    def body(ctx, app):
+        app.set_active(2)                               # the locked bird
+        ctx.yield_()
+        before = np.array(app.scene.path.points)
+        w = app.keyframes
+        click(ctx, w, (0.0, 300.0))                     # a click would insert a keyframe
+        assert np.array_equal(app.scene.path.points, before)
+        assert "locked" in w.status and w.status_is_error
+        r = app.objects.rename(2, "crow")
+        assert not r and "locked" in app.objects.status and names(app)[2] == "bird"
+        screenshot(ctx, "objects_locked_refused")
+        assert app.objects.set_visible(2, False)         # hiding works while locked
+        assert not app.doc.scene.objects[2].visible
+        assert app.objects.set_locked(2, False)
+        click(ctx, w, (0.0, 300.0))
+        assert app.scene.path.n_keyframes == before.shape[0] - 1
+
+    app = run_app(body, tmp_path, scene=three_objects())
+    assert not app.exceptions
+
+
+def test_rename_inline_refuses_a_taken_name_and_keeps_everything(tmp_path):
+    def body(ctx, app):
+        app.objects.start_rename(1)
+        ctx.yield_(2)
+        ctx.key_chars_replace("ball")
+        key(ctx, imgui.Key.enter)
+        assert names(app) == ["ball", "shadow", "bird"]
+        assert "already" in app.objects.status and app.objects.status_is_error
+        screenshot(ctx, "objects_rename_refused")
+        ctx.key_chars_replace(" moon ")
+        key(ctx, imgui.Key.enter)
+        assert names(app) == ["ball", "shadow", "bird"] and "white space" in app.objects.status
+        ctx.key_chars_replace("moon")
+        key(ctx, imgui.Key.enter)
+        assert names(app) == ["ball", "moon", "bird"] and app.objects.renaming is None
+        key(ctx, imgui.Key.mod_ctrl | imgui.Key.z)
+        assert names(app) == ["ball", "shadow", "bird"]
+
+    app = run_app(body, tmp_path, scene=three_objects())
+    assert not app.exceptions
+
+
+def test_copy_and_paste_an_object_under_a_new_name(tmp_path):
+    def body(ctx, app):
+        app.set_active(1)
+        ctx.item_click(f"{OW}/{L.OBJ_COPY}")
+        ctx.yield_()
+        text = imgui.get_clipboard_text()
+        doc = json.loads(text)
+        assert doc["fragment"] == "objects" and doc["version"] == 2 and doc["objects"][0]["name"] == "shadow"
+        ctx.item_click(f"{OW}/{L.OBJ_PASTE}")
+        ctx.yield_(2)
+        assert names(app) == ["ball", "shadow", "shadow 2", "bird"] and app.scene.name == "shadow 2"
+        pasted, src = app.doc.scene.objects[2], app.doc.scene.objects[1]
+        assert np.array_equal(pasted.path.points, src.path.points) and pasted.span == src.span
+        screenshot(ctx, "objects_pasted")
+        # untagged scene text adds no object
+        r = app.objects.paste(Scene.default().to_json())
+        assert not r and len(names(app)) == 4 and "no objects" in app.objects.status
+
+    app = run_app(body, tmp_path, scene=three_objects())
+    assert not app.exceptions
+
+
+def test_canvas_draws_every_visible_object_dimmed_moving_and_a_click_activates(tmp_path):
+    def body(ctx, app):
+        w = app.keyframes
+        assert w.others.drawn == 2                       # shadow and bird, dimmed; ball in full
+        app.scrub(0.5)
+        ctx.yield_(2)
+        at_half = dict((n, p.copy()) for n, p in w.others.discs)
+        app.scrub(0.7)
+        ctx.yield_(2)
+        at_later = dict(w.others.discs)
+        assert set(at_half) == {"shadow", "bird"}
+        assert all(np.hypot(*(at_later[n] - at_half[n])) > 5 for n in at_half)     # they move with the time
+        screenshot(ctx, "objects_canvas_three")
+        # a click on the shadow's keyframe makes it the active object (and inserts nothing)
+        sh = app.doc.scene.object("shadow")
+        n0 = sh.path.n_keyframes
+        click(ctx, w, sh.path.keyframes[1])
+        assert app.scene is sh and sh.path.n_keyframes == n0
+        assert "shadow" in w.status
+        # hide the active one: drawn as a dashed outline, still editable
+        assert app.objects.set_visible(1, False)
+        ctx.yield_(2)
+        assert app.scene is sh and w.others.drawn == 2   # ball and bird dimmed
+        screenshot(ctx, "objects_hidden_active_dashed")
+        click(ctx, w, (0.0, -420.0))
+        assert sh.path.n_keyframes == n0 + 1
+        app.set_active(0)
+        ctx.yield_(2)
+        assert w.others.drawn == 1                       # a hidden inactive object is not drawn
+
+    app = run_app(body, tmp_path, scene=three_objects())
+    assert not app.exceptions
