@@ -19,7 +19,6 @@ change is a :mod:`kfeditor.core.timed_edits` operation through the window's
 """
 from __future__ import annotations
 
-import json
 from collections.abc import Callable
 from typing import TYPE_CHECKING
 
@@ -73,25 +72,18 @@ def _edit_and_say(win: "CurveWindow", label: str, op: Callable[["Scene"], EditRe
     return r
 
 
-def span_refusal(win: "CurveWindow") -> EditResult | None:
-    """Pinning from the editor works in the scene's time, which is the
-    object's own only while its span is [0, 1]: refused (and said) otherwise."""
-    obj = win.app.scene
-    if tuple(obj.span) == (0.0, 1.0):
-        return None
-    a, b = obj.span
-    r = EditResult.refused(f"cannot pin: {json.dumps(obj.name, ensure_ascii=False)} moves from t = {a:.4g} "
-                           f"to {b:.4g}, and this editor pins only objects that move over the whole timeline "
-                           f"(span [0, 1]); pin it in the file, or set its span to [0, 1]")
-    win.say(r.reason, error=True)
-    return r
+def span_time(win: "CurveWindow", t: float, what: str) -> tuple[float | None, EditResult | None]:
+    """Global time ``t`` as the active object's local pin time
+    (``span_axis.pin_time``), or the refusal, said in the window."""
+    from kfeditor.ui.span_axis import pin_time
+    local, refused = pin_time(win.app.scene, float(t), what)
+    if refused is not None:
+        win.say(refused.reason, error=True)
+    return local, refused
 
 
 def pin_point(win: "CurveWindow", j: int, i: int | None = None) -> EditResult:
     """Pin speed point ``j`` (to keyframe ``i``, default the candidate)."""
-    refused = span_refusal(win)
-    if refused is not None:
-        return refused
     scene = win.app.scene
     if i is None:
         i, why = pin_candidate(scene, j)
@@ -105,12 +97,13 @@ def pin_point(win: "CurveWindow", j: int, i: int | None = None) -> EditResult:
 
 def pin_keyframe_now(win: "CurveWindow", i: int) -> EditResult:
     """Pin keyframe ``i`` at the current time (``timed_edits.pin_at_time``)."""
-    refused = span_refusal(win)
+    g = win.app.time
+    t, refused = span_time(win, g, f"cannot pin keyframe {i}")
     if refused is not None:
         return refused
-    t = win.app.time
+    local = "" if t == g else f" (local time {t:.4g})"
     return _edit_and_say(win, "pin at current time", lambda s: te.pin_at_time(s, i, t),
-                         f"cannot pin keyframe {i}", lambda: f"keyframe {i} pinned at t = {t:.4g}")
+                         f"cannot pin keyframe {i}", lambda: f"keyframe {i} pinned at t = {g:.4g}{local}")
 
 
 def unpin(win: "CurveWindow", i: int) -> EditResult:

@@ -386,10 +386,17 @@ class CurveWindow:
         pass
 
     def paint_scene(self) -> None:
-        app = self.app
         hover = self.hover if self.hover != self.selected else None
-        self.painter.paint(self.canvas, app.scene, app.time, self.selected, hover)
+        self.painter.paint(self.canvas, self.painted_scene(), self.painted_time(), self.selected, hover)
         self.paint_editing_overlays()
+
+    def painted_scene(self):
+        """What the canvas picture shows (the Speed Curve: the object in its local time)."""
+        return self.app.scene
+
+    def painted_time(self) -> float:
+        """The time the picture shows the object at (the Speed Curve: local time)."""
+        return self.app.time
 
     def paint_editing_overlays(self) -> None:
         """Rings of the rest of the selection, rubber band, guides, insert preview."""

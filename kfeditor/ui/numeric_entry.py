@@ -60,7 +60,8 @@ class NumericFields:
         p = win.curve().points[i]
         if win.kind == "path":
             return {"x": float(p[0]), "y": float(p[1]), "frame": self.arrival_frame(win, i)}
-        return {"time": float(p[0]), "distance": float(p[1])}
+        from kfeditor.ui.span_axis import to_global
+        return {"time": to_global(win.app.scene, float(p[0])), "distance": float(p[1])}   # time: global
 
     def read_only(self, win: "CurveWindow", i: int | None, name: str, value: float | None) -> bool:
         if i is None or value is None:
@@ -80,12 +81,19 @@ class NumericFields:
             win.say(f"cannot set {name}: {value} is not a finite number", error=True)
             return False
         if win.kind == "path" and name == "frame":
-            t = v / (scene.frames - 1)
+            from kfeditor.ui.context_menu import span_time
+            t, refused = span_time(win, v / (scene.frames - 1), f"cannot pin keyframe {i} at frame {v:g}")
+            if refused is not None:
+                return False
             r = win.edit(f"pin keyframe {i} at frame {v:g}", lambda s: te.pin_at_time(s, i, t),
                          refused=f"cannot pin keyframe {i} at frame {v:g}")
             if r:
                 win.say_done(f"keyframe {i} pinned at frame {v:g} (t = {t:.4g})", r)
             return bool(r)
+        if win.kind == "speed" and name == "time" and tuple(scene.span) != (0.0, 1.0):
+            from kfeditor.ui.span_axis import local_time_at, to_local
+            a, b = scene.span
+            v = local_time_at(scene, v) if a <= v <= b else to_local(scene, v)   # typed in global time
         p = np.array(win.curve().points[i], dtype=np.float64)
         axis = 0 if name in ("x", "time") else 1
         group = self.group(win, i)

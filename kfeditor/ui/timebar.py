@@ -221,6 +221,12 @@ def hud_lines(win: "SpeedWindow") -> list[str]:
     scene, t = app.scene, app.time
     v = velocity_at_playhead(win)
     vs = "inf" if math.isinf(v) else f"{v:.1f}"
-    return [f"time {t:.3f}   {frame_label(t, scene.frames)}   {seconds_of(t, scene.frames, scene.fps):.3f} s",
-            f"distance {scene.speed.distance(t):.3f}   velocity {vs} units/s",
+    from kfeditor.ui.windows import active_lines
+    a, b = scene.span
+    tau = float(scene.local_time([t])[0])
+    local = [] if (a, b) == (0.0, 1.0) else [f"local time {tau:.3f}   span [{a:.4g}, {b:.4g}]"]
+    return [*active_lines(app),
+            f"time {t:.3f}   {frame_label(t, scene.frames)}   {seconds_of(t, scene.frames, scene.fps):.3f} s",
+            *local,
+            f"distance {scene.speed.distance(tau):.3f}   velocity {vs} units/s",
             f"curve segments {scene.speed.n_segments}"]

@@ -24,6 +24,7 @@ from kfeditor.render.geometry import nice_step
 from kfeditor.ui import labels as L
 from kfeditor.ui import timebar
 from kfeditor.ui.canvas import rgba32
+from kfeditor.ui.span_axis import to_global, to_local
 
 if TYPE_CHECKING:
     from kfeditor.ui.windows import SpeedWindow
@@ -38,12 +39,16 @@ def sample_columns(win: "SpeedWindow") -> tuple[np.ndarray, np.ndarray, np.ndarr
     the canvas where the time is in [0, 1] (the column's centre)."""
     cv = win.canvas
     x0, _, x1, _ = cv.rect
-    lo = max(float(cv.to_screen((0.0, 0.0))[0]), x0)
-    hi = min(float(cv.to_screen((1.0, 0.0))[0]), x1)
+    obj = win.app.scene
+    # the canvas's x is the object's local time; the timeline [0, 1] is global (span_axis)
+    lo = max(float(cv.to_screen((to_local(obj, 0.0), 0.0))[0]), x0)
+    hi = min(float(cv.to_screen((to_local(obj, 1.0), 0.0))[0]), x1)
     if not hi > lo:
         return np.zeros(0), np.zeros(0), np.zeros(0)
     xs = np.arange(math.floor(lo), math.ceil(hi) + 1, dtype=np.float64)
     t = cv.to_world(np.column_stack([xs, np.zeros_like(xs)]))[:, 0]
+    if tuple(obj.span) != (0.0, 1.0):
+        t = np.array([to_global(obj, x) for x in t])
     keep = (t >= 0.0) & (t <= 1.0)
     xs, t = xs[keep], t[keep]
     v = win.app.scene.velocity_at(t) if len(t) else np.zeros(0)
@@ -82,7 +87,7 @@ class VelocityStrip:
         if imgui.is_item_active() and imgui.is_mouse_down(imgui.MouseButton_.left):
             win.scrubbing = True
             mx = imgui.get_io().mouse_pos.x
-            timebar.scrub(app, float(cv.to_world((mx, 0.0))[0]))
+            timebar.scrub(app, to_global(app.scene, float(cv.to_world((mx, 0.0))[0])))
         elif imgui.is_item_deactivated():
             win.scrubbing = False
         self.update(win)
@@ -95,7 +100,7 @@ class VelocityStrip:
         dl.add_line(imgui.ImVec2(x0, bottom), imgui.ImVec2(x1, bottom), grid)
         dl.add_line(imgui.ImVec2(x0, top), imgui.ImVec2(x1, top), grid)
         for t in (0.0, 1.0):                 # the unit box's edges, as in the canvas above
-            x = float(cv.to_screen((t, 0.0))[0])
+            x = float(cv.to_screen((to_local(app.scene, t), 0.0))[0])
             dl.add_line(imgui.ImVec2(x, top), imgui.ImVec2(x, bottom), grid)
         v = self.v
         if len(v):

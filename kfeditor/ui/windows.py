@@ -29,9 +29,11 @@ from numpy.typing import ArrayLike
 
 from kfeditor.core import timed_edits as te
 from kfeditor.core.defaults import LOOP_MODES
+from kfeditor.core.edits import EditResult
 from kfeditor.render import style
 from kfeditor.ui import canvas_labels, context_menu, timebar, timing_overlay
 from kfeditor.ui import labels as L
+from kfeditor.ui import span_axis as sa
 from kfeditor.ui.canvas import rgba32
 from kfeditor.ui.curve_window import HIT_RADIUS_PX, CurveWindow
 from kfeditor.ui.object_canvas import OtherObjects
@@ -50,6 +52,7 @@ if TYPE_CHECKING:
 __all__ = ["CurveWindow", "KeyframesWindow", "SpeedWindow", "scene_setting", "speed_fit_box"]
 
 TEAPOT_HIT_RADIUS_PX = 15.0
+SPAN_GRAB_PX = 6.0
 TIMELINE_GRAB_PX = 6.0
 SPEED_MARGIN_PX = 56.0
 
@@ -166,6 +169,37 @@ class KeyframesWindow(CurveWindow):
         return [*lines, *timing_overlay.hud_lines(self.painter)]
 
 
+def sa_locked(obj) -> str:
+    import json
+    return f"{json.dumps(obj.name, ensure_ascii=False)} is locked: unlock it to change it"
+
+
+class SpanFields:
+    """The toolbar's two fields for the active object's span (global time)."""
+
+    def __init__(self) -> None:
+        self.editing: dict[str, float] = {}
+
+    def gui(self, win: "SpeedWindow") -> None:
+        obj = win.app.scene
+        a, b = sa.span_of(obj)
+        w = imgui.calc_text_size("0.00000").x + 16
+        for k, (name, value) in enumerate((("in", a), ("out", b))):
+            flow(text_w(f"t_{name}") + imgui.get_style().item_spacing.x + w)
+            imgui.text(f"t_{name}")
+            imgui.same_line()
+            imgui.set_next_item_width(w)
+            changed, v = imgui.input_float(f"##span_{name}", value, 0.0, 0.0, "%.5g",
+                                           imgui.InputTextFlags_.enter_returns_true)
+            imgui.set_item_tooltip(f"When {obj.name!r} {'starts' if k == 0 else 'stops'} moving (global time; "
+                                   f"drag the span's handles under the time axis)")
+            if changed and v != value:
+                span = (float(v), b) if k == 0 else (a, float(v))
+                r = win.set_span(span)
+                if r.ok:
+                    win.say(f"span [{span[0]:.4g}, {span[1]:.4g}]")
+
+
 class SpeedWindow(CurveWindow):
     title = L.SPEED_WINDOW
     kind = "speed"
@@ -183,6 +217,73 @@ class SpeedWindow(CurveWindow):
         self.time_fields = timebar.TimeFields()
         self.velocity = VelocityStrip()
         self._hud_state: dict = {}              # the HUD's corner, kept between frames
+        self._clock: sa.LocalClock | None = None   # the active object in local time, for the renderer
+        self.span_drag: dict | None = None      # a span handle being dragged (``span_press``)
+        self.span_fields = SpanFields()
+
+    # -- the span on the global axis (issue 21; span_axis) ----------------------------
+    def painted_scene(self):
+        obj = self.app.scene
+        if self._clock is None or self._clock.obj is not obj:
+            self._clock = sa.LocalClock(obj)
+        return self._clock
+
+    def painted_time(self) -> float:
+        return min(max(sa.to_local(self.app.scene, self.app.time), 0.0), 1.0)
+
+    def global_at_mouse(self) -> float:
+        return sa.to_global(self.app.scene, float(self.canvas.mouse_world[0]))
+
+    def handle_x(self, which: int) -> float:
+        """Screen x of the span's start (0) or end (1) handle."""
+        return float(self.canvas.to_screen((float(which), 0.0))[0])
+
+    def span_handle_at(self) -> int | None:
+        """The span handle under the pointer: 0 (t_in), 1 (t_out) or None; the
+        handles are the span's edges in the strip under the time axis."""
+        cv = self.canvas
+        m = cv.mouse_local + cv.origin
+        if m[1] <= cv.to_screen((0.0, 0.0))[1] + 2.0:
+            return None
+        for which in (0, 1):
+            if abs(m[0] - self.handle_x(which)) <= SPAN_GRAB_PX:
+                return which
+        return None
+
+    def set_span(self, span, label: str = "set span") -> EditResult:
+        """The active object's span, as one edit (its pins move with it:
+        they are local); the global axis stays where it is on screen."""
+        app = self.app
+        obj = app.scene
+        k = app.doc.active_index
+        old = sa.span_of(obj)
+        if k is None:
+            return EditResult.refused("no object")
+        r = app.edit_objects(label, lambda s: s.set_span(k, span), window=self, refused="cannot move the span",
+                             activate=False)
+        if r.ok:
+            sa.keep_global_view(self.canvas.view, old, sa.span_of(obj))
+            self.canvas.navigated = True
+        return r
+
+    def span_step(self) -> None:
+        """One frame of a span handle drag: snapped to frames (Alt: between frames)."""
+        d = self.span_drag
+        obj = self.app.scene
+        a, b = sa.span_of(obj)
+        g = min(max(sa.to_global(obj, float(self.canvas.mouse_world[0])), 0.0), 1.0)
+        if not imgui.get_io().key_alt:
+            g = sa.snap_to_frame(g, obj.frames)
+        new = (g, b) if d["which"] == 0 else (a, g)
+        if new == (a, b):
+            return
+        if not new[0] < new[1]:
+            self.say("the span's start stays before its end", error=True)
+            return
+        r = self.set_span(new, "move span")
+        if r.ok:
+            self.say(f"span [{new[0]:.4g}, {new[1]:.4g}] (frames {new[0] * (obj.frames - 1):.4g} to "
+                     f"{new[1] * (obj.frames - 1):.4g})")
 
     def curve_of(self, scene: "Scene") -> "SpeedCurve":
         return scene.speed
@@ -191,8 +292,10 @@ class SpeedWindow(CurveWindow):
         # Room at the top for the HUD (top-right corner, three lines) above the highest point.
         lh = imgui.get_text_line_height_with_spacing()
         top = max(SPEED_MARGIN_PX, 8 + 3 * lh + 12 + 12)
-        self.canvas.fit_box(*speed_fit_box(self.curve().points),
-                            margin_px=(SPEED_MARGIN_PX, top, SPEED_MARGIN_PX, SPEED_MARGIN_PX))
+        x0, y0, x1, y1 = speed_fit_box(self.curve().points)
+        obj = self.app.scene
+        x0, x1 = min(x0, sa.to_local(obj, 0.0)), max(x1, sa.to_local(obj, 1.0))   # the whole global timeline
+        self.canvas.fit_box(x0, y0, x1, y1, margin_px=(SPEED_MARGIN_PX, top, SPEED_MARGIN_PX, SPEED_MARGIN_PX))
 
     def drag_to(self, i: int, xy: ArrayLike) -> None:
         # A drag stops at the last valid position; what it says depends on how.
@@ -208,7 +311,7 @@ class SpeedWindow(CurveWindow):
             self.say(f"point {i} at time {p[0]:.3f}, distance {p[1]:.3f}")
 
     def timeline_x(self) -> float:
-        return float(self.canvas.to_screen((self.app.time, 0.0))[0])
+        return float(self.canvas.to_screen((sa.to_local(self.app.scene, self.app.time), 0.0))[0])
 
     def in_scrub_zone(self) -> bool:
         cv = self.canvas
@@ -223,16 +326,31 @@ class SpeedWindow(CurveWindow):
 
     def handle_press_special(self) -> bool:
         cv = self.canvas
+        if cv.left_pressed and self.hit_test(cv.mouse_local) is None:
+            which = self.span_handle_at()
+            if which is not None:
+                if self.app.scene.locked:
+                    self.say(f"cannot move the span: {sa_locked(self.app.scene)}", error=True)
+                    return True
+                self.app.begin_gesture("move span")
+                self.span_drag = {"which": which}
+                return True
         if cv.left_pressed and self.hit_test(cv.mouse_local) is None and self.in_scrub_zone():
             self.scrubbing = True
-            timebar.scrub(self.app, float(cv.mouse_world[0]))
+            timebar.scrub(self.app, self.global_at_mouse())
             return True
         return False
 
     def handle_drag_special(self) -> None:
+        if self.span_drag is not None:
+            if self.canvas.left_down:
+                self.span_step()
+            else:
+                self.span_drag = None
+                self.app.end_gesture()
         if self.scrubbing:
             if self.canvas.left_down:
-                timebar.scrub(self.app, float(self.canvas.mouse_world[0]))
+                timebar.scrub(self.app, self.global_at_mouse())
             else:
                 self.scrubbing = False
 
@@ -260,6 +378,7 @@ class SpeedWindow(CurveWindow):
                     app.edit("loop mode", scene_setting("loop", mode), window=self)
             imgui.end_combo()
         self.time_fields.gui(self)          # Frames, fps, frame and seconds
+        self.span_fields.gui(self)          # the active object's t_in, t_out
         timebar.units_combo(self)
         flow(imgui.get_frame_height() + text_w("Velocity") + 8)
         self.show_velocity = imgui.checkbox(L.VELOCITY_TOGGLE, self.show_velocity)[1]
@@ -285,16 +404,39 @@ class SpeedWindow(CurveWindow):
         cv = self.canvas
         sc = self.app.scene
         xmin, _, xmax, _ = cv.view.world_bounds()
-        ticks = timebar.time_ticks(self.time_units, sc.frames, sc.fps, cv.view.scale[0], xmin, xmax)
+        a, b = sa.span_of(sc)
+        ticks = [(sa.to_local(sc, g), text) for g, text in
+                 timebar.time_ticks(self.time_units, sc.frames, sc.fps, cv.view.scale[0] / (b - a),
+                                    sa.to_global(sc, xmin), sa.to_global(sc, xmax))]
         name = "time" if self.time_units == "normalized" else f"time ({self.time_units})"
         x = self.timeline_x()
         ax = canvas_labels.speed_axes(cv.rect, cv.view, cv.origin, ticks, name, x,
                                       lambda s: imgui.calc_text_size(s).x, imgui.get_text_line_height(),
                                       keep_off=[getattr(self, "hud_rect", (0, 0, 0, 0))])
+        self._span_marks(dl, ax.handle)
         self._playhead(dl, x, ax.handle)
         canvas_labels.draw_labels(dl, ax.labels)
         self.axis_label_rects = [lab.rect for lab in ax.labels]
         self.axis_handle_rect = ax.handle
+
+    def _span_marks(self, dl, handle) -> None:
+        """The global timeline [0, 1] as a band under the axis, the span on it
+        and its two handles (dragged: ``span_step``)."""
+        cv = self.canvas
+        y = float(handle[1])
+        y1 = min(float(handle[3]) + 4.0, cv.rect[3] - 1)
+        g0, g1 = self.canvas.to_screen((sa.to_local(self.app.scene, 0.0), 0.0))[0], self.handle_x(1)
+        s0 = self.handle_x(0)
+        g1_all = self.canvas.to_screen((sa.to_local(self.app.scene, 1.0), 0.0))[0]
+        dl.add_rect_filled(imgui.ImVec2(float(g0), y), imgui.ImVec2(float(g1_all), y1), rgba32((0.5, 0.5, 0.55), 0.18))
+        dl.add_rect_filled(imgui.ImVec2(s0, y), imgui.ImVec2(float(g1), y1), rgba32(style.SPEED_COLOR, 0.25))
+        hot = self.span_drag["which"] if self.span_drag is not None else (
+            self.span_handle_at() if cv.hovered else None)
+        for which, x in ((0, s0), (1, float(g1))):
+            strong = hot == which
+            col = rgba32(style.SPEED_COLOR, 0.95 if strong else 0.7)
+            dl.add_line(imgui.ImVec2(x, cv.to_screen((0.0, 1.0))[1]), imgui.ImVec2(x, y1), col, 3.0 if strong else 2.0)
+            dl.add_rect_filled(imgui.ImVec2(x - 4, y1 - 10), imgui.ImVec2(x + 4, y1), col, 2.0)
 
     def _playhead(self, dl, x: float, handle) -> None:
         """The current time: a line over the unit box down to its handle (a
