@@ -4,6 +4,7 @@
     xvfb-run -a tools/update_goldens.py                # every case
     xvfb-run -a tools/update_goldens.py path_loop      # just these
     xvfb-run -a tools/update_goldens.py editor_window  # the whole editor window (tests/ui)
+    xvfb-run -a tools/update_goldens.py editor_window_objects  # ... with three objects (issue 21)
 
 Look at the new images (and the git diff) before committing them.
 """
@@ -19,6 +20,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 os.environ.setdefault("LIBGL_ALWAYS_SOFTWARE", "1")
 EDITOR_CASE = "editor_window"      # tests/ui/test_editor_golden.py, captured by tests/ui/editor_golden.py
+EDITOR_CASES = {EDITOR_CASE: [], "editor_window_objects": ["--objects"]}
 
 
 def main(argv):
@@ -27,23 +29,26 @@ def main(argv):
     spec.loader.exec_module(cases)
     from PIL import Image
 
-    known = [*cases.all_cases(), EDITOR_CASE]
+    known = [*cases.all_cases(), *EDITOR_CASES]
     names = argv or known
     unknown = sorted(set(names) - set(known))
     if unknown:
         print(f"unknown case(s): {', '.join(unknown)}; known: {', '.join(known)}", file=sys.stderr)
         return 2
     cases.GOLDENS.mkdir(parents=True, exist_ok=True)
-    if EDITOR_CASE in names:
+    for case, flags in EDITOR_CASES.items():
+        if case not in names:
+            continue
         # Its own process: hello_imgui starts and terminates glfw, which must
         # not meet the headless renderer's context below.
-        out = cases.GOLDENS / f"{EDITOR_CASE}.png"
-        r = subprocess.run([sys.executable, str(ROOT / "tests" / "ui" / "editor_golden.py"), str(out)], cwd=ROOT)
+        out = cases.GOLDENS / f"{case}.png"
+        r = subprocess.run([sys.executable, str(ROOT / "tests" / "ui" / "editor_golden.py"), *flags, str(out)],
+                           cwd=ROOT)
         if r.returncode != 0:
-            print(f"could not capture {EDITOR_CASE} (exit {r.returncode})", file=sys.stderr)
+            print(f"could not capture {case} (exit {r.returncode})", file=sys.stderr)
             return 1
         print(f"wrote {out.relative_to(ROOT)}")
-        names = [n for n in names if n != EDITOR_CASE]
+        names = [n for n in names if n != case]
     for name in names:
         img = cases.render_case(name)
         out = cases.GOLDENS / f"{name}.png"

@@ -126,6 +126,7 @@ class CanvasRenderer:
         self.timing = TimingOptions()  # frame dots, ghosts, pins, guides (all off by default)
         self.marks = TimingMarks()     # their arrays, cached per scene revision
         self._overlay: Overlay | None = None
+        self.strip_alpha = 1.0     # opacity of the curve strips (the editor's hidden active object: 0)
         with SavedState():
             self._grid = Program(shaders.GRIDLINE_VS, shaders.GRIDLINE_FS)
             self._rect = Program(shaders.QUAD_VS, shaders.RECT_FS)
@@ -176,7 +177,8 @@ class CanvasRenderer:
             self._ensure_overlay(scene, okey)
             proj = view.projection_matrix() @ _translate(self._geo.origin)
             mkey, dkey = split_key(okey)
-            static_key = (self._key, float(view.center[0]), float(view.center[1]), width, height, mkey, dkey)
+            static_key = (self._key, float(view.center[0]), float(view.center[1]), width, height, mkey, dkey,
+                          self.strip_alpha)
             if static_key != self._static_key:
                 rect = None
                 post = dkey is not None
@@ -216,7 +218,8 @@ class CanvasRenderer:
         key = (int(curve.revision), float(view.scale[0]), float(view.scale[1]))
         if self._built_for is not curve or self._key != key:
             return False
-        static_key = (key, float(view.center[0]), float(view.center[1]), width, height, *split_key(okey))
+        static_key = (key, float(view.center[0]), float(view.center[1]), width, height, *split_key(okey),
+                      self.strip_alpha)
         frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
                      None if time is None else float(time), selected, hover)
         return static_key == self._static_key and frame_key == self._frame_key
@@ -381,6 +384,8 @@ class CanvasRenderer:
         s.set_f("u_feather", style.FEATHER_PX)
         GL.glBindVertexArray(self._stroke_vao)
         for first, count, color, width in self._geo.strips:
+            if self.strip_alpha != 1.0:
+                color = (*color[:3], (color[3] if len(color) > 3 else 1.0) * self.strip_alpha)
             s.set_f("u_color", *color)
             s.set_f("u_half_width", width / 2.0)
             GL.glDrawArrays(GL.GL_TRIANGLE_STRIP, first, count)

@@ -68,7 +68,7 @@ class EditorApp:
         self.compositor = Compositor()
         self.keyframes = KeyframesWindow(self)
         self.speed = SpeedWindow(self)
-        self.objects = ObjectList(self)     # the Objects window (issue 21)
+        self.objects = ObjectList(self)     # the object bar of the Keyframes window (issue 21)
         self.file_dialog = FileDialog()
         self.session = FileSession(self.doc, RecoveryStore(data_dir), RecentFiles(data_dir),
                                    choose_file=self.file_dialog.open, on_replace=self._after_replace,
@@ -179,11 +179,8 @@ class EditorApp:
                 self.doc.set_active(result.index)
             if self.gesture is None:
                 self.doc.commit(label)
-        else:
-            reason = result.reason
-            self.log.add(L.OBJECTS_WINDOW, f"{refused or 'cannot ' + label}: {reason}", True)
-            if window is not None:
-                window.say(f"{refused or 'cannot ' + label}: {reason}", error=True)
+        elif window is not None:
+            window.say(f"{refused or 'cannot ' + label}: {result.reason}", error=True)
         return result
 
     def set_active(self, index: int) -> None:
@@ -203,6 +200,7 @@ class EditorApp:
         self.end_gesture()
         for w in self.windows():
             w.reset_interaction()
+        self.speed.canvas.needs_fit = True      # each object has its own speed curve and span
 
     def begin_gesture(self, label: str) -> None:
         """Edits from now on make one undo step, ``label``, when the gesture ends."""
@@ -409,12 +407,7 @@ class EditorApp:
         split.new_dock = L.DOCK_RIGHT
         split.direction = imgui.Dir.right
         split.ratio = 0.5
-        left = hello_imgui.DockingSplit()         # the Objects list, left of the Keyframes window
-        left.initial_dock = L.DOCK_MAIN
-        left.new_dock = L.DOCK_LEFT
-        left.direction = imgui.Dir.left
-        left.ratio = 0.16
-        p.docking_params.docking_splits = [left, split]
+        p.docking_params.docking_splits = [split]
         # No window background: the canvas picture covers it anyway, and on a
         # software rasterizer every full-window layer costs real time.
         flags = (imgui.WindowFlags_.no_scrollbar | imgui.WindowFlags_.no_scroll_with_mouse
@@ -428,12 +421,6 @@ class EditorApp:
             dw.imgui_window_flags = flags
             dw.can_be_closed = False
             wins.append(dw)
-        ow = hello_imgui.DockableWindow()
-        ow.label = self.objects.title
-        ow.dock_space_name = L.DOCK_LEFT
-        ow.gui_function = lambda: self.guarded(self.objects.title, self.objects.gui)
-        ow.can_be_closed = False
-        wins.append(ow)
         p.docking_params.dockable_windows = wins
         p.docking_params.layout_condition = hello_imgui.DockingLayoutCondition.first_use_ever
 

@@ -7,7 +7,9 @@ Ctrl+C puts the selection on the clipboard as scene JSON: a fragment
 
 (``"speed points"`` / ``"speed": {"points": ...}`` in the Speed Curve
 window).  Ctrl+V reads a fragment or a whole scene file's text (its
-keyframes, or its speed points between (0, 0) and (1, 1)).  Keyframes
+keyframes, or its speed points between (0, 0) and (1, 1); of a scene of
+several objects, its first object's).  Text tagged ``"fragment": "objects"``
+adds whole objects instead (``object_list``).  Keyframes
 paste after the selection (or at the end), moved so their box's centre is
 at the cursor; speed points paste into the segments their times fall in,
 validated as one edit.  Other text changes nothing and says so.
@@ -73,7 +75,10 @@ def parse(text: str, kind: str) -> tuple[np.ndarray | None, str]:
         scene = Scene.from_dict(doc)
     except SceneError as exc:
         return None, f"the clipboard's scene is not valid: {str(exc).splitlines()[0]}"
-    pts = scene.path.points[1:-1] if kind == "path" else scene.speed.points[2:-2]
+    if not scene.objects:
+        return None, f"the clipboard's scene has no {FRAGMENT[kind]} to paste"
+    first = scene.objects[0]                   # a scene of several: its first object's points
+    pts = first.path.points[1:-1] if kind == "path" else first.speed.points[2:-2]
     if len(pts) == 0:
         return None, f"the clipboard's scene has no {FRAGMENT[kind]} to paste"
     return np.array(pts), ""
@@ -99,6 +104,13 @@ def paste(win: "CurveWindow", text: str | None = None) -> bool:
     """Ctrl+V: paste what the clipboard (or ``text``) holds; one undo step."""
     if text is None:
         text = imgui.get_clipboard_text() or ""
+    from kfeditor.ui.object_list import parse_objects
+    objs, why = parse_objects(text)
+    if objs is not None:                     # whole objects ("fragment": "objects") paste anywhere
+        return bool(win.app.objects.paste(text))
+    if why:
+        win.say(f"cannot paste: {why}", error=True)
+        return False
     pts, why = parse(text, win.kind)
     if pts is None:
         win.say(f"cannot paste: {why}", error=True)

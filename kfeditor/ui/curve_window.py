@@ -243,11 +243,17 @@ class CurveWindow:
             self.say_done(done, r)
 
     def clear(self) -> None:
-        self._whole_curve_edit("clear", OPS[self.kind]["clear"], L.WHOLE_EDITS[self.kind]["clear"][1])
+        """Clear the active object's curve (only that object's: said so in a scene of several)."""
+        from kfeditor.ui.object_list import whole_message
+        self._whole_curve_edit("clear", OPS[self.kind]["clear"], whole_message(self, "clear"))
         self.fit()
 
     def reset(self) -> None:
-        self._whole_curve_edit("reset", OPS[self.kind]["reset"], L.WHOLE_EDITS[self.kind]["reset"][1])
+        """The active object's curve as the file last saved holds it (that
+        object matched by name), else the start-up one (``object_list.reset_operation``)."""
+        from kfeditor.ui.object_list import reset_operation, whole_message
+        op, from_file = reset_operation(self)
+        self._whole_curve_edit("reset", op, whole_message(self, "reset", from_file))
         self.fit()          # the restored points (virtual ones too) in view
 
     def toggle_pin(self, i: int) -> None:

@@ -102,6 +102,11 @@ class RecentFiles:
             pass  # a read-only home must not break saving the scene itself
 
 
+def file_objects(scene: Scene) -> dict:
+    """``{NFC name: ObjectState}`` of every object of ``scene`` (as its file holds them)."""
+    return {o.key: o.snapshot() for o in scene.objects}
+
+
 class Document:
     """The scene being edited plus its file name and undo history.
 
@@ -124,6 +129,8 @@ class Document:
         self.last_change_time: float | None = None   # monotonic time of the latest unsaved change
         self.recovery_written_for: int | None = None  # history id the recovery file holds
         self.generation = 0                           # bumps when a different scene object is loaded
+        # each object as the file last saved (or opened) holds it, by name: what Reset goes back to
+        self.saved_objects = file_objects(scene) if filename else {}
 
     # -- the object being edited -------------------------------------------------
     @property
@@ -249,6 +256,7 @@ class Document:
         self.last_change_time = time.monotonic() if dirty else None
         self.recovery_written_for = None
         self.generation += 1
+        self.saved_objects = file_objects(scene) if filename and not dirty else {}
 
     def save(self, filename: str | None = None) -> str:
         filename = filename or self.filename
@@ -260,6 +268,7 @@ class Document:
             self.active.path.settle()
         self.commit("edit")
         self.scene.save(filename)
+        self.saved_objects = file_objects(self.scene)
         self.filename = filename
         self.saved_id = self.history.current_id
         self.last_change_time = None

@@ -131,12 +131,12 @@ MODE_TIPS = {
 }
 
 # -- many objects (issue 21) --------------------------------------------------------------
-OBJECTS_WINDOW = "Objects"
-DOCK_LEFT = "ObjectsSpace"
+OBJ_COMBO = "##object_combo"
 OBJ_ADD = "+ Empty##objects"
-OBJ_ADD_PATH = "+ Path##objects"
-OBJ_DUPLICATE = "Dup##objects"
-OBJ_DELETE = "Del##objects"
+OBJ_ADD_PATH = "+ Object##objects"
+OBJ_DUPLICATE = "Duplicate##objects"
+OBJ_DELETE = "Delete##objects"
+OBJ_RENAME = "Rename##objects"
 OBJ_UP = "Up##objects"
 OBJ_DOWN = "Down##objects"
 OBJ_COPY = "Copy##objects"

@@ -15,6 +15,7 @@ if TYPE_CHECKING:
 
 def shortcuts(app: "EditorApp") -> None:
     io = imgui.get_io()
+    _claim_tab(io)
     # Not while typing, and not behind a modal (the unsaved-changes
     # question, the file dialog): the question is about this scene.
     if io.want_text_input or imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id):
@@ -38,6 +39,18 @@ def shortcuts(app: "EditorApp") -> None:
         app.cycle_active(-1 if io.key_shift else 1)       # the next / previous object (issue 21)
     else:
         frame_keys(app)
+
+
+TAB_OWNER = 0x6B664F62                # an owner id of our own (any but 0 and NO_OWNER)
+NO_OWNER = 0xFFFFFFFF              # ImGuiKeyOwner_NoOwner
+
+
+def _claim_tab(io) -> None:
+    """Tab cycles the active object (issue 21): while no text is typed the
+    editor owns the key, so ImGui's own tabbing (which would put the focus
+    into the first text field of the window) leaves it alone; while a field
+    is typed in, Tab goes from field to field as usual."""
+    imgui.internal.set_key_owner(imgui.Key.tab, NO_OWNER if io.want_text_input else TAB_OWNER)
 
 
 def _item(label: str, shortcut: str = "", enabled: bool = True) -> bool:

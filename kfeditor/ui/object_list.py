@@ -1,24 +1,27 @@
-"""The Objects window (issue 21): the scene's objects in drawing order, the
-active one highlighted; add, duplicate, delete, rename inline, reorder,
-hide / show (the eye) and lock / unlock (the lock); copy and paste of whole
-objects.
+"""The object bar (issue 21): the first line of the Keyframes window's
+toolbar names the active object and opens the list of all of them, in
+drawing order (the top first), the active one highlighted; from there
+add, duplicate, delete, rename inline, reorder, hide / show (the eye) and
+lock / unlock (the lock); copy and paste of whole objects.
 
-Why a dockable window beside the Keyframes window, not a bar in it: a
-scene holds up to 1000 objects, and a list needs height and a scroll bar,
-which a toolbar row cannot give without taking the canvas's height; docked
-on the left it reads like the outliner of other editors, and a user who
-wants the canvas wider can float it, tab it or shrink it.
+Why a bar in the Keyframes window, not a dockable window: the objects are
+seen and picked on the Keyframes canvas, and the bar sits right above it;
+a docked list would take its width (or the Speed Curve's height) from a
+canvas for good, while the bar takes one toolbar line and its drop-down
+(a scrolled, clipped list: up to 1000 objects) opens only when asked for.
+The active object's eye and lock stay on the bar.
 
 Every change is one edit of the whole scene through
 ``EditorApp.edit_objects`` (one undo step); what a locked object refuses
-the core refuses, and the reason is said in this window's status line.
-Selecting a row (or Tab / Shift+Tab anywhere) makes that object the active
-one, which both canvases edit; that is not an edit.
+the core refuses, and the reason is said in the Keyframes status line (and
+at the foot of the drop-down).  Picking a row (or Tab / Shift+Tab, or a
+click on an object on the canvas) makes that object the active one, which
+both canvases edit; that is not an edit.
 
 Copy puts the active object on the clipboard as scene JSON version 2
 tagged ``"fragment": "objects"`` (:func:`objects_text`); Paste (here, or
 Ctrl+V on a canvas) adds the objects of text so tagged, taken names
-becoming "NAME 2", "NAME 3", ... (:func:`paste_objects`).
+becoming "NAME 2", "NAME 3", ... (:func:`paste_operation`).
 """
 from __future__ import annotations
 
@@ -128,12 +131,56 @@ def paste_operation(objs: list[SceneObject], at: int | None = None) -> Operation
     return op
 
 
+# -- Clear and Reset of the active object -------------------------------------------------------
+
+def reset_operation(win) -> tuple[Operation, bool]:
+    """Reset of ``win``'s curve of the active object: the object's curve as
+    the file last saved holds it (matched by name; its pins too, where the
+    other curve is also as saved), else the start-up curve; and whether it
+    comes from the file."""
+    from kfeditor.core import timed_edits as te
+    obj = win.app.scene
+    saved = win.app.doc.saved_objects.get(obj.key)
+    if saved is None:
+        return (te.reset_path if win.kind == "path" else te.reset_speed), False
+
+    def op(o: SceneObject) -> EditResult:
+        before = len(o.pins)
+        if win.kind == "path":
+            r = o.path.set_points(saved.path_points, alpha=saved.alpha)
+            others_as_saved = np.array_equal(o.speed.points, saved.speed_points)
+        else:
+            r = o.speed.set_points(saved.speed_points)
+            others_as_saved = np.array_equal(o.path.points, saved.path_points)
+        if not r.ok:
+            return r
+        pins = dict(saved.values).get("pins", ())
+        try:
+            o.pins = pins if others_as_saved else ()
+        except ValueError:
+            o.pins = ()
+        removed = max(before - len(o.pins), 0)
+        return EditResult(True, f"{removed} pin{'s' if removed != 1 else ''} removed" if removed else "",
+                          None, removed)
+    return op, True
+
+
+def whole_message(win, what: str, from_file: bool = False) -> str:
+    """What Clear / Reset say: what they did, naming the object in a scene of several."""
+    base = L.WHOLE_EDITS[win.kind][what][1]
+    if what == "reset" and from_file:
+        base = "reset to " + ("its keyframes" if win.kind == "path" else "its speed curve") + " in the saved file"
+    if len(win.app.doc.scene.objects) < 2:
+        return base
+    return f"{_q(win.app.scene.name)} {base} (only this object; the others are unchanged)"
+
+
 # -- the window ------------------------------------------------------------------------------
 
 class ObjectList:
     """The Objects window's state: the row being renamed and the status line."""
 
-    title = L.OBJECTS_WINDOW
+    title = L.KEYFRAMES_WINDOW        # (its messages go to that window's status line and log)
 
     def __init__(self, app: "EditorApp"):
         self.app = app
@@ -146,8 +193,9 @@ class ObjectList:
 
     # -- messages ------------------------------------------------------------------------------
     def say(self, text: str, error: bool = False) -> None:
+        """In the Keyframes window's status line (and the drop-down's foot)."""
         self.status, self.status_is_error = text, error
-        self.app.log.add(self.title, text, error)
+        self.app.keyframes.say(text, error)
 
     def reset_interaction(self) -> None:
         self.renaming = None
@@ -161,7 +209,7 @@ class ObjectList:
             if activate:
                 self.app._active_changed()
         else:
-            self.say(f"{refused or 'cannot ' + label}: {r.reason}", error=True)
+            self.say(f"{refused or 'cannot ' + label}: {r.why}", error=True)
         return r
 
     def add(self, with_path: bool = False) -> EditResult:
@@ -234,61 +282,101 @@ class ObjectList:
         k = self.app.doc.active_index
         return 0 if k is None else k
 
-    # -- the frame ------------------------------------------------------------------------------------
-    def gui(self) -> None:
+    # -- the bar ------------------------------------------------------------------------------------
+    def bar(self) -> None:
+        """The Keyframes window's first toolbar line: the active object (a
+        drop-down list of all of them, with their eyes and locks, and the
+        list's buttons), its eye and lock, and "+" to add one."""
         app = self.app
-        app.compositor.opaque_backdrop_if_floating()
-        scene = app.doc.scene
-        objs = scene.objects
+        objs = app.doc.scene.objects
         active = app.doc.active_index
+        obj = app.scene
+        imgui.text_disabled("Object")
+        imgui.same_line()
+        w = min(max(imgui.calc_text_size(obj.name).x + 40, 110.0), 220.0)
+        imgui.set_next_item_width(w)
+        shown = obj.name if objs else "(no objects)"
+        if imgui.begin_combo(L.OBJ_COMBO, shown, imgui.ComboFlags_.height_largest):
+            self.list_popup()
+            imgui.end_combo()
+        elif self.renaming is not None and not imgui.is_popup_open(L.OBJ_COMBO):
+            self.renaming = None
+        imgui.set_item_tooltip("The object both canvases edit: open for the list of all of them "
+                               "(Tab / Shift+Tab: next / previous)")
+        if objs and active is not None:
+            flow(2 * imgui.get_text_line_height() + 12)
+            self._eye_lock(active, obj)
+        flow(button_w(L.OBJ_ADD_PATH) + button_w(L.OBJ_ADD) + 8)
+        if imgui.button(L.OBJ_ADD_PATH):
+            self.add(True)
+        imgui.set_item_tooltip("Add an object with a short path, above the active one (one undo step)")
+        imgui.same_line()
+        if imgui.button(L.OBJ_ADD):
+            self.add(False)
+        imgui.set_item_tooltip("Add an empty object (click in Keyframes to give it keyframes)")
+
+    def list_popup(self) -> None:
+        """Inside the drop-down: every object, the top of the drawing order
+        first, the active one highlighted; double-click renames; the buttons."""
+        app = self.app
+        objs = app.doc.scene.objects
+        active = app.doc.active_index
+        self.row_rects = []
+        row_h = imgui.get_frame_height_with_spacing()
+        list_h = min(len(objs), 14) * row_h + 4
+        if objs and imgui.begin_child("##object_rows", imgui.ImVec2(max(imgui.calc_text_size("M" * 24).x, 260.0),
+                                                                     list_h)):
+            clip = imgui.ListClipper()
+            clip.begin(len(objs), row_h)
+            while clip.step():
+                for r in range(clip.display_start, clip.display_end):
+                    i = len(objs) - 1 - r
+                    self._row(i, objs[i], i == active)
+            imgui.end_child()
+        elif objs:
+            imgui.end_child()
+        if not objs:
+            imgui.text_disabled("no objects yet")
+        imgui.separator()
+        has = bool(objs) and active is not None
         buttons = (
-            (L.OBJ_ADD, True, lambda: self.add(False),
-             "Add an empty object above the active one (click in Keyframes to give it keyframes)"),
-            (L.OBJ_ADD_PATH, True, lambda: self.add(True), "Add an object with a short path"),
-            (L.OBJ_DUPLICATE, bool(objs), lambda: self.duplicate(), 'Duplicate the active object (named "NAME 2")'),
-            (L.OBJ_DELETE, bool(objs), lambda: self.delete(), "Delete the active object (Ctrl+Z brings it back)"),
-            (L.OBJ_UP, active is not None, lambda: self.move(active, active + 1),
-             "Up the list: drawn later, over the object above"),
-            (L.OBJ_DOWN, active is not None, lambda: self.move(active, active - 1),
-             "Down the list: drawn earlier, under the object below"),
-            (L.OBJ_COPY, bool(objs), lambda: self.copy(),
-             'Copy the active object as scene JSON ("fragment": "objects")'),
+            (L.OBJ_DUPLICATE, has, lambda: self.duplicate(), 'Duplicate the active object (named "NAME 2")'),
+            (L.OBJ_DELETE, has, lambda: self.delete(), "Delete the active object (Ctrl+Z brings it back)"),
+            (L.OBJ_RENAME, has, lambda: self.start_rename(active), "Rename the active object (or double-click it)"),
+            (L.OBJ_UP, has, lambda: self.move(active, active + 1), "Up the list: drawn later, over the one above"),
+            (L.OBJ_DOWN, has, lambda: self.move(active, active - 1),
+             "Down the list: drawn earlier, under the one below"),
+            (L.OBJ_COPY, has, lambda: self.copy(), 'Copy the active object as scene JSON ("fragment": "objects")'),
             (L.OBJ_PASTE, True, lambda: self.paste(), 'Paste copied objects (taken names get "NAME 2", ...)'),
         )
         for k, (label, enabled, action, tip) in enumerate(buttons):
             if k:
                 flow(button_w(label))
-            if imgui.button(label) and enabled:
+            imgui.begin_disabled(not enabled)
+            if imgui.button(label):
                 action()
+            imgui.end_disabled()
             imgui.set_item_tooltip(tip)
-        imgui.separator()
-        status_h = imgui.get_text_line_height_with_spacing() * 2
-        avail = imgui.get_content_region_avail()
-        self.row_rects = []
-        if imgui.begin_child("##object_rows", imgui.ImVec2(avail.x, max(avail.y - status_h, 40.0))):
-            if not objs:
-                imgui.text_disabled("no objects: + Add, or click in Keyframes")
-            # the top of the list is drawn last (over the others), as in other editors' layer lists
-            for i in range(len(objs) - 1, -1, -1):
-                self._row(i, objs[i], i == active)
-        imgui.end_child()
         if self.status:
             col = imgui.ImVec4(0.80, 0.12, 0.12, 1.0) if self.status_is_error else imgui.ImVec4(0.35, 0.35, 0.38, 1)
-            imgui.push_text_wrap_pos(0.0)
+            imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + max(imgui.calc_text_size("M" * 24).x, 260.0))
             imgui.text_colored(col, self.status)
             imgui.pop_text_wrap_pos()
-        else:
-            imgui.text_disabled("Tab / Shift+Tab: next / previous object")
 
-    def _row(self, i: int, obj: SceneObject, is_active: bool) -> None:
-        imgui.push_id(f"obj{obj.uid}")
+    def _eye_lock(self, i: int, obj: SceneObject) -> None:
         if _icon_button("eye", obj.visible, _draw_eye):
             self.set_visible(i, not obj.visible)
-        imgui.set_item_tooltip("Visible (click: hide)" if obj.visible else "Hidden (click: show)")
+        imgui.set_item_tooltip("Visible (click: hide)" if obj.visible else
+                               "Hidden: drawn only while active, as a dashed outline (click: show)")
         imgui.same_line()
         if _icon_button("lock", obj.locked, _draw_lock):
             self.set_locked(i, not obj.locked)
-        imgui.set_item_tooltip("Locked (click: unlock)" if obj.locked else "Unlocked (click: lock)")
+        imgui.set_item_tooltip("Locked: every change is refused (click: unlock)" if obj.locked else
+                               "Unlocked (click: lock)")
+
+    def _row(self, i: int, obj: SceneObject, is_active: bool) -> None:
+        imgui.push_id(f"obj{obj.uid}")
+        self._eye_lock(i, obj)
         imgui.same_line()
         if self.renaming == i:
             if self._focus_rename:
@@ -298,23 +386,21 @@ class ObjectList:
             flags = imgui.InputTextFlags_.enter_returns_true | imgui.InputTextFlags_.auto_select_all
             entered, self.rename_text = imgui.input_text(L.OBJ_RENAME_FIELD, self.rename_text, flags)
             if entered:
-                r = self.rename(i, self.rename_text)
-                if r.ok:
+                if self.rename(i, self.rename_text).ok:
                     self.renaming = None
                 else:
-                    self._focus_rename = True        # typed again, or Esc
-            elif imgui.is_key_pressed(imgui.Key.escape) or (not imgui.is_item_active() and not self._focus_rename
-                                                            and imgui.is_mouse_clicked(0)
-                                                            and not imgui.is_item_hovered()):
+                    self._focus_rename = True        # type again, or Esc
+            elif imgui.is_key_pressed(imgui.Key.escape):
                 self.renaming = None
         else:
             a, b = obj.span
-            label = obj.name + ("" if (a, b) == (0.0, 1.0) else f"  [{a:.3g}, {b:.3g}]")
-            clicked, _ = imgui.selectable(f"{label}##row", is_active, imgui.SelectableFlags_.allow_double_click)
+            label = obj.name + ("" if (a, b) == (0.0, 1.0) else f"   [{a:.3g}, {b:.3g}]")
+            flags = imgui.SelectableFlags_.allow_double_click | imgui.SelectableFlags_.no_auto_close_popups
+            clicked, _ = imgui.selectable(f"{label}##row", is_active, flags)
             if clicked:
+                self.app.set_active(i)
                 if imgui.is_mouse_double_clicked(0):
                     self.start_rename(i)
-                self.app.set_active(i)
             imgui.set_item_tooltip("click: make active (Tab cycles) · double-click: rename")
         mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
         self.row_rects.append((mn.x, mn.y, mx.x, mx.y))

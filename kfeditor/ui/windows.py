@@ -123,6 +123,7 @@ class KeyframesWindow(CurveWindow):
         self.canvas.fit_points(self.curve().points, margin_px=style.FIT_MARGIN_PX + 10, min_extent=200.0)
 
     def toolbar(self) -> None:
+        self.app.objects.bar()                  # the active object, the list of all (issue 21)
         self.toolbar_edit_tools()
         flow(text_w("|"))
         imgui.text_disabled("|")
@@ -141,6 +142,8 @@ class KeyframesWindow(CurveWindow):
         self.numeric.gui(self)                           # x, y, arrival frame of the selection
 
     def paint(self) -> None:
+        obj = self.app.scene
+        self.painter.strip_alpha = 1.0 if obj.visible or not obj.member else 0.0   # hidden: its dashed outline
         self.paint_scene()
         dl = imgui.get_window_draw_list()
         dl.push_clip_rect(imgui.ImVec2(*self.canvas.rect[:2]), imgui.ImVec2(*self.canvas.rect[2:]), True)
@@ -378,7 +381,8 @@ class SpeedWindow(CurveWindow):
                     app.edit("loop mode", scene_setting("loop", mode), window=self)
             imgui.end_combo()
         self.time_fields.gui(self)          # Frames, fps, frame and seconds
-        self.span_fields.gui(self)          # the active object's t_in, t_out
+        if len(app.doc.scene.objects) > 1 or tuple(app.scene.span) != (0.0, 1.0):
+            self.span_fields.gui(self)      # the active object's t_in, t_out (a timeline of several objects)
         timebar.units_combo(self)
         flow(imgui.get_frame_height() + text_w("Velocity") + 8)
         self.show_velocity = imgui.checkbox(L.VELOCITY_TOGGLE, self.show_velocity)[1]

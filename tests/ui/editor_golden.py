@@ -27,19 +27,33 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = ROOT / "tests" / "goldens" / "editor_window.png"
+OBJECTS_GOLDEN = ROOT / "tests" / "goldens" / "editor_window_objects.png"   # three objects (issue 21)
 WINDOW_SIZE = (1100, 700)
 SETTLE_FRAMES = 12
 
 
-def capture_editor(data_dir: str | None = None) -> np.ndarray:
-    """Run the editor under the test engine until it settles; ``(H, W, 4)`` uint8."""
+def objects_scene():
+    """The three-object golden's scene: "ball", "shadow" (span [0.25, 0.75],
+    hidden, and made the active object) and "bird" (locked)."""
+    from tests.ui.objects_scene import three_objects
+    scene = three_objects()
+    scene.object("shadow").visible = False
+    return scene
+
+
+def capture_editor(data_dir: str | None = None, objects: bool = False) -> np.ndarray:
+    """Run the editor under the test engine until it settles; ``(H, W, 4)``
+    uint8.  ``objects``: on :func:`objects_scene`, "shadow" active."""
     from imgui_bundle import hello_imgui, imgui
     from imgui_bundle.immapp import testing
 
     from kfeditor.ui.app import EditorApp
 
     data_dir = data_dir or tempfile.mkdtemp(prefix="kfeditor-golden-")
-    app = EditorApp(None, None, data_dir=data_dir, offer_recovery=False, window_size=WINDOW_SIZE)
+    app = EditorApp(objects_scene() if objects else None, None, data_dir=data_dir, offer_recovery=False,
+                    window_size=WINDOW_SIZE)
+    if objects:
+        app.set_active(1)
     params = app.runner_params(ini_disable=True)
     params.dpi_aware_params.dpi_window_size_factor = 1.0
     params.fps_idling.enable_idling = False
@@ -71,13 +85,15 @@ def capture_editor(data_dir: str | None = None) -> np.ndarray:
 
 
 def main(argv) -> int:
-    """``python tests/ui/editor_golden.py OUT.png``: write the picture (used by
+    """``python tests/ui/editor_golden.py [--objects] OUT.png``: write the picture (used by
     tools/update_goldens.py in its own process, so hello_imgui's glfw
     start-up and shut-down do not meet the headless renderer's context)."""
     sys.path.insert(0, str(ROOT))
     from PIL import Image
-    out = Path(argv[0]) if argv else GOLDEN
-    Image.fromarray(capture_editor(), "RGBA").save(out, format="PNG", optimize=True)
+    objects = "--objects" in argv
+    argv = [a for a in argv if a != "--objects"]
+    out = Path(argv[0]) if argv else (OBJECTS_GOLDEN if objects else GOLDEN)
+    Image.fromarray(capture_editor(objects=objects), "RGBA").save(out, format="PNG", optimize=True)
     return 0
 
 

@@ -13,25 +13,36 @@ import pytest
 from PIL import Image
 
 from tests.render.test_goldens import CHANNEL_TOL, MAX_BAD_FRACTION, compare
-from tests.ui.editor_golden import GOLDEN, ROOT, WINDOW_SIZE, capture_editor
+from tests.ui.editor_golden import GOLDEN, OBJECTS_GOLDEN, ROOT, WINDOW_SIZE, capture_editor
 from tests.ui.harness import needs_display
 
 ARTIFACTS = ROOT / "test-artifacts" / "goldens"
 
 
-@needs_display
-def test_editor_window_golden(tmp_path):
-    assert GOLDEN.exists(), f"missing {GOLDEN}; create it with tools/update_goldens.py editor_window"
-    actual = capture_editor(str(tmp_path / "data"))
+def _check(tmp_path, golden, name: str, objects: bool) -> None:
+    assert golden.exists(), f"missing {golden}; create it with tools/update_goldens.py {name}"
+    actual = capture_editor(str(tmp_path / "data"), objects=objects)
     assert actual.shape[:2] == (WINDOW_SIZE[1], WINDOW_SIZE[0])
-    expected = np.asarray(Image.open(GOLDEN).convert("RGBA"))
+    expected = np.asarray(Image.open(golden).convert("RGBA"))
     bad, worst = compare(actual, expected)
     if bad > MAX_BAD_FRACTION:
         ARTIFACTS.mkdir(parents=True, exist_ok=True)
-        Image.fromarray(actual, "RGBA").save(ARTIFACTS / "editor_window-actual.png")
-        Image.fromarray(expected, "RGBA").save(ARTIFACTS / "editor_window-expected.png")
+        Image.fromarray(actual, "RGBA").save(ARTIFACTS / f"{name}-actual.png")
+        Image.fromarray(expected, "RGBA").save(ARTIFACTS / f"{name}-expected.png")
         if actual.shape == expected.shape:
             d = np.abs(actual.astype(np.int16) - expected.astype(np.int16))[..., :3].max(axis=2)
-            Image.fromarray(np.clip(d * 4, 0, 255).astype(np.uint8), "L").save(ARTIFACTS / "editor_window-diff.png")
-        pytest.fail(f"editor_window: {bad:.2%} of pixels differ by more than {CHANNEL_TOL} (max {worst}); "
-                    f"see {ARTIFACTS.relative_to(ROOT)}/editor_window-*.png")
+            Image.fromarray(np.clip(d * 4, 0, 255).astype(np.uint8), "L").save(ARTIFACTS / f"{name}-diff.png")
+        pytest.fail(f"{name}: {bad:.2%} of pixels differ by more than {CHANNEL_TOL} (max {worst}); "
+                    f"see {ARTIFACTS.relative_to(ROOT)}/{name}-*.png")
+
+
+@needs_display
+def test_editor_window_golden(tmp_path):
+    _check(tmp_path, GOLDEN, "editor_window", objects=False)
+
+
+@needs_display
+def test_editor_window_with_three_objects_golden(tmp_path):
+    """Issue 21: "ball" dimmed, "bird" dimmed and locked, "shadow" hidden and
+    active (its dashed outline), its span on the Speed Curve's global axis."""
+    _check(tmp_path, OBJECTS_GOLDEN, "editor_window_objects", objects=True)

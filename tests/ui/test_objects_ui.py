@@ -5,13 +5,23 @@ import json
 import numpy as np
 from imgui_bundle import imgui
 
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene import Scene, load_scene
 from kfeditor.ui import labels as L
 from tests.ui.harness import click, key, needs_display, run_app, screenshot
 from tests.ui.objects_scene import three_objects
 
 pytestmark = needs_display
-OW = f"//{L.OBJECTS_WINDOW}"
+KW = f"//{L.KEYFRAMES_WINDOW}"
+
+
+def in_list(ctx, label: str) -> None:
+    """Open the object drop-down of the Keyframes bar, click ``label`` in it, close it."""
+    ctx.item_click(f"{KW}/{L.OBJ_COMBO}")
+    ctx.yield_()
+    ctx.item_click(f"//$FOCUSED/{label}")
+    ctx.yield_()
+    ctx.popup_close_all()
+    ctx.yield_(2)
 
 
 def names(app) -> list[str]:
@@ -21,18 +31,19 @@ def names(app) -> list[str]:
 def test_object_list_add_duplicate_delete_reorder_each_one_undo_step(tmp_path):
     def body(ctx, app):
         assert names(app) == ["ball", "shadow", "bird"] and app.scene.name == "ball"
-        ctx.item_click(f"{OW}/{L.OBJ_ADD_PATH}")
+        ctx.item_click(f"{KW}/{L.OBJ_ADD_PATH}")
         ctx.yield_(2)
         assert names(app) == ["ball", "object", "shadow", "bird"]      # above the active one
         assert app.scene.name == "object" and app.scene.path.n_keyframes == 3
-        ctx.item_click(f"{OW}/{L.OBJ_DUPLICATE}")
+        in_list(ctx, L.OBJ_DUPLICATE)
         ctx.yield_(2)
         assert names(app) == ["ball", "object", "object 2", "shadow", "bird"] and app.scene.name == "object 2"
-        ctx.item_click(f"{OW}/{L.OBJ_UP}")
+        in_list(ctx, L.OBJ_UP)
         ctx.yield_(2)
+        assert names(app) == ["ball", "object", "shadow", "object 2", "bird"], app.keyframes.status
         assert names(app) == ["ball", "object", "shadow", "object 2", "bird"] and app.scene.name == "object 2"
         screenshot(ctx, "objects_list_added")
-        ctx.item_click(f"{OW}/{L.OBJ_DELETE}")
+        in_list(ctx, L.OBJ_DELETE)
         ctx.yield_(2)
         assert names(app) == ["ball", "object", "shadow", "bird"]
         assert app.scene.name == "bird"                 # the one that came to its place
@@ -90,8 +101,13 @@ def test_locked_object_refuses_edits_but_hides_and_unlocks(tmp_path):
 
 def test_rename_inline_refuses_a_taken_name_and_keeps_everything(tmp_path):
     def body(ctx, app):
-        app.objects.start_rename(1)
+        ctx.item_click(f"{KW}/{L.OBJ_COMBO}")           # the drop-down list; double-click "shadow"
+        ctx.yield_()
+        x0, y0, x1, y1 = next(r for r, i in zip(app.objects.row_rects, (2, 1, 0)) if i == 1)
+        ctx.mouse_move_to_pos(imgui.ImVec2(x0 + 0.5 * (x1 - x0), 0.5 * (y0 + y1)))
+        ctx.mouse_double_click(0)
         ctx.yield_(2)
+        assert app.objects.renaming == 1 and app.scene.name == "shadow"
         ctx.key_chars_replace("ball")
         key(ctx, imgui.Key.enter)
         assert names(app) == ["ball", "shadow", "bird"]
@@ -103,6 +119,9 @@ def test_rename_inline_refuses_a_taken_name_and_keeps_everything(tmp_path):
         ctx.key_chars_replace("moon")
         key(ctx, imgui.Key.enter)
         assert names(app) == ["ball", "moon", "bird"] and app.objects.renaming is None
+        screenshot(ctx, "objects_renamed_list")
+        ctx.popup_close_all()
+        ctx.yield_()
         key(ctx, imgui.Key.mod_ctrl | imgui.Key.z)
         assert names(app) == ["ball", "shadow", "bird"]
 
@@ -113,12 +132,12 @@ def test_rename_inline_refuses_a_taken_name_and_keeps_everything(tmp_path):
 def test_copy_and_paste_an_object_under_a_new_name(tmp_path):
     def body(ctx, app):
         app.set_active(1)
-        ctx.item_click(f"{OW}/{L.OBJ_COPY}")
+        in_list(ctx, L.OBJ_COPY)
         ctx.yield_()
         text = imgui.get_clipboard_text()
         doc = json.loads(text)
         assert doc["fragment"] == "objects" and doc["version"] == 2 and doc["objects"][0]["name"] == "shadow"
-        ctx.item_click(f"{OW}/{L.OBJ_PASTE}")
+        in_list(ctx, L.OBJ_PASTE)
         ctx.yield_(2)
         assert names(app) == ["ball", "shadow", "shadow 2", "bird"] and app.scene.name == "shadow 2"
         pasted, src = app.doc.scene.objects[2], app.doc.scene.objects[1]
@@ -163,4 +182,28 @@ def test_canvas_draws_every_visible_object_dimmed_moving_and_a_click_activates(t
         assert w.others.drawn == 1                       # a hidden inactive object is not drawn
 
     app = run_app(body, tmp_path, scene=three_objects())
+    assert not app.exceptions
+
+
+def test_clear_and_reset_act_on_the_active_object_and_reset_goes_back_to_the_saved_file(tmp_path):
+    f = tmp_path / "three.json"
+    three_objects().save(f)
+
+    def body(ctx, app):
+        app.set_active(1)
+        shadow, ball = app.doc.scene.object("shadow"), app.doc.scene.object("ball")
+        saved, ball_pts = np.array(shadow.path.points), np.array(ball.path.points)
+        ctx.item_click(f"//{L.KEYFRAMES_WINDOW}/{L.BTN_CLEAR}##path")
+        assert shadow.path.n_keyframes == 0 and np.array_equal(ball.path.points, ball_pts)
+        assert '"shadow"' in app.keyframes.status and "only this object" in app.keyframes.status
+        ctx.item_click(f"//{L.KEYFRAMES_WINDOW}/{L.BTN_RESET}##path")
+        assert np.array_equal(shadow.path.points, saved)           # as the file holds it, not the demo path
+        assert "saved file" in app.keyframes.status
+        # a new object has no namesake in the file: the start-up path
+        app.objects.add(True)
+        ctx.item_click(f"//{L.KEYFRAMES_WINDOW}/{L.BTN_RESET}##path")
+        assert app.scene.name == "object" and "start-up path" in app.keyframes.status
+        screenshot(ctx, "objects_reset_saved")
+
+    app = run_app(body, tmp_path, scene=load_scene(f), filename=str(f))
     assert not app.exceptions
