@@ -120,7 +120,13 @@ class KeyframesWindow(CurveWindow):
         return HIT_RADIUS_PX if i in (0, n - 1) else TEAPOT_HIT_RADIUS_PX
 
     def fit(self) -> None:
-        self.canvas.fit_points(self.curve().points, margin_px=style.FIT_MARGIN_PX + 10, min_extent=200.0)
+        """The active object's points (virtual ones too) and every visible object's keyframes."""
+        pts = self.curve().points
+        others = [o.path.keyframes for o in self.app.doc.scene.objects
+                  if o is not self.app.scene and o.visible and o.path.n_keyframes]
+        if others:
+            pts = np.concatenate([np.asarray(pts, dtype=np.float64).reshape(-1, 2), *others])
+        self.canvas.fit_points(pts, margin_px=style.FIT_MARGIN_PX + 10, min_extent=200.0)
 
     def toolbar(self) -> None:
         self.app.objects.bar()                  # the active object, the list of all (issue 21)
@@ -241,10 +247,18 @@ class SpeedWindow(CurveWindow):
         """Screen x of the span's start (0) or end (1) handle."""
         return float(self.canvas.to_screen((float(which), 0.0))[0])
 
+    def shows_span(self) -> bool:
+        """The span's band, handles and fields show on a timeline of several
+        objects, or when the object's span is not the whole timeline (a
+        scene of one object looks and works as in version 1)."""
+        return len(self.app.doc.scene.objects) > 1 or tuple(self.app.scene.span) != (0.0, 1.0)
+
     def span_handle_at(self) -> int | None:
         """The span handle under the pointer: 0 (t_in), 1 (t_out) or None; the
         handles are the span's edges in the strip under the time axis."""
         cv = self.canvas
+        if not self.shows_span():
+            return None
         m = cv.mouse_local + cv.origin
         if m[1] <= cv.to_screen((0.0, 0.0))[1] + 2.0:
             return None
@@ -381,7 +395,7 @@ class SpeedWindow(CurveWindow):
                     app.edit("loop mode", scene_setting("loop", mode), window=self)
             imgui.end_combo()
         self.time_fields.gui(self)          # Frames, fps, frame and seconds
-        if len(app.doc.scene.objects) > 1 or tuple(app.scene.span) != (0.0, 1.0):
+        if self.shows_span():
             self.span_fields.gui(self)      # the active object's t_in, t_out (a timeline of several objects)
         timebar.units_combo(self)
         flow(imgui.get_frame_height() + text_w("Velocity") + 8)
@@ -417,7 +431,8 @@ class SpeedWindow(CurveWindow):
         ax = canvas_labels.speed_axes(cv.rect, cv.view, cv.origin, ticks, name, x,
                                       lambda s: imgui.calc_text_size(s).x, imgui.get_text_line_height(),
                                       keep_off=[getattr(self, "hud_rect", (0, 0, 0, 0))])
-        self._span_marks(dl, ax.handle)
+        if self.shows_span():
+            self._span_marks(dl, ax.handle)
         self._playhead(dl, x, ax.handle)
         canvas_labels.draw_labels(dl, ax.labels)
         self.axis_label_rects = [lab.rect for lab in ax.labels]
