@@ -34,7 +34,9 @@ ImGui's draw lists into GL, the swap, and the rest.  A software rasterizer
 defers pixel work to the swap; a second run of the host and idle with
 ``glFinish`` after each GL stage charges it to the stage that queued it.
 
-Targets: idle <= 1.5x host; drag < 50 ms; playback holds 60 fps.
+Targets: idle <= 1.5x host; drag < 50 ms; playback holds 60 fps.  The
+many-object rows (issue 21, tools/bench_objects.py) come after the
+selection rows; ``--objects-only`` runs just them.
 """
 from __future__ import annotations
 
@@ -352,6 +354,18 @@ def selection_only(n: int, frames: int, warmup: int, data_dir: str) -> int:
     return 0
 
 
+def objects_only(frames: int, warmup: int, data_dir: str) -> int:
+    """``--objects-only``: the many-object rows (issue 21) against the host of the same run."""
+    from bench_objects import objects_rows
+    host, _ = run_app(empty_host_app(data_dir), frames, warmup)
+    rows = [("empty editor host (baseline)", med_ms(host), 1.0, ""),
+            *objects_rows(frames, warmup, data_dir, run_app, circle_drag, med_ms, med_ms(host))]
+    print(f"\nkfeditor many-objects bench ({WINDOW[0]}x{WINDOW[1]} window, medians of {frames} frames)")
+    for name, ms, ratio, note in rows:
+        print(f"{name:34s} {ms:10.2f} {ratio:7.2f}  {note}")
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--frames", type=int, default=150)
@@ -360,12 +374,16 @@ def main(argv=None) -> int:
     ap.add_argument("--drag-keyframes", type=int, default=10_000)
     ap.add_argument("--selection-only", action="store_true",
                     help="only the host, the 1-key drag and the selection rows (their ratios need one run)")
+    ap.add_argument("--objects-only", action="store_true",
+                    help="only the host and the many-object rows (issue 21; their ratios need one run)")
     args = ap.parse_args(argv)
     import tempfile
     data_dir = tempfile.mkdtemp(prefix="kfeditor-bench-")
     F, W = args.frames, args.warmup
     if args.selection_only:
         return selection_only(args.drag_keyframes, F, W, data_dir)
+    if args.objects_only:
+        return objects_only(F, W, data_dir)
 
     plain = bench_plain(F, W)
     plain_clear = bench_plain(F, W, transparent=True)
@@ -388,6 +406,9 @@ def main(argv=None) -> int:
     from bench_select import selection_rows
     select_rows = selection_rows(args.drag_keyframes, F, W, data_dir, med_ms(drag), med_ms(host), run_app,
                                  wavy_scene, med_ms)
+    # issue 21: many objects (tools/bench_objects.py), ratios within this run
+    from bench_objects import objects_rows
+    object_rows = objects_rows(F, W, data_dir, run_app, circle_drag, med_ms, med_ms(host))
 
     e = med_ms(host)
     idle_ratio, drag_ms, play_ms = med_ms(idle) / e, med_ms(drag), med_ms(play)
@@ -412,6 +433,7 @@ def main(argv=None) -> int:
         (f"drag a speed point, {args.drag_keyframes} kf", med_ms(sdrag), med_ms(sdrag) / e,
          "diagnostic: the path stands, its frame dots move" + ("" if s_moved else " (did not move: FAIL)")),
         *select_rows,
+        *object_rows,
         ("diag: bare hello_imgui frame", med_ms(plain), med_ms(plain) / e, "opaque full-window ImGui window"),
         ("diag: bare, transparent WindowBg", med_ms(plain_clear), med_ms(plain_clear) / e, "same, no background fill"),
         ("diag: bare, no default window", med_ms(plain_none), med_ms(plain_none) / e, "nothing but the clear"),

@@ -228,10 +228,11 @@ def test_insert_preview_shows_the_click_and_the_refusal_before_it(tmp_path):
         ctx.yield_(2)
         assert not w.preview.ok and "cannot insert (nearest)" in w.preview.reason
         before = state(app.scene)
+        said = w.preview.reason          # (the refusal's status line may wrap and move the canvas's edge)
         screenshot(ctx, "insert_preview_refused")
         click(ctx, w, beyond)
         assert state(app.scene) == before
-        assert w.preview.reason.split(": ", 1)[1] in w.status
+        assert said.split(": ", 1)[1] in w.status
         # speed curve: refused where time would go back
         sw = app.speed
         move_to(ctx, sw, (0.5, 0.95))
