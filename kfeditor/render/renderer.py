@@ -81,6 +81,7 @@ from kfeditor.render.grid import draw_grid
 from kfeditor.render.markers import MarkerPainter
 from kfeditor.render.timing_gl import PostLayer, TimingPainter
 from kfeditor.render.timing_marks import Overlay, TimingMarks, TimingOptions, split_key
+from kfeditor.render.underlay import Underlay, UnderlayStrips, underlay_key
 
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene
@@ -127,6 +128,7 @@ class CanvasRenderer:
         self.marks = TimingMarks()     # their arrays, cached per scene revision
         self._overlay: Overlay | None = None
         self.strip_alpha = 1.0     # opacity of the curve strips (the editor's hidden active object: 0)
+        self.underlay: Underlay | None = None   # lines under the curve (the editor's other objects)
         with SavedState():
             self._grid = Program(shaders.GRIDLINE_VS, shaders.GRIDLINE_FS)
             self._rect = Program(shaders.QUAD_VS, shaders.RECT_FS)
@@ -140,6 +142,7 @@ class CanvasRenderer:
             attrib(2, 1, STRIP_FLOATS, 4)
             GL.glBindVertexArray(0)
             self.markers = MarkerPainter(samples, teapot_segments)
+            self._underlay = UnderlayStrips()
             self.timing_gl = TimingPainter()
 
     # -- public API ----------------------------------------------------------
@@ -175,17 +178,19 @@ class CanvasRenderer:
             same_curve = self._built_for is curve      # (another object's curve: redraw it all)
             self._ensure_geometry(curve, view)
             self._ensure_overlay(scene, okey)
+            ukey = self._underlay.ensure(self.underlay, (float(view.scale[0]), float(view.scale[1])))
             proj = view.projection_matrix() @ _translate(self._geo.origin)
             mkey, dkey = split_key(okey)
             static_key = (self._key, float(view.center[0]), float(view.center[1]), width, height, mkey, dkey,
-                          self.strip_alpha)
+                          self.strip_alpha, ukey)
             if static_key != self._static_key:
                 rect = None
                 post = dkey is not None
-                if (same_curve and old_static is not None and old_key is not None and old_key != self._key
+                same_rest = old_static is not None and old_static[7:] == static_key[7:]   # look and underlay
+                if (same_curve and same_rest and old_key is not None and old_key != self._key
                         and old_key[1:] == self._key[1:] and old_static[1:6] == static_key[1:6]):
                     rect = kind.changed_rect(old_geo, self._geo, view, width, height, self.markers.sprite_size)
-                elif same_curve and post and old_static is not None and old_static[:6] == static_key[:6]:
+                elif same_curve and same_rest and post and old_static[:6] == static_key[:6]:
                     # Only marks drawn after the resolve changed (the speed canvas's guides
                     # in a path drag, the dots in a speed drag): the picture under them stands.
                     rect = (0, 0, 0, 0)
@@ -219,7 +224,7 @@ class CanvasRenderer:
         if self._built_for is not curve or self._key != key:
             return False
         static_key = (key, float(view.center[0]), float(view.center[1]), width, height, *split_key(okey),
-                      self.strip_alpha)
+                      self.strip_alpha, underlay_key(self.underlay, (float(view.scale[0]), float(view.scale[1]))))
         frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
                      None if time is None else float(time), selected, hover)
         return static_key == self._static_key and frame_key == self._frame_key
@@ -282,6 +287,7 @@ class CanvasRenderer:
         self._strip_vbo.delete()
         self.markers.release()
         self.timing_gl.release()
+        self._underlay.release()
         GL.glDeleteVertexArrays(2, [self._empty_vao, self._stroke_vao])
         self._key = self._static_key = self._frame_key = None
 
@@ -359,6 +365,8 @@ class CanvasRenderer:
             blit(self._ms.fbo, target, x0, y0, x1, y1)
             # Strips and markers antialias themselves: one sample per pixel (module docstring, "Layers").
             GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, target)
+            if self.underlay is not None:
+                self._underlay.draw(self._stroke, view.projection_matrix(), w, h, self.underlay)
             self._draw_strips(proj, w, h)
             for first, count, st in kind.static_draws(geo):
                 self.markers.draw_group(first, count, st, proj, w, h)

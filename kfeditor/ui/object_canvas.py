@@ -2,20 +2,20 @@
 
 The canvas picture (``render.renderer.CanvasRenderer``) is the active
 object's, in full: path, keyframes, selection, frame dots, labels, ghosts.
-Every other *visible* object is drawn over it on the window's draw list,
-dimmed: its path thinner and lighter, no keyframes, and its object as a
-small disc where it is at the current time, so all of them move together
-during playback, scrubbing and frame stepping.  A hidden active object gets
-a dashed outline over its path (SPEC section 6: drawn only while it is
-active, and still editable).
+Every other *visible* object is drawn dimmed: its path thinner and lighter,
+no keyframes, and its object as a small disc where it is at the current
+time, so all of them move together during playback, scrubbing and frame
+stepping.  A hidden active object is drawn as a dashed outline (SPEC
+section 6: drawn only while it is active, and still editable).
 
-Cost: each object's path is tessellated once per (revision, zoom) and
-turned into screen points once per (revision, view), decimated to about
-one point per :data:`STEP_PX` pixels; an idle frame only hands the cached
-point lists to ImGui, and all of it (every path and every disc) is one
-draw list, so ImGui submits it as one draw call however many objects there
-are.  :meth:`OtherObjects.pick` finds the object under the pointer on the
-same cached points.
+Cost: the dimmed paths are the renderer's *underlay*
+(``render.underlay``): tessellated once per (revision, zoom), drawn into
+the canvas's static layer in one draw call, so an idle frame, a pan,
+playback and a drag of the active object cost them nothing (the other
+objects' geometry stays cached: ``tessellations`` counts the builds).  The
+discs are the window's draw list, which ImGui submits as one draw call
+however many objects there are.  :meth:`OtherObjects.pick` finds the object
+under the pointer on screen points cached per (revision, view).
 """
 from __future__ import annotations
 
@@ -25,6 +25,7 @@ import numpy as np
 from imgui_bundle import imgui
 
 from kfeditor.render import style
+from kfeditor.render.underlay import Underlay
 from kfeditor.ui.canvas import rgba32
 
 if TYPE_CHECKING:
@@ -49,6 +50,23 @@ class OtherObjects:
         self.tessellations = 0        # world polylines built (the bench counts rebuilds)
         self.drawn = 0                # paths drawn by the last frame (tests)
         self.discs: list[tuple[str, np.ndarray]] = []   # (name, screen position) of the last frame's discs
+        self._underlay: Underlay | None = None
+        self._discs_key = None
+        self._disc_world: list[tuple[str, np.ndarray]] = []
+
+    def underlay(self, win: "KeyframesWindow") -> Underlay | None:
+        """The dimmed paths for the renderer (None: none to draw)."""
+        app = win.app
+        active = app.scene
+        ppu = float(win.canvas.view.px_per_unit)
+        objs = [o for o in app.doc.scene.objects if o is not active and o.visible and o.path.n_keyframes]
+        if not objs:
+            return None
+        key = (ppu, *((o.uid, o.revision) for o in objs))
+        if self._underlay is None or self._underlay.key != key:
+            self._underlay = Underlay(key, [self._world_line(o, ppu) for o in objs], (*DIM_COLOR, DIM_ALPHA),
+                                      DIM_WIDTH_PX)
+        return self._underlay
 
     # -- geometry ---------------------------------------------------------------------
     def _world_line(self, obj: "SceneObject", px_per_unit: float) -> np.ndarray:
@@ -102,22 +120,28 @@ class OtherObjects:
         disc_edge = rgba32((1, 1, 1), 0.9)
         self.drawn = 0
         self.discs = []
-        if len(self._screen) > 2 * len(objs) + 8:
+        if len(self._world) > 2 * len(objs) + 8:
             self.forget_gone({o.uid for o in objs})
-        for obj in objs:
-            if obj is active or not obj.visible or obj.path.n_keyframes == 0:
-                continue
-            _, vecs = self.screen_points(win, obj)
-            if len(vecs) >= 2:
-                dl.add_polyline(vecs, col, DIM_WIDTH_PX, 0)
+        lines_here = win.painter.failure is not None      # no GL picture: the paths on the draw list
+        shown = [o for o in objs if o is not active and o.visible and o.path.n_keyframes]
+        key = (t, *((o.uid, o.revision) for o in shown))
+        if key != self._discs_key:           # where each object is now (playback: every frame)
+            self._discs_key = key
+            self._disc_world = [(o.name, np.asarray(o.sample([t]), dtype=np.float64).reshape(-1, 2)[0])
+                                for o in shown]
+        for obj in shown:
+            if lines_here:
+                _, vecs = self.screen_points(win, obj)
+                if len(vecs) >= 2:
+                    dl.add_polyline(vecs, col, DIM_WIDTH_PX, 0)
             self.drawn += 1
-            at = np.asarray(obj.sample([t]), dtype=np.float64).reshape(-1, 2)[0]
+        for name, at in self._disc_world:
             if np.isfinite(at).all():
                 p = win.canvas.to_screen(at)
                 c = imgui.ImVec2(float(p[0]), float(p[1]))
                 dl.add_circle_filled(c, DISC_PX, disc_fill, 12)
                 dl.add_circle(c, DISC_PX, disc_edge, 12, 1.0)
-                self.discs.append((obj.name, p))
+                self.discs.append((name, p))
         if not active.visible and active.member and active.path.n_keyframes:
             self._dashed(dl, self.screen_points(win, active)[0] + win.canvas.origin)
 

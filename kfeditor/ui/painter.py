@@ -60,6 +60,7 @@ class Painter:
         self._released_timing = {"dots": 0, "dot_step": 0, "ghosts": 0, "ghost_step": 0, "badges": 0,
                                  "guides": 0, "evaluations": 0}
         self.strip_alpha = 1.0                # the curve's opacity (0: a hidden active object, drawn dashed)
+        self.underlay = None                  # lines under the curve (render.underlay: the other objects)
         self.rings = RingSprites()            # selection-ring textures (selection.draw_rings)
         self._rings_failed = False
 
@@ -147,6 +148,7 @@ class Painter:
                 self._renderer = CanvasRenderer(kind=self.kind)
             self._renderer.timing = self.timing
             self._renderer.strip_alpha = self.strip_alpha
+            self._renderer.underlay = self.underlay
             return self._renderer.render(scene, view, w, h, time=float(t), selected=selected, hover=hover)
         except Exception as exc:  # noqa: BLE001 - a broken renderer must not take the editor down
             self._fail(exc)

@@ -150,6 +150,7 @@ class KeyframesWindow(CurveWindow):
     def paint(self) -> None:
         obj = self.app.scene
         self.painter.strip_alpha = 1.0 if obj.visible or not obj.member else 0.0   # hidden: its dashed outline
+        self.painter.underlay = self.others.underlay(self)    # the other objects' paths, dimmed, under it
         self.paint_scene()
         dl = imgui.get_window_draw_list()
         dl.push_clip_rect(imgui.ImVec2(*self.canvas.rect[:2]), imgui.ImVec2(*self.canvas.rect[2:]), True)

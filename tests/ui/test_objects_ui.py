@@ -164,6 +164,16 @@ def test_canvas_draws_every_visible_object_dimmed_moving_and_a_click_activates(t
         assert set(at_half) == {"shadow", "bird"}
         assert all(np.hypot(*(at_later[n] - at_half[n])) > 5 for n in at_half)     # they move with the time
         screenshot(ctx, "objects_canvas_three")
+        # the dimmed paths are the renderer's underlay: built once, not again while the active object is dragged
+        r = w.painter.renderer
+        builds, tess = r._underlay.builds, w.others.tessellations
+        ball = app.doc.scene.object("ball")
+        k2 = np.array(ball.path.points[2])
+        from tests.ui.harness import drag
+        drag(ctx, w, k2, k2 + (15.0, 25.0), steps=5)
+        assert not np.array_equal(ball.path.points[2], k2)
+        assert r._underlay.builds == builds and w.others.tessellations == tess
+
         # a click on the shadow's keyframe makes it the active object (and inserts nothing)
         sh = app.doc.scene.object("shadow")
         n0 = sh.path.n_keyframes
