@@ -24,6 +24,20 @@ def in_list(ctx, label: str) -> None:
     ctx.yield_(2)
 
 
+def empty_spot(w):
+    """A place in the Keyframes view at least 40 px from every object's path and keyframe."""
+    x0, y0, x1, y1 = w.canvas.view.world_bounds()
+    for fy in np.linspace(0.1, 0.9, 9):
+        for fx in np.linspace(0.1, 0.9, 9):
+            xy = np.array([x0 + fx * (x1 - x0), y0 + fy * (y1 - y0)])
+            local = w.canvas.view.world_to_screen(xy)
+            far = all(np.min(np.hypot(*(w.canvas.view.world_to_screen(o.path.polyline(1.0)) - local).T)) > 40
+                      for o in w.app.doc.scene.objects if o.path.n_keyframes > 1)
+            if far:
+                return xy
+    raise AssertionError("no empty spot in view")
+
+
 def names(app) -> list[str]:
     return [o.name for o in app.doc.scene.objects]
 
@@ -216,4 +230,41 @@ def test_clear_and_reset_act_on_the_active_object_and_reset_goes_back_to_the_sav
         screenshot(ctx, "objects_reset_saved")
 
     app = run_app(body, tmp_path, scene=load_scene(f), filename=str(f))
+    assert not app.exceptions
+
+
+def test_done_when_three_staggered_objects_built_played_saved_and_reopened_as_they_were(tmp_path):
+    f = tmp_path / "three.json"
+
+    def body(ctx, app):
+        app.new()
+        ctx.yield_(2)
+        assert app.doc.scene.objects == []
+        for _ in range(3):
+            ctx.item_click(f"{KW}/{L.OBJ_ADD_PATH}")
+            ctx.yield_()
+        assert names(app) == ["object", "object 2", "object 3"]
+        for k, span in enumerate(((0.0, 0.5), (0.25, 0.75), (0.5, 1.0))):
+            app.set_active(k)
+            ctx.yield_()
+            assert app.speed.set_span(span)
+        app.set_active(1)
+        ctx.yield_()
+        click(ctx, app.keyframes, empty_spot(app.keyframes))   # a keyframe more for "object 2"
+        assert app.scene.path.n_keyframes == 4, app.keyframes.status
+        app.toggle_play()
+        ctx.yield_(20)
+        app.toggle_play()
+        assert app.time > 0
+        screenshot(ctx, "objects_done_when_played")
+        app.doc.filename = str(f)
+        app.save()
+        before = app.doc.scene.to_dict()
+        assert json.loads(f.read_text())["objects"][1]["span"] == [0.25, 0.75]
+        assert app.open_file(str(f))
+        ctx.yield_(2)
+        assert app.doc.scene.to_dict() == before and names(app) == ["object", "object 2", "object 3"]
+        assert [o.span for o in app.doc.scene.objects] == [(0.0, 0.5), (0.25, 0.75), (0.5, 1.0)]
+
+    app = run_app(body, tmp_path)
     assert not app.exceptions
