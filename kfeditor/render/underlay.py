@@ -19,7 +19,7 @@ from OpenGL import GL
 
 from kfeditor.render import style
 from kfeditor.render.geometry import STRIP_FLOATS, stroke_strip
-from kfeditor.render.gl import Buffer, attrib
+from kfeditor.render.gl import Buffer, Program, attrib
 
 
 @dataclass
@@ -86,7 +86,7 @@ class UnderlayStrips:
         self.builds += 1
         return key
 
-    def draw(self, program, view_proj: np.ndarray, w: int, h: int, under: Underlay) -> None:
+    def draw(self, program: Program, view_proj: np.ndarray, w: int, h: int, under: Underlay) -> None:
         """Every line in one draw call (the stroke program, premultiplied as the curve's)."""
         if not len(self.counts):
             return

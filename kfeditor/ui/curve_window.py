@@ -396,7 +396,7 @@ class CurveWindow:
         self.painter.paint(self.canvas, self.painted_scene(), self.painted_time(), self.selected, hover)
         self.paint_editing_overlays()
 
-    def painted_scene(self):
+    def painted_scene(self) -> object:
         """What the canvas picture shows (the Speed Curve: the object in its local time)."""
         return self.app.scene
 

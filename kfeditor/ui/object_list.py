@@ -43,6 +43,7 @@ from kfeditor.ui.toolbar import button_w, flow
 
 if TYPE_CHECKING:
     from kfeditor.ui.app import EditorApp
+    from kfeditor.ui.curve_window import CurveWindow
 
 FORMAT = "kfeditor-scene"
 FRAGMENT = "objects"
@@ -133,7 +134,7 @@ def paste_operation(objs: list[SceneObject], at: int | None = None) -> Operation
 
 # -- Clear and Reset of the active object -------------------------------------------------------
 
-def reset_operation(win) -> tuple[Operation, bool]:
+def reset_operation(win: "CurveWindow") -> tuple[Operation, bool]:
     """Reset of ``win``'s curve of the active object: the object's curve as
     the file last saved holds it (matched by name; its pins too, where the
     other curve is also as saved), else the start-up curve; and whether it
@@ -165,7 +166,7 @@ def reset_operation(win) -> tuple[Operation, bool]:
     return op, True
 
 
-def whole_message(win, what: str, from_file: bool = False) -> str:
+def whole_message(win: "CurveWindow", what: str, from_file: bool = False) -> str:
     """What Clear / Reset say: what they did, naming the object in a scene of several."""
     base = L.WHOLE_EDITS[win.kind][what][1]
     if what == "reset" and from_file:

@@ -21,6 +21,7 @@ What they share (mouse rules, the edit and gesture calls) is
 """
 from __future__ import annotations
 
+import json
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -46,6 +47,7 @@ from kfeditor.ui.velocity_strip import VelocityStrip
 if TYPE_CHECKING:
     from kfeditor.core.path import Path
     from kfeditor.core.scene import Scene
+    from kfeditor.core.scene_object import SceneObject
     from kfeditor.core.speed import SpeedCurve
     from kfeditor.ui.app import EditorApp
 
@@ -72,9 +74,8 @@ def speed_fit_box(points: ArrayLike) -> tuple[float, float, float, float]:
     return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
 
 
-def object_label(obj) -> str:
+def object_label(obj: "SceneObject") -> str:
     """An object's name as the editor says it, with "hidden" / "locked"."""
-    import json
     flags = [w for w, on in (("hidden", not obj.visible), ("locked", obj.locked)) if on]
     return json.dumps(obj.name, ensure_ascii=False) + (f" ({', '.join(flags)})" if flags else "")
 
@@ -179,16 +180,13 @@ class KeyframesWindow(CurveWindow):
         return [*lines, *timing_overlay.hud_lines(self.painter)]
 
 
-def sa_locked(obj) -> str:
-    import json
+def locked_reason(obj: "SceneObject") -> str:
+    """Why a locked object refuses a change."""
     return f"{json.dumps(obj.name, ensure_ascii=False)} is locked: unlock it to change it"
 
 
 class SpanFields:
     """The toolbar's two fields for the active object's span (global time)."""
-
-    def __init__(self) -> None:
-        self.editing: dict[str, float] = {}
 
     def gui(self, win: "SpeedWindow") -> None:
         obj = win.app.scene
@@ -199,7 +197,7 @@ class SpanFields:
             imgui.text(f"t_{name}")
             imgui.same_line()
             imgui.set_next_item_width(w)
-            changed, v = imgui.input_float(f"##span_{name}", value, 0.0, 0.0, "%.5g",
+            changed, v = imgui.input_double(f"##span_{name}", value, 0.0, 0.0, "%.6g",
                                            imgui.InputTextFlags_.enter_returns_true)
             imgui.set_item_tooltip(f"When {obj.name!r} {'starts' if k == 0 else 'stops'} moving (global time; "
                                    f"drag the span's handles under the time axis)")
@@ -232,7 +230,7 @@ class SpeedWindow(CurveWindow):
         self.span_fields = SpanFields()
 
     # -- the span on the global axis (issue 21; span_axis) ----------------------------
-    def painted_scene(self):
+    def painted_scene(self) -> sa.LocalClock:
         obj = self.app.scene
         if self._clock is None or self._clock.obj is not obj:
             self._clock = sa.LocalClock(obj)
@@ -268,7 +266,7 @@ class SpeedWindow(CurveWindow):
                 return which
         return None
 
-    def set_span(self, span, label: str = "set span") -> EditResult:
+    def set_span(self, span: tuple[float, float], label: str = "set span") -> EditResult:
         """The active object's span, as one edit (its pins move with it:
         they are local); the global axis stays where it is on screen."""
         app = self.app
@@ -348,7 +346,7 @@ class SpeedWindow(CurveWindow):
             which = self.span_handle_at()
             if which is not None:
                 if self.app.scene.locked:
-                    self.say(f"cannot move the span: {sa_locked(self.app.scene)}", error=True)
+                    self.say(f"cannot move the span: {locked_reason(self.app.scene)}", error=True)
                     return True
                 self.app.begin_gesture("move span")
                 self.span_drag = {"which": which}

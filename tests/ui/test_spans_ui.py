@@ -5,6 +5,7 @@ import numpy as np
 from imgui_bundle import imgui
 
 from kfeditor.core import timed_edits as te
+from kfeditor.ui import labels as L
 from kfeditor.ui import span_axis as sa
 from tests.ui.harness import key, needs_display, run_app, screenshot
 from tests.ui.objects_scene import three_objects
@@ -74,9 +75,15 @@ def test_pins_are_converted_to_local_time_and_refused_outside_the_span(tmp_path)
         from kfeditor.ui import timebar
         lines = timebar.hud_lines(app.speed)
         assert lines[0] == 'object "shadow"' and any("local time 0.500" in s for s in lines)
-        # the t_out field
-        r = app.speed.set_span((0.25, 0.9))
-        assert r and shadow.span == (0.25, 0.9)
+        # the t_out field (typed, Enter): one undo step; the pin is local, so keyframe 3 moves with the span
+        tau = shadow.speed.points[shadow.pins[0].point, 0]
+        ctx.item_input_value(f"//{L.SPEED_WINDOW}/##span_out", 0.9)
+        ctx.yield_(2)
+        assert shadow.span == (0.25, 0.9) and app.doc.history.undo_label == "set span"
+        assert float(shadow.keyframe_times()[2]) == (1 - tau) * 0.25 + tau * 0.9
+        ctx.item_input_value(f"//{L.SPEED_WINDOW}/##span_in", 0.95)          # after t_out: refused
+        ctx.yield_(2)
+        assert shadow.span == (0.25, 0.9) and "span" in app.speed.status and app.speed.status_is_error
         screenshot(ctx, "spans_pinned_local")
 
     app = run_app(body, tmp_path, scene=three_objects())
