@@ -160,6 +160,13 @@ def test_copy_and_paste_an_object_under_a_new_name(tmp_path):
         # untagged scene text adds no object
         r = app.objects.paste(Scene.default().to_json())
         assert not r and len(names(app)) == 4 and "no objects" in app.objects.status
+        # Ctrl+V on a canvas: the tagged text adds the object there too; a scene's text pastes keyframes
+        from kfeditor.ui import clipboard
+        assert clipboard.paste(app.speed, text)
+        assert names(app) == ["ball", "shadow", "shadow 2", "shadow 3", "bird"]
+        n = app.scene.path.n_keyframes
+        assert clipboard.paste(app.keyframes, three_objects().to_json())           # its first object's keyframes
+        assert app.scene.name == "shadow 3" and app.scene.path.n_keyframes == n + 5
 
     app = run_app(body, tmp_path, scene=three_objects())
     assert not app.exceptions
