@@ -57,6 +57,13 @@ def test_pins_are_converted_to_local_time_and_refused_outside_the_span(tmp_path)
         app.set_active(1)                                   # shadow, span [0.25, 0.75]
         shadow = app.scene
         kw = app.keyframes
+        # a speed point's typed time is global: shown as such, stored local
+        sw = app.speed
+        j = 2                                               # the demo curve's (0.35, 0.3)
+        sw.selected = j
+        assert abs(sw.numeric.values(sw, j)["time"] - (0.25 + 0.5 * shadow.speed.points[j, 0])) < 1e-15
+        assert sw.numeric.apply(sw, j, "time", 0.43), sw.status
+        assert abs(shadow.speed.points[j, 0] - 0.36) < 1e-12                # (0.43 - 0.25) / 0.5
         app.scrub(0.1)                                      # before its span
         ctx.yield_()
         from kfeditor.ui import context_menu
