@@ -146,3 +146,16 @@ MODE_TIPS = {
     MODE_END: "Click inserts a keyframe after the last one (shortcut: Ctrl+click)",
     MODE_NEAREST: "Click inserts into the nearest segment (shortcut: Alt+click)",
 }
+
+# -- many objects (issue 21) --------------------------------------------------------------
+OBJ_COMBO = "##object_combo"
+OBJ_ADD = "+ Empty##objects"
+OBJ_ADD_PATH = "+ Object##objects"
+OBJ_DUPLICATE = "Duplicate##objects"
+OBJ_DELETE = "Delete##objects"
+OBJ_RENAME = "Rename##objects"
+OBJ_UP = "Up##objects"
+OBJ_DOWN = "Down##objects"
+OBJ_COPY = "Copy##objects"
+OBJ_PASTE = "Paste##objects"
+OBJ_RENAME_FIELD = "##rename_object"
