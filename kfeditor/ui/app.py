@@ -35,6 +35,7 @@ from kfeditor.core.edits import EditResult
 from kfeditor.core.playback import Playback
 from kfeditor.core.scene import Scene, load_scene
 from kfeditor.ui import labels as L
+from kfeditor.ui import tools
 from kfeditor.ui.compositor import Compositor
 from kfeditor.ui.desktop import FileDrops, LayoutGuard, WindowTitle, display_problem, no_window_message
 from kfeditor.ui.document import Document, RecentFiles, RecoveryStore
@@ -226,6 +227,7 @@ class EditorApp:
         self._update_idling()
         for w in self.windows():
             w.reset_interaction()
+            w.tool = tools.default_tool(w)          # a scene of two keyframes or more opens in Select
             w.canvas.needs_fit = True
             w.say("")
 

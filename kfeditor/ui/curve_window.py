@@ -1,9 +1,11 @@
 """What both editor windows share (``CurveWindow``): the toolbar's insert
 mode, selection, hover, the drag gesture and the status line.
 
-Mouse rules: click on empty canvas to insert (where depends on the insert
-mode, or a modifier: Shift = at the start, Ctrl = at the end, Alt = into
-the nearest segment), click a point to select it (Shift: toggle), drag on
+Mouse rules (``tools``): in Add, click on empty canvas to insert (where
+depends on the insert mode, or a modifier: Shift = at the start, Ctrl = at
+the end, Alt = into the nearest segment); in Select a click there
+deselects and a double-click inserts into the nearest segment; in both,
+click a point to select it (Shift: toggle), drag on
 empty canvas to box-select (Shift: add), drag a point to move the
 selection (Ctrl or the Snap toggle: snap), arrows nudge it, Delete removes
 it, Ctrl+A / Esc select all / none, Ctrl+C / Ctrl+V copy and paste
@@ -32,7 +34,7 @@ from numpy.typing import ArrayLike
 from kfeditor.core import group_edits as ge
 from kfeditor.core import timed_edits as te
 from kfeditor.core.edits import EditResult
-from kfeditor.ui import canvas_labels, clipboard, context_menu
+from kfeditor.ui import canvas_labels, clipboard, context_menu, tools
 from kfeditor.ui import labels as L
 from kfeditor.ui import selection as sel
 from kfeditor.ui.canvas import Canvas
@@ -88,6 +90,7 @@ class CurveWindow:
         self._snapped_at: np.ndarray | None = None
         self.numeric = NumericFields()
         self.preview = InsertPreview()
+        self.tool = tools.default_tool(self)   # Select or Add (``tools``)
         self.status = ""
         self.status_is_error = False
         self._status_at = 0.0
@@ -258,11 +261,11 @@ class CurveWindow:
 
     # -- the frame -----------------------------------------------------------
     def toolbar_edit_tools(self, first_on_line: bool = True) -> None:
-        """Insert mode, Clear, Reset, Fit; wraps (``flow``) in narrow windows."""
-        for k, name in enumerate(L.INSERT_MODES):
+        """Tools, insert mode, Clear, Reset, Fit; wraps (``flow``) in narrow windows."""
+        tools.toolbar(self, first_on_line)
+        for name in L.INSERT_MODES:
             shown = L.SPEED_MODE_NAMES[name] if self.kind == "speed" else name
-            if k or not first_on_line:
-                flow(radio_w(shown))
+            flow(radio_w(shown))
             if imgui.radio_button(f"{shown}##{self.kind}", self.insert_mode == name):
                 self.insert_mode = name
             imgui.set_item_tooltip((L.SPEED_MODE_TIPS if self.kind == "speed" else L.MODE_TIPS)[name])
@@ -329,15 +332,18 @@ class CurveWindow:
         elif not cv.hovered:
             self.hover = None
         sel.prune(self)
+        tools.follow_curve(self)
         if self.handle_press_special():
             pass
         elif cv.left_pressed:
             i = self.hit_test(cv.mouse_local)
             if i is not None:
                 sel.press_point(self, i, toggle=io.key_shift)
+            elif self.tool == tools.SELECT and imgui.is_mouse_double_clicked(imgui.MouseButton_.left):
+                self.click_insert(cv.mouse_world.copy(), "nearest")     # Select: double-click inserts
             else:
                 self.pending = {"local": cv.mouse_local.copy(), "world": cv.mouse_world.copy(),
-                                "mode": self.mode_for_click(), "add": io.key_shift}
+                                "mode": self.mode_for_click(), "add": io.key_shift, "tool": self.tool}
         sel.track_press_on_canvas(self)
         if self.drag is not None:
             if cv.left_down:
@@ -350,6 +356,7 @@ class CurveWindow:
             context_menu.open_at(self, self.hit_test(cv.mouse_local), cv.mouse_world)
         if not io.want_text_input and self.keys_target():
             sel.keys(self)
+            tools.keys(self)
             if io.key_ctrl and imgui.is_key_pressed(imgui.Key.c, False):
                 clipboard.copy(self)
             if io.key_ctrl and imgui.is_key_pressed(imgui.Key.v, False):

@@ -80,7 +80,7 @@ class InsertPreview:
 
     def wanted(self, win: "CurveWindow") -> bool:
         cv = win.canvas
-        return bool(cv.hovered and win.hover is None and win.drag is None and win.box is None
+        return bool(win.tool == "add" and cv.hovered and win.hover is None and win.drag is None and win.box is None
                     and not cv.panning and not imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id)
                     and not win.preview_blocked())
 

@@ -107,6 +107,20 @@ CHK_ARRIVALS = "Times##path_times"
 CHK_GHOSTS = "Ghosts##path_ghosts"
 GHOST_STEP_INPUT = "##ghost_step"
 
+# -- tools (issue 16): Select (V) and Add (G), per window ---------------------
+TOOL_NAMES = {"select": "Select", "add": "Add"}
+TOOL_BUTTON = {"select": "Select (V)##tool_select_{kind}", "add": "Add (G)##tool_add_{kind}"}
+TOOL_TIPS = {
+    "path": {"select": "Select tool (V): click a keyframe to select it, click empty canvas to deselect, drag a box"
+                       " to select (Shift: add), double-click to insert into the nearest segment",
+             "add": "Add tool (G): click to insert a keyframe in the mode beside (Shift / Ctrl / Alt+click:"
+                    " at the start / at the end / into the nearest segment)"},
+    "speed": {"select": "Select tool (V): click a point to select it, click empty canvas to deselect, drag a box"
+                        " to select (Shift: add), double-click to insert into the segment at that time",
+              "add": "Add tool (G): click to insert a point in the mode beside (Shift / Ctrl / Alt+click:"
+                     " after (0, 0) / before (1, 1) / by time)"},
+}
+
 # -- editing (issue 10): numeric fields, snap toggle -------------------------
 NUM_FIELD = "##num_{kind}_{name}"   # numeric_entry.field_id(kind, name)
 SNAP_TOGGLE = "Snap##snap_{kind}"

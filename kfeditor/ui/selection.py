@@ -4,9 +4,10 @@ A window keeps ``selection`` (a set of control-point indices) and
 ``primary`` (the point last clicked: the renderer rings it, the numeric
 fields show it).  Click selects, Shift+click toggles, a drag that starts on
 empty canvas draws a box (Shift: adds), Ctrl+A selects all, Esc clears; a
-click on empty canvas (the mouse moved less than ``CLICK_SLOP_PX``) still
-inserts.  Dragging a selected point moves the whole selection, arrows nudge
-it (1 pixel, Shift: 10), Delete removes it -- each one undo step through
+click on empty canvas (the mouse moved less than ``CLICK_SLOP_PX``)
+deselects in the Select tool and inserts in the Add tool (``tools``).
+Dragging a selected point moves the whole selection, arrows nudge it by
+screen pixels (1, Shift: 10), Delete removes it -- each one undo step through
 :mod:`kfeditor.core.group_edits` (speed curve: all or nothing, drags stop
 at the last valid offset).
 """
@@ -21,6 +22,7 @@ from numpy.typing import ArrayLike
 from kfeditor.core import group_edits as ge
 from kfeditor.render import style
 from kfeditor.render.ring_sprite import ring_origin
+from kfeditor.ui import labels as L
 from kfeditor.ui import snapping
 from kfeditor.ui.canvas import rgba32
 
@@ -28,7 +30,7 @@ if TYPE_CHECKING:
     from kfeditor.ui.curve_window import CurveWindow
 
 CLICK_SLOP_PX = 4.0
-"""A press on empty canvas that moves less than this is a click (insert), farther a box."""
+"""A press on empty canvas that moves less than this is a click (deselect / insert), farther a box."""
 MAX_RINGS = 4000
 """Selection rings drawn as overlays at most (thinned to one per 2-pixel cell first)."""
 
@@ -123,6 +125,11 @@ def track_press_on_canvas(win: "CurveWindow") -> None:
         chosen = (win.selection | set(inside.tolist())) if box["add"] else set(inside.tolist())
         set_selection(win, chosen, win.primary)
         win.say(f"{len(win.selection)} {win.noun}s selected" if win.selection else "nothing selected")
+        return
+    if p.get("tool") == "select":              # Select: a click on empty canvas deselects
+        if not p["add"] and win.selection:
+            set_selection(win, [])
+            win.say("nothing selected")
         return
     win.click_insert(p["world"], p["mode"])
 
@@ -307,11 +314,11 @@ def hint(win: "CurveWindow") -> str:
     """What the mouse and keys do where the pointer is."""
     if win.hover is not None and win.hover < len(win.curve().points):
         return describe(win, win.hover) + " · Shift+click: add / remove · Ctrl+drag: snap"
+    from kfeditor.ui import tools
+    tool = f"{L.TOOL_NAMES[win.tool]} tool: {tools.click_text(win)}"
     if win.canvas.hovered:
-        from kfeditor.ui.curve_window import MODE_KEYS
         k = len(win.selection)
         what = (f"{k} selected: arrows nudge (Shift: 10 px), Del removes, Ctrl+C copies, Esc clears · "
                 if k else "")
-        return (f"{what}click: insert ({MODE_KEYS[win.insert_mode]}; Shift/Ctrl/Alt+click: start/end/nearest)"
-                f" · drag: box select (Shift: add) · Ctrl+A: all · Ctrl+V: paste · " + win.hint)
-    return win.hint
+        return f"{what}{tool} · Ctrl+A: all · Ctrl+V: paste · " + win.hint
+    return f"{tool} · {win.hint}"

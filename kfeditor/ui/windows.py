@@ -73,7 +73,7 @@ class KeyframesWindow(CurveWindow):
     kind = "path"
     canvas_id = L.KEYFRAMES_CANVAS
     noun = "keyframe"
-    hint = ("click: insert · Shift/Ctrl/Alt+click: at start/end/nearest · drag: move · Del: remove"
+    hint = ("drag: move · Del: remove"
             " · P: pin at the current time · right-click: menu · wheel: zoom · right/middle drag: pan · F: fit"
             " · PgUp/PgDn, ←/→: frame · Home/End")
 
@@ -137,7 +137,7 @@ class SpeedWindow(CurveWindow):
     kind = "speed"
     canvas_id = L.SPEED_CANVAS
     noun = "point"
-    hint = ("click: insert · drag: move · Del: remove · P: pin / unpin · right-click: menu"
+    hint = ("drag: move · Del: remove · P: pin / unpin · right-click: menu"
             " · drag the blue line or under the time axis: scrub (Alt: between frames)"
             " · PgUp/PgDn (Shift: 10), ←/→: frame · Home/End · Space: play · F: fit")
 

@@ -24,13 +24,18 @@ needs_display = pytest.mark.skipif(not os.environ.get("DISPLAY"),
 
 
 def run_app(body, tmp_path, scene=None, filename=None, offer_recovery=False,
-            window_size=(1100, 700)) -> EditorApp:
+            window_size=(1100, 700), tool=None) -> EditorApp:
+    """``tool="add"``: both windows start in the Add tool, where a click on
+    empty canvas inserts (tests of inserting by clicks)."""
     # a modest window: under llvmpipe every frame's cost is mostly pixels
     app = EditorApp(scene, filename, data_dir=str(tmp_path / "data"), offer_recovery=offer_recovery,
                     window_size=window_size)
 
     def test(ctx):
         ctx.yield_(4)                    # docking layout and canvas sizes settle
+        if tool is not None:
+            for w in app.windows():
+                w.tool = tool
         body(ctx, app)
 
     testing.run(test_function=test, runner_params=app.runner_params(ini_disable=True),

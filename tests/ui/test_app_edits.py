@@ -118,7 +118,7 @@ def test_a_failing_renderer_is_reported_once_and_the_editor_goes_on(tmp_path, mo
         drag(ctx, app.keyframes, p, p + (20.0, 0.0))
         out["n"] = app.scene.path.n_keyframes
 
-    app = run_app(body, tmp_path)
+    app = run_app(body, tmp_path, tool="add")
     assert out["errors"] == 1 and "driver trouble (test)" in app.exceptions[0]
     assert "driver trouble" in out["failure"] and out["drawn"] == 1
     assert out["n"] == 6 and app.speed.painter.backend == "none"

@@ -71,7 +71,7 @@ def test_the_hud_never_covers_a_point(tmp_path):
         seen["sp"] = _points_under(sp.hud_rect, sp.canvas.to_screen(sp.curve().points))
         screenshot(ctx, "canvas_text_hud_moved")
 
-    run_app(body, tmp_path)
+    run_app(body, tmp_path, tool="add")
     assert seen["inserted"]
     assert seen["kf"] == [] and seen["sp"] == []
 

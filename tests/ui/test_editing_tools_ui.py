@@ -242,7 +242,7 @@ def test_insert_preview_shows_the_click_and_the_refusal_before_it(tmp_path):
         click(ctx, sw, (0.5, 0.95))
         # the click says what the preview said (its numbers from the click's own point)
         assert sw.status.split("[")[0] == sw.preview.reason.split("[")[0] and "refused" not in sw.status
-    run_app(body, tmp_path)
+    run_app(body, tmp_path, tool="add")
 
 
 def test_speed_nearest_inserts_by_time(tmp_path):
@@ -258,4 +258,4 @@ def test_speed_nearest_inserts_by_time(tmp_path):
         Q = app.scene.speed.points
         assert len(Q) == len(S) + 1 and np.allclose(Q[2], (0.2, 0.1), atol=world_tolerance(sw, 2))
         assert sw.selection == {2}
-    run_app(body, tmp_path)
+    run_app(body, tmp_path, tool="add")

@@ -58,7 +58,7 @@ def test_save_reopen_bad_file_and_drop(tmp_path):
         assert app.doc.filename == str(other) and app.scene.path.n_keyframes == 2
         out["recent"] = list(app.recent.items)
 
-    app = run_app(body, tmp_path)
+    app = run_app(body, tmp_path, tool="add")
     assert not app.exceptions
     assert np.array_equal(load_scene(saved).path.points, out["points"])
     assert str(saved) in out["recent"] and str(other) in out["recent"]

@@ -75,7 +75,7 @@ def test_insert_in_every_mode_drag_and_remove(tmp_path):
         seen["final"] = np.array(app.scene.path.points)
         screenshot(ctx, "keyframes_edited")
 
-    app = run_app(body, tmp_path)
+    app = run_app(body, tmp_path, tool="add")
     assert "final" in seen
     assert not app.exceptions
 

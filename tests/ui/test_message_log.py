@@ -80,6 +80,6 @@ def test_view_messages_shows_what_the_status_lines_said(tmp_path):
         ctx.menu_click(f"//{L.MAIN_MENU_BAR}/{L.MENU_VIEW}/{L.MENU_MESSAGES}")
         ctx.yield_(2)
         seen["open"] = app.log.open
-    run_app(body, tmp_path)
+    run_app(body, tmp_path, tool="add")
     assert "refused/error" in seen["clipboard"] and "could not open walk.json" in seen["clipboard"]
     assert seen["after_clear"] == 0 and seen["open"] is False

@@ -28,7 +28,7 @@ def test_undo_does_nothing_behind_the_unsaved_changes_question(tmp_path):
         ctx.item_click(f"//{L.POPUP_UNSAVED}/{L.BTN_CANCEL}")
         ctx.yield_(2)
 
-    run_app(body, tmp_path)
+    run_app(body, tmp_path, tool="add")
     assert out["modal"] and out["same"] and not out["playing"]
 
 

@@ -36,7 +36,7 @@ def test_idle_frames_do_not_rebuild_geometry(tmp_path):
         click(ctx, app.keyframes, (0.0, 300.0))
         out["after_edit"] = painters[0].rebuild_count > before[0][0]
 
-    run_app(body, tmp_path, scene=big_scene(1000))
+    run_app(body, tmp_path, tool="add", scene=big_scene(1000))
     assert out["frames"] >= 40
     assert out["same"]
     if HAVE_RENDERER and out["backend"][0] == "gl":
@@ -67,7 +67,7 @@ def test_exception_in_a_frame_is_shown_and_the_scene_kept(tmp_path):
         click(ctx, app.keyframes, (60.0, 150.0))          # still editing
         out["n"] = app.scene.path.n_keyframes
 
-    run_app(body, tmp_path)
+    run_app(body, tmp_path, tool="add")
     assert out["n"] == 7
 
 
@@ -82,7 +82,7 @@ def test_recovery_written_after_a_pause_and_offered_at_next_start(tmp_path, monk
             ctx.yield_()
         assert app.recovery.file.exists()
 
-    a = run_app(first, tmp_path)
+    a = run_app(first, tmp_path, tool="add")
     edited = np.array(a.scene.path.points)
     assert RecoveryStore(tmp_path / "data").read() is not None   # left behind: the app exited dirty
 
@@ -111,4 +111,4 @@ def test_quit_with_unsaved_changes_asks_first(tmp_path):
         ctx.item_click(f"//{L.POPUP_UNSAVED}/{L.BTN_DISCARD}")
         assert exits == [True]
 
-    run_app(body, tmp_path)
+    run_app(body, tmp_path, tool="add")

@@ -58,7 +58,7 @@ def test_click_shift_click_box_ctrl_a_escape(tmp_path):
         assert app.scene.path.n_points == n + 1 and np.allclose(app.scene.path.points[-2], (0.0, 250.0),
                                                                  atol=world_tolerance(w))
         assert w.selection == {n - 1}
-    run_app(body, tmp_path)
+    run_app(body, tmp_path, tool="add")
 
 
 def test_group_drag_is_one_undo_step_and_delete_removes_the_selection(tmp_path):

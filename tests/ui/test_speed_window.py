@@ -53,7 +53,7 @@ def test_refused_edits_change_nothing_and_say_why(tmp_path):
         context_click(ctx, w, app.scene.speed.points[3], L.CTX_REMOVE)
         assert len(app.scene.speed.points) == len(before)
 
-    app = run_app(body, tmp_path)
+    app = run_app(body, tmp_path, tool="add")
     assert not app.exceptions
 
 
@@ -91,5 +91,5 @@ def test_undo_redo_with_keys_and_menu(tmp_path):
         key(ctx, imgui.Key.mod_ctrl | imgui.Key.z)
         assert np.array_equal(app.scene.speed.points, s1)
 
-    app = run_app(body, tmp_path)
+    app = run_app(body, tmp_path, tool="add")
     assert not app.exceptions
