@@ -207,6 +207,7 @@ class CurveWindow:
                 self.fit()
         else:
             self.selected = None
+            self.preview.refused_click()     # its note turns red (hovering alone never shows red)
         return r
 
     def preview_blocked(self) -> bool:

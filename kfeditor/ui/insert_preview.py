@@ -2,7 +2,9 @@
 
 Hovering empty canvas shows a ghost point where a click inserts and the
 segments the insert would change, dashed; where the insert would be
-refused, the reason at the cursor.  It is the real edit tried on
+refused, a small grey note beside the cursor that covers no point and no
+label (none where there is no such place; red once a click was refused
+there: mere hovering never shows red).  It is the real edit tried on
 ``scene.copy()`` (so the refusal is exactly the click's), cached by (scene,
 view, mouse pixel, mode): an idle frame does nothing.  A path edit's
 arc-length rebuild is lazy, so trying it costs a copy of the points; only
@@ -70,6 +72,8 @@ class InsertPreview:
         self.point: np.ndarray | None = None
         self.polylines: list[np.ndarray] = []
         self.computed = 0            # how many times it was worked out (tests: idle frames don't)
+        self.refused_key = None      # the preview key of the last refused click (its note is red)
+        self.note_rect: tuple[float, float, float, float] | None = None   # the note drawn last (tests)
 
     def clear(self) -> None:
         self.key = None
@@ -77,6 +81,7 @@ class InsertPreview:
         self.point = None
         self.polylines = []
         self.reason = ""
+        self.note_rect = None
 
     def wanted(self, win: "CurveWindow") -> bool:
         cv = win.canvas
@@ -94,6 +99,7 @@ class InsertPreview:
         if key == self.key:
             return
         self.key = key
+        self.note_rect = None
         self.computed += 1
         scene = win.app.scene
         trial = scene.copy()
@@ -120,8 +126,12 @@ class InsertPreview:
             return
         cv = win.canvas
         if not self.ok:
+            # A refusal is a quiet note beside the cursor (where it covers no
+            # point or label; none where there is no such place), red only
+            # once a click was refused here.
             if self.reason:
-                draw_reason(dl, cv.mouse_local + cv.origin, self.reason, cv.rect)
+                self.note_rect = draw_note(dl, cv.mouse_local + cv.origin, self.reason, cv.rect, obstacles(win),
+                                           error=self.clicked_here())
             return
         col = rgba32(style.SELECTED_COLOR, 0.75)
         for line in self.polylines:
@@ -132,21 +142,99 @@ class InsertPreview:
             dl.add_circle(imgui.ImVec2(*p), r, col, thickness=2.0)
             dl.add_circle_filled(imgui.ImVec2(*p), 3.0, col)
         if self.reason:
-            draw_reason(dl, cv.mouse_local + cv.origin, self.reason.strip(), cv.rect, error=False)
+            self.note_rect = draw_note(dl, cv.mouse_local + cv.origin, self.reason.strip(), cv.rect, obstacles(win))
+
+    def refused_click(self) -> None:
+        """A click here was refused: the note turns red until the mouse moves
+        (or the scene or the mode changes; a status line that grows may move the view)."""
+        self.refused_key = None if self.key is None else (self.key[0], self.key[2], self.key[3])
+
+    def clicked_here(self) -> bool:
+        """Was a click refused where the mouse is now (the note is red)?"""
+        return self.key is not None and self.refused_key == (self.key[0], self.key[2], self.key[3])
 
 
-def draw_reason(dl: imgui.ImDrawList, at: np.ndarray, text: str, rect: tuple[float, float, float, float],
-                error: bool = True) -> None:
-    """``text`` in a small opaque box beside the cursor, wrapped to fit the canvas."""
+Rect = tuple[float, float, float, float]
+NOTE_WRAP_PX = 230.0
+NOTE_FONT_SCALE = 0.85
+NOTE_GAP_PX = 14.0
+NOTE_COLOR = (0.38, 0.38, 0.42, 1.0)
+NOTE_ERROR_COLOR = (0.75, 0.1, 0.1, 1.0)
+
+
+def obstacles(win: "CurveWindow") -> list[Rect]:
+    """What a note must not cover (absolute screen rectangles, last frame's):
+    every control point with its marker, the arrival labels, the HUD, the
+    grid's and axes' labels and the Speed Curve's keyframe numbers."""
+    cv = win.canvas
+    out: list[Rect] = []
+    P = np.asarray(win.curve().points)
+    if len(P):
+        S = cv.to_screen(P)
+        x0, y0, x1, y1 = cv.rect
+        vis = (S[:, 0] > x0 - 40) & (S[:, 0] < x1 + 40) & (S[:, 1] > y0 - 40) & (S[:, 1] < y1 + 40)
+        r = 0.5 * (style.TEAPOT_SIZE_PX if win.kind == "path" else style.RING_SIZE_PX) + 2.0
+        out += [(x - r, y - r, x + r, y + r) for x, y in S[vis][:2000].tolist()]
+    lh = imgui.get_text_line_height()
+    ox, oy = cv.origin
+    for lab in getattr(win.painter, "labels", []):
+        w = imgui.calc_text_size(lab.text).x
+        out.append((ox + lab.x - w / 2 - 2, oy + lab.y - lh / 2 - 1, ox + lab.x + w / 2 + 2, oy + lab.y + lh / 2 + 1))
+    for i, y, _ in getattr(win.painter, "guide_numbers", []):
+        out.append((ox, oy + y - lh - 1, ox + 8 + imgui.calc_text_size(str(i)).x, oy + y))
+    for name in ("grid_label_rects", "axis_label_rects"):
+        out += list(getattr(win, name, []) or [])
+    hud = getattr(win, "hud_rect", None)
+    if hud is not None:
+        out.append(tuple(hud))
+    return out
+
+
+def note_place(at: tuple[float, float], size: tuple[float, float], rect: Rect,
+               blocked: list[Rect]) -> tuple[float, float] | None:
+    """Top-left corner for a note of ``size`` beside the cursor ``at``: the
+    place nearest the cursor (below-right first), never over the cursor,
+    inside ``rect`` and touching none of ``blocked`` (all absolute pixels);
+    None where every place within ~130 px covers something."""
+    w, h = size
     x0, y0, x1, y1 = rect
-    wrap = max(min(360.0, x1 - x0 - 24.0), 80.0)
+    g = NOTE_GAP_PX
+    steps = np.arange(6) * 24.0
+    xs = np.concatenate([g + steps, -w - g - steps, [-w / 2]])
+    ys = np.concatenate([g + steps, -h - g - steps, [-h / 2]])
+    dx, dy = (a.ravel() for a in np.meshgrid(xs, ys))
+    # how far the note's nearest edge is from the cursor (the preferred first)
+    gap = np.maximum(np.maximum(np.maximum(dx, -(dx + w)), 0), np.maximum(np.maximum(dy, -(dy + h)), 0))
+    ok = gap >= g * 0.99                      # never over (or right at) the cursor
+    order = np.lexsort((dy < 0, dx < 0, np.round(gap)))
+    B = np.asarray(blocked, dtype=np.float64).reshape(-1, 4)
+    for k in order:
+        if not ok[k]:
+            continue
+        a = (at[0] + dx[k] - 4, at[1] + dy[k] - 3, at[0] + dx[k] + w + 4, at[1] + dy[k] + h + 3)
+        if a[0] < x0 or a[1] < y0 or a[2] > x1 or a[3] > y1:
+            continue
+        if not np.any((a[0] < B[:, 2]) & (B[:, 0] < a[2]) & (a[1] < B[:, 3]) & (B[:, 1] < a[3])):
+            return (float(at[0] + dx[k]), float(at[1] + dy[k]))
+    return None
+
+
+def draw_note(dl: imgui.ImDrawList, at: np.ndarray, text: str, rect: Rect, blocked: list[Rect],
+              error: bool = False) -> Rect | None:
+    """``text`` in small grey type beside the cursor, where it covers none of
+    ``blocked`` (red with ``error``); nothing where there is no such place.
+    Returns the note's rectangle (None: not drawn)."""
+    wrap = max(min(NOTE_WRAP_PX * imgui.get_font_size() / 16.0, rect[2] - rect[0] - 40.0), 80.0)
+    imgui.push_font(imgui.get_font(), imgui.get_style().font_size_base * NOTE_FONT_SCALE)   # small type
+    font_size = imgui.get_font_size()
     size = imgui.calc_text_size(text, False, wrap)
-    px, py = at[0] + 16.0, at[1] + 16.0
-    px = min(px, x1 - size.x - 12.0)
-    if py + size.y + 12.0 > y1:
-        py = at[1] - size.y - 20.0
-    px, py = max(px, x0 + 4.0), max(py, y0 + 4.0)
-    dl.add_rect_filled(imgui.ImVec2(px - 5, py - 4), imgui.ImVec2(px + size.x + 5, py + size.y + 4),
-                       rgba32((1.0, 0.97, 0.95, 0.97) if error else (1, 1, 1, 0.95)), 4.0)
-    col = rgba32((0.75, 0.1, 0.1, 1.0) if error else (0.2, 0.2, 0.25, 1.0))
-    dl.add_text(imgui.get_font(), imgui.get_font_size(), imgui.ImVec2(px, py), col, text, wrap_width=wrap)
+    imgui.pop_font()
+    place = note_place((float(at[0]), float(at[1])), (size.x, size.y), rect, blocked)
+    if place is None:
+        return None
+    px, py = place
+    dl.add_rect_filled(imgui.ImVec2(px - 4, py - 3), imgui.ImVec2(px + size.x + 4, py + size.y + 3),
+                       rgba32((1.0, 1.0, 1.0, 0.78)), 3.0)
+    dl.add_text(imgui.get_font(), font_size, imgui.ImVec2(px, py),
+                rgba32(NOTE_ERROR_COLOR if error else NOTE_COLOR), text, wrap_width=wrap)
+    return (px - 4, py - 3, px + size.x + 4, py + size.y + 3)
