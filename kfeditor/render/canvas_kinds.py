@@ -110,13 +110,21 @@ class CanvasKind:
     ``background_box`` (a world rectangle filled with ``style.BACKGROUND``
     before the grid, or None), ``static_markers`` (drawn antialiased, in
     order) and ``sprite_group`` (a marker group drawn as the keyframe sprite
-    after the resolve, or None)."""
+    after the resolve, or None).
+
+    ``px``: framebuffer pixels per logical pixel (the display's content
+    scale; 1 for ``render`` and ``export``).  Every size of ``style`` in
+    pixels (markers, line widths, rings, margins) is multiplied by it."""
 
     name = ""
     clear_color: Color = style.BACKGROUND
     background_box: tuple[float, float, float, float] | None = None
     static_markers: tuple[MarkerStyle, ...] = ()
     sprite_group: str | None = None
+
+    def __init__(self, px: float = 1.0) -> None:
+        self.px = float(px)
+        self.handle = LineStyle(style.HANDLE_COLOR, style.HANDLE_WIDTH_PX * self.px)
 
     def static_draws(self, geo: CanvasGeometry) -> list[tuple[int, int, MarkerStyle]]:
         """``(first instance, count, style)`` of each marker draw of the static
@@ -144,7 +152,7 @@ class CanvasKind:
 
     def ring_style(self, virtual: bool) -> tuple[float, int]:
         """``(size px, shape)`` of the ring around a selected / hovered control point."""
-        return style.RING_SIZE_PX, (SQUARE if virtual else CIRCLE)
+        return style.RING_SIZE_PX * self.px, (SQUARE if virtual else CIRCLE)
 
     def time_item(self, scene: Scene | Curve, curve: Curve, time: float) -> Spot | ObjectPose | None:
         """What shows normalized time ``time`` (None: nothing to draw)."""
@@ -162,7 +170,8 @@ class CanvasKind:
                 continue
             i = int(idx) % n
             size, shape = self.ring_style(i in (0, n - 1))
-            items.append(Spot(pts[i], shape, size, NO_FILL, color, RING_BORDER_PX, size * 0.75 + 3))
+            items.append(Spot(pts[i], shape, size, NO_FILL, color, RING_BORDER_PX * self.px,
+                              size * 0.75 + 3 * self.px))
         if time is not None:
             item = self.time_item(scene, curve, time)
             if item is not None:
@@ -174,10 +183,13 @@ class PathCanvas(CanvasKind):
     """The Keyframes canvas: the motion path, teapot keyframes, the blue teapot."""
 
     name = "path"
-    static_markers = (MarkerStyle("virtual", SQUARE, style.VIRTUAL_SIZE_PX, style.VIRTUAL_FILL,
-                                  style.VIRTUAL_BORDER),)
     sprite_group = "interior"
-    line = LineStyle(style.PATH_COLOR, style.PATH_WIDTH_PX)
+
+    def __init__(self, px: float = 1.0) -> None:
+        super().__init__(px)
+        self.static_markers = (MarkerStyle("virtual", SQUARE, style.VIRTUAL_SIZE_PX * self.px, style.VIRTUAL_FILL,
+                                           style.VIRTUAL_BORDER),)
+        self.line = LineStyle(style.PATH_COLOR, style.PATH_WIDTH_PX * self.px)
 
     def curve_of(self, scene: Scene | Path) -> Path:
         return scene if isinstance(scene, Curve) else scene.path
@@ -193,25 +205,27 @@ class PathCanvas(CanvasKind):
             prev = previous.origin if previous.built else None
             if prev is not None and b[0] <= prev[0] <= b[2] and b[1] <= prev[1] <= b[3]:
                 origin = prev.copy()
-        return build_geometry(curve, _scale(view), view.px_per_unit, origin, self.line, _HANDLE,
-                              style.FEATHER_PX, style.MITER_LIMIT, track_line=True,
-                              dedup_px=style.MARKER_DEDUP_PX, alpha=curve.alpha)
+        return build_geometry(curve, _scale(view), view.px_per_unit, origin, self.line, self.handle,
+                              style.FEATHER_PX * self.px, style.MITER_LIMIT, track_line=True,
+                              dedup_px=style.MARKER_DEDUP_PX * self.px, alpha=curve.alpha)
 
     def update_in_place(self, old: CanvasGeometry, curve: Path, view: Ortho2D
                         ) -> tuple[CanvasGeometry, list[tuple[int, np.ndarray]] | None] | None:
-        return splice_curve_strip(old, curve, _scale(view), view.px_per_unit, self.line, style.FEATHER_PX,
-                                  style.MITER_LIMIT, dedup_px=style.MARKER_DEDUP_PX, alpha=curve.alpha)
+        return splice_curve_strip(old, curve, _scale(view), view.px_per_unit, self.line, style.FEATHER_PX * self.px,
+                                  style.MITER_LIMIT, dedup_px=style.MARKER_DEDUP_PX * self.px, alpha=curve.alpha)
 
     def changed_rect(self, old: CanvasGeometry, new: CanvasGeometry, view: Ortho2D, w: int, h: int,
                      sprite_size: tuple[int, int]) -> Rect | None:
-        marker_pad = 0.5 * max(style.TEAPOT_SIZE_PX, *sprite_size,
-                               style.VIRTUAL_SIZE_PX + 2 * style.MARKER_BORDER_PX) + style.MARKER_DEDUP_PX + 2.0
-        line_pad = style.MITER_LIMIT * (style.PATH_WIDTH_PX / 2.0 + style.FEATHER_PX) + 2.0
-        handle_pad = style.HANDLE_WIDTH_PX / 2.0 + style.FEATHER_PX + 2.0
+        k = self.px
+        marker_pad = 0.5 * max(style.TEAPOT_SIZE_PX * k, *sprite_size,
+                               (style.VIRTUAL_SIZE_PX + 2 * style.MARKER_BORDER_PX) * k) + (style.MARKER_DEDUP_PX
+                                                                                          + 2.0) * k
+        line_pad = style.MITER_LIMIT * (style.PATH_WIDTH_PX / 2.0 + style.FEATHER_PX) * k + 2.0
+        handle_pad = (style.HANDLE_WIDTH_PX / 2.0 + style.FEATHER_PX) * k + 2.0
         return changed_rect(old, new, view, w, h, marker_pad, line_pad, handle_pad)
 
     def ring_style(self, virtual: bool) -> tuple[float, int]:
-        return super().ring_style(virtual) if virtual else (style.TEAPOT_SIZE_PX + 10.0, CIRCLE)
+        return super().ring_style(virtual) if virtual else ((style.TEAPOT_SIZE_PX + 10.0) * self.px, CIRCLE)
 
     def time_item(self, scene: Scene | Path, curve: Path, time: float) -> ObjectPose | None:
         pos, angle = self.object_pose(scene, curve, time)
@@ -245,14 +259,20 @@ class SpeedCanvas(CanvasKind):
     name = "speed"
     clear_color = style.OUTSIDE_BOX
     background_box = (0.0, 0.0, 1.0, 1.0)
-    static_markers = (
-        MarkerStyle("virtual", SQUARE, style.VIRTUAL_SIZE_PX, style.VIRTUAL_FILL, style.SPEED_POINT_BORDER),
-        MarkerStyle("interior", CIRCLE, style.SPEED_POINT_SIZE_PX, style.SPEED_POINT_FILL, style.SPEED_POINT_BORDER),
-    )
-    fixed = MarkerStyle("interior", SQUARE, style.FIXED_POINT_SIZE_PX, style.FIXED_POINT_FILL,
-                        style.FIXED_POINT_BORDER)
-    line = LineStyle(style.SPEED_COLOR, style.SPEED_WIDTH_PX)
-    box = (np.array([[0, 0], [1, 0], [1, 1], [0, 1]], np.float64), LineStyle(style.BOX_COLOR, style.BOX_WIDTH_PX))
+
+    def __init__(self, px: float = 1.0) -> None:
+        super().__init__(px)
+        k = self.px
+        self.static_markers = (
+            MarkerStyle("virtual", SQUARE, style.VIRTUAL_SIZE_PX * k, style.VIRTUAL_FILL, style.SPEED_POINT_BORDER),
+            MarkerStyle("interior", CIRCLE, style.SPEED_POINT_SIZE_PX * k, style.SPEED_POINT_FILL,
+                        style.SPEED_POINT_BORDER),
+        )
+        self.fixed = MarkerStyle("interior", SQUARE, style.FIXED_POINT_SIZE_PX * k, style.FIXED_POINT_FILL,
+                                 style.FIXED_POINT_BORDER)
+        self.line = LineStyle(style.SPEED_COLOR, style.SPEED_WIDTH_PX * k)
+        self.box = (np.array([[0, 0], [1, 0], [1, 1], [0, 1]], np.float64),
+                    LineStyle(style.BOX_COLOR, style.BOX_WIDTH_PX * k))
 
     def curve_of(self, scene: Scene | SpeedCurve) -> SpeedCurve:
         return scene if isinstance(scene, Curve) else scene.speed
@@ -270,18 +290,18 @@ class SpeedCanvas(CanvasKind):
     def build(self, curve: SpeedCurve, view: Ortho2D, previous: CanvasGeometry) -> CanvasGeometry:
         scale = _scale(view)
         # Non-uniform scales: subdivide for the denser axis.
-        return build_geometry(curve, scale, float(max(scale)), np.array([0.5, 0.5]), self.line, _HANDLE,
-                              style.FEATHER_PX, style.MITER_LIMIT, boxes=(self.box,))
+        return build_geometry(curve, scale, float(max(scale)), np.array([0.5, 0.5]), self.line, self.handle,
+                              style.FEATHER_PX * self.px, style.MITER_LIMIT, boxes=(self.box,))
 
     def time_item(self, scene: Scene | SpeedCurve, curve: SpeedCurve, time: float) -> Spot | None:
         if not math.isfinite(float(time)):
             return None
         t = float(np.clip(time, 0.0, 1.0))
-        return Spot(np.array([t, float(curve.distance(t))]), CIRCLE, style.NOW_POINT_SIZE_PX, style.NOW_POINT_FILL,
-                    (1, 1, 1, 1), 2.0, style.NOW_POINT_SIZE_PX)
+        size = style.NOW_POINT_SIZE_PX * self.px
+        return Spot(np.array([t, float(curve.distance(t))]), CIRCLE, size, style.NOW_POINT_FILL,
+                    (1, 1, 1, 1), 2.0 * self.px, size)
 
 
-_HANDLE = LineStyle(style.HANDLE_COLOR, style.HANDLE_WIDTH_PX)
 KINDS: dict[str, type[CanvasKind]] = {"path": PathCanvas, "speed": SpeedCanvas}
 
 
@@ -289,8 +309,9 @@ def _scale(view: Ortho2D) -> tuple[float, float]:
     return float(view.scale[0]), float(view.scale[1])
 
 
-def canvas_kind(name: str) -> CanvasKind:
-    """The canvas kind called ``name`` (``"path"`` or ``"speed"``)."""
+def canvas_kind(name: str, px: float = 1.0) -> CanvasKind:
+    """The canvas kind called ``name`` (``"path"`` or ``"speed"``), its pixel
+    sizes times ``px`` (the content scale)."""
     if name not in KINDS:
         raise ValueError(f"kind must be one of {tuple(KINDS)}, not {name!r}")
-    return KINDS[name]()
+    return KINDS[name](px)

@@ -56,7 +56,7 @@ def dynamic_items(kind: CanvasKind, markers: MarkerPainter, geo: CanvasGeometry,
         elif isinstance(it, ObjectPose):
             sx, sy = view.world_to_screen(it.world)
             p = np.array([sx, h - sy])
-            size = object_box()
+            size = object_box(kind.px)
             if np.isfinite(p).all() and (np.abs(p) < 1e7).all():
                 lo = np.floor(p).astype(int) - size // 2
                 item = (lambda proj, w, hh, p=p, lo=lo, rot=it.rotation:
@@ -82,7 +82,8 @@ def points_over(kind: CanvasKind, markers: MarkerPainter, geo: CanvasGeometry, v
     layer's marker groups and the keyframe sprites, each under a scissor so
     no pixel outside a rectangle changes.  Returns the markers drawn."""
     draws: list[tuple[int, int, MarkerStyle | None, float]] = [
-        (first, count, st, st.size / 2 + style.MARKER_BORDER_PX + 2.0) for first, count, st in kind.static_draws(geo)]
+        (first, count, st, st.size / 2 + (style.MARKER_BORDER_PX + 2.0) * kind.px)
+        for first, count, st in kind.static_draws(geo)]
     if kind.sprite_group is not None:
         first, count = geo.groups.get(kind.sprite_group, (0, 0))
         draws.append((first, count, None, max(markers.sprite_size) / 2 + 1.0))

@@ -13,8 +13,9 @@ from kfeditor.render.gl import Program
 
 
 def draw_grid(grid: Program, rect: Program, empty_vao: int, view: Ortho2D, w: int, h: int,
-              box: tuple[float, float, float, float] | None) -> None:
-    """The background ``box`` (world rectangle, or None), minor / major grid lines and the axes."""
+              box: tuple[float, float, float, float] | None, px: float = 1.0) -> None:
+    """The background ``box`` (world rectangle, or None), minor / major grid
+    lines and the axes; lines at least ``GRID_MIN_SPACING_PX * px`` apart."""
     sx, sy = float(view.scale[0]), float(view.scale[1])
     cx, cy = float(view.center[0]), float(view.center[1])
 
@@ -35,10 +36,11 @@ def draw_grid(grid: Program, rect: Program, empty_vao: int, view: Ortho2D, w: in
     g = grid
     g.use()
     g.set_f("u_viewport", w, h)
+    g.set_f("u_width", float(max(round(px), 1)))
     g.set_f("u_minor_color", *style.GRID_MINOR)
     g.set_f("u_major_color", *style.GRID_MAJOR)
     for axis, (s_, c, f, extent) in enumerate(((sx, cx, fb_x, w), (sy, cy, fb_y, h))):
-        step, every = grid_steps(s_)
+        step, every = grid_steps(s_, style.GRID_MIN_SPACING_PX * px)
         spacing = step * s_
         phase = math.floor(f(round(c / (step * every)) * (step * every))) + 0.5
         k0 = math.ceil((-1.0 - phase) / spacing)

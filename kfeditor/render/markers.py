@@ -38,9 +38,10 @@ from kfeditor.render.teapot import marker_mesh
 LOC_CENTER = 3          # the per-marker centre attribute of the marker, sprite and teapot shaders
 
 
-def object_box() -> int:
-    """Side in pixels of the square the blue teapot is drawn in (any rotation fits)."""
-    return 2 * int(math.ceil(style.OBJECT_SIZE_PX * 0.6)) + 4
+def object_box(px: float = 1.0) -> int:
+    """Side in pixels of the square the blue teapot is drawn in (any rotation
+    fits), at ``px`` framebuffer pixels per logical pixel."""
+    return 2 * int(math.ceil(style.OBJECT_SIZE_PX * px * 0.6)) + 4
 
 
 def bind_centres(vao: int, vbo: Buffer, first: int) -> None:
@@ -58,10 +59,13 @@ def bind_centres(vao: int, vbo: Buffer, first: int) -> None:
 class MarkerPainter:
     """The GL objects for markers: programs, the instance VBO, the teapot
     meshes, the sprite and the blue teapot's targets.  Create, use and
-    release it with a GL 3.3 core context current (the caller saves state)."""
+    release it with a GL 3.3 core context current (the caller saves state).
+    ``px``: framebuffer pixels per logical pixel (sizes of ``style`` times it)."""
 
-    def __init__(self, samples: int = style.MSAA_SAMPLES, object_segments: int = style.OBJECT_SEGMENTS) -> None:
+    def __init__(self, samples: int = style.MSAA_SAMPLES, object_segments: int = style.OBJECT_SEGMENTS,
+                 px: float = 1.0) -> None:
         self.samples = samples
+        self.px = float(px)
         self._marker = Program(shaders.MARKER_VS, shaders.MARKER_FS)
         self._teapot = Program(shaders.TEAPOT_VS, shaders.TEAPOT_FS)
         self._sprite_prog = Program(shaders.SPRITE_VS, shaders.SPRITE_FS)
@@ -117,7 +121,7 @@ class MarkerPainter:
         """Instances ``first .. first + count`` of the instance VBO in style ``st``."""
         if count == 0:
             return
-        self._uniforms(st.shape, st.size, st.fill, st.border, style.MARKER_BORDER_PX, proj, w, h)
+        self._uniforms(st.shape, st.size, st.fill, st.border, style.MARKER_BORDER_PX * self.px, proj, w, h)
         self._bind_instances(first)
         GL.glDrawArraysInstanced(GL.GL_TRIANGLE_STRIP, 0, 4, count)
 
@@ -131,11 +135,18 @@ class MarkerPainter:
         GL.glDrawArrays(GL.GL_TRIANGLE_STRIP, 0, 4)
 
     # -- the keyframe sprite ---------------------------------------------------
+    def drop_sprite(self) -> None:
+        """Forget the sprite (a new ``px``): the next :meth:`ensure_sprite` renders it again."""
+        if self._sprite is not None:
+            self._sprite.delete()
+        self._sprite = None
+        self.sprite_size = (0, 0)
+
     def ensure_sprite(self) -> None:
         """Render the teapot mesh once into a premultiplied-alpha sprite."""
         if self._sprite is not None:
             return
-        size = style.TEAPOT_SIZE_PX
+        size = style.TEAPOT_SIZE_PX * self.px
         sw = 2 * int(math.ceil(size / 2)) + 4
         sh = 2 * int(math.ceil(size * self._mesh_half_height)) + 4
         ms = MultisampleTarget(sw, sh, max(self.samples, 4))
@@ -176,7 +187,7 @@ class MarkerPainter:
         target (cheaper than MSAA on llvmpipe), box-filtered down by 2:1
         blits, and blended (premultiplied) into the square at ``lo`` of the
         ``w x h`` framebuffer ``out_fbo``."""
-        size = object_box()
+        size = object_box(self.px)
         f = style.OBJECT_SUPERSAMPLE
         if not self._object_targets or self._object_targets[-1].width != size:
             for t in self._object_targets:
@@ -195,7 +206,7 @@ class MarkerPainter:
         GL.glClearColor(0.0, 0.0, 0.0, 0.0)
         GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
         centre = (np.asarray(p, np.float64) - lo) / size * 2.0 - 1.0     # clip coordinates in the box
-        self._draw_mesh(centre, rot, style.OBJECT_COLOR, style.OBJECT_SIZE_PX, np.eye(4), size, size,
+        self._draw_mesh(centre, rot, style.OBJECT_COLOR, style.OBJECT_SIZE_PX * self.px, np.eye(4), size, size,
                         z0=0.0, zscale=0.5)
         for a, b in zip(self._object_targets[:-1], self._object_targets[1:]):
             blit(a.fbo, b.fbo, 0, 0, a.width, a.height, dst=(0, 0, b.width, b.height), linear=True)

@@ -55,6 +55,7 @@ under them is not drawn again at all, only the marks on it.
 """
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -104,8 +105,9 @@ class CanvasRenderer:
     it saves and restores the GL state it changes."""
 
     def __init__(self, kind: str = "path", samples: int = style.MSAA_SAMPLES,
-                 teapot_segments: int = style.OBJECT_SEGMENTS) -> None:
-        self.canvas = canvas_kind(kind)      # raises ValueError for an unknown kind
+                 teapot_segments: int = style.OBJECT_SEGMENTS, px_scale: float = 1.0) -> None:
+        self._px = float(px_scale)
+        self.canvas = canvas_kind(kind, self._px)      # raises ValueError for an unknown kind
         self.kind = kind
         self.samples = samples
         self.rebuild_count = 0     # geometry (VBO) rebuilds: edits and zooms only
@@ -124,7 +126,7 @@ class CanvasRenderer:
         self._dirty: list[Rect] = []   # output rectangles drawn over by the last frame
         self._layer_rect = None    # the last static redraw was only this rectangle (None: all of it)
         self.timing = TimingOptions()  # frame dots, ghosts, pins, guides (all off by default)
-        self.marks = TimingMarks()     # their arrays, cached per scene revision
+        self.marks = TimingMarks(self._px)     # their arrays, cached per scene revision
         self._overlay: Overlay | None = None
         with SavedState():
             self._grid = Program(shaders.GRIDLINE_VS, shaders.GRIDLINE_FS)
@@ -138,8 +140,31 @@ class CanvasRenderer:
             attrib(1, 2, STRIP_FLOATS, 2)
             attrib(2, 1, STRIP_FLOATS, 4)
             GL.glBindVertexArray(0)
-            self.markers = MarkerPainter(samples, teapot_segments)
-            self.timing_gl = TimingPainter()
+            self.markers = MarkerPainter(samples, teapot_segments, self._px)
+            self.timing_gl = TimingPainter(self._px)
+
+    @property
+    def px_scale(self) -> float:
+        """Framebuffer pixels per logical pixel (the display's content scale;
+        1 for ``render``): every marker, line width and margin of ``style``
+        is drawn this many times larger.  Setting it draws everything anew."""
+        return self._px
+
+    @px_scale.setter
+    def px_scale(self, value: float) -> None:
+        value = float(value)
+        if not (value > 0 and math.isfinite(value)):
+            raise ValueError(f"px_scale must be a positive number, not {value!r}")
+        if value == self._px:
+            return
+        self._px = value
+        self.canvas = canvas_kind(self.kind, value)
+        self.marks.px = self.markers.px = self.timing_gl.px = value
+        with SavedState():
+            self.markers.drop_sprite()
+        self._key = self._built_for = self._static_key = self._frame_key = None
+        self._overlay = None
+        self._post.ok = False
 
     # -- public API ----------------------------------------------------------
     def render(self, scene: Scene | Curve, view: Ortho2D, width: int, height: int, time: float | None = None,
@@ -348,7 +373,7 @@ class CanvasRenderer:
             GL.glClearColor(*kind.clear_color)
             GL.glClearDepth(1.0)
             GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
-            draw_grid(self._grid, self._rect, self._empty_vao, view, w, h, kind.background_box)
+            draw_grid(self._grid, self._rect, self._empty_vao, view, w, h, kind.background_box, self._px)
             if ov is not None:                 # under the curves: ghosts
                 tg.draw_ghosts(ov, geo.origin, self.markers, proj, w, h)
                 GL.glBindVertexArray(0)
@@ -377,7 +402,7 @@ class CanvasRenderer:
             return
         s = self._stroke
         s.use_on_canvas(proj, w, h)
-        s.set_f("u_feather", style.FEATHER_PX)
+        s.set_f("u_feather", style.FEATHER_PX * self._px)
         GL.glBindVertexArray(self._stroke_vao)
         for first, count, color, width in self._geo.strips:
             s.set_f("u_color", *color)

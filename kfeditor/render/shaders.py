@@ -27,11 +27,12 @@ uniform float u_spacing;      // pixels between lines
 uniform int u_first_index;    // index of instance 0 in the major cycle
 uniform int u_every;          // a major line every u_every lines
 uniform vec2 u_span;          // extent along the line, pixels (from, to)
+uniform float u_width;        // whole pixels across (the content scale, rounded)
 flat out int v_major;
 void main() {
     vec2 c = vec2(float(gl_VertexID & 1), float((gl_VertexID >> 1) & 1));
     float pos = u_first + float(gl_InstanceID) * u_spacing;
-    float across = pos - 0.5 + c.x;
+    float across = pos - 0.5 + c.x * u_width;
     float along = mix(u_span.x, u_span.y, c.y);
     vec2 p = (u_axis == 0) ? vec2(across, along) : vec2(along, across);
     gl_Position = vec4(p / u_viewport * 2.0 - 1.0, 0.0, 1.0);

@@ -85,7 +85,8 @@ class TimingPainter:
     """GL objects for the timing marks; create, use and release it with the
     renderer's context current (the renderer saves and restores state)."""
 
-    def __init__(self) -> None:
+    def __init__(self, px: float = 1.0) -> None:
+        self.px = float(px)          # framebuffer pixels per logical pixel (the content scale)
         self._mark = Program(MARK_VS, MARK_FS)
         self._guide = Program(GUIDE_VS, GUIDE_FS)
         self._vbo = Buffer()
@@ -151,7 +152,7 @@ class TimingPainter:
             return
         poses = [(xy - origin, object_rotation(float(a)) if style.OBJECT_FOLLOWS_HEADING else np.eye(2))
                  for xy, a in zip(ov.ghost_xy, ov.ghost_angle)]
-        markers.draw_meshes(poses, style.GHOST_COLOR, style.OBJECT_SIZE_PX, proj, w, h)
+        markers.draw_meshes(poses, style.GHOST_COLOR, style.OBJECT_SIZE_PX * markers.px, proj, w, h)
 
     def draw_under(self, proj: np.ndarray, w: int, h: int) -> None:
         """What goes on the resolved picture under the keyframe sprites: the
@@ -162,13 +163,14 @@ class TimingPainter:
         self.draw_speed_badges(proj, w, h)
 
     def draw_dots(self, proj: np.ndarray, w: int, h: int) -> None:
-        s = style.FRAME_DOT_SIZE_PX
+        s = style.FRAME_DOT_SIZE_PX * self.px
         self._marks("dots", CIRCLE, (s, s), style.FRAME_DOT_COLOR, style.FRAME_DOT_COLOR, 0.0, proj, w, h)
 
     def draw_path_badges(self, proj: np.ndarray, w: int, h: int) -> None:
-        s = style.PIN_BADGE_SIZE_PX
-        off = style.PIN_BADGE_OFFSET_PX
-        self._marks("badges", DIAMOND, (s, s), style.PIN_COLOR, (1, 1, 1, 1), 1.5, proj, w, h, offset=off)
+        k = self.px
+        s = style.PIN_BADGE_SIZE_PX * k
+        off = (style.PIN_BADGE_OFFSET_PX[0] * k, style.PIN_BADGE_OFFSET_PX[1] * k)
+        self._marks("badges", DIAMOND, (s, s), style.PIN_COLOR, (1, 1, 1, 1), 1.5 * k, proj, w, h, offset=off)
 
     # -- the speed canvas --------------------------------------------------------
     def draw_guides(self, proj: np.ndarray, w: int, h: int) -> None:
@@ -180,17 +182,18 @@ class TimingPainter:
                 continue
             gp.use_on_canvas(proj, w, h)
             gp.set_f("u_span", 0.0, float(w))
-            gp.set_f("u_width", width)
+            gp.set_f("u_width", width * self.px)
             gp.set_f("u_color", *color)
             self._bind(first)
             GL.glDrawArraysInstanced(GL.GL_TRIANGLE_STRIP, 0, 4, count)
 
     def draw_ticks(self, proj: np.ndarray, w: int, h: int) -> None:
-        self._marks("ticks", BAR, style.TICK_SIZE_PX, style.TICK_COLOR, style.TICK_COLOR, 0.0, proj, w, h)
+        size = (style.TICK_SIZE_PX[0] * self.px, style.TICK_SIZE_PX[1] * self.px)
+        self._marks("ticks", BAR, size, style.TICK_COLOR, style.TICK_COLOR, 0.0, proj, w, h)
 
     def draw_speed_badges(self, proj: np.ndarray, w: int, h: int) -> None:
-        s = style.PIN_POINT_SIZE_PX
-        self._marks("badges", DIAMOND, (s, s), style.PIN_COLOR, style.PIN_BORDER, 1.5, proj, w, h)
+        s = style.PIN_POINT_SIZE_PX * self.px
+        self._marks("badges", DIAMOND, (s, s), style.PIN_COLOR, style.PIN_BORDER, 1.5 * self.px, proj, w, h)
 
 
 class PostLayer:

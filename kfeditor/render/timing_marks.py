@@ -124,7 +124,8 @@ class KeyframeTiming:
 class TimingMarks:
     """Caches what the marks need, per scene revision: one per renderer."""
 
-    def __init__(self) -> None:
+    def __init__(self, px: float = 1.0) -> None:
+        self.px = float(px)           # framebuffer pixels per logical pixel: thinning counts logical pixels
         self.evaluations = 0          # scene samplings done (dots, ghosts, keyframe times)
         self._cache: dict[str, tuple] = {}
 
@@ -179,7 +180,8 @@ class TimingMarks:
         pins = bool(opt.pins and scene.pins)
         if not (opt.frame_dots or opt.ghosts or pins) or scene.path.n_points < 3:
             return None
-        k = dot_step(scene.frames, scene.path_length * view.px_per_unit) if opt.frame_dots else 0
+        # thinned by logical pixels: a 2x screen shows the dots a 1x one does, sharper
+        k = dot_step(scene.frames, scene.path_length * view.px_per_unit / self.px) if opt.frame_dots else 0
         return ("path", id(scene), scene.revision, k, ghost_step(scene.frames, opt.ghost_step) if opt.ghosts else 0,
                 pins)
 
@@ -204,7 +206,8 @@ class TimingMarks:
         pins = bool(opt.pins and scene.pins)
         if not (opt.guides or pins) or scene.path.n_points < 3:
             return None
-        return ("speed", id(scene), scene.revision, opt.guides, pins, float(view.scale[0]), float(view.scale[1]))
+        return ("speed", id(scene), scene.revision, opt.guides, pins, float(view.scale[0]) / self.px,
+                float(view.scale[1]) / self.px)
 
     def speed_overlay(self, scene: Scene, key: tuple) -> Overlay:
         guides, pins, sx, sy = key[3], key[4], key[5], key[6]

@@ -9,10 +9,11 @@ the canvas reports them as events for the current frame.
 """
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
-from imgui_bundle import imgui
+from imgui_bundle import hello_imgui, imgui
 from numpy.typing import ArrayLike
 
 from kfeditor.core.view import Ortho2D
@@ -30,6 +31,18 @@ def rgba32(c: Sequence[float], alpha: float | None = None) -> int:
     return imgui.get_color_u32(imgui.ImVec4(float(c[0]), float(c[1]), float(c[2]), float(a)))
 
 
+def content_scale() -> float:
+    """Screen pixels per logical pixel: hello_imgui's DPI factor, which it
+    takes from the display's content scale (2 on a 2x screen, where ImGui's
+    text and widgets are twice as large too).  The canvases multiply every
+    pixel size by it: markers, line widths, hit radii, margins."""
+    try:
+        k = float(hello_imgui.dpi_window_size_factor())
+    except Exception:  # noqa: BLE001 - no runner (a unit test): 1x
+        return 1.0
+    return k if k > 0 and math.isfinite(k) else 1.0
+
+
 class Canvas:
     """Per-frame input and the world <-> screen mapping of one canvas.
 
@@ -41,6 +54,7 @@ class Canvas:
         self.button_id = button_id
         self.uniform = uniform
         self.view = Ortho2D()
+        self.px = 1.0                    # screen pixels per logical pixel (``content_scale``), set each frame
         self.origin = np.zeros(2)        # absolute screen position of the top-left corner
         self.needs_fit = True            # fit on the first frame the size is known
         self.navigated = False           # the user zoomed or panned since the last fit
@@ -103,6 +117,7 @@ class Canvas:
         """Lay out the invisible button at the cursor and read this frame's
         mouse.  Call once per frame, then draw with :meth:`to_screen`."""
         io = imgui.get_io()
+        self.px = content_scale()
         pos = imgui.get_cursor_screen_pos()
         self.origin = np.array([pos.x, pos.y], dtype=np.float64)
         w, h = max(float(width), 16.0), max(float(height), 16.0)
@@ -137,7 +152,7 @@ class Canvas:
             self._right_started_here = True
             self._right_dragged = False
         right_drag = (self._right_started_here and imgui.is_mouse_down(imgui.MouseButton_.right)
-                      and imgui.is_mouse_dragging(imgui.MouseButton_.right, DRAG_THRESHOLD_PX))
+                      and imgui.is_mouse_dragging(imgui.MouseButton_.right, DRAG_THRESHOLD_PX * self.px))
         if right_drag:
             self._right_dragged = True
         if self._right_started_here and imgui.is_mouse_released(imgui.MouseButton_.right):

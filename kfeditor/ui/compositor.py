@@ -24,12 +24,14 @@ from imgui_bundle import imgui
 class Blit:
     """One canvas picture: its framebuffer, the canvas's left and bottom edge
     in screen pixels, and the visible part ``(x0, y0, x1, y1)`` (clipped to
-    its window)."""
+    its window).  ``scale``: picture pixels per screen pixel (the framebuffer
+    scale where the picture is drawn at framebuffer resolution)."""
 
     fbo: int
     x0: float
     y1: float
     visible: tuple[float, float, float, float]
+    scale: float = 1.0
 
 
 class Compositor:
@@ -83,8 +85,9 @@ class Compositor:
         for b in self.blits:
             vx0, vy0, vx1, vy1 = b.visible
             # the picture's row 0 is the canvas's bottom edge
-            a0, a1 = int(round(vx0 - b.x0)), int(round(vx1 - b.x0))
-            b0, b1 = int(round(b.y1 - vy1)), int(round(b.y1 - vy0))
+            k = b.scale
+            a0, a1 = int(round((vx0 - b.x0) * k)), int(round((vx1 - b.x0) * k))
+            b0, b1 = int(round((b.y1 - vy1) * k)), int(round((b.y1 - vy0) * k))
             GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, b.fbo)
             GL.glBlitFramebuffer(a0, b0, a1, b1, int(round(vx0 * sx)), fb_h - int(round(vy1 * sy)),
                                  int(round(vx1 * sx)), fb_h - int(round(vy0 * sy)),

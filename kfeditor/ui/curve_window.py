@@ -126,7 +126,8 @@ class CurveWindow:
                  if r.removed_pins else text)
 
     def marker_radius(self, i: int) -> float:
-        return self.hit_radius_px
+        """Hit radius of point ``i`` in screen pixels (logical ones times the content scale)."""
+        return self.hit_radius_px * self.canvas.px
 
     # -- the selection -------------------------------------------------------
     @property

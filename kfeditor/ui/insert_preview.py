@@ -47,14 +47,17 @@ def segments_polyline(curve: "Path | SpeedCurve", segs: list[int]) -> list[np.nd
     return [curve.evaluate(np.full(SAMPLES, k), u) for k in segs]
 
 
-def dashed(dl: imgui.ImDrawList, pts: np.ndarray, col: int, width: float = 2.0) -> None:
-    """A polyline (screen pixels) drawn as dashes of ``DASH_PX`` by arc length."""
+def dashed(dl: imgui.ImDrawList, pts: np.ndarray, col: int, width: float = 2.0, px: float = 1.0) -> None:
+    """A polyline (screen pixels) drawn as dashes of ``DASH_PX`` by arc length
+    (both times ``px``, the content scale)."""
     pts = np.asarray(pts, dtype=np.float64)
     if len(pts) < 2 or not np.isfinite(pts).all():
         return
     seg = np.diff(pts, axis=0)
     run = np.concatenate([[0.0], np.cumsum(np.hypot(seg[:, 0], seg[:, 1]))])
-    marks = np.arange(0.0, run[-1] + DASH_PX, DASH_PX)
+    dash = DASH_PX * px
+    width = width * px
+    marks = np.arange(0.0, run[-1] + dash, dash)
     marks[-1] = min(marks[-1], run[-1])
     xs, ys = np.interp(marks, run, pts[:, 0]), np.interp(marks, run, pts[:, 1])
     for j in range(0, len(marks) - 1, 2):
@@ -131,18 +134,19 @@ class InsertPreview:
             # once a click was refused here.
             if self.reason:
                 self.note_rect = draw_note(dl, cv.mouse_local + cv.origin, self.reason, cv.rect, obstacles(win),
-                                           error=self.clicked_here())
+                                           error=self.clicked_here(), px=cv.px)
             return
         col = rgba32(style.SELECTED_COLOR, 0.75)
         for line in self.polylines:
-            dashed(dl, cv.to_screen(line), col)
+            dashed(dl, cv.to_screen(line), col, px=cv.px)
         if self.point is not None:
             p = cv.to_screen(self.point)
-            r = 0.5 * (style.TEAPOT_SIZE_PX if win.kind == "path" else style.RING_SIZE_PX)
-            dl.add_circle(imgui.ImVec2(*p), r, col, thickness=2.0)
-            dl.add_circle_filled(imgui.ImVec2(*p), 3.0, col)
+            r = 0.5 * (style.TEAPOT_SIZE_PX if win.kind == "path" else style.RING_SIZE_PX) * cv.px
+            dl.add_circle(imgui.ImVec2(*p), r, col, thickness=2.0 * cv.px)
+            dl.add_circle_filled(imgui.ImVec2(*p), 3.0 * cv.px, col)
         if self.reason:
-            self.note_rect = draw_note(dl, cv.mouse_local + cv.origin, self.reason.strip(), cv.rect, obstacles(win))
+            self.note_rect = draw_note(dl, cv.mouse_local + cv.origin, self.reason.strip(), cv.rect, obstacles(win),
+                                       px=cv.px)
 
     def refused_click(self) -> None:
         """A click here was refused: the note turns red until the mouse moves
@@ -173,7 +177,7 @@ def obstacles(win: "CurveWindow") -> list[Rect]:
         S = cv.to_screen(P)
         x0, y0, x1, y1 = cv.rect
         vis = (S[:, 0] > x0 - 40) & (S[:, 0] < x1 + 40) & (S[:, 1] > y0 - 40) & (S[:, 1] < y1 + 40)
-        r = 0.5 * (style.TEAPOT_SIZE_PX if win.kind == "path" else style.RING_SIZE_PX) + 2.0
+        r = (0.5 * (style.TEAPOT_SIZE_PX if win.kind == "path" else style.RING_SIZE_PX) + 2.0) * cv.px
         out += [(x - r, y - r, x + r, y + r) for x, y in S[vis][:2000].tolist()]
     lh = imgui.get_text_line_height()
     ox, oy = cv.origin
@@ -191,15 +195,15 @@ def obstacles(win: "CurveWindow") -> list[Rect]:
 
 
 def note_place(at: tuple[float, float], size: tuple[float, float], rect: Rect,
-               blocked: list[Rect]) -> tuple[float, float] | None:
+               blocked: list[Rect], px: float = 1.0) -> tuple[float, float] | None:
     """Top-left corner for a note of ``size`` beside the cursor ``at``: the
     place nearest the cursor (below-right first), never over the cursor,
     inside ``rect`` and touching none of ``blocked`` (all absolute pixels);
     None where every place within ~130 px covers something."""
     w, h = size
     x0, y0, x1, y1 = rect
-    g = NOTE_GAP_PX
-    steps = np.arange(6) * 24.0
+    g = NOTE_GAP_PX * px
+    steps = np.arange(6) * 24.0 * px
     xs = np.concatenate([g + steps, -w - g - steps, [-w / 2]])
     ys = np.concatenate([g + steps, -h - g - steps, [-h / 2]])
     dx, dy = (a.ravel() for a in np.meshgrid(xs, ys))
@@ -220,7 +224,7 @@ def note_place(at: tuple[float, float], size: tuple[float, float], rect: Rect,
 
 
 def draw_note(dl: imgui.ImDrawList, at: np.ndarray, text: str, rect: Rect, blocked: list[Rect],
-              error: bool = False) -> Rect | None:
+              error: bool = False, px: float = 1.0) -> Rect | None:
     """``text`` in small grey type beside the cursor, where it covers none of
     ``blocked`` (red with ``error``); nothing where there is no such place.
     Returns the note's rectangle (None: not drawn)."""
@@ -229,7 +233,7 @@ def draw_note(dl: imgui.ImDrawList, at: np.ndarray, text: str, rect: Rect, block
     font_size = imgui.get_font_size()
     size = imgui.calc_text_size(text, False, wrap)
     imgui.pop_font()
-    place = note_place((float(at[0]), float(at[1])), (size.x, size.y), rect, blocked)
+    place = note_place((float(at[0]), float(at[1])), (size.x, size.y), rect, blocked, px)
     if place is None:
         return None
     px, py = place

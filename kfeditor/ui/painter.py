@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING, Callable
 import numpy as np
 from imgui_bundle import imgui
 
+from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 from kfeditor.render.ring_sprite import RingSprites
 from kfeditor.render.timing_marks import TimingOptions
@@ -60,16 +61,17 @@ class Painter:
         self._released_timing = {"dots": 0, "dot_step": 0, "ghosts": 0, "ghost_step": 0, "badges": 0,
                                  "guides": 0, "evaluations": 0}
         self.rings = RingSprites()            # selection-ring textures (selection.draw_rings)
+        self.px_scale = 1.0                   # framebuffer pixels per logical pixel of the last picture
         self._rings_failed = False
 
-    def ring_texture(self, radius_px: float) -> tuple[int, int] | None:
+    def ring_texture(self, radius_px: float, width_px: float = 2.0) -> tuple[int, int] | None:
         """``(texture, size)`` of a selection ring, or None where there is no
         GL picture or making the texture failed (then rings are drawn as
         ImGui circles)."""
         if self.failure is not None or self._rings_failed:
             return None
         try:
-            return self.rings.get(radius_px, 2.0)
+            return self.rings.get(radius_px, width_px)
         except Exception:  # noqa: BLE001 - a GL error: the circles still show the selection
             self._rings_failed = True
             return None
@@ -111,14 +113,15 @@ class Painter:
         v = canvas.view
         want = self.show_arrivals if self.kind == "path" else self.timing.guides
         key = (id(scene), scene.revision, want, float(v.center[0]), float(v.center[1]), float(v.scale[0]),
-               float(v.scale[1]), v.width, v.height)
+               float(v.scale[1]), v.width, v.height, canvas.px)
         if key != self._text_key:
             self._text_key = key
             self.labels, self.guide_numbers = [], []
             if want and r is not None and scene.path.n_points >= 3:
                 kt = r.marks.keyframes(scene)
                 if self.kind == "path":
-                    self.labels = tov.arrival_labels(kt, scene.path.points, v, scene.frames, scene.fps)
+                    self.labels = tov.arrival_labels(kt, scene.path.points, v, scene.frames, scene.fps,
+                                                     px=canvas.px)
                 else:
                     self.guide_numbers = tov.guide_numbers(kt, v, imgui.get_text_line_height())
         if self.labels or self.guide_numbers:
@@ -143,7 +146,8 @@ class Painter:
         try:
             if self._renderer is None:
                 from kfeditor.render.renderer import CanvasRenderer
-                self._renderer = CanvasRenderer(kind=self.kind)
+                self._renderer = CanvasRenderer(kind=self.kind, px_scale=self.px_scale)
+            self._renderer.px_scale = self.px_scale
             self._renderer.timing = self.timing
             return self._renderer.render(scene, view, w, h, time=float(t), selected=selected, hover=hover)
         except Exception as exc:  # noqa: BLE001 - a broken renderer must not take the editor down
@@ -158,7 +162,18 @@ class Painter:
         dl = imgui.get_window_draw_list()
         x0, y0, x1, y1 = canvas.rect
         w, h = int(round(canvas.view.width)), int(round(canvas.view.height))
-        tex = self._picture(scene, canvas.view, w, h, t, selected, hover)
+        # HiDPI: the content scale (hello_imgui's DPI factor, 2 on a 2x X11 or
+        # Windows screen) sizes every marker and line; where the framebuffer is
+        # larger than the window (macOS, Wayland) the picture is drawn at
+        # framebuffer resolution through a view scaled by that factor.
+        fb = float(imgui.get_io().display_framebuffer_scale.x or 1.0)
+        fb = fb if fb > 1.0 else 1.0
+        self.px_scale = canvas.px * fb
+        view = canvas.view
+        if fb != 1.0:
+            view = Ortho2D(view.width * fb, view.height * fb, view.center, view.scale * fb)
+            w, h = int(round(w * fb)), int(round(h * fb))
+        tex = self._picture(scene, view, w, h, t, selected, hover)
         if tex is None:
             dl.add_rect_filled(imgui.ImVec2(x0, y0), imgui.ImVec2(x1, y1), rgba32(style.BACKGROUND))
             dl.add_text(imgui.ImVec2(x0 + 12, y0 + 12), rgba32((0.7, 0.1, 0.1, 1.0)),
@@ -168,11 +183,11 @@ class Painter:
         # whole GUI; a floating window may sit over another one and keeps
         # the ImGui image (drawn in its own z-order).
         if (self.compositor is not None and imgui.is_window_docked()
-                and abs(x1 - x0 - w) < 1 and abs(y1 - y0 - h) < 1):
+                and abs(x1 - x0 - w / fb) < 1 and abs(y1 - y0 - h / fb) < 1):
             c0, c1 = dl.get_clip_rect_min(), dl.get_clip_rect_max()
             vis = (max(x0, c0.x), max(y0, c0.y), min(x1, c1.x), min(y1, c1.y))
             if vis[2] > vis[0] and vis[3] > vis[1]:
-                self.compositor.add(Blit(self._renderer.output_framebuffer, x0, y1, vis))
+                self.compositor.add(Blit(self._renderer.output_framebuffer, x0, y1, vis, fb))
         else:
             dl.add_image(imgui.ImTextureRef(int(tex)), imgui.ImVec2(x0, y0), imgui.ImVec2(x1, y1),
                          imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))

@@ -113,7 +113,7 @@ def track_press_on_canvas(win: "CurveWindow") -> None:
         return
     cv = win.canvas
     if cv.left_down:
-        if win.box is None and np.hypot(*(cv.mouse_local - p["local"])) > CLICK_SLOP_PX:
+        if win.box is None and np.hypot(*(cv.mouse_local - p["local"])) > CLICK_SLOP_PX * cv.px:
             win.box = {"start": p["local"].copy(), "add": p["add"]}
         if win.box is not None:
             win.box["end"] = cv.mouse_local.copy()
@@ -141,7 +141,7 @@ def draw_box(win: "CurveWindow", dl: imgui.ImDrawList) -> None:
     a, b = win.box["start"] + o, win.box["end"] + o
     lo, hi = np.minimum(a, b), np.maximum(a, b)
     dl.add_rect_filled(imgui.ImVec2(*lo), imgui.ImVec2(*hi), rgba32(style.SELECTED_COLOR, 0.08))
-    dl.add_rect(imgui.ImVec2(*lo), imgui.ImVec2(*hi), rgba32(style.SELECTED_COLOR, 0.8), thickness=1.0)
+    dl.add_rect(imgui.ImVec2(*lo), imgui.ImVec2(*hi), rgba32(style.SELECTED_COLOR, 0.8), thickness=win.canvas.px)
 
 
 def draw_rings(win: "CurveWindow", dl: imgui.ImDrawList) -> int:
@@ -164,21 +164,22 @@ def draw_rings(win: "CurveWindow", dl: imgui.ImDrawList) -> int:
         keep = np.sort(first)[:MAX_RINGS]
         idx, S = idx[keep], S[keep]
     col = rgba32(style.SELECTED_COLOR)
-    big = 0.5 * (style.TEAPOT_SIZE_PX + 10.0) if win.kind == "path" else 0.5 * style.RING_SIZE_PX
-    small = 0.5 * style.RING_SIZE_PX
+    k = win.canvas.px
+    big = (0.5 * (style.TEAPOT_SIZE_PX + 10.0) if win.kind == "path" else 0.5 * style.RING_SIZE_PX) * k
+    small = 0.5 * style.RING_SIZE_PX * k
     # One textured quad per ring (render.ring_sprite): an ImGui circle is a
     # hundred-odd triangles, which a thousand rings make slow on a software
     # rasterizer; without a picture (no GL) the circles are drawn.
-    tex = win.painter.ring_texture(big)
+    tex = win.painter.ring_texture(big, 2.0 * k)
     for i, (x, y) in zip(idx.tolist(), S.tolist()):
         if i in (0, m - 1):                      # virtual keyframes: squares
-            dl.add_rect(imgui.ImVec2(x - small, y - small), imgui.ImVec2(x + small, y + small), col, thickness=2.0)
+            dl.add_rect(imgui.ImVec2(x - small, y - small), imgui.ImVec2(x + small, y + small), col, thickness=2.0 * k)
         elif tex is not None:
             x0, y0 = ring_origin(x, y, tex[1])
             dl.add_image(imgui.ImTextureRef(tex[0]), imgui.ImVec2(x0, y0), imgui.ImVec2(x0 + tex[1], y0 + tex[1]),
                          imgui.ImVec2(0, 0), imgui.ImVec2(1, 1), col)
         else:
-            dl.add_circle(imgui.ImVec2(x, y), big, col, thickness=2.0)
+            dl.add_circle(imgui.ImVec2(x, y), big, col, thickness=2.0 * k)
     return len(idx)
 
 

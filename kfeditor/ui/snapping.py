@@ -47,7 +47,7 @@ def snap(win: "CurveWindow", xy: ArrayLike, exclude: set[int]) -> tuple[np.ndarr
     guides: list[Guide] = []
     for axis in (0, 1):
         scale = float(view.scale[axis])
-        tol = SNAP_PX / scale
+        tol = SNAP_PX * win.canvas.px / scale
         if len(others):
             d = np.abs(others[:, axis] - p[axis])
             k = int(np.argmin(d))
@@ -57,7 +57,7 @@ def snap(win: "CurveWindow", xy: ArrayLike, exclude: set[int]) -> tuple[np.ndarr
                 continue
         if win.kind == "speed" and axis == 0:
             n = int(win.app.scene.frames)
-            if n >= 2 and scale / (n - 1) >= MIN_FRAME_PX:
+            if n >= 2 and scale / (n - 1) >= MIN_FRAME_PX * win.canvas.px:
                 p[0] = round(p[0] * (n - 1)) / (n - 1)
                 continue
         step = grid_steps(scale)[0]
@@ -72,4 +72,4 @@ def draw_guides(win: "CurveWindow", dl: imgui.ImDrawList, guides: list[Guide], a
     for _axis, _v, other in guides:
         b = win.canvas.to_screen(other)
         dl.add_line(imgui.ImVec2(*a), imgui.ImVec2(*b), col, 1.0)
-        dl.add_circle(imgui.ImVec2(*b), 4.0, col, thickness=1.0)
+        dl.add_circle(imgui.ImVec2(*b), 4.0 * win.canvas.px, col, thickness=win.canvas.px)

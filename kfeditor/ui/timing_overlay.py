@@ -56,7 +56,7 @@ def arrival_text(t: float, frames: int, fps: float) -> str:
 
 
 def arrival_labels(kt: KeyframeTiming, points: np.ndarray, view: Ortho2D, frames: int, fps: float,
-                   min_gap_px: float = LABEL_MIN_GAP_PX, max_labels: int = MAX_LABELS) -> list[Label]:
+                   min_gap_px: float = LABEL_MIN_GAP_PX, max_labels: int = MAX_LABELS, px: float = 1.0) -> list[Label]:
     """Labels of the keyframes on screen: none when more than ``max_labels``
     are on screen, and none for a keyframe within ``min_gap_px`` of another
     on-screen one (they would overlap)."""
@@ -72,9 +72,9 @@ def arrival_labels(kt: KeyframeTiming, points: np.ndarray, view: Ortho2D, frames
     s = S[idx]
     d2 = ((s[:, None, :] - s[None, :, :]) ** 2).sum(axis=2)
     np.fill_diagonal(d2, np.inf)
-    keep = idx[d2.min(axis=1) >= min_gap_px ** 2] if len(idx) > 1 else idx
+    keep = idx[d2.min(axis=1) >= (min_gap_px * px) ** 2] if len(idx) > 1 else idx
     return [Label(int(kt.index[k]), arrival_text(kt.times[k], frames, fps), float(S[k, 0]),
-                  float(S[k, 1]) + LABEL_DROP_PX, bool(kt.pinned[k])) for k in keep]
+                  float(S[k, 1]) + LABEL_DROP_PX * px, bool(kt.pinned[k])) for k in keep]
 
 
 def guide_numbers(kt: KeyframeTiming, view: Ortho2D, min_gap_px: float) -> list[tuple[int, float, bool]]:

@@ -77,7 +77,8 @@ class VelocityStrip:
         cv = win.canvas
         app = win.app
         pos = imgui.get_cursor_screen_pos()
-        w, h = float(cv.view.width), HEIGHT_PX - PAD_PX
+        k = cv.px                           # the content scale (HiDPI)
+        w, h = float(cv.view.width), (HEIGHT_PX - PAD_PX) * k
         imgui.invisible_button(L.VELOCITY_STRIP, imgui.ImVec2(w, h))
         if imgui.is_item_active() and imgui.is_mouse_down(imgui.MouseButton_.left):
             win.scrubbing = True
@@ -86,7 +87,7 @@ class VelocityStrip:
         elif imgui.is_item_deactivated():
             win.scrubbing = False
         self.update(win)
-        top, bottom = pos.y + 14.0, pos.y + h - 4.0
+        top, bottom = pos.y + 14.0 * k, pos.y + h - 4.0 * k
         dl = imgui.get_window_draw_list()
         x0, x1 = pos.x, pos.x + w
         dl.push_clip_rect(imgui.ImVec2(x0, pos.y), imgui.ImVec2(x1, pos.y + h), True)
@@ -105,12 +106,13 @@ class VelocityStrip:
             ok = ~np.isnan(v)
             pts = [imgui.ImVec2(float(a), float(b)) for a, b in zip(self.xs[ok], y[ok])]
             if len(pts) > 1:
-                dl.add_polyline(pts, rgba32((0.15, 0.55, 0.25, 1.0)), 1.6, 0)
+                dl.add_polyline(pts, rgba32((0.15, 0.55, 0.25, 1.0)), 1.6 * k, 0)
             for x in self.xs[inf]:
-                dl.add_triangle_filled(imgui.ImVec2(float(x) - 4, top - 7), imgui.ImVec2(float(x) + 4, top - 7),
-                                       imgui.ImVec2(float(x), top - 1), rgba32(INF_COLOR))
+                dl.add_triangle_filled(imgui.ImVec2(float(x) - 4 * k, top - 7 * k),
+                                       imgui.ImVec2(float(x) + 4 * k, top - 7 * k),
+                                       imgui.ImVec2(float(x), top - k), rgba32(INF_COLOR))
         px = win.timeline_x()
-        dl.add_line(imgui.ImVec2(px, pos.y), imgui.ImVec2(px, pos.y + h), rgba32(style.OBJECT_COLOR, 0.8), 2.0)
+        dl.add_line(imgui.ImVec2(px, pos.y), imgui.ImVec2(px, pos.y + h), rgba32(style.OBJECT_COLOR, 0.8), 2.0 * k)
         col = rgba32((0.2, 0.2, 0.22, 1.0))
         now = timebar.velocity_at_playhead(win)
         now_s = "inf" if math.isinf(now) else f"{now:.1f}"

@@ -82,10 +82,11 @@ class KeyframesWindow(CurveWindow):
 
     def marker_radius(self, i: int) -> float:
         n = len(self.curve().points)
-        return HIT_RADIUS_PX if i in (0, n - 1) else TEAPOT_HIT_RADIUS_PX
+        return (HIT_RADIUS_PX if i in (0, n - 1) else TEAPOT_HIT_RADIUS_PX) * self.canvas.px
 
     def fit(self) -> None:
-        self.canvas.fit_points(self.curve().points, margin_px=style.FIT_MARGIN_PX + 10, min_extent=200.0)
+        self.canvas.fit_points(self.curve().points, margin_px=(style.FIT_MARGIN_PX + 10) * self.canvas.px,
+                               min_extent=200.0)
 
     def toolbar(self) -> None:
         self.toolbar_edit_tools()
@@ -156,9 +157,9 @@ class SpeedWindow(CurveWindow):
     def fit(self) -> None:
         # Room at the top for the HUD (top-right corner, three lines) above the highest point.
         lh = imgui.get_text_line_height_with_spacing()
-        top = max(SPEED_MARGIN_PX, 8 + 3 * lh + 12 + 12)
-        self.canvas.fit_box(*speed_fit_box(self.curve().points),
-                            margin_px=(SPEED_MARGIN_PX, top, SPEED_MARGIN_PX, SPEED_MARGIN_PX))
+        m = SPEED_MARGIN_PX * self.canvas.px
+        top = max(m, 8 + 3 * lh + 12 + 12)
+        self.canvas.fit_box(*speed_fit_box(self.curve().points), margin_px=(m, top, m, m))
 
     def drag_to(self, i: int, xy: ArrayLike) -> None:
         # A drag stops at the last valid position; what it says depends on how.
@@ -180,9 +181,9 @@ class SpeedWindow(CurveWindow):
         cv = self.canvas
         m = cv.mouse_local + cv.origin
         axis_y = cv.to_screen((0.0, 0.0))[1]
-        if m[1] > axis_y + 2.0:
+        if m[1] > axis_y + 2.0 * cv.px:
             return True
-        return abs(m[0] - self.timeline_x()) <= TIMELINE_GRAB_PX
+        return abs(m[0] - self.timeline_x()) <= TIMELINE_GRAB_PX * cv.px
 
     def preview_blocked(self) -> bool:
         return self.in_scrub_zone()
@@ -268,13 +269,13 @@ class SpeedWindow(CurveWindow):
         cv = self.canvas
         top = cv.to_screen((0.0, 1.0))[1]
         strong = self.scrubbing or (cv.hovered and self.hover is None and self.in_scrub_zone())
-        dl.add_line(imgui.ImVec2(x, max(top - 6, cv.rect[1])), imgui.ImVec2(x, handle[1]),
-                    rgba32(style.OBJECT_COLOR, 0.95 if strong else 0.7), 3.0 if strong else 2.0)
+        dl.add_line(imgui.ImVec2(x, max(top - 6 * cv.px, cv.rect[1])), imgui.ImVec2(x, handle[1]),
+                    rgba32(style.OBJECT_COLOR, 0.95 if strong else 0.7), (3.0 if strong else 2.0) * cv.px)
         dl.add_triangle_filled(imgui.ImVec2(handle[0], handle[3]), imgui.ImVec2(handle[2], handle[3]),
                                imgui.ImVec2(x, handle[1]), rgba32(style.OBJECT_COLOR))
 
     def below_canvas_height(self) -> float:
-        return VELOCITY_STRIP_PX if self.show_velocity else 0.0
+        return VELOCITY_STRIP_PX * self.canvas.px if self.show_velocity else 0.0
 
     def below_canvas(self) -> None:
         self.velocity.gui(self)
