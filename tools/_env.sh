@@ -32,10 +32,11 @@ ensure_gl_libs() {
     # render/export draw through EGL with no X server (libEGL + Mesa's EGL
     # vendor library + its software rasterizer); glfw needs libGL/X11 for the
     # editor on a display; the GUI tests and the editor without a display
-    # need a virtual screen (Xvfb).
+    # need a virtual screen (Xvfb; xrdb makes one report a 2x content scale).
     local need=() arch
     arch="$(uname -m)-linux-gnu"
     command -v xvfb-run >/dev/null 2>&1 || need+=(xvfb xauth)
+    command -v xrdb >/dev/null 2>&1 || need+=(x11-xserver-utils)   # a 2x screen for tests/ui/test_hidpi_ui.py
     [ -e /usr/lib/"$arch"/dri/swrast_dri.so ] || need+=(libgl1-mesa-dri)
     ldconfig -p 2>/dev/null | grep -q 'libGL.so.1' || need+=(libgl1)
     ldconfig -p 2>/dev/null | grep -q 'libEGL.so.1' || need+=(libegl1)

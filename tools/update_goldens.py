@@ -19,6 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 os.environ.setdefault("LIBGL_ALWAYS_SOFTWARE", "1")
 EDITOR_CASE = "editor_window"      # tests/ui/test_editor_golden.py, captured by tests/ui/editor_golden.py
+EDITOR_2X_CASE = "editor_window_2x"    # the same at a content scale of 2
 
 
 def main(argv):
@@ -27,23 +28,26 @@ def main(argv):
     spec.loader.exec_module(cases)
     from PIL import Image
 
-    known = [*cases.all_cases(), EDITOR_CASE]
+    known = [*cases.all_cases(), EDITOR_CASE, EDITOR_2X_CASE]
     names = argv or known
     unknown = sorted(set(names) - set(known))
     if unknown:
         print(f"unknown case(s): {', '.join(unknown)}; known: {', '.join(known)}", file=sys.stderr)
         return 2
     cases.GOLDENS.mkdir(parents=True, exist_ok=True)
-    if EDITOR_CASE in names:
+    for case, extra in ((EDITOR_CASE, []), (EDITOR_2X_CASE, ["--2x"])):
+        if case not in names:
+            continue
         # Its own process: hello_imgui starts and terminates glfw, which must
         # not meet the headless renderer's context below.
-        out = cases.GOLDENS / f"{EDITOR_CASE}.png"
-        r = subprocess.run([sys.executable, str(ROOT / "tests" / "ui" / "editor_golden.py"), str(out)], cwd=ROOT)
+        out = cases.GOLDENS / f"{case}.png"
+        r = subprocess.run([sys.executable, str(ROOT / "tests" / "ui" / "editor_golden.py"), str(out), *extra],
+                           cwd=ROOT)
         if r.returncode != 0:
-            print(f"could not capture {EDITOR_CASE} (exit {r.returncode})", file=sys.stderr)
+            print(f"could not capture {case} (exit {r.returncode})", file=sys.stderr)
             return 1
         print(f"wrote {out.relative_to(ROOT)}")
-        names = [n for n in names if n != EDITOR_CASE]
+        names = [n for n in names if n != case]
     for name in names:
         img = cases.render_case(name)
         out = cases.GOLDENS / f"{name}.png"

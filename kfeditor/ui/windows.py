@@ -157,8 +157,11 @@ class SpeedWindow(CurveWindow):
     def fit(self) -> None:
         # Room at the top for the HUD (top-right corner, three lines) above the highest point.
         lh = imgui.get_text_line_height_with_spacing()
-        m = SPEED_MARGIN_PX * self.canvas.px
-        top = max(m, 8 + 3 * lh + 12 + 12)
+        # (a short canvas, as on a small window at a content scale of 2, keeps
+        # at least half its height for the curve)
+        hgt = self.canvas.view.height
+        m = min(SPEED_MARGIN_PX * self.canvas.px, 0.15 * hgt)
+        top = min(max(m, 8 + 3 * lh + 12 + 12), 0.25 * hgt)
         self.canvas.fit_box(*speed_fit_box(self.curve().points), margin_px=(m, top, m, m))
 
     def drag_to(self, i: int, xy: ArrayLike) -> None:

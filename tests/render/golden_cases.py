@@ -85,6 +85,45 @@ def timing_cases():
     }
 
 
+def hidpi_cases():
+    """``name -> (canvas kind, scene factory, 1x (w, h), time, TimingOptions kwargs)``:
+    issue 16 item 7, both canvases at content scale 2 (twice the pixels,
+    every marker and line twice as large, the same view): they must look
+    like the 1x picture, only sharper (tests/render/test_hidpi.py)."""
+    return {
+        "hidpi_path_pinned": ("path", _pinned_demo, (480, 320), 0.4, {"frame_dots": True, "pins": True}),
+        "hidpi_speed_pinned": ("speed", _pinned_demo, (400, 260), 0.3, {"guides": True, "pins": True}),
+    }
+
+
+def hidpi_view(kind, scene, w, h, px):
+    """The view of the 1x ``w x h`` picture, ``px`` times the pixels."""
+    from kfeditor.core.view import Ortho2D
+    from kfeditor.render import headless
+    v = headless.fit_view(scene, w, h) if kind == "path" else speed_view(w, h)
+    return Ortho2D(w * px, h * px, v.center, v.scale * px)
+
+
+def render_hidpi(name, px=2.0, sizes=None):
+    """Case ``name`` of ``hidpi_cases`` at content scale ``px`` (``sizes``: the
+    renderer's own scale, default ``px``): ``(H, W, 4)`` uint8."""
+    from kfeditor.render import headless
+    from kfeditor.render.renderer import CanvasRenderer
+    from kfeditor.render.timing_marks import TimingOptions
+    kind, factory, (w, h), t, opts = hidpi_cases()[name]
+    headless._renderer()                 # the shared context, made current
+    key = ("hidpi", kind)
+    if key not in _speed:
+        _speed[key] = CanvasRenderer(kind=kind, px_scale=px)
+    r = _speed[key]
+    r.px_scale = px if sizes is None else sizes
+    r.timing = TimingOptions(**opts)
+    scene = factory()
+    view = hidpi_view(kind, scene, w, h, px)
+    r.render(scene, view, int(view.width), int(view.height), time=t)
+    return r.read_pixels()
+
+
 def speed_cases():
     """``name -> (speed points, (w, h), time)`` for Speed Curve window renders."""
     return {f"speed_{k}": (v, (400, 260), 0.3) for k, v in SPEED_CURVES.items()}
@@ -101,6 +140,8 @@ def render_case(name):
     """Render one case with the production renderer: ``(H, W, 4)`` uint8."""
     from kfeditor.render import headless
     pc, sc, tc = path_cases(), speed_cases(), timing_cases()
+    if name in hidpi_cases():
+        return render_hidpi(name)
     if name in tc:
         from kfeditor.render.timing_marks import TimingOptions
         kind, factory, (w, h), t, opts = tc[name]
@@ -137,4 +178,4 @@ def speed_renderer():
 
 
 def all_cases():
-    return sorted(path_cases()) + sorted(speed_cases()) + sorted(timing_cases())
+    return sorted(path_cases()) + sorted(speed_cases()) + sorted(timing_cases()) + sorted(hidpi_cases())

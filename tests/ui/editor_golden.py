@@ -29,19 +29,27 @@ ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = ROOT / "tests" / "goldens" / "editor_window.png"
 WINDOW_SIZE = (1100, 700)
 SETTLE_FRAMES = 12
+# Issue 16 item 7: the editor at a content scale of 2 (hello_imgui's DPI
+# factor 2, as a 2x screen gives it): a window of HIDPI_SIZE logical pixels,
+# twice that on screen, text, widgets and canvases all twice as large.
+GOLDEN_2X = ROOT / "tests" / "goldens" / "editor_window_2x.png"
+HIDPI_SIZE = (800, 480)
 
 
-def capture_editor(data_dir: str | None = None) -> np.ndarray:
-    """Run the editor under the test engine until it settles; ``(H, W, 4)`` uint8."""
+def capture_editor(data_dir: str | None = None, dpi: float = 1.0,
+                   window_size: tuple[int, int] = WINDOW_SIZE) -> np.ndarray:
+    """Run the editor under the test engine until it settles; ``(H, W, 4)``
+    uint8 (``dpi``: hello_imgui's DPI factor, the window ``dpi`` times
+    ``window_size``)."""
     from imgui_bundle import hello_imgui, imgui
     from imgui_bundle.immapp import testing
 
     from kfeditor.ui.app import EditorApp
 
     data_dir = data_dir or tempfile.mkdtemp(prefix="kfeditor-golden-")
-    app = EditorApp(None, None, data_dir=data_dir, offer_recovery=False, window_size=WINDOW_SIZE)
+    app = EditorApp(None, None, data_dir=data_dir, offer_recovery=False, window_size=window_size)
     params = app.runner_params(ini_disable=True)
-    params.dpi_aware_params.dpi_window_size_factor = 1.0
+    params.dpi_aware_params.dpi_window_size_factor = float(dpi)
     params.fps_idling.enable_idling = False
     state = {}
 
@@ -54,12 +62,15 @@ def capture_editor(data_dir: str | None = None) -> np.ndarray:
         ctx.yield_(SETTLE_FRAMES)
         state["time"] = app.time
         state["exceptions"] = list(app.exceptions)
+        state["px"] = [(w.canvas.px, w.painter.px_scale) for w in app.windows()]
 
     testing.run(test_function=body, runner_params=params, run_speed=testing.TestRunSpeed.fast)
     if state.get("exceptions"):
         raise RuntimeError("the editor raised while settling:\n" + "\n".join(state["exceptions"]))
     if state.get("time") != 0.0:
         raise RuntimeError(f"the editor's time moved ({state.get('time')}); the picture would not be stable")
+    if any(p != (float(dpi), float(dpi)) for p in state.get("px", [])):
+        raise RuntimeError(f"the canvases did not take the DPI factor {dpi}: {state.get('px')}")
     img = np.asarray(hello_imgui.final_app_window_screenshot())
     if img.size == 0:
         raise RuntimeError("hello_imgui returned an empty screenshot")
@@ -71,13 +82,16 @@ def capture_editor(data_dir: str | None = None) -> np.ndarray:
 
 
 def main(argv) -> int:
-    """``python tests/ui/editor_golden.py OUT.png``: write the picture (used by
+    """``python tests/ui/editor_golden.py OUT.png [--2x]``: write the picture (used by
     tools/update_goldens.py in its own process, so hello_imgui's glfw
     start-up and shut-down do not meet the headless renderer's context)."""
     sys.path.insert(0, str(ROOT))
     from PIL import Image
-    out = Path(argv[0]) if argv else GOLDEN
-    Image.fromarray(capture_editor(), "RGBA").save(out, format="PNG", optimize=True)
+    hidpi = "--2x" in argv
+    argv = [a for a in argv if a != "--2x"]
+    out = Path(argv[0]) if argv else (GOLDEN_2X if hidpi else GOLDEN)
+    img = capture_editor(dpi=2.0, window_size=HIDPI_SIZE) if hidpi else capture_editor()
+    Image.fromarray(img, "RGBA").save(out, format="PNG", optimize=True)
     return 0
 
 

@@ -13,10 +13,24 @@ import pytest
 from PIL import Image
 
 from tests.render.test_goldens import CHANNEL_TOL, MAX_BAD_FRACTION, compare
-from tests.ui.editor_golden import GOLDEN, ROOT, WINDOW_SIZE, capture_editor
+from tests.ui.editor_golden import GOLDEN, GOLDEN_2X, HIDPI_SIZE, ROOT, WINDOW_SIZE, capture_editor
 from tests.ui.harness import needs_display
 
 ARTIFACTS = ROOT / "test-artifacts" / "goldens"
+
+
+def check(name, golden, actual):
+    expected = np.asarray(Image.open(golden).convert("RGBA"))
+    bad, worst = compare(actual, expected)
+    if bad > MAX_BAD_FRACTION:
+        ARTIFACTS.mkdir(parents=True, exist_ok=True)
+        Image.fromarray(actual, "RGBA").save(ARTIFACTS / f"{name}-actual.png")
+        Image.fromarray(expected, "RGBA").save(ARTIFACTS / f"{name}-expected.png")
+        if actual.shape == expected.shape:
+            d = np.abs(actual.astype(np.int16) - expected.astype(np.int16))[..., :3].max(axis=2)
+            Image.fromarray(np.clip(d * 4, 0, 255).astype(np.uint8), "L").save(ARTIFACTS / f"{name}-diff.png")
+        pytest.fail(f"{name}: {bad:.2%} of pixels differ by more than {CHANNEL_TOL} (max {worst}); "
+                    f"see {ARTIFACTS.relative_to(ROOT)}/{name}-*.png")
 
 
 @needs_display
@@ -24,14 +38,14 @@ def test_editor_window_golden(tmp_path):
     assert GOLDEN.exists(), f"missing {GOLDEN}; create it with tools/update_goldens.py editor_window"
     actual = capture_editor(str(tmp_path / "data"))
     assert actual.shape[:2] == (WINDOW_SIZE[1], WINDOW_SIZE[0])
-    expected = np.asarray(Image.open(GOLDEN).convert("RGBA"))
-    bad, worst = compare(actual, expected)
-    if bad > MAX_BAD_FRACTION:
-        ARTIFACTS.mkdir(parents=True, exist_ok=True)
-        Image.fromarray(actual, "RGBA").save(ARTIFACTS / "editor_window-actual.png")
-        Image.fromarray(expected, "RGBA").save(ARTIFACTS / "editor_window-expected.png")
-        if actual.shape == expected.shape:
-            d = np.abs(actual.astype(np.int16) - expected.astype(np.int16))[..., :3].max(axis=2)
-            Image.fromarray(np.clip(d * 4, 0, 255).astype(np.uint8), "L").save(ARTIFACTS / "editor_window-diff.png")
-        pytest.fail(f"editor_window: {bad:.2%} of pixels differ by more than {CHANNEL_TOL} (max {worst}); "
-                    f"see {ARTIFACTS.relative_to(ROOT)}/editor_window-*.png")
+    check("editor_window", GOLDEN, actual)
+
+
+@needs_display
+def test_editor_window_golden_at_scale_2(tmp_path):
+    """Issue 16 item 7: both windows at a content scale of 2 (capture_editor
+    checks that both canvases took the factor)."""
+    assert GOLDEN_2X.exists(), f"missing {GOLDEN_2X}; create it with tools/update_goldens.py editor_window_2x"
+    actual = capture_editor(str(tmp_path / "data"), dpi=2.0, window_size=HIDPI_SIZE)
+    assert actual.shape[:2] == (2 * HIDPI_SIZE[1], 2 * HIDPI_SIZE[0])
+    check("editor_window_2x", GOLDEN_2X, actual)
