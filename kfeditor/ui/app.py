@@ -35,7 +35,7 @@ from kfeditor.core.edits import EditResult
 from kfeditor.core.playback import Playback
 from kfeditor.core.scene import Scene, load_scene
 from kfeditor.ui import labels as L
-from kfeditor.ui import tools
+from kfeditor.ui import selection, tools
 from kfeditor.ui.compositor import Compositor
 from kfeditor.ui.desktop import FileDrops, LayoutGuard, WindowTitle, display_problem, no_window_message
 from kfeditor.ui.document import Document, RecentFiles, RecoveryStore
@@ -165,18 +165,25 @@ class EditorApp:
     def undo(self) -> None:
         self._cancel_gestures()
         label = self.doc.history.undo_label
+        kept = [selection.remember(w) for w in self.windows()]
         if self.doc.undo():
-            self._after_restore(f"undid {label}")
+            self._after_restore(f"undid {label}", kept)
 
     def redo(self) -> None:
         self._cancel_gestures()
         label = self.doc.history.redo_label
+        kept = [selection.remember(w) for w in self.windows()]
         if self.doc.redo():
-            self._after_restore(f"redid {label}")
+            self._after_restore(f"redid {label}", kept)
 
-    def _after_restore(self, note: str) -> None:
-        for w in self.windows():
-            w.selected = w.hover = None
+    def _after_restore(self, note: str, kept: list | None = None) -> None:
+        """After an undo / redo: each window keeps the selection whose points still exist."""
+        for k, w in enumerate(self.windows()):
+            w.hover = None
+            if kept is None:
+                w.selected = None
+            else:
+                selection.restore(w, kept[k])
             w.say(note)
 
     def _cancel_gestures(self) -> None:

@@ -9,8 +9,11 @@ Ctrl+C puts the selection on the clipboard as scene JSON: a fragment
 window).  Ctrl+V reads a fragment or a whole scene file's text (its
 keyframes, or its speed points between (0, 0) and (1, 1)).  Keyframes
 paste after the selection (or at the end), moved so their box's centre is
-at the cursor; speed points paste into the segments their times fall in,
-validated as one edit.  Other text changes nothing and says so.
+at the cursor (the pointer elsewhere: where they were, or the middle of the
+view when that is out of view); speed points paste into the segments their
+times fall in, validated as one edit.  The pasted points are selected and
+in view (the view refits when they are not).  Other text changes nothing
+and says so.
 """
 from __future__ import annotations
 
@@ -107,6 +110,8 @@ def paste(win: "CurveWindow", text: str | None = None) -> bool:
     if win.kind == "path":
         if win.canvas.hovered:
             pts = pts + (win.canvas.mouse_world - 0.5 * (pts.min(axis=0) + pts.max(axis=0)))
+        elif not win.canvas.shows(pts):          # (Ctrl+V over another window) into the middle of the view
+            pts = pts + (win.canvas.view.center - 0.5 * (pts.min(axis=0) + pts.max(axis=0)))
         m = len(win.curve().points)
         inner = [i for i in win.selection if 0 < i < m - 1]
         after = max(inner) if inner else None
@@ -121,5 +126,12 @@ def paste(win: "CurveWindow", text: str | None = None) -> bool:
             hit = np.flatnonzero((S[:, None, :] == pts[None, :, :]).all(axis=2).any(axis=1))
             win.set_selection(hit.tolist())
     if r:
-        win.say(r.reason or f"pasted {len(pts)} {win.noun}s")
+        # the pasted points stay selected and in view (the view refits when they are not)
+        P = win.curve().points
+        shown = [i for i in win.selection if i < len(P)]
+        refit = bool(shown) and not win.canvas.shows(P[shown])
+        if refit:
+            win.fit()
+        said = r.reason or f"pasted {len(pts)} {win.noun}s"
+        win.say(f"{said} (selected{'; the view refitted to show them' if refit else ''})")
     return bool(r)

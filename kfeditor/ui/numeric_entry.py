@@ -9,10 +9,17 @@ with the reason in the status line, one undo step each.  The fields show
 the primary selected point (the one last clicked).  With several points
 selected, a typed x / y (time / distance) moves all of them by the amount
 it moves the primary, as dragging the primary would: one group edit, all
-or nothing.  A typed frame pins the primary keyframe only.
+or nothing.  A typed frame pins the primary keyframe only.  Which point the
+fields show is written before them ("keyframe 4 of 3 selected").
+
+A relative entry (issue 16 item 4): ``+10`` (or ``+=10``, ``-=10``) moves
+every selected point by that many units along the field's axis (a frame:
+the primary keyframe's arrival by that many frames); a plain number, also
+a negative one, is the value itself.
 """
 from __future__ import annotations
 
+import re
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -28,6 +35,23 @@ if TYPE_CHECKING:
     from kfeditor.ui.curve_window import CurveWindow
 
 FIELDS = {"path": ("x", "y", "frame"), "speed": ("time", "distance")}
+RELATIVE = re.compile(r"^\s*(\+=?|-=)\s*(\S.*)$")
+
+
+def parse_entry(text: str) -> tuple[float, bool]:
+    """A typed field: ``(value, relative)``.  ``"12.5"`` and ``"-3"`` are
+    values; ``"+10"``, ``"+=10"`` and ``"-=10"`` (``-10``) are changes.
+    Raises ValueError (with what was wrong) for anything else."""
+    m = RELATIVE.match(text)
+    body = m.group(2) if m else text
+    try:
+        v = float(body.strip())
+    except ValueError:
+        raise ValueError(f"{text.strip()!r} is not a number (type a value, or +10 / -=10 to move by that much)"
+                         ) from None
+    if m and m.group(1) == "-=":
+        v = -v
+    return v, bool(m)
 
 
 def field_id(kind: str, name: str) -> str:
@@ -39,7 +63,7 @@ class NumericFields:
     """The fields of one window; ``typed`` holds values not applied yet."""
 
     def __init__(self) -> None:
-        self.typed: dict[str, float] = {}
+        self.typed: dict[str, str] = {}
         self._times_key = None
         self._times: np.ndarray = np.zeros(0)
 
@@ -72,13 +96,31 @@ class NumericFields:
             return name == "distance" and pn.pin_of_point(win.app.scene.pins, i) is not None
         return False
 
-    def apply(self, win: "CurveWindow", i: int, name: str, value: float) -> bool:
-        """Apply a typed value: one undo step, or a refusal with the reason."""
+    def apply_text(self, win: "CurveWindow", i: int, name: str, text: str) -> bool:
+        """Apply what was typed into field ``name`` (a value or ``+10``)."""
+        try:
+            v, relative = parse_entry(text)
+        except ValueError as exc:
+            win.say(f"cannot set {name}: {exc}", error=True)
+            return False
+        return self.apply(win, i, name, v, relative=relative)
+
+    def apply(self, win: "CurveWindow", i: int, name: str, value: float, relative: bool = False) -> bool:
+        """Apply a typed value (``relative``: a change of every selected
+        point): one undo step, or a refusal with the reason."""
         scene = win.app.scene
         v = float(value)
         if not np.isfinite(v):
             win.say(f"cannot set {name}: {value} is not a finite number", error=True)
             return False
+        if relative and name == "frame":
+            now = self.arrival_frame(win, i)
+            if now is None:
+                win.say(f"cannot set {name}: {win.noun} {i} has no arrival frame", error=True)
+                return False
+            v = now + v
+        elif relative:
+            return self._apply_group(win, self.group(win, i), name, 0 if name in ("x", "time") else 1, None, v)
         if win.kind == "path" and name == "frame":
             t = v / (scene.frames - 1)
             r = win.edit(f"pin keyframe {i} at frame {v:g}", lambda s: te.pin_at_time(s, i, t),
@@ -107,11 +149,16 @@ class NumericFields:
         m = len(win.curve().points)
         return [i, *sorted(j for j in win.selection if j != i and 0 <= j < m)]
 
-    def _apply_group(self, win: "CurveWindow", group: list[int], name: str, axis: int, v: float) -> bool:
+    def _apply_group(self, win: "CurveWindow", group: list[int], name: str, axis: int, v: float | None,
+                     delta: float | None = None) -> bool:
         """Move ``group`` by what takes its first point's coordinate ``axis``
-        to ``v``; that point lands on ``v`` exactly (``p + (v - p)`` may not)."""
+        to ``v``; that point lands on ``v`` exactly (``p + (v - p)`` may not).
+        With ``v`` None: by ``delta``."""
         i = group[0]
-        delta = v - float(win.curve().points[i][axis])
+        if v is None:
+            v = float(win.curve().points[i][axis]) + float(delta)
+        else:
+            delta = v - float(win.curve().points[i][axis])
         off = np.zeros(2)
         off[axis] = delta
         if not np.isfinite(delta):
@@ -128,11 +175,20 @@ class NumericFields:
                 exact[axis] = v
                 place(s, i, exact)
             return r
-        what = f"{len(group)} {win.noun}s"
+        what = f"{len(group)} {win.noun}s" if len(group) > 1 else f"{win.noun} {i}"
         r = win.edit(f"move {what} ({name})", op, refused=f"cannot move {what}")
         if r:
             win.say_done(f"moved {what} by {delta:+g} in {name}", r)
         return bool(r)
+
+    @staticmethod
+    def which(win: "CurveWindow") -> str:
+        """What the toolbar writes before the fields: the point they edit
+        ("keyframe 4 of 3 selected"), or "" with nothing selected."""
+        i, k = win.selected, len(win.selection)
+        if i is None:
+            return ""
+        return f"{win.noun} {i}" + (f" of {k} selected" if k > 1 else "")
 
     def gui(self, win: "CurveWindow") -> None:
         """The fields, on the toolbar (disabled while nothing is selected)."""
@@ -142,6 +198,13 @@ class NumericFields:
         vals = self.values(win, i) if i is not None else dict.fromkeys(FIELDS[win.kind])
         sp = imgui.get_style().item_spacing.x
         w = imgui.calc_text_size("-00000.000").x + 12
+        if i is not None:                     # which point the fields edit
+            k = len(win.selection)
+            which = self.which(win)
+            flow(text_w(which))
+            imgui.text_disabled(which)
+            imgui.set_item_tooltip("The fields show this point (the one last clicked); type +10 or -=10 to move"
+                                   + (" every selected point" if k > 1 else " it") + " by that much")
         for name in FIELDS[win.kind]:
             value = vals[name]
             flow(text_w(name) + sp + w)
@@ -150,15 +213,15 @@ class NumericFields:
             imgui.set_next_item_width(w)
             ro = self.read_only(win, i, name, value)
             imgui.begin_disabled(ro)
-            shown = self.typed.get(name, value if value is not None else 0.0)
-            fmt = "%.4f" if win.kind == "speed" else ("%.2f" if name == "frame" else "%.2f")
-            changed, v = imgui.input_double(field_id(win.kind, name), float(shown), 0.0, 0.0, fmt)
+            fmt = "%.4f" if win.kind == "speed" else "%.2f"
+            shown = self.typed.get(name, fmt % (value if value is not None else 0.0))
+            changed, text = imgui.input_text(field_id(win.kind, name), shown, imgui.InputTextFlags_.auto_select_all)
             if changed:
-                self.typed[name] = float(v)
+                self.typed[name] = text
             if imgui.is_item_deactivated_after_edit() and name in self.typed and i is not None:
                 typed = self.typed.pop(name)
-                if value is None or typed != value:
-                    self.apply(win, i, name, typed)
+                if typed.strip() != shown_value(fmt, value):
+                    self.apply_text(win, i, name, typed)
             elif not imgui.is_item_active():
                 self.typed.pop(name, None)
             imgui.end_disabled()
@@ -166,5 +229,12 @@ class NumericFields:
                    "frame": "arrival frame: typing one pins the keyframe there",
                    "time": "time of the selected point", "distance": "distance (read-only when pinned)"}[name]
             if i is not None and name != "frame" and len(win.selection) > 1:
-                tip += f"\n{len(win.selection)} selected: all move by the same amount"
+                tip += f"\n{len(win.selection)} selected: all move by the same amount (+10: each by 10)"
+            elif name != "frame":
+                tip += "\n+10 or -=10: move by that much"
             imgui.set_item_tooltip(tip)
+
+
+def shown_value(fmt: str, value: float | None) -> str:
+    """The text a field shows for ``value`` (typing it again changes nothing)."""
+    return fmt % (value if value is not None else 0.0)

@@ -52,6 +52,33 @@ def set_selection(win: "CurveWindow", indices: Iterable[int], primary: int | Non
     win.primary = primary
 
 
+def remember(win: "CurveWindow") -> tuple[int, list[int], int | None, np.ndarray]:
+    """What :func:`restore` needs to keep the selection over an undo / redo."""
+    P = np.asarray(win.curve().points)
+    idx = sorted(i for i in win.selection if i < len(P))
+    return len(P), idx, win.primary, P[idx].copy()
+
+
+def restore(win: "CurveWindow", kept: tuple[int, list[int], int | None, np.ndarray]) -> None:
+    """The selection after an undo / redo, where its points still exist: the
+    same indices when the curve kept its number of points (the edit moved
+    them), else the points found at the same coordinates."""
+    n, idx, primary, xy = kept
+    P = np.asarray(win.curve().points)
+    if len(P) == n:
+        set_selection(win, [i for i in idx if i < len(P)], primary)
+        return
+    chosen, new_primary = [], None
+    for i, p in zip(idx, xy):
+        hit = np.flatnonzero((P == p).all(axis=1))
+        if len(hit):
+            j = int(hit[np.argmin(np.abs(hit - i))])
+            chosen.append(j)
+            if i == primary:
+                new_primary = j
+    set_selection(win, chosen, new_primary)
+
+
 def prune(win: "CurveWindow") -> None:
     """Drop indices the curve no longer has (an undo, a removal elsewhere)."""
     m = len(win.curve().points)
@@ -68,7 +95,8 @@ def describe(win: "CurveWindow", i: int) -> str:
         return f"point {i} is fixed at {'(0, 0)' if i == 1 else '(1, 1)'}"
     k = len(win.selection)
     more = f" ({k} selected: drag moves them all)" if k > 1 else ""
-    return f"{win.noun} {i}{more}: drag to move, arrows nudge, Del removes, P pins, right-click for more"
+    return (f"{win.noun} {i}{more}: drag to move, arrows nudge 1 screen px (Shift: 10), Del removes, P pins,"
+            " right-click for more")
 
 
 def press_point(win: "CurveWindow", i: int, toggle: bool) -> None:
@@ -230,7 +258,10 @@ def nudge(win: "CurveWindow", dx_px: float, dy_px: float) -> None:
     elif r.reason:
         win.say(r.reason, error=True)
     else:
-        win.say(f"nudged {len(idx)} {win.noun}{'s' if len(idx) > 1 else ''} by {abs(dx_px + dy_px):g} px")
+        d = abs(dx_px + dy_px)
+        units = float(np.hypot(*off))
+        win.say(f"nudged {len(idx)} {win.noun}{'s' if len(idx) > 1 else ''} by {d:g} screen px"
+                f" ({units:.3g} {'units' if win.kind == 'path' else 'in ' + ('time' if dx_px else 'distance')})")
 
 
 def remove_selection(win: "CurveWindow") -> None:
@@ -319,7 +350,7 @@ def hint(win: "CurveWindow") -> str:
     tool = f"{L.TOOL_NAMES[win.tool]} tool: {tools.click_text(win)}"
     if win.canvas.hovered:
         k = len(win.selection)
-        what = (f"{k} selected: arrows nudge (Shift: 10 px), Del removes, Ctrl+C copies, Esc clears · "
+        what = (f"{k} selected: arrows nudge by 1 screen px (Shift: 10 px), Del removes, Ctrl+C copies, Esc clears · "
                 if k else "")
         return f"{what}{tool} · Ctrl+A: all · Ctrl+V: paste · " + win.hint
     return f"{tool} · {win.hint}"
