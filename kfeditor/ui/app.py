@@ -37,7 +37,14 @@ from kfeditor.core.scene import Scene, load_scene
 from kfeditor.ui import labels as L
 from kfeditor.ui import selection, tools
 from kfeditor.ui.compositor import Compositor
-from kfeditor.ui.desktop import FileDrops, LayoutGuard, WindowTitle, display_problem, no_window_message
+from kfeditor.ui.desktop import (
+    FileDrops,
+    LayoutGuard,
+    SplitKeeper,
+    WindowTitle,
+    display_problem,
+    no_window_message,
+)
 from kfeditor.ui.document import Document, RecentFiles, RecoveryStore
 from kfeditor.ui.file_dialog import FileDialog
 from kfeditor.ui.menus import menus, shortcuts
@@ -86,6 +93,7 @@ class EditorApp:
         self.exception_text = ""            # what the exception pop-up says
         self._last_clock: float | None = None
         self.layout_guard = LayoutGuard()   # a too narrow canvas window gets the default layout back
+        self.split_keeper = SplitKeeper()   # the split keeps its proportion when the window is resized
         self._quit_asked = False
 
     # -- small accessors ---------------------------------------------------------
@@ -338,6 +346,7 @@ class EditorApp:
     def _show_gui(self) -> None:
         self.compositor.begin_gui()       # popups and dialogs are opaque
         self.layout_guard.check(self.params, [w.title for w in self.windows()])
+        self.split_keeper.update([w.title for w in self.windows()])
         shortcuts(self)
         self.popups.gui()
         log_window(self.log)

@@ -136,3 +136,53 @@ class LayoutGuard:
         if min(w.size.x for w in found) < min_window_width(vp.x):
             params.docking_params.layout_reset = True
             self.resets += 1
+
+
+class SplitKeeper:
+    """The split between the two docked windows keeps its proportion when
+    the app window is resized.  ImGui keeps a dock split in pixels and gives
+    a resize to the central node (the Keyframes window): a wide layout made
+    smaller left it a sliver (about 130 px at 900 x 600).  This remembers
+    the share of the width the right-hand window has -- the default half,
+    or where the user last dragged the splitter -- and, when the window's
+    size changes, sets that share again (``dock_builder_set_node_size``)."""
+
+    SETTLE_FRAMES = 2
+    """Frames after setting a size before the share is measured again."""
+
+    def __init__(self) -> None:
+        self.share: float | None = None      # the right-hand window's part of the two windows' width
+        self.size: tuple[int, int] | None = None
+        self.gap = 0.0                       # what the splitter takes of the width
+        self.applied = 0                     # how many times a resize was given its share back (tests)
+        self._settle = 0
+
+    def update(self, titles: list[str]) -> None:
+        """Once per frame, with the two windows' titles (left, right)."""
+        from imgui_bundle import imgui
+        vp = imgui.get_main_viewport().size
+        found = [imgui.internal.find_window_by_name(t) for t in titles]
+        if any(w is None or not (w.active or w.was_active) or not w.dock_id for w in found):
+            return              # not both docked (a floating window may be any size)
+        left, right = found
+        total = left.size.x + right.size.x
+        if left.pos.x >= right.pos.x:
+            return              # not side by side across the window
+        size = (int(vp.x), int(vp.y))
+        if self.size is None or self.share is None:
+            if total >= 0.9 * vp.x:
+                self.size, self.share, self.gap = size, right.size.x / total, max(vp.x - total, 0.0)
+            return
+        if size != self.size:
+            # (the windows may not have their new sizes yet: the new total is the
+            # viewport's width less what the splitter took when things were settled)
+            self.size = size
+            want = max(1.0, round(self.share * (vp.x - self.gap)))
+            imgui.internal.dock_builder_set_node_size(right.dock_id, imgui.ImVec2(want, right.size.y))
+            self.applied += 1
+            self._settle = self.SETTLE_FRAMES
+        elif self._settle > 0:
+            self._settle -= 1
+        elif total >= 0.9 * vp.x:
+            self.share = right.size.x / total    # the user's splitter (or a new layout)
+            self.gap = max(vp.x - total, 0.0)
