@@ -81,7 +81,7 @@ from kfeditor.render.gl import (
 from kfeditor.render.grid import draw_grid
 from kfeditor.render.markers import MarkerPainter
 from kfeditor.render.timing_gl import PostLayer, TimingPainter
-from kfeditor.render.timing_marks import Overlay, TimingMarks, TimingOptions, split_key
+from kfeditor.render.timing_marks import Overlay, TimingMarks, TimingOptions, frame_dot_size, split_key
 
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene
@@ -198,6 +198,9 @@ class CanvasRenderer:
             old_geo, old_key, old_static = self._geo, self._key, self._static_key
             self._ensure_geometry(curve, view)
             self._ensure_overlay(scene, okey)
+            if self._overlay is not None and len(self._overlay.dots):
+                self.timing_gl.dot_size = frame_dot_size(scene.path_length * view.px_per_unit,
+                                                         len(self._overlay.dots), self._px)
             proj = view.projection_matrix() @ _translate(self._geo.origin)
             mkey, dkey = split_key(okey)
             static_key = (self._key, float(view.center[0]), float(view.center[1]), width, height, mkey, dkey)

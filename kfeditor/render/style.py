@@ -59,7 +59,9 @@ HOVER_COLOR = (0.10, 0.55, 0.95, 0.80)         # ring around the hovered point
 RING_SIZE_PX = 22.0                            # for squares / circles; teapots use their width
 
 # -- timing marks (kfeditor.render.timing_marks) -----------------------------
-FRAME_DOT_SIZE_PX = 3.5                        # one dot per frame on the path
+FRAME_DOT_SIZE_PX = 4.5                        # one dot per frame on the path: the smallest ...
+FRAME_DOT_MAX_PX = 9.0                         # ... and the largest (zoomed in: they grow with their spacing)
+FRAME_DOT_FILL = 0.6                           # a dot's size as a part of the spacing between dots
 FRAME_DOT_COLOR = (0.86, 0.42, 0.10, 0.95)     # the speed curve's orange, a little deeper
 GHOST_COLOR = (0.80, 0.86, 0.97)               # the blue object, faded towards the paper
 PIN_COLOR = (0.62, 0.16, 0.72, 1.0)            # purple: a keyframe pinned to a time

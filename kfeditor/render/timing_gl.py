@@ -87,6 +87,7 @@ class TimingPainter:
 
     def __init__(self, px: float = 1.0) -> None:
         self.px = float(px)          # framebuffer pixels per logical pixel (the content scale)
+        self.dot_size = 0.0          # frame dots' diameter (timing_marks.frame_dot_size; 0: the smallest)
         self._mark = Program(MARK_VS, MARK_FS)
         self._guide = Program(GUIDE_VS, GUIDE_FS)
         self._vbo = Buffer()
@@ -163,7 +164,7 @@ class TimingPainter:
         self.draw_speed_badges(proj, w, h)
 
     def draw_dots(self, proj: np.ndarray, w: int, h: int) -> None:
-        s = style.FRAME_DOT_SIZE_PX * self.px
+        s = self.dot_size if self.dot_size > 0 else style.FRAME_DOT_SIZE_PX * self.px
         self._marks("dots", CIRCLE, (s, s), style.FRAME_DOT_COLOR, style.FRAME_DOT_COLOR, 0.0, proj, w, h)
 
     def draw_path_badges(self, proj: np.ndarray, w: int, h: int) -> None:

@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from kfeditor.core.view import Ortho2D
+from kfeditor.render import style
 
 if TYPE_CHECKING:
     from kfeditor.core.curve import Curve
@@ -61,6 +62,17 @@ def nice_step(k: float) -> int:
         if m * e >= k - 1e-9 * k:
             return int(m * e)
     return int(10 * e)
+
+
+def frame_dot_size(path_px: float, dots: int, px: float = 1.0) -> float:
+    """Diameter in framebuffer pixels of the frame dots: ``FRAME_DOT_FILL``
+    of their average spacing along ``path_px`` framebuffer pixels of path,
+    within ``FRAME_DOT_SIZE_PX`` .. ``FRAME_DOT_MAX_PX`` logical pixels
+    (times ``px``, the content scale): they grow as the view zooms in."""
+    spacing = float(path_px) / px / max(int(dots) - 1, 1)
+    if not math.isfinite(spacing):
+        spacing = 0.0
+    return px * min(max(style.FRAME_DOT_FILL * spacing, style.FRAME_DOT_SIZE_PX), style.FRAME_DOT_MAX_PX)
 
 
 def dot_step(frames: int, path_px: float, spacing_px: float = DOT_SPACING_PX, max_dots: int = MAX_DOTS) -> int:

@@ -19,7 +19,7 @@ from imgui_bundle import imgui
 
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
-from kfeditor.render.timing_marks import KeyframeTiming, ordinal
+from kfeditor.render.timing_marks import KeyframeTiming, TimingOptions, ordinal
 from kfeditor.ui import labels as L
 from kfeditor.ui.canvas import rgba32
 from kfeditor.ui.toolbar import flow, text_w
@@ -125,13 +125,14 @@ def draw_guide_numbers(dl: imgui.ImDrawList, origin: tuple[float, float],
 
 
 def timing_toolbar(painter: Painter) -> None:
-    """The Keyframes toolbar's toggles: frame dots, arrival labels, ghosts and their step."""
+    """The Keyframes toolbar's toggles: frame dots, ghosts and their step, arrival labels."""
     t = painter.timing
     flow(text_w("|"))
     imgui.text_disabled("|")
+    # Ghosts beside Dots (both show where the object is frame by frame), their step with them
     toggles = ((L.CHK_FRAME_DOTS, "frame_dots", "One dot per frame on the path: their spacing shows the speed"),
-               (L.CHK_ARRIVALS, None, "Each keyframe's arrival: frame and seconds (pinned ones in purple)"),
-               (L.CHK_GHOSTS, "ghosts", "Faded copies of the object every k frames (onion skin)"))
+               (L.CHK_GHOSTS, "ghosts", "Faded copies of the object every k frames (onion skin)"),
+               (L.CHK_ARRIVALS, None, "Each keyframe's arrival: frame and seconds (pinned ones in purple)"))
     for label, attr, tip in toggles:
         flow(imgui.get_frame_height() + imgui.get_style().item_inner_spacing.x + text_w(label))
         value = painter.show_arrivals if attr is None else getattr(t, attr)
@@ -142,6 +143,12 @@ def timing_toolbar(painter: Painter) -> None:
             else:
                 setattr(t, attr, value)
         imgui.set_item_tooltip(tip)
+        if attr == "ghosts":
+            ghost_step(t)
+
+
+def ghost_step(t: TimingOptions) -> None:
+    """"every k" frames between ghosts, right after the Ghosts toggle."""
     w = imgui.calc_text_size("0000").x + 2 * imgui.get_frame_height() + 12
     flow(text_w("every") + imgui.get_style().item_spacing.x + w)
     imgui.text_disabled("every")
