@@ -247,6 +247,29 @@ def grid_labels(rect: Rect, view: Ortho2D, origin: Sequence[float], points_scree
     return out
 
 
+def grid_label_strips(view: Ortho2D, measure: Measure, line_h: float) -> tuple[float, float]:
+    """``(left width, bottom height)`` in pixels of the strips along the
+    canvas's left and bottom edges where :func:`grid_labels` writes the y
+    and x coordinates: the HUD stays out of them, so it never covers one."""
+    xmin, ymin, xmax, ymax = view.world_bounds()
+    major = label_step(float(view.scale[1]), 2.5 * line_h)
+    k0, k1 = math.ceil(ymin / major), math.floor(ymax / major)
+    widest = max((measure(fmt(k * major, major)) for k in range(k0, min(k1, k0 + 200) + 1)), default=0.0)
+    return widest + 3.0 + GAP_PX, line_h + 3.0 + GAP_PX
+
+
+def rect_samples(rects: Sequence[Rect]) -> np.ndarray:
+    """Corners and centre of each rectangle, ``(5 N, 2)``: what the HUD's
+    corner choice counts (as it counts points) to keep off labels."""
+    R = np.asarray(rects, np.float64).reshape(-1, 4)
+    if not len(R):
+        return np.zeros((0, 2))
+    cx, cy = (R[:, 0] + R[:, 2]) / 2, (R[:, 1] + R[:, 3]) / 2
+    xs = np.stack([R[:, 0], R[:, 2], R[:, 0], R[:, 2], cx], axis=1)
+    ys = np.stack([R[:, 1], R[:, 1], R[:, 3], R[:, 3], cy], axis=1)
+    return np.stack([xs.ravel(), ys.ravel()], axis=1)
+
+
 def label_step(px_per_unit: float, min_px: float) -> float:
     """The step between grid labels: the smallest 1, 2 or 5 x 10^k at least
     ``min_px`` pixels that is a multiple of the minor grid step (so every
@@ -334,7 +357,9 @@ def keyframes_overlays(win: KeyframesWindow, dl: imgui.ImDrawList, hud_lines: li
     path = win.curve()
     pts = cv.to_screen(path.points) if len(path.points) else np.zeros((0, 2))
     state = win.__dict__.setdefault("_hud_state", {})
-    hud_rect = hud(dl, cv, hud_lines, avoid=pts, state=state)
+    left, bottom = grid_label_strips(cv.view, lambda s: imgui.calc_text_size(s).x, imgui.get_text_line_height())
+    x0, y0, x1, y1 = cv.rect
+    hud_rect = hud(dl, cv, hud_lines, avoid=pts, state=state, inside=(x0 + left, y0, x1, y1 - bottom))
     key = (win.app.scene_key(), cv.view_key(), hud_rect)
     cache = win.__dict__.get("_grid_labels")
     if cache is None or cache[0] != key:

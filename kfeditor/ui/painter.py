@@ -123,7 +123,7 @@ class Painter:
                     self.labels = tov.arrival_labels(kt, scene.path.points, v, scene.frames, scene.fps,
                                                      px=canvas.px)
                 else:
-                    self.guide_numbers = tov.guide_numbers(kt, v, imgui.get_text_line_height())
+                    self.guide_numbers = tov.guide_numbers(kt, v, imgui.get_text_line_height() + 2 * canvas.px)
         if self.labels or self.guide_numbers:
             dl = imgui.get_window_draw_list()
             x0, y0, x1, y1 = canvas.rect
@@ -233,7 +233,9 @@ def _wrap_lines(lines: list[str], max_w: float) -> list[str]:
 
 
 def hud(dl: imgui.ImDrawList, canvas: Canvas, lines: list[str], corner: str = "top-left",
-        avoid: np.ndarray | None = None, state: dict | None = None) -> tuple[float, float, float, float]:
+        avoid: np.ndarray | None = None, state: dict | None = None,
+        inside: tuple[float, float, float, float] | None = None,
+        avoid_rects: list | None = None) -> tuple[float, float, float, float]:
     """Small text block with a translucent backing in a corner of the canvas;
     returns its screen rectangle.
 
@@ -241,8 +243,11 @@ def hud(dl: imgui.ImDrawList, canvas: Canvas, lines: list[str], corner: str = "t
     screen positions) the box goes to the corner that covers fewest of them
     (``corner`` first; ``state`` keeps the chosen corner between frames so it
     does not hop), and where it still covers one it is drawn faint, so the
-    point shows through: the HUD is only drawn, never takes the mouse."""
-    x0, y0, x1, y1 = canvas.rect
+    point shows through: the HUD is only drawn, never takes the mouse.
+    ``inside``: the part of the canvas its corners are in (clear of the tick
+    label strips); ``avoid_rects``: rectangles (tick labels) it avoids as it
+    avoids points."""
+    x0, y0, x1, y1 = box = tuple(inside) if inside is not None else canvas.rect
     pad = 6.0
     lines = _wrap_lines(lines, max(x1 - x0 - 16 - 2 * pad, 40.0))
     sizes = [imgui.calc_text_size(s) for s in lines]
@@ -250,10 +255,13 @@ def hud(dl: imgui.ImDrawList, canvas: Canvas, lines: list[str], corner: str = "t
     lh = imgui.get_text_line_height_with_spacing()
     h = lh * len(lines) + 2 * pad - (lh - imgui.get_text_line_height())
     current = state.get("corner") if state is not None else None
-    where, covered = canvas_labels.hud_corner(canvas.rect, (w, h), avoid, corner, current)
+    if avoid_rects:
+        avoid = np.concatenate([np.zeros((0, 2)) if avoid is None else np.asarray(avoid, np.float64).reshape(-1, 2),
+                                canvas_labels.rect_samples(avoid_rects)])
+    where, covered = canvas_labels.hud_corner(box, (w, h), avoid, corner, current)
     if state is not None:
         state["corner"] = where
-    px, py, _, _ = canvas_labels.corner_rect(canvas.rect, (w, h), where)
+    px, py, _, _ = canvas_labels.corner_rect(box, (w, h), where)
     back, text_alpha = (0.78, 1.0) if covered == 0 else (0.35, 0.6)
     dl.add_rect_filled(imgui.ImVec2(px, py), imgui.ImVec2(px + w, py + h), rgba32((1, 1, 1, back)), 4.0)
     col = rgba32((0.1, 0.1, 0.12, text_alpha))

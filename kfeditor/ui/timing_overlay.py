@@ -11,6 +11,7 @@ painter per scene revision and view.
 """
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -85,9 +86,20 @@ def guide_numbers(kt: KeyframeTiming, view: Ortho2D, min_gap_px: float) -> list[
     y = view.world_to_screen(np.stack([np.zeros(len(kt.distances)), kt.distances], axis=1))[:, 1]
     on = np.flatnonzero((y >= 0.0) & (y <= view.height))
     order = on[np.lexsort((y[on], ~kt.pinned[on]))]     # pinned first, then top to bottom
-    rows = np.floor(y[order] / max(min_gap_px, 1.0)).astype(np.int64)
-    _, first = np.unique(rows, return_index=True)        # one per row of min_gap_px (vectorized)
-    keep = order[np.sort(first)][:400]
+    gap = max(min_gap_px, 1.0)
+    rows = np.floor(y[order] / gap).astype(np.int64)
+    _, first = np.unique(rows, return_index=True)        # at most one per row of gap pixels (vectorized) ...
+    cand = order[np.sort(first)][:2000]
+    taken: list[float] = []                              # ... then none closer than gap to one already written
+    keep = []
+    for k in cand.tolist():
+        j = bisect.bisect_left(taken, y[k])
+        if (j == len(taken) or taken[j] - y[k] >= gap) and (j == 0 or y[k] - taken[j - 1] >= gap):
+            taken.insert(j, float(y[k]))
+            keep.append(k)
+            if len(keep) >= 400:
+                break
+    keep.sort(key=lambda k: (not kt.pinned[k], y[k]))
     return [(int(kt.index[k]), float(y[k]), bool(kt.pinned[k])) for k in keep]
 
 

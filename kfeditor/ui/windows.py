@@ -243,8 +243,10 @@ class SpeedWindow(CurveWindow):
         self.paint_scene()
         dl = imgui.get_window_draw_list()
         dl.push_clip_rect(imgui.ImVec2(*cv.rect[:2]), imgui.ImVec2(*cv.rect[2:]), True)
+        # the HUD keeps off the tick labels (where they would go without it) as it keeps off points
+        labels = [lab.rect for lab in self._axes_layout([]).labels]
         self.hud_rect = hud(dl, cv, timebar.hud_lines(self), corner="top-right",
-                            avoid=cv.to_screen(self.curve().points), state=self._hud_state)
+                            avoid=cv.to_screen(self.curve().points), state=self._hud_state, avoid_rects=labels)
         self.axes(dl)                           # the playhead and both axes' labels (clear of the HUD)
         dl.pop_clip_rect()
 
@@ -252,19 +254,23 @@ class SpeedWindow(CurveWindow):
         """The playhead, then tick labels along both unit-box edges and the axis
         names (``canvas_labels.speed_axes``: nice steps, none overlapping, the
         playhead's handle kept clear), on chips so they read over the playhead."""
+        x = self.timeline_x()
+        ax = self._axes_layout([getattr(self, "hud_rect", (0, 0, 0, 0))])
+        self._playhead(dl, x, ax.handle)
+        canvas_labels.draw_labels(dl, ax.labels)
+        self.axis_label_rects = [lab.rect for lab in ax.labels]
+        self.axis_handle_rect = ax.handle
+
+    def _axes_layout(self, keep_off: list) -> "canvas_labels.SpeedAxes":
+        """Where the tick labels and the playhead's handle go (``keep_off``: rectangles they avoid)."""
         cv = self.canvas
         sc = self.app.scene
         xmin, _, xmax, _ = cv.view.world_bounds()
         ticks = timebar.time_ticks(self.time_units, sc.frames, sc.fps, cv.view.scale[0], xmin, xmax)
         name = "time" if self.time_units == "normalized" else f"time ({self.time_units})"
-        x = self.timeline_x()
-        ax = canvas_labels.speed_axes(cv.rect, cv.view, cv.origin, ticks, name, x,
-                                      lambda s: imgui.calc_text_size(s).x, imgui.get_text_line_height(),
-                                      keep_off=[getattr(self, "hud_rect", (0, 0, 0, 0))])
-        self._playhead(dl, x, ax.handle)
-        canvas_labels.draw_labels(dl, ax.labels)
-        self.axis_label_rects = [lab.rect for lab in ax.labels]
-        self.axis_handle_rect = ax.handle
+        return canvas_labels.speed_axes(cv.rect, cv.view, cv.origin, ticks, name, self.timeline_x(),
+                                        lambda s: imgui.calc_text_size(s).x, imgui.get_text_line_height(),
+                                        keep_off=keep_off)
 
     def _playhead(self, dl, x: float, handle) -> None:
         """The current time: a line over the unit box down to its handle (a
