@@ -357,7 +357,12 @@ def keyframes_overlays(win: KeyframesWindow, dl: imgui.ImDrawList, hud_lines: li
     path = win.curve()
     pts = cv.to_screen(path.points) if len(path.points) else np.zeros((0, 2))
     state = win.__dict__.setdefault("_hud_state", {})
-    left, bottom = grid_label_strips(cv.view, lambda s: imgui.calc_text_size(s).x, imgui.get_text_line_height())
+    strips_key = (cv.view_key(), imgui.get_text_line_height())
+    cached = win.__dict__.get("_label_strips")
+    if cached is None or cached[0] != strips_key:       # the view moved: the widest y label may have changed
+        cached = win.__dict__["_label_strips"] = (strips_key, grid_label_strips(
+            cv.view, lambda s: imgui.calc_text_size(s).x, imgui.get_text_line_height()))
+    left, bottom = cached[1]
     x0, y0, x1, y1 = cv.rect
     hud_rect = hud(dl, cv, hud_lines, avoid=pts, state=state, inside=(x0 + left, y0, x1, y1 - bottom))
     key = (win.app.scene_key(), cv.view_key(), hud_rect)

@@ -150,6 +150,7 @@ class SpeedWindow(CurveWindow):
         self.time_fields = timebar.TimeFields()
         self.velocity = VelocityStrip()
         self._hud_state: dict = {}              # the HUD's corner, kept between frames
+        self._free_labels: tuple = (None, [])   # the axis labels with no HUD (which the HUD keeps off)
 
     def curve_of(self, scene: "Scene") -> "SpeedCurve":
         return scene.speed
@@ -244,7 +245,11 @@ class SpeedWindow(CurveWindow):
         dl = imgui.get_window_draw_list()
         dl.push_clip_rect(imgui.ImVec2(*cv.rect[:2]), imgui.ImVec2(*cv.rect[2:]), True)
         # the HUD keeps off the tick labels (where they would go without it) as it keeps off points
-        labels = [lab.rect for lab in self._axes_layout([]).labels]
+        sc = self.app.scene
+        key = (cv.view_key(), self.time_units, sc.frames, sc.fps, self.timeline_x(), imgui.get_text_line_height())
+        if self._free_labels[0] != key:        # worked out again only when the view or the axis changes
+            self._free_labels = (key, [lab.rect for lab in self._axes_layout([]).labels])
+        labels = self._free_labels[1]
         self.hud_rect = hud(dl, cv, timebar.hud_lines(self), corner="top-right",
                             avoid=cv.to_screen(self.curve().points), state=self._hud_state, avoid_rects=labels)
         self.axes(dl)                           # the playhead and both axes' labels (clear of the HUD)
