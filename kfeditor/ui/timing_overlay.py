@@ -11,6 +11,7 @@ painter per scene revision and view.
 """
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -19,7 +20,7 @@ from imgui_bundle import imgui
 
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
-from kfeditor.render.timing_marks import KeyframeTiming, ordinal
+from kfeditor.render.timing_marks import KeyframeTiming, TimingOptions, ordinal
 from kfeditor.ui import labels as L
 from kfeditor.ui.canvas import rgba32
 from kfeditor.ui.toolbar import flow, text_w
@@ -56,7 +57,7 @@ def arrival_text(t: float, frames: int, fps: float) -> str:
 
 
 def arrival_labels(kt: KeyframeTiming, points: np.ndarray, view: Ortho2D, frames: int, fps: float,
-                   min_gap_px: float = LABEL_MIN_GAP_PX, max_labels: int = MAX_LABELS) -> list[Label]:
+                   min_gap_px: float = LABEL_MIN_GAP_PX, max_labels: int = MAX_LABELS, px: float = 1.0) -> list[Label]:
     """Labels of the keyframes on screen: none when more than ``max_labels``
     are on screen, and none for a keyframe within ``min_gap_px`` of another
     on-screen one (they would overlap)."""
@@ -72,9 +73,9 @@ def arrival_labels(kt: KeyframeTiming, points: np.ndarray, view: Ortho2D, frames
     s = S[idx]
     d2 = ((s[:, None, :] - s[None, :, :]) ** 2).sum(axis=2)
     np.fill_diagonal(d2, np.inf)
-    keep = idx[d2.min(axis=1) >= min_gap_px ** 2] if len(idx) > 1 else idx
+    keep = idx[d2.min(axis=1) >= (min_gap_px * px) ** 2] if len(idx) > 1 else idx
     return [Label(int(kt.index[k]), arrival_text(kt.times[k], frames, fps), float(S[k, 0]),
-                  float(S[k, 1]) + LABEL_DROP_PX, bool(kt.pinned[k])) for k in keep]
+                  float(S[k, 1]) + LABEL_DROP_PX * px, bool(kt.pinned[k])) for k in keep]
 
 
 def guide_numbers(kt: KeyframeTiming, view: Ortho2D, min_gap_px: float) -> list[tuple[int, float, bool]]:
@@ -85,9 +86,20 @@ def guide_numbers(kt: KeyframeTiming, view: Ortho2D, min_gap_px: float) -> list[
     y = view.world_to_screen(np.stack([np.zeros(len(kt.distances)), kt.distances], axis=1))[:, 1]
     on = np.flatnonzero((y >= 0.0) & (y <= view.height))
     order = on[np.lexsort((y[on], ~kt.pinned[on]))]     # pinned first, then top to bottom
-    rows = np.floor(y[order] / max(min_gap_px, 1.0)).astype(np.int64)
-    _, first = np.unique(rows, return_index=True)        # one per row of min_gap_px (vectorized)
-    keep = order[np.sort(first)][:400]
+    gap = max(min_gap_px, 1.0)
+    rows = np.floor(y[order] / gap).astype(np.int64)
+    _, first = np.unique(rows, return_index=True)        # at most one per row of gap pixels (vectorized) ...
+    cand = order[np.sort(first)][:2000]
+    taken: list[float] = []                              # ... then none closer than gap to one already written
+    keep = []
+    for k in cand.tolist():
+        j = bisect.bisect_left(taken, y[k])
+        if (j == len(taken) or taken[j] - y[k] >= gap) and (j == 0 or y[k] - taken[j - 1] >= gap):
+            taken.insert(j, float(y[k]))
+            keep.append(k)
+            if len(keep) >= 400:
+                break
+    keep.sort(key=lambda k: (not kt.pinned[k], y[k]))
     return [(int(kt.index[k]), float(y[k]), bool(kt.pinned[k])) for k in keep]
 
 
@@ -125,13 +137,14 @@ def draw_guide_numbers(dl: imgui.ImDrawList, origin: tuple[float, float],
 
 
 def timing_toolbar(painter: Painter) -> None:
-    """The Keyframes toolbar's toggles: frame dots, arrival labels, ghosts and their step."""
+    """The Keyframes toolbar's toggles: frame dots, ghosts and their step, arrival labels."""
     t = painter.timing
     flow(text_w("|"))
     imgui.text_disabled("|")
+    # Ghosts beside Dots (both show where the object is frame by frame), their step with them
     toggles = ((L.CHK_FRAME_DOTS, "frame_dots", "One dot per frame on the path: their spacing shows the speed"),
-               (L.CHK_ARRIVALS, None, "Each keyframe's arrival: frame and seconds (pinned ones in purple)"),
-               (L.CHK_GHOSTS, "ghosts", "Faded copies of the object every k frames (onion skin)"))
+               (L.CHK_GHOSTS, "ghosts", "Faded copies of the object every k frames (onion skin)"),
+               (L.CHK_ARRIVALS, None, "Each keyframe's arrival: frame and seconds (pinned ones in purple)"))
     for label, attr, tip in toggles:
         flow(imgui.get_frame_height() + imgui.get_style().item_inner_spacing.x + text_w(label))
         value = painter.show_arrivals if attr is None else getattr(t, attr)
@@ -142,6 +155,12 @@ def timing_toolbar(painter: Painter) -> None:
             else:
                 setattr(t, attr, value)
         imgui.set_item_tooltip(tip)
+        if attr == "ghosts":
+            ghost_step(t)
+
+
+def ghost_step(t: TimingOptions) -> None:
+    """"every k" frames between ghosts, right after the Ghosts toggle."""
     w = imgui.calc_text_size("0000").x + 2 * imgui.get_frame_height() + 12
     flow(text_w("every") + imgui.get_style().item_spacing.x + w)
     imgui.text_disabled("every")

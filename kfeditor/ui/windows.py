@@ -32,7 +32,7 @@ from kfeditor.core import timed_edits as te
 from kfeditor.core.defaults import LOOP_MODES
 from kfeditor.core.edits import EditResult
 from kfeditor.render import style
-from kfeditor.ui import canvas_labels, context_menu, timebar, timing_overlay
+from kfeditor.ui import canvas_labels, context_menu, timebar, timing_overlay, tools
 from kfeditor.ui import labels as L
 from kfeditor.ui import span_axis as sa
 from kfeditor.ui.canvas import rgba32
@@ -92,7 +92,7 @@ class KeyframesWindow(CurveWindow):
     kind = "path"
     canvas_id = L.KEYFRAMES_CANVAS
     noun = "keyframe"
-    hint = ("click: insert · Shift/Ctrl/Alt+click: at start/end/nearest · drag: move · Del: remove"
+    hint = ("drag: move · Del: remove"
             " · P: pin at the current time · right-click: menu · wheel: zoom · right/middle drag: pan · F: fit"
             " · PgUp/PgDn, ←/→: frame · Home/End")
 
@@ -104,10 +104,12 @@ class KeyframesWindow(CurveWindow):
         return scene.path
 
     def handle_press_special(self) -> bool:
-        """A press on another object's path or keyframe (none of the active
-        one's points under it) makes that object the active one."""
+        """In the Select tool, a press on another object's path or keyframe
+        (none of the active one's points under it) makes that object the
+        active one (in Add a click inserts into the active object)."""
         cv = self.canvas
-        if not cv.left_pressed or len(self.app.doc.scene.objects) < 2 or self.hit_test(cv.mouse_local) is not None:
+        if (not cv.left_pressed or self.tool != tools.SELECT or len(self.app.doc.scene.objects) < 2
+                or self.hit_test(cv.mouse_local) is not None):
             return False
         k = self.others.pick(self, cv.mouse_local)
         if k is None:
@@ -118,7 +120,7 @@ class KeyframesWindow(CurveWindow):
 
     def marker_radius(self, i: int) -> float:
         n = len(self.curve().points)
-        return HIT_RADIUS_PX if i in (0, n - 1) else TEAPOT_HIT_RADIUS_PX
+        return (HIT_RADIUS_PX if i in (0, n - 1) else TEAPOT_HIT_RADIUS_PX) * self.canvas.px
 
     def fit(self) -> None:
         """The active object's points (virtual ones too) and every visible object's keyframes."""
@@ -127,7 +129,7 @@ class KeyframesWindow(CurveWindow):
                   if o is not self.app.scene and o.visible and o.path.n_keyframes]
         if others:
             pts = np.concatenate([np.asarray(pts, dtype=np.float64).reshape(-1, 2), *others])
-        self.canvas.fit_points(pts, margin_px=style.FIT_MARGIN_PX + 10, min_extent=200.0)
+        self.canvas.fit_points(pts, margin_px=(style.FIT_MARGIN_PX + 10) * self.canvas.px, min_extent=200.0)
 
     def toolbar(self) -> None:
         self.app.objects.bar()                  # the active object, the list of all (issue 21)
@@ -213,7 +215,7 @@ class SpeedWindow(CurveWindow):
     kind = "speed"
     canvas_id = L.SPEED_CANVAS
     noun = "point"
-    hint = ("click: insert · drag: move · Del: remove · P: pin / unpin · right-click: menu"
+    hint = ("drag: move · Del: remove · P: pin / unpin · right-click: menu"
             " · drag the blue line or under the time axis: scrub (Alt: between frames)"
             " · PgUp/PgDn (Shift: 10), ←/→: frame · Home/End · Space: play · F: fit")
 
@@ -228,6 +230,7 @@ class SpeedWindow(CurveWindow):
         self._clock: sa.LocalClock | None = None   # the active object in local time, for the renderer
         self.span_drag: dict | None = None      # a span handle being dragged (``span_press``)
         self.span_fields = SpanFields()
+        self._free_labels: tuple = (None, [])   # the axis labels with no HUD (which the HUD keeps off)
 
     # -- the span on the global axis (issue 21; span_axis) ----------------------------
     def painted_scene(self) -> sa.LocalClock:
@@ -307,11 +310,15 @@ class SpeedWindow(CurveWindow):
     def fit(self) -> None:
         # Room at the top for the HUD (top-right corner, three lines) above the highest point.
         lh = imgui.get_text_line_height_with_spacing()
-        top = max(SPEED_MARGIN_PX, 8 + 3 * lh + 12 + 12)
+        # (a short canvas, as on a small window at a content scale of 2, keeps
+        # at least half its height for the curve)
+        hgt = self.canvas.view.height
+        m = min(SPEED_MARGIN_PX * self.canvas.px, 0.15 * hgt)
+        top = min(max(m, 8 + 3 * lh + 12 + 12), 0.25 * hgt)
         x0, y0, x1, y1 = speed_fit_box(self.curve().points)
         obj = self.app.scene
         x0, x1 = min(x0, sa.to_local(obj, 0.0)), max(x1, sa.to_local(obj, 1.0))   # the whole global timeline
-        self.canvas.fit_box(x0, y0, x1, y1, margin_px=(SPEED_MARGIN_PX, top, SPEED_MARGIN_PX, SPEED_MARGIN_PX))
+        self.canvas.fit_box(x0, y0, x1, y1, margin_px=(m, top, m, m))
 
     def drag_to(self, i: int, xy: ArrayLike) -> None:
         # A drag stops at the last valid position; what it says depends on how.
@@ -333,9 +340,9 @@ class SpeedWindow(CurveWindow):
         cv = self.canvas
         m = cv.mouse_local + cv.origin
         axis_y = cv.to_screen((0.0, 0.0))[1]
-        if m[1] > axis_y + 2.0:
+        if m[1] > axis_y + 2.0 * cv.px:
             return True
-        return abs(m[0] - self.timeline_x()) <= TIMELINE_GRAB_PX
+        return abs(m[0] - self.timeline_x()) <= TIMELINE_GRAB_PX * cv.px
 
     def preview_blocked(self) -> bool:
         return self.in_scrub_zone()
@@ -409,8 +416,15 @@ class SpeedWindow(CurveWindow):
         self.paint_scene()
         dl = imgui.get_window_draw_list()
         dl.push_clip_rect(imgui.ImVec2(*cv.rect[:2]), imgui.ImVec2(*cv.rect[2:]), True)
+        # the HUD keeps off the tick labels (where they would go without it) as it keeps off points
+        sc = self.app.scene
+        key = (cv.view_key(), self.time_units, sc.frames, sc.fps, tuple(sc.span), self.timeline_x(),
+               imgui.get_text_line_height())
+        if self._free_labels[0] != key:        # worked out again only when the view or the axis changes
+            self._free_labels = (key, [lab.rect for lab in self._axes_layout([]).labels])
+        labels = self._free_labels[1]
         self.hud_rect = hud(dl, cv, timebar.hud_lines(self), corner="top-right",
-                            avoid=cv.to_screen(self.curve().points), state=self._hud_state)
+                            avoid=cv.to_screen(self.curve().points), state=self._hud_state, avoid_rects=labels)
         self.axes(dl)                           # the playhead and both axes' labels (clear of the HUD)
         dl.pop_clip_rect()
 
@@ -418,6 +432,17 @@ class SpeedWindow(CurveWindow):
         """The playhead, then tick labels along both unit-box edges and the axis
         names (``canvas_labels.speed_axes``: nice steps, none overlapping, the
         playhead's handle kept clear), on chips so they read over the playhead."""
+        x = self.timeline_x()
+        ax = self._axes_layout([getattr(self, "hud_rect", (0, 0, 0, 0))])
+        if self.shows_span():
+            self._span_marks(dl, ax.handle)
+        self._playhead(dl, x, ax.handle)
+        canvas_labels.draw_labels(dl, ax.labels)
+        self.axis_label_rects = [lab.rect for lab in ax.labels]
+        self.axis_handle_rect = ax.handle
+
+    def _axes_layout(self, keep_off: list) -> "canvas_labels.SpeedAxes":
+        """Where the tick labels and the playhead's handle go (``keep_off``: rectangles they avoid)."""
         cv = self.canvas
         sc = self.app.scene
         xmin, _, xmax, _ = cv.view.world_bounds()
@@ -426,16 +451,9 @@ class SpeedWindow(CurveWindow):
                  timebar.time_ticks(self.time_units, sc.frames, sc.fps, cv.view.scale[0] / (b - a),
                                     sa.to_global(sc, xmin), sa.to_global(sc, xmax))]
         name = "time" if self.time_units == "normalized" else f"time ({self.time_units})"
-        x = self.timeline_x()
-        ax = canvas_labels.speed_axes(cv.rect, cv.view, cv.origin, ticks, name, x,
-                                      lambda s: imgui.calc_text_size(s).x, imgui.get_text_line_height(),
-                                      keep_off=[getattr(self, "hud_rect", (0, 0, 0, 0))])
-        if self.shows_span():
-            self._span_marks(dl, ax.handle)
-        self._playhead(dl, x, ax.handle)
-        canvas_labels.draw_labels(dl, ax.labels)
-        self.axis_label_rects = [lab.rect for lab in ax.labels]
-        self.axis_handle_rect = ax.handle
+        return canvas_labels.speed_axes(cv.rect, cv.view, cv.origin, ticks, name, self.timeline_x(),
+                                        lambda s: imgui.calc_text_size(s).x, imgui.get_text_line_height(),
+                                        keep_off=keep_off)
 
     def _span_marks(self, dl, handle) -> None:
         """The global timeline [0, 1] as a band under the axis, the span on it
@@ -462,13 +480,13 @@ class SpeedWindow(CurveWindow):
         cv = self.canvas
         top = cv.to_screen((0.0, 1.0))[1]
         strong = self.scrubbing or (cv.hovered and self.hover is None and self.in_scrub_zone())
-        dl.add_line(imgui.ImVec2(x, max(top - 6, cv.rect[1])), imgui.ImVec2(x, handle[1]),
-                    rgba32(style.OBJECT_COLOR, 0.95 if strong else 0.7), 3.0 if strong else 2.0)
+        dl.add_line(imgui.ImVec2(x, max(top - 6 * cv.px, cv.rect[1])), imgui.ImVec2(x, handle[1]),
+                    rgba32(style.OBJECT_COLOR, 0.95 if strong else 0.7), (3.0 if strong else 2.0) * cv.px)
         dl.add_triangle_filled(imgui.ImVec2(handle[0], handle[3]), imgui.ImVec2(handle[2], handle[3]),
                                imgui.ImVec2(x, handle[1]), rgba32(style.OBJECT_COLOR))
 
     def below_canvas_height(self) -> float:
-        return VELOCITY_STRIP_PX if self.show_velocity else 0.0
+        return VELOCITY_STRIP_PX * self.canvas.px if self.show_velocity else 0.0
 
     def below_canvas(self) -> None:
         self.velocity.gui(self)
