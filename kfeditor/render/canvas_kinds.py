@@ -78,10 +78,14 @@ class Spot:
 
 @dataclass(frozen=True)
 class ObjectPose:
-    """The animated object (blue teapot) at ``world``, turned by the 2x2 ``rotation``."""
+    """The animated object (blue teapot) at ``world``, turned by the 2x2
+    ``rotation``; ``angle`` is the path's heading there (radians), from
+    which an object with another orientation is turned
+    (:func:`kfeditor.core.look.orientation_matrix`)."""
 
     world: np.ndarray
     rotation: np.ndarray
+    angle: float = 0.0
 
 
 UPRIGHT_TIE = 1e-9
@@ -217,7 +221,7 @@ class PathCanvas(CanvasKind):
         pos, angle = self.object_pose(scene, curve, time)
         if pos is None:
             return None
-        return ObjectPose(pos, object_rotation(angle) if style.OBJECT_FOLLOWS_HEADING else np.eye(2))
+        return ObjectPose(pos, object_rotation(angle) if style.OBJECT_FOLLOWS_HEADING else np.eye(2), angle)
 
     @staticmethod
     def object_pose(scene: Scene | Path, curve: Path, time: float) -> tuple[np.ndarray | None, float]:

@@ -16,16 +16,19 @@ the renderer calls :func:`dynamic_items` to get the frame's draws and
 """
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 from OpenGL import GL
 
+from kfeditor.core.look import orientation_matrix
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 from kfeditor.render.canvas_kinds import CanvasKind, MarkerStyle, ObjectPose, Spot
 from kfeditor.render.geometry import Rect, pixel_rect
 from kfeditor.render.markers import MarkerPainter, object_box
+from kfeditor.render.sprites import Look, SpriteItem, SpritePainter, size_px
 
 if TYPE_CHECKING:
     from kfeditor.core.curve import Curve
@@ -38,8 +41,12 @@ MAX_UNDER = 6            # more markers than this under the object (a dense path
 
 def dynamic_items(kind: CanvasKind, markers: MarkerPainter, geo: CanvasGeometry, out_fbo: Callable[[], int],
                   scene: Scene | Curve, curve: Curve, view: Ortho2D, time: float | None,
-                  selected: int | None, hover: int | None) -> tuple[list[Item], list[Rect]]:
-    """``([(draw callable, framebuffer rect)], [rects the points are drawn again in])``."""
+                  selected: int | None, hover: int | None, look: Look | None = None,
+                  sprites: Callable[[], SpritePainter] | None = None,
+                  content_scale: float = 1.0) -> tuple[list[Item], list[Rect]]:
+    """``([(draw callable, framebuffer rect)], [rects the points are drawn again in])``.
+    The animated object is drawn with ``look`` (None: today's blue teapot);
+    ``sprites`` gives the painter of the sprites that are no teapot."""
     o = geo.origin
     h = view.height
     items: list[Item] = []
@@ -53,6 +60,8 @@ def dynamic_items(kind: CanvasKind, markers: MarkerPainter, geo: CanvasGeometry,
             if r is not None:
                 item = (lambda proj, w, hh, it=it: markers.draw_at(it.world - o, it.shape, it.size, it.fill,
                                                                    it.border, it.border_px, proj, w, hh), r)
+        elif isinstance(it, ObjectPose) and look is not None and not look.is_default:
+            item = _object_item(it, look, markers, sprites, out_fbo, o, view, content_scale)
         elif isinstance(it, ObjectPose):
             sx, sy = view.world_to_screen(it.world)
             p = np.array([sx, h - sy])
@@ -67,6 +76,37 @@ def dynamic_items(kind: CanvasKind, markers: MarkerPainter, geo: CanvasGeometry,
             if is_time:
                 covers.append(item[1])
     return items, covers
+
+
+def _object_item(it: ObjectPose, look: Look, markers: MarkerPainter, sprites: Callable[[], SpritePainter] | None,
+                 out_fbo: Callable[[], int], origin: np.ndarray, view: Ortho2D, content_scale: float) -> Item | None:
+    """The draw of the animated object in a look other than today's: a
+    teapot of another size or colour through the mesh, any other kind
+    through the sprite painter."""
+    sprite = look.sprite
+    rot = orientation_matrix(it.angle, look.orient) if style.OBJECT_FOLLOWS_HEADING else np.eye(2)
+    px = size_px(sprite, view, content_scale)
+    if sprite.kind == "teapot":
+        sx, sy = view.world_to_screen(it.world)
+        p = np.array([sx, view.height - sy])
+        half = int(math.ceil(px * 0.6)) + 2
+        if not (np.isfinite(p).all() and (np.abs(p) < 1e7).all()):
+            return None
+        lo = np.floor(p).astype(int) - half
+        x0, y0 = max(int(lo[0]), 0), max(int(lo[1]), 0)
+        x1, y1 = min(int(lo[0]) + 2 * half, view.width), min(int(lo[1]) + 2 * half, view.height)
+        if x1 <= x0 or y1 <= y0:
+            return None
+        rect = (x0, y0, x1, y1)
+        return (lambda proj, w, hh: markers.draw_teapot(p, rect, rot, px, sprite.rgb, out_fbo(), w, hh), rect)
+    if sprites is None:
+        return None
+    painter = sprites()
+    si = SpriteItem(np.asarray(it.world, np.float64), rot, px, sprite, look.image_file())
+    r = painter.pixel_rect(si, view)
+    if r is None:
+        return None
+    return (lambda proj, w, hh: painter.draw([si], origin, proj, w, hh), r)
 
 
 def _fb_centres(geo: CanvasGeometry, view: Ortho2D, first: int, count: int) -> np.ndarray:

@@ -11,6 +11,7 @@ import numpy as np
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 from kfeditor.render.geometry import bounds_of
+from kfeditor.render.sprites import DEFAULT_LOOK, Look
 from kfeditor.render.timing_marks import TimingOptions
 
 if TYPE_CHECKING:
@@ -73,31 +74,35 @@ def fit_view(scene: Scene, width: int, height: int, margin_px: float = style.FIT
 
 def render_frame(scene: Scene, width: int = 800, height: int = 600, time: float | None = 0.0,
                  view: Ortho2D | None = None, selected: int | None = None, hover: int | None = None,
-                 timing: TimingOptions | None = None) -> np.ndarray:
+                 timing: TimingOptions | None = None, look: Look | None = None) -> np.ndarray:
     """Render ``scene`` at normalized ``time`` (None: no animated object) into a
     ``(height, width, 4)`` uint8 RGBA array, top row first.  ``view`` defaults
     to ``fit_view(scene, width, height)``; ``timing``: which timing marks
-    (frame dots, ghosts, pins) to draw, none by default."""
+    (frame dots, ghosts, pins) to draw, none by default; ``look``: how the
+    animated object is drawn (default today's blue teapot)."""
     r = _renderer()
     view = view if view is not None else fit_view(scene, width, height)
-    saved = r.timing
+    saved = r.timing, r.look
     r.timing = timing if timing is not None else TimingOptions()
+    r.look = look if look is not None else DEFAULT_LOOK
     try:
         r.render(scene, view, width, height, time=time, selected=selected, hover=hover)
     finally:
-        r.timing = saved
+        r.timing, r.look = saved
     return r.read_pixels()
 
 
 def render_frames(scene: Scene, times: Iterable[float] | None = None, width: int = 800, height: int = 600,
-                  view: Ortho2D | None = None) -> Iterator[np.ndarray]:
+                  view: Ortho2D | None = None, look: Look | None = None) -> Iterator[np.ndarray]:
     """Yield one ``(H, W, 4)`` uint8 frame per time in ``times`` (default the
-    scene's frame times ``k / (frames - 1)``), all with the same fitted view.
-    A generator, so long animations are never all in memory."""
+    scene's frame times ``k / (frames - 1)``), all with the same fitted view
+    (and ``look``, default today's).  A generator, so long animations are
+    never all in memory."""
     times = scene.frame_times() if times is None else np.asarray(times, dtype=np.float64).reshape(-1)
     view = view if view is not None else fit_view(scene, width, height)
     r = _renderer()
     for t in times:
         _state["ctx"].make_current()
+        r.look = look if look is not None else DEFAULT_LOOK
         r.render(scene, view, width, height, time=float(t))
         yield r.read_pixels()

@@ -177,26 +177,40 @@ class MarkerPainter:
         blits, and blended (premultiplied) into the square at ``lo`` of the
         ``w x h`` framebuffer ``out_fbo``."""
         size = object_box()
+        self.draw_teapot(p, (int(lo[0]), int(lo[1]), int(lo[0]) + size, int(lo[1]) + size), rot,
+                         style.OBJECT_SIZE_PX, style.OBJECT_COLOR, out_fbo, w, h)
+
+    def draw_teapot(self, p: np.ndarray, rect: tuple[int, int, int, int], rot: np.ndarray, size_px: float,
+                    color: Color, out_fbo: int, w: int, h: int) -> None:
+        """A shaded teapot ``size_px`` wide in ``color``, centred on
+        framebuffer pixel ``p`` and turned by the 2x2 ``rot``, drawn as
+        :meth:`draw_object` draws the blue one into the integer rectangle
+        ``rect = (x0, y0, x1, y1)`` of ``out_fbo`` (which it must cover; a
+        sprite sized in scene units passes its box clipped to the framebuffer)."""
+        bw, bh = max(int(rect[2] - rect[0]), 1), max(int(rect[3] - rect[1]), 1)
         f = style.OBJECT_SUPERSAMPLE
-        if not self._object_targets or self._object_targets[-1].width != size:
+        while f > 1 and max(bw, bh) * f > 4096:     # a big sprite: fewer samples, a bounded target
+            f //= 2
+        if not self._object_targets or (self._object_targets[-1].width, self._object_targets[-1].height,
+                                        self._object_targets[0].width) != (bw, bh, bw * f):
             for t in self._object_targets:
                 t.delete()
             sizes = []
-            s = size * f
-            while s > size:
-                sizes.append(s)
-                s //= 2
-            self._object_targets = [TextureTarget(s, s, depth=(k == 0)) for k, s in enumerate(sizes)] + \
-                [TextureTarget(size, size, depth=not sizes, filter=GL.GL_NEAREST)]
+            sx, sy = bw * f, bh * f
+            while sx > bw:
+                sizes.append((sx, sy))
+                sx, sy = sx // 2, sy // 2
+            self._object_targets = [TextureTarget(a, b, depth=(k == 0)) for k, (a, b) in enumerate(sizes)] + \
+                [TextureTarget(bw, bh, depth=not sizes, filter=GL.GL_NEAREST)]
         big = self._object_targets[0]
         GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, big.fbo)
         GL.glViewport(0, 0, big.width, big.height)
         GL.glDisable(GL.GL_BLEND)
         GL.glClearColor(0.0, 0.0, 0.0, 0.0)
         GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
-        centre = (np.asarray(p, np.float64) - lo) / size * 2.0 - 1.0     # clip coordinates in the box
-        self._draw_mesh(centre, rot, style.OBJECT_COLOR, style.OBJECT_SIZE_PX, np.eye(4), size, size,
-                        z0=0.0, zscale=0.5)
+        lo = np.array([rect[0], rect[1]], np.float64)
+        centre = (np.asarray(p, np.float64) - lo) / np.array([bw, bh], np.float64) * 2.0 - 1.0   # clip coordinates
+        self._draw_mesh(centre, rot, color, size_px, np.eye(4), bw, bh, z0=0.0, zscale=0.5)
         for a, b in zip(self._object_targets[:-1], self._object_targets[1:]):
             blit(a.fbo, b.fbo, 0, 0, a.width, a.height, dst=(0, 0, b.width, b.height), linear=True)
         small = self._object_targets[-1]
@@ -206,7 +220,7 @@ class MarkerPainter:
         blend_premultiplied()
         q = self._quad_prog
         q.use()
-        q.set_f("u_rect", float(lo[0]), float(lo[1]), float(lo[0] + size), float(lo[1] + size))
+        q.set_f("u_rect", float(lo[0]), float(lo[1]), float(lo[0] + bw), float(lo[1] + bh))
         q.set_f("u_viewport", w, h)
         q.set_i("u_tex", 0)
         GL.glActiveTexture(GL.GL_TEXTURE0)

@@ -79,6 +79,7 @@ from kfeditor.render.gl import (
 )
 from kfeditor.render.grid import draw_grid
 from kfeditor.render.markers import MarkerPainter
+from kfeditor.render.sprites import DEFAULT_LOOK, SpritePainter
 from kfeditor.render.timing_gl import PostLayer, TimingPainter
 from kfeditor.render.timing_marks import Overlay, TimingMarks, TimingOptions, split_key
 
@@ -140,6 +141,9 @@ class CanvasRenderer:
             GL.glBindVertexArray(0)
             self.markers = MarkerPainter(samples, teapot_segments)
             self.timing_gl = TimingPainter()
+        self.look = DEFAULT_LOOK       # how the animated object is drawn (kfeditor.render.sprites.Look)
+        self.content_scale = 1.0       # a sprite without a size: SCREEN_SIZE_PX times this
+        self._sprites: SpritePainter | None = None
 
     # -- public API ----------------------------------------------------------
     def render(self, scene: Scene | Curve, view: Ortho2D, width: int, height: int, time: float | None = None,
@@ -196,10 +200,12 @@ class CanvasRenderer:
                 self.layer_count += 1
                 self._frame_key = None
             frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
-                         None if time is None else float(time), selected, hover)
+                         None if time is None else float(time), selected, hover, self.look, self.content_scale)
             if frame_key != self._frame_key:
                 items, covers = draw_order.dynamic_items(kind, self.markers, self._geo, lambda: self._out.fbo,
-                                                         scene, curve, view, time, selected, hover)
+                                                         scene, curve, view, time, selected, hover,
+                                                         look=self.look, sprites=self.sprite_painter,
+                                                         content_scale=self.content_scale)
                 self._compose(items, proj, width, height)
                 if self._dirty and covers:     # the editable points over the moving object
                     draw_order.points_over(kind, self.markers, self._geo, view, covers, proj, width, height)
@@ -217,7 +223,7 @@ class CanvasRenderer:
             return False
         static_key = (key, float(view.center[0]), float(view.center[1]), width, height, *split_key(okey))
         frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
-                     None if time is None else float(time), selected, hover)
+                     None if time is None else float(time), selected, hover, self.look, self.content_scale)
         return static_key == self._static_key and frame_key == self._frame_key
 
     def _ensure_overlay(self, scene, okey: tuple | None) -> None:
@@ -235,6 +241,13 @@ class CanvasRenderer:
         (every how many frames), ``ghosts`` and ``ghost_step``, ``badges``,
         ``guides``, and ``evaluations`` (samplings done so far: idle frames add none)."""
         return {**(self._overlay or Overlay(key=())).stats(), "evaluations": self.marks.evaluations}
+
+    def sprite_painter(self) -> SpritePainter:
+        """The painter of sprites other than the teapot (made on first use;
+        its ``images`` cache holds every image texture of this renderer)."""
+        if self._sprites is None:
+            self._sprites = SpritePainter()
+        return self._sprites
 
     @property
     def texture(self) -> int:
@@ -278,6 +291,9 @@ class CanvasRenderer:
         self._strip_vbo.delete()
         self.markers.release()
         self.timing_gl.release()
+        if self._sprites is not None:
+            self._sprites.release()
+            self._sprites = None
         GL.glDeleteVertexArrays(2, [self._empty_vao, self._stroke_vao])
         self._key = self._static_key = self._frame_key = None
 
