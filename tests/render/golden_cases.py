@@ -85,6 +85,47 @@ def timing_cases():
     }
 
 
+IMAGES = ROOT / "assets" / "images"
+
+
+def _look(kind="teapot", orient=None, **kw):
+    from kfeditor.core.look import Orient, Sprite
+    from kfeditor.render.sprites import Look
+    return Look(Sprite(kind, **kw), orient or Orient(), str(IMAGES))
+
+
+def _orient(**kw):
+    from kfeditor.core.look import Orient
+    return Orient(**kw)
+
+
+def sprite_cases():
+    """``name -> (scene factory, (w, h), time, Look factory)``: the sprites
+    and orientations of issue 22.  Times keep away from the cusp and the
+    joins (the loop heads left at 0.46, so an upright sprite is mirrored there)."""
+    demo = lambda: _scene_file("demo")                      # noqa: E731
+    cusp = lambda: _scene_file("cusp")                      # noqa: E731
+    loop = lambda: _scene_file("loop")                      # noqa: E731 (heads left around t = 0.5)
+    return {
+        "sprite_circle": (demo, (320, 240), 0.62, lambda: _look("circle")),
+        "sprite_square": (demo, (320, 240), 0.62, lambda: _look("square", size=120.0, color=(0.85, 0.2, 0.2))),
+        "sprite_triangle": (demo, (320, 240), 0.3, lambda: _look("triangle", color=(0.2, 0.6, 0.3))),
+        "sprite_arrow": (demo, (320, 240), 0.3, lambda: _look("arrow", size=200.0)),
+        "sprite_teapot_red": (demo, (320, 240), 0.62, lambda: _look("teapot", size=220.0, color=(0.9, 0.25, 0.2))),
+        "sprite_image_anchor": (demo, (320, 240), 0.3,
+                                lambda: _look("image", image="logo.png", anchor=(0.0, 1.0), size=180.0)),
+        "sprite_image_missing": (demo, (320, 240), 0.3, lambda: _look("image", image="no-such-file.png")),
+        "orient_upright": (loop, (480, 360), 0.46, lambda: _look("image", image="logo.png")),
+        "orient_not_upright": (loop, (480, 360), 0.46,
+                               lambda: _look("image", orient=_orient(upright=False), image="logo.png")),
+        "orient_offset": (demo, (320, 240), 0.3, lambda: _look("arrow", orient=_orient(offset=90.0))),
+        "orient_fixed": (loop, (480, 360), 0.46,
+                         lambda: _look("image", orient=_orient(along_path=False, offset=-30.0), image="logo.png")),
+        "orient_arrow_cusp_before": (cusp, (320, 240), 0.42, lambda: _look("arrow", color=(0.85, 0.2, 0.2))),
+        "orient_arrow_cusp_after": (cusp, (320, 240), 0.58, lambda: _look("arrow", color=(0.85, 0.2, 0.2))),
+    }
+
+
 def speed_cases():
     """``name -> (speed points, (w, h), time)`` for Speed Curve window renders."""
     return {f"speed_{k}": (v, (400, 260), 0.3) for k, v in SPEED_CURVES.items()}
@@ -100,7 +141,10 @@ def speed_view(w, h):
 def render_case(name):
     """Render one case with the production renderer: ``(H, W, 4)`` uint8."""
     from kfeditor.render import headless
-    pc, sc, tc = path_cases(), speed_cases(), timing_cases()
+    pc, sc, tc, lc = path_cases(), speed_cases(), timing_cases(), sprite_cases()
+    if name in lc:
+        factory, (w, h), t, look = lc[name]
+        return headless.render_frame(factory(), w, h, time=t, look=look())
     if name in tc:
         from kfeditor.render.timing_marks import TimingOptions
         kind, factory, (w, h), t, opts = tc[name]
@@ -137,4 +181,4 @@ def speed_renderer():
 
 
 def all_cases():
-    return sorted(path_cases()) + sorted(speed_cases()) + sorted(timing_cases())
+    return sorted(path_cases()) + sorted(speed_cases()) + sorted(timing_cases()) + sorted(sprite_cases())
