@@ -365,6 +365,30 @@ def orientation_matrix(angle: float, orient: Orient = DEFAULT_ORIENT) -> np.ndar
     return rot @ np.diag([-1.0, 1.0]) if bool(m) else rot
 
 
+@dataclass(frozen=True)
+class Look:
+    """How one object is drawn: its sprite, its orientation, and the folder
+    its relative image file is found in (the scene file's; None: the
+    working directory)."""
+
+    sprite: Sprite = DEFAULT_SPRITE
+    orient: Orient = DEFAULT_ORIENT
+    base_dir: str | None = None
+
+    @property
+    def is_default(self) -> bool:
+        """Today's look: the blue teapot at screen size, turning along the path."""
+        return self.sprite == DEFAULT_SPRITE and self.orient == DEFAULT_ORIENT
+
+    def image_file(self) -> str | None:
+        """The image file the sprite shows (resolved against ``base_dir``), or None."""
+        s = self.sprite
+        return resolve_image(s.image, self.base_dir) if s.kind == "image" and s.image else None
+
+
+DEFAULT_LOOK = Look()
+
+
 # -- image files ---------------------------------------------------------------
 
 class ImageError(ValueError):

@@ -30,15 +30,13 @@ from dataclasses import dataclass, field
 import numpy as np
 from OpenGL import GL
 
-from kfeditor.core.look import (
-    DEFAULT_ORIENT,
-    DEFAULT_SPRITE,
+from kfeditor.core.look import (  # noqa: F401 (Look, DEFAULT_LOOK: re-exported for the renderer's callers)
+    DEFAULT_LOOK,
     SCREEN_SIZE_PX,
     ImageError,
-    Orient,
+    Look,
     Sprite,
     image_header,
-    resolve_image,
 )
 from kfeditor.core.view import Ortho2D
 from kfeditor.render.geometry import Rect
@@ -138,27 +136,6 @@ void main() {
 """
 
 
-@dataclass(frozen=True)
-class Look:
-    """How the renderer draws the animated object: its sprite, its
-    orientation, and the folder relative image files are found in (the
-    scene file's; None: the working directory)."""
-
-    sprite: Sprite = DEFAULT_SPRITE
-    orient: Orient = DEFAULT_ORIENT
-    base_dir: str | None = None
-
-    @property
-    def is_default(self) -> bool:
-        return self.sprite == DEFAULT_SPRITE and self.orient == DEFAULT_ORIENT
-
-    def image_file(self) -> str | None:
-        """The image file the sprite shows (resolved), or None."""
-        s = self.sprite
-        return resolve_image(s.image, self.base_dir) if s.kind == "image" and s.image else None
-
-
-DEFAULT_LOOK = Look()
 
 
 def size_px(sprite: Sprite, view: Ortho2D, content_scale: float = 1.0) -> float:
