@@ -9,10 +9,11 @@ Two motion encodings:
 Every integer frame a player shows is exactly the trace (up to float
 rounding of the fit transform) in ANY player, whatever the path or speed
 curve; between frames (players rendering faster than ``fps``) the object
-moves on the chord.  ``--orient`` adds rotation keyframes from the trace
-angle the same way (unwrapped, so interpolation never spins the long way
-round).  Size grows with the frame count (~120 bytes a frame, ~250 with
-``--orient``); refused above ``MAX_FRAME_KEYS`` frames.  Memory does not
+moves on the chord.  Rotation keyframes come from the trace the same way
+(unwrapped, so interpolation never spins the long way round), mirroring
+as hold keys of the x scale (:mod:`kfeditor.export.lottie_look`).  Size
+grows with the frame count (~250 bytes a frame); refused above
+``MAX_FRAME_KEYS`` frames.  Memory does not
 grow with the text: the per-frame keys are kept as arrays
 (:class:`FrameKeys`, ``build_lottie(..., compact=True)``), the text is
 written in blocks (:func:`document_chunks`; both in
@@ -29,7 +30,9 @@ approximate that arc length (rlottie errs by ~0.4 % of a piece's length,
 hence the piece limit), so the result is player-dependent (rlottie: under
 1 px at 800x600 in the tests).
 Size grows with the path and speed-curve complexity, not with the frame
-count.  ``--orient`` uses Lottie's auto-orient (``ao``).
+count.  Rotation is keyed at the position keys (and where needed between,
+:func:`kfeditor.export.lottie_look.bezier_orientation`), never Lottie's
+auto-orient (``ao``), which cannot hold still outside a span.
 
 Coordinates: scene units, y up, are mapped into the composition (``w x h``
 pixels, y down) by a *fit transform*::
@@ -39,12 +42,14 @@ pixels, y down) by a *fit transform*::
 where ``(cx, cy)`` is the centre of the bounding box of the path (all its
 Bezier control points, which contain the curve, and the virtual
 keyframes), and ``scale`` (px per scene unit) makes that box fit inside the
-composition less a margin of the teapot's radius plus 8 px.  A one-keyframe
-path gets ``scale = 1``.  Rotation: Lottie's ``r`` is degrees clockwise on
-screen, so ``r = -degrees(angle)``.
+composition less a margin of the sprite's radius plus 8 px (a sprite sized
+in scene units grows the box by its radius instead).  A one-keyframe path
+gets ``scale = 1``.  Rotation: Lottie's ``r`` is degrees clockwise on
+screen, so ``r = -degrees(rotation)``, the trace's rotation.
 
-The layer's anchor is the silhouette's area centroid, so the animated
-position is where the object's centroid is drawn, at any rotation.
+A shape's anchor is the centre of its box; the teapot's is the
+silhouette's area centroid, so the animated position is where the object's
+centroid is drawn, at any rotation; an image's is its ``anchor``.
 """
 from __future__ import annotations
 
@@ -57,8 +62,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from kfeditor.core.bezier import bezier_from_coefficients, cubic_value
+from kfeditor.core.look import DEFAULT_LOOK, Look
 from kfeditor.core.view import fit_box
-from kfeditor.export import teapot
+from kfeditor.export import lottie_look, teapot
 from kfeditor.export.bezier import params_at_length_fraction, path_bounds, solve_monotone, split
 
 # The streamed keys and the replay live in their own modules; their names are
@@ -183,14 +189,14 @@ def shape_items(shape: str, k: float) -> tuple[list[dict], tuple[float, float]]:
 
 # -- motion ---------------------------------------------------------------
 
-def _frame_keys(values, pad: int = 0):
+def _frame_keys(values, pad: int = 0, hold=None):
     """One linear keyframe per frame for ``values (N, D)`` (each key's value
-    followed by ``pad`` zeros), as ``{"a": 1, "k": FrameKeys}``.  Constant
-    values become a static property."""
+    followed by ``pad`` zeros; hold keys where ``hold``), as ``{"a": 1, "k":
+    FrameKeys}``.  Constant values become a static property."""
     v = np.asarray(values, dtype=np.float64)
     if len(v) == 1 or np.all(v == v[0]):
         return _static([float(x) for x in v[0]] + [0.0] * int(pad))
-    return {"a": 1, "k": FrameKeys(v, pad)}
+    return {"a": 1, "k": FrameKeys(v, pad, hold)}
 
 
 def _ease_pieces(q, ua, ub, max_dd, depth=0):
@@ -320,7 +326,7 @@ def unwrap_headings(angles: np.ndarray) -> np.ndarray:
     return out
 
 
-def _frame_values(scene, fit: Fit, orient: bool) -> tuple[np.ndarray, np.ndarray | None]:
+def _frame_values(scene, fit: Fit, orient: bool = True) -> tuple[np.ndarray, np.ndarray | None]:
     """Composition positions ``(N, 2)`` and, with ``orient``, trace headings
     ``(N,)`` (radians) at the frame times, sampled ``FRAME_BLOCK`` frames at
     a time into the two arrays (the same values as one pass)."""
@@ -338,7 +344,7 @@ def _frame_values(scene, fit: Fit, orient: bool) -> tuple[np.ndarray, np.ndarray
 
 def build_lottie(scene: Scene, *, width: int = 800, height: int = 600, orient: bool = False,
                  shape: str = "teapot", name: str = "kfeditor", motion: str = "frames",
-                 compact: bool = False) -> tuple[dict, Fit]:
+                 compact: bool = False, look: Look = DEFAULT_LOOK) -> tuple[dict, Fit]:
     """The Lottie document (a dict) for ``scene`` and the :class:`Fit` used.
 
     With ``compact`` the per-frame key lists stay :class:`FrameKeys` arrays
@@ -346,13 +352,20 @@ def build_lottie(scene: Scene, *, width: int = 800, height: int = 600, orient: b
     and :func:`evaluate_property` read them as they are); otherwise every
     key is a plain dict, ready for ``json.dumps``.
 
-    ``shape`` is ``"teapot"`` (the product) or ``"dot"`` (a disc, for
-    tests).  ``motion`` is ``"frames"`` (one key per frame, exact at every
-    frame in any player) or ``"bezier"`` (keys only at segment joins, see
-    :func:`_bezier_motion`; orientation then uses Lottie's auto-orient).
-    An empty path gives a composition with no layers."""
+    ``look``: the object's sprite and orientation (default today's teapot,
+    turning along the path, mirrored instead of upside down; an image
+    sprite's file is read here, after its header check, which raises
+    :class:`~kfeditor.core.look.ImageError`).  ``orient`` (``export
+    --orient``) forces ``along_path``.  ``shape="dot"`` replaces the sprite
+    by a small disc (for tests).  ``motion`` is ``"frames"`` (one key per
+    frame, exact at every frame in any player) or ``"bezier"`` (keys only
+    at segment joins, see :func:`_bezier_motion`); rotation and mirroring
+    follow :mod:`kfeditor.export.lottie_look`.  An empty path gives a
+    composition with no layers."""
     if motion not in MOTIONS:
         raise ValueError(f"unknown motion encoding {motion!r}")
+    if shape not in ("teapot", "dot"):
+        raise ValueError(f"unknown shape {shape!r}")
     frames = int(scene.frames)
     if motion == "frames" and frames > MAX_FRAME_KEYS:
         from kfeditor.core.errors import UsageError
@@ -363,30 +376,45 @@ def build_lottie(scene: Scene, *, width: int = 800, height: int = 600, orient: b
     doc = {"v": LOTTIE_VERSION, "fr": fps, "ip": 0, "op": frames, "w": int(width), "h": int(height),
            "nm": name, "ddd": 0, "assets": [], "layers": [], "markers": [],
            "meta": {"g": "kfeditor"}}
-    margin = shape_radius_px(shape, width, height) + MARGIN_PX
+    sprite = look.sprite
+    if shape == "dot":
+        margin, grow = shape_radius_px("dot", width, height) + MARGIN_PX, 0.0
     if path.n_points == 0:
-        return doc, fit_transform((0, 0, 0, 0), width, height, margin)
-    fit = fit_transform(path_bounds(path), width, height, margin)
-    k = shape_scale(width, height)
-    items, anchor = shape_items(shape, k)
-    auto_orient = 0
-    if motion == "bezier" and path.length > 0:
-        p = _bezier_motion(scene, fit, tail=orient)
-        r = _static(0)
-        auto_orient = int(orient)
-    else:
-        pos, heading = _frame_values(scene, fit, orient)
-        p = _frame_keys(pos, pad=1)
-        if orient:
-            rot = unwrap_headings(heading)
-            del heading
-            np.degrees(rot, out=rot)
-            np.negative(rot, out=rot)
-            r = _frame_keys(rot[:, None])
+        return doc, fit_transform((0, 0, 0, 0), width, height, shape_radius_px(shape, width, height) + MARGIN_PX)
+    image = lottie_look.image_data(look.image_file()) if shape != "dot" and sprite.kind == "image" else None
+    if shape != "dot":
+        rad = lottie_look.radius(sprite, image[1:3] if image else None)
+        if sprite.size is None:
+            margin, grow = rad * lottie_look.size_px(sprite, None) + MARGIN_PX, 0.0
         else:
-            r = _static(0)
-    ks = {"o": _static(100), "r": r, "p": p,
-          "a": _static([anchor[0], anchor[1], 0.0]), "s": _static([100, 100, 100])}
-    doc["layers"].append({"ddd": 0, "ind": 1, "ty": 4, "nm": shape, "sr": 1, "ks": ks, "ao": auto_orient,
-                          "shapes": items, "ip": 0, "op": frames, "st": 0, "bm": 0})
+            margin, grow = MARGIN_PX, rad * sprite.size
+    b = path_bounds(path)
+    fit = fit_transform((b[0] - grow, b[1] - grow, b[2] + grow, b[3] + grow), width, height, margin)
+    layer = {"ddd": 0, "ind": 1, "ty": 4, "nm": shape if shape == "dot" else sprite.kind, "sr": 1}
+    if shape == "dot":
+        items, anchor = shape_items("dot", shape_scale(width, height))
+        layer["shapes"] = items
+    elif image is not None:
+        fields, assets, anchor = lottie_look.image_layer_parts(sprite, lottie_look.size_px(sprite, fit), image, "0")
+        layer.update({"ty": 0, **fields})
+        doc["assets"].extend(assets)
+    else:
+        items, anchor = lottie_look.shape_items(sprite, lottie_look.size_px(sprite, fit))
+        layer["shapes"] = items
+    turn = lottie_look.effective_orient(look, orient)
+    if motion == "bezier" and path.length > 0:
+        p = _bezier_motion(scene, fit)
+        r, sc = lottie_look.bezier_orientation(scene, turn, np.array([k["t"] for k in p["k"]], dtype=np.float64))
+    else:
+        pos, heading = _frame_values(scene, fit, True)
+        p = _frame_keys(pos, pad=1)
+        rdeg, hold, mirrored = lottie_look.frame_orientation(heading, turn)
+        del heading
+        r = _frame_keys(rdeg[:, None], hold=hold)
+        if not r["a"]:
+            r = _static(r["k"][0])       # a one-dimensional static value is a number (players refuse [r])
+        sc = lottie_look.scale_keys(np.arange(len(mirrored), dtype=np.float64), mirrored)
+    ks = {"o": _static(100), "r": r, "p": p, "a": _static([anchor[0], anchor[1], 0.0]), "s": sc}
+    layer.update({"ks": ks, "ao": 0, "ip": 0, "op": frames, "st": 0, "bm": 0})
+    doc["layers"].append(layer)
     return (doc if compact else plain_document(doc)), fit

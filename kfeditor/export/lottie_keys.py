@@ -28,13 +28,16 @@ class FrameKeys:
     frames cost 8 bytes a value, not ~1 KB a key).  Key ``f`` is at frame
     ``f`` holding ``values[f]`` followed by ``pad`` zeros (the position's
     ``z``); every key but the last has the linear easing
-    ``o = {x: [0], y: [0]}``, ``i = {x: [1], y: [1]}``.
+    ``o = {x: [0], y: [0]}``, ``i = {x: [1], y: [1]}``, except the keys
+    marked in ``hold`` (a bool per key), which are hold keys (``"h": 1``:
+    the value stays until the next key, as where a sprite's mirroring
+    switches).
 
     :meth:`chunks` writes the list's JSON text in blocks, byte for byte what
     ``json.dumps(self.key_dicts(), separators=(",", ":"))`` gives;
     :meth:`key_dicts` is the plain form (for small documents and tests)."""
 
-    def __init__(self, values: np.ndarray, pad: int = 0) -> None:
+    def __init__(self, values: np.ndarray, pad: int = 0, hold: np.ndarray | None = None) -> None:
         v = np.asarray(values, dtype=np.float64)
         if v.ndim != 2 or len(v) < 2:
             raise ValueError("FrameKeys needs an (N, D) array with N >= 2")
@@ -42,6 +45,10 @@ class FrameKeys:
             raise ValueError("Out of range float values are not JSON compliant")
         self.values = v
         self.pad = int(pad)
+        h = None if hold is None else np.asarray(hold, dtype=bool).reshape(-1)
+        if h is not None and len(h) != len(v):
+            raise ValueError("FrameKeys: one hold flag per key")
+        self.hold = h if h is not None and h[:-1].any() else None
 
     def __len__(self) -> int:
         return len(self.values)
@@ -51,11 +58,15 @@ class FrameKeys:
         keys = []
         last = len(self.values) - 1
         zeros = [0.0] * self.pad
+        hold = self.hold
         for f, row in enumerate(self.values.tolist()):
             key = {"t": f, "s": row + zeros}
             if f != last:
-                key["i"] = _LINEAR_IN
-                key["o"] = _LINEAR_OUT
+                if hold is not None and hold[f]:
+                    key["h"] = 1
+                else:
+                    key["i"] = _LINEAR_IN
+                    key["o"] = _LINEAR_OUT
             keys.append(key)
         return keys
 
@@ -66,13 +77,16 @@ class FrameKeys:
         n = len(self.values)
         tail = ",0.0" * self.pad
         ease = ',"i":{"x":[1.0],"y":[1.0]},"o":{"x":[0.0],"y":[0.0]}}'
+        held = ',"h":1}'
+        hold = self.hold
         yield "["
         for start in range(0, n, block):
             rows = self.values[start:start + block].tolist()
             parts = []
             for f, row in enumerate(rows, start):
                 vals = ",".join([repr(x) for x in row])
-                parts.append(f'{{"t":{f},"s":[{vals}{tail}]' + (ease if f != n - 1 else "}"))
+                end = "}" if f == n - 1 else (held if hold is not None and hold[f] else ease)
+                parts.append(f'{{"t":{f},"s":[{vals}{tail}]' + end)
             yield ("," if start else "") + ",".join(parts)
         yield "]"
 

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
+from kfeditor.core.look import DEFAULT_LOOK, Look, Orient, orientation
 from kfeditor.export.bezier import cubic_derivatives, cubic_points, params_at_length_fraction, solve_ease
 from kfeditor.export.lottie_keys import FRAME_BLOCK, FrameKeys
 
@@ -30,9 +31,10 @@ def _ease_value(e, key):
 @dataclass(frozen=True)
 class _Keys:
     """An animatable property's keys as arrays (what a player reads).
-    ``t is None``: key ``j`` at frame ``j`` (a :class:`FrameKeys` list), all
-    linear and not spatial (``ease``, ``hold``, ``to``, ``ti`` are then
-    ``None``); ``s`` is then the stored values, ``pad`` zeros short."""
+    ``t is None``: key ``j`` at frame ``j`` (a :class:`FrameKeys` list),
+    linear but for its hold keys (``hold``, None when there are none) and
+    not spatial (``ease``, ``to``, ``ti`` are then ``None``); ``s`` is then
+    the stored values, ``pad`` zeros short."""
 
     t: np.ndarray | None
     s: np.ndarray
@@ -50,7 +52,7 @@ def _read_keys(prop) -> _Keys | np.ndarray:
         return np.atleast_1d(np.asarray(prop["k"], dtype=np.float64))
     keys = prop["k"]
     if isinstance(keys, FrameKeys):
-        return _Keys(None, keys.values, keys.pad)
+        return _Keys(None, keys.values, keys.pad, keys.hold)
     K = len(keys)
     t = np.array([float(kf["t"]) for kf in keys])
     s = np.array([np.atleast_1d(np.asarray(kf["s"], dtype=np.float64)) for kf in keys])
@@ -112,10 +114,12 @@ def _evaluate(keys: _Keys | np.ndarray, frames, tangents: bool = False):
     a = seg[inner]
     if t is None:
         x = (f[inner] - a) / 1.0
-        y = x
+        y = x if keys.hold is None else np.where(keys.hold[a], 0.0, x)
         out[inner, :d] = s[a] + y[:, None] * (s[a + 1] - s[a])
         if d >= 2:
             tan[inner] = s[a + 1, :2] - s[a, :2]
+            if keys.hold is not None:
+                tan[inner[keys.hold[a]]] = np.nan
         tan[~(np.linalg.norm(tan, axis=1) > 0)] = np.nan
         return (out, tan) if tangents else out
     hold, spatial = keys.hold, keys.spatial
@@ -142,14 +146,20 @@ def _evaluate(keys: _Keys | np.ndarray, frames, tangents: bool = False):
     return (out, tan) if tangents else out
 
 
-def deviation_report(doc: dict, fit: Fit, scene: Scene, orient: bool, chunk: int = FRAME_BLOCK) -> dict:
+def deviation_report(doc: dict, fit: Fit, scene: Scene, orient: bool = False, chunk: int = FRAME_BLOCK,
+                     look: Look = DEFAULT_LOOK) -> dict:
     """Largest distance between the Lottie motion (the written keyframes
     evaluated by :func:`evaluate_property` at every frame ``0 .. N-1``) and
     kfeditor's trace (``scene.sample`` at the frame times), in scene units
-    and in composition px; with ``orient`` also the largest angle error
-    (rotation keys, or auto-orient's direction of motion where defined).
-    Works through the frames in blocks of ``chunk`` (bounded memory); the
-    keys are read once, a :class:`FrameKeys` list as its array."""
+    and in composition px; the largest angle between the layer's rotation
+    and the trace's (``-degrees(rotation)`` of
+    :func:`kfeditor.core.look.orientation` for ``look.orient``, with
+    ``orient`` forcing ``along_path`` as ``export --orient`` does; a
+    document using auto-orient is measured by its direction of motion);
+    and the frames where the layer's x scale disagrees with the trace's
+    ``mirrored``.  Works through the frames in blocks of ``chunk``
+    (bounded memory); the keys are read once, a :class:`FrameKeys` list
+    as its array."""
     frames = int(scene.frames)
     rep = {"format": "kfeditor-lottie-report", "version": 1, "frames": frames,
            "fps": float(scene.fps), "fit": fit.as_dict()}
@@ -163,10 +173,13 @@ def deviation_report(doc: dict, fit: Fit, scene: Scene, orient: bool, chunk: int
     spatial = not isinstance(pk, FrameKeys) and any("to" in k for k in pk if isinstance(k, dict))
     rep["encoding"] = "spatial Bezier keys at segment joins" if spatial else "one linear keyframe per frame"
     p_keys = _read_keys(ks["p"])
-    r_keys = _read_keys(ks["r"]) if orient and not layer.get("ao") else None
+    r_keys = None if layer.get("ao") else _read_keys(ks["r"])
+    s_keys = _read_keys(ks["s"]) if "s" in ks else None
+    o = look.orient
+    turn = Orient(True, o.upright, o.offset) if orient else o
     worst_units = worst_px = worst_deg = 0.0
     worst_frame = 0
-    undefined = 0
+    undefined = mismatched = 0
     for start in range(0, frames, chunk):
         f = np.arange(start, min(start + chunk, frames), dtype=np.float64)
         times = f / (frames - 1)
@@ -179,22 +192,23 @@ def deviation_report(doc: dict, fit: Fit, scene: Scene, orient: bool, chunk: int
         if start == 0 or err_units[i] > worst_units:
             worst_units, worst_frame = float(err_units[i]), start + i
         worst_px = max(worst_px, float(err_px.max()))
-        if orient:
-            want_deg = -np.degrees(np.asarray(scene.angle_at(times), dtype=np.float64))
-            if layer.get("ao"):
-                got_deg = np.degrees(np.arctan2(tan[:, 1], tan[:, 0]))
-            else:
-                got_deg = _evaluate(r_keys, f)[:, 0]
-            diff = np.abs((got_deg - want_deg + 180.0) % 360.0 - 180.0)
-            defined = np.isfinite(diff)
-            undefined += int((~defined).sum())
-            if defined.any():
-                worst_deg = max(worst_deg, float(diff[defined].max()))
+        rot, mirrored = orientation(np.asarray(scene.angle_at(times), dtype=np.float64), turn)
+        want_deg = -np.degrees(rot)
+        if layer.get("ao"):
+            got_deg = np.degrees(np.arctan2(tan[:, 1], tan[:, 0]))
+        else:
+            got_deg = _evaluate(r_keys, f)[:, 0]
+        diff = np.abs((got_deg - want_deg + 180.0) % 360.0 - 180.0)
+        defined = np.isfinite(diff)
+        undefined += int((~defined).sum())
+        if defined.any():
+            worst_deg = max(worst_deg, float(diff[defined].max()))
+        if s_keys is not None:
+            mismatched += int(((_evaluate(s_keys, f)[:, 0] < 0) != mirrored).sum())
     L = float(scene.path_length)
     rep.update({"max_deviation": worst_units, "max_deviation_px": worst_px, "worst_frame": worst_frame,
-                "path_length": L, "max_deviation_relative": worst_units / L if L > 0 else 0.0})
-    if orient:
-        rep["max_angle_deviation_deg"] = worst_deg
-        if undefined:
-            rep["frames_without_direction"] = undefined
+                "path_length": L, "max_deviation_relative": worst_units / L if L > 0 else 0.0,
+                "max_angle_deviation_deg": worst_deg, "mirror_mismatches": mismatched})
+    if undefined:
+        rep["frames_without_direction"] = undefined
     return rep

@@ -74,7 +74,7 @@ def test_bezier_motion_option(scene_file, tmp_path, capsys):
     out, rep = tmp_path / "anim.json", tmp_path / "r.json"
     assert run("export", scene_file, "-o", out, "--motion", "bezier", "--orient", "--report", rep) == 0
     doc = json.loads(out.read_text())
-    assert doc["layers"][0]["ao"] == 1
+    assert doc["layers"][0]["ao"] == 0 and doc["layers"][0]["ks"]["r"]["a"] == 1   # keyed, not auto-orient
     r = json.loads(rep.read_text())
     assert r["encoding"].startswith("spatial Bezier") and r["max_deviation_px"] < 1e-5
     assert "lottie: 40 frames" in capsys.readouterr().err

@@ -7,11 +7,12 @@ import numpy as np
 import pytest
 
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS, DEMO_SPEED_POINTS
+from kfeditor.core.look import Look, Orient
 from kfeditor.core.path import Path
 from kfeditor.core.scene import Scene
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.export import lottie as L
-from kfeditor.export import teapot
+from kfeditor.export import lottie_look, teapot
 
 EASE_IN_OUT = [[-0.2, 1.0], [0.0, 0.0], [1.0, 1.0], [1.2, 0.0]]
 LOOP = [[0, 0], [100, 0], [100, 100], [0, 100], [0, 0], [100, 0], [100, 100]]
@@ -53,7 +54,13 @@ def test_document_structure():
     keys = layer["ks"]["p"]["k"]
     assert [k["t"] for k in keys] == list(range(30))
     assert all("i" in k and "o" in k for k in keys[:-1])
-    assert layer["ks"]["r"] == {"a": 0, "k": 0}
+    # the teapot turns along the path (SPEC section 7): rotation keyed from the trace, one key a frame
+    r = layer["ks"]["r"]
+    assert r["a"] == 1 and [k["t"] for k in r["k"]] == list(range(30))
+    want = -np.degrees(sc.angle_at(np.arange(30) / 29))
+    assert np.allclose([k["s"][0] for k in r["k"]], want, atol=1e-9)
+    assert layer["ks"]["s"] == {"a": 0, "k": [100.0, 100.0, 100.0]}     # heading right: never mirrored
+    assert layer["ao"] == 0
     names = [g["nm"] for g in layer["shapes"]]
     assert names == ["knob", "lid", "body", "spout", "handle"]
     assert [it["c"]["k"][:3] for g in layer["shapes"] for it in g["it"] if it["ty"] == "fl"][2] == list(teapot.BLUE)
@@ -64,7 +71,10 @@ def test_fit_keeps_path_and_object_inside():
     doc, fit = L.build_lottie(sc, width=800, height=600)
     ctrl = sc.path.bezier_segments().reshape(-1, 2)
     px = fit.to_px(np.concatenate([ctrl, sc.path.points]))
-    r = L.shape_radius_px("teapot", 800, 600)
+    from kfeditor.core.look import DEFAULT_SPRITE
+    from kfeditor.export import lottie_look
+    r = lottie_look.radius(DEFAULT_SPRITE) * 50.0        # the teapot, 50 px wide, about its centroid
+    assert 25.0 < r < 35.0
     assert (px[:, 0] >= r).all() and (px[:, 0] <= 800 - r).all()
     assert (px[:, 1] >= r).all() and (px[:, 1] <= 600 - r).all()
     # y flips: higher scene y is higher on screen (smaller Y)
@@ -86,11 +96,24 @@ def test_deviation_report_is_tiny(name):
 def test_orientation_keys_are_unwrapped():
     sc = make_scene(LOOP, frames=61, speed=[[-0.25, -0.25], [0, 0], [1, 1], [1.25, 1.25]])
     doc, _ = L.build_lottie(sc, orient=True)
-    r = np.array([k["s"][0] for k in doc["layers"][0]["ks"]["r"]["k"]])
-    assert np.abs(np.diff(r)).max() < 90            # never the long way round
-    # the loop runs counterclockwise (scene y up, as the editor shows it): Lottie's
-    # rotation is clockwise-positive on screen, so it decreases by one turn
-    assert r[-1] - r[0] == pytest.approx(-360.0, abs=1e-3)
+    keys = doc["layers"][0]["ks"]["r"]["k"]
+    r = np.array([k["s"][0] for k in keys])
+    held = np.array([k.get("h") == 1 for k in keys])
+    step = np.diff(r)
+    assert np.abs(step[~held[:-1]]).max() < 90      # never the long way round
+    # where the heading crosses the vertical the mirroring switches and the rotation
+    # jumps by about a half turn: a hold key, switched with the scale's hold key
+    assert held.sum() == 2 and (np.abs(step[held[:-1]]) > 150).all()
+    sk = doc["layers"][0]["ks"]["s"]["k"]
+    assert [k["t"] for k in sk] == [0.0] + [float(i + 1) for i in np.flatnonzero(held)]
+    assert [k["s"][0] for k in sk] == [100.0, -100.0, 100.0] and [k.get("h") for k in sk] == [1, 1, None]
+    # r = -degrees(rotation), rotation = heading - pi where mirrored: the heading's own
+    # turn is r - 180 there.  The loop runs counterclockwise (scene y up, as the editor
+    # shows it) and Lottie's rotation is clockwise-positive, so that turn is -360.
+    mirrored = np.zeros(len(r), dtype=bool)
+    mirrored[int(sk[1]["t"]):int(sk[2]["t"])] = True
+    heading = np.unwrap(np.radians(r - 180.0 * mirrored))
+    assert np.degrees(heading[-1] - heading[0]) == pytest.approx(-360.0, abs=1e-3)
 
 
 def test_one_keyframe_and_empty_path():
@@ -102,7 +125,7 @@ def test_one_keyframe_and_empty_path():
     doc1, fit1 = L.build_lottie(lone, width=400, height=300)
     assert fit1.scale == 1.0 and doc1["layers"][0]["ks"]["p"]["k"][:2] == [200.0, 150.0]
     rep = L.deviation_report(doc, fit, one, orient=False)
-    assert rep["max_deviation"] == 0.0
+    assert rep["max_deviation"] <= 1e-15 and rep["max_angle_deviation_deg"] == 0.0
     empty = Scene(Path(), frames=10)
     doc, fit = L.build_lottie(empty)
     assert doc["layers"] == [] and doc["op"] == 10
@@ -182,8 +205,8 @@ def test_rlottie_renders_object_at_trace_position(name, shape):
 
 def test_rlottie_orientation_follows_trace_angle():
     sc = SCENES["loop-chordal"]()
-    doc, fit = L.build_lottie(sc, width=800, height=600, orient=True)
-    still, _ = L.build_lottie(sc, width=800, height=600, orient=False)
+    doc, fit = L.build_lottie(sc, width=800, height=600, look=Look(orient=Orient(upright=False)))
+    still, _ = L.build_lottie(sc, width=800, height=600, look=Look(orient=Orient(along_path=False)))
     ref = heading_deg(render(still, 0))
     _, tr = trace_px(sc, fit)
     for f in sample_frames(sc.frames, 9):
@@ -213,14 +236,19 @@ def test_bezier_motion_matches_trace_for_an_exact_player(name):
     sc = SCENES[name]()
     doc, fit = L.build_lottie(sc, orient=True, motion="bezier")
     layer = doc["layers"][0]
-    assert layer["ao"] == 1 and layer["ks"]["r"] == {"a": 0, "k": 0}
+    assert layer["ao"] == 0                                       # rotation keyed, no auto-orient
     rep = L.deviation_report(doc, fit, sc, orient=True)
     assert rep["encoding"].startswith("spatial Bezier")
     assert rep["max_deviation_px"] < 1e-5
-    assert rep["max_angle_deviation_deg"] < 1e-2
+    assert rep["max_angle_deviation_deg"] <= lottie_look.ROTATION_TOL_DEG + 1e-9
+    assert rep["mirror_mismatches"] == 0
     assert "frames_without_direction" not in rep
     keys = layer["ks"]["p"]["k"]
-    assert keys[0]["t"] == -1.0 and keys[-1]["t"] == sc.frames   # the orientation guards
+    assert keys[0]["t"] == 0.0 and keys[-1]["t"] == sc.frames - 1
+    if layer["ks"]["r"]["a"]:            # (the cusp scene's rotation is constant: mirrored, then not)
+        rk = layer["ks"]["r"]["k"]
+        assert rk[0]["t"] == 0.0 and rk[-1]["t"] == sc.frames - 1
+        assert {k["t"] for k in keys} <= {k["t"] for k in rk}      # a rotation key at every position key
     for k in keys[:-1]:
         assert 0 <= k["o"]["x"][0] <= 1 and 0 <= k["i"]["x"][0] <= 1
 
@@ -230,6 +258,7 @@ def test_bezier_keys_do_not_grow_with_frames():
     a, _ = L.build_lottie(short, motion="bezier")
     b, fit = L.build_lottie(long_, motion="bezier")
     assert len(a["layers"][0]["ks"]["p"]["k"]) == len(b["layers"][0]["ks"]["p"]["k"]) < 40
+    assert len(b["layers"][0]["ks"]["r"]["k"]) < 3 * len(a["layers"][0]["ks"]["r"]["k"]) < 300   # rotation too
     per_frame, _ = L.build_lottie(long_, motion="frames")
     assert len(json.dumps(b)) * 50 < len(json.dumps(per_frame))
     assert L.deviation_report(b, fit, long_, orient=False)["max_deviation_px"] < 1e-5
@@ -253,10 +282,10 @@ def test_rlottie_bezier_motion_within_1px(name):
     assert worst < 1.0, f"rlottie {worst:.3f} px from the trace"
 
 
-def test_rlottie_bezier_auto_orient():
+def test_rlottie_bezier_rotation_keys():
     sc = SCENES["loop-chordal"]()
-    doc, fit = L.build_lottie(sc, width=800, height=600, orient=True, motion="bezier")
-    still, _ = L.build_lottie(sc, width=800, height=600, orient=False)
+    doc, fit = L.build_lottie(sc, width=800, height=600, motion="bezier", look=Look(orient=Orient(upright=False)))
+    still, _ = L.build_lottie(sc, width=800, height=600, look=Look(orient=Orient(along_path=False)))
     ref = heading_deg(render(still, 0))
     _, tr = trace_px(sc, fit)
     for f in sample_frames(sc.frames, 9):     # includes the first and the last frame

@@ -14,7 +14,7 @@ from kfeditor.core.path import Path
 from kfeditor.core.scene import Scene
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.export import lottie as L
-from kfeditor.export import svg
+from kfeditor.export import lottie_look, svg
 
 BASE = np.array(DEFAULT_PATH_POINTS, dtype=np.float64)
 SCALES = [1e-170, 1e-300, 1e-310, 1e-318]
@@ -68,7 +68,8 @@ def test_lottie_of_a_tiny_path_is_valid_and_follows_the_trace(scale, motion):
     # Bezier motion depends on the player's arc length; kfeditor's evaluator
     # is exact, so both encodings follow the trace closely
     assert rep["max_deviation_px"] < (1e-6 if motion == "frames" else 1e-3)
-    assert rep["max_angle_deviation_deg"] < 1e-3
+    # rotation: a key a frame, or (bezier) keys at the position keys and where needed between
+    assert rep["max_angle_deviation_deg"] < (1e-3 if motion == "frames" else lottie_look.ROTATION_TOL_DEG + 1e-6)
     assert fit.as_dict().get("scale_exp2", 0) == fit.exp2
     if scale < 1e-305:
         assert fit.exp2 > 0     # a scale that would overflow is split into scale * 2**exp2
