@@ -99,6 +99,56 @@ def bench_animation(kind: str, n_keyframes: int = 100, size: tuple[int, int] = (
     return stats
 
 
+SPRITE_KINDS = ("teapot", "circle", "square", "triangle", "arrow", "image")
+
+
+def bench_sprites(frames: int = 120, size: tuple[int, int] = (800, 600), warmup: int = 5) -> dict:
+    """Drawing and reading back ``frames`` frames of the demo scene with the
+    object drawn as each sprite kind (the image a 512 x 512 PNG), median
+    per frame, against the same with today's teapot; and the image
+    uploads and decodes those frames cost (one each)."""
+    import os
+    import tempfile
+
+    from PIL import Image
+
+    from kfeditor.core.look import Look, Sprite
+    from kfeditor.core.scene import Scene
+    from kfeditor.render import headless
+
+    scene = Scene.default()
+    w, h = size
+    r = headless._renderer()
+    view = headless.fit_view(scene, w, h)
+    out: dict = {"frames": frames, "size": f"{w}x{h}", "per_frame_s": {}}
+    with tempfile.TemporaryDirectory() as d:
+        png = os.path.join(d, "sprite512.png")
+        yy, xx = np.mgrid[0:512, 0:512]
+        rgba = np.stack([xx % 256, yy % 256, (xx + yy) % 256, np.full_like(xx, 255)], axis=-1).astype(np.uint8)
+        Image.fromarray(rgba, "RGBA").save(png)
+        painter = r.sprite_painter()
+        up0, dec0 = painter.images.uploads, painter.images.decodes
+        times = np.linspace(0.0, 1.0, frames + warmup)
+        for kind in SPRITE_KINDS:
+            look = Look(Sprite(kind, image=png) if kind == "image" else Sprite(kind))
+            r.look = look
+            per = []
+            for i, t in enumerate(times):
+                t0 = time.perf_counter()
+                r.render(scene, view, w, h, time=float(t))
+                r.read_pixels()
+                if i >= warmup:
+                    per.append(time.perf_counter() - t0)
+            out["per_frame_s"][kind] = statistics.median(per)
+        r.look = Look()
+        out["uploads"] = painter.images.uploads - up0
+        out["decodes"] = painter.images.decodes - dec0
+    base = out["per_frame_s"]["teapot"]
+    out["ratio"] = {k: v / base for k, v in out["per_frame_s"].items()}
+    out["all_kinds_vs_teapots"] = sum(out["per_frame_s"].values()) / (len(SPRITE_KINDS) * base)
+    return out
+
+
 def main() -> None:
     from OpenGL import GL
 
@@ -111,6 +161,11 @@ def main() -> None:
           "draw+readback {d:.2f} ms ({dr:.2f}x), PNG encode {e:.2f} ms, draw+encode {der:.2f}x".format(
               c=r["clear_s"] * 1e3, d=r["draw_s"] * 1e3, e=r["encode_s"] * 1e3,
               dr=r["draw_ratio"], der=r["draw_encode_ratio"], **r))
+    sp = bench_sprites()
+    print(f"sprites, {sp['frames']} frames each, {sp['size']} (draw + readback, median per frame): "
+          + ", ".join(f"{k} {v * 1e3:.2f} ms ({sp['ratio'][k]:.2f}x)" for k, v in sp["per_frame_s"].items())
+          + f"; the six kinds / six teapots {sp['all_kinds_vs_teapots']:.2f}x (target <= 1.3x); "
+          f"image uploads {sp['uploads']}, decodes {sp['decodes']}")
     for kind in ("gif", "mp4", "dir"):
         s = bench_animation(kind)
         print(f"{kind}: {s['frames']} frames, total {s['total_s']:.2f} s, draw {s['draw_s']:.2f} s, "
