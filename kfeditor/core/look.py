@@ -512,3 +512,47 @@ def image_problem(sprite: Sprite, base_dir: str | os.PathLike | None, loc: str) 
     except ImageError as exc:
         return Problem(f"{loc}.image", str(exc))
     return None
+
+
+def rebase_image(image: str, old_dir: str | os.PathLike | None, new_dir: str | os.PathLike | None) -> str:
+    """An ``image`` value written relative to ``old_dir`` (the folder of
+    the file it was read from) rewritten to name the same file relative
+    to ``new_dir`` (Save As into another folder).  Absolute values are
+    kept; so is a relative value when either folder is unknown, or when no
+    relative path joins them (another drive)."""
+    if os.path.isabs(image) or old_dir is None or new_dir is None:
+        return image
+    target = os.path.normpath(os.path.join(os.path.abspath(os.fspath(old_dir)), image))
+    try:
+        rel = os.path.relpath(target, os.path.abspath(os.fspath(new_dir)))
+    except ValueError:
+        return target
+    return rel.replace(os.sep, "/") if os.sep != "/" else rel
+
+
+def absolute_image(image: str, base_dir: str | os.PathLike | None) -> str:
+    """An ``image`` value as an absolute path (what the recovery file and
+    the clipboard hold, so they stay right wherever they are pasted or
+    restored); unchanged when ``base_dir`` is unknown."""
+    if os.path.isabs(image) or base_dir is None:
+        return image
+    return os.path.normpath(os.path.join(os.path.abspath(os.fspath(base_dir)), image))
+
+
+def relative_image(image: str, base_dir: str | os.PathLike | None) -> str:
+    """An absolute ``image`` value made relative to ``base_dir`` (the folder
+    a scene is saved in) when that is possible; anything else unchanged."""
+    if not os.path.isabs(image) or base_dir is None:
+        return image
+    try:
+        rel = os.path.relpath(image, os.path.abspath(os.fspath(base_dir)))
+    except ValueError:
+        return image
+    return rel.replace(os.sep, "/") if os.sep != "/" else rel
+
+
+def with_image(sprite: Sprite, image: str) -> Sprite:
+    """``sprite`` showing ``image`` instead (itself when it is no image sprite)."""
+    if sprite.kind != "image":
+        return sprite
+    return Sprite(sprite.kind, sprite.size, sprite.color, image, sprite.anchor)

@@ -333,3 +333,20 @@ def test_image_problem_resolves_relative_paths(tmp_path):
     p = image_problem(Sprite("image", image="art/missing.png"), tmp_path, LOC)
     assert p.location == f"{LOC}.image" and "missing.png" in p.message and "no such image file" in p.message
     assert image_problem(Sprite("circle"), tmp_path, LOC) is None
+
+
+def test_image_paths_follow_save_as(tmp_path):
+    from kfeditor.core.look import absolute_image, rebase_image, relative_image, with_image
+    old, new = tmp_path / "a" / "scenes", tmp_path / "b"
+    assert rebase_image("logo.png", old, new) == "../a/scenes/logo.png"
+    assert rebase_image("../art/logo.png", old, tmp_path / "a") == "art/logo.png"
+    assert rebase_image("logo.png", old, old) == "logo.png"
+    assert rebase_image("/abs/logo.png", old, new) == "/abs/logo.png"        # absolute: as written
+    assert rebase_image("logo.png", None, new) == "logo.png"
+    a = absolute_image("art/logo.png", old)
+    assert a == str(old / "art" / "logo.png") and absolute_image(a, new) == a
+    assert relative_image(a, old) == "art/logo.png" and relative_image(a, new) == "../a/scenes/art/logo.png"
+    assert relative_image("art/logo.png", new) == "art/logo.png"
+    s = Sprite("image", image="x.png", anchor=(0.0, 1.0), size=3.0)
+    assert with_image(s, "y.png") == Sprite("image", 3.0, None, "y.png", (0.0, 1.0))
+    assert with_image(Sprite("circle"), "y.png") == Sprite("circle")
