@@ -179,12 +179,18 @@ def test_lottie_orient_turns_the_same_way_at_a_reversal(theta):
     # Five frames on a straight back-and-forth: t = 0.5 is on the cusp.  The
     # rotation keys (r = -degrees(angle)) hold the arriving heading there and
     # then turn by +180 degrees in scene angle: r drops by 180.
+    # (Not upright, so the reversal is a turn; upright, a heading to the left is mirrored instead.)
+    from kfeditor.core.look import Look, Orient
     scene = Scene(line_back_and_forth(theta), SpeedCurve(LINEAR), frames=5)
-    doc, fit = L.build_lottie(scene, orient=True, shape="dot")
+    turning = Look(orient=Orient(upright=False))
+    doc, fit = L.build_lottie(scene, orient=True, shape="dot", look=turning)
     r = np.array([k["s"][0] for k in doc["layers"][0]["ks"]["r"]["k"]])
     assert np.abs(np.diff(r) - np.array([0.0, 0.0, -180.0, 0.0])).max() < 1e-9, r
-    rep = L.deviation_report(doc, fit, scene, orient=True)
+    rep = L.deviation_report(doc, fit, scene, orient=True, look=turning)
     assert rep["max_angle_deviation_deg"] <= 1e-9
+    doc, fit = L.build_lottie(scene, shape="dot")          # upright: the same on every machine too
+    rep = L.deviation_report(doc, fit, scene)
+    assert rep["max_angle_deviation_deg"] <= 1e-9 and rep["mirror_mismatches"] == 0
 
 
 @pytest.mark.parametrize("alpha", [0.0, 0.5, 1.0])
