@@ -24,8 +24,10 @@ from typing import TYPE_CHECKING, Any, Callable, Generic, TypeVar, overload
 
 import numpy as np
 
+from kfeditor.core import look
 from kfeditor.core import pins as pn
 from kfeditor.core.defaults import DEFAULT_ANIMATION, LOOP_MODES
+from kfeditor.core.jsonread import _describe
 from kfeditor.core.speed_validity import invalid_segments
 
 if TYPE_CHECKING:
@@ -353,6 +355,49 @@ def visible_field() -> Field[bool]:
 def locked_field() -> Field[bool]:
     return Field(("locked",), False, check_locked, {"type": "boolean"}, omit_default=True,
                  doc="the editor refuses every change", label="Locked", widget="bool")
+
+
+def check_sprite(value: object) -> "look.Sprite":
+    """A :class:`~kfeditor.core.look.Sprite`, or its JSON form (a dict), as a Sprite."""
+    if isinstance(value, look.Sprite):
+        return value
+    if isinstance(value, dict):
+        return look.sprite_from_json(value)
+    raise ValueError(f"a sprite is a kfeditor.core.look.Sprite or its JSON object, not {_describe(value)}")
+
+
+def check_orient(value: object) -> "look.Orient":
+    """An :class:`~kfeditor.core.look.Orient`, or its JSON form (a dict), as an Orient."""
+    if isinstance(value, look.Orient):
+        return value
+    if isinstance(value, dict):
+        return look.orient_from_json(value)
+    raise ValueError(f"an orient is a kfeditor.core.look.Orient or its JSON object, not {_describe(value)}")
+
+
+def _read_look(parse: Callable, problems: Callable, default: Any) -> Callable[[Any], Any]:
+    """A file value to a Sprite / Orient.  A value breaking a rule reads as
+    the default: validation reports its problems, each at its own key
+    (``objects[2].sprite.color``), with the object's other rules."""
+    def read(value: Any) -> Any:
+        return default if problems(value, "") else parse(value)
+    return read
+
+
+def sprite_field() -> Field["look.Sprite"]:
+    return Field(("sprite",), look.DEFAULT_SPRITE, check_sprite, look.SPRITE_SCHEMA,
+                 write=look.sprite_to_json, read=_read_look(look.sprite_from_json, look.sprite_problems,
+                                                            look.DEFAULT_SPRITE),
+                 omit_default=True, doc="what the object is drawn as (kfeditor.core.look.Sprite)",
+                 label="Sprite", widget="sprite")
+
+
+def orient_field() -> Field["look.Orient"]:
+    return Field(("orient",), look.DEFAULT_ORIENT, check_orient, look.ORIENT_SCHEMA,
+                 write=look.orient_to_json, read=_read_look(look.orient_from_json, look.orient_problems,
+                                                            look.DEFAULT_ORIENT),
+                 omit_default=True, doc="how the sprite turns along the path (kfeditor.core.look.Orient)",
+                 label="Orientation", widget="orient")
 
 
 # -- scene fields (the shared timeline) ---------------------------------------------------

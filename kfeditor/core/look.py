@@ -14,6 +14,7 @@ from the header, standard library only).  No GL, no Pillow.
 """
 from __future__ import annotations
 
+import json
 import math
 import os
 import struct
@@ -149,8 +150,7 @@ def sprite_problems(value: object, loc: str) -> list[Problem]:
     out: list[Problem] = []
     for key in value:
         if key not in SPRITE_KEYS:
-            out.append(Problem(f"{loc}.{key}" if isinstance(key, str) and key.isidentifier() else loc,
-                               f"unknown key {key!r} (a sprite has {', '.join(SPRITE_KEYS)})"))
+            out.append(Problem(loc, f"unknown key {json.dumps(key)} (allowed here: {', '.join(sorted(SPRITE_KEYS))})"))
     kind = value.get("kind", "teapot")
     if kind not in KINDS:
         out.append(Problem(f"{loc}.kind", f"must be one of {', '.join(KINDS)}, not {_describe(kind)}"))
@@ -199,8 +199,7 @@ def orient_problems(value: object, loc: str) -> list[Problem]:
     out: list[Problem] = []
     for key in value:
         if key not in ORIENT_KEYS:
-            out.append(Problem(f"{loc}.{key}" if isinstance(key, str) and key.isidentifier() else loc,
-                               f"unknown key {key!r} (orient has {', '.join(ORIENT_KEYS)})"))
+            out.append(Problem(loc, f"unknown key {json.dumps(key)} (allowed here: {', '.join(sorted(ORIENT_KEYS))})"))
     for key in ("along_path", "upright"):
         if key in value and not isinstance(value[key], (bool, np.bool_)):
             out.append(Problem(f"{loc}.{key}", f"must be true or false, not {_describe(value[key])}"))
@@ -265,9 +264,7 @@ def orient_to_json(orient: Orient) -> dict | None:
     """The JSON value of ``orient``: ``None`` at the default, else all three keys."""
     if orient == DEFAULT_ORIENT:
         return None
-    off = orient.offset
-    return {"along_path": orient.along_path, "upright": orient.upright,
-            "offset": int(off) if off.is_integer() and abs(off) < 1e15 else off}
+    return {"along_path": orient.along_path, "upright": orient.upright, "offset": float(orient.offset)}
 
 
 SPRITE_SCHEMA = {

@@ -160,6 +160,8 @@ class SceneObject:
     span: Field[tuple[float, float]] = fl.span_field()
     visible: Field[bool] = fl.visible_field()
     locked: Field[bool] = fl.locked_field()
+    sprite = fl.sprite_field()
+    orient = fl.orient_field()
 
     def __init__(self, name: str = "object", path: Path | None = None, speed: SpeedCurve | None = None, *,
                  timeline: "Scene | None" = None, **values: Any):

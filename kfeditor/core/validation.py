@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from kfeditor import data as _data
+from kfeditor.core import look
 from kfeditor.core import pins as pn
 from kfeditor.core.defaults import DEFAULT_SPEED_POINTS
 from kfeditor.core.errors import Problem
@@ -372,6 +373,7 @@ def _v2_rules(doc: dict, problems: list[Problem]) -> None:
     seen: dict[str, int] = {}
     objs = doc.get("objects")
     if isinstance(objs, (list, tuple)):
+        _look_rules(objs, problems)
         for i, o in enumerate(objs):
             name = o.get("name") if isinstance(o, dict) else None
             if isinstance(name, str):
@@ -385,6 +387,25 @@ def _v2_rules(doc: dict, problems: list[Problem]) -> None:
                                                                   f"already the name of objects[{seen[key]}]"))
                 else:
                     seen[key] = i
+
+
+def _look_rules(objs, problems: list[Problem]) -> None:
+    """SPEC section 7's rules of each object's ``sprite`` and ``orient``
+    (:mod:`kfeditor.core.look`), located at their keys.  They cover every
+    rule of the keys' schema too, in plainer words, so the schema's
+    problems under those keys give way to them."""
+    for i, o in enumerate(objs):
+        if not isinstance(o, dict):
+            continue
+        for key, rules in (("sprite", look.sprite_problems), ("orient", look.orient_problems)):
+            if key not in o:
+                continue
+            loc = f"objects[{i}].{key}"
+            mine = rules(o[key], loc)
+            if mine:
+                problems[:] = [p for p in problems if not (p.location == loc or p.location.startswith(loc + ".")
+                                                           or p.location.startswith(loc + "["))]
+                problems.extend(mine)
 
 
 def validate_document(data: Any, *, clean: bool | None = None) -> tuple[list[Problem], dict | None]:
@@ -459,7 +480,8 @@ def validate_document(data: Any, *, clean: bool | None = None) -> tuple[list[Pro
         if version == 1:
             obj = _curve_parts(data, (), broken, fast, problems)
             if obj is not None:
-                obj.update(name="object", span=(0.0, 1.0), visible=True, locked=False)
+                obj.update(name="object", span=(0.0, 1.0), visible=True, locked=False,
+                           sprite=look.DEFAULT_SPRITE, orient=look.DEFAULT_ORIENT)
                 _field_values(fields_of(SceneObject), data, "", broken, obj)
                 parts["objects"].append(obj)
         elif "objects" not in broken or isinstance(data.get("objects"), (list, tuple)):

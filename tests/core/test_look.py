@@ -78,7 +78,7 @@ def test_orient_json_round_trip():
         o = orient_from_json(v)
         assert orient_from_json(orient_to_json(o)) == o
         assert list(orient_to_json(o)) == list(look.ORIENT_KEYS)
-    assert orient_to_json(Orient(offset=90.0))["offset"] == 90
+    assert orient_to_json(Orient(offset=90))["offset"] == 90.0 and isinstance(orient_to_json(Orient(offset=90))["offset"], float)
 
 
 # -- rules and locations -----------------------------------------------------------
@@ -106,7 +106,7 @@ def test_orient_json_round_trip():
     ({"kind": "image", "image": "a.png", "anchor": [0.5, 1.5]}, f"{LOC}.anchor[1]", "in [0, 1]"),
     ({"kind": "image", "image": "a.png", "anchor": [-0.1, 0]}, f"{LOC}.anchor[0]", "in [0, 1]"),
     ({"kind": "image", "image": "a.png", "anchor": [False, 0]}, f"{LOC}.anchor[0]", "boolean"),
-    ({"kind": "circle", "shape": 1}, f"{LOC}.shape", "unknown key"),
+    ({"kind": "circle", "shape": 1}, LOC, 'unknown key "shape"'),
 ])
 def test_sprite_rules(value, where, words):
     problems = sprite_problems(value, LOC)
@@ -118,7 +118,7 @@ def test_sprite_rules(value, where, words):
 
 def test_sprite_reports_every_problem():
     problems = sprite_problems({"kind": "circle", "size": 0, "color": "blue", "x": 1}, LOC)
-    assert sorted(_locs(problems)) == sorted([f"{LOC}.x", f"{LOC}.size", f"{LOC}.color"])
+    assert sorted(_locs(problems)) == sorted([LOC, f"{LOC}.size", f"{LOC}.color"])
 
 
 @pytest.mark.parametrize("value, where", [
@@ -128,7 +128,7 @@ def test_sprite_reports_every_problem():
     ({"offset": True}, "objects[0].orient.offset"),
     ({"offset": "90"}, "objects[0].orient.offset"),
     ({"offset": 2e6}, "objects[0].orient.offset"),
-    ({"spin": 1}, "objects[0].orient.spin"),
+    ({"spin": 1}, "objects[0].orient"),
 ])
 def test_orient_rules(value, where):
     assert where in _locs(orient_problems(value, "objects[0].orient"))
