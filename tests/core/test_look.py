@@ -78,7 +78,8 @@ def test_orient_json_round_trip():
         o = orient_from_json(v)
         assert orient_from_json(orient_to_json(o)) == o
         assert list(orient_to_json(o)) == list(look.ORIENT_KEYS)
-    assert orient_to_json(Orient(offset=90))["offset"] == 90.0 and isinstance(orient_to_json(Orient(offset=90))["offset"], float)
+    off = orient_to_json(Orient(offset=90))["offset"]
+    assert off == 90.0 and isinstance(off, float)
 
 
 # -- rules and locations -----------------------------------------------------------
