@@ -5,7 +5,10 @@ One frame per line, written in blocks of frames so memory stays bounded for
 millions of frames; :func:`trace` is the same text parsed back, so there is
 one formatter.  Floats are written with ``repr`` (full precision); where a
 value does not exist (an empty path's position, an infinite velocity) the
-trace has ``null``.
+trace has ``null``.  Each frame also says how the object is drawn there:
+``rotation`` (radians, in ``(-pi, pi]``) and ``mirrored``
+(:func:`kfeditor.core.look.orientation` of its ``angle`` and the object's
+``orient``), both ``null`` where ``x`` is.
 """
 from __future__ import annotations
 
@@ -17,6 +20,7 @@ import numpy as np
 
 from kfeditor.core import timing
 from kfeditor.core.fields import check_frames
+from kfeditor.core.look import orientation
 from kfeditor.core.scene_object import local_times
 
 if TYPE_CHECKING:
@@ -98,16 +102,20 @@ def _write_object(obj: "SceneObject", out: TextIO, frames: int) -> None:
               f'      "keyframe_times": [{", ".join(repr(v) for v in times)}],\n'
               '      "frames": [\n')
     first = True
+    orient = obj.orient
     for k, t, d, xy, angle, vel in object_chunks(obj, frames):
         if xy is None:
             lines = [f'        {{"frame": {kk}, "time": {tt!r}, "distance": {dd!r}, '
-                     f'"x": null, "y": null, "angle": null, "velocity": null}}'
+                     f'"x": null, "y": null, "angle": null, "velocity": null, "rotation": null, "mirrored": null}}'
                      for kk, tt, dd in zip(k.tolist(), t.tolist(), d.tolist())]
         else:
+            rot, mir = orientation(angle, orient)
             lines = [f'        {{"frame": {kk}, "time": {tt!r}, "distance": {dd!r}, '
-                     f'"x": {x!r}, "y": {y!r}, "angle": {an!r}, "velocity": {_json_float(v)}}}'
-                     for kk, tt, dd, (x, y), an, v in zip(k.tolist(), t.tolist(), d.tolist(),
-                                                         xy.tolist(), angle.tolist(), vel.tolist())]
+                     f'"x": {x!r}, "y": {y!r}, "angle": {an!r}, "velocity": {_json_float(v)}, '
+                     f'"rotation": {r!r}, "mirrored": {"true" if m else "false"}}}'
+                     for kk, tt, dd, (x, y), an, v, r, m in zip(k.tolist(), t.tolist(), d.tolist(),
+                                                               xy.tolist(), angle.tolist(), vel.tolist(),
+                                                               rot.tolist(), mir.tolist())]
         if not first:
             out.write(",\n")
         out.write(",\n".join(lines))

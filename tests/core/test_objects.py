@@ -60,8 +60,10 @@ def test_a_v1_file_reads_as_one_object_moving_exactly_as_before(name):
     now = s.trace()
     assert now["version"] == 2 and now["frame_count"] == len(before["frames"])
     got = now["objects"][0]
-    for key in ("path_length", "keyframes", "keyframe_times", "frames"):
+    for key in ("path_length", "keyframes", "keyframe_times"):
         assert got[key] == before[key], key              # bit for bit (repr floats parse exactly)
+    # every v1 key of every frame bit for bit (v2.1 adds rotation and mirrored to each frame)
+    assert [{k: f[k] for k in b} for f, b in zip(got["frames"], before["frames"])] == before["frames"]
 
 
 def test_a_v1_file_saves_as_v2_and_keeps_its_extra_keys(tmp_path):
