@@ -4,7 +4,9 @@
     Prints ``ok`` on stdout and exits 0 for a valid scene.  For an invalid
     one it prints its report, one line per problem
     (``FILE: LOCATION: message``), on stdout and on stderr (once when both
-    are the same terminal), and exits 2.
+    are the same terminal), and exits 2.  A scene whose image sprites name a
+    missing, unreadable or oversized file is invalid (their headers are
+    read, never decoded); ``dump`` does not read images.
 
 ``dump SCENE [--frames N] [--object NAME ...] [-o FILE]``
     Writes the motion trace (docs/trace.md, version 2) of every object, or
@@ -20,13 +22,14 @@ import argparse
 import sys
 
 from kfeditor.core.errors import SceneError, UsageError
+from kfeditor.core.look import check_images
 from kfeditor.core.scene import MAX_FRAMES, MIN_FRAMES, load_scene
 from kfeditor.core.trace import check_rows, selected
 
 
 def check_command(args: argparse.Namespace) -> int:
     try:
-        load_scene(args.scene)
+        check_images(load_scene(args.scene), args.scene)     # image headers only (SPEC section 7)
     except SceneError as exc:
         # The report goes to stdout (it is check's output) and, like every
         # input problem (docs/cli.md, exit codes), to stderr -- once only when both

@@ -553,3 +553,40 @@ def with_image(sprite: Sprite, image: str) -> Sprite:
     if sprite.kind != "image":
         return sprite
     return Sprite(sprite.kind, sprite.size, sprite.color, image, sprite.anchor)
+
+
+def scene_folder(scene_file: str | os.PathLike | None) -> str | None:
+    """The folder relative image paths of a scene file are found in (None
+    for a scene with no file, or read from standard input)."""
+    if scene_file is None or os.fspath(scene_file) in ("-", "/dev/stdin"):
+        return None
+    return os.path.dirname(os.fspath(scene_file)) or "."
+
+
+def object_look(obj: Any, scene_file: str | os.PathLike | None = None) -> Look:
+    """The :class:`Look` of a scene object (anything with ``sprite`` and
+    ``orient``), its images found next to ``scene_file``."""
+    return Look(obj.sprite, obj.orient, scene_folder(scene_file))
+
+
+def image_problems(scene: Any, scene_file: str | os.PathLike | None) -> list[Problem]:
+    """Every object's image file problem (``objects[i].sprite.image``, naming
+    the file): what ``check``, ``render`` and ``export`` refuse after a
+    scene loaded.  Reads each image's header only, never decodes it."""
+    base = scene_folder(scene_file)
+    out = []
+    for i, obj in enumerate(scene.objects):
+        p = image_problem(obj.sprite, base, f"objects[{i}].sprite")
+        if p is not None:
+            out.append(p)
+    return out
+
+
+def check_images(scene: Any, scene_file: str | os.PathLike | None) -> None:
+    """Raise :class:`~kfeditor.core.errors.SceneError` (exit 2) listing
+    :func:`image_problems`, each prefixed with the scene file's name."""
+    problems = image_problems(scene, scene_file)
+    if problems:
+        from kfeditor.core.errors import SceneError
+        from kfeditor.core.jsonread import display_name
+        raise SceneError(problems, source=None if scene_file is None else display_name(scene_file))

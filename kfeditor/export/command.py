@@ -18,6 +18,7 @@ import sys
 from collections.abc import Iterable
 
 from kfeditor.core.errors import UsageError
+from kfeditor.core.look import DEFAULT_LOOK, check_images, object_look
 from kfeditor.core.output import check_output, open_output, same_file, write_output, writer_error
 from kfeditor.core.output import parse_size as _parse_size
 
@@ -81,6 +82,8 @@ def export_command(args: argparse.Namespace) -> int:
             raise UsageError(f"--report {report_file}: same file as the output or the scene")
         report = check_output(report_file, inputs=[args.scene], what="--report ")
     scene = load_scene(args.scene)
+    check_images(scene, args.scene)               # image headers, before anything reads them (SPEC section 7)
+    look = object_look(scene.objects[0], args.scene) if len(scene.objects) == 1 else DEFAULT_LOOK
     name = os.path.splitext(os.path.basename(args.scene))[0]
 
     if fmt == "svg":
@@ -94,8 +97,8 @@ def export_command(args: argparse.Namespace) -> int:
         from kfeditor.export.lottie import build_lottie, deviation_report, document_chunks
         # compact: per-frame keys stay arrays, the text is written in blocks
         doc, fit = build_lottie(scene, width=size[0], height=size[1], orient=orient, name=name,
-                                motion=getattr(args, "motion", None) or "frames", compact=True)
-        rep = deviation_report(doc, fit, scene, orient)
+                                motion=getattr(args, "motion", None) or "frames", compact=True, look=look)
+        rep = deviation_report(doc, fit, scene, orient, look=look)
         rep["keyframes"] = sum(len(p["k"]) for lay in doc["layers"] for p in (lay["ks"]["p"], lay["ks"]["r"])
                                if p.get("a"))
         rep["bytes"] = _write_chunks(target, document_chunks(doc))

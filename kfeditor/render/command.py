@@ -35,6 +35,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from kfeditor.core.errors import UsageError
+from kfeditor.core.look import Look, check_images, object_look
 from kfeditor.core.output import (  # noqa: F401  (MAX_PIXELS, MAX_SIDE re-exported: the size limits)
     MAX_PIXELS,
     MAX_SIDE,
@@ -140,10 +141,11 @@ class _Progress:
 
 
 def render_to(scene: Scene, out: Target | str, kind: str, size: tuple[int, int], t: float = 0.0,
-              progress: _Progress | None = None) -> dict[str, float]:
+              progress: _Progress | None = None, look: Look | None = None) -> dict[str, float]:
     """Write ``scene`` to ``out`` (a name or the ``Target`` that
     ``check_output`` gave) and return timing stats
-    ``{"frames", "draw_s", "encode_s"}`` (used by the bench)."""
+    ``{"frames", "draw_s", "encode_s"}`` (used by the bench).  ``look``:
+    how the object is drawn (default today's teapot)."""
     from kfeditor.render.headless import fit_view, render_frames
 
     w, h = size
@@ -155,7 +157,7 @@ def render_to(scene: Scene, out: Target | str, kind: str, size: tuple[int, int],
     progress = progress or _Progress(len(times), False)
 
     def frames():
-        it = render_frames(scene, times, w, h, view=view)
+        it = render_frames(scene, times, w, h, view=view, look=look)
         while True:
             t0 = _time.perf_counter()
             try:
@@ -202,6 +204,8 @@ def render_command(args: argparse.Namespace) -> int:
         raise UsageError("--time / --frame select one frame and apply to .png output only")
     target = _check_writable(out, kind, args.scene)
     scene = load_scene(args.scene)
+    check_images(scene, args.scene)               # image headers, before any decoding (SPEC section 7)
+    look = object_look(scene.objects[0], args.scene) if len(scene.objects) == 1 else None
     from kfeditor.core.scene import display_name
     check_fps(kind, scene.fps, display_name(args.scene))
     t = _frame_time(args, scene)
@@ -210,7 +214,7 @@ def render_command(args: argparse.Namespace) -> int:
 
     from kfeditor.render.context import ContextError
     try:
-        render_to(scene, target, kind, size, t=t, progress=progress)
+        render_to(scene, target, kind, size, t=t, progress=progress, look=look)
     except ContextError as exc:
         print(f"kfeditor render: {exc}", file=sys.stderr)
         return 1
