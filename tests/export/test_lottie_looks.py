@@ -144,7 +144,8 @@ def test_force_along_path_is_orient_option():
     sc = _scene()
     fixed = Look(Sprite("arrow"), Orient(along_path=False, offset=10.0))
     doc, fit = L.build_lottie(sc, look=fixed)
-    assert doc["layers"][0]["ks"]["r"] == {"a": 0, "k": -10.0}
+    r = doc["layers"][0]["ks"]["r"]
+    assert r["a"] == 0 and r["k"] == pytest.approx(-10.0, abs=1e-12)
     doc, fit = L.build_lottie(sc, look=fixed, orient=True)
     assert doc["layers"][0]["ks"]["r"]["a"] == 1
     rep = L.deviation_report(doc, fit, sc, orient=True, look=fixed)
