@@ -590,3 +590,41 @@ def check_images(scene: Any, scene_file: str | os.PathLike | None) -> None:
         from kfeditor.core.errors import SceneError
         from kfeditor.core.jsonread import display_name
         raise SceneError(problems, source=None if scene_file is None else display_name(scene_file))
+
+
+def map_images(scene: Any, fn: Any) -> Any:
+    """``scene`` with every image sprite's ``image`` value replaced by
+    ``fn(value)``: the scene itself when nothing changes, else a copy (so
+    the scene being edited, and its undo history, keep their values)."""
+    changes = [(i, fn(o.sprite.image)) for i, o in enumerate(scene.objects)
+               if o.sprite.kind == "image" and o.sprite.image]
+    changes = [(i, v) for i, v in changes if v != scene.objects[i].sprite.image]
+    if not changes:
+        return scene
+    out = scene.copy()
+    for i, v in changes:
+        obj = out.objects[i]
+        obj.sprite = with_image(obj.sprite, v)
+    return out
+
+
+def images_for_save(scene: Any, image_base: str | None, target_file: str | os.PathLike,
+                    relative_absolutes: bool = False) -> Any:
+    """The scene to write to ``target_file``: relative image values (relative
+    to ``image_base``, the folder the scene was read from) rebased onto the
+    target's folder (Save As into another folder); absolute values kept as
+    written, or, with ``relative_absolutes`` (a scene restored from the
+    recovery file, whose paths were made absolute), made relative again."""
+    target_dir = os.path.dirname(os.path.abspath(os.fspath(target_file)))
+
+    def fn(image: str) -> str:
+        if os.path.isabs(image):
+            return relative_image(image, target_dir) if relative_absolutes else image
+        return rebase_image(image, image_base, target_dir)
+    return map_images(scene, fn)
+
+
+def images_absolute(scene: Any, image_base: str | None) -> Any:
+    """The scene with every relative image value made absolute against
+    ``image_base`` (for the recovery file and the clipboard)."""
+    return map_images(scene, lambda image: absolute_image(image, image_base))

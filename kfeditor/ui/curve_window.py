@@ -388,6 +388,7 @@ class CurveWindow:
     def paint_scene(self) -> None:
         app = self.app
         hover = self.hover if self.hover != self.selected else None
+        self.painter.image_base = app.doc.image_base
         self.painter.paint(self.canvas, app.scene, app.time, self.selected, hover)
         self.paint_editing_overlays()
 

@@ -14,6 +14,7 @@ from pathlib import Path as FsPath
 import platformdirs
 
 from kfeditor.core.history import History
+from kfeditor.core.look import images_absolute, images_for_save, scene_folder
 from kfeditor.core.output import open_output
 from kfeditor.core.scene import Scene, SceneObject, SceneState
 
@@ -56,7 +57,10 @@ class RecoveryStore:
         self.folder = FsPath(folder) if folder else user_data_dir()
         self.file = self.folder / "recovery.json"
 
-    def write(self, scene: Scene, source: str | None) -> None:
+    def write(self, scene: Scene, source: str | None, image_base: str | None = None) -> None:
+        """The scene (its image paths made absolute against ``image_base``,
+        so the copy stays right wherever it is restored) and its source file."""
+        scene = images_absolute(scene, image_base)
         _atomic_write_json(self.file, {"format": "kfeditor-recovery", "version": 1, "source": source,
                                        "written_at": time.time(), "scene": scene.to_dict()})
 
@@ -116,6 +120,8 @@ class Document:
         self._placeholder: SceneObject | None = None
         self.read_version = scene.read_version    # 1: the first save says older kfeditors cannot read it
         self.filename = filename
+        self.image_base = scene_folder(filename)     # the folder relative image paths are relative to
+        self.relative_on_save = False                # absolute image paths (recovery) made relative on save
         self.history: History[SceneState] = History(scene.snapshot(), "open")
         self.saved_id: int | None = self.history.current_id
         self._committed = fingerprint(scene)
@@ -200,6 +206,8 @@ class Document:
         self._placeholder = None
         self.read_version = scene.read_version
         self.filename = filename
+        self.image_base = scene_folder(filename)
+        self.relative_on_save = False
         self.history.reset(scene.snapshot(), "open")
         self.saved_id = None if dirty else self.history.current_id
         self._committed = fingerprint(scene)
@@ -216,7 +224,9 @@ class Document:
             # or releasing the mouse would (a new revision: dirty again).
             self.active.path.settle()
         self.commit("edit")
-        self.scene.save(filename)
+        # Relative image paths stay relative to the folder the scene was read
+        # from in memory (undo keeps working); the file gets them rebased.
+        images_for_save(self.scene, self.image_base, filename, self.relative_on_save).save(filename)
         self.filename = filename
         self.saved_id = self.history.current_id
         self.last_change_time = None

@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING, Callable
 import numpy as np
 from imgui_bundle import imgui
 
+from kfeditor.core.look import DEFAULT_ORIENT, DEFAULT_SPRITE, Look
 from kfeditor.render import style
 from kfeditor.render.ring_sprite import RingSprites
 from kfeditor.render.timing_marks import TimingOptions
@@ -48,6 +49,7 @@ class Painter:
         self._renderer = None
         self.failure: str | None = None   # why there is no picture (the renderer failed)
         self.render_seconds = 0.0         # time spent inside the renderer (for the bench)
+        self.image_base: str | None = None  # the folder relative image paths are found in (the document's)
         self._released: dict[str, int] = {}   # the counters of a renderer already released
         # Timing marks: the path canvas shows frame dots, pins and arrival
         # labels by default, ghosts on request; the speed canvas its keyframe guides.
@@ -145,6 +147,9 @@ class Painter:
                 from kfeditor.render.renderer import CanvasRenderer
                 self._renderer = CanvasRenderer(kind=self.kind)
             self._renderer.timing = self.timing
+            if self.kind == "path":         # the object in its own look (SPEC section 7)
+                self._renderer.look = Look(getattr(scene, "sprite", DEFAULT_SPRITE),
+                                           getattr(scene, "orient", DEFAULT_ORIENT), self.image_base)
             return self._renderer.render(scene, view, w, h, time=float(t), selected=selected, hover=hover)
         except Exception as exc:  # noqa: BLE001 - a broken renderer must not take the editor down
             self._fail(exc)

@@ -15,6 +15,7 @@ import sys
 from typing import Callable
 
 from kfeditor.core.errors import SceneError
+from kfeditor.core.look import image_problems
 from kfeditor.core.scene import Scene, load_scene
 from kfeditor.ui.document import Document, RecentFiles, RecoveryStore
 
@@ -103,7 +104,9 @@ class FileSession:
             return False
         self.replace(scene, os.path.abspath(filename))
         self.recent.add(filename)
-        self.note(f"opened {filename}")
+        missing = image_problems(scene, filename)       # headers only: drawn as crossed boxes
+        self.note(f"opened {filename}" + "".join(f"; {p.location}: {p.message} (drawn as a crossed box)"
+                                                 for p in missing))
         return True
 
     def replace(self, scene: Scene, filename: str | None, dirty: bool = False) -> None:
@@ -158,6 +161,7 @@ class FileSession:
         offer, self.recovery_offer = self.recovery_offer, None
         if offer is not None:
             self.replace(offer[0], offer[1], dirty=True)
+            self.doc.relative_on_save = True      # its image paths were made absolute
             self.note("restored unsaved work from the recovery file")
 
     def discard_recovery(self) -> None:
@@ -166,7 +170,7 @@ class FileSession:
 
     def write_recovery(self) -> None:
         try:
-            self.recovery.write(self.doc.scene, self.doc.filename)
+            self.recovery.write(self.doc.scene, self.doc.filename, self.doc.image_base)
             self.doc.mark_recovery_written()
         except Exception as exc:  # noqa: BLE001
             print(f"kfeditor: could not write the recovery file: {exc}", file=sys.stderr)

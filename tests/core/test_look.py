@@ -351,3 +351,23 @@ def test_image_paths_follow_save_as(tmp_path):
     s = Sprite("image", image="x.png", anchor=(0.0, 1.0), size=3.0)
     assert with_image(s, "y.png") == Sprite("image", 3.0, None, "y.png", (0.0, 1.0))
     assert with_image(Sprite("circle"), "y.png") == Sprite("circle")
+
+
+def test_save_as_and_recovery_rewrite_copies(tmp_path):
+    from kfeditor.core.look import images_absolute, images_for_save
+    from kfeditor.core.scene import Scene
+    s = Scene.default()
+    s.objects[0].sprite = Sprite("image", image="art/logo.png")
+    rev = s.objects[0].revision
+    old = tmp_path / "a"
+    same = images_for_save(s, str(old), old / "x.json")
+    assert same is s                                                # same folder: nothing to rewrite
+    moved = images_for_save(s, str(old), tmp_path / "b" / "x.json")
+    assert moved is not s and moved.objects[0].sprite.image == "../a/art/logo.png"
+    assert s.objects[0].sprite.image == "art/logo.png" and s.objects[0].revision == rev   # untouched
+    absolute = images_absolute(s, str(old))
+    assert absolute.objects[0].sprite.image == str(old / "art" / "logo.png")
+    back = images_for_save(absolute, None, tmp_path / "c" / "y.json", relative_absolutes=True)
+    assert back.objects[0].sprite.image == "../a/art/logo.png"
+    kept = images_for_save(absolute, None, tmp_path / "c" / "y.json")
+    assert kept is absolute                                         # an absolute path as written stays
