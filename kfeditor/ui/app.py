@@ -40,6 +40,7 @@ from kfeditor.ui.compositor import Compositor
 from kfeditor.ui.desktop import FileDrops, LayoutGuard, WindowTitle, display_problem, no_window_message
 from kfeditor.ui.document import Document, RecentFiles, RecoveryStore
 from kfeditor.ui.file_dialog import FileDialog
+from kfeditor.ui.look_window import LookWindow
 from kfeditor.ui.menus import menus, shortcuts
 from kfeditor.ui.message_log import MessageLog, log_window
 from kfeditor.ui.popups import Popups
@@ -73,6 +74,7 @@ class EditorApp:
                                    note=self.keyframes.say, offer_recovery=offer_recovery,
                                    on_error=lambda text: self.log.add("File", text, error=True))
         self.popups = Popups(self)
+        self.look_window = LookWindow()    # View > Object Look...
         self.title_bar = WindowTitle()
         self.drops = FileDrops()
         self.window_size = window_size
@@ -342,6 +344,7 @@ class EditorApp:
         self.compositor.begin_gui()       # popups and dialogs are opaque
         self.layout_guard.check(self.params, [w.title for w in self.windows()])
         shortcuts(self)
+        self.look_window.gui(self)
         self.popups.gui()
         log_window(self.log)
 

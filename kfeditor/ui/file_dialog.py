@@ -1,7 +1,9 @@
 """A small in-app file browser (a modal popup): no desktop portal, no
 zenity, works the same under Xvfb and in tests.
 
-Lists folders first, then ``*.json`` files (or every file with "All files").
+Lists folders first, then ``*.json`` files (the extensions ``open`` was
+given: ``.png``, ``.jpg``, ``.jpeg`` for a sprite's image), or every file
+with "All files".
 Click a file to take its name, double-click to accept; double-click a
 folder (or "Up") to move.  The name field also accepts a full path.
 """
@@ -23,6 +25,7 @@ class FileDialog:
         self.folder = os.getcwd()
         self.name = ""
         self.show_all = False
+        self.extensions: tuple[str, ...] = (".json",)    # the files listed (unless "All files")
         self.error = ""
         self._callback: Callable[[str], None] | None = None
         self._want_open = False
@@ -30,9 +33,12 @@ class FileDialog:
         self._listed_for = None
         self._accepted: str | None = None
 
-    def open(self, mode: str, callback: Callable[[str], None], start: str | None = None) -> None:
-        """Show the dialog; ``callback(path)`` runs when the user accepts."""
+    def open(self, mode: str, callback: Callable[[str], None], start: str | None = None,
+             extensions: tuple[str, ...] = (".json",)) -> None:
+        """Show the dialog; ``callback(path)`` runs when the user accepts.
+        ``extensions``: the files listed (scenes by default; images for a sprite)."""
         self.mode = mode
+        self.extensions = tuple(e.lower() for e in extensions)
         self.title = L.FILE_DIALOG_OPEN if mode == "open" else L.FILE_DIALOG_SAVE
         self._callback = callback
         if start:
@@ -50,7 +56,7 @@ class FileDialog:
         return self._want_open or imgui.is_popup_open(self.title)
 
     def _list(self) -> None:
-        key = (self.folder, self.show_all)
+        key = (self.folder, self.show_all, self.extensions)
         if self._listed_for == key:
             return
         entries = []
@@ -63,7 +69,7 @@ class FileDialog:
                         is_dir = e.is_dir()
                     except OSError:
                         continue
-                    if is_dir or self.show_all or e.name.lower().endswith(".json"):
+                    if is_dir or self.show_all or e.name.lower().endswith(self.extensions):
                         entries.append((e.name, is_dir))
             self.error = ""
         except OSError as exc:
@@ -82,7 +88,7 @@ class FileDialog:
         if os.path.isdir(path):
             self.folder, self.name = os.path.abspath(path), ""
             return
-        if self.mode == "save" and not os.path.splitext(path)[1]:
+        if self.mode == "save" and not os.path.splitext(path)[1] and ".json" in self.extensions:
             path += ".json"
         if self.mode == "open" and not os.path.isfile(path):
             self.error = f"no such file: {path}"

@@ -39,6 +39,7 @@ MENU_FIT_PATH = "Fit Keyframes"
 MENU_FIT_SPEED = "Fit Speed Curve"
 MENU_RESTORE_LAYOUT = "Restore Default Layout"
 MENU_MESSAGES = "Messages"
+MENU_LOOK = "Object Look..."
 WINDOW_MESSAGES = "Messages"
 BTN_COPY_LOG = "Copy"
 BTN_CLEAR_LOG = "Clear##log"
@@ -129,3 +130,17 @@ MODE_TIPS = {
     MODE_END: "Click inserts a keyframe after the last one (shortcut: Ctrl+click)",
     MODE_NEAREST: "Click inserts into the nearest segment (shortcut: Alt+click)",
 }
+
+
+# -- the Look window (kfeditor.ui.look_window) ----------------------------------------
+WINDOW_LOOK = "Look"
+LOOK_KIND = "kind##look"
+LOOK_SCREEN_SIZE = "screen size##look"
+LOOK_SIZE = "size (scene units)##look"
+LOOK_COLOR = "colour##look"
+LOOK_DEFAULT_COLOR = "Default##look"
+LOOK_CHOOSE_IMAGE = "Choose image...##look"
+LOOK_ANCHOR = "anchor##look"
+LOOK_ALONG = "turn along the path##look"
+LOOK_UPRIGHT = "keep upright##look"
+LOOK_OFFSET = "offset##look"

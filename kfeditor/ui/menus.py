@@ -93,6 +93,9 @@ def menus(app: "EditorApp") -> None:
         if imgui.menu_item(L.MENU_MESSAGES, "", app.log.open)[0]:
             app.log.open = not app.log.open
         imgui.set_item_tooltip("every message and refusal of this session, with Copy and Clear")
+        if imgui.menu_item(L.MENU_LOOK, "", app.look_window.open)[0]:
+            app.look_window.open = not app.look_window.open
+        imgui.set_item_tooltip("how the object is drawn: shape or image, size, colour, orientation")
         imgui.separator()
         if _item(L.MENU_RESTORE_LAYOUT) and app.params is not None:
             app.params.docking_params.layout_reset = True

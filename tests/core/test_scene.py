@@ -158,7 +158,7 @@ def test_trace_frames_and_format():
     assert [f["time"] for f in fr] == [k / 4 for k in range(5)]
     assert fr[-1]["time"] == 1.0 and fr[-1]["distance"] == pytest.approx(1.0, abs=1e-12)
     assert fr[2]["x"] == pytest.approx(5.0, abs=1e-8) and fr[2]["angle"] == pytest.approx(0.0, abs=1e-12)
-    assert list(fr[0]) == ["frame", "time", "distance", "x", "y", "angle", "velocity"]
+    assert list(fr[0]) == ["frame", "time", "distance", "x", "y", "angle", "velocity", "rotation", "mirrored"]
     assert len(s.trace(frames=7)["objects"][0]["frames"]) == 7
     with pytest.raises(ValueError):
         s.trace(frames=1)
