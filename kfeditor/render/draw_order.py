@@ -60,7 +60,7 @@ def dynamic_items(kind: CanvasKind, markers: MarkerPainter, geo: CanvasGeometry,
             if r is not None:
                 item = (lambda proj, w, hh, it=it: markers.draw_at(it.world - o, it.shape, it.size, it.fill,
                                                                    it.border, it.border_px, proj, w, hh), r)
-        elif isinstance(it, ObjectPose) and look is not None and not look.is_default:
+        elif isinstance(it, ObjectPose) and look is not None and (not look.is_default or content_scale != 1.0):
             item = _object_item(it, look, markers, sprites, out_fbo, o, view, content_scale)
         elif isinstance(it, ObjectPose):
             sx, sy = view.world_to_screen(it.world)

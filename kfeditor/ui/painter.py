@@ -38,6 +38,17 @@ if TYPE_CHECKING:
     from kfeditor.render.renderer import CanvasRenderer
 
 
+def content_scale() -> float:
+    """The display's content scale (2 on a HiDPI screen): a sprite without a
+    size is ``SCREEN_SIZE_PX`` times this (1 when it cannot be told)."""
+    try:
+        from imgui_bundle import hello_imgui
+        f = float(hello_imgui.dpi_window_size_factor())
+    except Exception:  # noqa: BLE001 - no runner (tests of the painter alone)
+        return 1.0
+    return f if f > 0 and f == f else 1.0
+
+
 class Painter:
     """One per canvas: ``kind`` is ``"path"`` or ``"speed"``."""
 
@@ -150,6 +161,7 @@ class Painter:
             if self.kind == "path":         # the object in its own look (SPEC section 7)
                 self._renderer.look = Look(getattr(scene, "sprite", DEFAULT_SPRITE),
                                            getattr(scene, "orient", DEFAULT_ORIENT), self.image_base)
+                self._renderer.content_scale = content_scale()
             return self._renderer.render(scene, view, w, h, time=float(t), selected=selected, hover=hover)
         except Exception as exc:  # noqa: BLE001 - a broken renderer must not take the editor down
             self._fail(exc)

@@ -272,3 +272,18 @@ def test_look_changes_redraw_and_idle_frames_do_not(gl):
     assert r.frame_count == n and np.array_equal(a, b)
     c = headless.render_frame(scene, 320, 240, time=0.3, look=Look(Sprite("square")))
     assert r.frame_count == n + 1 and (c != a).any()
+
+
+def test_todays_teapot_at_a_content_scale_of_two(gl):
+    """A HiDPI editor (content scale 2): the default teapot is 100 px, through the general path."""
+    scene = _demo()
+    r = headless._renderer()
+    base = headless.render_frame(scene, 320, 240, time=0.62)
+    r.content_scale = 2.0
+    try:
+        big = headless.render_frame(scene, 320, 240, time=0.62)
+    finally:
+        r.content_scale = 1.0
+    diff = np.abs(big.astype(int) - base.astype(int)).max(axis=2) > 40
+    x0, x1, y0, y1 = _extent(diff)
+    assert 80 <= max(x1 - x0, y1 - y0) <= 110
