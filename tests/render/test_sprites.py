@@ -284,6 +284,10 @@ def test_todays_teapot_at_a_content_scale_of_two(gl):
         big = headless.render_frame(scene, 320, 240, time=0.62)
     finally:
         r.content_scale = 1.0
-    diff = np.abs(big.astype(int) - base.astype(int)).max(axis=2) > 40
-    x0, x1, y0, y1 = _extent(diff)
-    assert 80 <= max(x1 - x0, y1 - y0) <= 110
+    empty = headless.render_frame(scene, 320, 240, time=None)          # no object at all
+
+    def extent(img):
+        x0, x1, y0, y1 = _extent(np.abs(img.astype(int) - empty.astype(int)).max(axis=2) > 24)
+        return max(x1 - x0, y1 - y0) + 1
+    small, large = extent(base), extent(big)
+    assert 45 <= small <= 66 and abs(large / small - 2.0) < 0.1, (small, large)
