@@ -224,7 +224,7 @@ def sprite_from_json(value: object, loc: str = "sprite") -> Sprite:
     if value is None:
         return DEFAULT_SPRITE
     problems = sprite_problems(value, loc)
-    if problems:
+    if problems or not isinstance(value, dict):
         raise ValueError("\n".join(p.format() for p in problems))
     color = parse_color(value["color"]) if "color" in value else None
     size = float(value["size"]) if "size" in value else None
@@ -254,7 +254,7 @@ def orient_from_json(value: object, loc: str = "orient") -> Orient:
     if value is None:
         return DEFAULT_ORIENT
     problems = orient_problems(value, loc)
-    if problems:
+    if problems or not isinstance(value, dict):
         raise ValueError("\n".join(p.format() for p in problems))
     return Orient(bool(value.get("along_path", True)), bool(value.get("upright", True)),
                   float(value.get("offset", 0.0)))
@@ -363,7 +363,7 @@ def orientation_matrix(angle: float, orient: Orient = DEFAULT_ORIENT) -> np.ndar
 
 
 @dataclass(frozen=True)
-class Look:
+class ObjectLook:
     """How one object is drawn: its sprite, its orientation, and the folder
     its relative image file is found in (the scene file's; None: the
     working directory)."""
@@ -383,7 +383,7 @@ class Look:
         return resolve_image(s.image, self.base_dir) if s.kind == "image" and s.image else None
 
 
-DEFAULT_LOOK = Look()
+DEFAULT_OBJECT_LOOK = ObjectLook()
 
 
 # -- image files ---------------------------------------------------------------
@@ -563,10 +563,10 @@ def scene_folder(scene_file: str | os.PathLike | None) -> str | None:
     return os.path.dirname(os.fspath(scene_file)) or "."
 
 
-def object_look(obj: Any, scene_file: str | os.PathLike | None = None) -> Look:
-    """The :class:`Look` of a scene object (anything with ``sprite`` and
+def object_look(obj: Any, scene_file: str | os.PathLike | None = None) -> ObjectLook:
+    """The :class:`ObjectLook` of a scene object (anything with ``sprite`` and
     ``orient``), its images found next to ``scene_file``."""
-    return Look(obj.sprite, obj.orient, scene_folder(scene_file))
+    return ObjectLook(obj.sprite, obj.orient, scene_folder(scene_file))
 
 
 def image_problems(scene: Any, scene_file: str | os.PathLike | None) -> list[Problem]:
@@ -628,3 +628,12 @@ def images_absolute(scene: Any, image_base: str | None) -> Any:
     """The scene with every relative image value made absolute against
     ``image_base`` (for the recovery file and the clipboard)."""
     return map_images(scene, lambda image: absolute_image(image, image_base))
+
+
+def look_of_scene(scene: Any, scene_file: str | os.PathLike | None = None) -> ObjectLook:
+    """The look ``render`` and ``export`` draw a scene's object with: the one
+    object's own (:func:`object_look`), today's for a scene of none or of
+    several (whose drawing of every object, each in its look, goes through
+    :func:`object_look` per object)."""
+    objs = scene.objects
+    return object_look(objs[0], scene_file) if len(objs) == 1 else DEFAULT_OBJECT_LOOK

@@ -18,7 +18,7 @@ import sys
 from collections.abc import Iterable
 
 from kfeditor.core.errors import UsageError
-from kfeditor.core.look import DEFAULT_LOOK, check_images, object_look
+from kfeditor.core.look import check_images, look_of_scene
 from kfeditor.core.output import check_output, open_output, same_file, write_output, writer_error
 from kfeditor.core.output import parse_size as _parse_size
 
@@ -83,7 +83,7 @@ def export_command(args: argparse.Namespace) -> int:
         report = check_output(report_file, inputs=[args.scene], what="--report ")
     scene = load_scene(args.scene)
     check_images(scene, args.scene)               # image headers, before anything reads them (SPEC section 7)
-    look = object_look(scene.objects[0], args.scene) if len(scene.objects) == 1 else DEFAULT_LOOK
+    look = look_of_scene(scene, args.scene)
     name = os.path.splitext(os.path.basename(args.scene))[0]
 
     if fmt == "svg":

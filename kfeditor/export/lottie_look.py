@@ -32,7 +32,7 @@ import numpy as np
 
 from kfeditor.core.look import (
     SCREEN_SIZE_PX,
-    Look,
+    ObjectLook,
     Orient,
     Sprite,
     image_header,
@@ -49,7 +49,7 @@ REFINE_GRID = 20_000            # bezier motion: frames the rotation is checked 
 _TRI_X = math.sqrt(3.0) / 4.0
 
 
-def effective_orient(look: Look, force_along_path: bool) -> Orient:
+def effective_orient(look: ObjectLook, force_along_path: bool) -> Orient:
     """``look.orient``, with ``along_path`` forced on by ``export --orient``."""
     o = look.orient
     return Orient(True, o.upright, o.offset) if force_along_path else o

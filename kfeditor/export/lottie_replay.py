@@ -14,13 +14,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from kfeditor.core.look import DEFAULT_LOOK, Look, Orient, orientation
+from kfeditor.core.look import DEFAULT_OBJECT_LOOK, ObjectLook, Orient, orientation
 from kfeditor.export.bezier import cubic_derivatives, cubic_points, params_at_length_fraction, solve_ease
-from kfeditor.export.lottie_keys import FRAME_BLOCK, FrameKeys
+from kfeditor.export.lottie_keys import FRAME_BLOCK, Fit, FrameKeys
 
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene
-    from kfeditor.export.lottie import Fit
 
 
 def _ease_value(e, key):
@@ -147,7 +146,7 @@ def _evaluate(keys: _Keys | np.ndarray, frames, tangents: bool = False):
 
 
 def deviation_report(doc: dict, fit: Fit, scene: Scene, orient: bool = False, chunk: int = FRAME_BLOCK,
-                     look: Look = DEFAULT_LOOK) -> dict:
+                     look: ObjectLook = DEFAULT_OBJECT_LOOK) -> dict:
     """Largest distance between the Lottie motion (the written keyframes
     evaluated by :func:`evaluate_property` at every frame ``0 .. N-1``) and
     kfeditor's trace (``scene.sample`` at the frame times), in scene units

@@ -28,7 +28,7 @@ from kfeditor.render import style
 from kfeditor.render.canvas_kinds import CanvasKind, MarkerStyle, ObjectPose, Spot
 from kfeditor.render.geometry import Rect, pixel_rect
 from kfeditor.render.markers import MarkerPainter, object_box
-from kfeditor.render.sprites import Look, SpriteItem, SpritePainter, size_px
+from kfeditor.render.sprites import ObjectLook, SpriteItem, SpritePainter, size_px
 
 if TYPE_CHECKING:
     from kfeditor.core.curve import Curve
@@ -41,7 +41,7 @@ MAX_UNDER = 6            # more markers than this under the object (a dense path
 
 def dynamic_items(kind: CanvasKind, markers: MarkerPainter, geo: CanvasGeometry, out_fbo: Callable[[], int],
                   scene: Scene | Curve, curve: Curve, view: Ortho2D, time: float | None,
-                  selected: int | None, hover: int | None, look: Look | None = None,
+                  selected: int | None, hover: int | None, look: ObjectLook | None = None,
                   sprites: Callable[[], SpritePainter] | None = None,
                   content_scale: float = 1.0) -> tuple[list[Item], list[Rect]]:
     """``([(draw callable, framebuffer rect)], [rects the points are drawn again in])``.
@@ -78,7 +78,7 @@ def dynamic_items(kind: CanvasKind, markers: MarkerPainter, geo: CanvasGeometry,
     return items, covers
 
 
-def _object_item(it: ObjectPose, look: Look, markers: MarkerPainter, sprites: Callable[[], SpritePainter] | None,
+def _object_item(it: ObjectPose, look: ObjectLook, markers: MarkerPainter, sprites: Callable[[], SpritePainter] | None,
                  out_fbo: Callable[[], int], origin: np.ndarray, view: Ortho2D, content_scale: float) -> Item | None:
     """The draw of the animated object in a look other than today's: a
     teapot of another size or colour through the mesh, any other kind

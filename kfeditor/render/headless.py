@@ -8,10 +8,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from kfeditor.core.look import DEFAULT_OBJECT_LOOK, ObjectLook
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 from kfeditor.render.geometry import bounds_of
-from kfeditor.render.sprites import DEFAULT_LOOK, Look
+from kfeditor.render.look import DEFAULT_LOOK, Look, unpremultiply
 from kfeditor.render.timing_marks import TimingOptions
 
 if TYPE_CHECKING:
@@ -74,35 +75,90 @@ def fit_view(scene: Scene, width: int, height: int, margin_px: float = style.FIT
 
 def render_frame(scene: Scene, width: int = 800, height: int = 600, time: float | None = 0.0,
                  view: Ortho2D | None = None, selected: int | None = None, hover: int | None = None,
-                 timing: TimingOptions | None = None, look: Look | None = None) -> np.ndarray:
+                 timing: TimingOptions | None = None, look: Look | None = None,
+                 object_look: ObjectLook | None = None) -> np.ndarray:
     """Render ``scene`` at normalized ``time`` (None: no animated object) into a
     ``(height, width, 4)`` uint8 RGBA array, top row first.  ``view`` defaults
     to ``fit_view(scene, width, height)``; ``timing``: which timing marks
-    (frame dots, ghosts, pins) to draw, none by default; ``look``: how the
-    animated object is drawn (default today's blue teapot)."""
+    (frame dots, ghosts, pins) to draw, none by default; ``look``: which
+    layers on which background (``render --show`` / ``--background``),
+    today's picture by default.  A transparent background gives straight
+    (not premultiplied) alpha.  ``object_look``: how the animated object is
+    drawn (its sprite and orientation; default today's blue teapot)."""
     r = _renderer()
     view = view if view is not None else fit_view(scene, width, height)
-    saved = r.timing, r.look
+    look = DEFAULT_LOOK if look is None else look
+    saved = r.timing, r.look, r.object_look
     r.timing = timing if timing is not None else TimingOptions()
-    r.look = look if look is not None else DEFAULT_LOOK
+    r.look = look
+    r.object_look = DEFAULT_OBJECT_LOOK if object_look is None else object_look
     try:
         r.render(scene, view, width, height, time=time, selected=selected, hover=hover)
+        img = r.read_pixels()
     finally:
-        r.timing, r.look = saved
-    return r.read_pixels()
+        r.timing, r.look, r.object_look = saved
+    return unpremultiply(img) if look.transparent else img
+
+
+class StraightFrames:
+    """Transparent frames read back with straight alpha, frame after frame
+    of one renderer.  Un-premultiplying a whole frame costs more than
+    drawing it, so after the first frame only the rectangles the renderer
+    says it changed (``changed_rects``: where the moving object was and
+    is) are read back and converted; the rest is the previous frame's.
+    Falls back to the whole frame whenever the renderer was used in
+    between, resized or redrew its static layer."""
+
+    def __init__(self) -> None:
+        self._prev: np.ndarray | None = None
+        self._calls = -1
+
+    def read(self, r: CanvasRenderer) -> np.ndarray:
+        """The last render of ``r`` as straight-alpha RGBA (a new array)."""
+        rects = r.changed_rects
+        prev = self._prev
+        if prev is None or rects is None or r.render_calls != self._calls + 1 \
+                or prev.shape[1::-1] != r.size:
+            prev = unpremultiply(r.read_pixels())
+        else:
+            h = prev.shape[0]
+            if len(rects) > 1:
+                # where the object was and is usually overlap: one read of both is cheaper
+                box = (min(r[0] for r in rects), min(r[1] for r in rects),
+                       max(r[2] for r in rects), max(r[3] for r in rects))
+                if (box[2] - box[0]) * (box[3] - box[1]) <= 2 * sum((r[2] - r[0]) * (r[3] - r[1]) for r in rects):
+                    rects = [box]
+            for x0, y0, x1, y1 in rects:
+                prev[h - y1:h - y0, x0:x1] = unpremultiply(r.read_rect((x0, y0, x1, y1)))
+        self._prev, self._calls = prev, r.render_calls
+        return prev.copy()
 
 
 def render_frames(scene: Scene, times: Iterable[float] | None = None, width: int = 800, height: int = 600,
-                  view: Ortho2D | None = None, look: Look | None = None) -> Iterator[np.ndarray]:
+                  view: Ortho2D | None = None, look: Look | None = None,
+                  renderer: CanvasRenderer | None = None,
+                  object_look: ObjectLook | None = None) -> Iterator[np.ndarray]:
     """Yield one ``(H, W, 4)`` uint8 frame per time in ``times`` (default the
     scene's frame times ``k / (frames - 1)``), all with the same fitted view
-    (and ``look``, default today's).  A generator, so long animations are
-    never all in memory."""
+    and ``look`` (as :func:`render_frame`).  A generator, so long animations
+    are never all in memory.  ``renderer``: a ``"path"`` renderer of the
+    caller's own, in the GL context current when each frame is drawn (the
+    editor's Export), instead of the shared offscreen one.  ``object_look``:
+    the animated object's sprite and orientation (default today's)."""
     times = scene.frame_times() if times is None else np.asarray(times, dtype=np.float64).reshape(-1)
     view = view if view is not None else fit_view(scene, width, height)
-    r = _renderer()
-    for t in times:
-        _state["ctx"].make_current()
-        r.look = look if look is not None else DEFAULT_LOOK
-        r.render(scene, view, width, height, time=float(t))
-        yield r.read_pixels()
+    look = DEFAULT_LOOK if look is None else look
+    own = renderer is None
+    r = _renderer() if own else renderer
+    saved = r.look, r.object_look
+    obj_look = DEFAULT_OBJECT_LOOK if object_look is None else object_look
+    straight = StraightFrames() if look.transparent else None
+    try:
+        for t in times:
+            if own:
+                _state["ctx"].make_current()
+            r.look, r.object_look = look, obj_look
+            r.render(scene, view, width, height, time=float(t))
+            yield r.read_pixels() if straight is None else straight.read(r)
+    finally:
+        r.look, r.object_look = saved

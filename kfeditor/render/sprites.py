@@ -30,11 +30,11 @@ from dataclasses import dataclass, field
 import numpy as np
 from OpenGL import GL
 
-from kfeditor.core.look import (  # noqa: F401 (Look, DEFAULT_LOOK: re-exported for the renderer's callers)
-    DEFAULT_LOOK,
+from kfeditor.core.look import (  # noqa: F401 (ObjectLook, DEFAULT_OBJECT_LOOK: re-exported for the renderer's callers)
+    DEFAULT_OBJECT_LOOK,
     SCREEN_SIZE_PX,
     ImageError,
-    Look,
+    ObjectLook,
     Sprite,
     image_header,
 )

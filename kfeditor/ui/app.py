@@ -39,6 +39,7 @@ from kfeditor.ui import labels as L
 from kfeditor.ui.compositor import Compositor
 from kfeditor.ui.desktop import FileDrops, LayoutGuard, WindowTitle, display_problem, no_window_message
 from kfeditor.ui.document import Document, RecentFiles, RecoveryStore
+from kfeditor.ui.export_dialog import ExportDialog
 from kfeditor.ui.file_dialog import FileDialog
 from kfeditor.ui.look_window import LookWindow
 from kfeditor.ui.menus import menus, shortcuts
@@ -75,6 +76,7 @@ class EditorApp:
                                    on_error=lambda text: self.log.add("File", text, error=True))
         self.popups = Popups(self)
         self.look_window = LookWindow()    # View > Object Look...
+        self.export_dialog = ExportDialog(self)    # File > Export animation...
         self.title_bar = WindowTitle()
         self.drops = FileDrops()
         self.window_size = window_size
@@ -210,6 +212,10 @@ class EditorApp:
     def scrub(self, t: float) -> None:
         self.playback.scrub(t)
 
+    def stop_idling_override(self) -> None:
+        """An export ended: idle again unless playing."""
+        self._update_idling()
+
     def _update_idling(self) -> None:
         if self.params is not None:
             # Playback must run at full rate; idle at a few fps otherwise.
@@ -261,6 +267,7 @@ class EditorApp:
 
     def before_exit(self) -> None:
         self.session.before_exit()
+        self.export_dialog.release()
         for w in self.windows():
             w.painter.release()
 
@@ -275,12 +282,6 @@ class EditorApp:
         if not self.exception_text:
             self.exception_text = (f"{type(exc).__name__} in {where}: {exc}\n\n"
                                    f"Your scene is kept. A recovery copy was written to\n{self.recovery.file}")
-
-    @property
-    def gui_seconds(self) -> float:
-        """Seconds in our frame callbacks (start, windows and menus, end), not the background."""
-        s = self.seconds
-        return s["frame start"] + s["gui"] + s["frame end"]
 
     def guarded(self, where: str, fn: Callable[[], None]) -> None:
         """Run one part of the GUI; an exception is shown, never fatal."""

@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING, Callable
 import numpy as np
 from imgui_bundle import imgui
 
-from kfeditor.core.look import DEFAULT_ORIENT, DEFAULT_SPRITE, Look
+from kfeditor.core.look import DEFAULT_ORIENT, DEFAULT_SPRITE, ObjectLook
 from kfeditor.render import style
 from kfeditor.render.ring_sprite import RingSprites
 from kfeditor.render.timing_marks import TimingOptions
@@ -159,7 +159,7 @@ class Painter:
                 self._renderer = CanvasRenderer(kind=self.kind)
             self._renderer.timing = self.timing
             if self.kind == "path":         # the object in its own look (SPEC section 7)
-                self._renderer.look = Look(getattr(scene, "sprite", DEFAULT_SPRITE),
+                self._renderer.object_look = ObjectLook(getattr(scene, "sprite", DEFAULT_SPRITE),
                                            getattr(scene, "orient", DEFAULT_ORIENT), self.image_base)
                 self._renderer.content_scale = content_scale()
             return self._renderer.render(scene, view, w, h, time=float(t), selected=selected, hover=hover)

@@ -180,9 +180,9 @@ def test_lottie_orient_turns_the_same_way_at_a_reversal(theta):
     # rotation keys (r = -degrees(angle)) hold the arriving heading there and
     # then turn by +180 degrees in scene angle: r drops by 180.
     # (Not upright, so the reversal is a turn; upright, a heading to the left is mirrored instead.)
-    from kfeditor.core.look import Look, Orient
+    from kfeditor.core.look import ObjectLook, Orient
     scene = Scene(line_back_and_forth(theta), SpeedCurve(LINEAR), frames=5)
-    turning = Look(orient=Orient(upright=False))
+    turning = ObjectLook(orient=Orient(upright=False))
     doc, fit = L.build_lottie(scene, orient=True, shape="dot", look=turning)
     r = np.array([k["s"][0] for k in doc["layers"][0]["ks"]["r"]["k"]])
     assert np.abs(np.diff(r) - np.array([0.0, 0.0, -180.0, 0.0])).max() < 1e-9, r

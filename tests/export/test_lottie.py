@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS, DEMO_SPEED_POINTS
-from kfeditor.core.look import Look, Orient
+from kfeditor.core.look import ObjectLook, Orient
 from kfeditor.core.path import Path
 from kfeditor.core.scene import Scene
 from kfeditor.core.speed import SpeedCurve
@@ -205,8 +205,8 @@ def test_rlottie_renders_object_at_trace_position(name, shape):
 
 def test_rlottie_orientation_follows_trace_angle():
     sc = SCENES["loop-chordal"]()
-    doc, fit = L.build_lottie(sc, width=800, height=600, look=Look(orient=Orient(upright=False)))
-    still, _ = L.build_lottie(sc, width=800, height=600, look=Look(orient=Orient(along_path=False)))
+    doc, fit = L.build_lottie(sc, width=800, height=600, look=ObjectLook(orient=Orient(upright=False)))
+    still, _ = L.build_lottie(sc, width=800, height=600, look=ObjectLook(orient=Orient(along_path=False)))
     ref = heading_deg(render(still, 0))
     _, tr = trace_px(sc, fit)
     for f in sample_frames(sc.frames, 9):
@@ -284,8 +284,8 @@ def test_rlottie_bezier_motion_within_1px(name):
 
 def test_rlottie_bezier_rotation_keys():
     sc = SCENES["loop-chordal"]()
-    doc, fit = L.build_lottie(sc, width=800, height=600, motion="bezier", look=Look(orient=Orient(upright=False)))
-    still, _ = L.build_lottie(sc, width=800, height=600, look=Look(orient=Orient(along_path=False)))
+    doc, fit = L.build_lottie(sc, width=800, height=600, motion="bezier", look=ObjectLook(orient=Orient(upright=False)))
+    still, _ = L.build_lottie(sc, width=800, height=600, look=ObjectLook(orient=Orient(along_path=False)))
     ref = heading_deg(render(still, 0))
     _, tr = trace_px(sc, fit)
     for f in sample_frames(sc.frames, 9):     # includes the first and the last frame

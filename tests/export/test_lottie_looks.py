@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from kfeditor.core.look import ImageError, Look, Orient, Sprite, orientation
+from kfeditor.core.look import ImageError, ObjectLook, Orient, Sprite, orientation
 from kfeditor.core.path import Path
 from kfeditor.core.scene import Scene
 from kfeditor.export import lottie as L
@@ -37,21 +37,21 @@ def _fills(layer):
 @pytest.mark.parametrize("kind", ["circle", "square", "triangle", "arrow"])
 def test_shapes_are_shape_layers_of_the_sprites_size_and_colour(kind):
     sc = _scene()
-    doc, fit = L.build_lottie(sc, look=Look(Sprite(kind, color=(0.8, 0.1, 0.3))))
+    doc, fit = L.build_lottie(sc, look=ObjectLook(Sprite(kind, color=(0.8, 0.1, 0.3))))
     (layer,) = doc["layers"]
     assert layer["ty"] == 4 and layer["nm"] == kind and layer["ao"] == 0
     assert _fills(layer) == [[0.8, 0.1, 0.3]]
     lo, hi = _outline_extent(layer)
     assert max(hi - lo) == pytest.approx(50.0)            # no size: 50 px on its larger side
     assert np.allclose((lo + hi) / 2, 0.0) and layer["ks"]["a"]["k"][:2] == [0.0, 0.0]   # anchored at the centre
-    doc, fit = L.build_lottie(sc, look=Look(Sprite(kind, size=30.0)))
+    doc, fit = L.build_lottie(sc, look=ObjectLook(Sprite(kind, size=30.0)))
     lo, hi = _outline_extent(doc["layers"][0])
     assert max(hi - lo) == pytest.approx(30.0 * fit.scale)  # 30 scene units
     assert _fills(doc["layers"][0]) == [[0.16, 0.42, 0.92]]  # today's blue
 
 
 def test_shapes_point_along_plus_x():
-    doc, _ = L.build_lottie(_scene(), look=Look(Sprite("triangle")))
+    doc, _ = L.build_lottie(_scene(), look=ObjectLook(Sprite("triangle")))
     v = np.asarray(doc["layers"][0]["shapes"][0]["it"][0]["ks"]["k"]["v"])
     tip = v[np.argmax(v[:, 0])]
     assert tip[1] == 0.0 and (v[:, 0] < tip[0]).sum() == 2
@@ -63,7 +63,7 @@ def test_teapot_keeps_its_pieces_and_takes_a_colour():
     lo, hi = _outline_extent(layer)
     assert max(hi - lo) <= 50.0 + 1e-9                      # the silhouette's larger side (tight)
     assert max(hi - lo) > 49.0
-    doc, _ = L.build_lottie(_scene(), look=Look(Sprite("teapot", color=(1.0, 0.0, 0.0))))
+    doc, _ = L.build_lottie(_scene(), look=ObjectLook(Sprite("teapot", color=(1.0, 0.0, 0.0))))
     fills = _fills(doc["layers"][0])
     assert [1.0, 0.0, 0.0] in fills and [0.72, 0.0, 0.0] in fills
 
@@ -78,7 +78,7 @@ def _png(path, w=40, h=20):
 
 def test_image_is_an_embedded_asset_in_a_precomposition(tmp_path):
     png = _png(tmp_path / "logo.png")
-    look = Look(Sprite("image", image="logo.png", anchor=(0.25, 1.0), size=20.0), base_dir=str(tmp_path))
+    look = ObjectLook(Sprite("image", image="logo.png", anchor=(0.25, 1.0), size=20.0), base_dir=str(tmp_path))
     doc, fit = L.build_lottie(_scene(), look=look)
     (layer,) = doc["layers"]
     assert layer["ty"] == 0 and layer["refId"] == "comp_0"
@@ -97,17 +97,17 @@ def test_image_is_an_embedded_asset_in_a_precomposition(tmp_path):
 
 def test_jpeg_image(tmp_path):
     Image.new("RGB", (30, 60), (0, 120, 255)).save(tmp_path / "p.jpg")
-    doc, _ = L.build_lottie(_scene(), look=Look(Sprite("image", image=str(tmp_path / "p.jpg"))))
+    doc, _ = L.build_lottie(_scene(), look=ObjectLook(Sprite("image", image=str(tmp_path / "p.jpg"))))
     img = doc["assets"][0]
     assert img["p"].startswith("data:image/jpeg;base64,") and (img["w"], img["h"]) == (30, 60)
 
 
 def test_bad_images_are_refused_before_reading(tmp_path):
     with pytest.raises(ImageError, match="no such image file"):
-        L.build_lottie(_scene(), look=Look(Sprite("image", image="gone.png"), base_dir=str(tmp_path)))
+        L.build_lottie(_scene(), look=ObjectLook(Sprite("image", image="gone.png"), base_dir=str(tmp_path)))
     (tmp_path / "text.png").write_text("not an image")
     with pytest.raises(ImageError, match="not a PNG or JPEG"):
-        L.build_lottie(_scene(), look=Look(Sprite("image", image="text.png"), base_dir=str(tmp_path)))
+        L.build_lottie(_scene(), look=ObjectLook(Sprite("image", image="text.png"), base_dir=str(tmp_path)))
 
 
 def _trace_orientation(sc, orient):
@@ -120,8 +120,8 @@ def _trace_orientation(sc, orient):
                                     Orient(along_path=False, offset=-45.0)])
 def test_rotation_and_mirroring_replay_the_trace(motion, orient):
     sc = _scene(frames=90)
-    doc, fit = L.build_lottie(sc, motion=motion, look=Look(Sprite("arrow"), orient))
-    rep = L.deviation_report(doc, fit, sc, look=Look(Sprite("arrow"), orient))
+    doc, fit = L.build_lottie(sc, motion=motion, look=ObjectLook(Sprite("arrow"), orient))
+    rep = L.deviation_report(doc, fit, sc, look=ObjectLook(Sprite("arrow"), orient))
     tol = 1e-9 if motion == "frames" else lottie_look.ROTATION_TOL_DEG + 1e-9
     assert rep["max_angle_deviation_deg"] <= tol and rep["mirror_mismatches"] == 0
     ks = doc["layers"][0]["ks"]
@@ -142,7 +142,7 @@ def test_rotation_and_mirroring_replay_the_trace(motion, orient):
 
 def test_force_along_path_is_orient_option():
     sc = _scene()
-    fixed = Look(Sprite("arrow"), Orient(along_path=False, offset=10.0))
+    fixed = ObjectLook(Sprite("arrow"), Orient(along_path=False, offset=10.0))
     doc, fit = L.build_lottie(sc, look=fixed)
     r = doc["layers"][0]["ks"]["r"]
     assert r["a"] == 0 and r["k"] == pytest.approx(-10.0, abs=1e-12)
@@ -166,7 +166,7 @@ def test_a_v1_scene_now_turns_and_mirrors_its_teapot():
 
 def test_sized_sprite_stays_inside_the_composition():
     sc = _scene()
-    doc, fit = L.build_lottie(sc, width=400, height=400, look=Look(Sprite("square", size=80.0)))
+    doc, fit = L.build_lottie(sc, width=400, height=400, look=ObjectLook(Sprite("square", size=80.0)))
     pos = evaluate_property(doc["layers"][0]["ks"]["p"], np.arange(sc.frames))[:, :2]
     half = 80.0 * fit.scale * math.sqrt(0.5)
     assert (pos - half >= 0).all() and (pos + half <= 400).all()
@@ -192,7 +192,7 @@ def _centroid(img):
 @pytest.mark.parametrize("kind", ["circle", "square", "triangle", "arrow"])
 def test_rlottie_draws_shapes_where_the_trace_says(kind):
     sc = _scene(frames=40)
-    look = Look(Sprite(kind, size=40.0))
+    look = ObjectLook(Sprite(kind, size=40.0))
     doc, fit = L.build_lottie(sc, width=400, height=400, look=look)
     want = fit.to_px(sc.sample(sc.frame_times()))
     for f in (3, 17, 30):
@@ -212,7 +212,7 @@ def test_rlottie_mirrors_the_teapot_heading_left():
     (the left of its silhouette) leads; not upright, it is upside down."""
     sc = _scene(frames=61)
     up, fit = L.build_lottie(sc, width=400, height=400)
-    down, _ = L.build_lottie(sc, width=400, height=400, look=Look(orient=Orient(upright=False)))
+    down, _ = L.build_lottie(sc, width=400, height=400, look=ObjectLook(orient=Orient(upright=False)))
     a, b = _render(up, 30), _render(down, 30)
     # the same silhouette, flipped top to bottom: the lid's dark blue above the centre in one, below in the other
     def lid_side(img):
@@ -226,7 +226,7 @@ def test_rlottie_draws_the_embedded_image(tmp_path):
     _png(tmp_path / "logo.png", 40, 40)
     sc = _scene(frames=40)
     doc, fit = L.build_lottie(sc, width=400, height=400,
-                              look=Look(Sprite("image", image="logo.png"), base_dir=str(tmp_path)))
+                              look=ObjectLook(Sprite("image", image="logo.png"), base_dir=str(tmp_path)))
     img = _render(doc, 12)
     if img[..., 3].max() == 0:
         pytest.skip("this rlottie build does not decode embedded images")

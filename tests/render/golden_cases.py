@@ -89,9 +89,8 @@ IMAGES = ROOT / "assets" / "images"
 
 
 def _look(kind="teapot", orient=None, **kw):
-    from kfeditor.core.look import Orient, Sprite
-    from kfeditor.render.sprites import Look
-    return Look(Sprite(kind, **kw), orient or Orient(), str(IMAGES))
+    from kfeditor.core.look import ObjectLook, Orient, Sprite
+    return ObjectLook(Sprite(kind, **kw), orient or Orient(), str(IMAGES))
 
 
 def _orient(**kw):
@@ -138,13 +137,45 @@ def speed_view(w, h):
     return v
 
 
+def _subsets():
+    from itertools import combinations
+
+    from kfeditor.render.look import LAYERS
+    return [frozenset(c) for n in range(len(LAYERS) + 1) for c in combinations(LAYERS, n)]
+
+
+def look_cases():
+    """``name -> (scene factory, (w, h), time, show, background)``: ``render
+    --show`` (every subset of the four layers) and ``--background`` (issue 19)."""
+    from kfeditor.render.look import LAYERS, format_show
+
+    cases = {}
+    for show in _subsets():
+        label = format_show(show).replace(",", "-") or "none"
+        cases[f"look_show_{label}"] = (lambda: _scene_file("demo"), (240, 160), 0.4, show, None)
+    cases["look_transparent_objects"] = (lambda: _scene_file("demo"), (320, 240), 0.4, frozenset({"objects"}),
+                                         "transparent")
+    cases["look_transparent_all"] = (lambda: _scene_file("loop"), (320, 240), 0.55, frozenset(LAYERS), "transparent")
+    cases["look_background_color"] = (lambda: _scene_file("demo"), (240, 160), 0.4, frozenset(LAYERS), "#203040")
+    return cases
+
+
+def look_of(show, background):
+    from kfeditor.render.look import Look, parse_background
+    return Look(show, None if background is None else parse_background(background))
+
+
 def render_case(name):
     """Render one case with the production renderer: ``(H, W, 4)`` uint8."""
     from kfeditor.render import headless
-    pc, sc, tc, lc = path_cases(), speed_cases(), timing_cases(), sprite_cases()
+    pc, sc, tc, lc = path_cases(), speed_cases(), timing_cases(), look_cases()
+    oc = sprite_cases()
+    if name in oc:
+        factory, (w, h), t, object_look = oc[name]
+        return headless.render_frame(factory(), w, h, time=t, object_look=object_look())
     if name in lc:
-        factory, (w, h), t, look = lc[name]
-        return headless.render_frame(factory(), w, h, time=t, look=look())
+        factory, (w, h), t, show, background = lc[name]
+        return headless.render_frame(factory(), w, h, time=t, look=look_of(show, background))
     if name in tc:
         from kfeditor.render.timing_marks import TimingOptions
         kind, factory, (w, h), t, opts = tc[name]
@@ -181,4 +212,5 @@ def speed_renderer():
 
 
 def all_cases():
-    return sorted(path_cases()) + sorted(speed_cases()) + sorted(timing_cases()) + sorted(sprite_cases())
+    return (sorted(path_cases()) + sorted(speed_cases()) + sorted(timing_cases()) + sorted(look_cases())
+            + sorted(sprite_cases()))

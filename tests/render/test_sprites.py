@@ -16,7 +16,7 @@ from kfeditor.core.look import DEFAULT_COLOR, Orient, Sprite
 from kfeditor.core.scene import load_scene
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import headless
-from kfeditor.render.sprites import Look, SpriteItem, image_box
+from kfeditor.render.sprites import ObjectLook, SpriteItem, image_box
 
 from .golden_cases import SCENES
 
@@ -39,7 +39,7 @@ def _view(scale=1.0, w=400, h=300):
 
 
 def _render(scene, look, t=0.5, view=None, w=400, h=300):
-    return headless.render_frame(scene, w, h, time=t, look=look, view=view)
+    return headless.render_frame(scene, w, h, time=t, object_look=look, view=view)
 
 
 def _mask(img, rgb, tol=3):
@@ -67,16 +67,16 @@ def _red():
 def test_default_look_is_todays_teapot(gl):
     scene = _demo()
     base = headless.render_frame(scene, 320, 240, time=0.62)
-    assert np.array_equal(headless.render_frame(scene, 320, 240, time=0.62, look=Look()), base)
+    assert np.array_equal(headless.render_frame(scene, 320, 240, time=0.62, object_look=ObjectLook()), base)
     # The teapot in today's colour and size, but written out: the general path draws the same pixels.
-    same = Look(Sprite("teapot", color=DEFAULT_COLOR))
-    assert np.array_equal(headless.render_frame(scene, 320, 240, time=0.62, look=same), base)
+    same = ObjectLook(Sprite("teapot", color=DEFAULT_COLOR))
+    assert np.array_equal(headless.render_frame(scene, 320, 240, time=0.62, object_look=same), base)
 
 
 def test_teapot_colour_and_size_change_it(gl):
     scene = _demo()
     base = headless.render_frame(scene, 320, 240, time=0.62)
-    red = headless.render_frame(scene, 320, 240, time=0.62, look=Look(Sprite("teapot", color=_red())))
+    red = headless.render_frame(scene, 320, 240, time=0.62, object_look=ObjectLook(Sprite("teapot", color=_red())))
     assert (red != base).any()
     diff = np.abs(red.astype(int) - base.astype(int)).max(axis=2) > 0
     x0, x1, y0, y1 = _extent(diff)
@@ -86,22 +86,22 @@ def test_teapot_colour_and_size_change_it(gl):
 def test_colour_is_exact_at_the_centre(gl):
     scene = _straight()
     for kind in ("circle", "square", "triangle", "arrow"):
-        img = _render(scene, Look(Sprite(kind, color=_red())), view=_view())
+        img = _render(scene, ObjectLook(Sprite(kind, color=_red())), view=_view())
         assert tuple(img[150, 200, :3]) == RED, kind      # the object sits on the view centre
-    img = _render(scene, Look(Sprite("circle")), view=_view())
+    img = _render(scene, ObjectLook(Sprite("circle")), view=_view())
     assert tuple(img[150, 200, :3]) == tuple(round(c * 255) for c in DEFAULT_COLOR)
 
 
 @pytest.mark.parametrize("scale", [0.5, 1.0, 3.0])
 def test_screen_size_is_fifty_pixels_at_any_zoom(gl, scale):
-    img = _render(_straight(), Look(Sprite("square", color=_red())), view=_view(scale))
+    img = _render(_straight(), ObjectLook(Sprite("square", color=_red())), view=_view(scale))
     x0, x1, y0, y1 = _extent(_covered(img))
     assert x1 - x0 + 1 in (49, 50, 51) and y1 - y0 + 1 in (49, 50, 51)
 
 
 @pytest.mark.parametrize("scale", [0.5, 1.0, 2.5])
 def test_size_in_scene_units_scales_with_the_view(gl, scale):
-    img = _render(_straight(), Look(Sprite("circle", size=80.0, color=_red())), view=_view(scale))
+    img = _render(_straight(), ObjectLook(Sprite("circle", size=80.0, color=_red())), view=_view(scale))
     x0, x1, y0, y1 = _extent(_covered(img))
     assert abs((x1 - x0 + 1) - 80 * scale) <= 1.5 and abs((y1 - y0 + 1) - 80 * scale) <= 1.5
 
@@ -110,7 +110,7 @@ def test_content_scale_multiplies_screen_size(gl):
     r = headless._renderer()
     r.content_scale = 2.0
     try:
-        img = _render(_straight(), Look(Sprite("square", color=_red())), view=_view())
+        img = _render(_straight(), ObjectLook(Sprite("square", color=_red())), view=_view())
     finally:
         r.content_scale = 1.0
     x0, x1, _, _ = _extent(_covered(img))
@@ -125,7 +125,7 @@ def test_shapes_point_along_the_heading(gl):
         d = np.array([math.cos(math.radians(deg)), math.sin(math.radians(deg))])
         for kind in ("triangle", "arrow"):
             for orient in (Orient(), Orient(upright=False)):
-                img = _render(_straight(d), Look(Sprite(kind, color=_red()), orient), view=_view())
+                img = _render(_straight(d), ObjectLook(Sprite(kind, color=_red()), orient), view=_view())
                 ys, xs = np.nonzero(_covered(img))
                 along = (xs - 200) * d[0] + (150 - ys) * d[1]        # image rows run down
                 perp = -(xs - 200) * d[1] + (150 - ys) * d[0]
@@ -156,15 +156,15 @@ def test_image_anchor_puts_that_point_on_the_object(gl, tmp_path):
     _asym_png(tmp_path / "a.png")
     scene = _straight((1.0, 0.0))
     # anchor (0, 0): the image's top-left corner at the object, the image to its lower right
-    img = _render(scene, Look(Sprite("image", size=64.0, image="a.png", anchor=(0.0, 0.0)), base_dir=str(tmp_path)),
-                  view=_view())
+    img = _render(scene, ObjectLook(Sprite("image", size=64.0, image="a.png", anchor=(0.0, 0.0)),
+                                    base_dir=str(tmp_path)), view=_view())
     opaque = _pure(img)
     x0, x1, y0, y1 = _extent(opaque)
     assert abs(x0 - 200) <= 1 and abs(y0 - 150) <= 1 and abs(x1 - 263) <= 1 and abs(y1 - 181) <= 1
     assert img[165, 210, 0] > 200 and img[165, 250, 2] > 200          # red left, blue right
     # anchor (1, 1): the bottom-right corner at the object
-    img = _render(scene, Look(Sprite("image", size=64.0, image="a.png", anchor=(1.0, 1.0)), base_dir=str(tmp_path)),
-                  view=_view())
+    img = _render(scene, ObjectLook(Sprite("image", size=64.0, image="a.png", anchor=(1.0, 1.0)),
+                                    base_dir=str(tmp_path)), view=_view())
     opaque = _pure(img)
     x0, x1, y0, y1 = _extent(opaque)
     assert abs(x1 - 199) <= 1 and abs(y1 - 149) <= 1 and abs(x0 - 136) <= 1 and abs(y0 - 118) <= 1
@@ -173,19 +173,20 @@ def test_image_anchor_puts_that_point_on_the_object(gl, tmp_path):
 def test_image_heading_left_is_mirrored_unless_not_upright(gl, tmp_path):
     _asym_png(tmp_path / "a.png")
     scene = _straight((-1.0, 0.0))            # heading left
-    look = Look(Sprite("image", size=64.0, image="a.png"), base_dir=str(tmp_path))
+    look = ObjectLook(Sprite("image", size=64.0, image="a.png"), base_dir=str(tmp_path))
     img = _render(scene, look, view=_view())
     # mirrored, upright: forward (+x, the blue half) points left, the green top stays up
     assert img[150, 185, 2] > 200 and img[150, 215, 0] > 200
     assert img[135, 200, 1] > 200
-    flipped = _render(scene, Look(look.sprite, Orient(upright=False), look.base_dir), view=_view())
+    flipped = _render(scene, ObjectLook(look.sprite, Orient(upright=False), look.base_dir), view=_view())
     # turned by pi: blue half left as well, but the green top row now at the bottom
     assert flipped[150, 185, 2] > 200 and flipped[165, 200, 1] > 200 and flipped[135, 200, 1] < 100
 
 
 def test_fixed_orientation_ignores_the_heading(gl):
-    a = _render(_straight((1.0, 1.0)), Look(Sprite("arrow", color=_red()), Orient(along_path=False)), view=_view())
-    b = _render(_straight((-1.0, 0.3)), Look(Sprite("arrow", color=_red()), Orient(along_path=False)), view=_view())
+    fixed = ObjectLook(Sprite("arrow", color=_red()), Orient(along_path=False))
+    a = _render(_straight((1.0, 1.0)), fixed, view=_view())
+    b = _render(_straight((-1.0, 0.3)), fixed, view=_view())
     assert np.array_equal(_mask(a, RED, 0), _mask(b, RED, 0))
     ys, xs = np.nonzero(_mask(a, RED, 40))
     assert xs.max() - 200 > 20 and 200 - xs.min() > 20 and ys.max() - ys.min() < 35   # lies along +x
@@ -202,7 +203,7 @@ def test_missing_and_refused_images_draw_a_crossed_box(gl, tmp_path):
     painter = headless._renderer().sprite_painter()
     decodes = painter.images.decodes
     for name in ("missing.png", "bomb.png"):
-        img = _render(_straight(), Look(Sprite("image", image=name), base_dir=str(tmp_path)), view=_view())
+        img = _render(_straight(), ObjectLook(Sprite("image", image=name), base_dir=str(tmp_path)), view=_view())
         box = np.abs(img[..., :3].astype(int) - np.array([199, 41, 41])).max(axis=2) < 40
         x0, x1, y0, y1 = _extent(box)
         assert 48 <= x1 - x0 <= 53 and 48 <= y1 - y0 <= 53          # a 50 px box (today's screen size)
@@ -217,8 +218,8 @@ def test_an_image_is_decoded_and_uploaded_once(gl, tmp_path):
     _asym_png(tmp_path / "once.png")
     painter = headless._renderer().sprite_painter()
     d0, u0 = painter.images.decodes, painter.images.uploads
-    look = Look(Sprite("image", image="once.png"), base_dir=str(tmp_path))
-    other = Look(Sprite("image", image=str(tmp_path / "once.png"), size=40.0))       # the same file, absolute
+    look = ObjectLook(Sprite("image", image="once.png"), base_dir=str(tmp_path))
+    other = ObjectLook(Sprite("image", image=str(tmp_path / "once.png"), size=40.0))       # the same file, absolute
     for t in np.linspace(0.1, 0.9, 9):
         _render(_straight(), look, t=float(t), view=_view())
         _render(_straight(), other, t=float(t), view=_view())
@@ -266,11 +267,11 @@ def test_image_box():
 def test_look_changes_redraw_and_idle_frames_do_not(gl):
     scene = _demo()
     r = headless._renderer()
-    a = headless.render_frame(scene, 320, 240, time=0.3, look=Look(Sprite("circle")))
+    a = headless.render_frame(scene, 320, 240, time=0.3, object_look=ObjectLook(Sprite("circle")))
     n = r.frame_count
-    b = headless.render_frame(scene, 320, 240, time=0.3, look=Look(Sprite("circle")))
+    b = headless.render_frame(scene, 320, 240, time=0.3, object_look=ObjectLook(Sprite("circle")))
     assert r.frame_count == n and np.array_equal(a, b)
-    c = headless.render_frame(scene, 320, 240, time=0.3, look=Look(Sprite("square")))
+    c = headless.render_frame(scene, 320, 240, time=0.3, object_look=ObjectLook(Sprite("square")))
     assert r.frame_count == n + 1 and (c != a).any()
 
 
