@@ -68,6 +68,7 @@ from kfeditor.export.bezier import params_at_length_fraction, path_bounds, solve
 # The streamed keys and the replay live in their own modules; their names are
 # re-exported here, where the export command and the tests import them.
 from kfeditor.export.lottie_keys import FRAME_BLOCK, Fit, FrameKeys, document_chunks, plain_document  # noqa: F401
+from kfeditor.export.lottie_look import HALF_TURN_TIE, unwrap_headings  # noqa: F401
 from kfeditor.export.lottie_replay import deviation_report, evaluate_property  # noqa: F401
 
 if TYPE_CHECKING:
@@ -253,33 +254,6 @@ def _bezier_motion(scene, fit: Fit, max_piece_px: float = BEZIER_PIECE_PX, tail:
     return {"a": 1, "k": keys}
 
 
-HALF_TURN_TIE = 1e-9
-"""Radians: a step between consecutive headings within this of a half turn
-counts as exactly a half turn (see :func:`unwrap_headings`)."""
-
-
-def unwrap_headings(angles: np.ndarray) -> np.ndarray:
-    """Headings (radians) made continuous for rotation keys: each step from
-    one frame to the next is taken as the short way round, in
-    ``(-pi + HALF_TURN_TIE, pi + HALF_TURN_TIE]``.  A reversal (a step of a
-    half turn, as at a cusp where the path doubles back) therefore always
-    turns counter-clockwise in scene coordinates (the angle grows by pi;
-    clockwise on screen), however rounding placed the two headings around
-    +-pi: the same scene turns the same way on every machine.
-    (``np.unwrap`` keeps the sign of a step of exactly +-pi, so ``0 -> pi``
-    and ``0 -> -pi``, which differ only in the sign of a zero, would turn
-    opposite ways.)"""
-    a = np.asarray(angles, dtype=np.float64)
-    if a.size < 2:
-        return a.copy()
-    step = np.diff(a)
-    step = np.mod(step + np.pi, 2.0 * np.pi) - np.pi             # [-pi, pi)
-    step = np.where(step <= -np.pi + HALF_TURN_TIE, step + 2.0 * np.pi, step)
-    out = np.empty_like(a)
-    out[0] = a[0]
-    np.cumsum(step, out=out[1:])
-    out[1:] += a[0]
-    return out
 
 
 def _frame_values(scene, fit: Fit, orient: bool = True) -> tuple[np.ndarray, np.ndarray | None]:

@@ -42,7 +42,7 @@ from kfeditor.export import teapot
 
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene
-    from kfeditor.export.lottie import Fit
+    from kfeditor.export.lottie_keys import Fit
 
 ROTATION_TOL_DEG = 0.5          # bezier motion: rotation keys added until interpolation is this close
 REFINE_GRID = 20_000            # bezier motion: frames the rotation is checked at (all of them when fewer)
@@ -187,12 +187,40 @@ def image_layer_parts(sprite: Sprite, px: float, image: tuple[str, int, int, str
     return {"refId": comp_id, "w": cw, "h": ch}, [image_asset, comp_asset], (ax * w * f, ay * h * f)
 
 
+HALF_TURN_TIE = 1e-9
+"""Radians: a step between consecutive headings within this of a half turn
+counts as exactly a half turn (see :func:`unwrap_headings`)."""
+
+
+def unwrap_headings(angles: np.ndarray) -> np.ndarray:
+    """Headings (radians) made continuous for rotation keys: each step from
+    one frame to the next is taken as the short way round, in
+    ``(-pi + HALF_TURN_TIE, pi + HALF_TURN_TIE]``.  A reversal (a step of a
+    half turn, as at a cusp where the path doubles back) therefore always
+    turns counter-clockwise in scene coordinates (the angle grows by pi;
+    clockwise on screen), however rounding placed the two headings around
+    +-pi: the same scene turns the same way on every machine.
+    (``np.unwrap`` keeps the sign of a step of exactly +-pi, so ``0 -> pi``
+    and ``0 -> -pi``, which differ only in the sign of a zero, would turn
+    opposite ways.)"""
+    a = np.asarray(angles, dtype=np.float64)
+    if a.size < 2:
+        return a.copy()
+    step = np.diff(a)
+    step = np.mod(step + np.pi, 2.0 * np.pi) - np.pi             # [-pi, pi)
+    step = np.where(step <= -np.pi + HALF_TURN_TIE, step + 2.0 * np.pi, step)
+    out = np.empty_like(a)
+    out[0] = a[0]
+    np.cumsum(step, out=out[1:])
+    out[1:] += a[0]
+    return out
+
+
 # -- rotation and mirroring ---------------------------------------------------------
 
 def lottie_degrees(rotation: np.ndarray) -> np.ndarray:
     """Trace rotations (radians, any sequence) -> Lottie ``r`` values:
     unwrapped (each step the short way round), then ``-degrees``."""
-    from kfeditor.export.lottie import unwrap_headings
     r = unwrap_headings(np.asarray(rotation, dtype=np.float64))
     np.degrees(r, out=r)
     np.negative(r, out=r)
