@@ -43,6 +43,7 @@ from kfeditor.core.path import Path
 from kfeditor.core.point_input import COORD_LIMIT
 from kfeditor.core.scene_object import SceneObject
 from kfeditor.core.speed_validity import problems as speed_problems
+from kfeditor.core.speed_validity import surely_valid
 
 FORMAT = "kfeditor-scene"
 VERSION = 2                         #: the version kfeditor writes
@@ -88,7 +89,7 @@ def _get_validator(name: str = "v2", models: tuple[type, type] = (TimelineFields
         cls = validators.extend(Draft202012Validator, type_checker=checker)
         root = generated_schema(*models)
         _validators[models] = {key: cls({"$defs": root["$defs"], "$ref": f"#/$defs/{key}"})
-                               for key in ("v1", "v2", "point")}
+                               for key in ("v1", "v2", "point", "object")}
         _point_validator = _validators[models]["point"]
     return _validators[models][name]
 
@@ -206,6 +207,8 @@ def _split_points(value):
 
 
 def _range_problems(arr, index, prefix, problems):
+    if not arr.size or (arr.min() >= -COORD_LIMIT and arr.max() <= COORD_LIMIT):
+        return                                  # (NaN and inf fall through to the search below)
     bad = np.argwhere(np.abs(arr) > COORD_LIMIT)
     for r, j in bad[: MAX_REPORTED + 1]:
         i = index[r]
@@ -296,15 +299,15 @@ def _fast_points(holder: dict, where: tuple, problems: list[Problem], point_erro
     return out
 
 
-def _curve_parts(holder: dict, where: tuple, broken: set, fast: dict, problems: list[Problem]) -> dict | None:
+def _curve_parts(holder: dict, where: tuple, broken: set, fast: dict, problems: list[Problem],
+                 speed_ok: bool = False) -> dict | None:
     """The semantic checks of one object's curves (or a version 1 file's):
     speed validity, the fixed points, the pins.  Returns the object's parts
     (``path``, ``speed``, ``pins``, maybe ``path_object``), or None when its
-    structure was already found broken."""
+    structure was already found broken.  ``speed_ok``: its speed points (no
+    pins) were already found valid (:func:`_valid_speeds`)."""
     loc = format_location(where)
     pre = loc + "." if loc else ""
-    if pre and pre in broken:
-        return None
     parts: dict = {"prefix": pre}
     if pre + "path" not in broken:
         sec = holder.get("path", {})
@@ -324,16 +327,32 @@ def _curve_parts(holder: dict, where: tuple, broken: set, fast: dict, problems: 
             parts["pins"] = pins
         elif pins_raw:
             parts["pins"] = ()            # the path's own problems are reported instead
-        for p in speed_problems(pts):
+        for p in () if speed_ok and not pins_raw else speed_problems(pts):
             problems.append(_speed_problem(p, parts.get("pins", ()), pins_raw, pre))
         parts["speed"] = pts
     return parts
 
 
-def _field_values(fields, holder: dict, pre: str, broken: set, parts: dict) -> None:
+def _valid_speeds(objects: list, fast: dict) -> set[int]:
+    """Indices of the objects whose speed points (numpy-read, no pins) are
+    certainly valid, found for all objects in one vectorized pass
+    (:func:`~kfeditor.core.speed_validity.surely_valid`); the others are
+    checked one by one, with their messages."""
+    idx, curves = [], []
+    for i, o in enumerate(objects):
+        arr = fast.get((("objects", i), "speed"))
+        sec = o.get("speed") if isinstance(o, dict) else None
+        if arr is not None and isinstance(sec, dict) and not sec.get("pins"):
+            idx.append(i)
+            curves.append(arr)
+    return {i for i, ok in zip(idx, surely_valid(curves)) if ok} if curves else set()
+
+
+def _field_values(fields, holder: dict, pre: str, broken: set, parts: dict) -> list[Problem]:
     """Each declared field's value from a schema-checked ``holder`` (its
-    default when absent), into ``parts``; a value the field's own check
-    refuses is a problem at its location (raised as ``_FieldProblem``)."""
+    default when absent), into ``parts``; returns the problems of values a
+    field's own check refuses, each at its location."""
+    found = []
     for f in fields:
         if f.name in parts:
             continue
@@ -344,18 +363,57 @@ def _field_values(fields, holder: dict, pre: str, broken: set, parts: dict) -> N
         section = pre + (f.where[0] if len(f.where) > 1 else "")
         if len(f.where) > 1 and section in broken:
             continue
-        if key in sec:
+        if isinstance(sec, dict) and key in sec:
             try:
                 parts[f.name] = f.check(f.read(sec[key]))
-            except ValueError as exc:
-                raise _FieldProblem(Problem(pre + f.location, _plain(str(exc)))) from None
+            except (ValueError, TypeError) as exc:
+                found.append(Problem(pre + f.location, _plain(str(exc))))
         else:
             parts[f.name] = f.default
+    return found
 
 
-class _FieldProblem(Exception):
-    def __init__(self, problem: Problem):
-        self.problem = problem
+_OBJECT = re.compile(r"objects\[(\d+)\]")
+
+
+def _limit_each_object(problems: list[Problem]) -> list[Problem]:
+    """At most ``MAX_REPORTED`` lines for the file's top level and as many
+    for each object (``check`` reports the problems of every object), each
+    group's rest summed up in one line."""
+    groups: dict[int, list[Problem]] = {}
+    for p in dict.fromkeys(problems):
+        m = _OBJECT.match(p.location)
+        groups.setdefault(int(m.group(1)) if m else -1, []).append(p)
+    out = []
+    for k, ps in groups.items():
+        if len(ps) > MAX_REPORTED:
+            where = f" in objects[{k}]" if k >= 0 else ""
+            ps = ps[:MAX_REPORTED] + [Problem(f"objects[{k}]" if k >= 0 else "",
+                                              f"... and {len(ps) - MAX_REPORTED} more problem(s){where} not shown")]
+        out.extend(ps)
+    return out
+
+
+def _within(loc: str, outer: str) -> bool:
+    """``loc`` is ``outer`` or inside it (``objects[0].span[1]`` in ``objects[0].span``)."""
+    return loc == outer or loc.startswith(outer + "[") or loc.startswith(outer + ".")
+
+
+def _one_line_each(scanned: list[Problem], schema_probs: list[Problem], rules: list[Problem]) -> list[Problem]:
+    """One line per problem: a refused number (``scanned``) stands alone
+    where it is (no rule then judges its stand-in 0); the plain rules of a
+    field (a name's, a span's) replace the schema's words at and below
+    their location; the rest of the schema's problems stay."""
+    rules = [r for r in rules if not any(_within(s.location, r.location) for s in scanned)]
+    seen: set[str] = set()
+    kept_rules = []
+    for r in rules:
+        if r.location not in seen:
+            seen.add(r.location)
+            kept_rules.append(r)
+    stronger = scanned + kept_rules
+    schema_probs = [p for p in schema_probs if not any(_within(p.location, x.location) for x in stronger)]
+    return scanned + schema_probs + kept_rules
 
 
 def _plain(message: str) -> str:
@@ -364,17 +422,67 @@ def _plain(message: str) -> str:
     return re.sub(r"^(a span|a name|frames|fps|loop|visible|locked) (must|needs|has|is|may)", r"\2", message)
 
 
+_OBJECT_KEYS = frozenset(("name", "path", "speed", "span", "visible", "locked"))
+_MAX_OBJECTS = 1000             # the schema's objects.maxItems
+
+
+def _unit_number(x) -> bool:
+    return (type(x) is float or type(x) is int) and 0 <= x <= 1
+
+
+def _plain_object(o) -> bool:
+    """Whether the schema's ``object`` accepts ``o`` (an object whose point
+    lists ``_fast_points`` already replaced), decided in a few dict looks;
+    False only means "ask jsonschema" (which then explains any problem).
+    jsonschema costs milliseconds an object, most of a 50-object load."""
+    if type(o) is not dict or not o.keys() <= _OBJECT_KEYS:
+        return False
+    name = o.get("name")
+    if type(name) is not str or not 1 <= len(name) <= 64:
+        return False
+    path = o.get("path", {})
+    if type(path) is not dict or not path.keys() <= {"alpha", "points"}:
+        return False
+    if ("alpha" in path and not _unit_number(path["alpha"])) or \
+            ("points" in path and not (type(path["points"]) is list and len(path["points"]) not in (1, 2))):
+        return False
+    speed = o.get("speed", {})
+    if type(speed) is not dict or not speed.keys() <= {"points", "pins"}:
+        return False
+    if "points" in speed and not (type(speed["points"]) is list and len(speed["points"]) >= 4):
+        return False
+    pins = speed.get("pins", [])
+    if type(pins) is not list or not all(type(p) is dict and p.keys() == {"keyframe", "point"}
+                                         and type(p["keyframe"]) is int and type(p["point"]) is int for p in pins):
+        return False
+    span = o.get("span", [0, 1])
+    if type(span) is not list or len(span) != 2 or not (_unit_number(span[0]) and _unit_number(span[1])):
+        return False
+    return all(type(o.get(k, True)) is bool for k in ("visible", "locked"))
+
+
 def _structure(doc: dict, version: int, problems: list[Problem], fast: dict,
                models: tuple[type, type] = (TimelineFields, SceneObject)) -> None:
     """Layer 1 for a whole document of ``version``: the published schema,
-    point lists checked by numpy."""
-    validator = _get_validator(f"v{version}", models)
+    point lists checked by numpy; the objects that :func:`_plain_object`
+    cannot pass alone are checked by the schema's ``object``, located."""
     point_errors: list = []
     stand_in = _fast_points(doc, (), problems, point_errors, fast) if version == 1 else dict(doc)
     if version == 2 and isinstance(doc.get("objects"), (list, tuple)):
-        stand_in["objects"] = [_fast_points(o, ("objects", i), problems, point_errors, fast)
-                               if isinstance(o, dict) else o for i, o in enumerate(doc["objects"])]
-    errors = point_errors + [((), e) for e in itertools.islice(validator.iter_errors(stand_in), MAX_REPORTED + 1)]
+        objs = [_fast_points(o, ("objects", i), problems, point_errors, fast)
+                if isinstance(o, dict) else o for i, o in enumerate(doc["objects"])]
+        stand_in["objects"] = objs
+        if len(objs) <= _MAX_OBJECTS:
+            stand_in["objects"] = []            # the top level alone, then each object that needs it
+            object_validator = _get_validator("object", models)
+            for i, o in enumerate(objs):
+                if not _plain_object(o):
+                    point_errors.extend((("objects", i), e)
+                                        for e in itertools.islice(object_validator.iter_errors(o), MAX_REPORTED + 1))
+    validator = _get_validator(f"v{version}", models)
+    n_objects = len(doc["objects"]) if version == 2 and isinstance(doc.get("objects"), (list, tuple)) else 0
+    cap = (MAX_REPORTED + 1) * (1 + n_objects)        # every object's problems are reported
+    errors = point_errors + [((), e) for e in itertools.islice(validator.iter_errors(stand_in), cap)]
     # a value of the wrong type gets one line, not one per rule it then fails
     mistyped = {pre + tuple(e.absolute_path) for pre, e in errors if e.validator == "type"}
     for pre, err in errors:
@@ -478,43 +586,39 @@ def validate_document(data: Any, *, clean: bool | None = None, scene_model: type
             _scan_values(value, problems, (key,), MAX_DEPTH - 1)
     if len(problems) > refused:
         return _limit(problems), None
-    if version == 1 and "objects" in data:
-        problems.append(Problem("objects", "objects is a version 2 key (this file says \"version\": 1)"))
+    scanned = problems
+    rules: list[Problem] = []
+    if type(v) in (int, float) and v == 1 and "objects" in data:
+        rules.append(Problem("objects", "objects is a version 2 key (this file says \"version\": 1)"))
 
     # 2. structure: the schema, with the (usually long) point lists checked
     #    by numpy and replaced by short stand-ins of the same count.
     fast: dict = {}
-    _structure(data, version, problems, fast, (scene_model, object_model))
+    schema_probs: list[Problem] = []
+    _structure(data, version, schema_probs, fast, (scene_model, object_model))
     if version == 2:
-        _v2_rules(data, problems)
+        _v2_rules(data, rules)
 
     # 3. semantics, for every section whose structure is right
-    broken = {_section(p) for p in problems}
+    broken = {_section(p) for p in scanned + schema_probs + rules}
+    semantic: list[Problem] = []
     parts: dict = {"version": version, "objects": []}
-    try:
-        _field_values(fields_of(scene_model), data, "", broken, parts)
-        if version == 1:
-            obj = _curve_parts(data, (), broken, fast, problems)
-            if obj is not None:
-                obj.update(name="object", span=(0.0, 1.0), visible=True, locked=False,
-                           sprite=look.DEFAULT_SPRITE, orient=look.DEFAULT_ORIENT)
-                _field_values(fields_of(object_model), data, "", broken, obj)
-                parts["objects"].append(obj)
-        elif "objects" not in broken or isinstance(data.get("objects"), (list, tuple)):
-            for i, o in enumerate(data.get("objects", [])):
-                if not isinstance(o, dict):
-                    continue
-                obj = _curve_parts(o, ("objects", i), broken, fast, problems)
-                if obj is not None:
-                    try:
-                        _field_values(fields_of(object_model), o, obj["prefix"], broken, obj)
-                    except _FieldProblem as exc:
-                        if all(p.location != exc.problem.location for p in problems):
-                            problems.append(exc.problem)
-                        continue
-                    parts["objects"].append(obj)
-    except _FieldProblem as exc:
-        problems.append(exc.problem)
+    rules += _field_values(fields_of(scene_model), data, "", broken, parts)
+    if version == 1:
+        obj = _curve_parts(data, (), broken, fast, semantic)
+        obj.update(name="object", span=(0.0, 1.0), visible=True, locked=False,
+                   sprite=look.DEFAULT_SPRITE, orient=look.DEFAULT_ORIENT)
+        rules += _field_values(fields_of(object_model), data, "", broken, obj)
+        parts["objects"].append(obj)
+    elif isinstance(data.get("objects"), (list, tuple)):
+        speed_ok = _valid_speeds(data["objects"], fast)
+        for i, o in enumerate(data["objects"]):
+            if not isinstance(o, dict):
+                continue
+            obj = _curve_parts(o, ("objects", i), broken, fast, semantic, i in speed_ok)
+            rules += _field_values(fields_of(object_model), o, obj["prefix"], broken, obj)
+            parts["objects"].append(obj)
+    problems = _one_line_each(scanned, schema_probs, rules) + semantic
     parts["extra"] = {k: v for k, v in data.items() if k not in known}
     problems.sort(key=_sort_key)
-    return _limit(problems), (None if problems else parts)
+    return _limit_each_object(problems), (None if problems else parts)

@@ -1,5 +1,13 @@
-"""The animation as Lottie JSON (bodymovin 5.x): one shape layer, the teapot,
-moving along the path with the speed curve's timing.
+"""The animation as Lottie JSON (bodymovin 5.x): one shape layer per drawn
+object, the teapot, moving along the object's path with its speed curve's
+timing during its span and holding still at the path's start before it and
+at its end after it.
+
+Layers: one per drawn object with a non-empty path (a scene's visible
+objects, or those ``export --object`` names), named (``nm``) exactly as the
+object, ``ind`` its index in ``objects`` plus one, visible the whole
+animation; Lottie lists the topmost layer first, so ``layers[0]`` is the
+last object drawn.  All share one fit transform (below), of all their paths.
 
 Two motion encodings:
 
@@ -9,11 +17,10 @@ Two motion encodings:
 Every integer frame a player shows is exactly the trace (up to float
 rounding of the fit transform) in ANY player, whatever the path or speed
 curve; between frames (players rendering faster than ``fps``) the object
-moves on the chord.  Rotation keyframes come from the trace the same way
-(unwrapped, so interpolation never spins the long way round), mirroring
-as hold keys of the x scale (:mod:`kfeditor.export.lottie_look`).  Size
-grows with the frame count (~250 bytes a frame); refused above
-``MAX_FRAME_KEYS`` frames.  Memory does not
+moves on the chord.  ``--orient`` adds rotation keyframes from the trace
+angle the same way (unwrapped, so interpolation never spins the long way
+round).  Size grows with the frame count (~120 bytes a frame, ~250 with
+``--orient``); refused above ``MAX_FRAME_KEYS`` frames.  Memory does not
 grow with the text: the per-frame keys are kept as arrays
 (:class:`FrameKeys`, ``build_lottie(..., compact=True)``), the text is
 written in blocks (:func:`document_chunks`; both in
@@ -30,26 +37,22 @@ approximate that arc length (rlottie errs by ~0.4 % of a piece's length,
 hence the piece limit), so the result is player-dependent (rlottie: under
 1 px at 800x600 in the tests).
 Size grows with the path and speed-curve complexity, not with the frame
-count.  Rotation is keyed at the position keys (and where needed between,
-:func:`kfeditor.export.lottie_look.bezier_orientation`), never Lottie's
-auto-orient (``ao``), which cannot hold still outside a span.
+count.  ``--orient`` uses Lottie's auto-orient (``ao``).
 
 Coordinates: scene units, y up, are mapped into the composition (``w x h``
 pixels, y down) by a *fit transform*::
 
     X = w / 2 + scale * (x - cx)        Y = h / 2 - scale * (y - cy)
 
-where ``(cx, cy)`` is the centre of the bounding box of the path (all its
-Bezier control points, which contain the curve, and the virtual
+where ``(cx, cy)`` is the centre of the bounding box of the paths (all their
+Bezier control points, which contain the curves, and the virtual
 keyframes), and ``scale`` (px per scene unit) makes that box fit inside the
-composition less a margin of the sprite's radius plus 8 px (a sprite sized
-in scene units grows the box by its radius instead).  A one-keyframe path
-gets ``scale = 1``.  Rotation: Lottie's ``r`` is degrees clockwise on
-screen, so ``r = -degrees(rotation)``, the trace's rotation.
+composition less a margin of the teapot's radius plus 8 px.  A one-keyframe
+path gets ``scale = 1``.  Rotation: Lottie's ``r`` is degrees clockwise on
+screen, so ``r = -degrees(angle)``.
 
-A shape's anchor is the centre of its box; the teapot's is the
-silhouette's area centroid, so the animated position is where the object's
-centroid is drawn, at any rotation; an image's is its ``anchor``.
+The layer's anchor is the silhouette's area centroid, so the animated
+position is where the object's centroid is drawn, at any rotation.
 """
 from __future__ import annotations
 
@@ -60,7 +63,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from kfeditor.core.bezier import bezier_from_coefficients, cubic_value
-from kfeditor.core.look import DEFAULT_OBJECT_LOOK, ObjectLook
+from kfeditor.core.look import ObjectLook
 from kfeditor.core.view import fit_box
 from kfeditor.export import lottie_look, teapot
 from kfeditor.export.bezier import params_at_length_fraction, path_bounds, solve_monotone, split
@@ -72,7 +75,7 @@ from kfeditor.export.lottie_look import HALF_TURN_TIE, unwrap_headings  # noqa: 
 from kfeditor.export.lottie_replay import deviation_report, evaluate_property  # noqa: F401
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene import Scene, SceneObject
 
 LOTTIE_VERSION = "5.7.4"
 MAX_FRAME_KEYS = 1_000_000          # one keyframe per frame: keep files sane
@@ -148,8 +151,8 @@ def shape_items(shape: str, k: float) -> tuple[list[dict], tuple[float, float]]:
 
 def _frame_keys(values, pad: int = 0, hold=None):
     """One linear keyframe per frame for ``values (N, D)`` (each key's value
-    followed by ``pad`` zeros; hold keys where ``hold``), as ``{"a": 1, "k":
-    FrameKeys}``.  Constant values become a static property."""
+    followed by ``pad`` zeros), as ``{"a": 1, "k": FrameKeys}``.  Constant
+    values become a static property."""
     v = np.asarray(values, dtype=np.float64)
     if len(v) == 1 or np.all(v == v[0]):
         return _static([float(x) for x in v[0]] + [0.0] * int(pad))
@@ -191,8 +194,19 @@ def _bezier_motion(scene, fit: Fit, max_piece_px: float = BEZIER_PIECE_PX, tail:
     robustness) is a hold key.  ``tail`` adds 0.01 px straight
     spatial pieces along the heading before frame 0 (from frame -1) and
     after frame N-1 (to frame N), never shown, because rlottie's
-    auto-orient has no direction exactly at the first and last key."""
+    auto-orient has no direction exactly at the first and last key.
+
+    An object moving during a span ``[t_in, t_out]`` other than ``[0, 1]``
+    gets its keys at the global frames of their local times, a hold key at
+    frame 0 before ``t_in`` and one from ``t_out`` to the last frame (no
+    ``tail``: its orientation is given by rotation keys instead)."""
     path, n = scene.path, int(scene.frames)
+    t_in, t_out = getattr(scene, "span", (0.0, 1.0))
+    whole = t_in == 0.0 and t_out == 1.0
+
+    def frame_of(tau):
+        return float(tau * (n - 1)) if whole else float(((1.0 - tau) * t_in + tau * t_out) * (n - 1))
+
     L = float(path.length)
     cum = np.asarray(path.cumulative_lengths, dtype=np.float64)
     seg_len = np.asarray(path.segment_lengths, dtype=np.float64)
@@ -225,7 +239,7 @@ def _bezier_motion(scene, fit: Fit, max_piece_px: float = BEZIER_PIECE_PX, tail:
         sub = fit.to_px(split(ctrl[i], ua, ub))
         if start is None:
             start = sub[0]
-        key = {"t": float(ta * (n - 1)), "s": [float(start[0]), float(start[1]), 0.0]}
+        key = {"t": frame_of(ta), "s": [float(start[0]), float(start[1]), 0.0]}
         if db > da:
             key.update({"i": {"x": [float(x2)], "y": [float(y2)]}, "o": {"x": [float(x1)], "y": [float(y1)]},
                         "to": [float(sub[1, 0] - start[0]), float(sub[1, 1] - start[1]), 0.0],
@@ -234,9 +248,15 @@ def _bezier_motion(scene, fit: Fit, max_piece_px: float = BEZIER_PIECE_PX, tail:
             key["h"] = 1
         keys.append(key)
         start = sub[3]
-    last = {"t": float(n - 1), "s": [float(start[0]), float(start[1]), 0.0]}
+    last = {"t": frame_of(1.0), "s": [float(start[0]), float(start[1]), 0.0]}
     keys.append(last)
-    if tail:
+    if not whole:
+        if keys[0]["t"] > 0.0:
+            keys.insert(0, {"t": 0.0, "s": list(keys[0]["s"]), "h": 1})
+        if last["t"] < n - 1:
+            last["h"] = 1
+            keys.append({"t": float(n - 1), "s": list(last["s"])})
+    elif tail:
         heading = -float(scene.angle_at([0.0])[0])
         step = 0.01 * np.array([math.cos(heading), math.sin(heading)])
         first = keys[0]["s"]
@@ -256,7 +276,7 @@ def _bezier_motion(scene, fit: Fit, max_piece_px: float = BEZIER_PIECE_PX, tail:
 
 
 
-def _frame_values(scene, fit: Fit, orient: bool = True) -> tuple[np.ndarray, np.ndarray | None]:
+def _frame_values(scene, fit: Fit, orient: bool) -> tuple[np.ndarray, np.ndarray | None]:
     """Composition positions ``(N, 2)`` and, with ``orient``, trace headings
     ``(N,)`` (radians) at the frame times, sampled ``FRAME_BLOCK`` frames at
     a time into the two arrays (the same values as one pass)."""
@@ -272,25 +292,41 @@ def _frame_values(scene, fit: Fit, orient: bool = True) -> tuple[np.ndarray, np.
     return pos, heading
 
 
-def build_lottie(scene: Scene, *, width: int = 800, height: int = 600, orient: bool = False,
+def lottie_objects(scene: Scene | SceneObject, objects: Sequence[SceneObject] | None = None
+                   ) -> list[SceneObject]:
+    """The objects that get a layer, in drawing order: ``objects`` (default
+    a scene's visible ones, or the one object) with a non-empty path."""
+    if objects is None:
+        if hasattr(scene, "objects"):
+            from kfeditor.core.trace import drawn
+            objects = drawn(scene)
+        else:
+            objects = [scene]
+    return [o for o in objects if o.path.n_points]
+
+
+def build_lottie(scene: Scene | SceneObject, *, width: int = 800, height: int = 600, orient: bool = False,
                  shape: str = "teapot", name: str = "kfeditor", motion: str = "frames",
-                 compact: bool = False, look: ObjectLook = DEFAULT_OBJECT_LOOK) -> tuple[dict, Fit]:
-    """The Lottie document (a dict) for ``scene`` and the :class:`Fit` used.
+                 compact: bool = False, objects: Sequence[SceneObject] | None = None,
+                 look: ObjectLook | None = None, base_dir: str | None = None) -> tuple[dict, Fit]:
+    """The Lottie document (a dict) for ``scene`` and the :class:`Fit` used:
+    one layer per object of ``objects`` (default the scene's visible ones;
+    see :func:`lottie_objects`), the last drawn first.
 
     With ``compact`` the per-frame key lists stay :class:`FrameKeys` arrays
     (write the text with :func:`document_chunks`; :func:`deviation_report`
     and :func:`evaluate_property` read them as they are); otherwise every
     key is a plain dict, ready for ``json.dumps``.
 
-    ``look``: the object's sprite and orientation (default today's teapot,
-    turning along the path, mirrored instead of upside down; an image
-    sprite's file is read here, after its header check, which raises
-    :class:`~kfeditor.core.look.ImageError`).  ``orient`` (``export
-    --orient``) forces ``along_path``.  ``shape="dot"`` replaces the sprite
-    by a small disc (for tests).  ``motion`` is ``"frames"`` (one key per
-    frame, exact at every frame in any player) or ``"bezier"`` (keys only
-    at segment joins, see :func:`_bezier_motion`); rotation and mirroring
-    follow :mod:`kfeditor.export.lottie_look`.  An empty path gives a
+    Each object is drawn as its sprite and turns by its ``orient``
+    (:mod:`kfeditor.export.lottie_look`; images found in ``base_dir``, the
+    scene file's folder; an image's header is checked before its bytes are
+    read, :class:`~kfeditor.core.look.ImageError` otherwise), or every one
+    as ``look`` when given.  ``orient`` (``export --orient``) forces
+    ``along_path``.  ``shape="dot"`` replaces the sprites by small discs
+    (for tests).  ``motion`` is ``"frames"`` (one key per frame, exact at
+    every frame in any player) or ``"bezier"`` (keys only at segment joins,
+    see :func:`_bezier_motion`).  No object with a non-empty path gives a
     composition with no layers."""
     if motion not in MOTIONS:
         raise ValueError(f"unknown motion encoding {motion!r}")
@@ -301,42 +337,72 @@ def build_lottie(scene: Scene, *, width: int = 800, height: int = 600, orient: b
         from kfeditor.core.errors import UsageError
         raise UsageError(f"Lottie export with one keyframe per frame: animation.frames = {frames} "
                          f"is more than {MAX_FRAME_KEYS}; use --motion bezier")
-    path = scene.path
+    objs = lottie_objects(scene, objects)
     fps = float(scene.fps)
     doc = {"v": LOTTIE_VERSION, "fr": fps, "ip": 0, "op": frames, "w": int(width), "h": int(height),
            "nm": name, "ddd": 0, "assets": [], "layers": [], "markers": [],
            "meta": {"g": "kfeditor"}}
-    sprite = look.sprite
-    if shape == "dot":
-        margin, grow = shape_radius_px("dot", width, height) + MARGIN_PX, 0.0
-    if path.n_points == 0:
+    if not objs:
         return doc, fit_transform((0, 0, 0, 0), width, height, shape_radius_px(shape, width, height) + MARGIN_PX)
-    image = lottie_look.image_data(look.image_file()) if shape != "dot" and sprite.kind == "image" else None
-    if shape != "dot":
-        rad = lottie_look.radius(sprite, image[1:3] if image else None)
-        if sprite.size is None:
-            margin, grow = rad * lottie_look.size_px(sprite, None) + MARGIN_PX, 0.0
+    looks = [look if look is not None else ObjectLook(obj.sprite, obj.orient, base_dir) for obj in objs]
+    images: dict[str, tuple] = {}
+    for lk in looks:
+        f = lk.image_file() if shape != "dot" else None
+        if f is not None and f not in images:
+            images[f] = lottie_look.image_data(f)
+    margin_px, boxes = 0.0, []
+    for obj, lk in zip(objs, looks):
+        b = path_bounds(obj.path)
+        if shape == "dot":
+            margin_px = max(margin_px, shape_radius_px("dot", width, height))
+            boxes.append(b)
+            continue
+        f = lk.image_file()
+        rad = lottie_look.radius(lk.sprite, images[f][1:3] if f else None)
+        grow = 0.0
+        if lk.sprite.size is None:
+            margin_px = max(margin_px, rad * lottie_look.size_px(lk.sprite, None))
         else:
-            margin, grow = MARGIN_PX, rad * sprite.size
-    b = path_bounds(path)
-    fit = fit_transform((b[0] - grow, b[1] - grow, b[2] + grow, b[3] + grow), width, height, margin)
-    layer = {"ddd": 0, "ind": 1, "ty": 4, "nm": shape if shape == "dot" else sprite.kind, "sr": 1}
+            grow = rad * lk.sprite.size
+        boxes.append((b[0] - grow, b[1] - grow, b[2] + grow, b[3] + grow))
+    bb = np.asarray(boxes, dtype=np.float64)
+    fit = fit_transform((bb[:, 0].min(), bb[:, 1].min(), bb[:, 2].max(), bb[:, 3].max()), width, height,
+                        margin_px + MARGIN_PX)
+    k = shape_scale(width, height)
+    from kfeditor.core.trace import object_index
+    for j in reversed(range(len(objs))):        # Lottie: the topmost layer first
+        lk = looks[j]
+        f = lk.image_file() if shape != "dot" else None
+        doc["layers"].append(_object_layer(objs[j], object_index(objs[j], j), fit, shape, k, orient, motion,
+                                           frames, lk, images.get(f) if f else None, doc["assets"]))
+    return (doc if compact else plain_document(doc)), fit
+
+
+def _object_layer(obj, index: int, fit: Fit, shape: str, k: float, orient: bool, motion: str, frames: int,
+                  look: ObjectLook, image: tuple | None, assets: list) -> dict:
+    """One object's layer: its sprite (a shape layer, or a precomposition of
+    its image, whose assets go into ``assets``) moving and turning as the
+    object does (rotation keyed from the trace, mirroring as hold keys of
+    the x scale: :mod:`kfeditor.export.lottie_look`)."""
+    sprite = look.sprite
+    layer: dict = {"ddd": 0, "ind": index + 1, "ty": 4, "nm": obj.name, "sr": 1}
     if shape == "dot":
-        items, anchor = shape_items("dot", shape_scale(width, height))
+        items, anchor = shape_items("dot", k)
         layer["shapes"] = items
     elif image is not None:
-        fields, assets, anchor = lottie_look.image_layer_parts(sprite, lottie_look.size_px(sprite, fit), image, "0")
+        fields, new_assets, anchor = lottie_look.image_layer_parts(sprite, lottie_look.size_px(sprite, fit), image,
+                                                                   str(index))
         layer.update({"ty": 0, **fields})
-        doc["assets"].extend(assets)
+        assets.extend(new_assets)
     else:
         items, anchor = lottie_look.shape_items(sprite, lottie_look.size_px(sprite, fit))
         layer["shapes"] = items
     turn = lottie_look.effective_orient(look, orient)
-    if motion == "bezier" and path.length > 0:
-        p = _bezier_motion(scene, fit)
-        r, sc = lottie_look.bezier_orientation(scene, turn, np.array([k["t"] for k in p["k"]], dtype=np.float64))
+    if motion == "bezier" and obj.path.length > 0:
+        p = _bezier_motion(obj, fit)
+        r, sc = lottie_look.bezier_orientation(obj, turn, np.array([kk["t"] for kk in p["k"]], dtype=np.float64))
     else:
-        pos, heading = _frame_values(scene, fit, True)
+        pos, heading = _frame_values(obj, fit, True)
         p = _frame_keys(pos, pad=1)
         rdeg, hold, mirrored = lottie_look.frame_orientation(heading, turn)
         del heading
@@ -346,5 +412,4 @@ def build_lottie(scene: Scene, *, width: int = 800, height: int = 600, orient: b
         sc = lottie_look.scale_keys(np.arange(len(mirrored), dtype=np.float64), mirrored)
     ks = {"o": _static(100), "r": r, "p": p, "a": _static([anchor[0], anchor[1], 0.0]), "s": sc}
     layer.update({"ks": ks, "ao": 0, "ip": 0, "op": frames, "st": 0, "bm": 0})
-    doc["layers"].append(layer)
-    return (doc if compact else plain_document(doc)), fit
+    return layer

@@ -14,12 +14,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from kfeditor.core.look import DEFAULT_OBJECT_LOOK, ObjectLook, Orient, orientation
+from kfeditor.core.look import DEFAULT_ORIENT, ObjectLook, Orient, orientation
 from kfeditor.export.bezier import cubic_derivatives, cubic_points, params_at_length_fraction, solve_ease
 from kfeditor.export.lottie_keys import FRAME_BLOCK, Fit, FrameKeys
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene import Scene, SceneObject
 
 
 def _ease_value(e, key):
@@ -30,10 +30,9 @@ def _ease_value(e, key):
 @dataclass(frozen=True)
 class _Keys:
     """An animatable property's keys as arrays (what a player reads).
-    ``t is None``: key ``j`` at frame ``j`` (a :class:`FrameKeys` list),
-    linear but for its hold keys (``hold``, None when there are none) and
-    not spatial (``ease``, ``to``, ``ti`` are then ``None``); ``s`` is then
-    the stored values, ``pad`` zeros short."""
+    ``t is None``: key ``j`` at frame ``j`` (a :class:`FrameKeys` list), all
+    linear and not spatial (``ease``, ``hold``, ``to``, ``ti`` are then
+    ``None``); ``s`` is then the stored values, ``pad`` zeros short."""
 
     t: np.ndarray | None
     s: np.ndarray
@@ -51,7 +50,7 @@ def _read_keys(prop) -> _Keys | np.ndarray:
         return np.atleast_1d(np.asarray(prop["k"], dtype=np.float64))
     keys = prop["k"]
     if isinstance(keys, FrameKeys):
-        return _Keys(None, keys.values, keys.pad, keys.hold)
+        return _Keys(None, keys.values, keys.pad)
     K = len(keys)
     t = np.array([float(kf["t"]) for kf in keys])
     s = np.array([np.atleast_1d(np.asarray(kf["s"], dtype=np.float64)) for kf in keys])
@@ -113,12 +112,10 @@ def _evaluate(keys: _Keys | np.ndarray, frames, tangents: bool = False):
     a = seg[inner]
     if t is None:
         x = (f[inner] - a) / 1.0
-        y = x if keys.hold is None else np.where(keys.hold[a], 0.0, x)
+        y = x
         out[inner, :d] = s[a] + y[:, None] * (s[a + 1] - s[a])
         if d >= 2:
             tan[inner] = s[a + 1, :2] - s[a, :2]
-            if keys.hold is not None:
-                tan[inner[keys.hold[a]]] = np.nan
         tan[~(np.linalg.norm(tan, axis=1) > 0)] = np.nan
         return (out, tan) if tangents else out
     hold, spatial = keys.hold, keys.spatial
@@ -145,36 +142,71 @@ def _evaluate(keys: _Keys | np.ndarray, frames, tangents: bool = False):
     return (out, tan) if tangents else out
 
 
-def deviation_report(doc: dict, fit: Fit, scene: Scene, orient: bool = False, chunk: int = FRAME_BLOCK,
-                     look: ObjectLook = DEFAULT_OBJECT_LOOK) -> dict:
-    """Largest distance between the Lottie motion (the written keyframes
-    evaluated by :func:`evaluate_property` at every frame ``0 .. N-1``) and
-    kfeditor's trace (``scene.sample`` at the frame times), in scene units
+def deviation_report(doc: dict, fit: Fit, scene: Scene | SceneObject, orient: bool = False,
+                     chunk: int = FRAME_BLOCK, look: ObjectLook | None = None) -> dict:
+    """How far the Lottie motion is from kfeditor's trace, per object: for
+    every layer, the object of ``scene`` named as the layer (``nm``), the
+    written keyframes evaluated by :func:`evaluate_property` at every frame
+    ``0 .. N-1`` against ``object.sample`` at the frame times, in scene units
     and in composition px; the largest angle between the layer's rotation
     and the trace's (``-degrees(rotation)`` of
-    :func:`kfeditor.core.look.orientation` for ``look.orient``, with
-    ``orient`` forcing ``along_path`` as ``export --orient`` does; a
-    document using auto-orient is measured by its direction of motion);
-    and the frames where the layer's x scale disagrees with the trace's
-    ``mirrored``.  Works through the frames in blocks of ``chunk``
-    (bounded memory); the keys are read once, a :class:`FrameKeys` list
-    as its array."""
+    :func:`kfeditor.core.look.orientation` for the object's ``orient``, or
+    ``look``'s when given; ``orient`` forces ``along_path`` as ``export
+    --orient`` does; auto-orient is measured by its direction of motion)
+    and ``mirror_mismatches``, the frames whose x scale disagrees with the
+    trace's ``mirrored``.
+
+    The report (version 2) lists ``objects`` (one entry per layer, in
+    drawing order: ``name``, ``layer`` index, ``encoding``,
+    ``max_deviation``, ``max_deviation_px``, ``worst_frame``,
+    ``path_length``, ``max_deviation_relative``, with ``orient``
+    ``max_angle_deviation_deg``), and at its top the worst of them
+    (``worst_object`` names it).  Works through the frames in blocks of
+    ``chunk`` (bounded memory); the keys are read once, a
+    :class:`FrameKeys` list as its array."""
     frames = int(scene.frames)
-    rep = {"format": "kfeditor-lottie-report", "version": 1, "frames": frames,
+    rep = {"format": "kfeditor-lottie-report", "version": 2, "frames": frames,
            "fps": float(scene.fps), "fit": fit.as_dict()}
     if not doc["layers"]:
         rep.update({"encoding": "none", "max_deviation": 0.0, "max_deviation_px": 0.0,
-                    "worst_frame": None, "note": "empty path: no object"})
+                    "worst_frame": None, "objects": [], "note": "no object with a path: no layer"})
         return rep
-    layer = doc["layers"][0]
+    objs = {o.name: o for o in (scene.objects if hasattr(scene, "objects") else [scene])}
+    per = []
+    for j in reversed(range(len(doc["layers"]))):     # layers[0] is the topmost, the last drawn
+        layer = doc["layers"][j]
+        obj = objs.get(layer.get("nm"))
+        if obj is None:
+            raise ValueError(f"layer {j} ({layer.get('nm')!r}) is no object of the scene")
+        per.append({"name": obj.name, "layer": j,
+                    **_layer_deviation(layer, fit, obj, frames, orient, chunk, look)})
+    worst = max(per, key=lambda r: r["max_deviation"])
+    encodings = sorted({r["encoding"] for r in per})
+    rep.update({"encoding": encodings[0] if len(encodings) == 1 else ", ".join(encodings),
+                "max_deviation": worst["max_deviation"],
+                "max_deviation_px": max(r["max_deviation_px"] for r in per),
+                "worst_frame": worst["worst_frame"], "worst_object": worst["name"],
+                "path_length": worst["path_length"], "max_deviation_relative": worst["max_deviation_relative"]})
+    rep["max_angle_deviation_deg"] = max(r["max_angle_deviation_deg"] for r in per)
+    rep["mirror_mismatches"] = sum(r["mirror_mismatches"] for r in per)
+    undefined = sum(r.get("frames_without_direction", 0) for r in per)
+    if undefined:
+        rep["frames_without_direction"] = undefined
+    rep["objects"] = per
+    return rep
+
+
+def _layer_deviation(layer: dict, fit: Fit, obj: SceneObject, frames: int, orient: bool, chunk: int,
+                     look: ObjectLook | None = None) -> dict:
+    """One layer's motion against its object's trace (see :func:`deviation_report`)."""
     ks = layer["ks"]
     pk = ks["p"].get("k", ())
     spatial = not isinstance(pk, FrameKeys) and any("to" in k for k in pk if isinstance(k, dict))
-    rep["encoding"] = "spatial Bezier keys at segment joins" if spatial else "one linear keyframe per frame"
+    out: dict = {"encoding": "spatial Bezier keys at segment joins" if spatial else "one linear keyframe per frame"}
     p_keys = _read_keys(ks["p"])
     r_keys = None if layer.get("ao") else _read_keys(ks["r"])
     s_keys = _read_keys(ks["s"]) if "s" in ks else None
-    o = look.orient
+    o = look.orient if look is not None else getattr(obj, "orient", DEFAULT_ORIENT)
     turn = Orient(True, o.upright, o.offset) if orient else o
     worst_units = worst_px = worst_deg = 0.0
     worst_frame = 0
@@ -184,15 +216,17 @@ def deviation_report(doc: dict, fit: Fit, scene: Scene, orient: bool = False, ch
         times = f / (frames - 1)
         got, tan = _evaluate(p_keys, f, tangents=True)
         got_px = got[:, :2]
-        want = np.asarray(scene.sample(times), dtype=np.float64)
+        want = np.asarray(obj.sample(times), dtype=np.float64)
         err_units = np.linalg.norm(fit.to_scene(got_px) - want, axis=1)
         err_px = np.linalg.norm(got_px - fit.to_px(want), axis=1)
         i = int(np.argmax(err_units))
         if start == 0 or err_units[i] > worst_units:
             worst_units, worst_frame = float(err_units[i]), start + i
         worst_px = max(worst_px, float(err_px.max()))
-        rot, mirrored = orientation(np.asarray(scene.angle_at(times), dtype=np.float64), turn)
+        rot, mirrored = orientation(np.asarray(obj.angle_at(times), dtype=np.float64), turn)
         want_deg = -np.degrees(rot)
+        if s_keys is not None:
+            mismatched += int(((_evaluate(s_keys, f)[:, 0] < 0) != mirrored).sum())
         if layer.get("ao"):
             got_deg = np.degrees(np.arctan2(tan[:, 1], tan[:, 0]))
         else:
@@ -202,12 +236,11 @@ def deviation_report(doc: dict, fit: Fit, scene: Scene, orient: bool = False, ch
         undefined += int((~defined).sum())
         if defined.any():
             worst_deg = max(worst_deg, float(diff[defined].max()))
-        if s_keys is not None:
-            mismatched += int(((_evaluate(s_keys, f)[:, 0] < 0) != mirrored).sum())
-    L = float(scene.path_length)
-    rep.update({"max_deviation": worst_units, "max_deviation_px": worst_px, "worst_frame": worst_frame,
-                "path_length": L, "max_deviation_relative": worst_units / L if L > 0 else 0.0,
-                "max_angle_deviation_deg": worst_deg, "mirror_mismatches": mismatched})
+    L = float(obj.path_length)
+    out.update({"max_deviation": worst_units, "max_deviation_px": worst_px, "worst_frame": worst_frame,
+                "path_length": L, "max_deviation_relative": worst_units / L if L > 0 else 0.0})
+    out["max_angle_deviation_deg"] = worst_deg
+    out["mirror_mismatches"] = mismatched
     if undefined:
-        rep["frames_without_direction"] = undefined
-    return rep
+        out["frames_without_direction"] = undefined
+    return out

@@ -1,5 +1,10 @@
-"""``kfeditor render SCENE -o OUT [--time T | --frame K] [--size WxH] [--quiet]
+"""``kfeditor render SCENE -o OUT [--time T | --frame K] [--size WxH] [--object NAME ...] [--quiet]
 [--show LIST] [--background COLOR] [--expect GOLDEN [--tolerance N] [--diff DIFF]]``
+
+Draws every visible object of the scene in drawing order, or with
+``--object NAME`` (repeatable, compared after NFC) only the named ones,
+hidden or not; the view fit covers what is drawn.
+
 
 Output by ``OUT``:
   ``*.png``     one frame (``--time T`` in [0, 1], or ``--frame K`` in
@@ -44,7 +49,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from kfeditor.core.errors import UsageError
-from kfeditor.core.look import ObjectLook, check_images, look_of_scene
+from kfeditor.core.look import check_images, scene_folder
 from kfeditor.core.output import (  # noqa: F401  (MAX_PIXELS, MAX_SIDE re-exported: the size limits)
     MAX_PIXELS,
     MAX_SIDE,
@@ -193,27 +198,30 @@ def write_frames(scene: Scene, out: Target | str, kind: str, frames: Iterable[np
 
 def render_to(scene: Scene, out: Target | str, kind: str, size: tuple[int, int], t: float = 0.0,
               progress: _Progress | None = None, look: Look | None = None,
-              expect: Expectation | None = None, object_look: ObjectLook | None = None) -> dict[str, float]:
+              expect: Expectation | None = None, objects: list | None = None,
+              image_base: str | None = None) -> dict[str, float]:
     """Write ``scene`` to ``out`` (a name or the ``Target`` that
     ``check_output`` gave) and return timing stats
     ``{"frames", "draw_s", "compare_s", "encode_s"}`` (used by the bench).
     ``look``: the layers and background (:mod:`kfeditor.render.look`);
     ``expect``: an :class:`~kfeditor.render.compare.Expectation` each frame
     is checked against as it is drawn, before any encoding (its verdict is
-    the caller's to read).  ``object_look``: how the object is drawn (its
-    sprite and orientation, :mod:`kfeditor.core.look`; default today's teapot)."""
-    from kfeditor.render.headless import fit_view, render_frames
+    the caller's to read); ``objects``: the objects to draw (default the
+    scene's visible ones), each in its own look (sprite and orientation,
+    :mod:`kfeditor.core.look`; images found in ``image_base``)."""
+    from kfeditor.render.headless import drawn_objects, fit_view, render_frames
 
     look = DEFAULT_LOOK if look is None else look
     check_look(kind, look)
     w, h = frame_size(kind, size)
-    view = fit_view(scene, w, h)
+    objs = drawn_objects(scene) if objects is None else list(objects)
+    view = fit_view(objs, w, h)
     stats = {"frames": 0, "draw_s": 0.0, "compare_s": 0.0, "encode_s": 0.0}
     times = np.array([t]) if kind == "png" else scene.frame_times()
     progress = progress or _Progress(len(times), False)
 
     def frames():
-        it = render_frames(scene, times, w, h, view=view, look=look, object_look=object_look)
+        it = render_frames(objs, times, w, h, view=view, look=look, image_base=image_base)
         while True:
             t0 = _time.perf_counter()
             try:
@@ -266,7 +274,8 @@ def render_command(args: argparse.Namespace) -> int:
     target = _check_writable(out, kind, args.scene)
     scene = load_scene(args.scene)
     check_images(scene, args.scene)               # image headers, before any decoding (SPEC section 7)
-    object_look = look_of_scene(scene, args.scene)
+    from kfeditor.core.commands import drawn_option
+    objects = drawn_option(scene, getattr(args, "objects", None), "render")
     from kfeditor.core.scene import display_name
     check_fps(kind, scene.fps, display_name(args.scene))
     t = _frame_time(args, scene)
@@ -282,7 +291,7 @@ def render_command(args: argparse.Namespace) -> int:
     try:
         with expect if expect is not None else contextlib.nullcontext():
             render_to(scene, target, kind, size, t=t, progress=progress, look=look, expect=expect,
-                      object_look=object_look)
+                      objects=objects, image_base=scene_folder(args.scene))
     except ContextError as exc:
         print(f"kfeditor render: {exc}", file=sys.stderr)
         return 1

@@ -65,7 +65,7 @@ import numpy as np
 from OpenGL import GL
 
 from kfeditor.core.curve import Curve
-from kfeditor.core.look import DEFAULT_OBJECT_LOOK
+from kfeditor.core.look import DEFAULT_ORIENT, DEFAULT_SPRITE, ObjectLook
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import draw_order, shaders, style
 from kfeditor.render.canvas_geometry import CanvasGeometry
@@ -122,6 +122,7 @@ class CanvasRenderer:
         self.in_place_count = 0        # rebuilds done by re-tessellating a few segments in place
         self._key = None
         self._built_for = None
+        self._many_paths: tuple | None = None    # the paths of the last build of several objects
         self._static_key = None
         self._frame_key = None
         self._geo = CanvasGeometry()
@@ -150,7 +151,8 @@ class CanvasRenderer:
             GL.glBindVertexArray(0)
             self.markers = MarkerPainter(samples, teapot_segments)
             self.timing_gl = TimingPainter()
-        self.object_look = DEFAULT_OBJECT_LOOK   # how the animated object is drawn (kfeditor.core.look.ObjectLook)
+        self.object_look: ObjectLook | None = None   # how every object is drawn; None: each its own look
+        self.image_base: str | None = None       # the folder objects' relative image paths are found in
         self.content_scale = 1.0       # a sprite without a size: SCREEN_SIZE_PX times this
         self._sprites: SpritePainter | None = None
 
@@ -161,8 +163,9 @@ class CanvasRenderer:
         ``width x height`` framebuffer and return the GL texture id (RGBA8,
         origin bottom-left: show it with flipped V).
 
-        ``scene``: a ``Scene`` (or, for ``"path"``, a ``Path``; for
-        ``"speed"``, a ``SpeedCurve``).  ``time``: normalized time of the
+        ``scene``: a ``Scene`` or a ``SceneObject`` (or, for ``"path"``, a
+        ``Path``; for ``"speed"``, a ``SpeedCurve``); on the path canvas also
+        a list of objects, drawn in order (see :meth:`_render_many`).  ``time``: normalized time of the
         animated object (blue teapot on the path, blue dot on the speed
         curve), or None for none.  ``selected`` / ``hover``: control point
         indices (virtual ones included) to ring, or None.  The view is resized
@@ -174,6 +177,8 @@ class CanvasRenderer:
             raise ValueError(f"framebuffer size must be positive, not {width}x{height}")
         if view.width != width or view.height != height:
             view.resize(width, height)
+        if isinstance(scene, (list, tuple)):
+            return self._render_many(list(scene), view, width, height, time)
         kind = self.canvas
         curve = kind.curve_of(scene)
         okey = self.marks.key(self.kind, scene, curve, view, self.timing)
@@ -216,7 +221,7 @@ class CanvasRenderer:
                 self.layer_count += 1
                 self._frame_key = None
             frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
-                         None if time is None else float(time), selected, hover, self.object_look,
+                         None if time is None else float(time), selected, hover, self._look_for(scene),
                          self.content_scale)
             if frame_key == self._frame_key:
                 self.changed_rects = []
@@ -224,11 +229,72 @@ class CanvasRenderer:
                 shown_time = time if self.look.shows("objects") else None
                 items, covers = draw_order.dynamic_items(kind, self.markers, self._geo, lambda: self._out.fbo,
                                                          scene, curve, view, shown_time, selected, hover,
-                                                         look=self.object_look, sprites=self.sprite_painter,
+                                                         look=self._look_for(scene), sprites=self.sprite_painter,
                                                          content_scale=self.content_scale)
                 self._compose(items, proj, width, height)
                 if self._dirty and covers and self.look.shows("keyframes"):   # the editable points over the object
                     draw_order.points_over(kind, self.markers, self._geo, view, covers, proj, width, height)
+                self._frame_key = frame_key
+                self.frame_count += 1
+        return self._out.texture
+
+    def _render_many(self, objs: list, view: Ortho2D, width: int, height: int, time: float | None) -> int:
+        """Several objects (``kfeditor render`` of a scene of many, or of
+        none): the static layer holds every object's curve, handle lines and
+        keyframe markers, object after object in drawing order (the first
+        drawn first, under the others); a frame draws every object's moving
+        teapot over it, in the same order, so no path hides a moving object,
+        and then each object's keyframes under its own teapot once more (as
+        for one object: :mod:`~kfeditor.render.draw_order`).
+        No rings and no timing marks; the geometry is rebuilt when a path
+        changes or the zoom does, the static layer when the view does."""
+        kind = self.canvas
+        if kind.name != "path":
+            raise ValueError("several objects are drawn on the path canvas only")
+        paths = tuple(o.path for o in objs)
+        key = ("many", tuple(int(p.revision) for p in paths), float(view.scale[0]), float(view.scale[1]))
+        same = (self._many_paths is not None and len(self._many_paths) == len(paths)
+                and all(a is b for a, b in zip(self._many_paths, paths)) and self._key == key)
+        static_key = (key, float(view.center[0]), float(view.center[1]), width, height, None, None)
+        looks = tuple(self._look_for(o) for o in objs)
+        frame_key = (static_key, self.layer_count, tuple(int(o.revision) for o in objs),
+                     None if time is None else float(time), None, None, looks, self.content_scale)
+        if (same and self._out is not None and (self._out.width, self._out.height) == (width, height)
+                and static_key == self._static_key and frame_key == self._frame_key):
+            return self._out.texture
+        with SavedState():
+            self._ensure_targets(width, height)
+            self.markers.ensure_sprite()
+            if not same:
+                self._geo = kind.build_many(list(paths), view)
+                self._strip_vbo.upload(self._geo.vertices)
+                self.markers.upload_instances(self._geo.instances)
+                self._built_for, self._key, self._many_paths = None, key, paths
+                self._static_key = None
+                self.rebuild_count += 1
+            self._overlay = None
+            proj = view.projection_matrix() @ _translate(self._geo.origin)
+            if static_key != self._static_key:
+                self._draw_static(view, proj, width, height)
+                self._layer_rect = None
+                self._static_key = static_key
+                self.layer_count += 1
+                self._frame_key = None
+            frame_key = (static_key, self.layer_count, *frame_key[2:])
+            if frame_key != self._frame_key:
+                items: list[_Item] = []
+                covered = []
+                for o, part, lk in zip(objs, self._geo.parts, looks):
+                    its, covers = draw_order.dynamic_items(kind, self.markers, part, lambda: self._out.fbo,
+                                                           o, o.path, view, time, None, None, look=lk,
+                                                           sprites=self.sprite_painter,
+                                                           content_scale=self.content_scale)
+                    items += its
+                    covered.append((part, covers))
+                self._compose(items, proj, width, height)
+                for part, covers in covered if self._dirty else ():
+                    if covers:       # each object's keyframes over its own moving teapot, as for one object
+                        draw_order.points_over(kind, self.markers, part, view, covers, proj, width, height)
                 self._frame_key = frame_key
                 self.frame_count += 1
         return self._out.texture
@@ -243,7 +309,7 @@ class CanvasRenderer:
             return False
         static_key = (key, float(view.center[0]), float(view.center[1]), width, height, *split_key(okey), self.look)
         frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
-                     None if time is None else float(time), selected, hover, self.object_look,
+                     None if time is None else float(time), selected, hover, self._look_for(scene),
                      self.content_scale)
         return static_key == self._static_key and frame_key == self._frame_key
 
@@ -262,6 +328,14 @@ class CanvasRenderer:
         (every how many frames), ``ghosts`` and ``ghost_step``, ``badges``,
         ``guides``, and ``evaluations`` (samplings done so far: idle frames add none)."""
         return {**(self._overlay or Overlay(key=())).stats(), "evaluations": self.marks.evaluations}
+
+    def _look_for(self, obj) -> ObjectLook:
+        """How ``obj`` is drawn: :attr:`object_look` when set, else the
+        object's own sprite and orientation (today's for a bare curve)."""
+        if self.object_look is not None:
+            return self.object_look
+        return ObjectLook(getattr(obj, "sprite", DEFAULT_SPRITE), getattr(obj, "orient", DEFAULT_ORIENT),
+                          self.image_base)
 
     def sprite_painter(self) -> SpritePainter:
         """The painter of sprites other than the teapot (made on first use;
@@ -398,11 +472,14 @@ class CanvasRenderer:
             blit(self._ms.fbo, target, x0, y0, x1, y1)
             # Strips and markers antialias themselves: one sample per pixel (module docstring, "Layers").
             GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, target)
-            if look.shows("path"):
-                self._draw_strips(proj, w, h)
-            if look.shows("keyframes"):
-                for first, count, st in kind.static_draws(geo):
-                    self.markers.draw_group(first, count, st, proj, w, h)
+            for part in geo.parts if geo.parts is not None else (geo,):
+                if look.shows("path"):
+                    self._draw_strips(proj, w, h, part.strips)
+                if look.shows("keyframes"):
+                    for first, count, st in kind.static_draws(part):
+                        self.markers.draw_group(first, count, st, proj, w, h)
+                    if part is not geo and kind.sprite_group is not None:   # several objects: one after another
+                        self.markers.draw_sprites(*part.groups.get(kind.sprite_group, (0, 0)), proj, w, h)
         sprites = (lambda: self.markers.draw_sprites(*geo.groups.get(kind.sprite_group, (0, 0)), proj, w, h))
         has_sprites = kind.sprite_group is not None and look.shows("keyframes")
         if post:                               # dots under the keyframe sprites (timing_gl.PostLayer)
@@ -410,7 +487,7 @@ class CanvasRenderer:
                               sprites if has_sprites else None,
                               lambda: tg.draw_under(proj, w, h),
                               lambda: tg.draw_path_badges(proj, w, h) if kind.name == "path" else None)
-        elif has_sprites:
+        elif has_sprites and geo.parts is None:
             # Sprites are pixel-aligned and pre-antialiased: MSAA adds nothing
             # but cost, so they go on top of the resolved layer.
             GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self._static.fbo)
@@ -418,14 +495,15 @@ class CanvasRenderer:
         GL.glDisable(GL.GL_SCISSOR_TEST)
         GL.glBindVertexArray(0)
 
-    def _draw_strips(self, proj: np.ndarray, w: int, h: int) -> None:
-        if not self._geo.strips:
+    def _draw_strips(self, proj: np.ndarray, w: int, h: int, strips: list | None = None) -> None:
+        strips = self._geo.strips if strips is None else strips
+        if not strips:
             return
         s = self._stroke
         s.use_on_canvas(proj, w, h)
         s.set_f("u_feather", style.FEATHER_PX)
         GL.glBindVertexArray(self._stroke_vao)
-        for first, count, color, width in self._geo.strips:
+        for first, count, color, width in strips:
             s.set_f("u_color", *color)
             s.set_f("u_half_width", width / 2.0)
             GL.glDrawArrays(GL.GL_TRIANGLE_STRIP, first, count)

@@ -12,7 +12,7 @@ from pathlib import Path as FsPath
 
 import pytest
 
-from kfeditor.core import validation
+from kfeditor.core import fields, validation
 from kfeditor.core.errors import SceneError
 from kfeditor.core.fields import Field, fields_of, schema_slot
 from kfeditor.core.history import History
@@ -144,6 +144,8 @@ def throwaway(monkeypatch):
     f.__set_name__(SceneObject, "note")
     monkeypatch.setattr(validation, "_validators", {})
     yield f
+    monkeypatch.undo()
+    fields._FIELDS.clear()
     validation._validators.clear()
 
 

@@ -39,7 +39,7 @@ def test_shapes_are_shape_layers_of_the_sprites_size_and_colour(kind):
     sc = _scene()
     doc, fit = L.build_lottie(sc, look=ObjectLook(Sprite(kind, color=(0.8, 0.1, 0.3))))
     (layer,) = doc["layers"]
-    assert layer["ty"] == 4 and layer["nm"] == kind and layer["ao"] == 0
+    assert layer["ty"] == 4 and layer["nm"] == "object" and layer["ao"] == 0     # named as the object (SPEC 6)
     assert _fills(layer) == [[0.8, 0.1, 0.3]]
     lo, hi = _outline_extent(layer)
     assert max(hi - lo) == pytest.approx(50.0)            # no size: 50 px on its larger side

@@ -87,3 +87,21 @@ def test_export_orient_forces_along_path(tmp_path, capsys):
     r = json.loads(still.read_text())["layers"][0]["ks"]["r"]
     assert r["a"] == 0 and r["k"] == pytest.approx(-30.0, abs=1e-12)
     assert json.loads(turning.read_text())["layers"][0]["ks"]["r"]["a"] == 1
+
+
+def test_every_object_in_its_own_look(gl, tmp_path, capsys):
+    p = tmp_path / "two.json"
+    p.write_text(json.dumps({"format": "kfeditor-scene", "version": 2, "objects": [
+        {"name": "a", "path": PATH, "sprite": {"kind": "circle", "size": 40, "color": "#dc1ed2"}},
+        {"name": "b", "path": {"points": [[0, 150], [100, 150], [200, 250], [300, 150], [400, 150]]},
+         "sprite": {"kind": "square", "size": 40, "color": "#1edc28"}, "orient": {"along_path": False}}]}))
+    out = tmp_path / "two.png"
+    assert main(["render", str(p), "-o", str(out), "--time", "0.5", "--size", "400x300"]) == 0
+    img = np.asarray(Image.open(out).convert("RGB")).astype(int)
+    assert (np.abs(img - [0xDC, 0x1E, 0xD2]).max(axis=2) <= 2).sum() > 200
+    assert (np.abs(img - [0x1E, 0xDC, 0x28]).max(axis=2) <= 2).sum() > 200
+    lottie = tmp_path / "two.json.lottie.json"
+    assert main(["export", str(p), "-o", str(lottie), "--format", "lottie"]) == 0
+    layers = {lay["nm"]: lay for lay in json.loads(lottie.read_text())["layers"]}
+    assert layers["a"]["shapes"][0]["nm"] == "circle" and layers["b"]["shapes"][0]["nm"] == "square"
+    assert layers["b"]["ks"]["r"] == {"a": 0, "k": 0.0} and layers["a"]["ks"]["r"]["a"] == 1
