@@ -150,6 +150,59 @@ def bench_sprites(frames: int = 120, size: tuple[int, int] = (800, 600), warmup:
     out["ratio"] = {k: v / base for k, v in out["per_frame_s"].items()}
     out["all_kinds_vs_teapots"] = sum(out["per_frame_s"].values()) / (len(SPRITE_KINDS) * base)
     return out
+def bench_sprite_objects(n_objects: int = 6, frames: int = 120, size: tuple[int, int] = (800, 600),
+                         kinds: tuple[str, ...] = SPRITE_KINDS, warmup: int = 5) -> dict:
+    """Drawing and reading back ``frames`` frames with ``--show objects`` of
+    ``n_objects`` objects drawn as ``kinds`` (cycled; the image a 512 x 512
+    PNG) against the same objects as teapots (issue 22's targets: six kinds
+    <= 1.3x six teapots; 50 images <= 1.3x 50 teapots), median per frame,
+    each variant first in turn; and the image uploads and decodes."""
+    import os
+    import tempfile
+
+    from PIL import Image
+
+    from kfeditor.core.look import Sprite
+    from kfeditor.core.scene import SceneObject
+    from kfeditor.render import headless
+    from kfeditor.render.look import Look
+
+    w, h = size
+    objs = {"teapots": [], "sprites": []}
+    with tempfile.TemporaryDirectory() as d:
+        png = os.path.join(d, "sprite512.png")
+        yy, xx = np.mgrid[0:512, 0:512]
+        rgba = np.stack([xx % 256, yy % 256, (xx + yy) % 256, np.full_like(xx, 255)], axis=-1).astype(np.uint8)
+        Image.fromarray(rgba, "RGBA").save(png)
+        for i in range(n_objects):
+            base = scene_with_keyframes(12, seed=i + 1)
+            pts = np.array(base.objects[0].path.points) + (0.0, 120.0 * i)
+            for name in objs:
+                from kfeditor.core.path import Path
+                o = SceneObject(f"o{i}", Path(pts))
+                if name == "sprites":
+                    kind = kinds[i % len(kinds)]
+                    o.sprite = Sprite(kind, image=png) if kind == "image" else Sprite(kind)
+                objs[name].append(o)
+        r = headless._renderer()
+        painter = r.sprite_painter()
+        up0, dec0 = painter.images.uploads, painter.images.decodes
+        view = headless.fit_view(objs["teapots"], w, h)
+        look = Look(frozenset({"objects"}))
+        times = np.linspace(0.0, 1.0, frames + warmup)
+        samples: dict[str, list[float]] = {name: [] for name in objs}
+        for i, t in enumerate(times):
+            for name in (list(objs) if i % 2 == 0 else list(objs)[::-1]):
+                t0 = time.perf_counter()
+                next(headless.render_frames(objs[name], [float(t)], w, h, view=view, look=look))
+                if i >= warmup:
+                    samples[name].append(time.perf_counter() - t0)
+        out = {name: statistics.median(v) for name, v in samples.items()}
+        out.update(objects=n_objects, frames=frames, size=f"{w}x{h}", ratio=out["sprites"] / out["teapots"],
+                   uploads=painter.images.uploads - up0, decodes=painter.images.decodes - dec0)
+    return out
+
+
 def bench_looks(n_keyframes: int = 100, size: tuple[int, int] = (800, 600), frames: int = 40,
                 warmup: int = 5) -> dict:
     """Drawing + read-back per frame (median, no encoding) of the full
@@ -243,6 +296,11 @@ def main() -> None:
           "draw+readback {d:.2f} ms ({dr:.2f}x), PNG encode {e:.2f} ms, draw+encode {der:.2f}x".format(
               c=r["clear_s"] * 1e3, d=r["draw_s"] * 1e3, e=r["encode_s"] * 1e3,
               dr=r["draw_ratio"], der=r["draw_encode_ratio"], **r))
+    for n, kinds in ((6, SPRITE_KINDS), (50, ("image",))):
+        so = bench_sprite_objects(n, kinds=kinds)
+        print(f"{n} objects as {'/'.join(kinds)}, --show objects, {so['frames']} frames {so['size']}: "
+              f"teapots {so['teapots'] * 1e3:.2f} ms, sprites {so['sprites'] * 1e3:.2f} ms "
+              f"({so['ratio']:.2f}x, target <= 1.3x); image uploads {so['uploads']}, decodes {so['decodes']}")
     sp = bench_sprites()
     print(f"sprites, {sp['frames']} frames each, {sp['size']} (draw + readback, median per frame): "
           + ", ".join(f"{k} {v * 1e3:.2f} ms ({sp['ratio'][k]:.2f}x)" for k, v in sp["per_frame_s"].items())
