@@ -88,6 +88,7 @@ from kfeditor.render.markers import MarkerPainter
 from kfeditor.render.sprites import SpritePainter
 from kfeditor.render.timing_gl import PostLayer, TimingPainter
 from kfeditor.render.timing_marks import Overlay, TimingMarks, TimingOptions, split_key
+from kfeditor.render.underlay import Underlay, UnderlayStrips, underlay_key
 
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene
@@ -137,6 +138,8 @@ class CanvasRenderer:
         self.look: Look = DEFAULT_LOOK  # which layers, on what background (render --show / --background)
         self.marks = TimingMarks()     # their arrays, cached per scene revision
         self._overlay: Overlay | None = None
+        self.strip_alpha = 1.0     # opacity of the curve strips (the editor's hidden active object: 0)
+        self.underlay: Underlay | None = None   # lines under the curve (the editor's other objects)
         with SavedState():
             self._grid = Program(shaders.GRIDLINE_VS, shaders.GRIDLINE_FS)
             self._rect = Program(shaders.QUAD_VS, shaders.RECT_FS)
@@ -150,6 +153,7 @@ class CanvasRenderer:
             attrib(2, 1, STRIP_FLOATS, 4)
             GL.glBindVertexArray(0)
             self.markers = MarkerPainter(samples, teapot_segments)
+            self._underlay = UnderlayStrips()
             self.timing_gl = TimingPainter()
         self.object_look: ObjectLook | None = None   # how every object is drawn; None: each its own look
         self.image_base: str | None = None       # the folder objects' relative image paths are found in
@@ -192,22 +196,22 @@ class CanvasRenderer:
             if kind.sprite_group is not None:
                 self.markers.ensure_sprite()
             old_geo, old_key, old_static = self._geo, self._key, self._static_key
+            same_curve = self._built_for is curve      # (another object's curve: redraw it all)
             self._ensure_geometry(curve, view)
             self._ensure_overlay(scene, okey)
+            ukey = self._underlay.ensure(self.underlay, (float(view.scale[0]), float(view.scale[1])))
             proj = view.projection_matrix() @ _translate(self._geo.origin)
             mkey, dkey = split_key(okey)
             static_key = (self._key, float(view.center[0]), float(view.center[1]), width, height, mkey, dkey,
-                          self.look)
+                          self.look, self.strip_alpha, ukey)
             if static_key != self._static_key:
                 rect = None
                 post = dkey is not None
-                same_look = old_static is not None and old_static[7:] == static_key[7:]
-                if not same_look:
-                    pass                       # another look: a full redraw
-                elif (old_static is not None and old_key is not None and old_key != self._key
+                same_rest = old_static is not None and old_static[7:] == static_key[7:]   # look and underlay
+                if (same_curve and same_rest and old_key is not None and old_key != self._key
                         and old_key[1:] == self._key[1:] and old_static[1:6] == static_key[1:6]):
                     rect = kind.changed_rect(old_geo, self._geo, view, width, height, self.markers.sprite_size)
-                elif post and old_static is not None and old_static[:6] == static_key[:6]:
+                elif same_curve and same_rest and post and old_static[:6] == static_key[:6]:
                     # Only marks drawn after the resolve changed (the speed canvas's guides
                     # in a path drag, the dots in a speed drag): the picture under them stands.
                     rect = (0, 0, 0, 0)
@@ -255,7 +259,7 @@ class CanvasRenderer:
         key = ("many", tuple(int(p.revision) for p in paths), float(view.scale[0]), float(view.scale[1]))
         same = (self._many_paths is not None and len(self._many_paths) == len(paths)
                 and all(a is b for a, b in zip(self._many_paths, paths)) and self._key == key)
-        static_key = (key, float(view.center[0]), float(view.center[1]), width, height, None, None)
+        static_key = (key, float(view.center[0]), float(view.center[1]), width, height, None, None, self.look)
         looks = tuple(self._look_for(o) for o in objs)
         frame_key = (static_key, self.layer_count, tuple(int(o.revision) for o in objs),
                      None if time is None else float(time), None, None, looks, self.content_scale)
@@ -284,15 +288,16 @@ class CanvasRenderer:
             if frame_key != self._frame_key:
                 items: list[_Item] = []
                 covered = []
+                shown_time = time if self.look.shows("objects") else None
                 for o, part, lk in zip(objs, self._geo.parts, looks):
                     its, covers = draw_order.dynamic_items(kind, self.markers, part, lambda: self._out.fbo,
-                                                           o, o.path, view, time, None, None, look=lk,
+                                                           o, o.path, view, shown_time, None, None, look=lk,
                                                            sprites=self.sprite_painter,
                                                            content_scale=self.content_scale)
                     items += its
                     covered.append((part, covers))
                 self._compose(items, proj, width, height)
-                for part, covers in covered if self._dirty else ():
+                for part, covers in covered if self._dirty and self.look.shows("keyframes") else ():
                     if covers:       # each object's keyframes over its own moving teapot, as for one object
                         draw_order.points_over(kind, self.markers, part, view, covers, proj, width, height)
                 self._frame_key = frame_key
@@ -307,7 +312,9 @@ class CanvasRenderer:
         key = (int(curve.revision), float(view.scale[0]), float(view.scale[1]))
         if self._built_for is not curve or self._key != key:
             return False
-        static_key = (key, float(view.center[0]), float(view.center[1]), width, height, *split_key(okey), self.look)
+        static_key = (key, float(view.center[0]), float(view.center[1]), width, height, *split_key(okey),
+                      self.look, self.strip_alpha,
+                      underlay_key(self.underlay, (float(view.scale[0]), float(view.scale[1]))))
         frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
                      None if time is None else float(time), selected, hover, self._look_for(scene),
                      self.content_scale)
@@ -394,6 +401,7 @@ class CanvasRenderer:
         if self._sprites is not None:
             self._sprites.release()
             self._sprites = None
+        self._underlay.release()
         GL.glDeleteVertexArrays(2, [self._empty_vao, self._stroke_vao])
         self._key = self._static_key = self._frame_key = None
 
@@ -472,6 +480,8 @@ class CanvasRenderer:
             blit(self._ms.fbo, target, x0, y0, x1, y1)
             # Strips and markers antialias themselves: one sample per pixel (module docstring, "Layers").
             GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, target)
+            if self.underlay is not None:
+                self._underlay.draw(self._stroke, view.projection_matrix(), w, h, self.underlay)
             for part in geo.parts if geo.parts is not None else (geo,):
                 if look.shows("path"):
                     self._draw_strips(proj, w, h, part.strips)
@@ -504,6 +514,8 @@ class CanvasRenderer:
         s.set_f("u_feather", style.FEATHER_PX)
         GL.glBindVertexArray(self._stroke_vao)
         for first, count, color, width in strips:
+            if self.strip_alpha != 1.0:
+                color = (*color[:3], (color[3] if len(color) > 3 else 1.0) * self.strip_alpha)
             s.set_f("u_color", *color)
             s.set_f("u_half_width", width / 2.0)
             GL.glDrawArrays(GL.GL_TRIANGLE_STRIP, first, count)

@@ -72,6 +72,8 @@ class Painter:
         self._text_key = None
         self._released_timing = {"dots": 0, "dot_step": 0, "ghosts": 0, "ghost_step": 0, "badges": 0,
                                  "guides": 0, "evaluations": 0}
+        self.strip_alpha = 1.0                # the curve's opacity (0: a hidden active object, drawn dashed)
+        self.underlay = None                  # lines under the curve (render.underlay: the other objects)
         self.rings = RingSprites()            # selection-ring textures (selection.draw_rings)
         self._rings_failed = False
 
@@ -158,6 +160,8 @@ class Painter:
                 from kfeditor.render.renderer import CanvasRenderer
                 self._renderer = CanvasRenderer(kind=self.kind)
             self._renderer.timing = self.timing
+            self._renderer.strip_alpha = self.strip_alpha
+            self._renderer.underlay = self.underlay
             if self.kind == "path":         # the object in its own look (SPEC section 7)
                 self._renderer.object_look = ObjectLook(getattr(scene, "sprite", DEFAULT_SPRITE),
                                            getattr(scene, "orient", DEFAULT_ORIENT), self.image_base)
