@@ -349,6 +349,8 @@ class ObjectList:
              "Down the list: drawn earlier, under the one below"),
             (L.OBJ_COPY, has, lambda: self.copy(), 'Copy the active object as scene JSON ("fragment": "objects")'),
             (L.OBJ_PASTE, True, lambda: self.paste(), 'Paste copied objects (taken names get "NAME 2", ...)'),
+            (L.OBJ_LOOK, has, lambda: self._open_look(), "The active object's look: sprite, size, colour, image, "
+                                                           "orientation (View > Object Look...)"),
         )
         for k, (label, enabled, action, tip) in enumerate(buttons):
             if k:
@@ -363,6 +365,10 @@ class ObjectList:
             imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + max(imgui.calc_text_size("M" * 24).x, 260.0))
             imgui.text_colored(col, self.status)
             imgui.pop_text_wrap_pos()
+
+    def _open_look(self) -> None:
+        """The Look window of the active object (kfeditor.ui.look_window)."""
+        self.app.look_window.open = True
 
     def _eye_lock(self, i: int, obj: SceneObject) -> None:
         if _icon_button("eye", obj.visible, _draw_eye):

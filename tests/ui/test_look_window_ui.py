@@ -107,3 +107,20 @@ def test_a_locked_object_refuses(tmp_path):
     run_app(body, tmp_path)
     ok, reason, sprite = seen["r"]
     assert not ok and "locked" in reason and sprite == DEFAULT_SPRITE
+
+
+def test_the_object_list_opens_the_look_of_the_active_object(tmp_path):
+    from tests.ui.test_objects_ui import in_list
+    seen = {}
+
+    def body(ctx, app):
+        in_list(ctx, L.OBJ_LOOK)
+        ctx.yield_(2)
+        seen["open"] = app.look_window.open
+        pick_kind(ctx, "square")
+        ctx.yield_()
+        seen["kind"] = app.scene.sprite.kind
+        screenshot(ctx, "look_window_from_object_list")
+
+    run_app(body, tmp_path)
+    assert seen == {"open": True, "kind": "square"}
