@@ -390,8 +390,9 @@ def _object_layer(obj, index: int, fit: Fit, shape: str, k: float, orient: bool,
         items, anchor = shape_items("dot", k)
         layer["shapes"] = items
     elif image is not None:
+        shared = next((a["id"] for a in assets if a.get("p") == image[3]), None)   # one file: one asset
         fields, new_assets, anchor = lottie_look.image_layer_parts(sprite, lottie_look.size_px(sprite, fit), image,
-                                                                   str(index))
+                                                                   str(index), shared)
         layer.update({"ty": 0, **fields})
         assets.extend(new_assets)
     else:

@@ -167,24 +167,29 @@ def image_data(path: str) -> tuple[str, int, int, str]:
     return kind, w, h, f"data:{mime};base64," + base64.b64encode(data).decode("ascii")
 
 
-def image_layer_parts(sprite: Sprite, px: float, image: tuple[str, int, int, str], ident: str
-                      ) -> tuple[dict, list[dict], tuple[float, float]]:
+def image_layer_parts(sprite: Sprite, px: float, image: tuple[str, int, int, str], ident: str,
+                      image_id: str | None = None) -> tuple[dict, list[dict], tuple[float, float]]:
     """``(layer fields, assets, anchor)`` of an image sprite: the image asset
-    (``image_<ident>``), a precomposition (``comp_<ident>``) holding it
-    scaled to ``px`` on its larger side, and the precomp layer's ``refId``,
-    ``w`` and ``h``; the anchor is ``sprite.anchor`` of that box."""
+    (``image_<ident>``; none when ``image_id`` names one already in the
+    document: one file shown by several objects is embedded once), a
+    precomposition (``comp_<ident>``) holding it scaled to ``px`` on its
+    larger side, and the precomp layer's ``refId``, ``w`` and ``h``; the
+    anchor is ``sprite.anchor`` of that box."""
     _, w, h, uri = image
     f = px / float(max(w, h))
     cw, ch = max(1, int(math.ceil(w * f))), max(1, int(math.ceil(h * f)))
-    img_id, comp_id = f"image_{ident}", f"comp_{ident}"
-    image_asset = {"id": img_id, "w": int(w), "h": int(h), "u": "", "p": uri, "e": 1}
-    inner = {"ddd": 0, "ind": 1, "ty": 2, "nm": "image", "refId": img_id, "sr": 1,
+    comp_id = f"comp_{ident}"
+    assets = []
+    if image_id is None:
+        image_id = f"image_{ident}"
+        assets.append({"id": image_id, "w": int(w), "h": int(h), "u": "", "p": uri, "e": 1})
+    inner = {"ddd": 0, "ind": 1, "ty": 2, "nm": "image", "refId": image_id, "sr": 1,
              "ks": {"o": _static(100), "r": _static(0), "p": _static([0.0, 0.0, 0.0]),
                     "a": _static([0.0, 0.0, 0.0]), "s": _static([100.0 * f, 100.0 * f, 100.0])},
              "ao": 0, "ip": 0, "op": 1e9, "st": 0, "bm": 0}
-    comp_asset = {"id": comp_id, "nm": "sprite image", "layers": [inner]}
+    assets.append({"id": comp_id, "nm": "sprite image", "layers": [inner]})
     ax, ay = sprite.anchor
-    return {"refId": comp_id, "w": cw, "h": ch}, [image_asset, comp_asset], (ax * w * f, ay * h * f)
+    return {"refId": comp_id, "w": cw, "h": ch}, assets, (ax * w * f, ay * h * f)
 
 
 HALF_TURN_TIE = 1e-9

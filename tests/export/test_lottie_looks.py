@@ -234,3 +234,21 @@ def test_rlottie_draws_the_embedded_image(tmp_path):
     assert np.linalg.norm(_centroid(img) - want) < 0.6
     red = (img[..., 0] > 200) & (img[..., 3] > 200)
     assert 1500 < red.sum() < 2600                # a 50 x 50 px square (turned): 2500 px
+
+
+def test_one_image_file_shown_by_several_objects_is_embedded_once(tmp_path):
+    from kfeditor.core.scene import SceneObject
+    _png(tmp_path / "logo.png")
+    objs = []
+    for i, size in enumerate((None, 30.0, 60.0)):
+        o = SceneObject(f"o{i}", Path([[0, 10 * i], [10, 10 * i], [20, 10 * i + 5], [30, 10 * i]]))
+        o.sprite = Sprite("image", size=size, image="logo.png")
+        objs.append(o)
+    sc = Scene(objects=objs)
+    doc, _ = L.build_lottie(sc, base_dir=str(tmp_path))
+    images = [a for a in doc["assets"] if "p" in a]
+    comps = [a for a in doc["assets"] if "layers" in a]
+    assert len(images) == 1 and len(comps) == 3 and len(doc["layers"]) == 3
+    assert {c["layers"][0]["refId"] for c in comps} == {images[0]["id"]}
+    scales = sorted(c["layers"][0]["ks"]["s"]["k"][0] for c in comps)
+    assert len(set(scales)) == 3                   # each precomposition its object's size
