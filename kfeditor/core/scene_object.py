@@ -167,6 +167,8 @@ class SceneObject:
     span: Field[fl.Span] = fl.span_field()
     visible: Field[bool] = fl.visible_field()
     locked: Field[bool] = fl.locked_field()
+    sprite = fl.sprite_field()
+    orient = fl.orient_field()
 
     def __init__(self, name: str = "object", path: Path | None = None, speed: SpeedCurve | None = None, *,
                  timeline: Timeline | None = None, **values: Any):

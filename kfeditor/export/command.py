@@ -22,6 +22,7 @@ import sys
 from collections.abc import Iterable
 
 from kfeditor.core.errors import UsageError
+from kfeditor.core.look import check_images, scene_folder
 from kfeditor.core.output import check_output, open_output, same_file, write_output, writer_error
 from kfeditor.core.output import parse_size as _parse_size
 
@@ -89,6 +90,7 @@ def export_command(args: argparse.Namespace) -> int:
             raise UsageError(f"--report {report_file}: same file as the output or the scene")
         report = check_output(report_file, inputs=[args.scene], what="--report ")
     scene = load_scene(args.scene)
+    check_images(scene, args.scene)               # image headers, before anything reads them (SPEC section 7)
     from kfeditor.core.commands import drawn_option
     objects = drawn_option(scene, getattr(args, "objects", None), "export")
     name = os.path.splitext(os.path.basename(args.scene))[0]
@@ -103,7 +105,7 @@ def export_command(args: argparse.Namespace) -> int:
         # compact: per-frame keys stay arrays, the text is written in blocks
         doc, fit = build_lottie(scene, width=size[0], height=size[1], orient=orient, name=name,
                                 motion=getattr(args, "motion", None) or "frames", compact=True,
-                                objects=objects)
+                                objects=objects, base_dir=scene_folder(args.scene))
         rep = deviation_report(doc, fit, scene, orient)
         rep["keyframes"] = sum(len(p["k"]) for lay in doc["layers"] for p in (lay["ks"]["p"], lay["ks"]["r"])
                                if p.get("a"))

@@ -63,13 +63,15 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from kfeditor.core.bezier import bezier_from_coefficients, cubic_value
+from kfeditor.core.look import ObjectLook
 from kfeditor.core.view import fit_box
-from kfeditor.export import teapot
+from kfeditor.export import lottie_look, teapot
 from kfeditor.export.bezier import params_at_length_fraction, path_bounds, solve_monotone, split
 
 # The streamed keys and the replay live in their own modules; their names are
 # re-exported here, where the export command and the tests import them.
 from kfeditor.export.lottie_keys import FRAME_BLOCK, Fit, FrameKeys, document_chunks, plain_document  # noqa: F401
+from kfeditor.export.lottie_look import HALF_TURN_TIE, unwrap_headings  # noqa: F401
 from kfeditor.export.lottie_replay import deviation_report, evaluate_property  # noqa: F401
 
 if TYPE_CHECKING:
@@ -147,14 +149,14 @@ def shape_items(shape: str, k: float) -> tuple[list[dict], tuple[float, float]]:
 
 # -- motion ---------------------------------------------------------------
 
-def _frame_keys(values, pad: int = 0):
+def _frame_keys(values, pad: int = 0, hold=None):
     """One linear keyframe per frame for ``values (N, D)`` (each key's value
     followed by ``pad`` zeros), as ``{"a": 1, "k": FrameKeys}``.  Constant
     values become a static property."""
     v = np.asarray(values, dtype=np.float64)
     if len(v) == 1 or np.all(v == v[0]):
         return _static([float(x) for x in v[0]] + [0.0] * int(pad))
-    return {"a": 1, "k": FrameKeys(v, pad)}
+    return {"a": 1, "k": FrameKeys(v, pad, hold)}
 
 
 def _ease_pieces(q, ua, ub, max_dd, depth=0):
@@ -272,33 +274,6 @@ def _bezier_motion(scene, fit: Fit, max_piece_px: float = BEZIER_PIECE_PX, tail:
     return {"a": 1, "k": keys}
 
 
-HALF_TURN_TIE = 1e-9
-"""Radians: a step between consecutive headings within this of a half turn
-counts as exactly a half turn (see :func:`unwrap_headings`)."""
-
-
-def unwrap_headings(angles: np.ndarray) -> np.ndarray:
-    """Headings (radians) made continuous for rotation keys: each step from
-    one frame to the next is taken as the short way round, in
-    ``(-pi + HALF_TURN_TIE, pi + HALF_TURN_TIE]``.  A reversal (a step of a
-    half turn, as at a cusp where the path doubles back) therefore always
-    turns counter-clockwise in scene coordinates (the angle grows by pi;
-    clockwise on screen), however rounding placed the two headings around
-    +-pi: the same scene turns the same way on every machine.
-    (``np.unwrap`` keeps the sign of a step of exactly +-pi, so ``0 -> pi``
-    and ``0 -> -pi``, which differ only in the sign of a zero, would turn
-    opposite ways.)"""
-    a = np.asarray(angles, dtype=np.float64)
-    if a.size < 2:
-        return a.copy()
-    step = np.diff(a)
-    step = np.mod(step + np.pi, 2.0 * np.pi) - np.pi             # [-pi, pi)
-    step = np.where(step <= -np.pi + HALF_TURN_TIE, step + 2.0 * np.pi, step)
-    out = np.empty_like(a)
-    out[0] = a[0]
-    np.cumsum(step, out=out[1:])
-    out[1:] += a[0]
-    return out
 
 
 def _frame_values(scene, fit: Fit, orient: bool) -> tuple[np.ndarray, np.ndarray | None]:
@@ -332,7 +307,8 @@ def lottie_objects(scene: Scene | SceneObject, objects: Sequence[SceneObject] | 
 
 def build_lottie(scene: Scene | SceneObject, *, width: int = 800, height: int = 600, orient: bool = False,
                  shape: str = "teapot", name: str = "kfeditor", motion: str = "frames",
-                 compact: bool = False, objects: Sequence[SceneObject] | None = None) -> tuple[dict, Fit]:
+                 compact: bool = False, objects: Sequence[SceneObject] | None = None,
+                 look: ObjectLook | None = None, base_dir: str | None = None) -> tuple[dict, Fit]:
     """The Lottie document (a dict) for ``scene`` and the :class:`Fit` used:
     one layer per object of ``objects`` (default the scene's visible ones;
     see :func:`lottie_objects`), the last drawn first.
@@ -342,13 +318,20 @@ def build_lottie(scene: Scene | SceneObject, *, width: int = 800, height: int = 
     and :func:`evaluate_property` read them as they are); otherwise every
     key is a plain dict, ready for ``json.dumps``.
 
-    ``shape`` is ``"teapot"`` (the product) or ``"dot"`` (a disc, for
-    tests).  ``motion`` is ``"frames"`` (one key per frame, exact at every
-    frame in any player) or ``"bezier"`` (keys only at segment joins, see
-    :func:`_bezier_motion`; orientation then uses Lottie's auto-orient).
-    No object with a non-empty path gives a composition with no layers."""
+    Each object is drawn as its sprite and turns by its ``orient``
+    (:mod:`kfeditor.export.lottie_look`; images found in ``base_dir``, the
+    scene file's folder; an image's header is checked before its bytes are
+    read, :class:`~kfeditor.core.look.ImageError` otherwise), or every one
+    as ``look`` when given.  ``orient`` (``export --orient``) forces
+    ``along_path``.  ``shape="dot"`` replaces the sprites by small discs
+    (for tests).  ``motion`` is ``"frames"`` (one key per frame, exact at
+    every frame in any player) or ``"bezier"`` (keys only at segment joins,
+    see :func:`_bezier_motion`).  No object with a non-empty path gives a
+    composition with no layers."""
     if motion not in MOTIONS:
         raise ValueError(f"unknown motion encoding {motion!r}")
+    if shape not in ("teapot", "dot"):
+        raise ValueError(f"unknown shape {shape!r}")
     frames = int(scene.frames)
     if motion == "frames" and frames > MAX_FRAME_KEYS:
         from kfeditor.core.errors import UsageError
@@ -359,43 +342,75 @@ def build_lottie(scene: Scene | SceneObject, *, width: int = 800, height: int = 
     doc = {"v": LOTTIE_VERSION, "fr": fps, "ip": 0, "op": frames, "w": int(width), "h": int(height),
            "nm": name, "ddd": 0, "assets": [], "layers": [], "markers": [],
            "meta": {"g": "kfeditor"}}
-    margin = shape_radius_px(shape, width, height) + MARGIN_PX
     if not objs:
-        return doc, fit_transform((0, 0, 0, 0), width, height, margin)
-    b = np.asarray([path_bounds(o.path) for o in objs], dtype=np.float64)
-    fit = fit_transform((b[:, 0].min(), b[:, 1].min(), b[:, 2].max(), b[:, 3].max()), width, height, margin)
+        return doc, fit_transform((0, 0, 0, 0), width, height, shape_radius_px(shape, width, height) + MARGIN_PX)
+    looks = [look if look is not None else ObjectLook(obj.sprite, obj.orient, base_dir) for obj in objs]
+    images: dict[str, tuple] = {}
+    for lk in looks:
+        f = lk.image_file() if shape != "dot" else None
+        if f is not None and f not in images:
+            images[f] = lottie_look.image_data(f)
+    margin_px, boxes = 0.0, []
+    for obj, lk in zip(objs, looks):
+        b = path_bounds(obj.path)
+        if shape == "dot":
+            margin_px = max(margin_px, shape_radius_px("dot", width, height))
+            boxes.append(b)
+            continue
+        f = lk.image_file()
+        rad = lottie_look.radius(lk.sprite, images[f][1:3] if f else None)
+        grow = 0.0
+        if lk.sprite.size is None:
+            margin_px = max(margin_px, rad * lottie_look.size_px(lk.sprite, None))
+        else:
+            grow = rad * lk.sprite.size
+        boxes.append((b[0] - grow, b[1] - grow, b[2] + grow, b[3] + grow))
+    bb = np.asarray(boxes, dtype=np.float64)
+    fit = fit_transform((bb[:, 0].min(), bb[:, 1].min(), bb[:, 2].max(), bb[:, 3].max()), width, height,
+                        margin_px + MARGIN_PX)
     k = shape_scale(width, height)
     from kfeditor.core.trace import object_index
     for j in reversed(range(len(objs))):        # Lottie: the topmost layer first
+        lk = looks[j]
+        f = lk.image_file() if shape != "dot" else None
         doc["layers"].append(_object_layer(objs[j], object_index(objs[j], j), fit, shape, k, orient, motion,
-                                           frames))
+                                           frames, lk, images.get(f) if f else None, doc["assets"]))
     return (doc if compact else plain_document(doc)), fit
 
 
-def _object_layer(obj, index: int, fit: Fit, shape: str, k: float, orient: bool, motion: str, frames: int) -> dict:
-    """One object's shape layer: the teapot (or dot) moving as the object does."""
-    items, anchor = shape_items(shape, k)
-    auto_orient = 0
-    whole = tuple(getattr(obj, "span", (0.0, 1.0))) == (0.0, 1.0)
-    if motion == "bezier" and obj.path.length > 0:
-        p = _bezier_motion(obj, fit, tail=orient and whole)
-        r = _static(0)
-        auto_orient = int(orient and whole)
-        if orient and not whole:       # auto-orient has no direction while the object waits
-            r = _rotation_keys(_frame_values(obj, fit, True)[1])
+def _object_layer(obj, index: int, fit: Fit, shape: str, k: float, orient: bool, motion: str, frames: int,
+                  look: ObjectLook, image: tuple | None, assets: list) -> dict:
+    """One object's layer: its sprite (a shape layer, or a precomposition of
+    its image, whose assets go into ``assets``) moving and turning as the
+    object does (rotation keyed from the trace, mirroring as hold keys of
+    the x scale: :mod:`kfeditor.export.lottie_look`)."""
+    sprite = look.sprite
+    layer: dict = {"ddd": 0, "ind": index + 1, "ty": 4, "nm": obj.name, "sr": 1}
+    if shape == "dot":
+        items, anchor = shape_items("dot", k)
+        layer["shapes"] = items
+    elif image is not None:
+        shared = next((a["id"] for a in assets if a.get("p") == image[3]), None)   # one file: one asset
+        fields, new_assets, anchor = lottie_look.image_layer_parts(sprite, lottie_look.size_px(sprite, fit), image,
+                                                                   str(index), shared)
+        layer.update({"ty": 0, **fields})
+        assets.extend(new_assets)
     else:
-        pos, heading = _frame_values(obj, fit, orient)
+        items, anchor = lottie_look.shape_items(sprite, lottie_look.size_px(sprite, fit))
+        layer["shapes"] = items
+    turn = lottie_look.effective_orient(look, orient)
+    if motion == "bezier" and obj.path.length > 0:
+        p = _bezier_motion(obj, fit)
+        r, sc = lottie_look.bezier_orientation(obj, turn, np.array([kk["t"] for kk in p["k"]], dtype=np.float64))
+    else:
+        pos, heading = _frame_values(obj, fit, True)
         p = _frame_keys(pos, pad=1)
-        r = _rotation_keys(heading) if orient else _static(0)
-    ks = {"o": _static(100), "r": r, "p": p,
-          "a": _static([anchor[0], anchor[1], 0.0]), "s": _static([100, 100, 100])}
-    return {"ddd": 0, "ind": index + 1, "ty": 4, "nm": obj.name, "sr": 1, "ks": ks, "ao": auto_orient,
-            "shapes": items, "ip": 0, "op": frames, "st": 0, "bm": 0}
-
-
-def _rotation_keys(heading: np.ndarray) -> dict:
-    """Rotation keys (one per frame) from the trace headings (radians)."""
-    rot = unwrap_headings(heading)
-    np.degrees(rot, out=rot)
-    np.negative(rot, out=rot)
-    return _frame_keys(rot[:, None])
+        rdeg, hold, mirrored = lottie_look.frame_orientation(heading, turn)
+        del heading
+        r = _frame_keys(rdeg[:, None], hold=hold)
+        if not r["a"]:
+            r = _static(r["k"][0])       # a one-dimensional static value is a number (players refuse [r])
+        sc = lottie_look.scale_keys(np.arange(len(mirrored), dtype=np.float64), mirrored)
+    ks = {"o": _static(100), "r": r, "p": p, "a": _static([anchor[0], anchor[1], 0.0]), "s": sc}
+    layer.update({"ks": ks, "ao": 0, "ip": 0, "op": frames, "st": 0, "bm": 0})
+    return layer

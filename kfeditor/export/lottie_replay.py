@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
+from kfeditor.core.look import DEFAULT_ORIENT, ObjectLook, Orient, orientation
 from kfeditor.export.bezier import cubic_derivatives, cubic_points, params_at_length_fraction, solve_ease
 from kfeditor.export.lottie_keys import FRAME_BLOCK, Fit, FrameKeys
 
@@ -141,14 +142,19 @@ def _evaluate(keys: _Keys | np.ndarray, frames, tangents: bool = False):
     return (out, tan) if tangents else out
 
 
-def deviation_report(doc: dict, fit: Fit, scene: Scene | SceneObject, orient: bool,
-                     chunk: int = FRAME_BLOCK) -> dict:
+def deviation_report(doc: dict, fit: Fit, scene: Scene | SceneObject, orient: bool = False,
+                     chunk: int = FRAME_BLOCK, look: ObjectLook | None = None) -> dict:
     """How far the Lottie motion is from kfeditor's trace, per object: for
     every layer, the object of ``scene`` named as the layer (``nm``), the
     written keyframes evaluated by :func:`evaluate_property` at every frame
     ``0 .. N-1`` against ``object.sample`` at the frame times, in scene units
-    and in composition px; with ``orient`` also the largest angle error
-    (rotation keys, or auto-orient's direction of motion where defined).
+    and in composition px; the largest angle between the layer's rotation
+    and the trace's (``-degrees(rotation)`` of
+    :func:`kfeditor.core.look.orientation` for the object's ``orient``, or
+    ``look``'s when given; ``orient`` forces ``along_path`` as ``export
+    --orient`` does; auto-orient is measured by its direction of motion)
+    and ``mirror_mismatches``, the frames whose x scale disagrees with the
+    trace's ``mirrored``.
 
     The report (version 2) lists ``objects`` (one entry per layer, in
     drawing order: ``name``, ``layer`` index, ``encoding``,
@@ -172,7 +178,8 @@ def deviation_report(doc: dict, fit: Fit, scene: Scene | SceneObject, orient: bo
         obj = objs.get(layer.get("nm"))
         if obj is None:
             raise ValueError(f"layer {j} ({layer.get('nm')!r}) is no object of the scene")
-        per.append({"name": obj.name, "layer": j, **_layer_deviation(layer, fit, obj, frames, orient, chunk)})
+        per.append({"name": obj.name, "layer": j,
+                    **_layer_deviation(layer, fit, obj, frames, orient, chunk, look)})
     worst = max(per, key=lambda r: r["max_deviation"])
     encodings = sorted({r["encoding"] for r in per})
     rep.update({"encoding": encodings[0] if len(encodings) == 1 else ", ".join(encodings),
@@ -180,26 +187,30 @@ def deviation_report(doc: dict, fit: Fit, scene: Scene | SceneObject, orient: bo
                 "max_deviation_px": max(r["max_deviation_px"] for r in per),
                 "worst_frame": worst["worst_frame"], "worst_object": worst["name"],
                 "path_length": worst["path_length"], "max_deviation_relative": worst["max_deviation_relative"]})
-    if orient:
-        rep["max_angle_deviation_deg"] = max(r["max_angle_deviation_deg"] for r in per)
-        undefined = sum(r.get("frames_without_direction", 0) for r in per)
-        if undefined:
-            rep["frames_without_direction"] = undefined
+    rep["max_angle_deviation_deg"] = max(r["max_angle_deviation_deg"] for r in per)
+    rep["mirror_mismatches"] = sum(r["mirror_mismatches"] for r in per)
+    undefined = sum(r.get("frames_without_direction", 0) for r in per)
+    if undefined:
+        rep["frames_without_direction"] = undefined
     rep["objects"] = per
     return rep
 
 
-def _layer_deviation(layer: dict, fit: Fit, obj: SceneObject, frames: int, orient: bool, chunk: int) -> dict:
+def _layer_deviation(layer: dict, fit: Fit, obj: SceneObject, frames: int, orient: bool, chunk: int,
+                     look: ObjectLook | None = None) -> dict:
     """One layer's motion against its object's trace (see :func:`deviation_report`)."""
     ks = layer["ks"]
     pk = ks["p"].get("k", ())
     spatial = not isinstance(pk, FrameKeys) and any("to" in k for k in pk if isinstance(k, dict))
     out: dict = {"encoding": "spatial Bezier keys at segment joins" if spatial else "one linear keyframe per frame"}
     p_keys = _read_keys(ks["p"])
-    r_keys = _read_keys(ks["r"]) if orient and not layer.get("ao") else None
+    r_keys = None if layer.get("ao") else _read_keys(ks["r"])
+    s_keys = _read_keys(ks["s"]) if "s" in ks else None
+    o = look.orient if look is not None else getattr(obj, "orient", DEFAULT_ORIENT)
+    turn = Orient(True, o.upright, o.offset) if orient else o
     worst_units = worst_px = worst_deg = 0.0
     worst_frame = 0
-    undefined = 0
+    undefined = mismatched = 0
     for start in range(0, frames, chunk):
         f = np.arange(start, min(start + chunk, frames), dtype=np.float64)
         times = f / (frames - 1)
@@ -212,22 +223,24 @@ def _layer_deviation(layer: dict, fit: Fit, obj: SceneObject, frames: int, orien
         if start == 0 or err_units[i] > worst_units:
             worst_units, worst_frame = float(err_units[i]), start + i
         worst_px = max(worst_px, float(err_px.max()))
-        if orient:
-            want_deg = -np.degrees(np.asarray(obj.angle_at(times), dtype=np.float64))
-            if layer.get("ao"):
-                got_deg = np.degrees(np.arctan2(tan[:, 1], tan[:, 0]))
-            else:
-                got_deg = _evaluate(r_keys, f)[:, 0]
-            diff = np.abs((got_deg - want_deg + 180.0) % 360.0 - 180.0)
-            defined = np.isfinite(diff)
-            undefined += int((~defined).sum())
-            if defined.any():
-                worst_deg = max(worst_deg, float(diff[defined].max()))
+        rot, mirrored = orientation(np.asarray(obj.angle_at(times), dtype=np.float64), turn)
+        want_deg = -np.degrees(rot)
+        if s_keys is not None:
+            mismatched += int(((_evaluate(s_keys, f)[:, 0] < 0) != mirrored).sum())
+        if layer.get("ao"):
+            got_deg = np.degrees(np.arctan2(tan[:, 1], tan[:, 0]))
+        else:
+            got_deg = _evaluate(r_keys, f)[:, 0]
+        diff = np.abs((got_deg - want_deg + 180.0) % 360.0 - 180.0)
+        defined = np.isfinite(diff)
+        undefined += int((~defined).sum())
+        if defined.any():
+            worst_deg = max(worst_deg, float(diff[defined].max()))
     L = float(obj.path_length)
     out.update({"max_deviation": worst_units, "max_deviation_px": worst_px, "worst_frame": worst_frame,
                 "path_length": L, "max_deviation_relative": worst_units / L if L > 0 else 0.0})
-    if orient:
-        out["max_angle_deviation_deg"] = worst_deg
-        if undefined:
-            out["frames_without_direction"] = undefined
+    out["max_angle_deviation_deg"] = worst_deg
+    out["mirror_mismatches"] = mismatched
+    if undefined:
+        out["frames_without_direction"] = undefined
     return out

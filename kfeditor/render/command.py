@@ -49,6 +49,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from kfeditor.core.errors import UsageError
+from kfeditor.core.look import check_images, scene_folder
 from kfeditor.core.output import (  # noqa: F401  (MAX_PIXELS, MAX_SIDE re-exported: the size limits)
     MAX_PIXELS,
     MAX_SIDE,
@@ -197,7 +198,8 @@ def write_frames(scene: Scene, out: Target | str, kind: str, frames: Iterable[np
 
 def render_to(scene: Scene, out: Target | str, kind: str, size: tuple[int, int], t: float = 0.0,
               progress: _Progress | None = None, look: Look | None = None,
-              expect: Expectation | None = None, objects: list | None = None) -> dict[str, float]:
+              expect: Expectation | None = None, objects: list | None = None,
+              image_base: str | None = None) -> dict[str, float]:
     """Write ``scene`` to ``out`` (a name or the ``Target`` that
     ``check_output`` gave) and return timing stats
     ``{"frames", "draw_s", "compare_s", "encode_s"}`` (used by the bench).
@@ -205,7 +207,8 @@ def render_to(scene: Scene, out: Target | str, kind: str, size: tuple[int, int],
     ``expect``: an :class:`~kfeditor.render.compare.Expectation` each frame
     is checked against as it is drawn, before any encoding (its verdict is
     the caller's to read); ``objects``: the objects to draw (default the
-    scene's visible ones)."""
+    scene's visible ones), each in its own look (sprite and orientation,
+    :mod:`kfeditor.core.look`; images found in ``image_base``)."""
     from kfeditor.render.headless import drawn_objects, fit_view, render_frames
 
     look = DEFAULT_LOOK if look is None else look
@@ -218,7 +221,7 @@ def render_to(scene: Scene, out: Target | str, kind: str, size: tuple[int, int],
     progress = progress or _Progress(len(times), False)
 
     def frames():
-        it = render_frames(objs, times, w, h, view=view, look=look)
+        it = render_frames(objs, times, w, h, view=view, look=look, image_base=image_base)
         while True:
             t0 = _time.perf_counter()
             try:
@@ -270,6 +273,7 @@ def render_command(args: argparse.Namespace) -> int:
         raise UsageError("--time / --frame select one frame and apply to .png output only")
     target = _check_writable(out, kind, args.scene)
     scene = load_scene(args.scene)
+    check_images(scene, args.scene)               # image headers, before any decoding (SPEC section 7)
     from kfeditor.core.commands import drawn_option
     objects = drawn_option(scene, getattr(args, "objects", None), "render")
     from kfeditor.core.scene import display_name
@@ -287,7 +291,7 @@ def render_command(args: argparse.Namespace) -> int:
     try:
         with expect if expect is not None else contextlib.nullcontext():
             render_to(scene, target, kind, size, t=t, progress=progress, look=look, expect=expect,
-                      objects=objects)
+                      objects=objects, image_base=scene_folder(args.scene))
     except ContextError as exc:
         print(f"kfeditor render: {exc}", file=sys.stderr)
         return 1

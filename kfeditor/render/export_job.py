@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from kfeditor.core.errors import UsageError
+from kfeditor.core.look import ObjectLook
 from kfeditor.core.output import parse_size, writer_error
 from kfeditor.render.look import Look
 
@@ -50,10 +51,12 @@ class ExportJob:
     is drawn.  Then call :meth:`step` once per GUI frame until :attr:`done`;
     :attr:`error` holds the message if writing failed, :attr:`cancelled`
     tells whether :meth:`cancel` stopped it (either way nothing is left at
-    ``out``)."""
+    ``out``).  ``object_look``: the object's sprite and orientation
+    (:mod:`kfeditor.core.look`; default today's teapot)."""
 
     def __init__(self, scene: Scene, out: str, size: tuple[int, int], look: Look | None = None,
-                 time: float = 0.0, scene_file: str | None = None, renderer: CanvasRenderer | None = None) -> None:
+                 time: float = 0.0, scene_file: str | None = None, renderer: CanvasRenderer | None = None,
+                 object_look: ObjectLook | None = None) -> None:
         from kfeditor.core.scene import display_name
         from kfeditor.render.command import _check_writable, check_fps, check_look, frame_size, output_kind
         from kfeditor.render.headless import fit_view, render_frames
@@ -74,7 +77,7 @@ class ExportJob:
         self.size = frame_size(self.kind, size)
         w, h = self.size
         self._frames = render_frames(self.scene, times, w, h, view=fit_view(self.scene, w, h), look=self.look,
-                                     renderer=renderer)
+                                     renderer=renderer, object_look=object_look)
         self.drawn = 0
         self.written = 0
         self.error: str | None = None

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Union
 
 import numpy as np
 
+from kfeditor.core.look import ObjectLook
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 from kfeditor.render.geometry import bounds_of
@@ -99,7 +100,8 @@ def fit_view(scene: Drawable, width: int, height: int, margin_px: float = style.
 
 def render_frame(scene: Drawable, width: int = 800, height: int = 600, time: float | None = 0.0,
                  view: Ortho2D | None = None, selected: int | None = None, hover: int | None = None,
-                 timing: TimingOptions | None = None, look: Look | None = None) -> np.ndarray:
+                 timing: TimingOptions | None = None, look: Look | None = None,
+                 object_look: ObjectLook | None = None, image_base: str | None = None) -> np.ndarray:
     """Render ``scene`` at normalized ``time`` (None: no animated object) into a
     ``(height, width, 4)`` uint8 RGBA array, top row first.  ``view`` defaults
     to ``fit_view(scene, width, height)``; ``timing``: which timing marks
@@ -107,19 +109,21 @@ def render_frame(scene: Drawable, width: int = 800, height: int = 600, time: flo
     layers on which background (``render --show`` / ``--background``),
     today's picture by default.  A transparent background gives straight
     (not premultiplied) alpha.  ``selected``, ``hover`` and ``timing``
-    apply when one object is drawn."""
+    apply when one object is drawn.  Each object is drawn in its own look
+    (sprite and orientation; images found in ``image_base``, the scene
+    file's folder), or every one in ``object_look`` when given."""
     target = _target(drawn_objects(scene))
     r = _renderer()
     view = view if view is not None else fit_view(scene, width, height)
     look = DEFAULT_LOOK if look is None else look
-    saved = r.timing, r.look
+    saved = r.timing, r.look, r.object_look, r.image_base
     r.timing = timing if timing is not None else TimingOptions()
-    r.look = look
+    r.look, r.object_look, r.image_base = look, object_look, image_base
     try:
         r.render(target, view, width, height, time=time, selected=selected, hover=hover)
         img = r.read_pixels()
     finally:
-        r.timing, r.look = saved
+        r.timing, r.look, r.object_look, r.image_base = saved
     return unpremultiply(img) if look.transparent else img
 
 
@@ -159,13 +163,15 @@ class StraightFrames:
 
 def render_frames(scene: Drawable, times: Iterable[float] | None = None, width: int = 800, height: int = 600,
                   view: Ortho2D | None = None, look: Look | None = None,
-                  renderer: CanvasRenderer | None = None) -> Iterator[np.ndarray]:
+                  renderer: CanvasRenderer | None = None, object_look: ObjectLook | None = None,
+                  image_base: str | None = None) -> Iterator[np.ndarray]:
     """Yield one ``(H, W, 4)`` uint8 frame per time in ``times`` (default the
     scene's frame times ``k / (frames - 1)``), all with the same fitted view
     and ``look`` (as :func:`render_frame`).  A generator, so long animations
     are never all in memory.  ``renderer``: a ``"path"`` renderer of the
     caller's own, in the GL context current when each frame is drawn (the
-    editor's Export), instead of the shared offscreen one."""
+    editor's Export), instead of the shared offscreen one.  ``object_look``
+    and ``image_base``: as :func:`render_frame`."""
     objs = drawn_objects(scene)
     if times is None:
         if isinstance(scene, (list, tuple)) and not objs:
@@ -177,14 +183,14 @@ def render_frames(scene: Drawable, times: Iterable[float] | None = None, width: 
     look = DEFAULT_LOOK if look is None else look
     own = renderer is None
     r = _renderer() if own else renderer
-    saved = r.look
+    saved = r.look, r.object_look, r.image_base
     straight = StraightFrames() if look.transparent else None
     try:
         for t in times:
             if own:
                 _state["ctx"].make_current()
-            r.look = look
+            r.look, r.object_look, r.image_base = look, object_look, image_base
             r.render(target, view, width, height, time=float(t))
             yield r.read_pixels() if straight is None else straight.read(r)
     finally:
-        r.look = saved
+        r.look, r.object_look, r.image_base = saved

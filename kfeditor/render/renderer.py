@@ -66,6 +66,7 @@ import numpy as np
 from OpenGL import GL
 
 from kfeditor.core.curve import Curve
+from kfeditor.core.look import DEFAULT_ORIENT, DEFAULT_SPRITE, ObjectLook
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import draw_order, shaders, style
 from kfeditor.render.canvas_geometry import CanvasGeometry
@@ -85,6 +86,7 @@ from kfeditor.render.gl import (
 from kfeditor.render.grid import draw_grid
 from kfeditor.render.look import DEFAULT_LOOK, Look
 from kfeditor.render.markers import MarkerPainter
+from kfeditor.render.sprites import SpritePainter
 from kfeditor.render.timing_gl import PostLayer, TimingPainter
 from kfeditor.render.timing_marks import Overlay, TimingMarks, TimingOptions, frame_dot_size, split_key
 from kfeditor.render.underlay import Underlay, UnderlayStrips, underlay_key
@@ -155,6 +157,10 @@ class CanvasRenderer:
             self.markers = MarkerPainter(samples, teapot_segments, self._px)
             self._underlay = UnderlayStrips()
             self.timing_gl = TimingPainter(self._px)
+        self.object_look: ObjectLook | None = None   # how every object is drawn; None: each its own look
+        self.image_base: str | None = None       # the folder objects' relative image paths are found in
+        self.content_scale = 1.0       # a sprite without a size: SCREEN_SIZE_PX times this
+        self._sprites: SpritePainter | None = None
 
     @property
     def px_scale(self) -> float:
@@ -247,13 +253,16 @@ class CanvasRenderer:
                 self.layer_count += 1
                 self._frame_key = None
             frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
-                         None if time is None else float(time), selected, hover)
+                         None if time is None else float(time), selected, hover, self._look_for(scene),
+                         self.content_scale)
             if frame_key == self._frame_key:
                 self.changed_rects = []
             else:
                 shown_time = time if self.look.shows("objects") else None
                 items, covers = draw_order.dynamic_items(kind, self.markers, self._geo, lambda: self._out.fbo,
-                                                         scene, curve, view, shown_time, selected, hover)
+                                                         scene, curve, view, shown_time, selected, hover,
+                                                         look=self._look_for(scene), sprites=self.sprite_painter,
+                                                         content_scale=self.content_scale)
                 self._compose(items, proj, width, height)
                 if self._dirty and covers and self.look.shows("keyframes"):   # the editable points over the object
                     draw_order.points_over(kind, self.markers, self._geo, view, covers, proj, width, height)
@@ -279,8 +288,9 @@ class CanvasRenderer:
         same = (self._many_paths is not None and len(self._many_paths) == len(paths)
                 and all(a is b for a, b in zip(self._many_paths, paths)) and self._key == key)
         static_key = (key, float(view.center[0]), float(view.center[1]), width, height, None, None, self.look)
+        looks = tuple(self._look_for(o) for o in objs)
         frame_key = (static_key, self.layer_count, tuple(int(o.revision) for o in objs),
-                     None if time is None else float(time), None, None)
+                     None if time is None else float(time), None, None, looks, self.content_scale)
         if (same and self._out is not None and (self._out.width, self._out.height) == (width, height)
                 and static_key == self._static_key and frame_key == self._frame_key):
             return self._out.texture
@@ -307,9 +317,11 @@ class CanvasRenderer:
                 items: list[_Item] = []
                 covered = []
                 shown_time = time if self.look.shows("objects") else None
-                for o, part in zip(objs, self._geo.parts):
+                for o, part, lk in zip(objs, self._geo.parts, looks):
                     its, covers = draw_order.dynamic_items(kind, self.markers, part, lambda: self._out.fbo,
-                                                           o, o.path, view, shown_time, None, None)
+                                                           o, o.path, view, shown_time, None, None, look=lk,
+                                                           sprites=self.sprite_painter,
+                                                           content_scale=self.content_scale)
                     items += its
                     covered.append((part, covers))
                 self._compose(items, proj, width, height)
@@ -332,7 +344,8 @@ class CanvasRenderer:
                       self.look, self.strip_alpha,
                       underlay_key(self.underlay, (float(view.scale[0]), float(view.scale[1]))))
         frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
-                     None if time is None else float(time), selected, hover)
+                     None if time is None else float(time), selected, hover, self._look_for(scene),
+                     self.content_scale)
         return static_key == self._static_key and frame_key == self._frame_key
 
     def _ensure_overlay(self, scene, okey: tuple | None) -> None:
@@ -350,6 +363,21 @@ class CanvasRenderer:
         (every how many frames), ``ghosts`` and ``ghost_step``, ``badges``,
         ``guides``, and ``evaluations`` (samplings done so far: idle frames add none)."""
         return {**(self._overlay or Overlay(key=())).stats(), "evaluations": self.marks.evaluations}
+
+    def _look_for(self, obj) -> ObjectLook:
+        """How ``obj`` is drawn: :attr:`object_look` when set, else the
+        object's own sprite and orientation (today's for a bare curve)."""
+        if self.object_look is not None:
+            return self.object_look
+        return ObjectLook(getattr(obj, "sprite", DEFAULT_SPRITE), getattr(obj, "orient", DEFAULT_ORIENT),
+                          self.image_base)
+
+    def sprite_painter(self) -> SpritePainter:
+        """The painter of sprites other than the teapot (made on first use;
+        its ``images`` cache holds every image texture of this renderer)."""
+        if self._sprites is None:
+            self._sprites = SpritePainter()
+        return self._sprites
 
     @property
     def texture(self) -> int:
@@ -398,6 +426,9 @@ class CanvasRenderer:
         self._strip_vbo.delete()
         self.markers.release()
         self.timing_gl.release()
+        if self._sprites is not None:
+            self._sprites.release()
+            self._sprites = None
         self._underlay.release()
         GL.glDeleteVertexArrays(2, [self._empty_vao, self._stroke_vao])
         self._key = self._static_key = self._frame_key = None

@@ -49,6 +49,7 @@ from kfeditor.ui.desktop import (
 from kfeditor.ui.document import Document, RecentFiles, RecoveryStore
 from kfeditor.ui.export_dialog import ExportDialog
 from kfeditor.ui.file_dialog import FileDialog
+from kfeditor.ui.look_window import LookWindow
 from kfeditor.ui.menus import menus, shortcuts
 from kfeditor.ui.message_log import MessageLog, log_window
 from kfeditor.ui.object_list import ObjectList
@@ -84,6 +85,7 @@ class EditorApp:
                                    note=self.keyframes.say, offer_recovery=offer_recovery,
                                    on_error=lambda text: self.log.add("File", text, error=True))
         self.popups = Popups(self)
+        self.look_window = LookWindow()    # View > Object Look...
         self.export_dialog = ExportDialog(self)    # File > Export animation...
         self.title_bar = WindowTitle()
         self.drops = FileDrops()
@@ -406,6 +408,7 @@ class EditorApp:
         self.layout_guard.check(self.params, [w.title for w in self.windows()])
         self.split_keeper.update([w.title for w in self.windows()])
         shortcuts(self)
+        self.look_window.gui(self)
         self.popups.gui()
         log_window(self.log)
 

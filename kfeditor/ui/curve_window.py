@@ -402,6 +402,7 @@ class CurveWindow:
 
     def paint_scene(self) -> None:
         hover = self.hover if self.hover != self.selected else None
+        self.painter.image_base = self.app.doc.image_base
         self.painter.paint(self.canvas, self.painted_scene(), self.painted_time(), self.selected, hover)
         self.paint_editing_overlays()
 

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING
 from imgui_bundle import imgui
 
 from kfeditor.core.errors import SceneError, UsageError
+from kfeditor.core.look import ObjectLook
 from kfeditor.render.look import LAYERS, Look
 from kfeditor.ui import labels as L
 from kfeditor.ui.popups import ERROR_TEXT, opaque_popup_style
@@ -110,8 +111,10 @@ class ExportDialog:
         if self._renderer is None:
             self._renderer = CanvasRenderer(kind="path")      # in the editor's GL context, current now
         try:
-            self.job = ExportJob(self.app.scene, self.path, (self.width, self.height), self.look(),
-                                 time=self.app.time, scene_file=self.app.doc.filename, renderer=self._renderer)
+            obj = self.app.scene
+            self.job = ExportJob(obj, self.path, (self.width, self.height), self.look(),
+                                 time=self.app.time, scene_file=self.app.doc.filename, renderer=self._renderer,
+                                 object_look=ObjectLook(obj.sprite, obj.orient, self.app.doc.image_base))
         except (UsageError, SceneError) as exc:
             self.error = str(exc)
             return False

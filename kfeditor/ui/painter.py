@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING, Callable
 import numpy as np
 from imgui_bundle import imgui
 
+from kfeditor.core.look import DEFAULT_ORIENT, DEFAULT_SPRITE, ObjectLook
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 from kfeditor.render.ring_sprite import RingSprites
@@ -38,6 +39,17 @@ if TYPE_CHECKING:
     from kfeditor.render.renderer import CanvasRenderer
 
 
+def content_scale() -> float:
+    """The display's content scale (2 on a HiDPI screen): a sprite without a
+    size is ``SCREEN_SIZE_PX`` times this (1 when it cannot be told)."""
+    try:
+        from imgui_bundle import hello_imgui
+        f = float(hello_imgui.dpi_window_size_factor())
+    except Exception:  # noqa: BLE001 - no runner (tests of the painter alone)
+        return 1.0
+    return f if f > 0 and f == f else 1.0
+
+
 class Painter:
     """One per canvas: ``kind`` is ``"path"`` or ``"speed"``."""
 
@@ -49,6 +61,7 @@ class Painter:
         self._renderer = None
         self.failure: str | None = None   # why there is no picture (the renderer failed)
         self.render_seconds = 0.0         # time spent inside the renderer (for the bench)
+        self.image_base: str | None = None  # the folder relative image paths are found in (the document's)
         self._released: dict[str, int] = {}   # the counters of a renderer already released
         # Timing marks: the path canvas shows frame dots, pins and arrival
         # labels by default, ghosts on request; the speed canvas its keyframe guides.
@@ -153,6 +166,10 @@ class Painter:
             self._renderer.timing = self.timing
             self._renderer.strip_alpha = self.strip_alpha
             self._renderer.underlay = self.underlay
+            if self.kind == "path":         # the object in its own look (SPEC section 7)
+                self._renderer.object_look = ObjectLook(getattr(scene, "sprite", DEFAULT_SPRITE),
+                                           getattr(scene, "orient", DEFAULT_ORIENT), self.image_base)
+                self._renderer.content_scale = content_scale()
             return self._renderer.render(scene, view, w, h, time=float(t), selected=selected, hover=hover)
         except Exception as exc:  # noqa: BLE001 - a broken renderer must not take the editor down
             self._fail(exc)

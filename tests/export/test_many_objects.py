@@ -134,8 +134,11 @@ def test_lottie_replayed_against_each_objects_trace(motion, orient):
     assert [o["name"] for o in rep["objects"]] == ["ball", ODD_NAME, "still"]    # drawing order
     assert [o["layer"] for o in rep["objects"]] == [2, 1, 0]
     assert rep["max_deviation_px"] < 1e-5 and rep["worst_object"] in ("ball", ODD_NAME, "still")
-    if orient:
-        assert rep["max_angle_deviation_deg"] < 1e-6
+    # rotation keyed from each object's trace (a key a frame; bezier: at the position keys and where
+    # 0.5 deg would be missed), mirroring as hold keys of the x scale (SPEC section 7)
+    from kfeditor.export.lottie_look import ROTATION_TOL_DEG
+    assert rep["max_angle_deviation_deg"] < (1e-6 if motion == "frames" else ROTATION_TOL_DEG + 1e-9)
+    assert rep["mirror_mismatches"] == 0
 
 
 @pytest.mark.parametrize("motion", ("frames", "bezier"))
