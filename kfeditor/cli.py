@@ -7,6 +7,7 @@ the file and the JSON location.
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 
 from kfeditor.core.errors import SceneError, UsageError
@@ -15,9 +16,62 @@ SUBCOMMANDS = ("check", "dump", "render", "export", "edit")
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message):  # argparse exits 2 already; keep its message short
-        self.print_usage(sys.stderr)
-        self.exit(2, f"{self.prog}: error: {message}\n")
+    def error(self, message):  # argparse exits 2 already; one line, as every problem
+        self.exit(2, usage_error_line(self.prog, message) + "\n")
+
+
+_ARGUMENT = re.compile(r"argument (\S+): (.*)", re.S)
+_INVALID = re.compile(r"invalid (\w+) value: (.*)", re.S)
+_TYPE_WORDS = {"int": "an integer", "float": "a number"}
+
+
+def usage_error_line(prog: str, message: str) -> str:
+    """argparse's ``message`` as the one line kfeditor prints for a bad
+    option: ``kfeditor render: --time: expected a number, not '0x1'``
+    (``--help`` shows the usage)."""
+    message = " ".join(message.split())
+    m = _ARGUMENT.fullmatch(message)
+    if m:
+        name, rest = m.groups()
+        name = name.split("/")[-1]                   # -o/--output: --output
+        inv = _INVALID.fullmatch(rest)
+        if inv:
+            rest = f"expected {_TYPE_WORDS.get(inv.group(1), inv.group(1))}, not {inv.group(2)}"
+        elif rest.startswith("not allowed with argument "):
+            rest = f"not allowed with {rest[len('not allowed with argument '):].split('/')[-1]}"
+        return f"{prog}: {name}: {rest}"
+    if message.startswith("the following arguments are required: "):
+        missing = message.split(": ", 1)[1]
+        return f"{prog}: missing {missing} (see {prog} --help)"
+    return f"{prog}: {message}"
+
+
+def _ascii_number(kind: str, convert):
+    """An argparse ``type``: ASCII digits only (``٣`` and ``１２０`` are
+    refused, as ``1_000``, ``nan`` and ``inf`` are), said in one line."""
+    pattern = _INT_TEXT if kind == "integer" else _FLOAT_TEXT
+
+    def parse(text: str):
+        if kind == "integer" and re.fullmatch(r"[+-]?[0-9]{13,}", text):
+            raise argparse.ArgumentTypeError(f"{text[:24]}{'...' if len(text) > 24 else ''} is too large "
+                                             f"(at most 12 digits)")
+        if not pattern.fullmatch(text):
+            shown = repr(text if len(text) <= 24 else text[:24] + "...")
+            if any(c.isdigit() and not c.isascii() for c in text):
+                raise argparse.ArgumentTypeError(f"expected {'an' if kind == 'integer' else 'a'} {kind} "
+                                                 f"in ASCII digits (0-9), not {shown}")
+            raise argparse.ArgumentTypeError(f"expected {'an' if kind == 'integer' else 'a'} {kind}, "
+                                             f"not {shown}")
+        return convert(text)
+
+    parse.__name__ = kind
+    return parse
+
+
+_INT_TEXT = re.compile(r"[+-]?[0-9]{1,12}", re.ASCII)
+_FLOAT_TEXT = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]{1,4})?", re.ASCII)
+ascii_int = _ascii_number("integer", int)
+ascii_float = _ascii_number("number", float)
 
 
 def version() -> str:
@@ -32,44 +86,63 @@ def version() -> str:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="kfeditor", description="2D keyframe animation editor")
-    p.add_argument("--version", action="version", version=f"kfeditor {version()}")
-    sub = p.add_subparsers(dest="command", parser_class=_Parser)
+    p = _Parser(prog="kfeditor", description="2D keyframe animation editor. Run 'kfeditor COMMAND --help' "
+                                             "for a command's options; docs/cli.md has them all.")
+    p.add_argument("--version", action="version", version=f"kfeditor {version()}",
+                   help="print 'kfeditor X.Y.Z' and exit")
+    sub = p.add_subparsers(dest="command", parser_class=_Parser, metavar="COMMAND")
+    scene_help = "the scene file (JSON, docs/scene-format.md)"
 
-    c = sub.add_parser("check", help="validate a scene file")
-    c.add_argument("scene")
+    c = sub.add_parser("check", help="validate a scene file: prints ok, or one line per problem (exit 2)",
+                       description="Validate SCENE: print 'ok' (exit 0) or one line per problem, "
+                                   "FILE: LOCATION: message (exit 2).")
+    c.add_argument("scene", help=scene_help)
 
-    d = sub.add_parser("dump", help="write the motion trace as JSON")
-    d.add_argument("scene")
-    d.add_argument("--frames", type=int, default=None, help="override animation.frames (>= 2)")
-    d.add_argument("-o", "--output", default=None,
+    d = sub.add_parser("dump", help="write the motion trace as JSON (stdout or -o FILE)",
+                       description="Write the motion trace (docs/trace.md) as JSON to standard output "
+                                   "or, whole or not at all, to FILE.")
+    d.add_argument("scene", help=scene_help)
+    d.add_argument("--frames", type=ascii_int, default=None, metavar="N",
+                   help="override animation.frames (an integer in [2, 10000000])")
+    d.add_argument("-o", "--output", default=None, metavar="FILE",
                    help="output file (default stdout; - or /dev/stdout also mean stdout; never the input scene)")
 
-    r = sub.add_parser("render", help="headless render to .png/.gif/.mp4 or a PNG directory")
-    r.add_argument("scene")
-    r.add_argument("-o", "--output", required=True)
+    r = sub.add_parser("render", help="render one PNG, a GIF, an MP4 or a PNG-sequence folder",
+                       description="Render SCENE headless with the editor's renderer: FILE.png one frame, "
+                                   "FILE.gif / FILE.mp4 the whole animation, a folder (FOLDER/ or a name "
+                                   "without extension) numbered PNGs frame_00000.png ...")
+    r.add_argument("scene", help=scene_help)
+    r.add_argument("-o", "--output", required=True, metavar="OUT",
+                   help="FILE.png, FILE.gif, FILE.mp4 or a folder for a PNG sequence (written whole or not at all)")
     g = r.add_mutually_exclusive_group()
-    g.add_argument("--time", type=float, default=None)
-    g.add_argument("--frame", type=int, default=None)
-    r.add_argument("--size", default="800x600",
+    g.add_argument("--time", type=ascii_float, default=None, metavar="T",
+                   help="PNG only: the normalized time in [0, 1] to draw (default 0)")
+    g.add_argument("--frame", type=ascii_int, default=None, metavar="K",
+                   help="PNG only: the frame to draw, in [0, frames - 1] (t = K / (frames - 1))")
+    r.add_argument("--size", default="800x600", metavar="WxH",
                    help="WxH in px (default 800x600), 1 to 8192 per side, at most 16 Mpx in all")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
 
-    e = sub.add_parser("export", help="export the path as SVG or the animation as Lottie")
-    e.add_argument("scene")
-    e.add_argument("-o", "--output", required=True)
-    e.add_argument("--format", choices=("svg", "lottie"), default=None)
+    e = sub.add_parser("export", help="write the path as SVG or the animation as Lottie JSON",
+                       description="Export SCENE: the path as SVG (cubic Beziers) or the animation as "
+                                   "Lottie JSON, with an optional deviation report.")
+    e.add_argument("scene", help=scene_help)
+    e.add_argument("-o", "--output", required=True, metavar="FILE",
+                   help="output file, FILE.svg or FILE.json (written whole or not at all)")
+    e.add_argument("--format", choices=("svg", "lottie"), default=None,
+                   help="svg or lottie (default: from the extension of -o, .svg or .json)")
     e.add_argument("--orient", action="store_true", help="Lottie: orient the object along the path")
-    e.add_argument("--report", default=None,
+    e.add_argument("--report", default=None, metavar="FILE",
                    help="write the deviation report (JSON) here (Lottie: motion vs trace; SVG: Beziers vs path)")
-    e.add_argument("--size", default=None,
+    e.add_argument("--size", default=None, metavar="WxH",
                    help="Lottie: composition WxH in px (default 800x600), 1 to 8192 per side, at most 16 Mpx")
     e.add_argument("--motion", choices=("frames", "bezier"), default="frames",
                    help="Lottie: one keyframe per frame (exact in any player, the default) or "
                         "spatial Bezier keys at segment joins (compact; players approximate arc length)")
 
-    ed = sub.add_parser("edit", help="open the editor (same as giving just SCENE)")
-    ed.add_argument("scene", nargs="?")
+    ed = sub.add_parser("edit", help="open the editor (same as giving just SCENE)",
+                        description="Open the editor on SCENE (the built-in demo scene without one).")
+    ed.add_argument("scene", nargs="?", help="the scene file to open (default: the demo scene)")
     return p
 
 

@@ -2,7 +2,7 @@
 """kfeditor benchmarks: medians and ratios measured in one run.
 
     .venv/bin/python tools/bench.py            # core (issue 2) + render + ui where available
-    .venv/bin/python tools/bench.py core       # one section: core | timing | memory | render | ui
+    .venv/bin/python tools/bench.py core       # one section: core | timing | pins | memory | reader | render | ui
 
 Times are medians of repeated runs; every speed target is a ratio to a
 baseline measured in the same run (machines here are noisy), so the table
@@ -359,10 +359,79 @@ def bench_memory(quick=False):
     return tab
 
 
+READER_TIME_BOUND = 5.0      # check of a big accepted file: at most this many times json.loads of it
+READER_MEMORY_BOUND = 1.5    # and at most this much of json.loads' peak memory
+_SCENE_HEAD = ('{"format": "kfeditor-scene", "version": 1, "path": {"alpha": 0.0, "points": %s}, '
+               '"speed": {"points": [[-1, -1], [0, 0], [1, 1], [2, 2]]}, '
+               '"animation": {"frames": 120, "fps": 60, "loop": "loop"}%s}')
+
+
+def _reader_files(d: Path, quick: bool) -> dict[str, Path]:
+    """The three files of issue 17, item 1 (about 50 MB each; a tenth with --quick)."""
+    scale = 10 if quick else 1
+    files = {}
+    f = d / "zeros.json"          # 25M zeros in an unknown top-level key
+    f.write_text(_SCENE_HEAD % ("[]", ', "big": [' + ",".join(["0"] * (25_000_000 // scale)) + "]"))
+    files["25M zeros in an unknown key"] = f
+    f = d / "objects.json"        # 16M empty objects
+    f.write_text(_SCENE_HEAD % ("[]", ', "big": [' + ",".join(["{}"] * (16_000_000 // scale)) + "]"))
+    files["16M {} in an unknown key"] = f
+    f = d / "points.json"         # 10M path points
+    n = 10_000_000 // scale
+    f.write_text(_SCENE_HEAD % ("[" + ",".join(f"[{i % 10},{i // 10 % 10}]" for i in range(n)) + "]", ""))
+    files["10M path points"] = f
+    if quick:
+        return {k.replace("25M", "2.5M").replace("16M", "1.6M").replace("10M", "1M"): v for k, v in files.items()}
+    return files
+
+
+_JSON_CHILD = ("import json, resource, sys\n"
+               "json.loads(open(sys.argv[1], 'rb').read())\n"
+               "print('KFEDITOR_MAXRSS_KB', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, 0, file=sys.stderr)\n")
+
+
+def _child_run(code: str, args: list[str]) -> tuple[float, int]:
+    """Wall time (s) and peak RSS (KB) of ``python -c code args`` in a fresh process."""
+    import os
+    import subprocess
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    t0 = time.perf_counter()
+    r = subprocess.run([sys.executable, "-c", code, *args], cwd=ROOT, env=env, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    for line in r.stderr.splitlines():
+        if line.startswith("KFEDITOR_MAXRSS_KB"):
+            _, kb, rc = line.split()
+            if rc == "0":
+                return wall, int(kb)
+    raise RuntimeError(f"{' '.join(args)} failed: {r.stderr.strip()[-300:]}")
+
+
+def bench_reader(quick=False):
+    """``kfeditor check`` of big accepted files against ``json.loads`` of the
+    same bytes (each in a fresh process, medians of 3): time and peak memory
+    ratios, bounded by issue 17, item 1."""
+    import tempfile
+    tab = Table("check of a big accepted file vs json.loads (issue 17, item 1)")
+    repeat = 1 if quick else 3
+    with tempfile.TemporaryDirectory(prefix="kf-reader-") as tmp:
+        for what, f in _reader_files(Path(tmp), quick).items():
+            base = [_child_run(_JSON_CHILD, [str(f)]) for _ in range(repeat)]
+            mine = [_child_run(_CHILD, ["check", str(f)]) for _ in range(repeat)]
+            bt, bm = float(np.median([b[0] for b in base])), float(np.median([b[1] for b in base]))
+            mt, mm = float(np.median([m[0] for m in mine])), float(np.median([m[1] for m in mine]))
+            size = f.stat().st_size / 1e6
+            tab.add(f"check, {what} ({size:.0f} MB): time", f"{mt:.2f} s", f"{mt / bt:.2f}x",
+                    f"<= {READER_TIME_BOUND:g}x, 10 s", mt / bt <= READER_TIME_BOUND and mt <= 10)
+            tab.add(f"check, {what}: peak memory (json.loads {bm / 1024:.0f} MB)", f"{mm / 1024:.0f} MB",
+                    f"{mm / bm:.2f}x", f"<= {READER_MEMORY_BOUND:g}x", mm / bm <= READER_MEMORY_BOUND)
+    tab.print()
+    return tab
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("section", nargs="?", default="all",
-                    choices=["all", "core", "timing", "pins", "memory", "render", "ui"])
+                    choices=["all", "core", "timing", "pins", "memory", "reader", "render", "ui"])
     ap.add_argument("--quick", action="store_true", help="fewer repetitions (smoke run)")
     args = ap.parse_args(argv)
     if args.section in ("all", "core"):
@@ -373,6 +442,8 @@ def main(argv=None):
         bench_pins(args.quick)
     if args.section in ("all", "memory"):
         bench_memory(args.quick)
+    if args.section in ("all", "reader"):
+        bench_reader(args.quick)
     # The GL sections run in their own process (a GL context and, without a
     # display, a virtual screen from xvfb-run), each printing its own table.
     if args.section in ("all", "render"):

@@ -29,12 +29,24 @@ def check_command(args: argparse.Namespace) -> int:
         # The report goes to stdout (it is check's output) and, like every
         # input problem (docs/cli.md, exit codes), to stderr -- once only when both
         # are the same terminal.
-        print(str(exc), flush=True)
         if not (sys.stdout.isatty() and sys.stderr.isatty()):
-            print(str(exc), file=sys.stderr)
+            print(str(exc), file=sys.stderr, flush=True)
+        _say(str(exc))
         return 2
-    print("ok")
+    _say("ok")
     return 0
+
+
+def _say(text: str) -> None:
+    """``check``'s output line(s) on stdout; a failed write (``> /dev/full``)
+    is a one-line UsageError naming standard output (exit 2)."""
+    from kfeditor.core.output import writer_error
+    try:
+        print(text, flush=True)
+    except BrokenPipeError:
+        raise
+    except OSError as exc:
+        raise writer_error(None, exc) from None
 
 
 def dump_command(args: argparse.Namespace) -> int:

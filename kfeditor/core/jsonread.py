@@ -15,12 +15,13 @@ descriptions every message uses.
 """
 from __future__ import annotations
 
+import itertools
 import json
 import math
 import os
 import re
 import stat
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from typing import Any
 
 import numpy as np
@@ -30,6 +31,7 @@ from kfeditor.core.errors import Problem, SceneError
 MAX_FILE_BYTES = 64 * 1024 * 1024   #: scene files larger than this are refused before reading
 MAX_DEPTH = 64                      #: deepest nesting of arrays/objects accepted anywhere in a file
 MAX_REPORTED = 50                   #: at most this many problems are listed (then "... and more")
+_MAX_INT_CHARS = 300                #: longer integer literals are refused (beyond any float)
 
 # ---------------------------------------------------------------------------
 # locations and small helpers
@@ -57,7 +59,7 @@ def _describe(value) -> str:
     if isinstance(value, (bool, np.bool_)):
         return f"{'true' if value else 'false'} (a boolean)"
     if isinstance(value, (int, float)):
-        text = repr(value)
+        text = _int_text(value) if isinstance(value, int) else repr(value)
         return text if len(text) <= 30 else f"an integer of {len(text)} digits"
     if isinstance(value, str):
         text = value if len(value) <= 40 else value[:37] + "..."
@@ -69,6 +71,15 @@ def _describe(value) -> str:
     if isinstance(value, _Refused):
         return f"the number {value.text} (numbers must be finite)"
     return f"a Python {type(value).__name__}"
+
+
+def _int_text(v: int) -> str:
+    """``str(v)``, also for an integer past Python's 4300-digit ``str`` limit
+    (written as that many 9s: only its length is ever shown)."""
+    try:
+        return str(int(v))
+    except ValueError:
+        return "9" * (int(abs(v).bit_length() * math.log10(2)) + 1)
 
 
 def _num(x) -> str:
@@ -127,11 +138,17 @@ def read_json_document(filename: str | bytes | os.PathLike) -> tuple[Any, bool]:
     reported with their JSON location.  Returns ``(document, clean)``;
     ``clean`` is True when the document holds only plain JSON values.
     """
-    src = os.fspath(filename)
     shown = display_name(filename)
 
     def fail(message):
         raise SceneError([Problem("", message)], source=shown)
+
+    if hasattr(filename, "read") and not isinstance(filename, (str, bytes, os.PathLike)):
+        return _read_stream(filename, shown, fail)
+    try:
+        src = os.fspath(filename)
+    except TypeError:
+        fail(f"not a file name or a stream: {_describe(filename)}")
 
     try:
         st = os.stat(src)
@@ -163,10 +180,33 @@ def read_json_document(filename: str | bytes | os.PathLike) -> tuple[Any, bool]:
     return parse_json_bytes(raw, shown)
 
 
+def _read_stream(stream, shown: str, fail) -> tuple[Any, bool]:
+    """A scene document from an open stream (text or binary), read to its
+    end up to the size limit."""
+    try:
+        data = stream.read(MAX_FILE_BYTES + 1)
+    except (OSError, ValueError) as exc:   # closed, not readable
+        fail(f"cannot read: {getattr(exc, 'strerror', None) or exc}")
+    if isinstance(data, str):
+        data = data.encode("utf-8", "surrogatepass")
+    if not isinstance(data, (bytes, bytearray)):
+        fail(f"cannot read: the stream gave {_describe(data)}, not text or bytes")
+    if len(data) > MAX_FILE_BYTES:
+        fail(f"more than {MAX_FILE_BYTES} bytes; scene files are limited to {_size_text()}")
+    return parse_json_bytes(bytes(data), shown)
+
+
 def display_name(filename: str | bytes | os.PathLike) -> str:
     """``filename`` (str, bytes or path-like) as text for messages: bytes that
     are not UTF-8 (``$'\\xff.json'``) appear as ``\\xff`` escapes, so the
-    message can be printed on any terminal or log and still names the file."""
+    message can be printed on any terminal or log and still names the file.
+    A stream is named by its ``name`` (``<stream>`` without one), anything
+    else by its type (``<int>``)."""
+    if not isinstance(filename, (str, bytes, os.PathLike)):
+        name = getattr(filename, "name", None) if hasattr(filename, "read") else None
+        if isinstance(name, (str, bytes)):
+            return display_name(name)
+        return "<stream>" if hasattr(filename, "read") else f"<{type(filename).__name__}>"
     name = os.fsdecode(os.fspath(filename))
     try:
         raw = name.encode("utf-8", "surrogateescape")
@@ -205,6 +245,38 @@ def parse_json_bytes(raw: bytes, source: str | None = None) -> tuple[Any, bool]:
         fail(f"not UTF-8 text (invalid byte 0x{raw[exc.start]:02x} at line {line}, column {col}); "
              "a scene file is UTF-8 JSON")
 
+    fast = _parse_fast(raw, text)
+    if fast is not None:
+        return fast, True
+    return _parse_strict(text, fail)
+
+
+def _parse_fast(raw: bytes, text: str) -> Any | None:
+    """The document of an ordinary file at plain ``json.loads`` cost, or
+    None when the file needs the strict parse: it fails to parse, holds a
+    digit run longer than any accepted number, a non-finite number or a
+    repeated key.  A repeated key is noticed by counting: every ``:``
+    outside a string separates one key from its value, so a file without
+    repeats has as many of them as its objects have keys (the colons inside
+    strings are only counted when the totals differ)."""
+    if _DIGIT_RUN in raw.translate(_DIGITS):
+        return None
+    try:
+        doc = json.loads(text)
+    except (ValueError, RecursionError):
+        return None
+    ok, keys = plain_json(doc)
+    if not ok:
+        return None
+    colons = raw.count(b":")
+    if colons != keys:
+        colons = _STRINGS.sub(b"", raw).count(b":")
+        if colons != keys:
+            return None
+    return doc
+
+
+def _parse_strict(text: str, fail) -> tuple[Any, bool]:
     flagged = [False]
 
     def parse_constant(name):
@@ -219,7 +291,7 @@ def parse_json_bytes(raw: bytes, source: str | None = None) -> tuple[Any, bool]:
         return _Refused(s)
 
     def parse_int(s):
-        if len(s) > 300:  # beyond any float; also avoids Python's int-digits limit
+        if len(s) > _MAX_INT_CHARS:  # beyond any float; also avoids Python's int-digits limit
             flagged[0] = True
             return _Refused(s)
         return int(s)
@@ -247,6 +319,105 @@ def parse_json_bytes(raw: bytes, source: str | None = None) -> tuple[Any, bool]:
     except ValueError as exc:  # defensive: json raises only JSONDecodeError for syntax
         fail(f"not valid JSON: {exc}")
     return doc, not flagged[0]
+
+
+_DIGITS = bytes.maketrans(b"0123456789", b"0" * 10)
+_DIGIT_RUN = b"0" * (_MAX_INT_CHARS + 1)
+_STRINGS = re.compile(rb'"[^"\\]*(?:\\.[^"\\]*)*"')
+_SCALARS = frozenset((int, str, bool, type(None)))
+_PLAIN = _SCALARS | {float, dict, list, tuple}
+_MAX_INT = 10 ** _MAX_INT_CHARS        # the file's rule (at most 300 characters) for Python ints
+_MIN_INT = -(10 ** (_MAX_INT_CHARS - 1))
+
+
+def _int_ok(v: int) -> bool:
+    return _MIN_INT < v < _MAX_INT
+
+
+def plain_json(value: Any, max_depth: int = MAX_DEPTH, python: bool = False) -> tuple[bool, int]:
+    """``(ok, keys)``: ``ok`` when ``value`` holds only what a scene file may
+    hold -- dicts, lists (and tuples), strings, booleans, None, finite
+    floats, integers (``python``: within the file's 300 characters too, and
+    only string keys) -- nested at most ``max_depth`` levels (so a circular
+    structure is not ok either); ``keys`` is the
+    number of keys of all its objects.  Exact types only: a subclass, or
+    anything else, is not ok (the caller then scans it with locations,
+    :func:`_scan_values`).  Level by level, each a few passes at C speed:
+    no location, tuple or stack entry per element, nothing copied but the
+    containers of the next level."""
+    keys = 0
+    lists: list = []
+    dicts: list = []
+    t = type(value)
+    if t is dict:
+        dicts.append(value)
+    elif t is list or t is tuple:
+        lists.append(value)
+    elif t not in _PLAIN:
+        return False, 0
+    elif t is float:
+        return math.isfinite(value), 0
+    elif t is int:
+        return (not python or _int_ok(value)), 0
+    else:
+        return True, 0
+    depth = 0
+    while lists or dicts:
+        if depth >= max_depth:
+            return False, keys
+        depth += 1
+        lists = list(filter(None, lists))      # empty containers need nothing more
+        dicts = list(filter(None, dicts))
+        keys += sum(map(len, dicts))
+        if python and dicts and set(map(type, itertools.chain.from_iterable(dicts))) - {str}:
+            return False, keys
+        # A large container is looked at alone (its types decide which
+        # passes it needs); the small ones of a level together.
+        groups = [([c], []) for c in _sized(lists, _ALONE.__lt__)]
+        groups += [([], [c]) for c in _sized(dicts, _ALONE.__lt__)]
+        groups.append((list(_sized(lists, _ALONE.__ge__)), list(_sized(dicts, _ALONE.__ge__))))
+        lists, dicts = [], []
+        for group in groups:
+            ok = _plain_level(*group, python, lists, dicts)
+            if not ok:
+                return False, keys
+    return True, keys
+
+
+_ALONE = 256
+
+
+def _sized(containers: list, keep) -> Iterator:
+    return itertools.compress(containers, map(keep, map(len, containers)))
+
+
+def _plain_level(lists: list, dicts: list, python: bool, next_lists: list, next_dicts: list) -> bool:
+    """Check the items of ``lists`` and the values of ``dicts`` (one level of
+    :func:`plain_json`) and append their containers to the next level's."""
+    def items():
+        return itertools.chain(itertools.chain.from_iterable(lists),
+                               itertools.chain.from_iterable(map(dict.values, dicts)))
+
+    types = set(map(type, items()))
+    if not types <= _PLAIN:
+        return False
+    if float in types:
+        finite = items() if types <= {int, float} else (x for x in items() if type(x) is float)
+        try:
+            if not all(map(math.isfinite, finite)):
+                return False
+        except OverflowError:          # a Python int beyond a float
+            return False
+    if python and int in types and not all(_int_ok(x) for x in items() if type(x) is int):
+        return False
+    if list in types or tuple in types:
+        if types <= {list, tuple}:
+            next_lists.extend(items())
+        else:
+            next_lists.extend(x for x in items() if type(x) is list or type(x) is tuple)
+    if dict in types:
+        next_dicts.extend(items() if types == {dict} else (x for x in items() if type(x) is dict))
+    return True
 
 
 def _without_refused_numbers(value):
@@ -286,6 +457,9 @@ def _scan_values(value, problems: list[Problem], parts=(), max_depth=MAX_DEPTH):
         v, loc, depth = stack.pop()
         if isinstance(v, _Refused):
             problems.append(Problem(format_location(loc), v.message()))
+        elif isinstance(v, int) and not isinstance(v, bool) and not _int_ok(v):
+            problems.append(Problem(format_location(loc),
+                                    f"an integer of {len(_int_text(v))} characters is too large"))
         elif v is None or isinstance(v, (bool, int, str)):
             continue
         elif isinstance(v, float):

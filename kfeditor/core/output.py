@@ -7,7 +7,9 @@
   rename.  Readers see the old file or the whole new one.  On any failure
   the temporary file is removed and the target is left as it was.
 * **Permissions** are those of the file being replaced, or what a plain new
-  file gets (``0o666`` less the umask, read once at import).
+  file gets (``0o666`` less the umask, read once at import).  A read-only
+  existing file (no write bit, mode 444; also for root) is refused, never
+  replaced.
 * **In place** for targets that are not regular files: ``-`` and
   ``/dev/stdout`` (the process's standard output), ``/dev/fd/N``, device
   nodes (``/dev/null``) and FIFOs are opened and written directly,
@@ -50,7 +52,14 @@ from kfeditor.core.errors import UsageError
 # The output API in one import: commands and tests import these names from
 # here; they live in the modules that do each job.
 from kfeditor.core.size import MAX_PIXELS, MAX_SIDE, SIZE_LIMIT_TEXT, parse_size  # noqa: F401
-from kfeditor.core.targets import Target, check_output, names_a_folder, resolve, same_file  # noqa: F401
+from kfeditor.core.targets import (  # noqa: F401
+    Target,
+    check_output,
+    is_read_only,
+    names_a_folder,
+    resolve,
+    same_file,
+)
 from kfeditor.core.tempfiles import (  # noqa: F401
     is_temp_name,
     new_temp_file,
@@ -164,6 +173,13 @@ def _in_place(target: Target, binary: bool, encoding: str) -> Iterator[IO]:
     f.close()
 
 
+def _refuse_read_only(target: Target) -> None:
+    """A read-only existing file (mode 444, also for root) is never
+    replaced: ``PermissionError`` naming it (docs/cli.md, "Output files")."""
+    if target.path is not None and is_read_only(target.path):
+        raise PermissionError(errno.EACCES, "the file is read-only", target.name)
+
+
 @contextlib.contextmanager
 def open_output(where: Target | str | bytes | os.PathLike, mode: str = "wb", encoding: str = "utf-8") -> Iterator[IO]:
     """Open an output for writing (``mode`` ``"wb"`` or ``"w"``).  ``where``
@@ -180,6 +196,7 @@ def open_output(where: Target | str | bytes | os.PathLike, mode: str = "wb", enc
             yield f
         return
     path = target.path
+    _refuse_read_only(target)
     directory = os.path.dirname(path) or "."
     sweep_stale_temps(directory)
     try:
@@ -231,6 +248,7 @@ def output_path(where: Target | str | bytes | os.PathLike) -> Iterator[str]:
         raise OSError(errno.ESPIPE, "needs a regular file, not a device, pipe or standard output",
                       target.name)
     path = target.path
+    _refuse_read_only(target)
     directory = os.path.dirname(path) or "."
     sweep_stale_temps(directory)
     try:
@@ -314,6 +332,19 @@ def output_folder(where: Target | str | bytes | os.PathLike, owned: Pattern[str]
             shutil.rmtree(tmp, ignore_errors=True)
 
 
-def writer_error(name: str, exc: OSError) -> UsageError:
-    """The one-line message for a failed write of ``name``."""
-    return UsageError(f"{name}: cannot write: {exc.strerror or exc}")
+def output_name(name: str | bytes | os.PathLike | None) -> str:
+    """``name`` as messages show it: ``standard output`` for ``None``
+    (the default), ``-`` and ``/dev/stdout``; other names as
+    :func:`kfeditor.core.jsonread.display_name` shows file names."""
+    if name is None or name in ("-", "/dev/stdout", b"-", b"/dev/stdout"):
+        return "standard output"
+    from kfeditor.core.jsonread import display_name
+    return display_name(name)
+
+
+def writer_error(name: str | None, exc: OSError) -> UsageError:
+    """The one-line message for a failed write of ``name`` (``None``, ``-``
+    and ``/dev/stdout`` are standard output)."""
+    if output_name(name) == "standard output":
+        _silence_stdout()             # the interpreter's last flush would fail again
+    return UsageError(f"{output_name(name)}: cannot write: {exc.strerror or exc}")

@@ -54,6 +54,17 @@ def _merge_ranges(ranges, n: int) -> list[tuple[int, int]]:
     return [(a, b) for a, b in out]
 
 
+
+def _alpha_number(alpha: object) -> float:
+    """``alpha`` as a float; only numbers are (not ``"0.5"``, ``True`` or
+    None), as in scene files and every other numeric argument."""
+    if isinstance(alpha, (bool, np.bool_)) or not isinstance(alpha, (int, float, np.integer, np.floating)):
+        raise ValueError(f"alpha must be a number in [0, 1], not {alpha!r}")
+    try:
+        return float(alpha)
+    except OverflowError:
+        raise ValueError("alpha must be in [0, 1], not an integer too large for a float") from None
+
 class Path:
     """Control points ``P`` ``(n, 2)`` (``n == 0`` or ``n >= 3``) and ``alpha``.
 
@@ -74,7 +85,7 @@ class Path:
             raise ValueError("path points must be finite")
         if np.any(np.abs(P) > COORD_LIMIT):
             raise ValueError("path coordinates must lie within [-1e7, 1e7]")
-        alpha = float(alpha)
+        alpha = _alpha_number(alpha)
         if not (0.0 <= alpha <= 1.0):
             raise ValueError(f"alpha must be in [0, 1], not {alpha}")
         self._P = P
@@ -312,7 +323,10 @@ class Path:
         return EditResult(True)
 
     def set_alpha(self, alpha: float) -> EditResult:
-        alpha = float(alpha)
+        try:
+            alpha = _alpha_number(alpha)
+        except ValueError as exc:
+            return EditResult.refused(str(exc))
         if not (0.0 <= alpha <= 1.0):
             return EditResult.refused(f"alpha must be in [0, 1], not {alpha}")
         self._alpha = alpha

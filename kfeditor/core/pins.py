@@ -168,6 +168,18 @@ _KEYFRAME_FIXED = ("the first and last keyframes (and the virtual ones) cannot b
 _POINT_FIXED = "the fixed points (0, 0), (1, 1) and the virtual points cannot be pinned"
 
 
+def _index_text(value: int) -> str:
+    """An index for a message: as written when short, else in short float
+    form (``1e+300``, which is how a file may have written it), never a
+    301-digit integer."""
+    if abs(value) < 10**16:
+        return str(value)
+    try:
+        return repr(float(value))
+    except OverflowError:
+        return f"an integer of {len(str(abs(value))) if abs(value).bit_length() < 14000 else 'thousands of'} digits"
+
+
 def _index_problem(out: list[Problem], where: str, value: int, size: int, seen: dict[int, int], k: int,
                    noun: str, fixed: str) -> None:
     """Pin ``k``'s keyframe or point index ``value`` (of ``size``): one that
@@ -175,7 +187,7 @@ def _index_problem(out: list[Problem], where: str, value: int, size: int, seen: 
     already goes into ``out``; a good one into ``seen``."""
     if not 2 <= value <= size - 3:
         what = f"there is no such {noun}" if not 0 <= value < size else fixed
-        out.append(Problem(where, f"{value}: {what} (pinnable: 2 .. {size - 3})"))
+        out.append(Problem(where, f"{_index_text(value)}: {what} (pinnable: 2 .. {size - 3})"))
     elif value in seen:
         out.append(Problem(where, f"{noun} {value} is already pinned by speed.pins[{seen[value]}]"))
     else:

@@ -14,7 +14,7 @@ from __future__ import annotations
 import copy as _copy
 import os
 from dataclasses import dataclass
-from typing import Any, Iterator, TextIO
+from typing import IO, Any, Iterator, TextIO
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -22,7 +22,7 @@ from numpy.typing import ArrayLike
 from kfeditor.core import timing
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS, DEFAULT_SPEED_POINTS, DEMO_SPEED_POINTS
 from kfeditor.core.errors import Problem, SceneError
-from kfeditor.core.fields import FIELDS, MAX_FPS, MAX_FRAMES, MIN_FRAMES, check_frames
+from kfeditor.core.fields import FIELDS, MAX_FPS, MAX_FRAMES, MIN_FRAMES, check_fps, check_frames
 from kfeditor.core.jsonread import (  # noqa: F401  (re-exported: the file limits)
     MAX_DEPTH,
     MAX_FILE_BYTES,
@@ -176,7 +176,10 @@ class Scene:
             built.append(Problem("speed.points", str(exc)))
         if built:
             raise SceneError(built, source=source)
-        return cls(path, speed, extra=_copy.deepcopy(parts["extra"]), **{f.name: parts[f.name] for f in FIELDS})
+        # A document read from a file is ours: its unknown keys are kept as
+        # they are (a copy of 25M values would double the memory).
+        extra = parts["extra"] if _clean is not None else _copy.deepcopy(parts["extra"])
+        return cls(path, speed, extra=extra, **{f.name: parts[f.name] for f in FIELDS})
 
     def to_dict(self) -> dict:
         """The scene as plain JSON data, keys in file order."""
@@ -321,7 +324,7 @@ class Scene:
         default to the scene's."""
         n = self.frames if frames is None else check_frames(frames)
         return timing.velocity(self.path_length, self._speed, self._times(times), n,
-                               self.fps if fps is None else float(fps))
+                               self.fps if fps is None else check_fps(fps))
 
     def frame_times(self, frames: int | None = None) -> np.ndarray:
         """``(N,)`` times of the frames: ``t = k / (N - 1)``, ``N = frames``
@@ -355,8 +358,11 @@ for _f in FIELDS:
     setattr(Scene, _f.name, _field_property(_f))
 
 
-def load_scene(filename: str | bytes | os.PathLike) -> Scene:
+def load_scene(filename: str | bytes | os.PathLike | IO) -> Scene:
     """Load and validate a scene file; raises :class:`SceneError` (a
-    ``ValueError``) naming the file and the JSON location of every problem."""
+    ``ValueError``) naming the file and the JSON location of every problem.
+    ``filename`` is a file name (str, bytes, path-like) or an open stream
+    (anything with ``read``, text or binary), which is read to its end
+    (at most :data:`MAX_FILE_BYTES`); anything else is a SceneError too."""
     doc, clean = read_json_document(filename)
     return Scene.from_dict(doc, source=display_name(filename), _clean=clean)

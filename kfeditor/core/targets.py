@@ -167,9 +167,20 @@ def check_output(name: str | bytes | os.PathLike, inputs: Iterable = (), folder:
     if not os.access(directory, os.W_OK | os.X_OK):
         raise UsageError(f"{shown}: cannot write: directory {directory} is not writable")
     _probe(shown, directory)
-    if target.exists and not target.folder and not os.access(target.path, os.W_OK):
+    if target.exists and not target.folder and is_read_only(target.path):
         raise UsageError(f"{shown}: cannot write: the file is read-only")
     return target
+
+
+def is_read_only(path: str) -> bool:
+    """Whether the existing file ``path`` is read-only: no write bit at all
+    (``chmod a-w``, mode 444), which also holds for root, who may write
+    anything, or not writable by this user.  Such a file is never replaced."""
+    try:
+        st = os.stat(path)
+    except OSError:
+        return False
+    return (st.st_mode & 0o222) == 0 or not os.access(path, os.W_OK)
 
 
 def _parent_problem(name: str) -> str:

@@ -37,6 +37,7 @@ from kfeditor.core.jsonread import (
     _scan_values,
     _without_refused_numbers,
     format_location,
+    plain_json,
 )
 from kfeditor.core.path import Path
 from kfeditor.core.point_input import COORD_LIMIT
@@ -157,12 +158,25 @@ def _plain_point(p) -> bool:
     return type(p) in (list, tuple) and len(p) == 2 and _plain_number(p[0]) and _plain_number(p[1])
 
 
+def _all_plain_points(value) -> bool:
+    """Whether every item is a plain point (:func:`_plain_point`), decided in
+    a few passes at C speed (10M points: no Python call per point)."""
+    if not set(map(type, value)) <= {list, tuple} or not set(map(len, value)) <= {2}:
+        return False
+    types = set(map(type, itertools.chain.from_iterable(value)))
+    if not types <= {int, float}:
+        return False
+    # (a float beyond 1e300 is plain too: the slow check tells the two apart)
+    return int not in types or (-1e300 < min(itertools.chain.from_iterable(value))
+                                and max(itertools.chain.from_iterable(value)) < 1e300)
+
+
 def _split_points(value):
     """Check a point list without jsonschema's per-item cost (a 100k-point
     path would take seconds).  Returns ``(arr, index, bad)``: the plain
     ``[x, y]`` number pairs as ``(k, 2)`` float64 with their indices, and the
     indices of the other items, which the point schema then explains."""
-    bad = [i for i, p in enumerate(value) if not _plain_point(p)]
+    bad = [] if _all_plain_points(value) else [i for i, p in enumerate(value) if not _plain_point(p)]
     if not bad:
         index = np.arange(len(value))
         arr = np.array(value, dtype=np.float64).reshape(-1, 2)
@@ -227,6 +241,18 @@ def _speed_problem(p: Problem, pins, pins_raw) -> Problem:
     return Problem(f"speed.points{sep}{loc}", p.message)
 
 
+def _one_line_per_refused_value(problems: list[Problem], refused_at: set[str]) -> list[Problem]:
+    """Drop what the later checks said about a refused number's stand-in
+    (``animation.frames: 1e400`` is read as 0 so the rest is checked, and
+    ``must be ... not 0.0`` would be a second, invented line for it)."""
+    if not refused_at:
+        return problems
+    first = {}
+    for i, p in enumerate(problems):
+        first.setdefault(p.location, i)
+    return [p for i, p in enumerate(problems) if p.location not in refused_at or first[p.location] == i]
+
+
 def validate_document(data: Any, *, clean: bool | None = None) -> tuple[list[Problem], dict | None]:
     """Check a decoded scene document completely.
 
@@ -235,19 +261,18 @@ def validate_document(data: Any, *, clean: bool | None = None) -> tuple[list[Pro
     ``clean``: True when ``data`` came from :func:`parse_json_bytes` with
     nothing flagged (no whole-document scan needed), False when it flagged
     something (scan it), None for Python data of unknown origin (a fast
-    ``json.dumps`` probe decides whether to scan).
+    :func:`~kfeditor.core.jsonread.plain_json` check decides whether to
+    scan).
     """
     problems: list[Problem] = []
     if not isinstance(data, dict):
         return [Problem("", f"the top level must be a JSON object (a kfeditor scene), not {_describe(data)}")], None
 
     # 1. values that cannot be JSON at all (NaN, repeated keys, Python objects)
+    refused_at: set[str] = set()      # locations of values refused here: no second line for them
     scan = clean is False
-    if clean is None:
-        try:
-            json.dumps(data, allow_nan=False)
-        except (ValueError, TypeError, RecursionError):
-            scan = True
+    if clean is None:    # Python data: the file's rules, unknown keys included
+        scan = not plain_json(data, python=True)[0]
     if scan:
         _scan_values(data, problems)
         if problems:
@@ -262,11 +287,13 @@ def validate_document(data: Any, *, clean: bool | None = None) -> tuple[list[Pro
             if clean_copy is None or rest:
                 return _limit(problems), None
             data = clean_copy
+            refused_at = {p.location for p in problems}
     # nesting: only the kept extra keys can hold arbitrary structure (the
     # schema fixes everything else and stops at the first wrong level)
     refused = len(problems)
     for key, value in data.items():
-        if key not in KNOWN_KEYS and isinstance(value, (dict, list, tuple)):
+        if (key not in KNOWN_KEYS and isinstance(value, (dict, list, tuple))
+                and not plain_json(value, MAX_DEPTH - 1)[0]):
             _scan_values(value, problems, (key,), MAX_DEPTH - 1)
     if len(problems) > refused:
         return _limit(problems), None
@@ -326,6 +353,7 @@ def validate_document(data: Any, *, clean: bool | None = None) -> tuple[list[Pro
             sec = data.get(section, {})
             parts[f.name] = f.check(f.read(sec[key])) if key in sec else f.default
     parts["extra"] = {k: v for k, v in data.items() if k not in KNOWN_KEYS}
+    problems = _one_line_per_refused_value(problems, refused_at)
     problems.sort(key=_sort_key)
     return _limit(problems), (None if problems else parts)
 

@@ -129,8 +129,9 @@ class FileSession:
     def save_to(self, filename: str) -> bool:
         try:
             self.doc.save(filename)
-        except Exception as exc:  # noqa: BLE001 - disk full, permissions...
-            self.fail(f"could not save {filename}: {exc}")
+        except Exception as exc:  # noqa: BLE001 - disk full, permissions, a read-only file...
+            reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
+            self.fail(f"could not save {filename}: {reason}")
             return False
         self.recent.add(filename)
         self.recovery.clear()

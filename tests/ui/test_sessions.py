@@ -196,3 +196,18 @@ def test_recovery_due_after_a_restored_unsaved_scene(monkeypatch):
     doc = Document(Scene.default())
     doc.replace(Scene.default(), None, dirty=True)
     assert doc.dirty and doc.recovery_due(now=doc.last_change_time + 3.1)
+
+
+def test_save_refuses_a_read_only_file_and_says_so(tmp_path):
+    """Issue 17, item 18: the editor's Save refuses a read-only file (mode
+    444, also for root) as the command line does; the file stays."""
+    target = tmp_path / "ro.json"
+    target.write_text("old")
+    target.chmod(0o444)
+    try:
+        s, doc, chooser, _, _ = make(tmp_path)
+        assert s.save_to(str(target)) is False
+        assert s.error_text == f"could not save {target}: the file is read-only"
+        assert target.read_text() == "old"
+    finally:
+        target.chmod(0o644)
