@@ -56,6 +56,7 @@ from kfeditor.core.targets import (  # noqa: F401
     Target,
     check_output,
     is_read_only,
+    names_a_descriptor,
     names_a_folder,
     resolve,
     same_file,
@@ -315,6 +316,7 @@ def output_folder(where: Target | str | bytes | os.PathLike, owned: Pattern[str]
                 else:
                     _fsync_dir(parent)
                     return
+            _check_names_free(path, names, target.name)
             for name in names:
                 os.replace(os.path.join(tmp, name), os.path.join(path, name))
             if owned is not None:
@@ -340,6 +342,16 @@ def output_name(name: str | bytes | os.PathLike | None) -> str:
         return "standard output"
     from kfeditor.core.jsonread import display_name
     return display_name(name)
+
+
+def _check_names_free(folder: str, names: list[str], shown: str) -> None:
+    """Before the first file moves into an existing folder: every name must
+    be free or a file that may be replaced (a folder in the way would fail
+    half-way, with some frames already replaced)."""
+    for name in names:
+        dst = os.path.join(folder, name)
+        if os.path.isdir(dst) and not os.path.islink(dst):
+            raise IsADirectoryError(errno.EISDIR, f"{name} there is a folder, not a file", shown)
 
 
 def writer_error(name: str | None, exc: OSError) -> UsageError:

@@ -25,8 +25,10 @@ def parse_size(text: str | None, default: tuple[int, int] = (800, 600)) -> tuple
     if text is None:
         return default
     text = str(text)
-    m = re.fullmatch(r"\s*([0-9]+)\s*[xX]\s*([0-9]+)\s*", text)
+    m = re.fullmatch(r"\s*([0-9]+)\s*[xX]\s*([0-9]+)\s*", text, re.ASCII)
     if not m:
+        if any(c.isdigit() and not c.isascii() for c in text):
+            raise UsageError(f"--size {_shown(text)}: expected WxH in ASCII digits (0-9), such as 800x600")
         raise UsageError(f"--size {_shown(text)}: expected WxH such as 800x600")
     digits = [g.lstrip("0") or "0" for g in m.groups()]
     if any(len(d) > 6 for d in digits):

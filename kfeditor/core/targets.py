@@ -34,6 +34,12 @@ def _fd_of(name: str) -> int | None:
     return int(m.group(1)) if m else None
 
 
+def names_a_descriptor(name: str) -> bool:
+    """``-``, ``/dev/stdout``, ``/dev/stderr``, ``/dev/stdin`` and
+    ``/dev/fd/N``: a file descriptor, written in place whatever it is open on."""
+    return _fd_of(name) is not None
+
+
 def names_a_folder(name: str) -> bool:
     """A trailing ``/`` (or ``/.``) names a folder, never a file."""
     seps = tuple(s for s in (os.sep, os.altsep) if s)
@@ -114,6 +120,28 @@ def same_file(a: str, b: str) -> bool:
     return False
 
 
+def _shown_name(name) -> str:
+    from kfeditor.core.jsonread import display_name  # one form for odd bytes: \xff
+    return display_name(name)
+
+
+def _is_input(output: str, scene: str) -> bool:
+    """Whether writing ``output`` would write onto the input file ``scene``.
+    The scene is a file name, always (``-`` is a file named ``-``, as
+    ``check -`` reads it): one that does not exist is no input to destroy,
+    and its read then says "no such file"."""
+    try:
+        st = os.stat(scene)
+    except OSError:
+        return False
+    fd = _fd_of(output)
+    try:
+        out = os.fstat(fd) if fd is not None else os.stat(output)
+    except OSError:
+        return False
+    return (out.st_dev, out.st_ino) == (st.st_dev, st.st_ino)
+
+
 def _probe(name: str, directory: str) -> None:
     """Ask the file system itself whether a file can be created in
     ``directory`` (``os.access`` says yes to root in /proc or on a
@@ -135,7 +163,7 @@ def check_output(name: str | bytes | os.PathLike, inputs: Iterable = (), folder:
     read-only file, and a target that is one of ``inputs`` (the same file
     through any symlink or hard link).  ``what`` prefixes messages (e.g.
     ``"--report "``)."""
-    shown = f"{what}{os.fsdecode(name)}" if name is not None else what
+    shown = f"{what}{_shown_name(name)}" if name is not None else what
     if name is None or os.fsdecode(name) == "":
         raise UsageError(f"{what or '-o/--output'}: must not be empty (give a file name)")
     name = os.fsdecode(name)
@@ -148,12 +176,16 @@ def check_output(name: str | bytes | os.PathLike, inputs: Iterable = (), folder:
     except NotADirectoryError as exc:
         if exc.filename == name and not names_a_folder(name) and os.path.exists(name):
             raise UsageError(f"{shown}: exists and is not a directory") from None
+        bare = name.rstrip("/" + os.sep)
+        if names_a_folder(name) and bare and os.path.exists(bare) and not os.path.isdir(bare):
+            raise UsageError(f"{shown}: {_shown_name(bare)} is a file, not a folder "
+                             "(a name ending in '/' names a folder)") from None
         raise UsageError(f"{shown}: cannot write: {_parent_problem(name)}") from None
     except OSError as exc:
         raise UsageError(f"{shown}: cannot write: {exc.strerror or exc}") from None
     for inp in inputs:
-        if inp is not None and not target.folder and same_file(name, os.fsdecode(inp)):
-            raise UsageError(f"{shown}: is the input scene {os.fsdecode(inp)}; "
+        if inp is not None and not target.folder and _is_input(name, os.fsdecode(inp)):
+            raise UsageError(f"{shown}: is the input scene {_shown_name(inp)}; "
                              "writing there would destroy it, choose another output file")
     if target.fd is not None:
         return target

@@ -12,10 +12,11 @@ the written Beziers and the core's own evaluation.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import sys
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 
 from kfeditor.core.errors import UsageError
 from kfeditor.core.output import check_output, open_output, same_file, write_output, writer_error
@@ -89,7 +90,7 @@ def export_command(args: argparse.Namespace) -> int:
         rep = {"format": "kfeditor-svg-report", "version": 1, "segments": int(scene.path.n_segments),
                "path_length": float(scene.path_length),
                "max_bezier_deviation": max_bezier_deviation(scene.path)}
-        _write(target, text)
+        _write_pair(target, [text], report, lambda n: rep)
     else:
         from kfeditor.export.lottie import build_lottie, deviation_report, document_chunks
         # compact: per-frame keys stay arrays, the text is written in blocks
@@ -98,16 +99,23 @@ def export_command(args: argparse.Namespace) -> int:
         rep = deviation_report(doc, fit, scene, orient)
         rep["keyframes"] = sum(len(p["k"]) for lay in doc["layers"] for p in (lay["ks"]["p"], lay["ks"]["r"])
                                if p.get("a"))
-        rep["bytes"] = _write_chunks(target, document_chunks(doc))
+
+        def lottie_report(n: int) -> dict:
+            rep["bytes"] = n
+            return rep
+        _write_pair(target, document_chunks(doc), report, lottie_report)
         print(_summary(rep), file=sys.stderr)
-    if report is not None:
-        _write(report, json.dumps(rep, indent=2, allow_nan=False) + "\n")
     return 0
 
 
-def _write_chunks(target, chunks: Iterable[str]) -> int:
+def _write_pair(target, chunks: Iterable[str], report, make_report: Callable[[int], dict]) -> int:
     """Write text pieces (UTF-8) to ``target`` through ``open_output`` as
-    they come (atomic for files); returns the number of bytes."""
+    they come and, when ``report`` is given, the report ``make_report(bytes
+    written)`` beside it: both files or neither (docs/cli.md).  The output
+    is written and fsynced first; the report is written and renamed into
+    place inside the output's block, so a report that fails (a full disk)
+    leaves the output as it was; the output's own commit is then only a
+    rename.  Returns the output's size in bytes."""
     n = 0
     try:
         with open_output(target, "wb") as f:
@@ -115,6 +123,12 @@ def _write_chunks(target, chunks: Iterable[str]) -> int:
                 data = piece.encode("utf-8")
                 f.write(data)
                 n += len(data)
+            f.flush()
+            with contextlib.suppress(OSError, ValueError):   # a pipe or standard output
+                os.fsync(f.fileno())
+            rep = make_report(n)
+            if report is not None:
+                _write(report, json.dumps(rep, indent=2, allow_nan=False) + "\n")
     except BrokenPipeError:
         raise
     except OSError as exc:

@@ -40,6 +40,7 @@ from kfeditor.core.output import (  # noqa: F401  (MAX_PIXELS, MAX_SIDE re-expor
     MAX_SIDE,
     Target,
     check_output,
+    names_a_descriptor,
     open_output,
     parse_size,
     writer_error,
@@ -52,6 +53,7 @@ from kfeditor.render.writers import (  # noqa: F401
     PNG_COMPRESS_LEVEL,
     SEQ_COMPRESS_LEVEL,
     check_fps,
+    check_frame_names,
     ffmpeg_command,
     gif_delay_ms,
     save_png,
@@ -68,9 +70,10 @@ if TYPE_CHECKING:
 
 def output_kind(out: str) -> str:
     """``"png"``, ``"gif"``, ``"mp4"`` or ``"dir"`` for an output path.
-    Standard output (``-``) and other streams (``/dev/stdout``, a FIFO, a
-    device) without an extension get one PNG."""
-    if out == "-":
+    Standard output (``-``), descriptors (``/dev/stdout``, ``/dev/fd/N``,
+    even when open on a regular file) and other streams (a FIFO, a device)
+    without an extension get one PNG."""
+    if out == "-" or names_a_descriptor(out):      # /dev/stdout, /dev/fd/N: a regular file too
         return "png"
     if os.path.isdir(out) or out.endswith(("/", os.sep)):
         return "dir"
@@ -206,6 +209,11 @@ def render_command(args: argparse.Namespace) -> int:
     check_fps(kind, scene.fps, display_name(args.scene))
     t = _frame_time(args, scene)
     n = 1 if not multi else int(scene.frames)
+    if kind == "dir" and target.exists:       # every frame's name checked before the first is drawn
+        try:
+            check_frame_names(target.path, n, out)
+        except OSError as exc:
+            raise writer_error(out, exc) from None
     progress = _Progress(n, multi and not getattr(args, "quiet", False) and sys.stderr.isatty())
 
     from kfeditor.render.context import ContextError

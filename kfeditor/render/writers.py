@@ -229,6 +229,27 @@ FRAME_NAME = re.compile(r"frame_[0-9]+\.png")
 """The files a PNG sequence owns in its folder (older ones are removed)."""
 
 
+def frame_digits(total: int) -> int:
+    """Digits of the frame numbers in a sequence of ``total`` frames (at least 5)."""
+    return max(5, len(str(max(total - 1, 0))))
+
+
+def check_frame_names(folder: str, total: int, shown: str) -> None:
+    """Before any frame is drawn: refuse (``IsADirectoryError`` naming
+    ``shown``) an existing ``folder`` holding a folder under the name of one
+    of the ``total`` frames, which could not be replaced."""
+    digits = frame_digits(total)
+    try:
+        entries = list(os.scandir(folder))
+    except OSError:
+        return
+    for e in entries:
+        m = re.fullmatch(r"frame_([0-9]+)\.png", e.name)
+        if (m and len(m.group(1)) == digits and int(m.group(1)) < total
+                and e.is_dir(follow_symlinks=False)):
+            raise IsADirectoryError(errno.EISDIR, f"{e.name} there is a folder, not a file", shown)
+
+
 def write_dir(out: Target | str, frames: Iterable[np.ndarray], total: int,
               timed: Callable[..., Any]) -> None:
     """Numbered PNGs, filled into a temporary folder and moved into place
@@ -238,7 +259,7 @@ def write_dir(out: Target | str, frames: Iterable[np.ndarray], total: int,
     few frames are in flight, so memory stays bounded."""
     from concurrent.futures import ThreadPoolExecutor
 
-    digits = max(5, len(str(max(total - 1, 0))))
+    digits = frame_digits(total)
     workers = max(1, min(4, (os.cpu_count() or 1)))
     with output_folder(out, owned=FRAME_NAME) as tmpdir:
         pending = []
