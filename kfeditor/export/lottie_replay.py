@@ -8,6 +8,7 @@ kfeditor's trace at every frame.  Written independently of the builder
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -175,10 +176,10 @@ def deviation_report(doc: dict, fit: Fit, scene: Scene, orient: bool, chunk: int
         want = np.asarray(scene.sample(times), dtype=np.float64)
         err_units = np.linalg.norm(fit.to_scene(got_px) - want, axis=1)
         err_px = np.linalg.norm(got_px - fit.to_px(want), axis=1)
-        i = int(np.argmax(err_units))
-        if start == 0 or err_units[i] > worst_units:
-            worst_units, worst_frame = float(err_units[i]), start + i
-        worst_px = max(worst_px, float(err_px.max()))
+        i = int(np.argmax(err_px))
+        if start == 0 or err_px[i] > worst_px:
+            worst_px, worst_frame = float(err_px[i]), start + i
+        worst_units = max(worst_units, float(err_units.max()))
         if orient:
             want_deg = -np.degrees(np.asarray(scene.angle_at(times), dtype=np.float64))
             if layer.get("ao"):
@@ -191,8 +192,19 @@ def deviation_report(doc: dict, fit: Fit, scene: Scene, orient: bool, chunk: int
             if defined.any():
                 worst_deg = max(worst_deg, float(diff[defined].max()))
     L = float(scene.path_length)
+    # The figures agree: the deviation in scene units is the px one scaled
+    # back (a difference of scene coordinates rounds away at tiny scales);
+    # the relative one is px over the path's length in px.
+    unit_px = fit.length_px(1.0)          # px per scene unit (inf for a tiny path's 2**exp2)
+    if 0.0 < unit_px < math.inf:
+        worst_units = worst_px / unit_px
+    elif fit.scale > 0:
+        worst_units = math.ldexp(worst_px / fit.scale, -fit.exp2)
+    L_px = fit.length_px(L)
     rep.update({"max_deviation": worst_units, "max_deviation_px": worst_px, "worst_frame": worst_frame,
-                "path_length": L, "max_deviation_relative": worst_units / L if L > 0 else 0.0})
+                "path_length": L,
+                "max_deviation_relative": (worst_px / L_px if 0.0 < L_px < math.inf
+                                           else worst_units / L if L > 0 else 0.0)})
     if orient:
         rep["max_angle_deviation_deg"] = worst_deg
         if undefined:
