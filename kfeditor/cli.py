@@ -48,7 +48,7 @@ def usage_error_line(prog: str, message: str) -> str:
 
 def _ascii_number(kind: str, convert):
     """An argparse ``type``: ASCII digits only (``٣`` and ``１２０`` are
-    refused, as ``1_000``, ``nan`` and ``inf`` are), said in one line."""
+    refused, as ``1_000`` and ``0x1`` are), said in one line."""
     pattern = _INT_TEXT if kind == "integer" else _FLOAT_TEXT
 
     def parse(text: str):
@@ -69,7 +69,9 @@ def _ascii_number(kind: str, convert):
 
 
 _INT_TEXT = re.compile(r"[+-]?[0-9]{1,12}", re.ASCII)
-_FLOAT_TEXT = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]{1,4})?", re.ASCII)
+# (nan and inf pass, for the command's range check to refuse with its range)
+_FLOAT_TEXT = re.compile(r"[+-]?(?:(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]{1,4})?|nan|inf|infinity)",
+                         re.ASCII | re.IGNORECASE)
 ascii_int = _ascii_number("integer", int)
 ascii_float = _ascii_number("number", float)
 

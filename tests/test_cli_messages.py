@@ -198,7 +198,7 @@ def test_huge_pin_index_in_short_form(tmp_path, capsys):
     (["render", "s.json", "-o", "a.png", "--time", "０.５"],
      "kfeditor render: --time: expected a number in ASCII digits (0-9), not '０.５'"),
     (["dump", "s.json", "--frames", "1_000"], "kfeditor dump: --frames: expected an integer, not '1_000'"),
-    (["render", "s.json", "-o", "a.png", "--time", "nan"], "kfeditor render: --time: expected a number, not 'nan'"),
+    (["render", "s.json", "-o", "a.png", "--time", "1e"], "kfeditor render: --time: expected a number, not '1e'"),
 ])
 def test_only_ascii_digits_in_options(capsys, argv, line):
     assert main(argv) == 2

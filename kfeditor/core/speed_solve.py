@@ -26,6 +26,7 @@ from kfeditor.core.chunks import for_each_chunk
 from kfeditor.core.speed_validity import _power_coefficients
 
 _TABLE = 64        # inverse-table intervals per segment
+_TABLE_BLOCK = 8192  # segments whose table is solved at once (bounds the solve's temporaries)
 
 
 def bracketed_newton(residual: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
@@ -175,9 +176,15 @@ class TimeSolver:
         K = len(self._T) - 1
         tau = np.linspace(0.0, 1.0, _TABLE + 1)
         T = self._T
-        k = np.repeat(np.arange(K), _TABLE + 1)
-        tt = np.tile(tau, K)
-        u = self._solve_safeguarded(k, T[k] + tt * (T[k + 1] - T[k]), tt.copy()).reshape(K, _TABLE + 1)
+        u = np.empty((K, _TABLE + 1))
+        # In blocks of segments: the solve's temporaries (some twenty
+        # arrays of the block's queries) stay bounded however many speed
+        # points there are; only the table itself (520 bytes a segment) grows.
+        for lo in range(0, K, _TABLE_BLOCK):
+            hi = min(lo + _TABLE_BLOCK, K)
+            k = np.repeat(np.arange(lo, hi), _TABLE + 1)
+            tt = np.tile(tau, hi - lo)
+            u[lo:hi] = self._solve_safeguarded(k, T[k] + tt * (T[k + 1] - T[k]), tt.copy()).reshape(hi - lo, -1)
         u[:, 0], u[:, -1] = 0.0, 1.0
         self._inv = u.ravel()
         return self._inv

@@ -124,8 +124,7 @@ def arrival_times(speed: SpeedCurve, d: ArrayLike) -> np.ndarray:
     G = _TABLE
     ty = _knot_taylor(np.ascontiguousarray(S[:, 1]))
     tx = _knot_taylor(np.ascontiguousarray(S[:, 0]))
-    nodes = _node_taylor(ty, tx, G)
-    yg = np.append(nodes[0].reshape(K, G + 1)[:, :G], 1.0)
+    yg = np.append(_node_values(ty, G).reshape(K, G + 1)[:, :G], 1.0)
     np.maximum.accumulate(yg, out=yg)       # rounding must not break the order
     g = _interval_of(yg, d)
     # Taylor coefficients of y (residual form) and x at once, about the
@@ -133,7 +132,7 @@ def arrival_times(speed: SpeedCurve, d: ArrayLike) -> np.ndarray:
     # to a knot is expanded about the knot itself.
     j = g % G
     j += j >= G // 2                            # the expansion node, 0 .. G
-    v, b, c, e, xv, xb, xc, xe = nodes.take(g // G * (G + 1) + j, axis=1)
+    v, b, c, e, xv, xb, xc, xe = _node_taylor(ty, tx, G, g // G * (G + 1) + j)
     node = j * (1.0 / G)
     v -= d                                      # y(node + w) - d = v + w (b + w (c + e w))
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -184,20 +183,48 @@ def arrival_times(speed: SpeedCurve, d: ArrayLike) -> np.ndarray:
     return t
 
 
-def _node_taylor(ty: np.ndarray, tx: np.ndarray, G: int) -> np.ndarray:
+_NODE_BLOCK = 8192     # segments whose node values are computed at once (bounded temporaries)
+
+
+def _node_values(ty: np.ndarray, G: int) -> np.ndarray:
+    """``y`` at the ``G + 1`` nodes of every segment (row 0 of
+    :func:`_node_taylor` for every column, the same values bit for bit),
+    in blocks of segments: 8 bytes a node, whatever the temporaries."""
+    K = ty.shape[1] // 2
+    out = np.empty(K * (G + 1))
+    for lo in range(0, K, _NODE_BLOCK):
+        hi = min(lo + _NODE_BLOCK, K)
+        cols = np.arange(lo * (G + 1), hi * (G + 1))
+        out[cols[0]:cols[-1] + 1] = _node_taylor(ty, None, G, cols, rows=1)[0]
+    return out
+
+
+def _node_taylor(ty: np.ndarray, tx: np.ndarray | None, G: int, cols: np.ndarray | None = None,
+                 rows: int = 8) -> np.ndarray:
     """Taylor coefficients of y and x about the ``G + 1`` equally spaced
     nodes ``u = j / G`` of every segment, shifted from the nearer knot's
     expansion (so a knot node keeps its exact value and slope):
     ``(8, K (G + 1))``, rows ``v, b, c, e`` of y then of x, column
-    ``k (G + 1) + j``."""
-    K = tx.shape[1] // 2
+    ``k (G + 1) + j``; only the columns ``cols`` when given (the few an
+    arrival-time query needs: memory per query, not per speed point), only
+    the first ``rows`` rows."""
+    K = ty.shape[1] // 2
     ug = np.arange(G + 1) / G
     side = (ug >= 0.5).astype(np.int64)
-    rows = (2 * np.arange(K)[:, None] + side).ravel()
-    w = np.tile(ug - side, K)
-    out = np.empty((8, K * (G + 1)))
+    if cols is None:
+        rows_of = (2 * np.arange(K)[:, None] + side).ravel()
+        w = np.tile(ug - side, K)
+    else:
+        kk, jj = np.divmod(np.asarray(cols, dtype=np.int64), G + 1)
+        rows_of = 2 * kk + side[jj]
+        w = (ug - side)[jj]
+    out = np.empty((rows, len(w)))
+    if rows < 8:
+        v, b, c, e = ty.take(rows_of, axis=1)
+        out[0] = v + w * (b + w * (c + e * w))
+        return out
     for base, tay in ((0, ty), (4, tx)):
-        v, b, c, e = tay.take(rows, axis=1)
+        v, b, c, e = tay.take(rows_of, axis=1)
         out[base] = v + w * (b + w * (c + e * w))
         out[base + 1] = b + w * (2.0 * c + 3.0 * e * w)
         out[base + 2] = c + 3.0 * e * w
