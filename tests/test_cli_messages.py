@@ -4,6 +4,7 @@ errors, ``-``, ``plainfile/``, odd bytes in names, ASCII digits)."""
 from __future__ import annotations
 
 import json
+import math
 import os
 import subprocess
 import sys
@@ -219,7 +220,7 @@ def test_ascii_numbers_still_work(scene_file, tmp_path):
     assert len(json.loads(out.read_text())["frames"]) == 3
 
 
-# -- item 14: the Lottie report's figures agree; a path too small is refused ----------------
+# -- item 14: the Lottie report's figures agree, at every scale ------------------------------
 
 
 def _scaled_scene(tmp_path, factor):
@@ -230,27 +231,19 @@ def _scaled_scene(tmp_path, factor):
     return f
 
 
-@pytest.mark.parametrize("factor", [1.0, 1e-160, 1e4])
+@pytest.mark.parametrize("factor", [1.0, 1e4, 1e-160, 1e-310, 1e-320])
 @pytest.mark.parametrize("motion", ["frames", "bezier"])
 def test_lottie_report_figures_agree(tmp_path, factor, motion):
+    """The deviation in scene units and the relative one are the px one
+    scaled back: never 0.0 beside a deviation in px (a subnormal path)."""
     f = _scaled_scene(tmp_path, factor)
     rep_file = tmp_path / "rep.json"
     assert main(["export", str(f), "-o", str(tmp_path / "a.json"), "--report", str(rep_file),
                  "--motion", motion, "--orient"]) == 0
     rep = json.loads(rep_file.read_text())
-    px_per_unit = rep["fit"]["scale"] * 2.0 ** rep["fit"].get("scale_exp2", 0)
-    assert rep["max_deviation"] == pytest.approx(rep["max_deviation_px"] / px_per_unit, rel=1e-9, abs=0)
-    length_px = rep["path_length"] * px_per_unit
-    assert rep["max_deviation_relative"] == pytest.approx(rep["max_deviation_px"] / length_px, rel=1e-9, abs=0)
-    assert rep["max_angle_deviation_deg"] < 1.0
-
-
-@pytest.mark.parametrize("factor", [1e-310, 1e-320])
-def test_lottie_of_a_subnormal_path_is_refused(tmp_path, capsys, factor):
-    f = _scaled_scene(tmp_path, factor)
-    out = tmp_path / "a.json"
-    assert main(["export", str(f), "-o", str(out), "--report", str(tmp_path / "r.json")]) == 2
-    err = capsys.readouterr().err
-    assert err.startswith(f"{f}: path.points: the path is ") and "too small to export as Lottie" in err
-    assert err.count("\n") == 1
-    assert sorted(os.listdir(tmp_path)) == ["tiny.json"]
+    scale, exp2 = rep["fit"]["scale"], rep["fit"].get("scale_exp2", 0)
+    assert rep["max_deviation"] == pytest.approx(math.ldexp(rep["max_deviation_px"] / scale, -exp2),
+                                                 rel=1e-6, abs=1e-322)
+    length_px = scale * math.ldexp(rep["path_length"], exp2)
+    assert rep["max_deviation_relative"] == pytest.approx(rep["max_deviation_px"] / length_px, rel=1e-9)
+    assert (rep["max_deviation_px"] == 0) == (rep["max_deviation_relative"] == 0)

@@ -280,14 +280,22 @@ def bench_pins(quick=False):
 
 MEMORY_BOUND_PER_FRAME = 1024       # bytes of peak memory a frame may add, beyond a fixed base
 MEMORY_BOUND_PER_KEYFRAME = 2048    # bytes a keyframe may add
+MEMORY_BOUND_PER_SPEED_POINT = 2048  # bytes a speed-curve point may add (issue 17, item 3)
 
 
-def _memory_scene(path, keyframes: int, frames: int) -> None:
-    """A scene file with ``keyframes`` keyframes of :func:`walk` and ``frames`` frames."""
+def _memory_scene(path, keyframes: int, frames: int, speed_points: int = 0) -> None:
+    """A scene file with ``keyframes`` keyframes of :func:`walk`, ``frames``
+    frames and the demo speed curve, or one of ``speed_points`` points (a
+    smooth ease, virtual points mirrored)."""
     import json
     pts = walk(keyframes + 2, seed=7)
+    speed = [list(p) for p in DEMO_SPEED_POINTS]
+    if speed_points:
+        t = np.linspace(0.0, 1.0, speed_points)
+        S = np.stack([t, 0.5 * t + 0.5 * t * t * (3 - 2 * t)], 1)
+        speed = np.vstack([-S[1], S, 2.0 - S[-2]]).tolist()
     doc = {"format": "kfeditor-scene", "version": 1, "path": {"alpha": 0.0, "points": pts.tolist()},
-           "speed": {"points": [list(p) for p in DEMO_SPEED_POINTS]},
+           "speed": {"points": speed},
            "animation": {"frames": int(frames), "fps": 60, "loop": "loop"}}
     Path(path).write_text(json.dumps(doc))
 
@@ -321,12 +329,13 @@ def peak_rss_kb(args: list[str], gl: bool = False) -> int:
 
 def bench_memory(quick=False):
     """Peak RSS of dump, render (PNG) and export (SVG, Lottie) in child
-    processes at 10k and 100k frames (100 keyframes) and at 10k and 100k
-    keyframes (120 frames); the growth per frame / per keyframe between the
-    two sizes is checked against the issue's bounds (1 KB / 2 KB).  The
+    processes at 10k and 100k frames (100 keyframes), at 10k and 100k
+    keyframes (120 frames) and at 20k and 200k speed points; the growth per
+    frame / keyframe / speed point between the two sizes is checked against
+    the issues' bounds (1 KB / 2 KB / 2 KB).  The
     base (interpreter, numpy, the first sizes) is what the 10k run costs."""
     import tempfile
-    tab = Table("peak memory (issue 7, item 8): growth beyond a fixed base")
+    tab = Table("peak memory (issue 7, item 8; speed points: issue 17, item 3): growth beyond a fixed base")
     sizes = (2_000, 20_000) if quick else (10_000, 100_000)
     commands = {
         "dump": lambda f, d: ["dump", f, "-o", str(d / "trace.json")],
@@ -338,10 +347,11 @@ def bench_memory(quick=False):
     with tempfile.TemporaryDirectory(prefix="kf-mem-") as tmp:
         d = Path(tmp)
         for what, bound, make in (("frame", MEMORY_BOUND_PER_FRAME, lambda n: (100, n)),
-                                  ("keyframe", MEMORY_BOUND_PER_KEYFRAME, lambda n: (n, 120))):
+                                  ("keyframe", MEMORY_BOUND_PER_KEYFRAME, lambda n: (n, 120)),
+                                  ("speed point", MEMORY_BOUND_PER_SPEED_POINT, lambda n: (100, 120, 2 * n))):
             files = []
             for n in sizes:
-                f = d / f"scene_{what}_{n}.json"
+                f = d / f"scene_{what.replace(' ', '_')}_{n}.json"
                 _memory_scene(f, *make(n))
                 files.append(str(f))
             for name, argv in commands.items():
@@ -352,8 +362,9 @@ def bench_memory(quick=False):
                             None)
                     print(f"  ({name}: {exc})", file=sys.stderr)
                     continue
-                per = (kb[1] - kb[0]) * 1024 / (sizes[1] - sizes[0])
-                tab.add(f"{name}: {what}s {sizes[0]:,} -> {sizes[1]:,} ({kb[0] / 1024:.0f} -> {kb[1] / 1024:.0f} MB)",
+                counts = [make(n)[2] if len(make(n)) > 2 else n for n in sizes]
+                per = (kb[1] - kb[0]) * 1024 / (counts[1] - counts[0])
+                tab.add(f"{name}: {what}s {counts[0]:,} -> {counts[1]:,} ({kb[0] / 1024:.0f} -> {kb[1] / 1024:.0f} MB)",
                         f"{per:.0f} B/{what}", "", f"<= {bound} B", per <= bound)
     tab.print()
     return tab

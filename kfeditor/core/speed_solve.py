@@ -26,7 +26,7 @@ from kfeditor.core.chunks import for_each_chunk
 from kfeditor.core.speed_validity import _power_coefficients
 
 _TABLE = 64        # inverse-table intervals per segment
-_TABLE_BLOCK = 8192  # segments whose table is solved at once (bounds the solve's temporaries)
+_TABLE_BLOCK = 2048  # segments whose table is solved at once (bounds the solve's temporaries)
 
 
 def bracketed_newton(residual: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],

@@ -183,7 +183,7 @@ def arrival_times(speed: SpeedCurve, d: ArrayLike) -> np.ndarray:
     return t
 
 
-_NODE_BLOCK = 8192     # segments whose node values are computed at once (bounded temporaries)
+_NODE_BLOCK = 2048     # segments whose node values are computed at once (bounded temporaries)
 
 
 def _node_values(ty: np.ndarray, G: int) -> np.ndarray:

@@ -93,7 +93,6 @@ def export_command(args: argparse.Namespace) -> int:
         _write_pair(target, [text], report, lambda n: rep)
     else:
         from kfeditor.export.lottie import build_lottie, deviation_report, document_chunks
-        _refuse_tiny_path(scene, args.scene)
         # compact: per-frame keys stay arrays, the text is written in blocks
         doc, fit = build_lottie(scene, width=size[0], height=size[1], orient=orient, name=name,
                                 motion=getattr(args, "motion", None) or "frames", compact=True)
@@ -107,25 +106,6 @@ def export_command(args: argparse.Namespace) -> int:
         _write_pair(target, document_chunks(doc), report, lottie_report)
         print(_summary(rep), file=sys.stderr)
     return 0
-
-
-TINY_PATH = sys.float_info.min * 2.0**52
-"""A path smaller than this (about 1e-292 units across) is not exported as
-Lottie: differences of its coordinates have lost bits (subnormal floats),
-so its positions and headings, and the report's figures, would be noise."""
-
-
-def _refuse_tiny_path(scene, scene_file) -> None:
-    import numpy as np
-    pts = np.asarray(scene.path.points, dtype=np.float64)
-    if len(pts) == 0:
-        return
-    extent = float(np.max(np.ptp(pts, axis=0)))
-    if 0.0 < extent < TINY_PATH:
-        from kfeditor.core.scene import display_name
-        raise UsageError(f"{display_name(scene_file)}: path.points: the path is {extent:.3g} units across, "
-                         f"too small to export as Lottie (below {TINY_PATH:.3g}, floats lose precision "
-                         "there and the motion would be noise); scale it up")
 
 
 def _write_pair(target, chunks: Iterable[str], report, make_report: Callable[[int], dict]) -> int:

@@ -63,7 +63,13 @@ from kfeditor.export.bezier import params_at_length_fraction, path_bounds, solve
 
 # The streamed keys and the replay live in their own modules; their names are
 # re-exported here, where the export command and the tests import them.
-from kfeditor.export.lottie_keys import FRAME_BLOCK, FrameKeys, document_chunks, plain_document  # noqa: F401
+from kfeditor.export.lottie_keys import (  # noqa: F401
+    FRAME_BLOCK,
+    BezierKeys,
+    FrameKeys,
+    document_chunks,
+    plain_document,
+)
 from kfeditor.export.lottie_replay import deviation_report, evaluate_property  # noqa: F401
 
 if TYPE_CHECKING:
@@ -249,9 +255,12 @@ def _bezier_motion(scene, fit: Fit, max_piece_px: float = BEZIER_PIECE_PX, tail:
     def locate(d):
         return int(np.clip(np.searchsorted(cum, d * L, side="right") - 1, 0, len(seg_len) - 1))
 
-    keys = []
+    # One row a key (BezierKeys: ~100 bytes each, not a key's dicts and lists).
+    F, H, P = BezierKeys.FULL, BezierKeys.HOLD, BezierKeys.PLAIN
+    rows = np.zeros((len(pieces) + 1, 11))
+    kinds = np.full(len(pieces) + 1, F, dtype=np.int8)
     start = None
-    for ta, _tb, da, db, x1, y1, x2, y2 in pieces:
+    for j, (ta, _tb, da, db, x1, y1, x2, y2) in enumerate(pieces):
         i = locate(0.5 * (da + db))
         sa, sb = da * L, db * L
         if seg_len[i] > 0:
@@ -262,33 +271,34 @@ def _bezier_motion(scene, fit: Fit, max_piece_px: float = BEZIER_PIECE_PX, tail:
         sub = fit.to_px(split(ctrl[i], ua, ub))
         if start is None:
             start = sub[0]
-        key = {"t": float(ta * (n - 1)), "s": [float(start[0]), float(start[1]), 0.0]}
+        row = rows[j]
+        row[0], row[1], row[2] = float(ta * (n - 1)), float(start[0]), float(start[1])
         if db > da:
-            key.update({"i": {"x": [float(x2)], "y": [float(y2)]}, "o": {"x": [float(x1)], "y": [float(y1)]},
-                        "to": [float(sub[1, 0] - start[0]), float(sub[1, 1] - start[1]), 0.0],
-                        "ti": [float(sub[2, 0] - sub[3, 0]), float(sub[2, 1] - sub[3, 1]), 0.0]})
+            row[3:7] = (float(x2), float(y2), float(x1), float(y1))
+            row[7:11] = (float(sub[1, 0] - start[0]), float(sub[1, 1] - start[1]),
+                         float(sub[2, 0] - sub[3, 0]), float(sub[2, 1] - sub[3, 1]))
         else:
-            key["h"] = 1
-        keys.append(key)
+            kinds[j] = H
         start = sub[3]
-    last = {"t": float(n - 1), "s": [float(start[0]), float(start[1]), 0.0]}
-    keys.append(last)
+    del pieces
+    rows[-1, :3] = (float(n - 1), float(start[0]), float(start[1]))
+    kinds[-1] = P
     if tail:
         heading = -float(scene.angle_at([0.0])[0])
         step = 0.01 * np.array([math.cos(heading), math.sin(heading)])
-        first = keys[0]["s"]
-        keys.insert(0, {"t": -1.0, "s": [first[0] - float(step[0]), first[1] - float(step[1]), 0.0],
-                        "i": {"x": [1.0], "y": [1.0]}, "o": {"x": [0.0], "y": [0.0]},
-                        "to": [float(step[0] / 3), float(step[1] / 3), 0.0],
-                        "ti": [float(-step[0] / 3), float(-step[1] / 3), 0.0]})
+        first = rows[0, 1:3]
+        head = [-1.0, first[0] - float(step[0]), first[1] - float(step[1]), 1.0, 1.0, 0.0, 0.0,
+                float(step[0] / 3), float(step[1] / 3), float(-step[0] / 3), float(-step[1] / 3)]
         heading = -float(scene.angle_at([1.0])[0])   # radians on screen (y down)
         step = 0.01 * np.array([math.cos(heading), math.sin(heading)])
         # a (straight) spatial key: players auto-orient along path keys
-        last.update({"i": {"x": [1.0], "y": [1.0]}, "o": {"x": [0.0], "y": [0.0]},
-                     "to": [float(step[0] / 3), float(step[1] / 3), 0.0],
-                     "ti": [float(-step[0] / 3), float(-step[1] / 3), 0.0]})
-        keys.append({"t": float(n), "s": [float(start[0] + step[0]), float(start[1] + step[1]), 0.0]})
-    return {"a": 1, "k": keys}
+        kinds[-1] = F
+        rows[-1, 3:11] = (1.0, 1.0, 0.0, 0.0, float(step[0] / 3), float(step[1] / 3),
+                          float(-step[0] / 3), float(-step[1] / 3))
+        after = [float(n), float(start[0] + step[0]), float(start[1] + step[1])] + [0.0] * 8
+        rows = np.vstack([head, rows, after])
+        kinds = np.concatenate([[F], kinds, [P]]).astype(np.int8)
+    return {"a": 1, "k": BezierKeys(kinds, rows)}
 
 
 HALF_TURN_TIE = 1e-9

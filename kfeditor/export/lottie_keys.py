@@ -77,6 +77,71 @@ class FrameKeys:
         yield "]"
 
 
+_DICT_BLOCK = 4096
+
+
+class BezierKeys:
+    """The position keys of ``--motion bezier`` kept as arrays (about 100
+    bytes a key, not the ~1.6 KB of a key's dicts and lists).  Key ``j`` is
+    ``kind[j]``: :attr:`FULL` (a spatial Bezier piece with its easing:
+    ``t``, ``s``, ``i``, ``o``, ``to``, ``ti``), :attr:`HOLD` (``t``, ``s``,
+    ``h: 1``) or :attr:`PLAIN` (``t``, ``s``: the last key).  ``values[j]``
+    is ``(t, sx, sy, ix, iy, ox, oy, tox, toy, tix, tiy)``; every ``z`` is 0.
+
+    :meth:`key_dicts` is the plain form; :meth:`chunks` writes its JSON a
+    block at a time, the same characters as ``json.dumps`` of the dicts."""
+
+    PLAIN, HOLD, FULL = 0, 1, 2
+
+    def __init__(self, kind: np.ndarray, values: np.ndarray) -> None:
+        self.kind = np.asarray(kind, dtype=np.int8)
+        self.values = np.asarray(values, dtype=np.float64)
+        if self.values.shape != (len(self.kind), 11):
+            raise ValueError("BezierKeys needs kinds (K,) and values (K, 11)")
+        if not np.isfinite(self.values).all():
+            raise ValueError("Out of range float values are not JSON compliant")
+
+    def __len__(self) -> int:
+        return len(self.kind)
+
+    def key_dicts(self, start: int = 0, stop: int | None = None) -> list[dict]:
+        """Keys ``start .. stop - 1`` as Lottie keyframe dicts."""
+        out = []
+        for kind, row in zip(self.kind[start:stop].tolist(), self.values[start:stop].tolist()):
+            t, sx, sy, ix, iy, ox, oy, tox, toy, tix, tiy = row
+            key = {"t": t, "s": [sx, sy, 0.0]}
+            if kind == self.FULL:
+                key.update({"i": {"x": [ix], "y": [iy]}, "o": {"x": [ox], "y": [oy]},
+                            "to": [tox, toy, 0.0], "ti": [tix, tiy, 0.0]})
+            elif kind == self.HOLD:
+                key["h"] = 1
+            out.append(key)
+        return out
+
+    def chunks(self, block: int = _DICT_BLOCK) -> Iterator[str]:
+        yield "["
+        for start in range(0, len(self), block):
+            text = json.dumps(self.key_dicts(start, start + block), separators=(",", ":"), allow_nan=False)
+            yield ("," if start else "") + text[1:-1]
+        yield "]"
+
+
+class _DictBlocks:
+    """A long list of key dicts (``--motion bezier``) written as JSON a
+    block at a time: the same characters as ``json.dumps`` of the list with
+    compact separators, never the whole text at once."""
+
+    def __init__(self, items: list) -> None:
+        self.items = items
+
+    def chunks(self, block: int = _DICT_BLOCK) -> Iterator[str]:
+        yield "["
+        for start in range(0, len(self.items), block):
+            text = json.dumps(self.items[start:start + block], separators=(",", ":"), allow_nan=False)
+            yield ("," if start else "") + text[1:-1]
+        yield "]"
+
+
 def plain_document(doc: dict) -> dict:
     """``doc`` with every :class:`FrameKeys` key list expanded into keyframe
     dicts (a document ``json.dumps`` can write); ``doc`` is not changed."""
@@ -84,7 +149,7 @@ def plain_document(doc: dict) -> dict:
         return {k: plain_document(v) for k, v in doc.items()}
     if isinstance(doc, list):
         return [plain_document(v) for v in doc]
-    if isinstance(doc, FrameKeys):
+    if isinstance(doc, (FrameKeys, BezierKeys)):
         return doc.key_dicts()
     return doc
 
@@ -95,18 +160,27 @@ def document_chunks(doc: dict) -> Iterator[str]:
     ``json.dumps(plain_document(doc), separators=(",", ":"),
     allow_nan=False)``, with each :class:`FrameKeys` list written a block
     at a time, so the text of a million keys is never whole in memory."""
-    lists: dict[str, FrameKeys] = {}
+    lists: dict[str, FrameKeys | BezierKeys | _DictBlocks] = {}
     tag = secrets.token_hex(8)
 
+    def placeholder(value) -> str:
+        token = f"@kfeditor-frame-keys-{tag}-{len(lists)}@"
+        lists[token] = value
+        return token
+
     def skeleton(node):
+        # A subtree without key lists is kept as it is (not copied: a
+        # document of 100k Bezier keys would double).
         if isinstance(node, dict):
-            return {k: skeleton(v) for k, v in node.items()}
+            new = {k: skeleton(v) for k, v in node.items()}
+            return node if all(new[k] is v for k, v in node.items()) else new
         if isinstance(node, list):
-            return [skeleton(v) for v in node]
-        if isinstance(node, FrameKeys):
-            token = f"@kfeditor-frame-keys-{tag}-{len(lists)}@"
-            lists[token] = node
-            return token
+            if len(node) > _DICT_BLOCK and all(type(v) is dict for v in node):
+                return placeholder(_DictBlocks(node))        # long key lists: written a block at a time
+            new = [skeleton(v) for v in node]
+            return node if all(a is b for a, b in zip(new, node)) else new
+        if isinstance(node, (FrameKeys, BezierKeys)):
+            return placeholder(node)
         return node
 
     text = json.dumps(skeleton(doc), separators=(",", ":"), allow_nan=False)

@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from kfeditor.export.bezier import cubic_derivatives, cubic_points, params_at_length_fraction, solve_ease
-from kfeditor.export.lottie_keys import FRAME_BLOCK, FrameKeys
+from kfeditor.export.lottie_keys import FRAME_BLOCK, BezierKeys, FrameKeys
 
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene
@@ -52,9 +52,16 @@ def _read_keys(prop) -> _Keys | np.ndarray:
     keys = prop["k"]
     if isinstance(keys, FrameKeys):
         return _Keys(None, keys.values, keys.pad)
+    if isinstance(keys, BezierKeys):
+        return _bezier_keys(keys)
     K = len(keys)
     t = np.array([float(kf["t"]) for kf in keys])
-    s = np.array([np.atleast_1d(np.asarray(kf["s"], dtype=np.float64)) for kf in keys])
+    try:         # lists of equal length (the usual case): no array per key
+        s = np.array([kf["s"] for kf in keys], dtype=np.float64)
+        if s.ndim != 2:
+            raise ValueError
+    except ValueError:
+        s = np.array([np.atleast_1d(np.asarray(kf["s"], dtype=np.float64)) for kf in keys])
     D = s.shape[1]
     hold = np.array([kf.get("h") == 1 for kf in keys])
     ease = np.zeros((K, 4))
@@ -68,10 +75,29 @@ def _read_keys(prop) -> _Keys | np.ndarray:
         ease[j] = (_ease_value(kf["o"], "x"), _ease_value(kf["o"], "y"),
                    _ease_value(kf["i"], "x"), _ease_value(kf["i"], "y"))
         if D >= 2 and ("to" in kf or "ti" in kf):
-            to[j] = np.asarray(kf.get("to", [0.0, 0.0]), dtype=np.float64)[:2]
-            ti[j] = np.asarray(kf.get("ti", [0.0, 0.0]), dtype=np.float64)[:2]
-            spatial[j] = bool(np.any(to[j] != 0) or np.any(ti[j] != 0))
+            to[j] = kf.get("to", (0.0, 0.0))[:2]
+            ti[j] = kf.get("ti", (0.0, 0.0))[:2]
+            spatial[j] = bool(to[j, 0] != 0 or to[j, 1] != 0 or ti[j, 0] != 0 or ti[j, 1] != 0)
     return _Keys(t, s, 0, hold, ease, spatial, to, ti)
+
+
+def _bezier_keys(keys: BezierKeys) -> _Keys:
+    """:func:`_read_keys` of a :class:`BezierKeys` list, from its arrays
+    (the same values as from its key dicts)."""
+    v, kind = keys.values, keys.kind
+    K = len(v)
+    s = np.zeros((K, 3))
+    s[:, :2] = v[:, 1:3]
+    hold = kind == BezierKeys.HOLD
+    full = (kind == BezierKeys.FULL) & (np.arange(K) < K - 1)
+    ease = np.zeros((K, 4))
+    ease[:, 2:] = 1.0
+    ease[full] = v[full][:, [5, 6, 3, 4]]
+    to = np.zeros((K, 2))
+    ti = np.zeros((K, 2))
+    to[full], ti[full] = v[full][:, 7:9], v[full][:, 9:11]
+    spatial = full & ((to != 0).any(axis=1) | (ti != 0).any(axis=1))
+    return _Keys(v[:, 0].copy(), s, 0, hold, ease, spatial, to, ti)
 
 
 def evaluate_property(prop: dict, frames: ArrayLike,
@@ -143,6 +169,13 @@ def _evaluate(keys: _Keys | np.ndarray, frames, tangents: bool = False):
     return (out, tan) if tangents else out
 
 
+def _length_px(fit: Fit, length: float) -> float:
+    try:
+        return fit.length_px(length)
+    except OverflowError:
+        return math.inf
+
+
 def deviation_report(doc: dict, fit: Fit, scene: Scene, orient: bool, chunk: int = FRAME_BLOCK) -> dict:
     """Largest distance between the Lottie motion (the written keyframes
     evaluated by :func:`evaluate_property` at every frame ``0 .. N-1``) and
@@ -161,7 +194,8 @@ def deviation_report(doc: dict, fit: Fit, scene: Scene, orient: bool, chunk: int
     layer = doc["layers"][0]
     ks = layer["ks"]
     pk = ks["p"].get("k", ())
-    spatial = not isinstance(pk, FrameKeys) and any("to" in k for k in pk if isinstance(k, dict))
+    spatial = isinstance(pk, BezierKeys) or (
+        not isinstance(pk, FrameKeys) and any("to" in k for k in pk if isinstance(k, dict)))
     rep["encoding"] = "spatial Bezier keys at segment joins" if spatial else "one linear keyframe per frame"
     p_keys = _read_keys(ks["p"])
     r_keys = _read_keys(ks["r"]) if orient and not layer.get("ao") else None
@@ -195,12 +229,12 @@ def deviation_report(doc: dict, fit: Fit, scene: Scene, orient: bool, chunk: int
     # The figures agree: the deviation in scene units is the px one scaled
     # back (a difference of scene coordinates rounds away at tiny scales);
     # the relative one is px over the path's length in px.
-    unit_px = fit.length_px(1.0)          # px per scene unit (inf for a tiny path's 2**exp2)
+    unit_px = _length_px(fit, 1.0)        # px per scene unit (inf for a tiny path's 2**exp2)
     if 0.0 < unit_px < math.inf:
         worst_units = worst_px / unit_px
     elif fit.scale > 0:
         worst_units = math.ldexp(worst_px / fit.scale, -fit.exp2)
-    L_px = fit.length_px(L)
+    L_px = _length_px(fit, L)
     rep.update({"max_deviation": worst_units, "max_deviation_px": worst_px, "worst_frame": worst_frame,
                 "path_length": L,
                 "max_deviation_relative": (worst_px / L_px if 0.0 < L_px < math.inf
