@@ -306,6 +306,10 @@ _CHILD = ("import resource, sys\n"
           "print('KFEDITOR_MAXRSS_KB', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, rc, file=sys.stderr)\n")
 
 
+LAST_WALL = [0.0]        # wall time (s) of the last peak_rss_kb child
+BEZIER_TIME_BOUND = 2.0  # export --motion bezier: time per keyframe at the larger size / at the smaller
+
+
 def peak_rss_kb(args: list[str], gl: bool = False) -> int:
     """Peak resident memory (KB, ``ru_maxrss`` of a fresh child process) of
     ``kfeditor ARGS``; raises RuntimeError when the command fails.  ``gl``
@@ -317,7 +321,9 @@ def peak_rss_kb(args: list[str], gl: bool = False) -> int:
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     if gl:
         env.setdefault("LIBGL_ALWAYS_SOFTWARE", "1")
+    t0 = time.perf_counter()
     r = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True)
+    LAST_WALL[0] = time.perf_counter() - t0
     for line in r.stderr.splitlines():
         if line.startswith("KFEDITOR_MAXRSS_KB"):
             _, kb, rc = line.split()
@@ -343,6 +349,7 @@ def bench_memory(quick=False):
         "export svg": lambda f, d: ["export", f, "-o", str(d / "path.svg")],
         "export lottie": lambda f, d: ["export", f, "-o", str(d / "anim.json")],
         "export lottie --orient": lambda f, d: ["export", f, "-o", str(d / "anim.json"), "--orient"],
+        "export lottie --motion bezier": lambda f, d: ["export", f, "-o", str(d / "anim.json"), "--motion", "bezier"],
     }
     with tempfile.TemporaryDirectory(prefix="kf-mem-") as tmp:
         d = Path(tmp)
@@ -356,7 +363,10 @@ def bench_memory(quick=False):
                 files.append(str(f))
             for name, argv in commands.items():
                 try:
-                    kb = [peak_rss_kb(argv(f, d), gl=name.startswith("render")) for f in files]
+                    kb, wall = [], []
+                    for f in files:
+                        kb.append(peak_rss_kb(argv(f, d), gl=name.startswith("render")))
+                        wall.append(LAST_WALL[0])
                 except RuntimeError as exc:
                     tab.add(f"{name}: {what}s {sizes[0]:,} -> {sizes[1]:,}", "n/a", "", f"<= {bound} B",
                             None)
@@ -366,6 +376,11 @@ def bench_memory(quick=False):
                 per = (kb[1] - kb[0]) * 1024 / (counts[1] - counts[0])
                 tab.add(f"{name}: {what}s {counts[0]:,} -> {counts[1]:,} ({kb[0] / 1024:.0f} -> {kb[1] / 1024:.0f} MB)",
                         f"{per:.0f} B/{what}", "", f"<= {bound} B", per <= bound)
+                if name.endswith("bezier") and what == "keyframe":     # issue 17, item 2: near-linear time
+                    ratio = (wall[1] / counts[1]) / (wall[0] / counts[0])
+                    tab.add(f"{name}: time per keyframe {counts[0]:,} -> {counts[1]:,} "
+                            f"({wall[0]:.1f} -> {wall[1]:.1f} s)", f"{wall[1] / counts[1] * 1e3:.2f} ms",
+                            f"{ratio:.2f}x", f"<= {BEZIER_TIME_BOUND:g}x", ratio <= BEZIER_TIME_BOUND)
     tab.print()
     return tab
 
