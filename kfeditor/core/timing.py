@@ -120,11 +120,10 @@ def arrival_times(speed: SpeedCurve, d: ArrayLike) -> np.ndarray:
         d = np.where(nan, 0.0, d)
     d = np.clip(d, 0.0, 1.0)
     S = np.asarray(speed.points)
-    K = len(S) - 3
     G = _TABLE
     ty = _knot_taylor(np.ascontiguousarray(S[:, 1]))
     tx = _knot_taylor(np.ascontiguousarray(S[:, 0]))
-    yg = np.append(_node_values(ty, G).reshape(K, G + 1)[:, :G], 1.0)
+    yg = _node_values(ty, G)
     np.maximum.accumulate(yg, out=yg)       # rounding must not break the order
     g = _interval_of(yg, d)
     # Taylor coefficients of y (residual form) and x at once, about the
@@ -187,15 +186,17 @@ _NODE_BLOCK = 2048     # segments whose node values are computed at once (bounde
 
 
 def _node_values(ty: np.ndarray, G: int) -> np.ndarray:
-    """``y`` at the ``G + 1`` nodes of every segment (row 0 of
-    :func:`_node_taylor` for every column, the same values bit for bit),
+    """``y`` at the first ``G`` nodes of every segment, then 1.0: the
+    ``(K G + 1,)`` table the queries are located in (row 0 of
+    :func:`_node_taylor` at those columns, the same values bit for bit),
     in blocks of segments: 8 bytes a node, whatever the temporaries."""
     K = ty.shape[1] // 2
-    out = np.empty(K * (G + 1))
+    out = np.empty(K * G + 1)
     for lo in range(0, K, _NODE_BLOCK):
         hi = min(lo + _NODE_BLOCK, K)
-        cols = np.arange(lo * (G + 1), hi * (G + 1))
-        out[cols[0]:cols[-1] + 1] = _node_taylor(ty, None, G, cols, rows=1)[0]
+        cols = (np.arange(lo, hi)[:, None] * (G + 1) + np.arange(G)).ravel()
+        out[lo * G:hi * G] = _node_taylor(ty, None, G, cols, rows=1)[0]
+    out[-1] = 1.0
     return out
 
 

@@ -167,3 +167,27 @@ def test_export_memory_per_frame_is_bounded(tmp_path, capsys, monkeypatch):
     per_frame = ((_export_peak(tmp_path, large, monkeypatch) - _export_peak(tmp_path, small, monkeypatch))
                  / (large - small))
     assert per_frame < 256, f"{per_frame:.0f} bytes a frame"
+
+
+def test_bezier_keys_stay_arrays_and_write_the_same_json():
+    """Issue 17, item 2: ``--motion bezier`` keys are a BezierKeys array
+    (about 100 bytes a key, not ~1.6 KB of dicts); its JSON, streamed, is
+    the plain document's byte for byte, and the report reads the same keys."""
+    import json
+
+    from kfeditor.core.path import Path
+    from kfeditor.core.scene import Scene
+    from kfeditor.export import lottie as L
+    from kfeditor.export.lottie_keys import BezierKeys, document_chunks
+
+    rng = np.random.default_rng(5)
+    pts = np.cumsum(rng.normal(0, 20, (300, 2)), 0)
+    for orient in (False, True):
+        scene = Scene(Path(pts, 0.5), frames=90)
+        compact, fit = L.build_lottie(scene, motion="bezier", orient=orient, compact=True)
+        plain, _ = L.build_lottie(scene, motion="bezier", orient=orient)
+        keys = compact["layers"][0]["ks"]["p"]["k"]
+        assert isinstance(keys, BezierKeys) and len(keys) == len(plain["layers"][0]["ks"]["p"]["k"])
+        assert "".join(document_chunks(compact)) == json.dumps(plain, separators=(",", ":"), allow_nan=False)
+        assert L.deviation_report(compact, fit, scene, orient) == L.deviation_report(plain, fit, scene, orient)
+        assert keys.values.nbytes / len(keys) <= 100
