@@ -62,10 +62,26 @@ def _ascii_number(kind: str, convert):
                                                  f"in ASCII digits (0-9), not {shown}")
             raise argparse.ArgumentTypeError(f"expected {'an' if kind == 'integer' else 'a'} {kind}, "
                                              f"not {shown}")
-        return convert(text)
+        value = convert(text)
+        return _AsWritten(text) if kind == "number" else value
 
     parse.__name__ = kind
     return parse
+
+
+class _AsWritten(float):
+    """A float option that messages show as the user wrote it (``1e400``,
+    not ``inf``)."""
+
+    def __new__(cls, text: str):
+        self = super().__new__(cls, text)
+        self.text = text
+        return self
+
+    def __str__(self) -> str:
+        return self.text
+
+    __repr__ = __str__
 
 
 _INT_TEXT = re.compile(r"[+-]?[0-9]{1,12}", re.ASCII)

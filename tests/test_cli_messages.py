@@ -188,6 +188,13 @@ def test_huge_pin_index_in_short_form(tmp_path, capsys):
     assert "0" * 50 not in out
 
 
+@pytest.mark.parametrize("written", ["1e400", "1.50", "-0.25"])
+def test_refused_time_is_shown_as_written(scene_file, tmp_path, capsys, written):
+    assert main(["render", str(scene_file), "-o", str(tmp_path / "a.png"), f"--time={written}"]) == 2
+    assert capsys.readouterr().err == f"--time must be a number in [0, 1], not {written}\n"
+    assert not (tmp_path / "a.png").exists()
+
+
 # -- item 15: ASCII digits only ----------------------------------------------------------------
 
 
