@@ -393,8 +393,29 @@ _SCENE_HEAD = ('{"format": "kfeditor-scene", "version": 1, "path": {"alpha": 0.0
 
 
 def _reader_files(d: Path, quick: bool) -> dict[str, Path]:
-    """The three files of issue 17, item 1 (about 50 MB each; a tenth with --quick)."""
+    """The three files of issue 17, item 1 (about 50 MB each; a tenth with
+    --quick), written by a child process: Linux keeps a process's peak RSS
+    across ``exec``, so a bench process that had built them would be every
+    measured child's floor."""
+    import os
+    import subprocess
+    code = ("import sys; from pathlib import Path; sys.path[:0] = [sys.argv[1], sys.argv[2]]; import bench; "
+            "bench._write_reader_files(Path(sys.argv[3]), sys.argv[4] == '1')")
+    subprocess.run([sys.executable, "-c", code, str(ROOT / "tools"), str(ROOT), str(d), "1" if quick else "0"],
+                   check=True, cwd=ROOT, env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    return _write_reader_files(d, quick, write=False)
+
+
+def _write_reader_files(d: Path, quick: bool, write: bool = True) -> dict[str, Path]:
     scale = 10 if quick else 1
+    if not write:
+        names = {"25M zeros in an unknown key": "zeros.json", "16M {} in an unknown key": "objects.json",
+                 "10M path points": "points.json"}
+        files = {k: d / v for k, v in names.items()}
+        if quick:
+            return {k.replace("25M", "2.5M").replace("16M", "1.6M").replace("10M", "1M"): v
+                    for k, v in files.items()}
+        return files
     files = {}
     f = d / "zeros.json"          # 25M zeros in an unknown top-level key
     f.write_text(_SCENE_HEAD % ("[]", ', "big": [' + ",".join(["0"] * (25_000_000 // scale)) + "]"))

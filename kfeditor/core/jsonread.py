@@ -177,7 +177,9 @@ def read_json_document(filename: str | bytes | os.PathLike) -> tuple[Any, bool]:
         fail(f"cannot read: {exc.strerror or exc}")
     if len(raw) > MAX_FILE_BYTES:
         fail(f"more than {MAX_FILE_BYTES} bytes; scene files are limited to {_size_text()}")
-    return parse_json_bytes(raw, shown)
+    held = [raw]
+    del raw                      # the parse frees the bytes once decoded (peak: the text and the document)
+    return _parse_held(held, shown)
 
 
 def _read_stream(stream, shown: str, fail) -> tuple[Any, bool]:
@@ -193,7 +195,9 @@ def _read_stream(stream, shown: str, fail) -> tuple[Any, bool]:
         fail(f"cannot read: the stream gave {_describe(data)}, not text or bytes")
     if len(data) > MAX_FILE_BYTES:
         fail(f"more than {MAX_FILE_BYTES} bytes; scene files are limited to {_size_text()}")
-    return parse_json_bytes(bytes(data), shown)
+    held = [bytes(data)]
+    del data
+    return _parse_held(held, shown)
 
 
 def display_name(filename: str | bytes | os.PathLike) -> str:
@@ -228,6 +232,14 @@ def _line_col(raw: bytes, offset: int) -> tuple[int, int]:
 
 def parse_json_bytes(raw: bytes, source: str | None = None) -> tuple[Any, bool]:
     """Decode and parse scene bytes; see :func:`read_json_document`."""
+    return _parse_held([raw], source)
+
+
+def _parse_held(held: list, source: str | None) -> tuple[Any, bool]:
+    """:func:`parse_json_bytes` of ``held[0]``, which it takes out of the
+    list: when that was the last reference, the bytes are freed as soon as
+    they are decoded."""
+    raw = held.pop()
 
     def fail(message):
         raise SceneError([Problem("", message)], source=source)
@@ -245,13 +257,17 @@ def parse_json_bytes(raw: bytes, source: str | None = None) -> tuple[Any, bool]:
         fail(f"not UTF-8 text (invalid byte 0x{raw[exc.start]:02x} at line {line}, column {col}); "
              "a scene file is UTF-8 JSON")
 
-    fast = _parse_fast(raw, text)
+    # (checked on the bytes, which are then let go: C-speed passes)
+    plain_digits = _DIGIT_RUN not in raw.translate(_DIGITS)
+    colons = raw.count(b":")
+    del raw
+    fast = _parse_fast(text, colons) if plain_digits else None
     if fast is not None:
         return fast, True
     return _parse_strict(text, fail)
 
 
-def _parse_fast(raw: bytes, text: str) -> Any | None:
+def _parse_fast(text: str, colons: int) -> Any | None:
     """The document of an ordinary file at plain ``json.loads`` cost, or
     None when the file needs the strict parse: it fails to parse, holds a
     digit run longer than any accepted number, a non-finite number or a
@@ -259,8 +275,6 @@ def _parse_fast(raw: bytes, text: str) -> Any | None:
     outside a string separates one key from its value, so a file without
     repeats has as many of them as its objects have keys (the colons inside
     strings are only counted when the totals differ)."""
-    if _DIGIT_RUN in raw.translate(_DIGITS):
-        return None
     try:
         doc = json.loads(text)
     except (ValueError, RecursionError):
@@ -268,11 +282,8 @@ def _parse_fast(raw: bytes, text: str) -> Any | None:
     ok, keys = plain_json(doc)
     if not ok:
         return None
-    colons = raw.count(b":")
-    if colons != keys:
-        colons = _STRINGS.sub(b"", raw).count(b":")
-        if colons != keys:
-            return None
+    if colons != keys and _STRINGS.sub("", text).count(":") != keys:
+        return None
     return doc
 
 
@@ -323,7 +334,7 @@ def _parse_strict(text: str, fail) -> tuple[Any, bool]:
 
 _DIGITS = bytes.maketrans(b"0123456789", b"0" * 10)
 _DIGIT_RUN = b"0" * (_MAX_INT_CHARS + 1)
-_STRINGS = re.compile(rb'"[^"\\]*(?:\\.[^"\\]*)*"')
+_STRINGS = re.compile(r'"[^"\\]*(?:\\.[^"\\]*)*"')
 _SCALARS = frozenset((int, str, bool, type(None)))
 _PLAIN = _SCALARS | {float, dict, list, tuple}
 _MAX_INT = 10 ** _MAX_INT_CHARS        # the file's rule (at most 300 characters) for Python ints
