@@ -2,7 +2,7 @@
 """kfeditor benchmarks: medians and ratios measured in one run.
 
     .venv/bin/python tools/bench.py            # core (issue 2) + render + ui where available
-    .venv/bin/python tools/bench.py core       # one section: core | timing | pins | objects | memory | render | ui
+    .venv/bin/python tools/bench.py core       # one section: core|timing|pins|objects|memory|reader|render|ui
 
 Times are medians of repeated runs; every speed target is a ratio to a
 baseline measured in the same run (machines here are noisy), so the table
@@ -355,19 +355,26 @@ def bench_objects(quick=False):
 
 MEMORY_BOUND_PER_FRAME = 1024       # bytes of peak memory a frame may add, beyond a fixed base
 MEMORY_BOUND_PER_KEYFRAME = 2048    # bytes a keyframe may add
+MEMORY_BOUND_PER_SPEED_POINT = 2048  # bytes a speed-curve point may add (issue 17, item 3)
 
 
-def _memory_scene(path, keyframes: int, frames: int, objects: int = 1) -> None:
-    """A scene file with ``keyframes`` keyframes of :func:`walk` and ``frames``
-    frames: a version 1 file of one object, or ``objects`` objects sharing
-    the keyframes (:func:`objects_doc`)."""
+def _memory_scene(path, keyframes: int, frames: int, objects: int = 1, speed_points: int = 0) -> None:
+    """A scene file with ``keyframes`` keyframes of :func:`walk`, ``frames``
+    frames and the demo speed curve, or one of ``speed_points`` points (a
+    smooth ease, virtual points mirrored): a version 1 file of one object,
+    or ``objects`` objects sharing the keyframes (:func:`objects_doc`)."""
     import json
     if objects > 1:
         Path(path).write_text(json.dumps(objects_doc(objects, keyframes // objects, frames, seed=7)))
         return
     pts = walk(keyframes + 2, seed=7)
+    speed = [list(p) for p in DEMO_SPEED_POINTS]
+    if speed_points:
+        t = np.linspace(0.0, 1.0, speed_points)
+        S = np.stack([t, 0.5 * t + 0.5 * t * t * (3 - 2 * t)], 1)
+        speed = np.vstack([-S[1], S, 2.0 - S[-2]]).tolist()
     doc = {"format": "kfeditor-scene", "version": 1, "path": {"alpha": 0.0, "points": pts.tolist()},
-           "speed": {"points": [list(p) for p in DEMO_SPEED_POINTS]},
+           "speed": {"points": speed},
            "animation": {"frames": int(frames), "fps": 60, "loop": "loop"}}
     Path(path).write_text(json.dumps(doc))
 
@@ -376,6 +383,10 @@ _CHILD = ("import resource, sys\n"
           "from kfeditor.cli import main\n"
           "rc = main(sys.argv[1:])\n"
           "print('KFEDITOR_MAXRSS_KB', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, rc, file=sys.stderr)\n")
+
+
+LAST_WALL = [0.0]        # wall time (s) of the last peak_rss_kb child
+BEZIER_TIME_BOUND = 2.0  # export --motion bezier: time per keyframe at the larger size / at the smaller
 
 
 def peak_rss_kb(args: list[str], gl: bool = False) -> int:
@@ -389,7 +400,9 @@ def peak_rss_kb(args: list[str], gl: bool = False) -> int:
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     if gl:
         env.setdefault("LIBGL_ALWAYS_SOFTWARE", "1")
+    t0 = time.perf_counter()
     r = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True)
+    LAST_WALL[0] = time.perf_counter() - t0
     for line in r.stderr.splitlines():
         if line.startswith("KFEDITOR_MAXRSS_KB"):
             _, kb, rc = line.split()
@@ -401,15 +414,16 @@ def peak_rss_kb(args: list[str], gl: bool = False) -> int:
 
 def bench_memory(quick=False):
     """Peak RSS of dump, render (PNG) and export (SVG, Lottie) in child
-    processes at 10k and 100k frames (100 keyframes) and at 10k and 100k
-    keyframes (120 frames); the growth per frame / per keyframe between the
-    two sizes is checked against the issue's bounds (1 KB / 2 KB).  The
-    base (interpreter, numpy, the first sizes) is what the 10k run costs.
-    Then the same for a scene of 50 objects (issue 20): the keyframes shared
-    among them, 1k and 10k frames (50 trace rows a frame: the bound is per
-    frame of each object, 1 KB)."""
+    processes at 10k and 100k frames (100 keyframes), at 10k and 100k
+    keyframes (120 frames) and at 20k and 200k speed points; the growth per
+    frame / keyframe / speed point between the two sizes is checked against
+    the issues' bounds (1 KB / 2 KB / 2 KB).  The base (interpreter, numpy,
+    the first sizes) is what the 10k run costs.  Then the same for a scene
+    of 50 objects (issue 20): the keyframes shared among them, 1k and 10k
+    frames (50 trace rows a frame: the bound is per frame of each object,
+    1 KB)."""
     import tempfile
-    tab = Table("peak memory (issues 7 and 20): growth beyond a fixed base")
+    tab = Table("peak memory (issues 7, 17 and 20): growth beyond a fixed base")
     sizes = (2_000, 20_000) if quick else (10_000, 100_000)
     commands = {
         "dump": lambda f, d: ["dump", f, "-o", str(d / "trace.json")],
@@ -417,6 +431,7 @@ def bench_memory(quick=False):
         "export svg": lambda f, d: ["export", f, "-o", str(d / "path.svg")],
         "export lottie": lambda f, d: ["export", f, "-o", str(d / "anim.json")],
         "export lottie --orient": lambda f, d: ["export", f, "-o", str(d / "anim.json"), "--orient"],
+        "export lottie --motion bezier": lambda f, d: ["export", f, "-o", str(d / "anim.json"), "--motion", "bezier"],
     }
     many_frames = (200, 2_000) if quick else (1_000, 10_000)
     with tempfile.TemporaryDirectory(prefix="kf-mem-") as tmp:
@@ -424,26 +439,128 @@ def bench_memory(quick=False):
         for objects, what, bound, make, ns in (
                 (1, "frame", MEMORY_BOUND_PER_FRAME, lambda n: (100, n), sizes),
                 (1, "keyframe", MEMORY_BOUND_PER_KEYFRAME, lambda n: (n, 120), sizes),
+                (1, "speed point", MEMORY_BOUND_PER_SPEED_POINT, lambda n: (100, 120, 1, 2 * n), sizes),
                 (50, "frame", MEMORY_BOUND_PER_FRAME, lambda n: (100, n), many_frames),
                 (50, "keyframe", MEMORY_BOUND_PER_KEYFRAME, lambda n: (n, 120), sizes)):
             files = []
             for n in ns:
-                f = d / f"scene_{objects}_{what}_{n}.json"
-                _memory_scene(f, *make(n), objects=objects)
+                f = d / f"scene_{objects}_{what.replace(' ', '_')}_{n}.json"
+                args = make(n)
+                _memory_scene(f, *args[:2], objects=objects, speed_points=args[3] if len(args) > 3 else 0)
                 files.append(str(f))
             rows = objects if what == "frame" else 1          # a frame of 50 objects is 50 rows
             unit = f"{what}{' x object' if rows > 1 else ''}"
+            counts = [make(n)[3] if len(make(n)) > 3 else n for n in ns]
             for name, argv in commands.items():
-                label = f"{objects} object{'s' if objects > 1 else ''}, {name}: {what}s {ns[0]:,} -> {ns[1]:,}"
+                label = (f"{objects} object{'s' if objects > 1 else ''}, {name}: "
+                         f"{what}s {counts[0]:,} -> {counts[1]:,}")
                 try:
-                    kb = [peak_rss_kb(argv(f, d), gl=name.startswith("render")) for f in files]
+                    kb, wall = [], []
+                    for f in files:
+                        kb.append(peak_rss_kb(argv(f, d), gl=name.startswith("render")))
+                        wall.append(LAST_WALL[0])
                 except RuntimeError as exc:
                     tab.add(label, "n/a", "", f"<= {bound} B", None)
                     print(f"  ({name}: {exc})", file=sys.stderr)
                     continue
-                per = (kb[1] - kb[0]) * 1024 / ((ns[1] - ns[0]) * rows)
+                per = (kb[1] - kb[0]) * 1024 / ((counts[1] - counts[0]) * rows)
                 tab.add(f"{label} ({kb[0] / 1024:.0f} -> {kb[1] / 1024:.0f} MB)",
                         f"{per:.0f} B/{unit}", "", f"<= {bound} B", per <= bound)
+                if name.endswith("bezier") and what == "keyframe" and objects == 1:   # issue 17: near-linear time
+                    ratio = (wall[1] / counts[1]) / (wall[0] / counts[0])
+                    tab.add(f"{name}: time per keyframe {counts[0]:,} -> {counts[1]:,} "
+                            f"({wall[0]:.1f} -> {wall[1]:.1f} s)", f"{wall[1] / counts[1] * 1e3:.2f} ms",
+                            f"{ratio:.2f}x", f"<= {BEZIER_TIME_BOUND:g}x", ratio <= BEZIER_TIME_BOUND)
+    tab.print()
+    return tab
+
+
+READER_TIME_BOUND = 5.0      # check of a big accepted file: at most this many times json.loads of it
+READER_MEMORY_BOUND = 1.5    # and at most this much of json.loads' peak memory
+_SCENE_HEAD = ('{"format": "kfeditor-scene", "version": 1, "path": {"alpha": 0.0, "points": %s}, '
+               '"speed": {"points": [[-1, -1], [0, 0], [1, 1], [2, 2]]}, '
+               '"animation": {"frames": 120, "fps": 60, "loop": "loop"}%s}')
+
+
+def _reader_files(d: Path, quick: bool) -> dict[str, Path]:
+    """The three files of issue 17, item 1 (about 50 MB each; a tenth with
+    --quick), written by a child process: Linux keeps a process's peak RSS
+    across ``exec``, so a bench process that had built them would be every
+    measured child's floor."""
+    import os
+    import subprocess
+    code = ("import sys; from pathlib import Path; sys.path[:0] = [sys.argv[1], sys.argv[2]]; import bench; "
+            "bench._write_reader_files(Path(sys.argv[3]), sys.argv[4] == '1')")
+    subprocess.run([sys.executable, "-c", code, str(ROOT / "tools"), str(ROOT), str(d), "1" if quick else "0"],
+                   check=True, cwd=ROOT, env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    return _write_reader_files(d, quick, write=False)
+
+
+def _write_reader_files(d: Path, quick: bool, write: bool = True) -> dict[str, Path]:
+    scale = 10 if quick else 1
+    if not write:
+        names = {"25M zeros in an unknown key": "zeros.json", "16M {} in an unknown key": "objects.json",
+                 "10M path points": "points.json"}
+        files = {k: d / v for k, v in names.items()}
+        if quick:
+            return {k.replace("25M", "2.5M").replace("16M", "1.6M").replace("10M", "1M"): v
+                    for k, v in files.items()}
+        return files
+    files = {}
+    f = d / "zeros.json"          # 25M zeros in an unknown top-level key
+    f.write_text(_SCENE_HEAD % ("[]", ', "big": [' + ",".join(["0"] * (25_000_000 // scale)) + "]"))
+    files["25M zeros in an unknown key"] = f
+    f = d / "objects.json"        # 16M empty objects
+    f.write_text(_SCENE_HEAD % ("[]", ', "big": [' + ",".join(["{}"] * (16_000_000 // scale)) + "]"))
+    files["16M {} in an unknown key"] = f
+    f = d / "points.json"         # 10M path points
+    n = 10_000_000 // scale
+    f.write_text(_SCENE_HEAD % ("[" + ",".join(f"[{i % 10},{i // 10 % 10}]" for i in range(n)) + "]", ""))
+    files["10M path points"] = f
+    if quick:
+        return {k.replace("25M", "2.5M").replace("16M", "1.6M").replace("10M", "1M"): v for k, v in files.items()}
+    return files
+
+
+_JSON_CHILD = ("import json, resource, sys\n"
+               "json.loads(open(sys.argv[1], 'rb').read())\n"
+               "print('KFEDITOR_MAXRSS_KB', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, 0, file=sys.stderr)\n")
+
+
+def _child_run(code: str, args: list[str]) -> tuple[float, int]:
+    """Wall time (s) and peak RSS (KB) of ``python -c code args`` in a fresh process."""
+    import os
+    import subprocess
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    t0 = time.perf_counter()
+    r = subprocess.run([sys.executable, "-c", code, *args], cwd=ROOT, env=env, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    for line in r.stderr.splitlines():
+        if line.startswith("KFEDITOR_MAXRSS_KB"):
+            _, kb, rc = line.split()
+            if rc == "0":
+                return wall, int(kb)
+    raise RuntimeError(f"{' '.join(args)} failed: {r.stderr.strip()[-300:]}")
+
+
+def bench_reader(quick=False):
+    """``kfeditor check`` of big accepted files against ``json.loads`` of the
+    same bytes (each in a fresh process, medians of 3): time and peak memory
+    ratios, bounded by issue 17, item 1."""
+    import tempfile
+    tab = Table("check of a big accepted file vs json.loads (issue 17, item 1)")
+    repeat = 1 if quick else 3
+    with tempfile.TemporaryDirectory(prefix="kf-reader-") as tmp:
+        for what, f in _reader_files(Path(tmp), quick).items():
+            base = [_child_run(_JSON_CHILD, [str(f)]) for _ in range(repeat)]
+            mine = [_child_run(_CHILD, ["check", str(f)]) for _ in range(repeat)]
+            bt, bm = float(np.median([b[0] for b in base])), float(np.median([b[1] for b in base]))
+            mt, mm = float(np.median([m[0] for m in mine])), float(np.median([m[1] for m in mine]))
+            size = f.stat().st_size / 1e6
+            tab.add(f"check, {what} ({size:.0f} MB): time", f"{mt:.2f} s", f"{mt / bt:.2f}x",
+                    f"<= {READER_TIME_BOUND:g}x, 10 s", mt / bt <= READER_TIME_BOUND and mt <= 10)
+            tab.add(f"check, {what}: peak memory (json.loads {bm / 1024:.0f} MB)", f"{mm / 1024:.0f} MB",
+                    f"{mm / bm:.2f}x", f"<= {READER_MEMORY_BOUND:g}x", mm / bm <= READER_MEMORY_BOUND)
     tab.print()
     return tab
 
@@ -451,7 +568,7 @@ def bench_memory(quick=False):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("section", nargs="?", default="all",
-                    choices=["all", "core", "timing", "pins", "objects", "memory", "render", "ui"])
+                    choices=["all", "core", "timing", "pins", "objects", "memory", "reader", "render", "ui"])
     ap.add_argument("--quick", action="store_true", help="fewer repetitions (smoke run)")
     args = ap.parse_args(argv)
     if args.section in ("all", "core"):
@@ -464,6 +581,8 @@ def main(argv=None):
         bench_objects(args.quick)
     if args.section in ("all", "memory"):
         bench_memory(args.quick)
+    if args.section in ("all", "reader"):
+        bench_reader(args.quick)
     # The GL sections run in their own process (a GL context and, without a
     # display, a virtual screen from xvfb-run), each printing its own table.
     if args.section in ("all", "render"):

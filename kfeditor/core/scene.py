@@ -16,7 +16,7 @@ import json
 import os
 import weakref
 from dataclasses import dataclass
-from typing import Any, Iterable, Iterator, TextIO
+from typing import IO, Any, Iterable, Iterator, TextIO
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -174,8 +174,10 @@ class Scene(TimelineFields):
                                            **{f.name: op[f.name] for f in fields_of(SceneObject)}))
         if built:
             raise SceneError(built, source=source)
-        scene = cls(objects=objects, extra=_copy.deepcopy(parts["extra"]),
-                    **{f.name: parts[f.name] for f in fields_of(Scene)})
+        # A document read from a file is ours: its unknown keys are kept as
+        # they are (a copy of 25M values would double the memory).
+        extra = parts["extra"] if _clean is not None else _copy.deepcopy(parts["extra"])
+        scene = cls(objects=objects, extra=extra, **{f.name: parts[f.name] for f in fields_of(Scene)})
         scene.read_version = parts["version"]
         return scene
 
@@ -506,8 +508,11 @@ class _Probe:
         self.timeline = scene
 
 
-def load_scene(filename: str | bytes | os.PathLike) -> Scene:
+def load_scene(filename: str | bytes | os.PathLike | IO) -> Scene:
     """Load and validate a scene file; raises :class:`SceneError` (a
-    ``ValueError``) naming the file and the JSON location of every problem."""
+    ``ValueError``) naming the file and the JSON location of every problem.
+    ``filename`` is a file name (str, bytes, path-like) or an open stream
+    (anything with ``read``, text or binary), which is read to its end
+    (at most :data:`MAX_FILE_BYTES`); anything else is a SceneError too."""
     doc, clean = read_json_document(filename)
     return Scene.from_dict(doc, source=display_name(filename), _clean=clean)

@@ -38,6 +38,7 @@ from kfeditor.core.jsonread import (
     _scan_values,
     _without_refused_numbers,
     format_location,
+    plain_json,
 )
 from kfeditor.core.path import Path
 from kfeditor.core.point_input import COORD_LIMIT
@@ -190,15 +191,31 @@ def _plain_point(p) -> bool:
     return type(p) in (list, tuple) and len(p) == 2 and _plain_number(p[0]) and _plain_number(p[1])
 
 
+def _all_plain_points(value) -> bool:
+    """Whether every item is a plain point (:func:`_plain_point`), decided in
+    a few passes at C speed (10M points: no Python call per point)."""
+    if not set(map(type, value)) <= {list, tuple} or not set(map(len, value)) <= {2}:
+        return False
+    types = set(map(type, itertools.chain.from_iterable(value)))
+    if not types <= {int, float}:
+        return False
+    # (a float beyond 1e300 is plain too: the slow check tells the two apart)
+    return int not in types or (-1e300 < min(itertools.chain.from_iterable(value))
+                                and max(itertools.chain.from_iterable(value)) < 1e300)
+
+
 def _split_points(value):
     """Check a point list without jsonschema's per-item cost (a 100k-point
     path would take seconds).  Returns ``(arr, index, bad)``: the plain
     ``[x, y]`` number pairs as ``(k, 2)`` float64 with their indices, and the
     indices of the other items, which the point schema then explains."""
-    bad = [i for i, p in enumerate(value) if not _plain_point(p)]
+    bad = [] if _all_plain_points(value) else [i for i, p in enumerate(value) if not _plain_point(p)]
     if not bad:
         index = np.arange(len(value))
-        arr = np.array(value, dtype=np.float64).reshape(-1, 2)
+        # every item is [x, y] of numbers: fromiter, without np.array's
+        # shape discovery per item (10M points: 0.3 s, not 2.5 s)
+        arr = np.fromiter(itertools.chain.from_iterable(value), dtype=np.float64,
+                          count=2 * len(value)).reshape(-1, 2)
     else:
         bad_set = set(bad)
         index = np.array([i for i in range(len(value)) if i not in bad_set], dtype=np.intp)
@@ -547,8 +564,9 @@ def validate_document(data: Any, *, clean: bool | None = None, scene_model: type
     ``clean``: True when ``data`` came from :func:`parse_json_bytes` with
     nothing flagged (no whole-document scan needed), False when it flagged
     something (scan it), None for Python data of unknown origin (a fast
-    ``json.dumps`` probe decides whether to scan).  ``scene_model`` and
-    ``object_model``: the classes whose declared fields are read.
+    :func:`~kfeditor.core.jsonread.plain_json` check decides whether to
+    scan).  ``scene_model`` and ``object_model``: the classes whose
+    declared fields are read.
     """
     problems: list[Problem] = []
     if not isinstance(data, dict):
@@ -556,11 +574,8 @@ def validate_document(data: Any, *, clean: bool | None = None, scene_model: type
 
     # 1. values that cannot be JSON at all (NaN, repeated keys, Python objects)
     scan = clean is False
-    if clean is None:
-        try:
-            json.dumps(data, allow_nan=False)
-        except (ValueError, TypeError, RecursionError):
-            scan = True
+    if clean is None:    # Python data: the file's rules, unknown keys included
+        scan = not plain_json(data, python=True)[0]
     if scan:
         _scan_values(data, problems)
         if problems:
@@ -582,7 +597,8 @@ def validate_document(data: Any, *, clean: bool | None = None, scene_model: type
     # schema fixes everything else and stops at the first wrong level)
     refused = len(problems)
     for key, value in data.items():
-        if key not in known and key not in ("path", "speed") and isinstance(value, (dict, list, tuple)):
+        if (key not in known and key not in ("path", "speed") and isinstance(value, (dict, list, tuple))
+                and not plain_json(value, MAX_DEPTH - 1)[0]):
             _scan_values(value, problems, (key,), MAX_DEPTH - 1)
     if len(problems) > refused:
         return _limit(problems), None

@@ -70,7 +70,14 @@ from kfeditor.export.bezier import params_at_length_fraction, path_bounds, solve
 
 # The streamed keys and the replay live in their own modules; their names are
 # re-exported here, where the export command and the tests import them.
-from kfeditor.export.lottie_keys import FRAME_BLOCK, Fit, FrameKeys, document_chunks, plain_document  # noqa: F401
+from kfeditor.export.lottie_keys import (  # noqa: F401
+    FRAME_BLOCK,
+    BezierKeys,
+    Fit,
+    FrameKeys,
+    document_chunks,
+    plain_document,
+)
 from kfeditor.export.lottie_look import HALF_TURN_TIE, unwrap_headings  # noqa: F401
 from kfeditor.export.lottie_replay import deviation_report, evaluate_property  # noqa: F401
 
