@@ -20,7 +20,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 os.environ.setdefault("LIBGL_ALWAYS_SOFTWARE", "1")
 EDITOR_CASE = "editor_window"      # tests/ui/test_editor_golden.py, captured by tests/ui/editor_golden.py
-EDITOR_CASES = {EDITOR_CASE: [], "editor_window_objects": ["--objects"]}
+EDITOR_CASES = {EDITOR_CASE: [], "editor_window_objects": ["--objects"], "editor_window_2x": ["--2x"]}
 
 
 def main(argv):
@@ -42,7 +42,7 @@ def main(argv):
         # Its own process: hello_imgui starts and terminates glfw, which must
         # not meet the headless renderer's context below.
         out = cases.GOLDENS / f"{case}.png"
-        r = subprocess.run([sys.executable, str(ROOT / "tests" / "ui" / "editor_golden.py"), *flags, str(out)],
+        r = subprocess.run([sys.executable, str(ROOT / "tests" / "ui" / "editor_golden.py"), str(out), *flags],
                            cwd=ROOT)
         if r.returncode != 0:
             print(f"could not capture {case} (exit {r.returncode})", file=sys.stderr)

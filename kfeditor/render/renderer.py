@@ -59,6 +59,7 @@ under them is not drawn again at all, only the marks on it.
 """
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -87,7 +88,7 @@ from kfeditor.render.look import DEFAULT_LOOK, Look
 from kfeditor.render.markers import MarkerPainter
 from kfeditor.render.sprites import SpritePainter
 from kfeditor.render.timing_gl import PostLayer, TimingPainter
-from kfeditor.render.timing_marks import Overlay, TimingMarks, TimingOptions, split_key
+from kfeditor.render.timing_marks import Overlay, TimingMarks, TimingOptions, frame_dot_size, split_key
 from kfeditor.render.underlay import Underlay, UnderlayStrips, underlay_key
 
 if TYPE_CHECKING:
@@ -112,8 +113,9 @@ class CanvasRenderer:
     it saves and restores the GL state it changes."""
 
     def __init__(self, kind: str = "path", samples: int = style.MSAA_SAMPLES,
-                 teapot_segments: int = style.OBJECT_SEGMENTS) -> None:
-        self.canvas = canvas_kind(kind)      # raises ValueError for an unknown kind
+                 teapot_segments: int = style.OBJECT_SEGMENTS, px_scale: float = 1.0) -> None:
+        self._px = float(px_scale)
+        self.canvas = canvas_kind(kind, self._px)      # raises ValueError for an unknown kind
         self.kind = kind
         self.samples = samples
         self.rebuild_count = 0     # geometry (VBO) rebuilds: edits and zooms only
@@ -136,7 +138,7 @@ class CanvasRenderer:
         self._layer_rect = None    # the last static redraw was only this rectangle (None: all of it)
         self.timing = TimingOptions()  # frame dots, ghosts, pins, guides (all off by default)
         self.look: Look = DEFAULT_LOOK  # which layers, on what background (render --show / --background)
-        self.marks = TimingMarks()     # their arrays, cached per scene revision
+        self.marks = TimingMarks(self._px)     # their arrays, cached per scene revision
         self._overlay: Overlay | None = None
         self.strip_alpha = 1.0     # opacity of the curve strips (the editor's hidden active object: 0)
         self.underlay: Underlay | None = None   # lines under the curve (the editor's other objects)
@@ -152,13 +154,35 @@ class CanvasRenderer:
             attrib(1, 2, STRIP_FLOATS, 2)
             attrib(2, 1, STRIP_FLOATS, 4)
             GL.glBindVertexArray(0)
-            self.markers = MarkerPainter(samples, teapot_segments)
+            self.markers = MarkerPainter(samples, teapot_segments, self._px)
             self._underlay = UnderlayStrips()
-            self.timing_gl = TimingPainter()
+            self.timing_gl = TimingPainter(self._px)
         self.object_look: ObjectLook | None = None   # how every object is drawn; None: each its own look
         self.image_base: str | None = None       # the folder objects' relative image paths are found in
-        self.content_scale = 1.0       # a sprite without a size: SCREEN_SIZE_PX times this
         self._sprites: SpritePainter | None = None
+
+    @property
+    def px_scale(self) -> float:
+        """Framebuffer pixels per logical pixel (the display's content scale;
+        1 for ``render``): every marker, line width and margin of ``style``
+        is drawn this many times larger.  Setting it draws everything anew."""
+        return self._px
+
+    @px_scale.setter
+    def px_scale(self, value: float) -> None:
+        value = float(value)
+        if not (value > 0 and math.isfinite(value)):
+            raise ValueError(f"px_scale must be a positive number, not {value!r}")
+        if value == self._px:
+            return
+        self._px = value
+        self.canvas = canvas_kind(self.kind, value)
+        self.marks.px = self.markers.px = self.timing_gl.px = value
+        with SavedState():
+            self.markers.drop_sprite()
+        self._key = self._built_for = self._static_key = self._frame_key = None
+        self._overlay = None
+        self._post.ok = False
 
     # -- public API ----------------------------------------------------------
     def render(self, scene: Scene | Curve, view: Ortho2D, width: int, height: int, time: float | None = None,
@@ -199,6 +223,9 @@ class CanvasRenderer:
             same_curve = self._built_for is curve      # (another object's curve: redraw it all)
             self._ensure_geometry(curve, view)
             self._ensure_overlay(scene, okey)
+            if self._overlay is not None and len(self._overlay.dots):
+                self.timing_gl.dot_size = frame_dot_size(scene.path_length * view.px_per_unit,
+                                                         len(self._overlay.dots), self._px)
             ukey = self._underlay.ensure(self.underlay, (float(view.scale[0]), float(view.scale[1])))
             proj = view.projection_matrix() @ _translate(self._geo.origin)
             mkey, dkey = split_key(okey)
@@ -226,7 +253,7 @@ class CanvasRenderer:
                 self._frame_key = None
             frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
                          None if time is None else float(time), selected, hover, self._look_for(scene),
-                         self.content_scale)
+                         self._px)
             if frame_key == self._frame_key:
                 self.changed_rects = []
             else:
@@ -234,7 +261,7 @@ class CanvasRenderer:
                 items, covers = draw_order.dynamic_items(kind, self.markers, self._geo, lambda: self._out.fbo,
                                                          scene, curve, view, shown_time, selected, hover,
                                                          look=self._look_for(scene), sprites=self.sprite_painter,
-                                                         content_scale=self.content_scale)
+                                                         content_scale=self._px)
                 self._compose(items, proj, width, height)
                 if self._dirty and covers and self.look.shows("keyframes"):   # the editable points over the object
                     draw_order.points_over(kind, self.markers, self._geo, view, covers, proj, width, height)
@@ -262,7 +289,7 @@ class CanvasRenderer:
         static_key = (key, float(view.center[0]), float(view.center[1]), width, height, None, None, self.look)
         looks = tuple(self._look_for(o) for o in objs)
         frame_key = (static_key, self.layer_count, tuple(int(o.revision) for o in objs),
-                     None if time is None else float(time), None, None, looks, self.content_scale)
+                     None if time is None else float(time), None, None, looks, self._px)
         if (same and self._out is not None and (self._out.width, self._out.height) == (width, height)
                 and static_key == self._static_key and frame_key == self._frame_key):
             return self._out.texture
@@ -293,7 +320,7 @@ class CanvasRenderer:
                     its, covers = draw_order.dynamic_items(kind, self.markers, part, lambda: self._out.fbo,
                                                            o, o.path, view, shown_time, None, None, look=lk,
                                                            sprites=self.sprite_painter,
-                                                           content_scale=self.content_scale)
+                                                           content_scale=self._px)
                     items += its
                     covered.append((part, covers))
                 self._compose(items, proj, width, height)
@@ -317,7 +344,7 @@ class CanvasRenderer:
                       underlay_key(self.underlay, (float(view.scale[0]), float(view.scale[1]))))
         frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
                      None if time is None else float(time), selected, hover, self._look_for(scene),
-                     self.content_scale)
+                     self._px)
         return static_key == self._static_key and frame_key == self._frame_key
 
     def _ensure_overlay(self, scene, okey: tuple | None) -> None:
@@ -472,7 +499,7 @@ class CanvasRenderer:
             GL.glClearColor(*look.clear_color(kind.clear_color))
             GL.glClearDepth(1.0)
             GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
-            draw_grid(self._grid, self._rect, self._empty_vao, view, w, h, kind.background_box,
+            draw_grid(self._grid, self._rect, self._empty_vao, view, w, h, kind.background_box, self._px,
                       lines=look.shows("grid"))
             if ov is not None:                 # under the curves: ghosts
                 tg.draw_ghosts(ov, geo.origin, self.markers, proj, w, h)
@@ -511,7 +538,7 @@ class CanvasRenderer:
             return
         s = self._stroke
         s.use_on_canvas(proj, w, h)
-        s.set_f("u_feather", style.FEATHER_PX)
+        s.set_f("u_feather", style.FEATHER_PX * self._px)
         GL.glBindVertexArray(self._stroke_vao)
         for first, count, color, width in strips:
             if self.strip_alpha != 1.0:

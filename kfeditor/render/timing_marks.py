@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from kfeditor.core.view import Ortho2D
+from kfeditor.render import style
 
 if TYPE_CHECKING:
     from kfeditor.core.curve import Curve
@@ -61,6 +62,17 @@ def nice_step(k: float) -> int:
         if m * e >= k - 1e-9 * k:
             return int(m * e)
     return int(10 * e)
+
+
+def frame_dot_size(path_px: float, dots: int, px: float = 1.0) -> float:
+    """Diameter in framebuffer pixels of the frame dots: ``FRAME_DOT_FILL``
+    of their average spacing along ``path_px`` framebuffer pixels of path,
+    within ``FRAME_DOT_SIZE_PX`` .. ``FRAME_DOT_MAX_PX`` logical pixels
+    (times ``px``, the content scale): they grow as the view zooms in."""
+    spacing = float(path_px) / px / max(int(dots) - 1, 1)
+    if not math.isfinite(spacing):
+        spacing = 0.0
+    return px * min(max(style.FRAME_DOT_FILL * spacing, style.FRAME_DOT_SIZE_PX), style.FRAME_DOT_MAX_PX)
 
 
 def dot_step(frames: int, path_px: float, spacing_px: float = DOT_SPACING_PX, max_dots: int = MAX_DOTS) -> int:
@@ -124,7 +136,8 @@ class KeyframeTiming:
 class TimingMarks:
     """Caches what the marks need, per scene revision: one per renderer."""
 
-    def __init__(self) -> None:
+    def __init__(self, px: float = 1.0) -> None:
+        self.px = float(px)           # framebuffer pixels per logical pixel: thinning counts logical pixels
         self.evaluations = 0          # scene samplings done (dots, ghosts, keyframe times)
         self._cache: dict[str, tuple] = {}
 
@@ -179,7 +192,8 @@ class TimingMarks:
         pins = bool(opt.pins and scene.pins)
         if not (opt.frame_dots or opt.ghosts or pins) or scene.path.n_points < 3:
             return None
-        k = dot_step(scene.frames, scene.path_length * view.px_per_unit) if opt.frame_dots else 0
+        # thinned by logical pixels: a 2x screen shows the dots a 1x one does, sharper
+        k = dot_step(scene.frames, scene.path_length * view.px_per_unit / self.px) if opt.frame_dots else 0
         return ("path", id(scene), scene.revision, k, ghost_step(scene.frames, opt.ghost_step) if opt.ghosts else 0,
                 pins)
 
@@ -204,7 +218,8 @@ class TimingMarks:
         pins = bool(opt.pins and scene.pins)
         if not (opt.guides or pins) or scene.path.n_points < 3:
             return None
-        return ("speed", id(scene), scene.revision, opt.guides, pins, float(view.scale[0]), float(view.scale[1]))
+        return ("speed", id(scene), scene.revision, opt.guides, pins, float(view.scale[0]) / self.px,
+                float(view.scale[1]) / self.px)
 
     def speed_overlay(self, scene: Scene, key: tuple) -> Overlay:
         guides, pins, sx, sy = key[3], key[4], key[5], key[6]

@@ -36,8 +36,16 @@ from kfeditor.core.edits import EditResult
 from kfeditor.core.playback import Playback
 from kfeditor.core.scene import Scene, SceneObject, load_scene
 from kfeditor.ui import labels as L
+from kfeditor.ui import selection, tools
 from kfeditor.ui.compositor import Compositor
-from kfeditor.ui.desktop import FileDrops, LayoutGuard, WindowTitle, display_problem, no_window_message
+from kfeditor.ui.desktop import (
+    FileDrops,
+    LayoutGuard,
+    SplitKeeper,
+    WindowTitle,
+    display_problem,
+    no_window_message,
+)
 from kfeditor.ui.document import Document, RecentFiles, RecoveryStore
 from kfeditor.ui.export_dialog import ExportDialog
 from kfeditor.ui.file_dialog import FileDialog
@@ -92,6 +100,7 @@ class EditorApp:
         self.exception_text = ""            # what the exception pop-up says
         self._last_clock: float | None = None
         self.layout_guard = LayoutGuard()   # a too narrow canvas window gets the default layout back
+        self.split_keeper = SplitKeeper()   # the split keeps its proportion when the window is resized
         self._quit_asked = False
 
     # -- small accessors ---------------------------------------------------------
@@ -223,19 +232,26 @@ class EditorApp:
     def undo(self) -> None:
         self._cancel_gestures()
         label = self.doc.history.undo_label
+        kept = [selection.remember(w) for w in self.windows()]
         if self.doc.undo():
-            self._after_restore(f"undid {label}")
+            self._after_restore(f"undid {label}", kept)
 
     def redo(self) -> None:
         self._cancel_gestures()
         label = self.doc.history.redo_label
+        kept = [selection.remember(w) for w in self.windows()]
         if self.doc.redo():
-            self._after_restore(f"redid {label}")
+            self._after_restore(f"redid {label}", kept)
 
-    def _after_restore(self, note: str) -> None:
+    def _after_restore(self, note: str, kept: list | None = None) -> None:
+        """After an undo / redo: each window keeps the selection whose points still exist."""
         self.objects.reset_interaction()
-        for w in self.windows():
-            w.selected = w.hover = None
+        for k, w in enumerate(self.windows()):
+            w.hover = None
+            if kept is None:
+                w.selected = None
+            else:
+                selection.restore(w, kept[k])
             w.say(note)
 
     def _cancel_gestures(self) -> None:
@@ -291,6 +307,7 @@ class EditorApp:
         self._update_idling()
         for w in self.windows():
             w.reset_interaction()
+            w.tool = tools.default_tool(w)          # a scene of two keyframes or more opens in Select
             w.canvas.needs_fit = True
             w.say("")
 
@@ -389,6 +406,7 @@ class EditorApp:
     def _show_gui(self) -> None:
         self.compositor.begin_gui()       # popups and dialogs are opaque
         self.layout_guard.check(self.params, [w.title for w in self.windows()])
+        self.split_keeper.update([w.title for w in self.windows()])
         shortcuts(self)
         self.look_window.gui(self)
         self.popups.gui()

@@ -4,9 +4,10 @@ A window keeps ``selection`` (a set of control-point indices) and
 ``primary`` (the point last clicked: the renderer rings it, the numeric
 fields show it).  Click selects, Shift+click toggles, a drag that starts on
 empty canvas draws a box (Shift: adds), Ctrl+A selects all, Esc clears; a
-click on empty canvas (the mouse moved less than ``CLICK_SLOP_PX``) still
-inserts.  Dragging a selected point moves the whole selection, arrows nudge
-it (1 pixel, Shift: 10), Delete removes it -- each one undo step through
+click on empty canvas (the mouse moved less than ``CLICK_SLOP_PX``)
+deselects in the Select tool and inserts in the Add tool (``tools``).
+Dragging a selected point moves the whole selection, arrows nudge it by
+screen pixels (1, Shift: 10), Delete removes it -- each one undo step through
 :mod:`kfeditor.core.group_edits` (speed curve: all or nothing, drags stop
 at the last valid offset).
 """
@@ -21,6 +22,7 @@ from numpy.typing import ArrayLike
 from kfeditor.core import group_edits as ge
 from kfeditor.render import style
 from kfeditor.render.ring_sprite import ring_origin
+from kfeditor.ui import labels as L
 from kfeditor.ui import snapping
 from kfeditor.ui.canvas import rgba32
 
@@ -28,7 +30,7 @@ if TYPE_CHECKING:
     from kfeditor.ui.curve_window import CurveWindow
 
 CLICK_SLOP_PX = 4.0
-"""A press on empty canvas that moves less than this is a click (insert), farther a box."""
+"""A press on empty canvas that moves less than this is a click (deselect / insert), farther a box."""
 MAX_RINGS = 4000
 """Selection rings drawn as overlays at most (thinned to one per 2-pixel cell first)."""
 
@@ -50,6 +52,33 @@ def set_selection(win: "CurveWindow", indices: Iterable[int], primary: int | Non
     win.primary = primary
 
 
+def remember(win: "CurveWindow") -> tuple[int, list[int], int | None, np.ndarray]:
+    """What :func:`restore` needs to keep the selection over an undo / redo."""
+    P = np.asarray(win.curve().points)
+    idx = sorted(i for i in win.selection if i < len(P))
+    return len(P), idx, win.primary, P[idx].copy()
+
+
+def restore(win: "CurveWindow", kept: tuple[int, list[int], int | None, np.ndarray]) -> None:
+    """The selection after an undo / redo, where its points still exist: the
+    same indices when the curve kept its number of points (the edit moved
+    them), else the points found at the same coordinates."""
+    n, idx, primary, xy = kept
+    P = np.asarray(win.curve().points)
+    if len(P) == n:
+        set_selection(win, [i for i in idx if i < len(P)], primary)
+        return
+    chosen, new_primary = [], None
+    for i, p in zip(idx, xy):
+        hit = np.flatnonzero((P == p).all(axis=1))
+        if len(hit):
+            j = int(hit[np.argmin(np.abs(hit - i))])
+            chosen.append(j)
+            if i == primary:
+                new_primary = j
+    set_selection(win, chosen, new_primary)
+
+
 def prune(win: "CurveWindow") -> None:
     """Drop indices the curve no longer has (an undo, a removal elsewhere)."""
     m = len(win.curve().points)
@@ -66,7 +95,8 @@ def describe(win: "CurveWindow", i: int) -> str:
         return f"point {i} is fixed at {'(0, 0)' if i == 1 else '(1, 1)'}"
     k = len(win.selection)
     more = f" ({k} selected: drag moves them all)" if k > 1 else ""
-    return f"{win.noun} {i}{more}: drag to move, arrows nudge, Del removes, P pins, right-click for more"
+    return (f"{win.noun} {i}{more}: drag to move, arrows nudge 1 screen px (Shift: 10), Del removes, P pins,"
+            " right-click for more")
 
 
 def press_point(win: "CurveWindow", i: int, toggle: bool) -> None:
@@ -111,7 +141,7 @@ def track_press_on_canvas(win: "CurveWindow") -> None:
         return
     cv = win.canvas
     if cv.left_down:
-        if win.box is None and np.hypot(*(cv.mouse_local - p["local"])) > CLICK_SLOP_PX:
+        if win.box is None and np.hypot(*(cv.mouse_local - p["local"])) > CLICK_SLOP_PX * cv.px:
             win.box = {"start": p["local"].copy(), "add": p["add"]}
         if win.box is not None:
             win.box["end"] = cv.mouse_local.copy()
@@ -124,6 +154,11 @@ def track_press_on_canvas(win: "CurveWindow") -> None:
         set_selection(win, chosen, win.primary)
         win.say(f"{len(win.selection)} {win.noun}s selected" if win.selection else "nothing selected")
         return
+    if p.get("tool") == "select":              # Select: a click on empty canvas deselects
+        if not p["add"] and win.selection:
+            set_selection(win, [])
+            win.say("nothing selected")
+        return
     win.click_insert(p["world"], p["mode"])
 
 
@@ -134,7 +169,7 @@ def draw_box(win: "CurveWindow", dl: imgui.ImDrawList) -> None:
     a, b = win.box["start"] + o, win.box["end"] + o
     lo, hi = np.minimum(a, b), np.maximum(a, b)
     dl.add_rect_filled(imgui.ImVec2(*lo), imgui.ImVec2(*hi), rgba32(style.SELECTED_COLOR, 0.08))
-    dl.add_rect(imgui.ImVec2(*lo), imgui.ImVec2(*hi), rgba32(style.SELECTED_COLOR, 0.8), thickness=1.0)
+    dl.add_rect(imgui.ImVec2(*lo), imgui.ImVec2(*hi), rgba32(style.SELECTED_COLOR, 0.8), thickness=win.canvas.px)
 
 
 def draw_rings(win: "CurveWindow", dl: imgui.ImDrawList) -> int:
@@ -157,21 +192,22 @@ def draw_rings(win: "CurveWindow", dl: imgui.ImDrawList) -> int:
         keep = np.sort(first)[:MAX_RINGS]
         idx, S = idx[keep], S[keep]
     col = rgba32(style.SELECTED_COLOR)
-    big = 0.5 * (style.TEAPOT_SIZE_PX + 10.0) if win.kind == "path" else 0.5 * style.RING_SIZE_PX
-    small = 0.5 * style.RING_SIZE_PX
+    k = win.canvas.px
+    big = (0.5 * (style.TEAPOT_SIZE_PX + 10.0) if win.kind == "path" else 0.5 * style.RING_SIZE_PX) * k
+    small = 0.5 * style.RING_SIZE_PX * k
     # One textured quad per ring (render.ring_sprite): an ImGui circle is a
     # hundred-odd triangles, which a thousand rings make slow on a software
     # rasterizer; without a picture (no GL) the circles are drawn.
-    tex = win.painter.ring_texture(big)
+    tex = win.painter.ring_texture(big, 2.0 * k)
     for i, (x, y) in zip(idx.tolist(), S.tolist()):
         if i in (0, m - 1):                      # virtual keyframes: squares
-            dl.add_rect(imgui.ImVec2(x - small, y - small), imgui.ImVec2(x + small, y + small), col, thickness=2.0)
+            dl.add_rect(imgui.ImVec2(x - small, y - small), imgui.ImVec2(x + small, y + small), col, thickness=2.0 * k)
         elif tex is not None:
             x0, y0 = ring_origin(x, y, tex[1])
             dl.add_image(imgui.ImTextureRef(tex[0]), imgui.ImVec2(x0, y0), imgui.ImVec2(x0 + tex[1], y0 + tex[1]),
                          imgui.ImVec2(0, 0), imgui.ImVec2(1, 1), col)
         else:
-            dl.add_circle(imgui.ImVec2(x, y), big, col, thickness=2.0)
+            dl.add_circle(imgui.ImVec2(x, y), big, col, thickness=2.0 * k)
     return len(idx)
 
 
@@ -222,7 +258,10 @@ def nudge(win: "CurveWindow", dx_px: float, dy_px: float) -> None:
     elif r.reason:
         win.say(r.reason, error=True)
     else:
-        win.say(f"nudged {len(idx)} {win.noun}{'s' if len(idx) > 1 else ''} by {abs(dx_px + dy_px):g} px")
+        d = abs(dx_px + dy_px)
+        units = float(np.hypot(*off))
+        win.say(f"nudged {len(idx)} {win.noun}{'s' if len(idx) > 1 else ''} by {d:g} screen px"
+                f" ({units:.3g} {'units' if win.kind == 'path' else 'in ' + ('time' if dx_px else 'distance')})")
 
 
 def remove_selection(win: "CurveWindow") -> None:
@@ -307,11 +346,11 @@ def hint(win: "CurveWindow") -> str:
     """What the mouse and keys do where the pointer is."""
     if win.hover is not None and win.hover < len(win.curve().points):
         return describe(win, win.hover) + " · Shift+click: add / remove · Ctrl+drag: snap"
+    from kfeditor.ui import tools
+    tool = f"{L.TOOL_NAMES[win.tool]} tool: {tools.click_text(win)}"
     if win.canvas.hovered:
-        from kfeditor.ui.curve_window import MODE_KEYS
         k = len(win.selection)
-        what = (f"{k} selected: arrows nudge (Shift: 10 px), Del removes, Ctrl+C copies, Esc clears · "
+        what = (f"{k} selected: arrows nudge by 1 screen px (Shift: 10 px), Del removes, Ctrl+C copies, Esc clears · "
                 if k else "")
-        return (f"{what}click: insert ({MODE_KEYS[win.insert_mode]}; Shift/Ctrl/Alt+click: start/end/nearest)"
-                f" · drag: box select (Shift: add) · Ctrl+A: all · Ctrl+V: paste · " + win.hint)
-    return win.hint
+        return f"{what}{tool} · Ctrl+A: all · Ctrl+V: paste · " + win.hint
+    return f"{tool} · {win.hint}"

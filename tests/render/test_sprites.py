@@ -106,13 +106,13 @@ def test_size_in_scene_units_scales_with_the_view(gl, scale):
     assert abs((x1 - x0 + 1) - 80 * scale) <= 1.5 and abs((y1 - y0 + 1) - 80 * scale) <= 1.5
 
 
-def test_content_scale_multiplies_screen_size(gl):
+def test_px_scale_multiplies_screen_size(gl):
     r = headless._renderer()
-    r.content_scale = 2.0
+    r.px_scale = 2.0
     try:
         img = _render(_straight(), ObjectLook(Sprite("square", color=_red())), view=_view())
     finally:
-        r.content_scale = 1.0
+        r.px_scale = 1.0
     x0, x1, _, _ = _extent(_covered(img))
     assert x1 - x0 + 1 in (99, 100, 101)
 
@@ -275,20 +275,22 @@ def test_look_changes_redraw_and_idle_frames_do_not(gl):
     assert r.frame_count == n + 1 and (c != a).any()
 
 
-def test_todays_teapot_at_a_content_scale_of_two(gl):
-    """A HiDPI editor (content scale 2): the default teapot is 100 px, through the general path."""
+def test_sprites_at_a_content_scale_of_two(gl):
+    """A HiDPI editor (content scale 2): today's teapot and a sprite without
+    a size are twice as large, a sprite with a size in scene units is not."""
     scene = _demo()
     r = headless._renderer()
-    base = headless.render_frame(scene, 320, 240, time=0.62)
-    r.content_scale = 2.0
-    try:
-        big = headless.render_frame(scene, 320, 240, time=0.62)
-    finally:
-        r.content_scale = 1.0
-    empty = headless.render_frame(scene, 320, 240, time=None)          # no object at all
 
-    def extent(img):
+    def extent(look, px):
+        r.px_scale = px
+        try:
+            img = headless.render_frame(scene, 320, 240, time=0.62, object_look=look)
+            empty = headless.render_frame(scene, 320, 240, time=None)      # no object at all
+        finally:
+            r.px_scale = 1.0
         x0, x1, y0, y1 = _extent(np.abs(img.astype(int) - empty.astype(int)).max(axis=2) > 24)
         return max(x1 - x0, y1 - y0) + 1
-    small, large = extent(base), extent(big)
-    assert 45 <= small <= 66 and abs(large / small - 2.0) < 0.1, (small, large)
+    for look, ratio in ((ObjectLook(), 2.0), (ObjectLook(Sprite("square", color=_red())), 2.0),
+                        (ObjectLook(Sprite("square", size=120.0, color=_red())), 1.0)):
+        small, large = extent(look, 1.0), extent(look, 2.0)
+        assert abs(large / small - ratio) < 0.1, (look, small, large)

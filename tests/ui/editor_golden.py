@@ -30,6 +30,11 @@ GOLDEN = ROOT / "tests" / "goldens" / "editor_window.png"
 OBJECTS_GOLDEN = ROOT / "tests" / "goldens" / "editor_window_objects.png"   # three objects (issue 21)
 WINDOW_SIZE = (1100, 700)
 SETTLE_FRAMES = 12
+# Issue 16 item 7: the editor at a content scale of 2 (hello_imgui's DPI
+# factor 2, as a 2x screen gives it): a window of HIDPI_SIZE logical pixels,
+# twice that on screen, text, widgets and canvases all twice as large.
+GOLDEN_2X = ROOT / "tests" / "goldens" / "editor_window_2x.png"
+HIDPI_SIZE = (800, 480)
 
 
 def objects_scene():
@@ -41,9 +46,11 @@ def objects_scene():
     return scene
 
 
-def capture_editor(data_dir: str | None = None, objects: bool = False) -> np.ndarray:
+def capture_editor(data_dir: str | None = None, dpi: float = 1.0,
+                   window_size: tuple[int, int] = WINDOW_SIZE, objects: bool = False) -> np.ndarray:
     """Run the editor under the test engine until it settles; ``(H, W, 4)``
-    uint8.  ``objects``: on :func:`objects_scene`, "shadow" active."""
+    uint8 (``dpi``: hello_imgui's DPI factor, the window ``dpi`` times
+    ``window_size``; ``objects``: on :func:`objects_scene`, "shadow" active)."""
     from imgui_bundle import hello_imgui, imgui
     from imgui_bundle.immapp import testing
 
@@ -51,11 +58,11 @@ def capture_editor(data_dir: str | None = None, objects: bool = False) -> np.nda
 
     data_dir = data_dir or tempfile.mkdtemp(prefix="kfeditor-golden-")
     app = EditorApp(objects_scene() if objects else None, None, data_dir=data_dir, offer_recovery=False,
-                    window_size=WINDOW_SIZE)
+                    window_size=window_size)
     if objects:
         app.set_active(1)
     params = app.runner_params(ini_disable=True)
-    params.dpi_aware_params.dpi_window_size_factor = 1.0
+    params.dpi_aware_params.dpi_window_size_factor = float(dpi)
     params.fps_idling.enable_idling = False
     state = {}
 
@@ -68,12 +75,15 @@ def capture_editor(data_dir: str | None = None, objects: bool = False) -> np.nda
         ctx.yield_(SETTLE_FRAMES)
         state["time"] = app.time
         state["exceptions"] = list(app.exceptions)
+        state["px"] = [(w.canvas.px, w.painter.px_scale) for w in app.windows()]
 
     testing.run(test_function=body, runner_params=params, run_speed=testing.TestRunSpeed.fast)
     if state.get("exceptions"):
         raise RuntimeError("the editor raised while settling:\n" + "\n".join(state["exceptions"]))
     if state.get("time") != 0.0:
         raise RuntimeError(f"the editor's time moved ({state.get('time')}); the picture would not be stable")
+    if any(p != (float(dpi), float(dpi)) for p in state.get("px", [])):
+        raise RuntimeError(f"the canvases did not take the DPI factor {dpi}: {state.get('px')}")
     img = np.asarray(hello_imgui.final_app_window_screenshot())
     if img.size == 0:
         raise RuntimeError("hello_imgui returned an empty screenshot")
@@ -85,15 +95,18 @@ def capture_editor(data_dir: str | None = None, objects: bool = False) -> np.nda
 
 
 def main(argv) -> int:
-    """``python tests/ui/editor_golden.py [--objects] OUT.png``: write the picture (used by
+    """``python tests/ui/editor_golden.py OUT.png [--2x] [--objects]``: write the picture (used by
     tools/update_goldens.py in its own process, so hello_imgui's glfw
     start-up and shut-down do not meet the headless renderer's context)."""
     sys.path.insert(0, str(ROOT))
     from PIL import Image
+    hidpi = "--2x" in argv
     objects = "--objects" in argv
-    argv = [a for a in argv if a != "--objects"]
-    out = Path(argv[0]) if argv else (OBJECTS_GOLDEN if objects else GOLDEN)
-    Image.fromarray(capture_editor(objects=objects), "RGBA").save(out, format="PNG", optimize=True)
+    argv = [a for a in argv if a not in ("--2x", "--objects")]
+    out = Path(argv[0]) if argv else (GOLDEN_2X if hidpi else OBJECTS_GOLDEN if objects else GOLDEN)
+    img = (capture_editor(dpi=2.0, window_size=HIDPI_SIZE) if hidpi
+           else capture_editor(objects=objects))
+    Image.fromarray(img, "RGBA").save(out, format="PNG", optimize=True)
     return 0
 
 

@@ -13,16 +13,13 @@ import pytest
 from PIL import Image
 
 from tests.render.test_goldens import CHANNEL_TOL, MAX_BAD_FRACTION, compare
-from tests.ui.editor_golden import GOLDEN, OBJECTS_GOLDEN, ROOT, WINDOW_SIZE, capture_editor
+from tests.ui.editor_golden import GOLDEN, GOLDEN_2X, HIDPI_SIZE, OBJECTS_GOLDEN, ROOT, WINDOW_SIZE, capture_editor
 from tests.ui.harness import needs_display
 
 ARTIFACTS = ROOT / "test-artifacts" / "goldens"
 
 
-def _check(tmp_path, golden, name: str, objects: bool) -> None:
-    assert golden.exists(), f"missing {golden}; create it with tools/update_goldens.py {name}"
-    actual = capture_editor(str(tmp_path / "data"), objects=objects)
-    assert actual.shape[:2] == (WINDOW_SIZE[1], WINDOW_SIZE[0])
+def check(name, golden, actual):
     expected = np.asarray(Image.open(golden).convert("RGBA"))
     bad, worst = compare(actual, expected)
     if bad > MAX_BAD_FRACTION:
@@ -38,11 +35,28 @@ def _check(tmp_path, golden, name: str, objects: bool) -> None:
 
 @needs_display
 def test_editor_window_golden(tmp_path):
-    _check(tmp_path, GOLDEN, "editor_window", objects=False)
+    assert GOLDEN.exists(), f"missing {GOLDEN}; create it with tools/update_goldens.py editor_window"
+    actual = capture_editor(str(tmp_path / "data"))
+    assert actual.shape[:2] == (WINDOW_SIZE[1], WINDOW_SIZE[0])
+    check("editor_window", GOLDEN, actual)
 
 
 @needs_display
 def test_editor_window_with_three_objects_golden(tmp_path):
     """Issue 21: "ball" dimmed, "bird" dimmed and locked, "shadow" hidden and
     active (its dashed outline), its span on the Speed Curve's global axis."""
-    _check(tmp_path, OBJECTS_GOLDEN, "editor_window_objects", objects=True)
+    assert OBJECTS_GOLDEN.exists(), (f"missing {OBJECTS_GOLDEN}; create it with "
+                                     "tools/update_goldens.py editor_window_objects")
+    actual = capture_editor(str(tmp_path / "data"), objects=True)
+    assert actual.shape[:2] == (WINDOW_SIZE[1], WINDOW_SIZE[0])
+    check("editor_window_objects", OBJECTS_GOLDEN, actual)
+
+
+@needs_display
+def test_editor_window_golden_at_scale_2(tmp_path):
+    """Issue 16 item 7: both windows at a content scale of 2 (capture_editor
+    checks that both canvases took the factor)."""
+    assert GOLDEN_2X.exists(), f"missing {GOLDEN_2X}; create it with tools/update_goldens.py editor_window_2x"
+    actual = capture_editor(str(tmp_path / "data"), dpi=2.0, window_size=HIDPI_SIZE)
+    assert actual.shape[:2] == (2 * HIDPI_SIZE[1], 2 * HIDPI_SIZE[0])
+    check("editor_window_2x", GOLDEN_2X, actual)

@@ -7,6 +7,7 @@ from imgui_bundle import imgui
 
 from kfeditor.core.scene import Scene, load_scene
 from kfeditor.ui import labels as L
+from kfeditor.ui import tools
 from tests.ui.harness import click, key, needs_display, run_app, screenshot
 from tests.ui.objects_scene import three_objects
 
@@ -109,7 +110,7 @@ def test_locked_object_refuses_edits_but_hides_and_unlocks(tmp_path):
         click(ctx, w, (0.0, 300.0))
         assert app.scene.path.n_keyframes == before.shape[0] - 1
 
-    app = run_app(body, tmp_path, scene=three_objects())
+    app = run_app(body, tmp_path, scene=three_objects(), tool="add")
     assert not app.exceptions
 
 
@@ -206,8 +207,10 @@ def test_canvas_draws_every_visible_object_dimmed_moving_and_a_click_activates(t
         ctx.yield_(2)
         assert app.scene is sh and w.others.drawn == 2   # ball and bird dimmed
         screenshot(ctx, "objects_hidden_active_dashed")
-        click(ctx, w, (0.0, -420.0))
-        assert sh.path.n_keyframes == n0 + 1
+        tools.choose(w, tools.ADD)                       # the Add tool: a click inserts into the active object
+        ctx.yield_()
+        click(ctx, w, (-250.0, 280.0))
+        assert sh.path.n_keyframes == n0 + 1, (w.status, w.tool)
         app.set_active(0)
         ctx.yield_(2)
         assert w.others.drawn == 1                       # a hidden inactive object is not drawn
