@@ -129,7 +129,8 @@ def points_over(kind: CanvasKind, markers: MarkerPainter, geo: CanvasGeometry, v
         draws.append((first, count, None, max(markers.sprite_size) / 2 + 1.0))
     drawn = 0
     for x0, y0, x1, y1 in rects:
-        x0, y0, x1, y1 = max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)
+        x0, y0 = max(int(math.floor(x0)), 0), max(int(math.floor(y0)), 0)     # whole pixels (a sprite's
+        x1, y1 = min(int(math.ceil(x1)), w), min(int(math.ceil(y1)), h)         # box may be fractional)
         if x1 <= x0 or y1 <= y0:
             continue
         under = []

@@ -103,6 +103,45 @@ def timing_cases():
     }
 
 
+def hidpi_cases():
+    """``name -> (canvas kind, scene factory, 1x (w, h), time, TimingOptions kwargs)``:
+    issue 16 item 7, both canvases at content scale 2 (twice the pixels,
+    every marker and line twice as large, the same view): they must look
+    like the 1x picture, only sharper (tests/render/test_hidpi.py)."""
+    return {
+        "hidpi_path_pinned": ("path", _pinned_demo, (480, 320), 0.4, {"frame_dots": True, "pins": True}),
+        "hidpi_speed_pinned": ("speed", _pinned_demo, (400, 260), 0.3, {"guides": True, "pins": True}),
+    }
+
+
+def hidpi_view(kind, scene, w, h, px):
+    """The view of the 1x ``w x h`` picture, ``px`` times the pixels."""
+    from kfeditor.core.view import Ortho2D
+    from kfeditor.render import headless
+    v = headless.fit_view(scene, w, h) if kind == "path" else speed_view(w, h)
+    return Ortho2D(w * px, h * px, v.center, v.scale * px)
+
+
+def render_hidpi(name, px=2.0, sizes=None):
+    """Case ``name`` of ``hidpi_cases`` at content scale ``px`` (``sizes``: the
+    renderer's own scale, default ``px``): ``(H, W, 4)`` uint8."""
+    from kfeditor.render import headless
+    from kfeditor.render.renderer import CanvasRenderer
+    from kfeditor.render.timing_marks import TimingOptions
+    kind, factory, (w, h), t, opts = hidpi_cases()[name]
+    headless._renderer()                 # the shared context, made current
+    key = ("hidpi", kind)
+    if key not in _speed:
+        _speed[key] = CanvasRenderer(kind=kind, px_scale=px)
+    r = _speed[key]
+    r.px_scale = px if sizes is None else sizes
+    r.timing = TimingOptions(**opts)
+    scene = factory()
+    view = hidpi_view(kind, scene, w, h, px)
+    r.render(scene, view, int(view.width), int(view.height), time=t)
+    return r.read_pixels()
+
+
 IMAGES = ROOT / "assets" / "images"
 
 
@@ -141,45 +180,6 @@ def sprite_cases():
         "orient_arrow_cusp_before": (cusp, (320, 240), 0.42, lambda: _look("arrow", color=(0.85, 0.2, 0.2))),
         "orient_arrow_cusp_after": (cusp, (320, 240), 0.58, lambda: _look("arrow", color=(0.85, 0.2, 0.2))),
     }
-
-
-def hidpi_cases():
-    """``name -> (canvas kind, scene factory, 1x (w, h), time, TimingOptions kwargs)``:
-    issue 16 item 7, both canvases at content scale 2 (twice the pixels,
-    every marker and line twice as large, the same view): they must look
-    like the 1x picture, only sharper (tests/render/test_hidpi.py)."""
-    return {
-        "hidpi_path_pinned": ("path", _pinned_demo, (480, 320), 0.4, {"frame_dots": True, "pins": True}),
-        "hidpi_speed_pinned": ("speed", _pinned_demo, (400, 260), 0.3, {"guides": True, "pins": True}),
-    }
-
-
-def hidpi_view(kind, scene, w, h, px):
-    """The view of the 1x ``w x h`` picture, ``px`` times the pixels."""
-    from kfeditor.core.view import Ortho2D
-    from kfeditor.render import headless
-    v = headless.fit_view(scene, w, h) if kind == "path" else speed_view(w, h)
-    return Ortho2D(w * px, h * px, v.center, v.scale * px)
-
-
-def render_hidpi(name, px=2.0, sizes=None):
-    """Case ``name`` of ``hidpi_cases`` at content scale ``px`` (``sizes``: the
-    renderer's own scale, default ``px``): ``(H, W, 4)`` uint8."""
-    from kfeditor.render import headless
-    from kfeditor.render.renderer import CanvasRenderer
-    from kfeditor.render.timing_marks import TimingOptions
-    kind, factory, (w, h), t, opts = hidpi_cases()[name]
-    headless._renderer()                 # the shared context, made current
-    key = ("hidpi", kind)
-    if key not in _speed:
-        _speed[key] = CanvasRenderer(kind=kind, px_scale=px)
-    r = _speed[key]
-    r.px_scale = px if sizes is None else sizes
-    r.timing = TimingOptions(**opts)
-    scene = factory()
-    view = hidpi_view(kind, scene, w, h, px)
-    r.render(scene, view, int(view.width), int(view.height), time=t)
-    return r.read_pixels()
 
 
 def speed_cases():
@@ -226,12 +226,12 @@ def render_case(name):
     """Render one case with the production renderer: ``(H, W, 4)`` uint8."""
     from kfeditor.render import headless
     pc, sc, tc, lc = path_cases(), speed_cases(), timing_cases(), look_cases()
+    if name in hidpi_cases():
+        return render_hidpi(name)
     oc = sprite_cases()
     if name in oc:
         factory, (w, h), t, object_look = oc[name]
         return headless.render_frame(factory(), w, h, time=t, object_look=object_look())
-    if name in hidpi_cases():
-        return render_hidpi(name)
     if name in lc:
         factory, (w, h), t, show, background = lc[name]
         return headless.render_frame(factory(), w, h, time=t, look=look_of(show, background))
@@ -272,4 +272,4 @@ def speed_renderer():
 
 def all_cases():
     return (sorted(path_cases()) + sorted(speed_cases()) + sorted(timing_cases()) + sorted(look_cases())
-            + sorted(sprite_cases()) + sorted(hidpi_cases()))
+            + sorted(hidpi_cases()) + sorted(sprite_cases()))
