@@ -159,7 +159,6 @@ class CanvasRenderer:
             self.timing_gl = TimingPainter(self._px)
         self.object_look: ObjectLook | None = None   # how every object is drawn; None: each its own look
         self.image_base: str | None = None       # the folder objects' relative image paths are found in
-        self.content_scale = 1.0       # a sprite without a size: SCREEN_SIZE_PX times this
         self._sprites: SpritePainter | None = None
 
     @property
@@ -254,7 +253,7 @@ class CanvasRenderer:
                 self._frame_key = None
             frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
                          None if time is None else float(time), selected, hover, self._look_for(scene),
-                         self.content_scale)
+                         self._px)
             if frame_key == self._frame_key:
                 self.changed_rects = []
             else:
@@ -262,7 +261,7 @@ class CanvasRenderer:
                 items, covers = draw_order.dynamic_items(kind, self.markers, self._geo, lambda: self._out.fbo,
                                                          scene, curve, view, shown_time, selected, hover,
                                                          look=self._look_for(scene), sprites=self.sprite_painter,
-                                                         content_scale=self.content_scale)
+                                                         content_scale=self._px)
                 self._compose(items, proj, width, height)
                 if self._dirty and covers and self.look.shows("keyframes"):   # the editable points over the object
                     draw_order.points_over(kind, self.markers, self._geo, view, covers, proj, width, height)
@@ -290,7 +289,7 @@ class CanvasRenderer:
         static_key = (key, float(view.center[0]), float(view.center[1]), width, height, None, None, self.look)
         looks = tuple(self._look_for(o) for o in objs)
         frame_key = (static_key, self.layer_count, tuple(int(o.revision) for o in objs),
-                     None if time is None else float(time), None, None, looks, self.content_scale)
+                     None if time is None else float(time), None, None, looks, self._px)
         if (same and self._out is not None and (self._out.width, self._out.height) == (width, height)
                 and static_key == self._static_key and frame_key == self._frame_key):
             return self._out.texture
@@ -321,7 +320,7 @@ class CanvasRenderer:
                     its, covers = draw_order.dynamic_items(kind, self.markers, part, lambda: self._out.fbo,
                                                            o, o.path, view, shown_time, None, None, look=lk,
                                                            sprites=self.sprite_painter,
-                                                           content_scale=self.content_scale)
+                                                           content_scale=self._px)
                     items += its
                     covered.append((part, covers))
                 self._compose(items, proj, width, height)
@@ -345,7 +344,7 @@ class CanvasRenderer:
                       underlay_key(self.underlay, (float(view.scale[0]), float(view.scale[1]))))
         frame_key = (static_key, self.layer_count, getattr(scene, "revision", None),
                      None if time is None else float(time), selected, hover, self._look_for(scene),
-                     self.content_scale)
+                     self._px)
         return static_key == self._static_key and frame_key == self._frame_key
 
     def _ensure_overlay(self, scene, okey: tuple | None) -> None:
