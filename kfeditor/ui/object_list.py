@@ -26,6 +26,7 @@ becoming "NAME 2", "NAME 3", ... (:func:`paste_operation`).
 from __future__ import annotations
 
 import json
+import os
 from typing import TYPE_CHECKING, Callable, Iterable
 
 import numpy as np
@@ -34,6 +35,7 @@ from imgui_bundle import imgui
 from kfeditor.core.edits import EditResult
 from kfeditor.core.errors import SceneError
 from kfeditor.core.fields import name_key
+from kfeditor.core.look import absolute_image, relative_image, with_image
 from kfeditor.core.path import Path
 from kfeditor.core.scene import MAX_OBJECTS, Scene, SceneObject
 from kfeditor.core.scene_json import object_dict
@@ -73,13 +75,34 @@ def add_operation(with_path: bool, at: int | None = None) -> Operation:
     return op
 
 
-def objects_text(objects: Iterable[SceneObject], scene: Scene) -> str:
+def objects_text(objects: Iterable[SceneObject], scene: Scene, image_base: str | None = None) -> str:
     """Scene JSON (version 2) holding ``objects`` and the scene's timeline,
-    tagged with a top-level ``"fragment": "objects"``."""
+    tagged with a top-level ``"fragment": "objects"``; relative image paths
+    made absolute against ``image_base`` (the scene's folder), so the text
+    names the same files wherever it is pasted (docs/looks.md)."""
+    dicts = [object_dict(o) for o in objects]
+    for d in dicts:
+        sprite = d.get("sprite")
+        if isinstance(sprite, dict) and isinstance(sprite.get("image"), str):
+            sprite["image"] = absolute_image(sprite["image"], image_base)
     doc = {"format": FORMAT, "version": 2, "fragment": FRAGMENT,
            "animation": {"frames": scene.frames, "fps": scene.fps, "loop": scene.loop},
-           "objects": [object_dict(o) for o in objects]}
+           "objects": dicts}
     return json.dumps(doc, ensure_ascii=False, indent=1)
+
+
+def _images_for(objs: list[SceneObject], image_base: str | None) -> bool:
+    """Pasted objects' absolute image paths made relative to the scene's
+    folder (what a save would write); True when some stay absolute because
+    the scene has no folder yet (they are then made relative on save)."""
+    left = False
+    for o in objs:
+        if o.sprite.kind == "image" and o.sprite.image and os.path.isabs(o.sprite.image):
+            if image_base is None:
+                left = True
+            else:
+                o.sprite = with_image(o.sprite, relative_image(o.sprite.image, image_base))
+    return left
 
 
 def parse_objects(text: str) -> tuple[list[SceneObject] | None, str]:
@@ -261,7 +284,7 @@ class ObjectList:
         if i is None or not objs:
             self.say("nothing to copy: the scene has no objects", error=True)
             return None
-        text = objects_text([objs[i]], self.app.doc.scene)
+        text = objects_text([objs[i]], self.app.doc.scene, self.app.doc.image_base)
         imgui.set_clipboard_text(text)
         self.say(f"copied object {_q(objs[i].name)}")
         return text
@@ -275,7 +298,12 @@ class ObjectList:
             why = why or 'the clipboard holds no objects (copy one with Copy in this window: a "fragment": "objects")'
             self.say(f"cannot paste: {why}", error=True)
             return EditResult.refused(why)
-        return self._do("paste objects", paste_operation(objs, self.app.doc.active_index), refused="cannot paste")
+        doc = self.app.doc
+        absolute_left = _images_for(objs, doc.image_base)
+        r = self._do("paste objects", paste_operation(objs, doc.active_index), refused="cannot paste")
+        if r and absolute_left:
+            doc.relative_on_save = True
+        return r
 
     def _index(self, index: int | None) -> int:
         if index is not None:

@@ -102,3 +102,22 @@ def test_saved_objects_follow_the_last_save(tmp_path):
     doc.scene.object("ball").path = Path(np.array([[0, 0], [1, 1], [2, 0], [3, 1.0]]))
     doc.save()
     assert np.array_equal(doc.saved_objects["ball"].path_points, doc.scene.object("ball").path.points)
+
+
+def test_copied_objects_name_their_images_absolutely_and_paste_relative_to_the_scene(tmp_path):
+    """SPEC section 7: the clipboard holds absolute image paths, made relative
+    again where the objects land (or on save, for a scene of no folder)."""
+    from kfeditor.core.look import Sprite
+    from kfeditor.ui.object_list import _images_for
+    src = tmp_path / "a" / "b"
+    obj = SceneObject("logo", Path([[0, 0], [0, 0], [10, 0], [10, 0]]), sprite=Sprite("image", image="img/logo.png"))
+    scene = Scene(objects=[obj])
+    text = objects_text(scene.objects, scene, str(src))
+    assert json.loads(text)["objects"][0]["sprite"]["image"] == str(src / "img" / "logo.png")
+    assert obj.sprite.image == "img/logo.png"                      # the copied scene keeps its own value
+    objs, why = parse_objects(text)
+    assert why == "" and objs[0].sprite.image == str(src / "img" / "logo.png")
+    assert _images_for(objs, str(tmp_path / "a")) is False
+    assert objs[0].sprite.image == "b/img/logo.png"                # relative to where it is pasted
+    again, _ = parse_objects(text)
+    assert _images_for(again, None) is True and again[0].sprite.image == str(src / "img" / "logo.png")
