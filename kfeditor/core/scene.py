@@ -308,8 +308,9 @@ class Scene:
 
     def keyframe_times(self) -> np.ndarray:
         """``(K,)`` arrival time of every interpolated keyframe (docs/mathematics.md,
-        "Keyframe times"): the first at 0, the last at 1; empty for an empty path."""
-        return timing.keyframe_times(self._path, self._speed)
+        "Keyframe times"): the first at 0, the last at 1, a pinned one at its
+        pin's time exactly; empty for an empty path."""
+        return timing.keyframe_times(self._path, self._speed, self.pins)
 
     def keyframe_distances(self) -> np.ndarray:
         """``(K,)`` normalized arc length of every interpolated keyframe."""

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from fractions import Fraction
+from typing import TYPE_CHECKING, Iterable
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -31,6 +32,9 @@ from kfeditor.core.path import Path
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.speed_solve import bracketed_newton
 from kfeditor.core.speed_validity import _power_coefficients
+
+if TYPE_CHECKING:
+    from kfeditor.core.pins import Pin
 
 _TABLE = 64            # forward samples of y per segment, for the first guess
 _NEWTON = 2            # unguarded Newton steps before the convergence check
@@ -234,16 +238,43 @@ def _solve_safeguarded(taylor: np.ndarray, k: np.ndarray, target: np.ndarray, u:
     return bracketed_newton(residual, u)
 
 
-def keyframe_times(path: Path, speed: SpeedCurve) -> np.ndarray:
+def keyframe_times(path: Path, speed: SpeedCurve, pins: Iterable[Pin] = ()) -> np.ndarray:
     """Arrival time of every interpolated keyframe, in order: ``(K,)``
     normalized times (docs/mathematics.md, "Keyframe times").  The first keyframe
     arrives at exactly 0 and the last at exactly 1; on a path of length 0
     every keyframe arrives at 0; an empty path gives ``(0,)``.  Accuracy as
-    :func:`arrival_times`."""
+    :func:`arrival_times`.
+
+    A keyframe pinned by one of ``pins`` (:class:`~kfeditor.core.pins.Pin`,
+    control-point indices) arrives at its pinned point's time exactly: the
+    solve is not asked, because the pinned distance it would be asked about
+    (healed from the segment lengths, or kept within
+    :data:`~kfeditor.core.pins.HEAL_TOLERANCE` on load) and the arc table's
+    ``d_i`` may differ in the last bits, and so would the solved time."""
     d = keyframe_distances(path)
     if len(d) == 0 or not d[-1] > 0.0:
         return np.zeros(len(d))
-    return arrival_times(speed, d)
+    t = arrival_times(speed, d)
+    S = np.asarray(speed.points)
+    at = [(p.keyframe - 1, S[p.point, 0]) for p in pins if 1 <= p.keyframe <= len(d) and 0 <= p.point < len(S)]
+    if not at:
+        return t
+    # Pinned times exactly; a keyframe at a pinned one's distance (a
+    # zero-length stretch beside it) arrives with it, and no other keyframe
+    # crosses a pinned one by a rounding step: the list stays non-decreasing.
+    k, tk = np.array([a[0] for a in at]), np.array([a[1] for a in at])
+    floor = np.full(len(t), -np.inf)
+    ceil = np.full(len(t), np.inf)
+    floor[k] = tk
+    ceil[k] = tk
+    np.maximum.accumulate(floor, out=floor)
+    ceil = np.minimum.accumulate(ceil[::-1])[::-1]
+    np.clip(t, floor, ceil, out=t)
+    lo = np.searchsorted(d, d[k], "left")
+    hi = np.searchsorted(d, d[k], "right")
+    for a, b, v in zip(lo.tolist(), hi.tolist(), tk.tolist()):
+        t[a:b] = v
+    return t
 
 
 # -- velocity --------------------------------------------------------------------------
