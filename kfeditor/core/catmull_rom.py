@@ -212,3 +212,95 @@ def polyline(C: np.ndarray, counts: np.ndarray) -> np.ndarray:
     pts = evaluate(C[seg], u)
     end = evaluate(C[-1], np.array([1.0]))
     return np.concatenate([pts, end])
+
+
+#: below this many pixels a visible piece of curve is drawn as one line
+VISIBLE_PIECE_PX = 3.0
+#: at most this many pieces a visible piece is split into per refinement step
+_SPLIT = 16
+
+
+def needs_window(C: np.ndarray, scale: ArrayLike, cap: int = 512, budget: int = 100_000) -> bool:
+    """Whether drawing every segment of ``C`` whole at ``scale`` (pixels per
+    unit along x and y) would cost more than what is on screen: some segment
+    longer than ``cap`` lines of a few pixels, or more than ``budget`` lines
+    in all.  Then :func:`visible_polyline` draws what is in view instead."""
+    C = np.asarray(C, dtype=np.float64)
+    if len(C) == 0:
+        return False
+    s = np.asarray(scale, dtype=np.float64)
+    B = _bezier_points(C) * s
+    est = norms(np.diff(B, axis=1)).sum(axis=1)         # control polygon length, px: >= the arc
+    est = np.nan_to_num(est, nan=0.0, posinf=np.inf)
+    return bool(np.any(est > cap * VISIBLE_PIECE_PX) or est.sum() > budget * VISIBLE_PIECE_PX)
+
+
+def _bezier_points(C: np.ndarray) -> np.ndarray:
+    """``(S, 4, 2)`` Bezier control points of power-basis segments ``C``."""
+    a, b, c, d = C[:, 0], C[:, 1], C[:, 2], C[:, 3]
+    return np.stack([a, a + b / 3.0, a + (2.0 * b + c) / 3.0, a + b + c + d], axis=1)
+
+
+def visible_polyline(C: np.ndarray, scale: ArrayLike, window: tuple[float, float, float, float],
+                     piece_px: float = VISIBLE_PIECE_PX, max_points: int = 2_000_000) -> np.ndarray:
+    """A drawing polyline whose cost follows what is in ``window`` (world
+    ``xmin, ymin, xmax, ymax``), not the zoom: ``(M, 2)`` world points
+    through every segment's ends in order.
+
+    A segment whose Bezier hull misses the window is one chord (the chord
+    lies in the hull, so it misses the window too).  A piece ``[u0, u1]`` of
+    a segment that may reach into the window (the bounding box of its chord
+    grown by the chord's distance bound ``(u1 - u0)^2 / 8 * max |p''|``)
+    is split into ``_SPLIT`` pieces until each is at most ``piece_px``
+    pixels long (``scale``: pixels per unit along x and y); pieces outside
+    stay single chords.  So inside the window the polyline is within about
+    ``piece_px^2 * curvature`` of the curve, and the number of points is
+    about the segments plus the window's visible curve length over
+    ``piece_px``.  ``max_points`` stops the refinement (a curve crossing the
+    window hundreds of thousands of times)."""
+    C = np.asarray(C, dtype=np.float64)
+    S = len(C)
+    if S == 0:
+        return np.zeros((0, 2))
+    s = np.asarray(scale, dtype=np.float64)
+    x0, y0, x1, y1 = (float(v) for v in window)
+    lo_w, hi_w = np.array([x0, y0]), np.array([x1, y1])
+    B = _bezier_points(C)
+    hit = np.all((B.max(axis=1) >= lo_w) & (B.min(axis=1) <= hi_w), axis=1)
+    # |p''(u)| <= |2c| + |6d| on [0, 1], per axis (world units)
+    acc = np.abs(2.0 * C[:, 2]) + np.abs(6.0 * C[:, 3])
+    # pieces: (segment, u0, u1); every segment starts as one piece
+    seg = np.arange(S)
+    u0, u1 = np.zeros(S), np.ones(S)
+    done_seg, done_u = [seg[~hit]], [u0[~hit]]
+    seg, u0, u1 = seg[hit], u0[hit], u1[hit]
+    total = S
+    while len(seg):
+        a = evaluate_segments(C, seg, u0)
+        b = evaluate_segments(C, seg, u1)
+        du = u1 - u0
+        grow = acc[seg] * (du * du / 8.0)[:, None]
+        inside = np.all((np.maximum(a, b) + grow >= lo_w) & (np.minimum(a, b) - grow <= hi_w), axis=1)
+        px = norms((b - a) * s) + norms(grow * s)
+        split = inside & (px > piece_px)
+        n = np.where(split, np.minimum(np.ceil(px / piece_px), _SPLIT), 1).astype(np.int64)
+        if total + int(n.sum()) - len(n) > max_points:
+            split[:] = False
+        done_seg.append(seg[~split])
+        done_u.append(u0[~split])
+        seg, u0, u1, du, n = seg[split], u0[split], u1[split], du[split], n[split]
+        total += int(n.sum()) - len(n)
+        first = np.cumsum(n) - n
+        j = np.arange(int(n.sum())) - np.repeat(first, n)
+        step = np.repeat(du / n, n)
+        last = j == np.repeat(n, n) - 1
+        ends = np.repeat(u1, n)
+        seg = np.repeat(seg, n)
+        u0 = np.repeat(u0, n) + j * step
+        u1 = np.where(last, ends, u0 + step)
+    ks = np.concatenate(done_seg)
+    us = np.concatenate(done_u)
+    order = np.lexsort((us, ks))
+    pts = evaluate_segments(C, ks[order], us[order])
+    end = evaluate(C[-1], np.array([1.0]))
+    return np.concatenate([pts, end])

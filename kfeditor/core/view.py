@@ -15,6 +15,22 @@ from numpy.typing import ArrayLike
 
 MIN_SCALE = 1e-6
 MAX_SCALE = 1e6
+#: the deepest zoom keeps a float64 step of the scene's largest coordinate
+#: below 1/16 px (2**-52 * 2**4 = 2**-48)
+RESOLVE_FACTOR = 2.0 ** 48
+
+
+def resolvable_max_scale(magnitude: float) -> float:
+    """The largest zoom (px per unit) at which coordinates up to
+    ``magnitude`` in absolute value (a scene's points, the view's centre)
+    still resolve a sixteenth of a pixel in float64: ``2**48 / magnitude``,
+    at most :data:`MAX_SCALE` (and :data:`MAX_SCALE` for a magnitude of 0,
+    NaN or infinity)."""
+    m = float(magnitude)
+    if not (math.isfinite(m) and m > 0.0):
+        return MAX_SCALE
+    return float(min(MAX_SCALE, max(MIN_SCALE, RESOLVE_FACTOR / m)))
+
 
 def margins_ltrb(margins: float | Sequence[float]) -> tuple[float, float, float, float]:
     """``(left, top, right, bottom)`` pixels from one number (every side) or

@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from kfeditor.core.catmull_rom import visible_polyline
 from kfeditor.core.curve import Curve
 from kfeditor.core.ranges import concat_ranges
 from kfeditor.core.view import Ortho2D
@@ -64,6 +65,7 @@ class CanvasGeometry:
     line_counts: np.ndarray | None = None   # (S,) samples per segment
     line_vstart: np.ndarray | None = None   # (M + 1,) first strip vertex of each polyline point (None: not spliceable)
     line_first: int = 0                     # vertex index where the curve strip starts (the last strip)
+    lines_drawn: int = 0                    # line pieces of the curve's polyline, when ``line`` is not kept
 
     @property
     def built(self) -> bool:
@@ -91,12 +93,17 @@ def marker_instances(points: np.ndarray, origin: np.ndarray, scale: Scale, dedup
 
 def build_geometry(curve: Curve, scale: Scale, px_per_unit: float, origin: np.ndarray, line: LineStyle,
                    handle: LineStyle, feather_px: float, miter_limit: float, boxes: tuple = (),
-                   track_line: bool = False, dedup_px: float = 0.0, alpha: float = 0.0) -> CanvasGeometry:
+                   track_line: bool = False, dedup_px: float = 0.0, alpha: float = 0.0,
+                   window: tuple[float, float, float, float] | None = None) -> CanvasGeometry:
     """A full build: the closed ``boxes`` (``(corners (k, 2) world, LineStyle)``)
     first, then (with 3+ control points) the two handle lines from the virtual
     keyframes and the curve's polyline at ``px_per_unit``, then the markers.
     ``track_line`` keeps what :func:`splice_curve_strip` and
-    :func:`changed_rect` need (for curves of 4+ points)."""
+    :func:`changed_rect` need (for curves of 4+ points).  ``window`` (a
+    world box, at a deep zoom): the polyline is fine only where it may be in
+    that box (:func:`~kfeditor.core.catmull_rom.visible_polyline`), and the
+    curve strip is not tracked (an edit rebuilds it, which costs what is on
+    screen)."""
     geo = CanvasGeometry(origin=np.asarray(origin, np.float64).copy(), alpha=float(alpha))
     o = geo.origin
     pts = np.asarray(curve.points, dtype=np.float64).reshape(-1, 2)
@@ -108,7 +115,12 @@ def build_geometry(curve: Curve, scale: Scale, px_per_unit: float, origin: np.nd
         for a, c in ((0, 1), (-2, -1)):
             seg = np.array([pts[a], pts[c]]) - o
             strips.append((stroke_strip(seg, scale, handle.width_px, feather_px), handle))
-        line_world = np.asarray(curve.polyline(px_per_unit), dtype=np.float64).reshape(-1, 2)
+        if window is not None and len(pts) >= 4:
+            line_world = visible_polyline(curve.coefficients, scale, window)
+            track_line = False
+            geo.lines_drawn = max(len(line_world) - 1, 0)
+        else:
+            line_world = np.asarray(curve.polyline(px_per_unit), dtype=np.float64).reshape(-1, 2)
         if track_line and len(pts) >= 4:
             geo.line = line_world
             geo.line_counts = np.asarray(curve.subdivision_counts(px_per_unit), dtype=np.int64)

@@ -28,6 +28,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from kfeditor.core import catmull_rom as cr
 from kfeditor.core.curve import Curve
 from kfeditor.core.path import Path
 from kfeditor.core.speed import SpeedCurve
@@ -105,6 +106,20 @@ def object_rotation(angle: float, keep_upright: bool = True) -> np.ndarray:
     return np.array([[c, -s], [s, c]])
 
 
+@dataclass(frozen=True)
+class ViewWindow:
+    """The world box a deep zoom tessellates (:meth:`CanvasKind.window`):
+    ``key`` names its tile, ``box`` is ``(xmin, ymin, xmax, ymax)``."""
+
+    key: tuple
+    box: tuple[float, float, float, float]
+
+    @property
+    def center(self) -> np.ndarray:
+        x0, y0, x1, y1 = self.box
+        return np.array([(x0 + x1) / 2, (y0 + y1) / 2])
+
+
 class CanvasKind:
     """The interface.  Attributes describe the static layer: ``clear_color``,
     ``background_box`` (a world rectangle filled with ``style.BACKGROUND``
@@ -127,9 +142,29 @@ class CanvasKind:
         """The curve this canvas shows of ``scene`` (or ``scene`` itself when it is a bare curve)."""
         raise NotImplementedError
 
-    def build(self, curve: Curve, view: Ortho2D, previous: CanvasGeometry) -> CanvasGeometry:
-        """A full geometry build for ``curve`` at ``view``'s scale (``previous``: the last build)."""
+    def build(self, curve: Curve, view: Ortho2D, previous: CanvasGeometry,
+              window: ViewWindow | None = None) -> CanvasGeometry:
+        """A full geometry build for ``curve`` at ``view``'s scale (``previous``:
+        the last build; ``window``: :meth:`window`'s answer)."""
         raise NotImplementedError
+
+    def window(self, curve: Curve, view: Ortho2D) -> ViewWindow | None:
+        """Where the view is zoomed in so far that drawing the whole curve
+        would cost more than what is on screen
+        (:func:`~kfeditor.core.catmull_rom.needs_window`): the part of the
+        world to tessellate, three view tiles each way around the view, on a
+        grid of view-sized tiles (a pan inside a tile rebuilds nothing).
+        None at ordinary zooms: the whole curve, built once per scale."""
+        need_key = (id(curve), int(getattr(curve, "revision", 0)), _scale(view))
+        if getattr(self, "_need", (None, False))[0] != need_key:
+            C = getattr(curve, "coefficients", None)
+            self._need = (need_key, C is not None and len(C) > 0 and cr.needs_window(C, _scale(view)))
+        if not self._need[1]:
+            return None
+        tw, th = view.width / float(view.scale[0]), view.height / float(view.scale[1])
+        ix, iy = math.floor(float(view.center[0]) / tw), math.floor(float(view.center[1]) / th)
+        box = ((ix - 1) * tw, (iy - 1) * th, (ix + 2) * tw, (iy + 2) * th)
+        return ViewWindow((ix, iy, tw, th), box)
 
     def update_in_place(self, old: CanvasGeometry, curve: Curve, view: Ortho2D
                         ) -> tuple[CanvasGeometry, list[tuple[int, np.ndarray]] | None] | None:
@@ -182,7 +217,14 @@ class PathCanvas(CanvasKind):
     def curve_of(self, scene: Scene | Path) -> Path:
         return scene if isinstance(scene, Curve) else scene.path
 
-    def build(self, curve: Path, view: Ortho2D, previous: CanvasGeometry) -> CanvasGeometry:
+    def build(self, curve: Path, view: Ortho2D, previous: CanvasGeometry,
+              window: ViewWindow | None = None) -> CanvasGeometry:
+        if window is not None:
+            # Vertices relative to the window's centre: float32 then keeps
+            # sub-pixel detail however far the view is zoomed in.
+            return build_geometry(curve, _scale(view), view.px_per_unit, window.center, self.line, _HANDLE,
+                                  style.FEATHER_PX, style.MITER_LIMIT, dedup_px=style.MARKER_DEDUP_PX,
+                                  alpha=curve.alpha, window=window.box)
         pts = np.asarray(curve.points, dtype=np.float64).reshape(-1, 2)
         b = bounds_of(pts)
         origin = np.zeros(2)
@@ -267,11 +309,13 @@ class SpeedCanvas(CanvasKind):
             return out + [(first, count, interior)]
         return out + [(first + 1, count - 2, interior), (first, 1, self.fixed), (first + count - 1, 1, self.fixed)]
 
-    def build(self, curve: SpeedCurve, view: Ortho2D, previous: CanvasGeometry) -> CanvasGeometry:
+    def build(self, curve: SpeedCurve, view: Ortho2D, previous: CanvasGeometry,
+              window: ViewWindow | None = None) -> CanvasGeometry:
         scale = _scale(view)
         # Non-uniform scales: subdivide for the denser axis.
-        return build_geometry(curve, scale, float(max(scale)), np.array([0.5, 0.5]), self.line, _HANDLE,
-                              style.FEATHER_PX, style.MITER_LIMIT, boxes=(self.box,))
+        return build_geometry(curve, scale, float(max(scale)), np.array([0.5, 0.5]) if window is None
+                              else window.center, self.line, _HANDLE, style.FEATHER_PX, style.MITER_LIMIT,
+                              boxes=(self.box,), window=None if window is None else window.box)
 
     def time_item(self, scene: Scene | SpeedCurve, curve: SpeedCurve, time: float) -> Spot | None:
         if not math.isfinite(float(time)):

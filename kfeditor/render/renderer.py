@@ -296,7 +296,8 @@ class CanvasRenderer:
         self._out_layer = -1
 
     def _ensure_geometry(self, curve: Curve, view: Ortho2D) -> None:
-        key = (int(curve.revision), float(view.scale[0]), float(view.scale[1]))
+        window = self.canvas.window(curve, view)
+        key = (int(curve.revision), float(view.scale[0]), float(view.scale[1]), None if window is None else window.key)
         if self._built_for is curve and self._key == key:
             return
         same_scale = self._built_for is curve and self._key is not None and self._key[1:] == key[1:]
@@ -309,7 +310,7 @@ class CanvasRenderer:
                 self._strip_vbo.update(first * STRIP_FLOATS * 4, part)
             self.in_place_count += 1
         else:
-            self._geo = self.canvas.build(curve, view, self._geo)
+            self._geo = self.canvas.build(curve, view, self._geo, window)
             self._strip_vbo.upload(self._geo.vertices)
         self.markers.upload_instances(self._geo.instances)
         self._built_for, self._key = curve, key

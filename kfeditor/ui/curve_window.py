@@ -32,6 +32,7 @@ from numpy.typing import ArrayLike
 from kfeditor.core import group_edits as ge
 from kfeditor.core import timed_edits as te
 from kfeditor.core.edits import EditResult
+from kfeditor.core.view import resolvable_max_scale
 from kfeditor.ui import canvas_labels, clipboard, context_menu
 from kfeditor.ui import labels as L
 from kfeditor.ui import selection as sel
@@ -293,6 +294,7 @@ class CurveWindow:
         self._status_lines = self.status_lines(avail.x)
         status_h = imgui.get_frame_height_with_spacing() + (len(self._status_lines) - 1) * imgui.get_text_line_height()
         extra_h = self.below_canvas_height()
+        self.canvas.view.MAX_SCALE = self.zoom_limit()
         self.canvas.begin(avail.x, max(avail.y - status_h - extra_h, 16.0))
         if self.canvas.needs_fit:
             self.fit()
@@ -303,6 +305,13 @@ class CurveWindow:
         if extra_h:
             self.below_canvas()
         self.status_line()
+
+    def zoom_limit(self) -> float:
+        """The deepest zoom that float64 resolves for this curve and view
+        (:func:`~kfeditor.core.view.resolvable_max_scale`)."""
+        P = np.asarray(self.curve().points)
+        m = float(np.abs(P).max()) if len(P) else 0.0
+        return resolvable_max_scale(max(m, float(np.abs(self.canvas.view.center).max())))
 
     def below_canvas_height(self) -> float:
         """Pixels a panel under the canvas takes (the Speed Curve's velocity strip)."""

@@ -45,19 +45,47 @@ def segments_polyline(curve: "Path | SpeedCurve", segs: list[int]) -> list[np.nd
     return [curve.evaluate(np.full(SAMPLES, k), u) for k in segs]
 
 
-def dashed(dl: imgui.ImDrawList, pts: np.ndarray, col: int, width: float = 2.0) -> None:
-    """A polyline (screen pixels) drawn as dashes of ``DASH_PX`` by arc length."""
+def dashed(dl: imgui.ImDrawList, pts: np.ndarray, col: int, width: float = 2.0,
+           clip: tuple[float, float, float, float] | None = None) -> None:
+    """A polyline (screen pixels) drawn as dashes of ``DASH_PX`` by arc length;
+    with ``clip`` (``x0, y0, x1, y1``) only its parts inside that rectangle,
+    so the cost stays with what is on screen however far in the view zooms
+    (a preview segment can be millions of pixels long)."""
     pts = np.asarray(pts, dtype=np.float64)
     if len(pts) < 2 or not np.isfinite(pts).all():
         return
-    seg = np.diff(pts, axis=0)
-    run = np.concatenate([[0.0], np.cumsum(np.hypot(seg[:, 0], seg[:, 1]))])
-    marks = np.arange(0.0, run[-1] + DASH_PX, DASH_PX)
-    marks[-1] = min(marks[-1], run[-1])
-    xs, ys = np.interp(marks, run, pts[:, 0]), np.interp(marks, run, pts[:, 1])
-    for j in range(0, len(marks) - 1, 2):
-        dl.add_line(imgui.ImVec2(float(xs[j]), float(ys[j])), imgui.ImVec2(float(xs[j + 1]), float(ys[j + 1])),
-                    col, width)
+    a, b = pts[:-1], pts[1:]
+    seg = b - a
+    length = np.hypot(seg[:, 0], seg[:, 1])
+    run = np.concatenate([[0.0], np.cumsum(length)])
+    t0, t1 = np.zeros(len(seg)), np.ones(len(seg))
+    if clip is not None:
+        t0, t1 = _clip_params(a, seg, clip)
+    for i in np.flatnonzero((t1 > t0) & (length > 0.0)).tolist():
+        r0, r1 = run[i] + t0[i] * length[i], run[i] + t1[i] * length[i]
+        first = int(np.floor(r0 / (2.0 * DASH_PX)))
+        starts = np.arange(first, int(np.floor(r1 / (2.0 * DASH_PX))) + 1) * (2.0 * DASH_PX)
+        lo, hi = np.maximum(starts, r0), np.minimum(starts + DASH_PX, r1)
+        keep = hi > lo
+        for q, r in zip(((lo[keep] - run[i]) / length[i]).tolist(), ((hi[keep] - run[i]) / length[i]).tolist()):
+            p, e = a[i] + q * seg[i], a[i] + r * seg[i]
+            dl.add_line(imgui.ImVec2(float(p[0]), float(p[1])), imgui.ImVec2(float(e[0]), float(e[1])), col, width)
+
+
+def _clip_params(a: np.ndarray, seg: np.ndarray, clip: tuple[float, float, float, float]
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """Parameters ``[t0, t1]`` of each line ``a + t seg`` (``t`` in [0, 1])
+    inside the rectangle (Liang-Barsky); ``t0 >= t1`` where none is."""
+    t0, t1 = np.zeros(len(a)), np.ones(len(a))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for axis, lo, hi in ((0, clip[0], clip[2]), (1, clip[1], clip[3])):
+            d, p = seg[:, axis], a[:, axis]
+            ta, tb = (lo - p) / d, (hi - p) / d
+            flat = d == 0.0
+            enter = np.where(flat, np.where((p >= lo) & (p <= hi), -np.inf, np.inf), np.minimum(ta, tb))
+            leave = np.where(flat, np.where((p >= lo) & (p <= hi), np.inf, -np.inf), np.maximum(ta, tb))
+            t0, t1 = np.maximum(t0, enter), np.minimum(t1, leave)
+    return t0, t1
 
 
 class InsertPreview:
@@ -125,7 +153,7 @@ class InsertPreview:
             return
         col = rgba32(style.SELECTED_COLOR, 0.75)
         for line in self.polylines:
-            dashed(dl, cv.to_screen(line), col)
+            dashed(dl, cv.to_screen(line), col, clip=cv.rect)
         if self.point is not None:
             p = cv.to_screen(self.point)
             r = 0.5 * (style.TEAPOT_SIZE_PX if win.kind == "path" else style.RING_SIZE_PX)

@@ -120,6 +120,10 @@ class KeyframesWindow(CurveWindow):
             drawn = int(np.sum(path.subdivision_counts(self.canvas.view.px_per_unit))) if path.n_segments else 0
             self._hud_cache = (key, drawn)
         drawn = self._hud_cache[1]
+        r = self.painter.renderer
+        geo = r.geometry if r is not None else None
+        if geo is not None and geo.line is None and geo.lines_drawn:
+            drawn = geo.lines_drawn          # a deep zoom draws what is in view (CanvasKind.window)
         lines = [f"path length {path.length:.1f}",
                  f"keyframes {path.n_keyframes}   curve segments {path.n_segments}   lines drawn {drawn}"]
         # the keyframe under the pointer (else the selected one): where it is
