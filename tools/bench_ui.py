@@ -19,6 +19,11 @@ baseline measured in the same run:
              animation frames stepped per second against the scene's 60 fps
   speed drag (diagnostic) a speed point dragged on the 10,000-keyframe
              scene: the path stands, every frame dot on it moves
+  zoom       the 1,000-keyframe scene at the fit, then zoomed in and out by
+             240 wheel clicks (both clamps), the mouse circling the canvas
+             centre: frame time as a ratio to the fit's, and the process's
+             current RSS after 100 frames against the fit's (``--zoom-only``
+             runs just these rows)
 
 Three diagnostic rows time a bare hello_imgui frame whose GUI draws
 nothing.  It used to be the baseline and was slower than the editor's host
@@ -34,7 +39,8 @@ ImGui's draw lists into GL, the swap, and the rest.  A software rasterizer
 defers pixel work to the swap; a second run of the host and idle with
 ``glFinish`` after each GL stage charges it to the stage that queued it.
 
-Targets: idle <= 1.5x host; drag < 50 ms; playback holds 60 fps.
+Targets: idle <= 1.5x host; drag < 50 ms; playback holds 60 fps; zoom ends <= 2x the fit's frame
+time and <= 50 MB above its RSS.
 """
 from __future__ import annotations
 
@@ -297,6 +303,69 @@ def bench_playback(n, frames, warmup, data_dir):
     return dt, app, clock, stepped / wall
 
 
+def rss_mb() -> float:
+    """The process's current resident memory (not the peak), MB."""
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith("VmRSS"):
+                return int(line.split()[1]) / 1024
+    return float("nan")
+
+
+def bench_zoom(n, notches, frames, data_dir):
+    """Issue 15 item 1: the Keyframes canvas zoomed by ``notches`` wheel
+    clicks (one a frame; > 0 in, < 0 out, 0 the fit) about its centre, then
+    ``frames`` frames with the mouse circling there (hover and insert
+    preview worked out every frame).  Returns the frame times, the RSS after
+    them (MB) and the scale reached."""
+    app = EditorApp(wavy_scene(n), data_dir=data_dir, offer_recovery=False)
+    warmup = 6 + abs(notches) + 10
+    out = {}
+
+    def per_frame(i):
+        io = imgui.get_io()
+        c = app.keyframes.canvas
+        x0, y0, x1, y1 = c.rect
+        centre = np.array([(x0 + x1) / 2, (y0 + y1) / 2])
+        if i == 5:
+            io.add_mouse_pos_event(*centre)
+        elif 6 <= i < 6 + abs(notches):
+            io.add_mouse_wheel_event(0.0, 1.0 if notches > 0 else -1.0)
+        elif i >= warmup:
+            a = 0.2 * i
+            io.add_mouse_pos_event(float(centre[0] + 20 * np.cos(a)), float(centre[1] + 20 * np.sin(a)))
+        if i == warmup + frames - 1:
+            out["rss"] = rss_mb()
+            out["scale"] = float(c.view.scale[0])
+    dt, _ = run_app(app, frames, warmup, per_frame)
+    return dt, out.get("rss", float("nan")), out.get("scale", float("nan"))
+
+
+def zoom_case(n, notches, frames) -> dict:
+    """One :func:`bench_zoom` in a fresh process (each editor a process of its
+    own, as a user runs it: RSS then compares like with like)."""
+    import json
+    import subprocess
+    out = subprocess.run([sys.executable, __file__, "--zoom-case", str(notches), "--idle-keyframes", str(n),
+                          "--frames", str(frames)], capture_output=True, text=True, check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def zoom_rows(n, frames, data_dir) -> list[tuple]:
+    """Frame time and RSS at the fit and at both zoom clamps (240 wheel
+    clicks each way): each end <= 2x the fit's frame time, RSS <= fit + 50 MB."""
+    fit = zoom_case(n, 0, frames)
+    rows = [(f"zoom: fit, {n} kf", fit["ms"], 1.0, f"RSS {fit['rss']:.0f} MB, {fit['scale']:.3g} px/unit (baseline)")]
+    for name, notches in (("zoom: in 240 clicks", 240), ("zoom: out 240 clicks", -240)):
+        z = zoom_case(n, notches, frames)
+        ratio = z["ms"] / fit["ms"]
+        ok = ratio <= 2.0 and z["rss"] - fit["rss"] <= 50.0
+        rows.append((f"{name}, {n} kf", z["ms"], ratio,
+                     f"x fit (<= 2x); RSS {z['rss'] - fit['rss']:+.0f} MB vs fit (<= +50); "
+                     f"{z['scale']:.3g} px/unit  {'OK' if ok else 'FAIL'}"))
+    return rows
+
+
 def set_timing(app: EditorApp, on: bool) -> list[str]:
     """Frame dots, arrival labels, ghosts, speed guides and the velocity plot
     all on or all off; returns what this build has of them (the velocity
@@ -360,12 +429,24 @@ def main(argv=None) -> int:
     ap.add_argument("--drag-keyframes", type=int, default=10_000)
     ap.add_argument("--selection-only", action="store_true",
                     help="only the host, the 1-key drag and the selection rows (their ratios need one run)")
+    ap.add_argument("--zoom-only", action="store_true", help="only the deep-zoom rows (fit, both clamps)")
+    ap.add_argument("--zoom-case", type=int, default=None, help=argparse.SUPPRESS)   # one zoom_case process
     args = ap.parse_args(argv)
     import tempfile
     data_dir = tempfile.mkdtemp(prefix="kfeditor-bench-")
     F, W = args.frames, args.warmup
+    if args.zoom_case is not None:
+        import json
+        dt, rss, scale = bench_zoom(args.idle_keyframes, args.zoom_case, F, data_dir)
+        print(json.dumps({"ms": med_ms(dt), "rss": rss, "scale": scale}))
+        return 0
     if args.selection_only:
         return selection_only(args.drag_keyframes, F, W, data_dir)
+    if args.zoom_only:
+        print(f"\nkfeditor zoom bench ({WINDOW[0]}x{WINDOW[1]} window, medians of 100 frames after the zoom)")
+        for name, ms, ratio, note in zoom_rows(args.idle_keyframes, 100, data_dir):
+            print(f"{name:34s} {ms:10.2f} {ratio:7.2f}  {note}")
+        return 0
 
     plain = bench_plain(F, W)
     plain_clear = bench_plain(F, W, transparent=True)
@@ -384,6 +465,8 @@ def main(argv=None) -> int:
     d_10m, d_10m_app, _ = bench_timing(args.idle_keyframes, 10_000_000, True, F, W, data_dir)
     drag_off, _, _, moved_off, _ = bench_drag(args.drag_keyframes, F, W, data_dir, timing=False)
     sdrag, s_moved = bench_speed_drag(args.drag_keyframes, F, W, data_dir)
+    # issue 15: deep zoom, at the fit and at both clamps (ratios to the fit of the same run)
+    z_rows = zoom_rows(args.idle_keyframes, 100, data_dir)
     # issue 10: selections (tools/bench_select.py), as ratios to the 1-key drag above
     from bench_select import selection_rows
     select_rows = selection_rows(args.drag_keyframes, F, W, data_dir, med_ms(drag), med_ms(host), run_app,
@@ -412,6 +495,7 @@ def main(argv=None) -> int:
         (f"drag a speed point, {args.drag_keyframes} kf", med_ms(sdrag), med_ms(sdrag) / e,
          "diagnostic: the path stands, its frame dots move" + ("" if s_moved else " (did not move: FAIL)")),
         *select_rows,
+        *z_rows,
         ("diag: bare hello_imgui frame", med_ms(plain), med_ms(plain) / e, "opaque full-window ImGui window"),
         ("diag: bare, transparent WindowBg", med_ms(plain_clear), med_ms(plain_clear) / e, "same, no background fill"),
         ("diag: bare, no default window", med_ms(plain_none), med_ms(plain_none) / e, "nothing but the clear"),

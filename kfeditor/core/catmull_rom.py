@@ -220,7 +220,7 @@ VISIBLE_PIECE_PX = 3.0
 _SPLIT = 16
 
 
-def needs_window(C: np.ndarray, scale: ArrayLike, cap: int = 512, budget: int = 100_000) -> bool:
+def needs_window(C: np.ndarray, scale: ArrayLike, cap: int = 512, budget: int = 20_000) -> bool:
     """Whether drawing every segment of ``C`` whole at ``scale`` (pixels per
     unit along x and y) would cost more than what is on screen: some segment
     longer than ``cap`` lines of a few pixels, or more than ``budget`` lines
