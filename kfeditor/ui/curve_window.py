@@ -292,12 +292,15 @@ class CurveWindow:
         avail = imgui.get_content_region_avail()
         self._expire_status()
         self._status_lines = self.status_lines(avail.x)
-        status_h = imgui.get_frame_height_with_spacing() + (len(self._status_lines) - 1) * imgui.get_text_line_height()
+        # One status row whatever the message: a longer message's first lines
+        # go over the canvas's bottom edge (status_line), so the canvas, and
+        # the fit, never depend on what is said.
+        status_h = imgui.get_frame_height_with_spacing()
         extra_h = self.below_canvas_height()
         self.canvas.view.MAX_SCALE = self.zoom_limit()
         self.canvas.begin(avail.x, max(avail.y - status_h - extra_h, 16.0))
-        if self.canvas.needs_fit:
-            self.fit()
+        if self.canvas.needs_fit and not self.in_gesture():
+            self.fit()                      # a size change during a gesture fits after it
             self.canvas.needs_fit = False
         self.handle_input()
         self.paint()
@@ -305,6 +308,12 @@ class CurveWindow:
         if extra_h:
             self.below_canvas()
         self.status_line()
+
+    def in_gesture(self) -> bool:
+        """A drag, box selection, pan or held button is going on here."""
+        cv = self.canvas
+        return bool(self.drag is not None or self.pending is not None or self.box is not None
+                    or cv.left_down or cv.panning or cv.active)
 
     def zoom_limit(self) -> float:
         """The deepest zoom that float64 resolves for this curve and view
@@ -422,11 +431,12 @@ class CurveWindow:
         lines = getattr(self, "_status_lines", None) or self.status_lines(imgui.get_content_region_avail().x)
         text = lines[-1]
         col = imgui.ImVec4(0.80, 0.12, 0.12, 1.0) if self.status_is_error else imgui.ImVec4(0.35, 0.35, 0.38, 1.0)
-        for line in lines:
-            if self.status:
-                imgui.text_colored(col, line)
-            else:
-                imgui.text_disabled(line)
+        if len(lines) > 1:
+            self._status_overlay(lines[:-1], col)
+        if self.status:
+            imgui.text_colored(col, text)
+        else:
+            imgui.text_disabled(text)
         if " ".join(lines) != " ".join(full.split()):
             imgui.set_item_tooltip(full)           # what still did not fit shows on hover
         if self.canvas.hovered:
@@ -436,6 +446,19 @@ class CurveWindow:
             if x > imgui.calc_text_size(text).x + 40:     # only where it does not cover the message
                 imgui.same_line(x)
                 imgui.text_disabled(s)
+
+    def _status_overlay(self, lines: list[str], col: imgui.ImVec4) -> None:
+        """The first lines of a wrapped message, on an opaque band along the
+        canvas's bottom edge, just above the status row that shows its last."""
+        x0, _, x1, y1 = self.canvas.rect
+        lh = imgui.get_text_line_height()
+        top = y1 - len(lines) * lh - 4
+        dl = imgui.get_window_draw_list()
+        bg = imgui.get_style().color_(imgui.Col_.window_bg)
+        band = imgui.get_color_u32(imgui.ImVec4(bg.x, bg.y, bg.z, 0.94))
+        dl.add_rect_filled(imgui.ImVec2(x0, top), imgui.ImVec2(x1, y1), band)
+        for k, line in enumerate(lines):
+            dl.add_text(imgui.ImVec2(x0, top + 2 + k * lh), imgui.get_color_u32(col), line)
 
     hint = ""
 
