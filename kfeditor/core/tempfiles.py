@@ -59,6 +59,28 @@ def _own_tag() -> str:
     return _own[pid]
 
 
+def process_tag() -> str:
+    """``<pid>-<start>`` of this process (start: clock ticks since boot, base
+    36; ``0`` where unknown), as in the temporary names."""
+    return _own_tag()
+
+
+def tag_alive(tag: str) -> bool:
+    """Whether the process a :func:`process_tag` names still runs (its pid
+    exists and was started at that time); a malformed tag is not alive."""
+    pid, _, start = tag.partition("-")
+    if not (pid.isdigit() and start):
+        return False
+    return _writer_alive(int(pid), start)
+
+
+def try_lock(fd: int) -> bool:
+    """An exclusive ``flock`` on ``fd`` without waiting: ``False`` where
+    another open file (of this process too) holds it; ``True`` where locks
+    are not supported."""
+    return _lock(fd)
+
+
 def temp_name(kind: str = "tmp") -> str:
     """A fresh temporary name ``.kf-<pid>-<start>-<8 hex>.<kind>`` (at most
     42 characters, whatever the target's name)."""

@@ -6,13 +6,18 @@ is due) are testable without a window.
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import os
+import re
+import secrets
 import time
+from dataclasses import dataclass
 from pathlib import Path as FsPath
 
 import platformdirs
 
+from kfeditor.core import tempfiles
 from kfeditor.core.history import History
 from kfeditor.core.output import open_output
 from kfeditor.core.scene import Scene, SceneState
@@ -48,37 +53,137 @@ def _atomic_write_json(path: FsPath, data) -> None:
         json.dump(data, f, indent=1)
 
 
+@dataclass(frozen=True)
+class RecoveryOffer:
+    """Unsaved work an editor that is gone left behind: the scene, the file
+    it was opened from or saved to (None: untitled), when it was written
+    (``time.time()``) and the recovery file holding it."""
+
+    scene: Scene
+    source: str | None
+    written_at: float
+    file: FsPath
+
+
+_RECOVERY_RE = re.compile(r"recovery-([0-9]{1,10}-[0-9a-z]{1,14})-[0-9a-f]{8}\.json")
+LEGACY_RECOVERY = "recovery.json"      # the one shared file of kfeditor before 1.2
+
+
 class RecoveryStore:
-    """``recovery.json`` in the user data folder: the last unsaved scene and
-    the file it came from."""
+    """One editor's recovery file in the user data folder:
+    ``recovery-<pid>-<start>-<8 hex>.json``, the last unsaved scene and the
+    file it came from.
+
+    Each editor writes only its own file, and holds an ``flock`` on its
+    ``.lock`` companion from its first write until it closes (an editor
+    killed with ``kill -9`` loses it with the process).  :meth:`offers`
+    lists the files of editors that are gone: nobody holds their lock, and
+    the pid and start time in the name (the liveness check of
+    :mod:`kfeditor.core.tempfiles`) name no running process, or name this
+    one (a store of this process that was closed).  A live editor's work is
+    never offered, nor deleted by another editor."""
 
     def __init__(self, folder: FsPath | None = None):
         self.folder = FsPath(folder) if folder else user_data_dir()
-        self.file = self.folder / "recovery.json"
+        self.tag = f"{tempfiles.process_tag()}-{secrets.token_hex(4)}"
+        self.file = self.folder / f"recovery-{self.tag}.json"
+        self._lock = None                  # the open .lock file while this editor runs
+
+    @staticmethod
+    def lock_of(file: FsPath) -> FsPath:
+        return file.with_suffix(".lock")
+
+    def _hold(self) -> None:
+        if self._lock is None:
+            self.folder.mkdir(parents=True, exist_ok=True)
+            self._lock = open(self.lock_of(self.file), "a")   # noqa: SIM115 - held until close()
+            tempfiles.try_lock(self._lock.fileno())
+
+    def close(self) -> None:
+        """Let go of the lock (the editor is leaving): the file, if any, is
+        then offered to the next editor."""
+        if self._lock is not None:
+            self._lock.close()
+            self._lock = None
+            if not self.file.exists():
+                with contextlib.suppress(FileNotFoundError):
+                    self.lock_of(self.file).unlink()
 
     def write(self, scene: Scene, source: str | None) -> None:
+        self._hold()
         _atomic_write_json(self.file, {"format": "kfeditor-recovery", "version": 1, "source": source,
-                                       "written_at": time.time(), "scene": scene.to_dict()})
+                                       "written_at": time.time(), "pid_start": self.tag.rsplit("-", 1)[0],
+                                       "scene": scene.to_dict()})
 
     def read(self) -> tuple[Scene, str | None, float] | None:
-        """The recovered scene, its source file and when it was written, or
-        ``None`` if there is no usable recovery file."""
+        """The newest offer as ``(scene, source, written_at)``, or None."""
+        offers = self.offers()
+        return (offers[0].scene, offers[0].source, offers[0].written_at) if offers else None
+
+    def offers(self) -> list[RecoveryOffer]:
+        """The usable recovery files of editors that are gone, newest first
+        (the old shared ``recovery.json`` too)."""
+        out = []
         try:
-            with open(self.file, encoding="utf-8") as f:
-                data = json.load(f)
-            scene = Scene.from_dict(data["scene"], source=str(self.file))
-            return scene, data.get("source"), float(data.get("written_at", 0.0))
-        except (OSError, ValueError, KeyError, TypeError):
-            return None
+            names = sorted(os.listdir(self.folder))
+        except OSError:
+            return out
+        for name in names:
+            m = _RECOVERY_RE.fullmatch(name)
+            path = self.folder / name
+            if path == self.file or not (m or name == LEGACY_RECOVERY):
+                continue
+            if m and not self._gone(path, m.group(1)):
+                continue
+            offer = _read_offer(path)
+            if offer is not None:
+                out.append(offer)
+        out.sort(key=lambda o: -o.written_at)
+        return out
+
+    def _gone(self, path: FsPath, tag: str) -> bool:
+        """Nobody holds the file's lock, and its process is gone (or is this
+        one, whose lock then tells)."""
+        try:
+            fd = os.open(self.lock_of(path), os.O_RDONLY | getattr(os, "O_CLOEXEC", 0))
+        except FileNotFoundError:
+            held = False
+        except OSError:
+            return False
+        else:
+            try:
+                held = not tempfiles.try_lock(fd)
+            finally:
+                os.close(fd)          # lets go of a lock just taken
+        return not held and (tag == tempfiles.process_tag() or not tempfiles.tag_alive(tag))
+
+    def remove(self, file: FsPath) -> None:
+        """Delete an offered recovery file (Restore or Discard) and its lock."""
+        for f in (file, self.lock_of(file)):
+            with contextlib.suppress(FileNotFoundError):
+                f.unlink()
 
     def exists(self) -> bool:
         return self.file.exists()
 
     def clear(self) -> None:
-        try:
+        """Delete this editor's own recovery file (its work is saved or
+        discarded), and its lock: the next write takes a new one."""
+        with contextlib.suppress(FileNotFoundError):
             self.file.unlink()
-        except FileNotFoundError:
-            pass
+        self.close()
+
+
+def _read_offer(path: FsPath) -> RecoveryOffer | None:
+    try:
+        with open(path, encoding="utf-8") as f:
+            data = json.load(f)
+        scene = Scene.from_dict(data["scene"], source=str(path))
+        source = data.get("source")
+        return RecoveryOffer(scene, str(source) if source is not None else None,
+                             float(data.get("written_at", 0.0)), path)
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        return None
 
 
 class RecentFiles:

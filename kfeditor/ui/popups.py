@@ -157,9 +157,12 @@ class Popups:
         if offer is None:
             imgui.close_current_popup()
         else:
-            _, source, when = offer
-            imgui.text("kfeditor found unsaved work from an earlier session")
-            imgui.text(f"({source or 'untitled'}, {time.strftime('%Y-%m-%d %H:%M', time.localtime(when))}).")
+            more = len(s.recovery_offers) - 1
+            imgui.text("kfeditor found unsaved work of an editor that is no longer running"
+                       + (f" ({more} more after this one)" if more > 0 else "") + ":")
+            imgui.text(f"{offer.source or 'an untitled scene'}, "
+                       f"{time.strftime('%Y-%m-%d %H:%M', time.localtime(offer.written_at))}")
+            imgui.text_disabled(f"(recovery file {offer.file})")
             imgui.text("Restore it?")
             if _button(L.BTN_RESTORE):
                 s.restore_recovery()

@@ -16,7 +16,7 @@ from typing import Callable
 
 from kfeditor.core.errors import SceneError
 from kfeditor.core.scene import Scene, load_scene
-from kfeditor.ui.document import Document, RecentFiles, RecoveryStore
+from kfeditor.ui.document import Document, RecentFiles, RecoveryOffer, RecoveryStore
 
 NEW_SCENE = {"format": "kfeditor-scene", "version": 1}
 
@@ -47,10 +47,16 @@ class FileSession:
         self.messages: list[str] = []      # every note and error, in order (for tests)
         self.question: tuple[str, Action] | None = None   # (what, action) waiting for Save / Discard / Cancel
         self.error_text = ""               # why the last file operation failed (the error pop-up)
-        self.recovery_offer: tuple[Scene, str | None, float] | None = None
+        # unsaved work of editors that are gone, newest first; the first is offered
+        self.recovery_offers: list[RecoveryOffer] = []
         self.allow_exit = False            # the user chose to leave (saved or discarded)
         if offer_recovery:
-            self.recovery_offer = self.recovery.read()
+            self.recovery_offers = self.recovery.offers()
+
+    @property
+    def recovery_offer(self) -> RecoveryOffer | None:
+        """The recovery file offered now (Restore / Discard), or None."""
+        return self.recovery_offers[0] if self.recovery_offers else None
 
     # -- the unsaved-changes question ---------------------------------------------
     def ask_unsaved(self, what: str, action: Action) -> None:
@@ -149,15 +155,26 @@ class FileSession:
 
     # -- the recovery file ----------------------------------------------------------
     def restore_recovery(self) -> None:
-        """Take the offered unsaved work from an earlier session (still unsaved)."""
-        offer, self.recovery_offer = self.recovery_offer, None
-        if offer is not None:
-            self.replace(offer[0], offer[1], dirty=True)
-            self.note("restored unsaved work from the recovery file")
+        """Take the offered unsaved work of an editor that is gone (still
+        unsaved): it becomes this editor's, in this editor's recovery file at
+        once, and the old file goes.  The other offers are dropped (they
+        stay on disk for the next editor)."""
+        offer = self.recovery_offer
+        if offer is None:
+            return
+        self.recovery_offers = []
+        self.replace(offer.scene, offer.source, dirty=True)
+        self.write_recovery()
+        if self.recovery.exists():
+            self.recovery.remove(offer.file)
+        self.note(f"restored unsaved work of {offer.source or 'an untitled scene'} from {offer.file.name}")
 
     def discard_recovery(self) -> None:
-        self.recovery.clear()
-        self.recovery_offer = None
+        """Delete the offered recovery file; the next one (if any) is offered."""
+        offer = self.recovery_offer
+        if offer is not None:
+            self.recovery.remove(offer.file)
+            self.recovery_offers = self.recovery_offers[1:]
 
     def write_recovery(self) -> None:
         try:
@@ -173,7 +190,7 @@ class FileSession:
         doc = self.doc
         if doc.recovery_due(now):
             self.write_recovery()
-        elif not doc.dirty and doc.recovery_written_for is not None and self.recovery_offer is None:
+        elif not doc.dirty and doc.recovery_written_for is not None:
             self.recovery.clear()
             doc.recovery_written_for = None
 
@@ -184,15 +201,15 @@ class FileSession:
 
     def exit_now(self) -> None:
         """The user chose to leave without (more) saving: this session's
-        recovery copy goes -- but not one from an earlier session still
-        waiting for its Restore / Discard answer."""
+        recovery copy goes (those of editors that are gone, still waiting for
+        their Restore / Discard answer, stay)."""
         self.allow_exit = True
-        if self.recovery_offer is None:
-            self.recovery.clear()
+        self.recovery.clear()
 
     def before_exit(self) -> None:
         """The window is closing, however it was asked to."""
         if self.doc.dirty and not self.allow_exit:
             self.write_recovery()        # a forced exit still leaves the work behind
-        elif not self.doc.dirty and self.recovery_offer is None:
+        elif not self.doc.dirty:
             self.recovery.clear()        # e.g. undone back to the saved state, then closed
+        self.recovery.close()            # this editor is gone: its file is offered to the next

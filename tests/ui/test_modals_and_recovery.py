@@ -47,7 +47,8 @@ def test_undo_back_to_clean_clears_the_recovery_file(tmp_path):
 
     run_app(body, tmp_path)
     assert out["written"] and not out["dirty"] and not out["left"]
-    assert not RecoveryStore(str(tmp_path / "data")).exists()
+    assert RecoveryStore(str(tmp_path / "data")).offers() == []
+    assert not list((tmp_path / "data").glob("recovery*.json"))
 
 
 def test_quit_and_discard_leaves_no_recovery_file(tmp_path):
@@ -71,6 +72,7 @@ def test_quitting_at_the_recovery_question_keeps_the_recovery_file(tmp_path):
     from kfeditor.ui.app import EditorApp
     store = RecoveryStore(str(tmp_path / "data"))
     store.write(Scene.default(), None)
+    store.close()           # the editor that wrote it is gone
     app = EditorApp(Scene.default(), data_dir=str(tmp_path / "data"), offer_recovery=True)
     assert app.session.recovery_offer is not None
     app.exit_now()          # File > Quit / Ctrl+Q on a clean document
