@@ -32,10 +32,12 @@ ensure_gl_libs() {
     # render/export draw through EGL with no X server (libEGL + Mesa's EGL
     # vendor library + its software rasterizer); glfw needs libGL/X11 for the
     # editor on a display; the GUI tests and the editor without a display
-    # need a virtual screen (Xvfb).
+    # need a virtual screen (Xvfb); with "test", the tests' real X key
+    # events need xdotool (tests/ui/test_quick_keys_xdotool.py).
     local need=() arch
     arch="$(uname -m)-linux-gnu"
     command -v xvfb-run >/dev/null 2>&1 || need+=(xvfb xauth)
+    [ "${1:-}" = test ] && { command -v xdotool >/dev/null 2>&1 || need+=(xdotool); }
     [ -e /usr/lib/"$arch"/dri/swrast_dri.so ] || need+=(libgl1-mesa-dri)
     ldconfig -p 2>/dev/null | grep -q 'libGL.so.1' || need+=(libgl1)
     ldconfig -p 2>/dev/null | grep -q 'libEGL.so.1' || need+=(libegl1)

@@ -10,7 +10,7 @@
 # fails, 1 when no test was collected at all.
 source "$(dirname "${BASH_SOURCE[0]}")/_env.sh"
 ensure_venv test
-ensure_gl_libs
+ensure_gl_libs test
 cd "$ROOT"
 export LIBGL_ALWAYS_SOFTWARE=1 GALLIUM_DRIVER=llvmpipe MESA_GL_VERSION_OVERRIDE=4.5
 mkdir -p "$ROOT/test-artifacts"

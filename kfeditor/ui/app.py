@@ -39,7 +39,7 @@ from kfeditor.ui.compositor import Compositor
 from kfeditor.ui.desktop import FileDrops, LayoutGuard, WindowTitle, display_problem, no_window_message
 from kfeditor.ui.document import Document, RecentFiles, RecoveryStore
 from kfeditor.ui.file_dialog import FileDialog
-from kfeditor.ui.menus import menus, shortcuts
+from kfeditor.ui.menus import menus, settle_modifiers, shortcuts
 from kfeditor.ui.message_log import MessageLog, log_window
 from kfeditor.ui.popups import Popups
 from kfeditor.ui.sessions import FileSession
@@ -80,6 +80,7 @@ class EditorApp:
         self.gesture: str | None = None     # label of the open gesture's undo step
         self.gesture_id = 0                 # counts gestures (the message log groups a drag's messages)
         self.frame_index = 0                # frames begun (for tests and the bench)
+        self.modifiers_last_frame = (False, False, False)   # io.key_ctrl / shift / alt (settle_modifiers)
         self.seconds = dict.fromkeys(TIMED, 0.0)   # time spent in each of our callbacks (for the bench)
         self.exceptions: list[str] = []     # every exception caught inside a frame
         self.exception_text = ""            # what the exception pop-up says
@@ -329,6 +330,7 @@ class EditorApp:
     def _show_gui(self) -> None:
         self.compositor.begin_gui()       # popups and dialogs are opaque
         self.layout_guard.check(self.params, [w.title for w in self.windows()])
+        settle_modifiers(self)
         shortcuts(self)
         self.popups.gui()
         log_window(self.log)

@@ -13,6 +13,34 @@ if TYPE_CHECKING:
     from kfeditor.ui.app import EditorApp
 
 
+_MODIFIER_KEYS = {imgui.Key.left_ctrl, imgui.Key.right_ctrl, imgui.Key.left_shift, imgui.Key.right_shift,
+                  imgui.Key.left_alt, imgui.Key.right_alt, imgui.Key.left_super, imgui.Key.right_super}
+_KEYS = tuple(k for k in (imgui.Key(v) for v in range(int(imgui.Key.named_key_begin), int(imgui.Key.named_key_end)))
+              if k not in _MODIFIER_KEYS)
+
+
+def settle_modifiers(app: "EditorApp") -> None:
+    """A shortcut typed quickly (``xdotool key ctrl+z``: Ctrl down, Z down,
+    Z up, Ctrl up within a few milliseconds) reaches ImGui's trickled input
+    queue split over frames, and the frame in which Z goes down can be the
+    one in which Ctrl already went up: Z alone.  So in a frame where a
+    modifier went up and another key went down, that modifier still counts
+    as held (``io.key_ctrl`` etc., for every reader this frame).  Call once
+    a frame, before anything reads keys."""
+    io = imgui.get_io()
+    now = (io.key_ctrl, io.key_shift, io.key_alt)
+    prev, app.modifiers_last_frame = app.modifiers_last_frame, now
+    released = [p and not n for p, n in zip(prev, now)]
+    if not any(released) or not any(imgui.is_key_pressed(k, False) for k in _KEYS):
+        return
+    if released[0]:
+        io.key_ctrl = True
+    if released[1]:
+        io.key_shift = True
+    if released[2]:
+        io.key_alt = True
+
+
 def shortcuts(app: "EditorApp") -> None:
     io = imgui.get_io()
     # Not while typing, and not behind a modal (the unsaved-changes
