@@ -4,7 +4,9 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-_REFUSED_PREFIX = re.compile(r"^[a-z]+ refused: ")
+# "<what> refused: " and "cannot <do something>: " (an operation built on
+# another says what it tried), as many as lead the reason
+_REFUSED_PREFIX = re.compile(r"^(?:(?:[a-z]+ refused|cannot [^:]*?): )+")
 
 
 @dataclass(frozen=True)
@@ -24,8 +26,9 @@ class EditResult:
 
     @property
     def why(self) -> str:
-        """``reason`` without the core's leading "<what> refused: " (for a
-        message whose own prefix already says what was refused)."""
+        """``reason`` without the leading "<what> refused: " and "cannot
+        <what>: " parts (for a message whose own prefix already says what was
+        refused): the why, said once."""
         return _REFUSED_PREFIX.sub("", self.reason, count=1)
 
     @staticmethod

@@ -16,6 +16,7 @@ held at a pin's limit costs a few cheap trials (bisection to the caller's
 """
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -377,3 +378,61 @@ def pin_at_time(scene: Scene, i: int, t: float) -> EditResult:
         scene.pins = before[1]
         return EditResult.refused(f"cannot pin keyframe {i} at t = {t:.6g}: {r2.reason}")
     return r2
+
+
+def pin_holds_at(scene: Scene, i: int, t: float) -> bool:
+    """Whether :func:`pin_at_time` would pin keyframe ``P[i]`` at time ``t``
+    (tried on a copy; the scene is untouched)."""
+    return bool(pin_at_time(scene.copy(), i, t))
+
+
+def pin_time_range(scene: Scene, i: int, tol: float = 1e-9) -> tuple[float, float] | None:
+    """The times at which keyframe ``P[i]`` could be pinned, as ``(lo, hi)``
+    (both valid, each within ``tol`` of the end of the valid stretch), or
+    None where there is none.
+
+    Starts from a time that holds (the keyframe's pin, else its arrival
+    time, else the first of 63 equally spaced times that does) and bisects
+    towards 0 and towards 1, taking the valid times to be one stretch
+    around it (a pin's time is bounded by its neighbours on the curve).
+    About ``2 log2(1 / tol)`` trials, each an edit of a copy."""
+    n = scene.path.n_points
+    if not 2 <= i <= n - 3:
+        return None
+    k = pn.pin_of_keyframe(scene.pins, i)
+    start = [float(scene.speed.points[scene.pins[k].point, 0])] if k is not None else []
+    times = scene.keyframe_times()
+    if i - 1 < len(times):
+        start.append(float(times[i - 1]))
+    start += [j / 64 for j in range(1, 64)]
+    t0 = next((t for t in start if 0.0 < t < 1.0 and pin_holds_at(scene, i, t)), None)
+    if t0 is None:
+        return None
+
+    def edge(good: float, bad: float) -> float:
+        while abs(bad - good) > tol:
+            mid = 0.5 * (good + bad)
+            if pin_holds_at(scene, i, mid):
+                good = mid
+            else:
+                bad = mid
+        return good
+    return edge(t0, 0.0), edge(t0, 1.0)
+
+
+def pin_frame_range(scene: Scene, i: int) -> tuple[int, int] | None:
+    """The whole frames ``k`` (time ``k / (frames - 1)``) at which keyframe
+    ``P[i]`` could be pinned, as ``(first, last)``, or None where no frame
+    holds.  The ends of :func:`pin_time_range`, checked at the frames
+    themselves."""
+    span = pin_time_range(scene, i)
+    if span is None:
+        return None
+    N = scene.frames
+    lo = max(1, math.ceil(span[0] * (N - 1) - 1e-9))
+    hi = min(N - 2, math.floor(span[1] * (N - 1) + 1e-9))
+    while lo <= hi and not pin_holds_at(scene, i, lo / (N - 1)):
+        lo += 1
+    while hi >= lo and not pin_holds_at(scene, i, hi / (N - 1)):
+        hi -= 1
+    return (lo, hi) if lo <= hi else None

@@ -55,8 +55,9 @@ def pin_candidate(scene: "Scene", j: int) -> tuple[int | None, str]:
     return (i, "") if r.ok else (None, r.reason)
 
 
-def _refusal(win: "CurveWindow", r: EditResult, what: str) -> None:
-    win.say(r.reason if r.reason.startswith("cannot") else f"{what}: {r.reason}", error=True)
+def _refusal(win: "CurveWindow", r: EditResult, what: str, more: str = "") -> None:
+    """``what: why``, the why said once (``EditResult.why``), then ``more``."""
+    win.say(f"{what}: {r.why or r.reason}{more}", error=True)
 
 
 def _edit_and_say(win: "CurveWindow", label: str, op: Callable[["Scene"], EditResult], what: str,
@@ -86,10 +87,19 @@ def pin_point(win: "CurveWindow", j: int, i: int | None = None) -> EditResult:
 
 
 def pin_keyframe_now(win: "CurveWindow", i: int) -> EditResult:
-    """Pin keyframe ``i`` at the current time (``timed_edits.pin_at_time``)."""
+    """Pin keyframe ``i`` at the current time (``timed_edits.pin_at_time``);
+    a refusal also names the frames where the pin would hold."""
     t = win.app.time
-    return _edit_and_say(win, "pin at current time", lambda s: te.pin_at_time(s, i, t),
-                         f"cannot pin keyframe {i}", lambda: f"keyframe {i} pinned at t = {t:.4g}")
+    r = win.edit("pin at current time", lambda s: te.pin_at_time(s, i, t), report=False)
+    if r:
+        win.say(f"keyframe {i} pinned at t = {t:.4g}")
+        return r
+    span = te.pin_frame_range(win.app.scene, i) if 2 <= i <= win.app.scene.path.n_points - 3 else None
+    more = (f" (it holds at frames {span[0]} to {span[1]})" if span is not None
+            else " (no frame holds it with the speed curve as it is)" if 2 <= i <= win.app.scene.path.n_points - 3
+            else "")
+    _refusal(win, r, f"cannot pin keyframe {i} at frame {win.app.time * (win.app.scene.frames - 1):.4g}", more)
+    return r
 
 
 def unpin(win: "CurveWindow", i: int) -> EditResult:

@@ -62,6 +62,15 @@ OPS = {
 }
 
 MODE_KEYS = {L.MODE_START: "start", L.MODE_END: "end", L.MODE_NEAREST: "nearest"}
+_MODE_LABELS = {v: k for k, v in MODE_KEYS.items()}
+
+
+def mode_name(kind: str, mode: str) -> str:
+    """An insert mode as the window's toolbar names it: the path's start /
+    end / nearest, the speed curve's after (0, 0) / before (1, 1) / by time."""
+    if kind == "speed" and mode in _MODE_LABELS:
+        return L.SPEED_MODE_NAMES[_MODE_LABELS[mode]].lower()
+    return mode
 
 
 class CurveWindow:
@@ -179,8 +188,9 @@ class CurveWindow:
     def insert(self, xy: ArrayLike, mode: str) -> EditResult:
         """Insert a point at ``xy`` (``mode``: start, end or nearest) as the
         first edit of a gesture: a drag that follows places it."""
-        self.app.begin_gesture(f"insert {self.noun} ({mode})")
-        r = self.edit(f"insert {self.noun}", self.insert_operation(mode, xy), refused=f"cannot insert ({mode})")
+        self.app.begin_gesture(f"insert {self.noun} ({mode_name(self.kind, mode)})")
+        r = self.edit(f"insert {self.noun}", self.insert_operation(mode, xy),
+                      refused=f"cannot insert ({mode_name(self.kind, mode)})")
         if not r.ok:
             self.app.end_gesture()
         return r
@@ -189,15 +199,20 @@ class CurveWindow:
         """The scene edit a click at ``xy`` makes in ``mode`` (also tried by the preview)."""
         op = OPS[self.kind]["insert"]
         p = np.array(xy, dtype=np.float64)
+        if self.kind == "path" and mode == "nearest":
+            # no segment yet: a click on an empty or one-keyframe path adds one whatever the mode
+            return lambda s: op(s, "end" if s.path.n_keyframes < 2 else mode, p)
         return lambda s: op(s, mode, p)
 
     def click_insert(self, xy: ArrayLike, mode: str) -> EditResult:
         """A click on empty canvas: insert there (one undo step) and select the new point."""
+        first = self.kind == "path" and self.curve().n_keyframes < 2      # where a mode means nothing
         r = self.insert(xy, mode)
         self.app.end_gesture()
         if r.ok:
             self.selected = r.index
-            self.say_done(f"inserted {self.noun} {r.index} ({mode})", r)
+            self.say_done(f"added keyframe {r.index}" if first
+                          else f"inserted {self.noun} {r.index} ({mode_name(self.kind, mode)})", r)
             curve = self.curve()
             # A path's second keyframe places both virtual ones by reflection:
             # keep them in view, so they can be seen and dragged.

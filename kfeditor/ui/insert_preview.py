@@ -132,7 +132,8 @@ class InsertPreview:
         r = win.insert_operation(mode, win.canvas.mouse_world)(trial)
         self.ok, self.point, self.polylines = r.ok, None, []
         if not r.ok:
-            self.reason = f"cannot insert ({mode}): {r.why}"      # said once, as the click would
+            from kfeditor.ui.curve_window import mode_name
+            self.reason = f"cannot insert ({mode_name(win.kind, mode)}): {r.why}"   # as the click would say it
             return
         self.reason = note
         curve = win.curve_of(trial)
@@ -143,12 +144,18 @@ class InsertPreview:
         segs = [k for k in range(i - 3, i + 1) if 0 <= k < S]
         self.polylines = segments_polyline(curve, segs)
 
+    def said(self, win: "CurveWindow") -> bool:
+        """The status line says this refusal already (the click was made):
+        the box at the cursor would say it a second time."""
+        return bool(win.status_is_error and win.status and self.reason
+                    and self.reason.split(": ", 1)[-1] in win.status)
+
     def draw(self, win: "CurveWindow", dl: imgui.ImDrawList) -> None:
         if self.key is None:
             return
         cv = win.canvas
         if not self.ok:
-            if self.reason:
+            if self.reason and not self.said(win):
                 draw_reason(dl, cv.mouse_local + cv.origin, self.reason, cv.rect)
             return
         col = rgba32(style.SELECTED_COLOR, 0.75)

@@ -74,18 +74,12 @@ class NumericFields:
 
     def apply(self, win: "CurveWindow", i: int, name: str, value: float) -> bool:
         """Apply a typed value: one undo step, or a refusal with the reason."""
-        scene = win.app.scene
         v = float(value)
         if not np.isfinite(v):
             win.say(f"cannot set {name}: {value} is not a finite number", error=True)
             return False
         if win.kind == "path" and name == "frame":
-            t = v / (scene.frames - 1)
-            r = win.edit(f"pin keyframe {i} at frame {v:g}", lambda s: te.pin_at_time(s, i, t),
-                         refused=f"cannot pin keyframe {i} at frame {v:g}")
-            if r:
-                win.say_done(f"keyframe {i} pinned at frame {v:g} (t = {t:.4g})", r)
-            return bool(r)
+            return self._apply_frame(win, i, v)
         p = np.array(win.curve().points[i], dtype=np.float64)
         axis = 0 if name in ("x", "time") else 1
         group = self.group(win, i)
@@ -95,10 +89,62 @@ class NumericFields:
         if win.kind == "path":
             r = win.edit(f"set keyframe {name}", lambda s: te.move_keyframe(s, i, p), refused=f"cannot set {name}")
         else:
-            r = win.edit(f"set point {name}", lambda s: te.move_speed_point(s, i, p), refused=f"cannot set {name}")
+            return self._apply_speed(win, i, name, axis, p)
         if r:
             win.say_done(f"{win.noun} {i}: {name} {v:g}", r)
         return bool(r)
+
+    @staticmethod
+    def _apply_frame(win: "CurveWindow", i: int, v: float) -> bool:
+        """Pin keyframe ``i`` at frame ``v``; where it cannot hold there, at
+        the nearest frame where it can, saying why and which frames hold."""
+        scene = win.app.scene
+        N = scene.frames
+        trial = te.pin_at_time(scene.copy(), i, v / (N - 1))
+        if not trial:
+            span = te.pin_frame_range(scene, i)
+            if span is None:
+                win.say(f"cannot pin keyframe {i} at frame {v:g}: {trial.why}; no frame holds it with the "
+                        f"speed curve as it is (move its neighbouring speed points, or pin it to a speed point "
+                        f"with P)", error=True)
+                return False
+            k = int(min(max(v, span[0]), span[1]))
+            r = win.edit(f"pin keyframe {i} at frame {k}", lambda s: te.pin_at_time(s, i, k / (N - 1)),
+                         refused=f"cannot pin keyframe {i} at frame {k}")
+            if r:
+                win.say(f"keyframe {i} cannot arrive at frame {v:g} ({trial.why}): pinned at frame {k}, the "
+                        f"nearest that holds (frames {span[0]} to {span[1]})", error=True)
+            return bool(r)
+        t = v / (N - 1)
+        r = win.edit(f"pin keyframe {i} at frame {v:g}", lambda s: te.pin_at_time(s, i, t),
+                     refused=f"cannot pin keyframe {i} at frame {v:g}")
+        if r:
+            win.say_done(f"keyframe {i} pinned at frame {v:g} (t = {t:.4g})", r)
+        return bool(r)
+
+    @staticmethod
+    def _apply_speed(win: "CurveWindow", i: int, name: str, axis: int, p: np.ndarray) -> bool:
+        """Set a speed point's time or distance; where that would break the
+        curve, the nearest valid value on the way there (as a drag stops),
+        saying so."""
+        v = float(p[axis])
+        trial = te.move_speed_point(win.app.scene.copy(), i, p)
+        if trial:
+            r = win.edit(f"set point {name}", lambda s: te.move_speed_point(s, i, p), refused=f"cannot set {name}")
+            if r:
+                win.say_done(f"point {i}: {name} {v:g}", r)
+            return bool(r)
+        was = float(win.curve().points[i][axis])
+        r = win.edit(f"set point {name}", lambda s: te.drag_speed_point(s, i, p), refused=f"cannot set {name} {v:g}")
+        if not r:
+            return False
+        got = float(win.curve().points[i][axis])
+        if got == was:
+            win.say(f"cannot set {name} {v:g}: {trial.why} (no valid value between it and {was:.6g})", error=True)
+            return False
+        win.say(f"{name} {v:g} would break the curve ({trial.why}): set to {got:.6g}, the nearest valid value",
+                error=True)
+        return True
 
     @staticmethod
     def group(win: "CurveWindow", i: int) -> list[int]:

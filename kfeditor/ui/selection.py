@@ -308,10 +308,12 @@ def hint(win: "CurveWindow") -> str:
     if win.hover is not None and win.hover < len(win.curve().points):
         return describe(win, win.hover) + " · Shift+click: add / remove · Ctrl+drag: snap"
     if win.canvas.hovered:
-        from kfeditor.ui.curve_window import MODE_KEYS
+        from kfeditor.ui.curve_window import MODE_KEYS, mode_name
         k = len(win.selection)
         what = (f"{k} selected: arrows nudge (Shift: 10 px), Del removes, Ctrl+C copies, Esc clears · "
                 if k else "")
-        return (f"{what}click: insert ({MODE_KEYS[win.insert_mode]}; Shift/Ctrl/Alt+click: start/end/nearest)"
+        mods = "/".join(mode_name(win.kind, m) for m in ("start", "end", "nearest"))
+        return (f"{what}click: insert ({mode_name(win.kind, MODE_KEYS[win.insert_mode])}; "
+                f"Shift/Ctrl/Alt+click: {mods})"
                 f" · drag: box select (Shift: add) · Ctrl+A: all · Ctrl+V: paste · " + win.hint)
     return win.hint

@@ -60,11 +60,12 @@ def test_typed_speed_time_refused_and_distance_read_only_when_pinned(tmp_path):
         click(ctx, w, S[2])
         ctx.item_input_value(f"{SW}/{field_id('speed', 'time')}", 0.9)   # past the next point
         ctx.yield_()
-        assert np.array_equal(app.scene.speed.points, S) and w.status_is_error
-        assert w.status.startswith("cannot set time: ")
+        # (issue 15 item 10) set to the nearest valid time instead, and said so
+        assert S[2, 0] < app.scene.speed.points[2, 0] < S[3, 0] and w.status_is_error
+        assert w.status.startswith("time 0.9 would break the curve") and "nearest valid value" in w.status
         ctx.item_input_value(f"{SW}/{field_id('speed', 'distance')}", 0.25)
         ctx.yield_()
-        assert app.scene.speed.points[2, 1] == 0.25 and app.doc.history.position == 1
+        assert app.scene.speed.points[2, 1] == 0.25 and app.doc.history.position == 2
         assert not w.numeric.read_only(w, 2, "distance", 0.25)
         app.scene.pins = (pn.Pin(3, 2),)        # pinned: its distance is its keyframe's
         assert w.numeric.read_only(w, 2, "distance", 0.25) and not w.numeric.read_only(w, 2, "time", 0.3)

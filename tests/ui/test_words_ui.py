@@ -1,0 +1,98 @@
+"""What the editor says (issue 15 items 6, 7, 10): a click on an empty path
+adds a keyframe whatever the mode; a refusal is said once, in the mode's own
+name, and not again at the cursor; a typed value that cannot hold is set to
+the nearest one that does, and the editor says so."""
+import numpy as np
+
+from kfeditor.core import pins as pn
+from kfeditor.core.scene import Scene
+from kfeditor.ui import labels as L
+from kfeditor.ui.numeric_entry import field_id
+from tests.ui.harness import click, move_to, needs_display, run_app, screenshot
+
+pytestmark = needs_display
+KW, SW = f"//{L.KEYFRAMES_WINDOW}", f"//{L.SPEED_WINDOW}"
+
+
+def empty_scene() -> Scene:
+    return Scene.from_dict({"format": "kfeditor-scene", "version": 1})
+
+
+def test_nearest_mode_adds_to_an_empty_and_a_one_keyframe_path(tmp_path):
+    seen = {}
+
+    def body(ctx, app):
+        w = app.keyframes
+        ctx.item_click(f"{KW}/{L.MODE_NEAREST}##path")
+        click(ctx, w, (0.0, 0.0))
+        seen["one"] = (app.scene.path.n_keyframes, w.status, w.status_is_error)
+        click(ctx, w, (120.0, 40.0))
+        seen["two"] = (app.scene.path.n_keyframes, w.status, w.status_is_error)
+
+    run_app(body, tmp_path, scene=empty_scene())
+    assert seen["one"][0] == 1 and not seen["one"][2] and "(start)" not in seen["one"][1]
+    assert seen["one"][1] == "added keyframe 1"
+    assert seen["two"][0] == 2 and not seen["two"][2]
+
+
+def test_speed_by_time_refusal_named_by_its_mode_and_said_once(tmp_path):
+    seen = {}
+
+    def body(ctx, app):
+        sw = app.speed
+        ctx.item_click(f"{SW}/{L.SPEED_MODE_NAMES[L.MODE_NEAREST]}##speed")
+        move_to(ctx, sw, (0.5, 0.95))
+        ctx.yield_(2)
+        seen["preview"] = sw.preview.reason
+        seen["hint"] = sw.hint_text()
+        click(ctx, sw, (0.5, 0.95))
+        ctx.yield_(2)
+        seen["status"] = sw.status
+        seen["said"] = sw.preview.said(sw)
+        screenshot(ctx, "words_refusal_once")
+
+    run_app(body, tmp_path)
+    assert "(by time)" in seen["preview"] and "nearest" not in seen["preview"]
+    assert seen["status"].startswith("cannot insert (by time): ") and seen["status"].count("cannot") == 1
+    assert seen["said"]                                # the box at the cursor gives way to the status line
+
+
+def test_typed_frame_that_cannot_hold_pins_at_the_nearest_frame_that_does(tmp_path):
+    seen = {}
+    scene = Scene.default()
+    scene.frames = 48
+
+    def body(ctx, app):
+        w = app.keyframes
+        click(ctx, w, app.scene.path.points[3])
+        ctx.item_input_value(f"{KW}/{field_id('path', 'frame')}", 40.0)
+        ctx.yield_(2)
+        seen["status"] = w.status
+        k = pn.pin_of_keyframe(app.scene.pins, 3)
+        seen["pinned_at"] = None if k is None else app.scene.speed.points[app.scene.pins[k].point, 0] * 47
+        seen["steps"] = app.doc.history.position
+        screenshot(ctx, "words_pin_clamped")
+
+    run_app(body, tmp_path, scene=scene)
+    from kfeditor.core import timed_edits as te
+    lo, hi = te.pin_frame_range(scene, 3)
+    assert seen["pinned_at"] is not None and abs(seen["pinned_at"] - hi) < 1e-9     # the nearest to 40
+    assert f"frames {lo} to {hi}" in seen["status"] and f"pinned at frame {hi}" in seen["status"]
+    assert seen["status"].count("cannot") <= 1 and seen["steps"] == 1              # the pin: one undo step
+
+
+def test_typed_speed_time_that_would_break_the_curve_is_clamped(tmp_path):
+    seen = {}
+
+    def body(ctx, app):
+        sw = app.speed
+        S = np.array(app.scene.speed.points)
+        click(ctx, sw, S[2])
+        ctx.item_input_value(f"{SW}/{field_id('speed', 'time')}", 0.9)      # past the next point (0.65)
+        ctx.yield_(2)
+        seen["t"] = float(app.scene.speed.points[2, 0])
+        seen["status"] = sw.status
+
+    run_app(body, tmp_path)
+    assert 0.35 < seen["t"] < 0.65
+    assert "nearest valid value" in seen["status"] and "0.9" in seen["status"]
