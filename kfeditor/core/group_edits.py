@@ -129,8 +129,10 @@ def remove_keyframes(scene: "Scene", indices: Sequence[int]) -> EditResult:
     r = te._path_edit(scene, lambda path: path.set_points(P, path.alpha), remap)
     if not r.ok:
         return EditResult.refused(f"remove refused: {r.reason}")
-    note = f" ({len(virtual)} virtual keyframe{'s' if len(virtual) > 1 else ''} kept)" if virtual else ""
-    done = f"removed {len(idx)} keyframe{'s' if len(idx) > 1 else ''}{note}"
+    note = (f" ({len(virtual)} virtual keyframe{'s' if len(virtual) > 1 else ''} kept)"
+            if virtual and len(P) else "")            # a path left empty keeps none
+    done = (f"removed all {len(idx)} keyframes: the path is empty" if len(P) == 0
+            else f"removed {len(idx)} keyframe{'s' if len(idx) > 1 else ''}{note}")
     return EditResult(True, f"{done}; {r.reason}" if r.reason else done, None, r.removed_pins)
 
 

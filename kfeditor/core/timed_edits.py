@@ -436,3 +436,23 @@ def pin_frame_range(scene: Scene, i: int) -> tuple[int, int] | None:
     while hi >= lo and not pin_holds_at(scene, i, hi / (N - 1)):
         hi -= 1
     return (lo, hi) if lo <= hi else None
+
+
+def reset_to(scene: Scene, ref: Scene, part: str) -> EditResult:
+    """Back to ``ref``'s path (``part == "path"``) or speed curve
+    (``"speed"``): the scene as its file was last saved, for Reset.  The
+    pins go, as with any whole-curve edit, and come back as ``ref`` has them
+    where they hold with the other curve as it is now."""
+    if part == "path":
+        r = _whole(scene, lambda: scene.path.set_points(ref.path.points, ref.path.alpha))
+    elif part == "speed":
+        r = _whole(scene, lambda: scene.speed.set_points(ref.speed.points))
+    else:
+        raise ValueError(f"part must be 'path' or 'speed', not {part!r}")
+    if r.ok and ref.pins:
+        try:
+            scene.pins = ref.pins
+        except ValueError:
+            return r
+        return EditResult(True, "", r.index, max(r.removed_pins - len(ref.pins), 0))
+    return r

@@ -175,9 +175,10 @@ class EditorApp:
             self._after_restore(f"redid {label}")
 
     def _after_restore(self, note: str) -> None:
+        self.log.add(L.BOTH_WINDOWS, note)          # said by both status lines, logged once
         for w in self.windows():
             w.selected = w.hover = None
-            w.say(note)
+            w.say(note, log=False)
 
     def _cancel_gestures(self) -> None:
         self.end_gesture()        # what a half-finished gesture changed becomes its step

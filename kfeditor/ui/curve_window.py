@@ -154,11 +154,14 @@ class CurveWindow:
     ERROR_SECONDS = 12.0
     """... and a refusal after this long (or at the next message)."""
 
-    def say(self, text: str, error: bool = False) -> None:
+    def say(self, text: str, error: bool = False, log: bool = True) -> None:
+        """``text`` in the status line (``log``: and in View > Messages; a
+        message both windows show is logged once by the app)."""
         self.status, self.status_is_error = text, error
         self._status_at = self.clock()
         # kept after the line gives way (View > Messages); a drag's messages as one entry
-        self.app.log.add(self.title, text, error, self.app.gesture_id if self.app.gesture is not None else None)
+        if log:
+            self.app.log.add(self.title, text, error, self.app.gesture_id if self.app.gesture is not None else None)
 
     def _expire_status(self) -> None:
         """Once a message has been up long enough, the hint returns."""
@@ -206,13 +209,14 @@ class CurveWindow:
 
     def click_insert(self, xy: ArrayLike, mode: str) -> EditResult:
         """A click on empty canvas: insert there (one undo step) and select the new point."""
-        first = self.kind == "path" and self.curve().n_keyframes < 2      # where a mode means nothing
+        had = self.curve().n_keyframes if self.kind == "path" else None
         r = self.insert(xy, mode)
         self.app.end_gesture()
         if r.ok:
             self.selected = r.index
-            self.say_done(f"added keyframe {r.index}" if first
-                          else f"inserted {self.noun} {r.index} ({mode_name(self.kind, mode)})", r)
+            shown = "end" if had == 1 and mode == "nearest" else mode      # see insert_operation
+            self.say_done(f"added keyframe {r.index}" if had == 0      # a first keyframe: no mode to speak of
+                          else f"inserted {self.noun} {r.index} ({mode_name(self.kind, shown)})", r)
             curve = self.curve()
             # A path's second keyframe places both virtual ones by reflection:
             # keep them in view, so they can be seen and dragged.
@@ -263,8 +267,25 @@ class CurveWindow:
         self.fit()
 
     def reset(self) -> None:
-        self._whole_curve_edit("reset", OPS[self.kind]["reset"], L.WHOLE_EDITS[self.kind]["reset"][1])
+        """Back to the curve as the file was last saved, or to the start-up
+        (demo) curve for a scene that has no file."""
+        doc = self.app.doc
+        if doc.saved_state is not None:
+            from kfeditor.core.scene import Scene
+            ref = Scene()
+            ref.restore(doc.saved_state)
+            self._whole_curve_edit("reset", lambda s: te.reset_to(s, ref, self.kind),
+                                   f"reset to {doc.display_name} as last saved")
+        else:
+            self._whole_curve_edit("reset", OPS[self.kind]["reset"], L.WHOLE_EDITS[self.kind]["reset"][1])
         self.fit()          # the restored points (virtual ones too) in view
+
+    def reset_tip(self) -> str:
+        doc = self.app.doc
+        if doc.saved_state is not None:
+            what = "keyframes" if self.kind == "path" else "speed curve"
+            return f"Back to the {what} of {doc.display_name} as last saved"
+        return L.WHOLE_EDITS[self.kind]["reset"][0]
 
     def toggle_pin(self, i: int) -> None:
         """P on point / keyframe ``i``: unpin it, or pin it (see ``context_menu``)."""
@@ -291,7 +312,7 @@ class CurveWindow:
         flow(button_w(L.BTN_RESET))
         if imgui.button(f"{L.BTN_RESET}##{self.kind}"):
             self.reset()
-        imgui.set_item_tooltip(L.WHOLE_EDITS[self.kind]["reset"][0])
+        imgui.set_item_tooltip(self.reset_tip())
         flow(button_w(L.BTN_FIT))
         if imgui.button(f"{L.BTN_FIT}##{self.kind}"):
             self.fit()

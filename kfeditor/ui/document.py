@@ -221,6 +221,8 @@ class Document:
         self.filename = filename
         self.history: History[SceneState] = History(scene.snapshot(), "open")
         self.saved_id: int | None = self.history.current_id
+        # the scene as its file holds it (opened or last saved; None: no file): what Reset returns to
+        self.saved_state: SceneState | None = self.history.current if filename else None
         self._committed = fingerprint(scene)
         self.last_change_time: float | None = None   # monotonic time of the latest unsaved change
         self.recovery_written_for: int | None = None  # history id the recovery file holds
@@ -282,6 +284,7 @@ class Document:
         self.filename = filename
         self.history.reset(scene.snapshot(), "open")
         self.saved_id = None if dirty else self.history.current_id
+        self.saved_state = scene.snapshot() if filename and not dirty else None
         self._committed = fingerprint(scene)
         self.last_change_time = time.monotonic() if dirty else None
         self.recovery_written_for = None
@@ -299,6 +302,7 @@ class Document:
         self.scene.save(filename)
         self.filename = filename
         self.saved_id = self.history.current_id
+        self.saved_state = self.history.current
         self.last_change_time = None
         return filename
 

@@ -129,3 +129,5 @@ MODE_TIPS = {
     MODE_END: "Click inserts a keyframe after the last one (shortcut: Ctrl+click)",
     MODE_NEAREST: "Click inserts into the nearest segment (shortcut: Alt+click)",
 }
+
+BOTH_WINDOWS = "Keyframes + Speed Curve"          # the source of a message both windows show

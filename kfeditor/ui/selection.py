@@ -239,6 +239,8 @@ def remove_selection(win: "CurveWindow") -> None:
     if r:
         win.reset_interaction()
         win.say(r.reason or f"removed {len(idx)} {win.noun}s")
+        if win.kind == "path" and win.curve().n_points == 0:
+            win.fit()                        # nothing left to keep in view: the empty view, as Clear shows it
 
 
 def select_all(win: "CurveWindow") -> None:

@@ -91,13 +91,22 @@ def guide_numbers(kt: KeyframeTiming, view: Ortho2D, min_gap_px: float) -> list[
     return [(int(kt.index[k]), float(y[k]), bool(kt.pinned[k])) for k in keep]
 
 
-def hud_lines(painter: Painter) -> list[str]:
-    """What the Keyframes HUD says about the dots and ghosts (empty when off)."""
+def hud_lines(painter: Painter, frames: int | None = None, path_length: float | None = None) -> list[str]:
+    """What the Keyframes HUD says about the dots and ghosts (empty when off).
+    With ``frames`` and ``path_length``: a path of length 0 (one keyframe)
+    has every frame in one place, and a step beyond the timeline is said as
+    the one dot it is."""
     st = painter.timing_stats
     out = []
-    if painter.timing.frame_dots and st["dots"]:
+    if painter.timing.frame_dots and path_length is not None and not path_length > 0.0:
+        out.append("dots: none (the path has no length: every frame is at its one keyframe)")
+    elif painter.timing.frame_dots and st["dots"]:
         k = st["dot_step"]
-        out.append(f"dots: every frame ({st['dots']})" if k == 1 else f"dots: every {ordinal(k)} frame ({st['dots']})")
+        if frames is not None and k >= frames:
+            out.append("dots: frame 0 only (the frames are closer than a pixel here)")
+        else:
+            out.append(f"dots: every frame ({st['dots']})" if k == 1
+                       else f"dots: every {ordinal(k)} frame ({st['dots']})")
     if painter.timing.ghosts and st["ghosts"]:
         out.append(f"ghosts: every {ordinal(st['ghost_step'])} frame ({st['ghosts']})")
     return out

@@ -128,12 +128,14 @@ class KeyframesWindow(CurveWindow):
                  f"keyframes {path.n_keyframes}   curve segments {path.n_segments}   lines drawn {drawn}"]
         # the keyframe under the pointer (else the selected one): where it is
         i = self.hover if self.hover is not None else self.selected
+        if i is not None and path.n_keyframes == 1:
+            i = 1                    # one keyframe: its virtual ones lie on it and are not shown
         if i is not None and 0 <= i < path.n_points:
             x, y = path.points[i]
             what = "virtual keyframe" if i in (0, path.n_points - 1) else f"keyframe {i}"
             digits = max(1, min(6, int(np.ceil(-np.log10(max(1.0 / self.canvas.view.px_per_unit, 1e-9)))) + 1))
             lines.append(f"{what}: ({x:.{digits}f}, {y:.{digits}f})")
-        return [*lines, *timing_overlay.hud_lines(self.painter)]
+        return [*lines, *timing_overlay.hud_lines(self.painter, self.app.scene.frames, path.length)]
 
 
 class SpeedWindow(CurveWindow):

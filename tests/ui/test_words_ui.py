@@ -96,3 +96,83 @@ def test_typed_speed_time_that_would_break_the_curve_is_clamped(tmp_path):
     run_app(body, tmp_path)
     assert 0.35 < seen["t"] < 0.65
     assert "nearest valid value" in seen["status"] and "0.9" in seen["status"]
+
+
+def test_select_all_delete_leaves_an_empty_path_said_so_and_fitted(tmp_path):
+    seen = {}
+
+    def body(ctx, app):
+        w = app.keyframes
+        move_to(ctx, w, (0.0, 300.0))
+        from imgui_bundle import imgui
+        ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.a)
+        ctx.yield_()
+        w.canvas.view.zoom_at((10.0, 10.0), 5.0)            # somewhere else first
+        ctx.key_press(imgui.Key.delete)
+        ctx.yield_(2)
+        seen["status"] = w.status
+        seen["n"] = app.scene.path.n_points
+        seen["scale"] = float(w.canvas.view.scale[0])
+        w.fit()
+        seen["fit"] = float(w.canvas.view.scale[0])
+
+    run_app(body, tmp_path)
+    assert seen["n"] == 0 and "virtual" not in seen["status"] and "empty" in seen["status"]
+    assert seen["scale"] == seen["fit"]
+
+
+def test_one_keyframe_hud_speaks_of_the_keyframe_and_no_dots(tmp_path):
+    seen = {}
+
+    def body(ctx, app):
+        w = app.keyframes
+        click(ctx, w, (-100.0, -20.0))
+        ctx.yield_(3)
+        seen["status"] = w.status
+        seen["hud"] = w.hud_lines()
+
+    run_app(body, tmp_path, scene=empty_scene())
+    hud = " / ".join(seen["hud"])
+    assert seen["status"] == "added keyframe 1"
+    assert "virtual keyframe" not in hud and "keyframe 1:" in hud
+    assert "200th" not in hud and "dots: none" in hud
+
+
+def test_an_undo_is_logged_once(tmp_path):
+    seen = {}
+
+    def body(ctx, app):
+        click(ctx, app.keyframes, (30.0, 240.0))
+        app.undo()
+        ctx.yield_(2)
+        seen["undos"] = [e for e in app.log.entries if e.text.startswith("undid")]
+        seen["both"] = (app.keyframes.status, app.speed.status)
+
+    run_app(body, tmp_path)
+    assert len(seen["undos"]) == 1 and seen["both"][0] == seen["both"][1] == seen["undos"][0].text
+
+
+def test_reset_returns_to_the_file_as_last_saved(tmp_path):
+    from kfeditor.core.scene import load_scene
+    src = tmp_path / "mine.json"
+    s = Scene.default()
+    assert s.path.move(3, (10.0, 250.0)) and s.speed.move(2, (0.3, 0.2))
+    s.save(str(src))
+    seen = {}
+
+    def body(ctx, app):
+        w = app.keyframes
+        click(ctx, w, (30.0, -240.0))                              # an edit
+        ctx.item_click(f"{KW}/{L.BTN_RESET}##path")
+        ctx.item_click(f"{SW}/{L.BTN_RESET}##speed")
+        ctx.yield_(2)
+        seen["path"] = np.array(app.scene.path.points)
+        seen["speed"] = np.array(app.scene.speed.points)
+        seen["status"] = w.status
+        seen["tip"] = w.reset_tip()
+
+    run_app(body, tmp_path, scene=load_scene(str(src)), filename=str(src))
+    saved = load_scene(str(src))
+    assert np.array_equal(seen["path"], saved.path.points) and np.array_equal(seen["speed"], saved.speed.points)
+    assert seen["status"] == "reset to mine.json as last saved" and "mine.json as last saved" in seen["tip"]
+    assert not np.array_equal(seen["path"], Scene.default().path.points)
