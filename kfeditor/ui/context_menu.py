@@ -151,6 +151,10 @@ def gui(win: "CurveWindow") -> None:
     """Draw the menu while it is open (call every frame inside the window)."""
     if not imgui.begin_popup(L.CTX_MENU):
         return
+    if imgui.is_key_pressed(imgui.Key.escape, False) or imgui.get_io().app_focus_lost:
+        imgui.close_current_popup()            # Esc, or a click outside the editor's window
+        imgui.end_popup()
+        return
     menu = getattr(win, "menu", None) or {"index": None, "world": np.zeros(2), "pin_to": None, "why": ""}
     i = menu["index"]
     if i is not None and i >= len(win.curve().points):
@@ -178,14 +182,14 @@ def gui(win: "CurveWindow") -> None:
             if k is None and menu["why"]:
                 imgui.set_item_tooltip(menu["why"])
     else:
-        from kfeditor.ui.curve_window import MODE_KEYS
+        from kfeditor.ui.curve_window import MODE_KEYS, mode_name
         mode = MODE_KEYS[win.insert_mode]
-        if imgui.menu_item(f"Insert {win.noun} here ({mode}){L.CTX_INSERT}", "", False)[0]:
+        if imgui.menu_item(f"Insert {win.noun} here ({mode_name(win.kind, mode)}){L.CTX_INSERT}", "", False)[0]:
             r = win.insert(menu["world"], mode)
             win.app.end_gesture()
             if r:
                 win.selected = r.index
-                win.say_done(f"inserted {win.noun} {r.index} ({mode})", r)
+                win.say_done(f"inserted {win.noun} {r.index} ({mode_name(win.kind, mode)})", r)
     imgui.separator()
     if imgui.menu_item(L.CTX_FIT, "F", False)[0]:
         win.fit()

@@ -44,8 +44,9 @@ def settle_modifiers(app: "EditorApp") -> None:
 def shortcuts(app: "EditorApp") -> None:
     io = imgui.get_io()
     # Not while typing, and not behind a modal (the unsaved-changes
-    # question, the file dialog): the question is about this scene.
-    if io.want_text_input or imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id):
+    # question, the file dialog): the question is about this scene.  A
+    # context menu is no modal: the keys it does not show still act.
+    if io.want_text_input or imgui.internal.get_top_most_popup_modal() is not None:
         return
     ctrl = io.key_ctrl
     if ctrl and imgui.is_key_pressed(imgui.Key.z, False):

@@ -176,3 +176,31 @@ def test_reset_returns_to_the_file_as_last_saved(tmp_path):
     assert np.array_equal(seen["path"], saved.path.points) and np.array_equal(seen["speed"], saved.speed.points)
     assert seen["status"] == "reset to mine.json as last saved" and "mine.json as last saved" in seen["tip"]
     assert not np.array_equal(seen["path"], Scene.default().path.points)
+
+
+def test_esc_closes_the_context_menu_and_it_eats_no_other_key(tmp_path):
+    seen = {}
+
+    def body(ctx, app):
+        from imgui_bundle import imgui
+        w = app.keyframes
+        click(ctx, w, (0.0, 320.0), button=1)                   # empty canvas: the menu opens
+        ctx.yield_()
+        seen["open"] = imgui.is_popup_open(L.CTX_MENU, imgui.PopupFlags_.any_popup_id)
+        ctx.key_press(imgui.Key.escape)
+        ctx.yield_(2)
+        seen["after_esc"] = imgui.is_popup_open(L.CTX_MENU, imgui.PopupFlags_.any_popup_id)
+        click(ctx, w, (0.0, 320.0), button=1)
+        ctx.yield_()
+        ctx.key_press(imgui.Key.end)
+        ctx.yield_(2)
+        seen["frame_after_end"] = app.playback.frame
+        ctx.key_press(imgui.Key.page_up)
+        ctx.yield_(2)
+        seen["frame_after_pageup"] = app.playback.frame
+        seen["frames"] = app.scene.frames
+
+    run_app(body, tmp_path)
+    assert seen["open"] and not seen["after_esc"]
+    assert seen["frame_after_end"] == seen["frames"] - 1
+    assert seen["frame_after_pageup"] == seen["frames"] - 2
