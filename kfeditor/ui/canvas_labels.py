@@ -191,8 +191,12 @@ def speed_axes(rect: Rect, view: Ortho2D, origin: Sequence[float], time_ticks: l
                       TextLabel(time_name, x0 + 8.0, row_y + line_h + 2.0, w, line_h)])
     w = measure("distance")
     top = sy(1.0)
+    # (more places than two: after a Reset's fit the HUD can cover both of the first)
     placer.first_fit([TextLabel("distance", left_edge + 6.0, top - line_h - 4.0, w, line_h),
-                      TextLabel("distance", max(left_edge + 6.0, x0 + 4.0), y0 + 4.0, w, line_h)])
+                      TextLabel("distance", max(left_edge + 6.0, x0 + 4.0), y0 + 4.0, w, line_h),
+                      TextLabel("distance", left_edge + 6.0, top + 4.0, w, line_h),
+                      TextLabel("distance", max(left_edge - 6.0 - w, x0 + 4.0), top - 2 * line_h - 6.0, w, line_h),
+                      TextLabel("distance", left_edge + 6.0, (top + sy(0.0)) / 2 - line_h / 2, w, line_h)])
     for t, s in inner:
         placer.take(at_x(t, s))
     for d in ys:

@@ -315,7 +315,10 @@ def hint(win: "CurveWindow") -> str:
         what = (f"{k} selected: arrows nudge (Shift: 10 px), Del removes, Ctrl+C copies, Esc clears · "
                 if k else "")
         mods = "/".join(mode_name(win.kind, m) for m in ("start", "end", "nearest"))
+        # the window's general hint without what was just said (the click, the drag)
+        said = ("click: insert", "shift/ctrl/alt+click", "drag: move")
+        rest = " · ".join(p for p in win.hint.split(" · ") if not p.lower().startswith(said))
         return (f"{what}click: insert ({mode_name(win.kind, MODE_KEYS[win.insert_mode])}; "
                 f"Shift/Ctrl/Alt+click: {mods})"
-                f" · drag: box select (Shift: add) · Ctrl+A: all · Ctrl+V: paste · " + win.hint)
+                f" · drag: box select (Shift: add) · Ctrl+A: all · Ctrl+V: paste · " + rest)
     return win.hint

@@ -87,6 +87,13 @@ def time_ticks(unit: str, frames: int, fps: float, px_per_t: float, lo: float = 
         text = canvas_labels.fmt(v, step)     # as many decimals as the step needs (0.0001 apart at 1000x)
         label = text if unit != "seconds" else f"{text}s"
         out.append((min(v / per_t, 1.0), label))
+    if hi >= 1.0 and (not out or out[-1][0] < 1.0):
+        # the end of the timeline is labelled even off the step (47 of 48 frames, 1.96 s,
+        # rounded to a tenth of the step), the step's last ticks making room for it
+        while len(out) > 1 and (1.0 - out[-1][0]) * px_per_t < min_px:
+            out.pop()
+        text = canvas_labels.fmt(per_t, step if float(per_t / step).is_integer() else step / 10)
+        out.append((1.0, text if unit != "seconds" else f"{text}s"))
     return out
 
 

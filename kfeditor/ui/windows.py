@@ -266,6 +266,7 @@ class SpeedWindow(CurveWindow):
         self._playhead(dl, x, ax.handle)
         canvas_labels.draw_labels(dl, ax.labels)
         self.axis_label_rects = [lab.rect for lab in ax.labels]
+        self.axis_label_texts = [lab.text for lab in ax.labels]
         self.axis_handle_rect = ax.handle
 
     def _playhead(self, dl, x: float, handle) -> None:

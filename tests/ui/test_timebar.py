@@ -22,7 +22,10 @@ def test_time_ticks_are_whole_units_and_far_enough_apart():
         per_t = {"frames": frames - 1, "seconds": (frames - 1) / fps}.get(unit, 1.0)
         for v, label in ticks:
             value = float(label.rstrip("s"))
-            assert abs(value - v * per_t) <= 1e-9 * max(per_t, 1.0)
+            digits = len(label.rstrip("s").partition(".")[2])
+            # the timeline's end is labelled off the step too (issue 15), rounded to its decimals
+            tol = 0.5 * 10.0 ** -digits if v == 1.0 else 1e-9 * max(per_t, 1.0)
+            assert abs(value - v * per_t) <= tol
             if unit == "frames":
                 assert value == int(value)
     # a zoomed-in frames axis never labels fractions of a frame

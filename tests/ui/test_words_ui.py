@@ -204,3 +204,35 @@ def test_esc_closes_the_context_menu_and_it_eats_no_other_key(tmp_path):
     assert seen["open"] and not seen["after_esc"]
     assert seen["frame_after_end"] == seen["frames"] - 1
     assert seen["frame_after_pageup"] == seen["frames"] - 2
+
+
+def test_hint_says_each_thing_once_and_the_axes_keep_their_names_and_ends(tmp_path):
+    seen = {}
+    scene = Scene.default()
+    scene.frames = 48
+
+    def body(ctx, app):
+        sw, w = app.speed, app.keyframes
+        move_to(ctx, w, (0.0, 320.0))
+        ctx.yield_(2)
+        seen["hint"] = w.hint_text()
+        move_to(ctx, sw, (0.5, 0.5))
+        ctx.yield_(2)
+        seen["speed_hint"] = sw.hint_text()
+        ctx.item_click(f"{SW}/{L.BTN_RESET}##speed")
+        ctx.yield_(3)
+        seen["after_reset"] = list(sw.axis_label_texts)
+        sw.time_units = "frames"
+        ctx.yield_(3)
+        seen["frames"] = list(sw.axis_label_texts)
+        sw.time_units = "seconds"
+        ctx.yield_(3)
+        seen["seconds"] = list(sw.axis_label_texts)
+        screenshot(ctx, "words_axes_seconds")
+
+    run_app(body, tmp_path, scene=scene)
+    for h in (seen["hint"], seen["speed_hint"]):
+        assert h.count("click: insert") == 1, h
+    assert "distance" in seen["after_reset"] and "time" in seen["after_reset"]
+    assert "47" in seen["frames"] and "distance" in seen["frames"]
+    assert f"{47 / 60:.2f}s" in seen["seconds"], seen["seconds"]
