@@ -223,7 +223,10 @@ def equal_distance_problems(pins: Sequence[Pin], d: np.ndarray,
     return out
 
 
-def pin_reason(pins: Pins, k: int, why: str) -> str:
-    """A refusal naming pin ``k`` (its position in sorted order)."""
+def pin_reason(pins: Pins, k: int, why: str, S: np.ndarray | None = None) -> str:
+    """A refusal naming pin ``k`` (its position in sorted order) as a person
+    sees it: by its keyframe's number and, with the speed points ``S``, its
+    time (JSON locations such as ``speed.pins[k]`` are for file messages)."""
     p = pins[k]
-    return f"speed.pins[{k}] (keyframe {p.keyframe} at point {p.point}) would not hold: {why}"
+    at = f" at t = {float(S[p.point, 0]):.4g}" if S is not None and 0 <= p.point < len(S) else ""
+    return f"the pin of keyframe {p.keyframe}{at} would not hold: {why}"

@@ -55,7 +55,7 @@ def _curve_reason(S: np.ndarray, pins: pn.Pins, ks: list[int]) -> str | None:
     why = _segment_reason(S, k)
     for n, p in enumerate(pins):
         if k <= p.point <= k + 3:
-            return pn.pin_reason(pins, n, why)
+            return pn.pin_reason(pins, n, why, S)
     return why
 
 

@@ -42,7 +42,7 @@ def test_group_drag_stops_where_a_pin_would_break_and_refusal_changes_nothing():
     assert not ge.move_keyframes(sc, [7, 8], (8000.0, 0.0)).ok
     assert snap(sc) == before
     r = ge.drag_keyframes(sc, [7, 8], (8000.0, 0.0), precision=0.5)
-    assert r.ok and "stopped" in r.reason and "speed.pins[" in r.reason
+    assert r.ok and "stopped" in r.reason and "the pin of keyframe" in r.reason
     assert 600.0 < sc.path.points[7, 0] < 8600.0
     assert not invalid_segments(sc.speed.points)
 

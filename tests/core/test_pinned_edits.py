@@ -79,7 +79,7 @@ def test_refused_path_edit_names_the_pin_and_changes_nothing():
     # Dragging the last keyframe far away makes keyframe 5's distance tiny:
     # the curve would have to go down after t = 0.2.
     r = te.move_keyframe(sc, 6, (5000.0, 0.0))
-    assert not r.ok and "speed.pins[" in r.reason
+    assert not r.ok and "the pin of keyframe" in r.reason
     assert same(state(sc), before)
 
 
@@ -88,7 +88,7 @@ def test_drag_stops_at_the_last_position_the_pins_allow():
     assert te.pin_at_time(sc, 3, 0.2).ok
     assert te.pin_at_time(sc, 5, 0.4).ok
     r = te.drag_keyframe(sc, 6, (5000.0, 0.0), precision=0.5)
-    assert r.ok and "stopped" in r.reason and "speed.pins[" in r.reason
+    assert r.ok and "stopped" in r.reason and "the pin of keyframe" in r.reason
     x = sc.path.points[6, 0]
     assert 500.0 < x < 5000.0
     assert not invalid_segments(sc.speed.points)

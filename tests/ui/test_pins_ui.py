@@ -39,13 +39,13 @@ def test_a_pinned_keyframe_stays_at_its_time_while_the_path_is_dragged(tmp_path)
         a = np.array(scene.path.points[2])                  # keyframe 2, before the pinned 3
         drag(ctx, w, a, a + (0.0, 120 * px), steps=8)
         moved_px = float(np.hypot(*(scene.path.points[2] - a))) / px
-        assert moved_px >= 100 or "speed.pins[0]" in w.status
+        assert moved_px >= 100 or "the pin of keyframe 3" in w.status
         assert scene.pins[0].keyframe == 3 and pin_error(scene) < 1e-9
         screenshot(ctx, "pins_drag_held")
         # much further: the curve cannot hold the pin; the drag stops and says which pin
         b = np.array(scene.path.points[2])
         drag(ctx, w, b, b + (0.0, 500 * px), steps=10)
-        assert "speed.pins[0]" in w.status and w.status_is_error
+        assert "the pin of keyframe 3" in w.status and w.status_is_error
         assert pin_error(scene) < 1e-9 and len(scene.pins) == 1
         assert float(np.hypot(*(scene.path.points[2] - b))) / px < 480     # stopped short
         screenshot(ctx, "pins_drag_stopped")
