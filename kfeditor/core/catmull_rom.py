@@ -220,19 +220,20 @@ VISIBLE_PIECE_PX = 3.0
 _SPLIT = 16
 
 
-def needs_window(C: np.ndarray, scale: ArrayLike, cap: int = 512, budget: int = 20_000) -> bool:
-    """Whether drawing every segment of ``C`` whole at ``scale`` (pixels per
-    unit along x and y) would cost more than what is on screen: some segment
-    longer than ``cap`` lines of a few pixels, or more than ``budget`` lines
-    in all.  Then :func:`visible_polyline` draws what is in view instead."""
-    C = np.asarray(C, dtype=np.float64)
-    if len(C) == 0:
+def needs_window(points: ArrayLike, scale: ArrayLike, cap: int = 512, budget: int = 20_000) -> bool:
+    """Whether drawing every segment whole at ``scale`` (pixels per unit
+    along x and y) would cost more than what is on screen: some segment
+    longer than ``cap`` lines of :data:`VISIBLE_PIECE_PX`, or more than
+    ``budget`` such lines in all, by the original design's length estimate
+    ``(|K0K1| + 4 |K1K2| + |K2K3|) / 6`` of each segment in pixels
+    (``points``: the ``(n, 2)`` control points).  Then
+    :func:`visible_polyline` draws what is in view instead."""
+    P = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    if len(P) < 4:
         return False
-    s = np.asarray(scale, dtype=np.float64)
-    B = _bezier_points(C) * s
-    est = norms(np.diff(B, axis=1)).sum(axis=1)         # control polygon length, px: >= the arc
-    est = np.nan_to_num(est, nan=0.0, posinf=np.inf)
-    return bool(np.any(est > cap * VISIBLE_PIECE_PX) or est.sum() > budget * VISIBLE_PIECE_PX)
+    ch = norms(np.diff(P, axis=0) * np.asarray(scale, dtype=np.float64))
+    est = np.nan_to_num((ch[:-2] + 4.0 * ch[1:-1] + ch[2:]) / 6.0, nan=0.0, posinf=np.inf)
+    return bool(est.max() > cap * VISIBLE_PIECE_PX or est.sum() > budget * VISIBLE_PIECE_PX)
 
 
 def _bezier_points(C: np.ndarray) -> np.ndarray:

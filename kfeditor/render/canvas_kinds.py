@@ -157,8 +157,7 @@ class CanvasKind:
         None at ordinary zooms: the whole curve, built once per scale."""
         need_key = (id(curve), int(getattr(curve, "revision", 0)), _scale(view))
         if getattr(self, "_need", (None, False))[0] != need_key:
-            C = getattr(curve, "coefficients", None)
-            self._need = (need_key, C is not None and len(C) > 0 and cr.needs_window(C, _scale(view)))
+            self._need = (need_key, cr.needs_window(curve.points, _scale(view)))
         if not self._need[1]:
             return None
         tw, th = view.width / float(view.scale[0]), view.height / float(view.scale[1])

@@ -29,7 +29,7 @@ def test_points_follow_the_visible_length_and_stay_fine(points, scale):
     C = path.coefficients
     c = cr.evaluate(C[len(C) // 2], np.array([0.37]))[0]       # the view centred on the path
     win = window_at(c, scale)
-    assert cr.needs_window(C, (scale, scale))
+    assert cr.needs_window(path.points, (scale, scale))
     pl = cr.visible_polyline(C, (scale, scale), win)
     # the same drawn six times finer: its length inside the window, in px, is the visible length
     fine = cr.visible_polyline(C, (scale, scale), win, piece_px=cr.VISIBLE_PIECE_PX / 6)
@@ -50,9 +50,9 @@ def test_points_follow_the_visible_length_and_stay_fine(points, scale):
 
 
 def test_ordinary_zoom_needs_no_window():
-    C = Scene.default().path.coefficients
-    assert not cr.needs_window(C, (1.0, 1.0))
-    assert not cr.needs_window(np.zeros((0, 4, 2)), (1e6, 1e6))
+    P = Scene.default().path.points
+    assert not cr.needs_window(P, (1.0, 1.0))
+    assert not cr.needs_window(np.zeros((0, 2)), (1e6, 1e6))
 
 
 def test_off_screen_segments_are_one_chord_each():
