@@ -236,3 +236,24 @@ def test_hint_says_each_thing_once_and_the_axes_keep_their_names_and_ends(tmp_pa
     assert "distance" in seen["after_reset"] and "time" in seen["after_reset"]
     assert "47" in seen["frames"] and "distance" in seen["frames"]
     assert f"{47 / 60:.2f}s" in seen["seconds"], seen["seconds"]
+
+
+def test_pin_now_refusal_names_the_frames_that_hold(tmp_path):
+    seen = {}
+    scene = Scene.default()
+    scene.frames = 48
+
+    def body(ctx, app):
+        from kfeditor.ui import context_menu
+        w = app.keyframes
+        app.playback.seek_frame(40)
+        ctx.yield_()
+        r = context_menu.pin_keyframe_now(w, 3)
+        seen["ok"], seen["status"], seen["pins"] = bool(r), w.status, app.scene.pins
+
+    run_app(body, tmp_path, scene=scene)
+    from kfeditor.core import timed_edits as te
+    lo, hi = te.pin_frame_range(scene, 3)
+    assert not seen["ok"] and seen["pins"] == ()
+    assert seen["status"].startswith("cannot pin keyframe 3 at frame 40: the curve from")
+    assert seen["status"].count("cannot") == 1 and f"frames {lo} to {hi}" in seen["status"]
