@@ -151,8 +151,8 @@ def gui(win: "CurveWindow") -> None:
     """Draw the menu while it is open (call every frame inside the window)."""
     if not imgui.begin_popup(L.CTX_MENU):
         return
-    if imgui.is_key_pressed(imgui.Key.escape, False) or imgui.get_io().app_focus_lost:
-        imgui.close_current_popup()            # Esc, or a click outside the editor's window
+    if imgui.is_key_pressed(imgui.Key.escape, False):
+        imgui.close_current_popup()
         imgui.end_popup()
         return
     menu = getattr(win, "menu", None) or {"index": None, "world": np.zeros(2), "pin_to": None, "why": ""}

@@ -199,11 +199,13 @@ def test_esc_closes_the_context_menu_and_it_eats_no_other_key(tmp_path):
         ctx.yield_(2)
         seen["frame_after_pageup"] = app.playback.frame
         seen["frames"] = app.scene.frames
+        seen["still_open"] = imgui.is_popup_open(L.CTX_MENU, imgui.PopupFlags_.any_popup_id)
 
     run_app(body, tmp_path)
     assert seen["open"] and not seen["after_esc"]
     assert seen["frame_after_end"] == seen["frames"] - 1
     assert seen["frame_after_pageup"] == seen["frames"] - 2
+    assert seen["still_open"]                                    # the keys acted, the menu stayed
 
 
 def test_hint_says_each_thing_once_and_the_axes_keep_their_names_and_ends(tmp_path):
