@@ -111,3 +111,24 @@ def test_insert_preview_dashes_only_what_is_on_the_canvas():
     dashed(dl, np.array([[0.0, 0.0], [120.0, 0.0]]), 0)
     assert [round(a[0], 9) for a, _ in dl.lines] == [0.0, 12.0, 24.0, 36.0, 48.0, 60.0, 72.0, 84.0, 96.0, 108.0]
     assert all(abs(b[0] - a[0] - DASH_PX) < 1e-9 for a, b in dl.lines)
+
+
+def test_speed_canvas_zoomed_to_the_clamp_stays_bounded(tmp_path):
+    seen = {}
+
+    def body(ctx, app):
+        sw = app.speed
+        move_to(ctx, sw, (0.5, float(app.scene.speed.distance(0.5))))
+        ctx.yield_(2)
+        base = rss_mb()
+        wheel(ctx, 240, 1.0)
+        ctx.yield_(3)
+        seen["scale"] = sw.canvas.view.scale.copy()
+        seen["vertices"] = len(sw.painter._renderer.geometry.vertices)
+        seen["rss"] = rss_mb() - base
+        screenshot(ctx, "deep_zoom_speed")
+
+    app = run_app(body, tmp_path)
+    assert not app.exceptions
+    assert np.all(seen["scale"] == MAX_SCALE)
+    assert seen["vertices"] < 60_000 and seen["rss"] < 50, seen
