@@ -61,15 +61,24 @@ def dashed(dl: imgui.ImDrawList, pts: np.ndarray, col: int, width: float = 2.0,
     t0, t1 = np.zeros(len(seg)), np.ones(len(seg))
     if clip is not None:
         t0, t1 = _clip_params(a, seg, clip)
-    for i in np.flatnonzero((t1 > t0) & (length > 0.0)).tolist():
-        r0, r1 = run[i] + t0[i] * length[i], run[i] + t1[i] * length[i]
-        first = int(np.floor(r0 / (2.0 * DASH_PX)))
-        starts = np.arange(first, int(np.floor(r1 / (2.0 * DASH_PX))) + 1) * (2.0 * DASH_PX)
-        lo, hi = np.maximum(starts, r0), np.minimum(starts + DASH_PX, r1)
-        keep = hi > lo
-        for q, r in zip(((lo[keep] - run[i]) / length[i]).tolist(), ((hi[keep] - run[i]) / length[i]).tolist()):
-            p, e = a[i] + q * seg[i], a[i] + r * seg[i]
-            dl.add_line(imgui.ImVec2(float(p[0]), float(p[1])), imgui.ImVec2(float(e[0]), float(e[1])), col, width)
+    i = np.flatnonzero((t1 > t0) & (length > 0.0))
+    if len(i) == 0:
+        return
+    # the dashes (every 2 DASH_PX of arc length, DASH_PX long) over each visible piece, all at once
+    r0, r1 = run[i] + t0[i] * length[i], run[i] + t1[i] * length[i]
+    first = np.floor(r0 / (2.0 * DASH_PX)).astype(np.int64)
+    count = np.floor(r1 / (2.0 * DASH_PX)).astype(np.int64) - first + 1
+    seg_of = np.repeat(np.arange(len(i)), count)
+    j = np.repeat(first, count) + np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
+    lo = np.maximum(j * (2.0 * DASH_PX), r0[seg_of])
+    hi = np.minimum(j * (2.0 * DASH_PX) + DASH_PX, r1[seg_of])
+    keep = hi > lo
+    k = i[seg_of[keep]]
+    q = ((lo[keep] - run[k]) / length[k])[:, None]
+    r = ((hi[keep] - run[k]) / length[k])[:, None]
+    starts, ends = (a[k] + q * seg[k]).tolist(), (a[k] + r * seg[k]).tolist()
+    for (px, py), (ex, ey) in zip(starts, ends):
+        dl.add_line(imgui.ImVec2(px, py), imgui.ImVec2(ex, ey), col, width)
 
 
 def _clip_params(a: np.ndarray, seg: np.ndarray, clip: tuple[float, float, float, float]
