@@ -59,7 +59,7 @@ def _curve_reason(S: np.ndarray, pins: pn.Pins, ks: list[int]) -> str | None:
     return why
 
 
-def _held_reason(scene: Scene, pins: pn.Pins, d: np.ndarray, S_old: np.ndarray) -> tuple[str | None, np.ndarray]:
+def _held_reason(pins: pn.Pins, d: np.ndarray, S_old: np.ndarray) -> tuple[str | None, np.ndarray]:
     """Can the speed curve hold ``pins`` at distances ``d``?  Returns
     (refusal or None, healed points)."""
     if not pins:
@@ -107,7 +107,7 @@ def _move_check(scene: Scene, i: int, p: np.ndarray) -> tuple[str | None, np.nda
     if not seg.sum() > 0.0:
         return "a path of length 0 cannot hold pins (every keyframe would be at distance 0)", scene.speed.points
     d = pn.distances_from_lengths(seg, np.array([q.keyframe for q in pins]))
-    return _held_reason(scene, pins, d, np.asarray(scene.speed.points))
+    return _held_reason(pins, d, np.asarray(scene.speed.points))
 
 
 def _reheal(scene, i: int, old: np.ndarray) -> str | None:
@@ -119,7 +119,7 @@ def _reheal(scene, i: int, old: np.ndarray) -> str | None:
     if not pins:
         return None
     d = pn.pinned_distances(scene.path, pins)
-    why, S = _held_reason(scene, pins, d, np.asarray(scene.speed.points))
+    why, S = _held_reason(pins, d, np.asarray(scene.speed.points))
     if why is not None:
         scene.path.move(i, old)
         return why
@@ -207,7 +207,7 @@ def _path_edit(scene: Scene, apply, remap) -> EditResult:
         if not path.length > 0.0:
             why = "a path of length 0 cannot hold pins (every keyframe would be at distance 0)"
         else:
-            why, S = _held_reason(scene, pins, pn.pinned_distances(path, pins), np.asarray(scene.speed.points))
+            why, S = _held_reason(pins, pn.pinned_distances(path, pins), np.asarray(scene.speed.points))
     if why:
         path.set_points(old_P, old_alpha)
         return EditResult.refused(why)
@@ -330,7 +330,7 @@ def pin(scene: Scene, i: int, j: int) -> EditResult:
     probs = pn.structure_problems(pins, scene.path.n_points, scene.speed.n_points, scene.path.length)
     if probs:
         return EditResult.refused(f"cannot pin: {probs[0].message}")
-    why, S = _held_reason(scene, pins, pn.pinned_distances(scene.path, pins), np.asarray(scene.speed.points))
+    why, S = _held_reason(pins, pn.pinned_distances(scene.path, pins), np.asarray(scene.speed.points))
     if why:
         return EditResult.refused(f"cannot pin: {why}")
     scene.pins = pins
@@ -401,7 +401,8 @@ def pin_time_range(scene: Scene, i: int, tol: float = 1e-9) -> tuple[float, floa
         return None
     k = pn.pin_of_keyframe(scene.pins, i)
     start = [float(scene.speed.points[scene.pins[k].point, 0])] if k is not None else []
-    times = scene.keyframe_times()
+    local = getattr(scene, "keyframe_local_times", None)     # pins are in the object's local time
+    times = local() if local is not None else scene.keyframe_times()
     if i - 1 < len(times):
         start.append(float(times[i - 1]))
     start += [j / 64 for j in range(1, 64)]

@@ -6,15 +6,6 @@
                 markers a constant size in pixels at any zoom).
 """
 
-# Full-screen triangle (used by the texture copy below).
-GRID_VS = """
-#version 330 core
-void main() {
-    vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
-    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
-}
-"""
-
 # Grid lines without any vertex buffer: instance i is the 1-pixel-wide line
 # at u_first + i * u_spacing (framebuffer pixels) across the whole viewport,
 # so panning and zooming only change uniforms.
@@ -27,11 +18,12 @@ uniform float u_spacing;      // pixels between lines
 uniform int u_first_index;    // index of instance 0 in the major cycle
 uniform int u_every;          // a major line every u_every lines
 uniform vec2 u_span;          // extent along the line, pixels (from, to)
+uniform float u_width;        // whole pixels across (the content scale, rounded)
 flat out int v_major;
 void main() {
     vec2 c = vec2(float(gl_VertexID & 1), float((gl_VertexID >> 1) & 1));
     float pos = u_first + float(gl_InstanceID) * u_spacing;
-    float across = pos - 0.5 + c.x;
+    float across = pos - 0.5 + c.x * u_width;
     float along = mix(u_span.x, u_span.y, c.y);
     vec2 p = (u_axis == 0) ? vec2(across, along) : vec2(along, across);
     gl_Position = vec4(p / u_viewport * 2.0 - 1.0, 0.0, 1.0);
@@ -201,14 +193,6 @@ void main() {
     if (c.a == 0.0) discard;
     frag = c;
 }
-"""
-
-# Copy a same-size texture into the bound framebuffer (under a scissor).
-COPY_FS = """
-#version 330 core
-uniform sampler2D u_tex;
-out vec4 frag;
-void main() { frag = texelFetch(u_tex, ivec2(gl_FragCoord.xy), 0); }
 """
 
 # A textured rectangle given in framebuffer pixels (the blue teapot image).

@@ -22,6 +22,7 @@ of the first frame in which no item is active any more.
 """
 from __future__ import annotations
 
+import json
 import os
 import sys
 import time
@@ -33,14 +34,24 @@ from imgui_bundle import hello_imgui, imgui, immapp
 from kfeditor.core.allocator import keep_large_blocks
 from kfeditor.core.edits import EditResult
 from kfeditor.core.playback import Playback
-from kfeditor.core.scene import Scene, load_scene
+from kfeditor.core.scene import Scene, SceneObject, load_scene
 from kfeditor.ui import labels as L
+from kfeditor.ui import selection, tools
 from kfeditor.ui.compositor import Compositor
-from kfeditor.ui.desktop import FileDrops, LayoutGuard, WindowTitle, display_problem, no_window_message
+from kfeditor.ui.desktop import (
+    FileDrops,
+    LayoutGuard,
+    SplitKeeper,
+    WindowTitle,
+    display_problem,
+    no_window_message,
+)
 from kfeditor.ui.document import Document, RecentFiles, RecoveryStore
+from kfeditor.ui.export_dialog import ExportDialog
 from kfeditor.ui.file_dialog import FileDialog
 from kfeditor.ui.menus import menus, settle_modifiers, shortcuts
 from kfeditor.ui.message_log import MessageLog, log_window
+from kfeditor.ui.object_list import ObjectList
 from kfeditor.ui.popups import Popups
 from kfeditor.ui.sessions import FileSession
 from kfeditor.ui.windows import CurveWindow, KeyframesWindow, SpeedWindow
@@ -62,16 +73,18 @@ class EditorApp:
         keep_large_blocks()             # per-frame numpy temporaries without page faults (core/allocator.py)
         self.log = MessageLog()         # everything the status lines and pop-ups said (View > Messages)
         self.doc = Document(scene if scene is not None else Scene.default(), filename)
-        self.playback = Playback(self.scene)
+        self.playback = Playback(self.doc.scene)
         self.compositor = Compositor()
         self.keyframes = KeyframesWindow(self)
         self.speed = SpeedWindow(self)
+        self.objects = ObjectList(self)     # the object bar of the Keyframes window (issue 21)
         self.file_dialog = FileDialog()
         self.session = FileSession(self.doc, RecoveryStore(data_dir), RecentFiles(data_dir),
                                    choose_file=self.file_dialog.open, on_replace=self._after_replace,
                                    note=self.keyframes.say, offer_recovery=offer_recovery,
                                    on_error=lambda text: self.log.add("File", text, error=True))
         self.popups = Popups(self)
+        self.export_dialog = ExportDialog(self)    # File > Export animation...
         self.title_bar = WindowTitle()
         self.drops = FileDrops()
         self.window_size = window_size
@@ -86,12 +99,16 @@ class EditorApp:
         self.exception_text = ""            # what the exception pop-up says
         self._last_clock: float | None = None
         self.layout_guard = LayoutGuard()   # a too narrow canvas window gets the default layout back
+        self.split_keeper = SplitKeeper()   # the split keeps its proportion when the window is resized
         self._quit_asked = False
 
     # -- small accessors ---------------------------------------------------------
     @property
-    def scene(self) -> Scene:
-        return self.doc.scene
+    def scene(self) -> SceneObject:
+        """The object being edited (the scene's first one, for now): it has
+        the path, the speed curve, the pins, and reads and sets the shared
+        timeline's frames, fps and loop.  The whole scene is ``doc.scene``."""
+        return self.doc.active
 
     @property
     def time(self) -> float:
@@ -113,8 +130,11 @@ class EditorApp:
     def title(self) -> str:
         return self.title_bar.text
 
-    def scene_key(self) -> tuple[int, int]:
-        return (self.doc.generation, self.scene.revision)
+    def scene_key(self) -> tuple[int, int, int]:
+        """Changes with the active object's every change, a switch to another
+        object, and a New / Open."""
+        obj = self.scene
+        return (self.doc.generation, obj.uid, obj.revision)
 
     def windows(self) -> tuple[CurveWindow, CurveWindow]:
         return (self.keyframes, self.speed)
@@ -133,13 +153,21 @@ class EditorApp:
         may wait for queries (``Path.defer_rows``), unless the scene has pins,
         which are checked against complete lengths; any other edit (a pin
         set mid-drag, a typed value) completes the table first."""
-        path = self.scene.path
-        if defer_rows and not self.scene.pins:
+        obj = self.scene
+        if obj.locked and not getattr(operation, "timeline_only", False):
+            result = EditResult.refused(f"{json.dumps(obj.name, ensure_ascii=False)} is locked: "
+                                        f"unlock it to change it")
+            if window is not None:
+                window.say(f"{refused or 'cannot ' + label}: {result.reason}", error=True)
+            return result
+        path = obj.path
+        if defer_rows and not obj.pins:
             path.defer_rows = True
         elif path.defer_rows:
             path.settle()
-        result = operation(self.scene)
+        result = operation(obj)
         if result.ok:
+            self.doc.adopt(obj)
             if self.gesture is None:
                 self.doc.commit(label)
         elif window is not None:
@@ -147,6 +175,44 @@ class EditorApp:
             # already says what was refused, so say it once.
             window.say(f"{refused or 'cannot ' + label}: {result.why}", error=True)
         return result
+
+    def edit_objects(self, label: str, operation: Callable[[Scene], EditResult], *,
+                     window: CurveWindow | None = None, refused: str | None = None,
+                     activate: bool = True) -> EditResult:
+        """Apply ``operation(doc.scene)``, an edit of the whole scene (the
+        object list: add, delete, rename, reorder, span, visible, locked):
+        one undo step like :meth:`edit` (or part of the open gesture).  The
+        core refuses what a locked object does not allow.  With ``activate``
+        the object the result names (``result.index``) becomes the active one."""
+        self.doc.remember_active()
+        result = operation(self.doc.scene)
+        if result.ok:
+            if activate and result.index is not None:
+                self.doc.set_active(result.index)
+            if self.gesture is None:
+                self.doc.commit(label)
+        elif window is not None:
+            window.say(f"{refused or 'cannot ' + label}: {result.reason}", error=True)
+        return result
+
+    def set_active(self, index: int) -> None:
+        """Make object ``index`` the one the windows edit (not an edit: no undo step)."""
+        before = self.scene
+        if self.doc.set_active(index) is not before:
+            self._active_changed()
+
+    def cycle_active(self, step: int = 1) -> None:
+        """Tab / Shift+Tab."""
+        before = self.scene
+        if self.doc.cycle_active(step) is not before:
+            self._active_changed()
+            self.keyframes.say(f"editing {json.dumps(self.scene.name, ensure_ascii=False)}")
+
+    def _active_changed(self) -> None:
+        self.end_gesture()
+        for w in self.windows():
+            w.reset_interaction()
+        self.speed.canvas.needs_fit = True      # each object has its own speed curve and span
 
     def begin_gesture(self, label: str) -> None:
         """Edits from now on make one undo step, ``label``, when the gesture ends."""
@@ -165,19 +231,28 @@ class EditorApp:
     def undo(self) -> None:
         self._cancel_gestures()
         label = self.doc.history.undo_label
+        kept = [selection.remember(w) for w in self.windows()]
         if self.doc.undo():
-            self._after_restore(f"undid {label}")
+            self._after_restore(f"undid {label}", kept)
 
     def redo(self) -> None:
         self._cancel_gestures()
         label = self.doc.history.redo_label
+        kept = [selection.remember(w) for w in self.windows()]
         if self.doc.redo():
-            self._after_restore(f"redid {label}")
+            self._after_restore(f"redid {label}", kept)
 
-    def _after_restore(self, note: str) -> None:
-        self.log.add(L.BOTH_WINDOWS, note)          # said by both status lines, logged once
-        for w in self.windows():
-            w.selected = w.hover = None
+    def _after_restore(self, note: str, kept: list | None = None) -> None:
+        """After an undo / redo: each window keeps the selection whose points
+        still exist; the note is said by both status lines, logged once."""
+        self.objects.reset_interaction()
+        self.log.add(L.BOTH_WINDOWS, note)
+        for k, w in enumerate(self.windows()):
+            w.hover = None
+            if kept is None:
+                w.selected = None
+            else:
+                selection.restore(w, kept[k])
             w.say(note, log=False)
 
     def _cancel_gestures(self) -> None:
@@ -197,6 +272,10 @@ class EditorApp:
 
     def scrub(self, t: float) -> None:
         self.playback.scrub(t)
+
+    def stop_idling_override(self) -> None:
+        """An export ended: idle again unless playing."""
+        self._update_idling()
 
     def _update_idling(self) -> None:
         if self.params is not None:
@@ -224,10 +303,12 @@ class EditorApp:
 
     def _after_replace(self) -> None:
         self.gesture = None
-        self.playback = Playback(self.scene)
+        self.objects.reset_interaction()
+        self.playback = Playback(self.doc.scene)
         self._update_idling()
         for w in self.windows():
             w.reset_interaction()
+            w.tool = tools.default_tool(w)          # a scene of two keyframes or more opens in Select
             w.canvas.needs_fit = True
             w.say("")
 
@@ -249,6 +330,7 @@ class EditorApp:
 
     def before_exit(self) -> None:
         self.session.before_exit()
+        self.export_dialog.release()
         for w in self.windows():
             w.painter.release()
 
@@ -263,12 +345,6 @@ class EditorApp:
         if not self.exception_text:
             self.exception_text = (f"{type(exc).__name__} in {where}: {exc}\n\n"
                                    f"Your scene is kept. A recovery copy was written to\n{self.recovery.file}")
-
-    @property
-    def gui_seconds(self) -> float:
-        """Seconds in our frame callbacks (start, windows and menus, end), not the background."""
-        s = self.seconds
-        return s["frame start"] + s["gui"] + s["frame end"]
 
     def guarded(self, where: str, fn: Callable[[], None]) -> None:
         """Run one part of the GUI; an exception is shown, never fatal."""
@@ -332,6 +408,7 @@ class EditorApp:
         self.compositor.begin_gui()       # popups and dialogs are opaque
         self.layout_guard.check(self.params, [w.title for w in self.windows()])
         settle_modifiers(self)
+        self.split_keeper.update([w.title for w in self.windows()])
         shortcuts(self)
         self.popups.gui()
         log_window(self.log)

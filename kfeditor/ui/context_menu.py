@@ -73,6 +73,16 @@ def _edit_and_say(win: "CurveWindow", label: str, op: Callable[["Scene"], EditRe
     return r
 
 
+def span_time(win: "CurveWindow", t: float, what: str) -> tuple[float | None, EditResult | None]:
+    """Global time ``t`` as the active object's local pin time
+    (``span_axis.pin_time``), or the refusal, said in the window."""
+    from kfeditor.ui.span_axis import pin_time
+    local, refused = pin_time(win.app.scene, float(t), what)
+    if refused is not None:
+        win.say(refused.reason, error=True)
+    return local, refused
+
+
 def pin_point(win: "CurveWindow", j: int, i: int | None = None) -> EditResult:
     """Pin speed point ``j`` (to keyframe ``i``, default the candidate)."""
     scene = win.app.scene
@@ -89,17 +99,53 @@ def pin_point(win: "CurveWindow", j: int, i: int | None = None) -> EditResult:
 def pin_keyframe_now(win: "CurveWindow", i: int) -> EditResult:
     """Pin keyframe ``i`` at the current time (``timed_edits.pin_at_time``);
     a refusal also names the frames where the pin would hold."""
-    t = win.app.time
+    g = win.app.time
+    obj = win.app.scene
+    N = obj.frames
+    t, refused = span_time(win, g, f"cannot pin keyframe {i}")
+    if refused is not None:
+        return refused
+    local = "" if t == g else f" (local time {t:.4g})"
     r = win.edit("pin at current time", lambda s: te.pin_at_time(s, i, t), report=False)
     if r:
-        win.say(f"keyframe {i} pinned at t = {t:.4g}")
+        win.say(f"keyframe {i} pinned at t = {g:.4g}{local}")
         return r
-    span = te.pin_frame_range(win.app.scene, i) if 2 <= i <= win.app.scene.path.n_points - 3 else None
+    interior = 2 <= i <= obj.path.n_points - 3
+    span = pin_frames(obj, i) if interior else None
     more = (f" (it holds at frames {span[0]} to {span[1]})" if span is not None
-            else " (no frame holds it with the speed curve as it is)" if 2 <= i <= win.app.scene.path.n_points - 3
+            else " (no frame holds it with the speed curve as it is)" if interior
             else "")
-    _refusal(win, r, f"cannot pin keyframe {i} at frame {win.app.time * (win.app.scene.frames - 1):.4g}", more)
+    _refusal(win, r, f"cannot pin keyframe {i} at frame {g * (N - 1):.4g}", more)
     return r
+
+
+def pin_frames(obj: "Scene", i: int) -> tuple[int, int] | None:
+    """The whole frames of the timeline (global time ``k / (frames - 1)``)
+    at which keyframe ``P[i]`` of the active object could be pinned, as
+    ``(first, last)``, or None: ``timed_edits.pin_frame_range`` where the
+    object's span is the whole timeline, else its local time range taken to
+    global frames and each end checked there."""
+    import math
+
+    from kfeditor.ui.span_axis import local_time_at, span_of, to_global
+    a, b = span_of(obj)
+    if (a, b) == (0.0, 1.0):
+        return te.pin_frame_range(obj, i)
+    rng = te.pin_time_range(obj, i)
+    if rng is None:
+        return None
+    N = obj.frames
+    lo = max(1, math.ceil(to_global(obj, rng[0]) * (N - 1) - 1e-9))
+    hi = min(N - 2, math.floor(to_global(obj, rng[1]) * (N - 1) + 1e-9))
+
+    def holds(k: int) -> bool:
+        g = k / (N - 1)
+        return a < g < b and te.pin_holds_at(obj, i, local_time_at(obj, g))
+    while lo <= hi and not holds(lo):
+        lo += 1
+    while hi >= lo and not holds(hi):
+        hi -= 1
+    return (lo, hi) if lo <= hi else None
 
 
 def unpin(win: "CurveWindow", i: int) -> EditResult:

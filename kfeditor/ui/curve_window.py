@@ -1,9 +1,11 @@
 """What both editor windows share (``CurveWindow``): the toolbar's insert
 mode, selection, hover, the drag gesture and the status line.
 
-Mouse rules: click on empty canvas to insert (where depends on the insert
-mode, or a modifier: Shift = at the start, Ctrl = at the end, Alt = into
-the nearest segment), click a point to select it (Shift: toggle), drag on
+Mouse rules (``tools``): in Add, click on empty canvas to insert (where
+depends on the insert mode, or a modifier: Shift = at the start, Ctrl = at
+the end, Alt = into the nearest segment); in Select a click there
+deselects and a double-click inserts into the nearest segment; in both,
+click a point to select it (Shift: toggle), drag on
 empty canvas to box-select (Shift: add), drag a point to move the
 selection (Ctrl or the Snap toggle: snap), arrows nudge it, Delete removes
 it, Ctrl+A / Esc select all / none, Ctrl+C / Ctrl+V copy and paste
@@ -22,6 +24,7 @@ starts, its edits applied live, one undo step when it ends.
 """
 from __future__ import annotations
 
+import json
 import time
 from typing import TYPE_CHECKING, Callable, Iterable
 
@@ -33,7 +36,7 @@ from kfeditor.core import group_edits as ge
 from kfeditor.core import timed_edits as te
 from kfeditor.core.edits import EditResult
 from kfeditor.core.view import resolvable_max_scale
-from kfeditor.ui import canvas_labels, clipboard, context_menu
+from kfeditor.ui import canvas_labels, clipboard, context_menu, tools
 from kfeditor.ui import labels as L
 from kfeditor.ui import selection as sel
 from kfeditor.ui.canvas import Canvas
@@ -98,6 +101,7 @@ class CurveWindow:
         self._snapped_at: np.ndarray | None = None
         self.numeric = NumericFields()
         self.preview = InsertPreview()
+        self.tool = tools.default_tool(self)   # Select or Add (``tools``)
         self.status = ""
         self.status_is_error = False
         self._status_at = 0.0
@@ -133,7 +137,8 @@ class CurveWindow:
                  if r.removed_pins else text)
 
     def marker_radius(self, i: int) -> float:
-        return self.hit_radius_px
+        """Hit radius of point ``i`` in screen pixels (logical ones times the content scale)."""
+        return self.hit_radius_px * self.canvas.px
 
     # -- the selection -------------------------------------------------------
     @property
@@ -224,6 +229,7 @@ class CurveWindow:
                 self.fit()
         else:
             self.selected = None
+            self.preview.refused_click()     # its note turns red (hovering alone never shows red)
         return r
 
     def preview_blocked(self) -> bool:
@@ -263,28 +269,27 @@ class CurveWindow:
             self.say_done(done, r)
 
     def clear(self) -> None:
-        self._whole_curve_edit("clear", OPS[self.kind]["clear"], L.WHOLE_EDITS[self.kind]["clear"][1])
+        """Clear the active object's curve (only that object's: said so in a scene of several)."""
+        from kfeditor.ui.object_list import whole_message
+        self._whole_curve_edit("clear", OPS[self.kind]["clear"], whole_message(self, "clear"))
         self.fit()
 
     def reset(self) -> None:
-        """Back to the curve as the file was last saved, or to the start-up
-        (demo) curve for a scene that has no file."""
-        doc = self.app.doc
-        if doc.saved_state is not None:
-            from kfeditor.core.scene import Scene
-            ref = Scene()
-            ref.restore(doc.saved_state)
-            self._whole_curve_edit("reset", lambda s: te.reset_to(s, ref, self.kind),
-                                   f"reset to {doc.display_name} as last saved")
-        else:
-            self._whole_curve_edit("reset", OPS[self.kind]["reset"], L.WHOLE_EDITS[self.kind]["reset"][1])
+        """The active object's curve as the file last saved holds it (that
+        object matched by name), else the start-up one (``object_list.reset_operation``)."""
+        from kfeditor.ui.object_list import reset_operation, whole_message
+        op, from_file = reset_operation(self)
+        self._whole_curve_edit("reset", op, whole_message(self, "reset", from_file))
         self.fit()          # the restored points (virtual ones too) in view
 
     def reset_tip(self) -> str:
+        """Reset's tooltip: where it goes back to (the file as last saved, or the start-up curve)."""
         doc = self.app.doc
-        if doc.saved_state is not None:
+        if doc.saved_objects.get(self.app.scene.key) is not None:
             what = "keyframes" if self.kind == "path" else "speed curve"
-            return f"Back to the {what} of {doc.display_name} as last saved"
+            who = (f" of {json.dumps(self.app.scene.name, ensure_ascii=False)}"
+                   if len(doc.scene.objects) > 1 else "")
+            return f"Back to the {what}{who} in {doc.display_name} as last saved"
         return L.WHOLE_EDITS[self.kind]["reset"][0]
 
     def toggle_pin(self, i: int) -> None:
@@ -295,11 +300,11 @@ class CurveWindow:
 
     # -- the frame -----------------------------------------------------------
     def toolbar_edit_tools(self, first_on_line: bool = True) -> None:
-        """Insert mode, Clear, Reset, Fit; wraps (``flow``) in narrow windows."""
-        for k, name in enumerate(L.INSERT_MODES):
+        """Tools, insert mode, Clear, Reset, Fit; wraps (``flow``) in narrow windows."""
+        tools.toolbar(self, first_on_line)
+        for name in L.INSERT_MODES:
             shown = L.SPEED_MODE_NAMES[name] if self.kind == "speed" else name
-            if k or not first_on_line:
-                flow(radio_w(shown))
+            flow(radio_w(shown))
             if imgui.radio_button(f"{shown}##{self.kind}", self.insert_mode == name):
                 self.insert_mode = name
             imgui.set_item_tooltip((L.SPEED_MODE_TIPS if self.kind == "speed" else L.MODE_TIPS)[name])
@@ -383,15 +388,18 @@ class CurveWindow:
         elif not cv.hovered:
             self.hover = None
         sel.prune(self)
+        tools.follow_curve(self)
         if self.handle_press_special():
             pass
         elif cv.left_pressed:
             i = self.hit_test(cv.mouse_local)
             if i is not None:
                 sel.press_point(self, i, toggle=io.key_shift)
+            elif self.tool == tools.SELECT and imgui.is_mouse_double_clicked(imgui.MouseButton_.left):
+                self.click_insert(cv.mouse_world.copy(), "nearest")     # Select: double-click inserts
             else:
                 self.pending = {"local": cv.mouse_local.copy(), "world": cv.mouse_world.copy(),
-                                "mode": self.mode_for_click(), "add": io.key_shift}
+                                "mode": self.mode_for_click(), "add": io.key_shift, "tool": self.tool}
         sel.track_press_on_canvas(self)
         if self.drag is not None:
             if cv.left_down:
@@ -404,6 +412,7 @@ class CurveWindow:
             context_menu.open_at(self, self.hit_test(cv.mouse_local), cv.mouse_world)
         if not io.want_text_input and self.keys_target():
             sel.keys(self)
+            tools.keys(self)
             if io.key_ctrl and imgui.is_key_pressed(imgui.Key.c, False):
                 clipboard.copy(self)
             if io.key_ctrl and imgui.is_key_pressed(imgui.Key.v, False):
@@ -440,10 +449,17 @@ class CurveWindow:
         pass
 
     def paint_scene(self) -> None:
-        app = self.app
         hover = self.hover if self.hover != self.selected else None
-        self.painter.paint(self.canvas, app.scene, app.time, self.selected, hover)
+        self.painter.paint(self.canvas, self.painted_scene(), self.painted_time(), self.selected, hover)
         self.paint_editing_overlays()
+
+    def painted_scene(self) -> object:
+        """What the canvas picture shows (the Speed Curve: the object in its local time)."""
+        return self.app.scene
+
+    def painted_time(self) -> float:
+        """The time the picture shows the object at (the Speed Curve: local time)."""
+        return self.app.time
 
     def paint_editing_overlays(self) -> None:
         """Rings of the rest of the selection, rubber band, guides, insert preview."""

@@ -82,7 +82,24 @@ FD_OK_SAVE = "Save##fd"
 FD_CANCEL = "Cancel##fd"
 FD_SHOW_ALL = "All files"
 FD_LIST = "##fd_list"
-MAIN_MENU_BAR = "##MainMenuBar"  # hello_imgui draws its menu bar with BeginMainMenuBar
+MAIN_MENU_BAR = "##MainMenuBar"
+
+# -- File > Export animation... (kfeditor.ui.export_dialog) -------------------
+MENU_EXPORT = "Export animation..."
+EXPORT_DIALOG = "Export animation"
+EXPORT_FORMAT = "Format##export_format"
+EXPORT_PATH = "Output##export_path"
+EXPORT_WIDTH = "Width##export_w"
+EXPORT_HEIGHT = "Height##export_h"
+EXPORT_SHOW_GRID = "Grid##export_show_grid"
+EXPORT_SHOW_PATH = "Path##export_show_path"
+EXPORT_SHOW_KEYFRAMES = "Keyframes##export_show_keyframes"
+EXPORT_SHOW_OBJECTS = "Objects##export_show_objects"
+EXPORT_BACKGROUND = "##export_bg{index}"   # the radio buttons: Paper, Colour, Transparent
+EXPORT_COLOR = "##export_color"
+BTN_EXPORT = "Export##export"
+BTN_EXPORT_CANCEL = "Cancel##export"
+BTN_EXPORT_CLOSE = "Close##export"  # hello_imgui draws its menu bar with BeginMainMenuBar
 
 # -- context menus (right-click on a canvas) and pins -----------------------
 CTX_MENU = "##context_menu"      # the popup's id inside each window
@@ -106,6 +123,20 @@ CHK_FRAME_DOTS = "Dots##path_dots"
 CHK_ARRIVALS = "Times##path_times"
 CHK_GHOSTS = "Ghosts##path_ghosts"
 GHOST_STEP_INPUT = "##ghost_step"
+
+# -- tools (issue 16): Select (V) and Add (G), per window ---------------------
+TOOL_NAMES = {"select": "Select", "add": "Add"}
+TOOL_BUTTON = {"select": "Select (V)##tool_select_{kind}", "add": "Add (G)##tool_add_{kind}"}
+TOOL_TIPS = {
+    "path": {"select": "Select tool (V): click a keyframe to select it, click empty canvas to deselect, drag a box"
+                       " to select (Shift: add), double-click to insert into the nearest segment",
+             "add": "Add tool (G): click to insert a keyframe in the mode beside (Shift / Ctrl / Alt+click:"
+                    " at the start / at the end / into the nearest segment)"},
+    "speed": {"select": "Select tool (V): click a point to select it, click empty canvas to deselect, drag a box"
+                        " to select (Shift: add), double-click to insert into the segment at that time",
+              "add": "Add tool (G): click to insert a point in the mode beside (Shift / Ctrl / Alt+click:"
+                     " after (0, 0) / before (1, 1) / by time)"},
+}
 
 # -- editing (issue 10): numeric fields, snap toggle -------------------------
 NUM_FIELD = "##num_{kind}_{name}"   # numeric_entry.field_id(kind, name)
@@ -131,3 +162,16 @@ MODE_TIPS = {
 }
 
 BOTH_WINDOWS = "Keyframes + Speed Curve"          # the source of a message both windows show
+
+# -- many objects (issue 21) --------------------------------------------------------------
+OBJ_COMBO = "##object_combo"
+OBJ_ADD = "+ Empty##objects"
+OBJ_ADD_PATH = "+ Object##objects"
+OBJ_DUPLICATE = "Duplicate##objects"
+OBJ_DELETE = "Delete##objects"
+OBJ_RENAME = "Rename##objects"
+OBJ_UP = "Up##objects"
+OBJ_DOWN = "Down##objects"
+OBJ_COPY = "Copy##objects"
+OBJ_PASTE = "Paste##objects"
+OBJ_RENAME_FIELD = "##rename_object"

@@ -43,6 +43,7 @@ def settle_modifiers(app: "EditorApp") -> None:
 
 def shortcuts(app: "EditorApp") -> None:
     io = imgui.get_io()
+    _claim_tab(io)
     # Not while typing, and not behind a modal (the unsaved-changes
     # question, the file dialog): the question is about this scene.  A
     # context menu is no modal: the keys it does not show still act.
@@ -63,8 +64,22 @@ def shortcuts(app: "EditorApp") -> None:
         app.quit()
     elif not ctrl and imgui.is_key_pressed(imgui.Key.space, False) and not imgui.is_any_item_active():
         app.toggle_play()
+    elif not ctrl and imgui.is_key_pressed(imgui.Key.tab, False) and not imgui.is_any_item_active():
+        app.cycle_active(-1 if io.key_shift else 1)       # the next / previous object (issue 21)
     else:
         frame_keys(app)
+
+
+TAB_OWNER = 0x6B664F62                # an owner id of our own (any but 0 and NO_OWNER)
+NO_OWNER = 0xFFFFFFFF              # ImGuiKeyOwner_NoOwner
+
+
+def _claim_tab(io) -> None:
+    """Tab cycles the active object (issue 21): while no text is typed the
+    editor owns the key, so ImGui's own tabbing (which would put the focus
+    into the first text field of the window) leaves it alone; while a field
+    is typed in, Tab goes from field to field as usual."""
+    imgui.internal.set_key_owner(imgui.Key.tab, NO_OWNER if io.want_text_input else TAB_OWNER)
 
 
 def _item(label: str, shortcut: str = "", enabled: bool = True) -> bool:
@@ -88,6 +103,9 @@ def menus(app: "EditorApp") -> None:
             app.save()
         if _item(L.MENU_SAVE_AS, "Ctrl+Shift+S"):
             app.save_as()
+        imgui.separator()
+        if _item(L.MENU_EXPORT):
+            app.export_dialog.open()
         imgui.separator()
         if _item(L.MENU_QUIT, "Ctrl+Q"):
             app.quit()

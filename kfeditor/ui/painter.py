@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING, Callable
 import numpy as np
 from imgui_bundle import imgui
 
+from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 from kfeditor.render.ring_sprite import RingSprites
 from kfeditor.render.timing_marks import TimingOptions
@@ -59,17 +60,20 @@ class Painter:
         self._text_key = None
         self._released_timing = {"dots": 0, "dot_step": 0, "ghosts": 0, "ghost_step": 0, "badges": 0,
                                  "guides": 0, "evaluations": 0}
+        self.strip_alpha = 1.0                # the curve's opacity (0: a hidden active object, drawn dashed)
+        self.underlay = None                  # lines under the curve (render.underlay: the other objects)
         self.rings = RingSprites()            # selection-ring textures (selection.draw_rings)
+        self.px_scale = 1.0                   # framebuffer pixels per logical pixel of the last picture
         self._rings_failed = False
 
-    def ring_texture(self, radius_px: float) -> tuple[int, int] | None:
+    def ring_texture(self, radius_px: float, width_px: float = 2.0) -> tuple[int, int] | None:
         """``(texture, size)`` of a selection ring, or None where there is no
         GL picture or making the texture failed (then rings are drawn as
         ImGui circles)."""
         if self.failure is not None or self._rings_failed:
             return None
         try:
-            return self.rings.get(radius_px, 2.0)
+            return self.rings.get(radius_px, width_px)
         except Exception:  # noqa: BLE001 - a GL error: the circles still show the selection
             self._rings_failed = True
             return None
@@ -111,16 +115,17 @@ class Painter:
         v = canvas.view
         want = self.show_arrivals if self.kind == "path" else self.timing.guides
         key = (id(scene), scene.revision, want, float(v.center[0]), float(v.center[1]), float(v.scale[0]),
-               float(v.scale[1]), v.width, v.height)
+               float(v.scale[1]), v.width, v.height, canvas.px)
         if key != self._text_key:
             self._text_key = key
             self.labels, self.guide_numbers = [], []
             if want and r is not None and scene.path.n_points >= 3:
                 kt = r.marks.keyframes(scene)
                 if self.kind == "path":
-                    self.labels = tov.arrival_labels(kt, scene.path.points, v, scene.frames, scene.fps)
+                    self.labels = tov.arrival_labels(kt, scene.path.points, v, scene.frames, scene.fps,
+                                                     px=canvas.px)
                 else:
-                    self.guide_numbers = tov.guide_numbers(kt, v, imgui.get_text_line_height())
+                    self.guide_numbers = tov.guide_numbers(kt, v, imgui.get_text_line_height() + 2 * canvas.px)
         if self.labels or self.guide_numbers:
             dl = imgui.get_window_draw_list()
             x0, y0, x1, y1 = canvas.rect
@@ -143,8 +148,11 @@ class Painter:
         try:
             if self._renderer is None:
                 from kfeditor.render.renderer import CanvasRenderer
-                self._renderer = CanvasRenderer(kind=self.kind)
+                self._renderer = CanvasRenderer(kind=self.kind, px_scale=self.px_scale)
+            self._renderer.px_scale = self.px_scale
             self._renderer.timing = self.timing
+            self._renderer.strip_alpha = self.strip_alpha
+            self._renderer.underlay = self.underlay
             return self._renderer.render(scene, view, w, h, time=float(t), selected=selected, hover=hover)
         except Exception as exc:  # noqa: BLE001 - a broken renderer must not take the editor down
             self._fail(exc)
@@ -158,7 +166,18 @@ class Painter:
         dl = imgui.get_window_draw_list()
         x0, y0, x1, y1 = canvas.rect
         w, h = int(round(canvas.view.width)), int(round(canvas.view.height))
-        tex = self._picture(scene, canvas.view, w, h, t, selected, hover)
+        # HiDPI: the content scale (hello_imgui's DPI factor, 2 on a 2x X11 or
+        # Windows screen) sizes every marker and line; where the framebuffer is
+        # larger than the window (macOS, Wayland) the picture is drawn at
+        # framebuffer resolution through a view scaled by that factor.
+        fb = float(imgui.get_io().display_framebuffer_scale.x or 1.0)
+        fb = fb if fb > 1.0 else 1.0
+        self.px_scale = canvas.px * fb
+        view = canvas.view
+        if fb != 1.0:
+            view = Ortho2D(view.width * fb, view.height * fb, view.center, view.scale * fb)
+            w, h = int(round(w * fb)), int(round(h * fb))
+        tex = self._picture(scene, view, w, h, t, selected, hover)
         if tex is None:
             dl.add_rect_filled(imgui.ImVec2(x0, y0), imgui.ImVec2(x1, y1), rgba32(style.BACKGROUND))
             dl.add_text(imgui.ImVec2(x0 + 12, y0 + 12), rgba32((0.7, 0.1, 0.1, 1.0)),
@@ -168,11 +187,11 @@ class Painter:
         # whole GUI; a floating window may sit over another one and keeps
         # the ImGui image (drawn in its own z-order).
         if (self.compositor is not None and imgui.is_window_docked()
-                and abs(x1 - x0 - w) < 1 and abs(y1 - y0 - h) < 1):
+                and abs(x1 - x0 - w / fb) < 1 and abs(y1 - y0 - h / fb) < 1):
             c0, c1 = dl.get_clip_rect_min(), dl.get_clip_rect_max()
             vis = (max(x0, c0.x), max(y0, c0.y), min(x1, c1.x), min(y1, c1.y))
             if vis[2] > vis[0] and vis[3] > vis[1]:
-                self.compositor.add(Blit(self._renderer.output_framebuffer, x0, y1, vis))
+                self.compositor.add(Blit(self._renderer.output_framebuffer, x0, y1, vis, fb))
         else:
             dl.add_image(imgui.ImTextureRef(int(tex)), imgui.ImVec2(x0, y0), imgui.ImVec2(x1, y1),
                          imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
@@ -218,7 +237,9 @@ def _wrap_lines(lines: list[str], max_w: float) -> list[str]:
 
 
 def hud(dl: imgui.ImDrawList, canvas: Canvas, lines: list[str], corner: str = "top-left",
-        avoid: np.ndarray | None = None, state: dict | None = None) -> tuple[float, float, float, float]:
+        avoid: np.ndarray | None = None, state: dict | None = None,
+        inside: tuple[float, float, float, float] | None = None,
+        avoid_rects: list | None = None) -> tuple[float, float, float, float]:
     """Small text block with a translucent backing in a corner of the canvas;
     returns its screen rectangle.
 
@@ -226,8 +247,11 @@ def hud(dl: imgui.ImDrawList, canvas: Canvas, lines: list[str], corner: str = "t
     screen positions) the box goes to the corner that covers fewest of them
     (``corner`` first; ``state`` keeps the chosen corner between frames so it
     does not hop), and where it still covers one it is drawn faint, so the
-    point shows through: the HUD is only drawn, never takes the mouse."""
-    x0, y0, x1, y1 = canvas.rect
+    point shows through: the HUD is only drawn, never takes the mouse.
+    ``inside``: the part of the canvas its corners are in (clear of the tick
+    label strips); ``avoid_rects``: rectangles (tick labels) it avoids as it
+    avoids points."""
+    x0, y0, x1, y1 = box = tuple(inside) if inside is not None else canvas.rect
     pad = 6.0
     lines = _wrap_lines(lines, max(x1 - x0 - 16 - 2 * pad, 40.0))
     sizes = [imgui.calc_text_size(s) for s in lines]
@@ -235,10 +259,13 @@ def hud(dl: imgui.ImDrawList, canvas: Canvas, lines: list[str], corner: str = "t
     lh = imgui.get_text_line_height_with_spacing()
     h = lh * len(lines) + 2 * pad - (lh - imgui.get_text_line_height())
     current = state.get("corner") if state is not None else None
-    where, covered = canvas_labels.hud_corner(canvas.rect, (w, h), avoid, corner, current)
+    if avoid_rects:
+        avoid = np.concatenate([np.zeros((0, 2)) if avoid is None else np.asarray(avoid, np.float64).reshape(-1, 2),
+                                canvas_labels.rect_samples(avoid_rects)])
+    where, covered = canvas_labels.hud_corner(box, (w, h), avoid, corner, current)
     if state is not None:
         state["corner"] = where
-    px, py, _, _ = canvas_labels.corner_rect(canvas.rect, (w, h), where)
+    px, py, _, _ = canvas_labels.corner_rect(box, (w, h), where)
     back, text_alpha = (0.78, 1.0) if covered == 0 else (0.35, 0.6)
     dl.add_rect_filled(imgui.ImVec2(px, py), imgui.ImVec2(px + w, py + h), rgba32((1, 1, 1, back)), 4.0)
     col = rgba32((0.1, 0.1, 0.12, text_alpha))

@@ -24,6 +24,7 @@ from kfeditor.render.geometry import nice_step
 from kfeditor.ui import labels as L
 from kfeditor.ui import timebar
 from kfeditor.ui.canvas import rgba32
+from kfeditor.ui.span_axis import to_global, to_local
 
 if TYPE_CHECKING:
     from kfeditor.ui.windows import SpeedWindow
@@ -38,12 +39,16 @@ def sample_columns(win: "SpeedWindow") -> tuple[np.ndarray, np.ndarray, np.ndarr
     the canvas where the time is in [0, 1] (the column's centre)."""
     cv = win.canvas
     x0, _, x1, _ = cv.rect
-    lo = max(float(cv.to_screen((0.0, 0.0))[0]), x0)
-    hi = min(float(cv.to_screen((1.0, 0.0))[0]), x1)
+    obj = win.app.scene
+    # the canvas's x is the object's local time; the timeline [0, 1] is global (span_axis)
+    lo = max(float(cv.to_screen((to_local(obj, 0.0), 0.0))[0]), x0)
+    hi = min(float(cv.to_screen((to_local(obj, 1.0), 0.0))[0]), x1)
     if not hi > lo:
         return np.zeros(0), np.zeros(0), np.zeros(0)
     xs = np.arange(math.floor(lo), math.ceil(hi) + 1, dtype=np.float64)
     t = cv.to_world(np.column_stack([xs, np.zeros_like(xs)]))[:, 0]
+    if tuple(obj.span) != (0.0, 1.0):
+        t = np.array([to_global(obj, x) for x in t])
     keep = (t >= 0.0) & (t <= 1.0)
     xs, t = xs[keep], t[keep]
     v = win.app.scene.velocity_at(t) if len(t) else np.zeros(0)
@@ -77,16 +82,17 @@ class VelocityStrip:
         cv = win.canvas
         app = win.app
         pos = imgui.get_cursor_screen_pos()
-        w, h = float(cv.view.width), HEIGHT_PX - PAD_PX
+        k = cv.px                           # the content scale (HiDPI)
+        w, h = float(cv.view.width), (HEIGHT_PX - PAD_PX) * k
         imgui.invisible_button(L.VELOCITY_STRIP, imgui.ImVec2(w, h))
         if imgui.is_item_active() and imgui.is_mouse_down(imgui.MouseButton_.left):
             win.scrubbing = True
             mx = imgui.get_io().mouse_pos.x
-            timebar.scrub(app, float(cv.to_world((mx, 0.0))[0]))
+            timebar.scrub(app, to_global(app.scene, float(cv.to_world((mx, 0.0))[0])))
         elif imgui.is_item_deactivated():
             win.scrubbing = False
         self.update(win)
-        top, bottom = pos.y + 14.0, pos.y + h - 4.0
+        top, bottom = pos.y + 14.0 * k, pos.y + h - 4.0 * k
         dl = imgui.get_window_draw_list()
         x0, x1 = pos.x, pos.x + w
         dl.push_clip_rect(imgui.ImVec2(x0, pos.y), imgui.ImVec2(x1, pos.y + h), True)
@@ -95,7 +101,7 @@ class VelocityStrip:
         dl.add_line(imgui.ImVec2(x0, bottom), imgui.ImVec2(x1, bottom), grid)
         dl.add_line(imgui.ImVec2(x0, top), imgui.ImVec2(x1, top), grid)
         for t in (0.0, 1.0):                 # the unit box's edges, as in the canvas above
-            x = float(cv.to_screen((t, 0.0))[0])
+            x = float(cv.to_screen((to_local(app.scene, t), 0.0))[0])
             dl.add_line(imgui.ImVec2(x, top), imgui.ImVec2(x, bottom), grid)
         v = self.v
         if len(v):
@@ -105,12 +111,13 @@ class VelocityStrip:
             ok = ~np.isnan(v)
             pts = [imgui.ImVec2(float(a), float(b)) for a, b in zip(self.xs[ok], y[ok])]
             if len(pts) > 1:
-                dl.add_polyline(pts, rgba32((0.15, 0.55, 0.25, 1.0)), 1.6, 0)
+                dl.add_polyline(pts, rgba32((0.15, 0.55, 0.25, 1.0)), 1.6 * k, 0)
             for x in self.xs[inf]:
-                dl.add_triangle_filled(imgui.ImVec2(float(x) - 4, top - 7), imgui.ImVec2(float(x) + 4, top - 7),
-                                       imgui.ImVec2(float(x), top - 1), rgba32(INF_COLOR))
+                dl.add_triangle_filled(imgui.ImVec2(float(x) - 4 * k, top - 7 * k),
+                                       imgui.ImVec2(float(x) + 4 * k, top - 7 * k),
+                                       imgui.ImVec2(float(x), top - k), rgba32(INF_COLOR))
         px = win.timeline_x()
-        dl.add_line(imgui.ImVec2(px, pos.y), imgui.ImVec2(px, pos.y + h), rgba32(style.OBJECT_COLOR, 0.8), 2.0)
+        dl.add_line(imgui.ImVec2(px, pos.y), imgui.ImVec2(px, pos.y + h), rgba32(style.OBJECT_COLOR, 0.8), 2.0 * k)
         col = rgba32((0.2, 0.2, 0.22, 1.0))
         now = timebar.velocity_at_playhead(win)
         now_s = "inf" if math.isinf(now) else f"{now:.1f}"

@@ -91,7 +91,7 @@ def test_golden_cusp_scene_at_its_singular_time():
     assert abs(scene.path.angle_at_distance([0.5 + 1e-9])[0] - math.atan2(-500.0, -400.0)) < 1e-6
     # The trace (what dump writes) says the same at the frame on the cusp.
     scene.frames = 3
-    frames = scene.trace()["frames"]
+    frames = scene.trace()["objects"][0]["frames"]
     assert frames[1]["time"] == 0.5 and angle_close(frames[1]["angle"], arriving)
 
 
@@ -119,7 +119,7 @@ def test_cusp_at_the_start_takes_the_leaving_direction():
     assert angle_close(path.angle_at_distance(d), leaving)
     scene = Scene(path, SpeedCurve(LINEAR), frames=5)
     assert angle_close(scene.angle_at([0.0]), leaving)
-    assert angle_close(scene.trace()["frames"][0]["angle"], leaving)
+    assert angle_close(scene.trace()["objects"][0]["frames"][0]["angle"], leaving)
 
 
 def test_cusp_at_the_end_takes_the_arriving_direction():
@@ -218,12 +218,16 @@ def test_no_golden_renders_the_object_on_a_cusp_or_a_join():
     # segment join and from a stationary point (t = 0 on a smooth start is fine).
     from tests.render.golden_cases import path_cases
     for name, (factory, _size, t) in path_cases().items():
-        scene = factory()
-        path = scene.path
-        if path.n_segments == 0 or path.length == 0.0:
-            continue
-        d = float(scene.distance_at([t])[0])
-        cusps = path.arc_table.stationary_points()[0] / path.arc_table.length
-        assert np.all(np.abs(cusps - d) > 1e-6), (name, t)
-        if 0.0 < d < 1.0:
-            assert np.abs(path.cumulative_lengths[1:-1] / path.length - d).min() > 1e-6, (name, t)
+        for obj in factory().objects:           # every object of a scene of several
+            _check_not_singular(name, obj, t)
+
+
+def _check_not_singular(name, obj, t):
+    path = obj.path
+    if path.n_segments == 0 or path.length == 0.0:
+        return
+    d = float(obj.distance_at([t])[0])
+    cusps = path.arc_table.stationary_points()[0] / path.arc_table.length
+    assert np.all(np.abs(cusps - d) > 1e-6), (name, obj.name, t)
+    if 0.0 < d < 1.0 and path.n_segments > 1:       # (one segment has no join)
+        assert np.abs(path.cumulative_lengths[1:-1] / path.length - d).min() > 1e-6, (name, obj.name, t)

@@ -47,7 +47,7 @@ def test_pinned_keyframe_arrives_at_its_pin_time_exactly_in_the_trace():
     assert pin == Pin(3, pin.point)
     want = FRAME / (FRAMES - 1)
     assert s.speed.points[pin.point, 0] == want
-    tr = s.trace()
+    tr = s.trace()["objects"][0]          # trace version 2: one entry per object
     assert tr["keyframe_times"][2] == want
     assert tr["frames"][FRAME]["time"] == want
     assert s.keyframe_times()[2] == want

@@ -37,6 +37,17 @@ def _thousand():
     return scene
 
 
+def _many():
+    """Three staggered objects, a hidden fourth far away (left out of the
+    fit), drawn at a time when each is somewhere else along its span."""
+    from kfeditor.core.path import Path
+    from kfeditor.core.scene import SceneObject
+    scene = _scene_file("three-dots")
+    far = SceneObject("far", Path([[5000, 5000], [5100, 5000], [5200, 5100], [5300, 5000]]), visible=False)
+    scene.add_object(far)
+    return scene
+
+
 def _with_speed(scene, points):
     result = scene.speed.set_points(points)
     assert result.ok, result.reason          # a refused curve would silently test the old one
@@ -54,10 +65,17 @@ def path_cases():
         "path_cusp": (lambda: _scene_file("cusp"), (320, 240), 0.45),
         "path_ease_in_out": (lambda: _scene_file("ease-in-out"), (480, 320), 0.25),
         "path_1000_keyframes": (_thousand, (480, 480), 0.3),
+        "path_three_objects": (_many, (480, 320), 0.45),
+        "path_no_objects": (lambda: _objects([]), (320, 240), 0.5),
         # Same path and time, different speed curves: the blue teapot moves.
         **{f"path_speed_{k}": (lambda v=v: _with_speed(_scene_file("demo"), v), (320, 240), 0.3)
            for k, v in SPEED_CURVES.items()},
     }
+
+
+def _objects(objs):
+    from kfeditor.core.scene import Scene
+    return Scene(objects=objs)
 
 
 def _frames(scene, n):
@@ -85,6 +103,45 @@ def timing_cases():
     }
 
 
+def hidpi_cases():
+    """``name -> (canvas kind, scene factory, 1x (w, h), time, TimingOptions kwargs)``:
+    issue 16 item 7, both canvases at content scale 2 (twice the pixels,
+    every marker and line twice as large, the same view): they must look
+    like the 1x picture, only sharper (tests/render/test_hidpi.py)."""
+    return {
+        "hidpi_path_pinned": ("path", _pinned_demo, (480, 320), 0.4, {"frame_dots": True, "pins": True}),
+        "hidpi_speed_pinned": ("speed", _pinned_demo, (400, 260), 0.3, {"guides": True, "pins": True}),
+    }
+
+
+def hidpi_view(kind, scene, w, h, px):
+    """The view of the 1x ``w x h`` picture, ``px`` times the pixels."""
+    from kfeditor.core.view import Ortho2D
+    from kfeditor.render import headless
+    v = headless.fit_view(scene, w, h) if kind == "path" else speed_view(w, h)
+    return Ortho2D(w * px, h * px, v.center, v.scale * px)
+
+
+def render_hidpi(name, px=2.0, sizes=None):
+    """Case ``name`` of ``hidpi_cases`` at content scale ``px`` (``sizes``: the
+    renderer's own scale, default ``px``): ``(H, W, 4)`` uint8."""
+    from kfeditor.render import headless
+    from kfeditor.render.renderer import CanvasRenderer
+    from kfeditor.render.timing_marks import TimingOptions
+    kind, factory, (w, h), t, opts = hidpi_cases()[name]
+    headless._renderer()                 # the shared context, made current
+    key = ("hidpi", kind)
+    if key not in _speed:
+        _speed[key] = CanvasRenderer(kind=kind, px_scale=px)
+    r = _speed[key]
+    r.px_scale = px if sizes is None else sizes
+    r.timing = TimingOptions(**opts)
+    scene = factory()
+    view = hidpi_view(kind, scene, w, h, px)
+    r.render(scene, view, int(view.width), int(view.height), time=t)
+    return r.read_pixels()
+
+
 def speed_cases():
     """``name -> (speed points, (w, h), time)`` for Speed Curve window renders."""
     return {f"speed_{k}": (v, (400, 260), 0.3) for k, v in SPEED_CURVES.items()}
@@ -97,10 +154,43 @@ def speed_view(w, h):
     return v
 
 
+def _subsets():
+    from itertools import combinations
+
+    from kfeditor.render.look import LAYERS
+    return [frozenset(c) for n in range(len(LAYERS) + 1) for c in combinations(LAYERS, n)]
+
+
+def look_cases():
+    """``name -> (scene factory, (w, h), time, show, background)``: ``render
+    --show`` (every subset of the four layers) and ``--background`` (issue 19)."""
+    from kfeditor.render.look import LAYERS, format_show
+
+    cases = {}
+    for show in _subsets():
+        label = format_show(show).replace(",", "-") or "none"
+        cases[f"look_show_{label}"] = (lambda: _scene_file("demo"), (240, 160), 0.4, show, None)
+    cases["look_transparent_objects"] = (lambda: _scene_file("demo"), (320, 240), 0.4, frozenset({"objects"}),
+                                         "transparent")
+    cases["look_transparent_all"] = (lambda: _scene_file("loop"), (320, 240), 0.55, frozenset(LAYERS), "transparent")
+    cases["look_background_color"] = (lambda: _scene_file("demo"), (240, 160), 0.4, frozenset(LAYERS), "#203040")
+    return cases
+
+
+def look_of(show, background):
+    from kfeditor.render.look import Look, parse_background
+    return Look(show, None if background is None else parse_background(background))
+
+
 def render_case(name):
     """Render one case with the production renderer: ``(H, W, 4)`` uint8."""
     from kfeditor.render import headless
-    pc, sc, tc = path_cases(), speed_cases(), timing_cases()
+    pc, sc, tc, lc = path_cases(), speed_cases(), timing_cases(), look_cases()
+    if name in hidpi_cases():
+        return render_hidpi(name)
+    if name in lc:
+        factory, (w, h), t, show, background = lc[name]
+        return headless.render_frame(factory(), w, h, time=t, look=look_of(show, background))
     if name in tc:
         from kfeditor.render.timing_marks import TimingOptions
         kind, factory, (w, h), t, opts = tc[name]
@@ -137,4 +227,5 @@ def speed_renderer():
 
 
 def all_cases():
-    return sorted(path_cases()) + sorted(speed_cases()) + sorted(timing_cases())
+    return (sorted(path_cases()) + sorted(speed_cases()) + sorted(timing_cases()) + sorted(look_cases())
+            + sorted(hidpi_cases()))

@@ -229,10 +229,11 @@ def test_insert_preview_shows_the_click_and_the_refusal_before_it(tmp_path):
         ctx.yield_(2)
         assert not w.preview.ok and "cannot insert (nearest)" in w.preview.reason
         before = state(app.scene)
+        said = w.preview.reason          # (the refusal's status line may wrap and move the canvas's edge)
         screenshot(ctx, "insert_preview_refused")
         click(ctx, w, beyond)
         assert state(app.scene) == before
-        assert w.preview.reason.split(": ", 1)[1] in w.status
+        assert said.split(": ", 1)[1] in w.status
         # speed curve: refused where time would go back
         sw = app.speed
         move_to(ctx, sw, (0.5, 0.95))
@@ -243,7 +244,7 @@ def test_insert_preview_shows_the_click_and_the_refusal_before_it(tmp_path):
         click(ctx, sw, (0.5, 0.95))
         # the click says what the preview said (its numbers from the click's own point)
         assert sw.status.split("[")[0] == sw.preview.reason.split("[")[0] and "refused" not in sw.status
-    run_app(body, tmp_path)
+    run_app(body, tmp_path, tool="add")
 
 
 def test_speed_nearest_inserts_by_time(tmp_path):
@@ -259,4 +260,4 @@ def test_speed_nearest_inserts_by_time(tmp_path):
         Q = app.scene.speed.points
         assert len(Q) == len(S) + 1 and np.allclose(Q[2], (0.2, 0.1), atol=world_tolerance(sw, 2))
         assert sw.selection == {2}
-    run_app(body, tmp_path)
+    run_app(body, tmp_path, tool="add")

@@ -51,7 +51,7 @@ def test_speed_by_time_refusal_named_by_its_mode_and_said_once(tmp_path):
         seen["said"] = sw.preview.said(sw)
         screenshot(ctx, "words_refusal_once")
 
-    run_app(body, tmp_path)
+    run_app(body, tmp_path, tool="add")          # click-inserts: the Add tool
     assert "(by time)" in seen["preview"] and "nearest" not in seen["preview"]
     assert seen["status"].startswith("cannot insert (by time): ") and seen["status"].count("cannot") == 1
     assert seen["said"]                                # the box at the cursor gives way to the status line
@@ -148,7 +148,7 @@ def test_an_undo_is_logged_once(tmp_path):
         seen["undos"] = [e for e in app.log.entries if e.text.startswith("undid")]
         seen["both"] = (app.keyframes.status, app.speed.status)
 
-    run_app(body, tmp_path)
+    run_app(body, tmp_path, tool="add")          # click-inserts: the Add tool
     assert len(seen["undos"]) == 1 and seen["both"][0] == seen["both"][1] == seen["undos"][0].text
 
 
@@ -171,7 +171,7 @@ def test_reset_returns_to_the_file_as_last_saved(tmp_path):
         seen["status"] = w.status
         seen["tip"] = w.reset_tip()
 
-    run_app(body, tmp_path, scene=load_scene(str(src)), filename=str(src))
+    run_app(body, tmp_path, scene=load_scene(str(src)), filename=str(src), tool="add")
     saved = load_scene(str(src))
     assert np.array_equal(seen["path"], saved.path.points) and np.array_equal(seen["speed"], saved.speed.points)
     assert seen["status"] == "reset to mine.json as last saved" and "mine.json as last saved" in seen["tip"]
