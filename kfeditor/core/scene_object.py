@@ -338,8 +338,10 @@ class SceneObject:
         return self._path.angle_at_distance(self.distance_at(times))
 
     def keyframe_local_times(self) -> np.ndarray:
-        """``(K,)`` arrival time of every interpolated keyframe in local time."""
-        return timing.keyframe_times(self._path, self._speed)
+        """``(K,)`` arrival time of every interpolated keyframe in local time
+        (docs/mathematics.md, "Keyframe times"): the first at 0, the last at
+        1, a pinned one at its pin's time exactly; empty for an empty path."""
+        return timing.keyframe_times(self._path, self._speed, self.pins)
 
     def keyframe_times(self) -> np.ndarray:
         """``(K,)`` global arrival time of every interpolated keyframe: the

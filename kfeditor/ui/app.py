@@ -50,7 +50,7 @@ from kfeditor.ui.document import Document, RecentFiles, RecoveryStore
 from kfeditor.ui.export_dialog import ExportDialog
 from kfeditor.ui.file_dialog import FileDialog
 from kfeditor.ui.look_window import LookWindow
-from kfeditor.ui.menus import menus, shortcuts
+from kfeditor.ui.menus import menus, settle_modifiers, shortcuts
 from kfeditor.ui.message_log import MessageLog, log_window
 from kfeditor.ui.object_list import ObjectList
 from kfeditor.ui.popups import Popups
@@ -95,6 +95,7 @@ class EditorApp:
         self.gesture: str | None = None     # label of the open gesture's undo step
         self.gesture_id = 0                 # counts gestures (the message log groups a drag's messages)
         self.frame_index = 0                # frames begun (for tests and the bench)
+        self.modifiers_last_frame = (False, False, False)   # io.key_ctrl / shift / alt (settle_modifiers)
         self.seconds = dict.fromkeys(TIMED, 0.0)   # time spent in each of our callbacks (for the bench)
         self.exceptions: list[str] = []     # every exception caught inside a frame
         self.exception_text = ""            # what the exception pop-up says
@@ -244,15 +245,17 @@ class EditorApp:
             self._after_restore(f"redid {label}", kept)
 
     def _after_restore(self, note: str, kept: list | None = None) -> None:
-        """After an undo / redo: each window keeps the selection whose points still exist."""
+        """After an undo / redo: each window keeps the selection whose points
+        still exist; the note is said by both status lines, logged once."""
         self.objects.reset_interaction()
+        self.log.add(L.BOTH_WINDOWS, note)
         for k, w in enumerate(self.windows()):
             w.hover = None
             if kept is None:
                 w.selected = None
             else:
                 selection.restore(w, kept[k])
-            w.say(note)
+            w.say(note, log=False)
 
     def _cancel_gestures(self) -> None:
         self.end_gesture()        # what a half-finished gesture changed becomes its step
@@ -406,6 +409,7 @@ class EditorApp:
     def _show_gui(self) -> None:
         self.compositor.begin_gui()       # popups and dialogs are opaque
         self.layout_guard.check(self.params, [w.title for w in self.windows()])
+        settle_modifiers(self)
         self.split_keeper.update([w.title for w in self.windows()])
         shortcuts(self)
         self.look_window.gui(self)

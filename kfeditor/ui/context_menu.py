@@ -55,8 +55,9 @@ def pin_candidate(scene: "Scene", j: int) -> tuple[int | None, str]:
     return (i, "") if r.ok else (None, r.reason)
 
 
-def _refusal(win: "CurveWindow", r: EditResult, what: str) -> None:
-    win.say(r.reason if r.reason.startswith("cannot") else f"{what}: {r.reason}", error=True)
+def _refusal(win: "CurveWindow", r: EditResult, what: str, more: str = "") -> None:
+    """``what: why``, the why said once (``EditResult.why``), then ``more``."""
+    win.say(f"{what}: {r.why or r.reason}{more}", error=True)
 
 
 def _edit_and_say(win: "CurveWindow", label: str, op: Callable[["Scene"], EditResult], what: str,
@@ -96,14 +97,55 @@ def pin_point(win: "CurveWindow", j: int, i: int | None = None) -> EditResult:
 
 
 def pin_keyframe_now(win: "CurveWindow", i: int) -> EditResult:
-    """Pin keyframe ``i`` at the current time (``timed_edits.pin_at_time``)."""
+    """Pin keyframe ``i`` at the current time (``timed_edits.pin_at_time``);
+    a refusal also names the frames where the pin would hold."""
     g = win.app.time
+    obj = win.app.scene
+    N = obj.frames
     t, refused = span_time(win, g, f"cannot pin keyframe {i}")
     if refused is not None:
         return refused
     local = "" if t == g else f" (local time {t:.4g})"
-    return _edit_and_say(win, "pin at current time", lambda s: te.pin_at_time(s, i, t),
-                         f"cannot pin keyframe {i}", lambda: f"keyframe {i} pinned at t = {g:.4g}{local}")
+    r = win.edit("pin at current time", lambda s: te.pin_at_time(s, i, t), report=False)
+    if r:
+        win.say(f"keyframe {i} pinned at t = {g:.4g}{local}")
+        return r
+    interior = 2 <= i <= obj.path.n_points - 3
+    span = pin_frames(obj, i) if interior else None
+    more = (f" (it holds at frames {span[0]} to {span[1]})" if span is not None
+            else " (no frame holds it with the speed curve as it is)" if interior
+            else "")
+    _refusal(win, r, f"cannot pin keyframe {i} at frame {g * (N - 1):.4g}", more)
+    return r
+
+
+def pin_frames(obj: "Scene", i: int) -> tuple[int, int] | None:
+    """The whole frames of the timeline (global time ``k / (frames - 1)``)
+    at which keyframe ``P[i]`` of the active object could be pinned, as
+    ``(first, last)``, or None: ``timed_edits.pin_frame_range`` where the
+    object's span is the whole timeline, else its local time range taken to
+    global frames and each end checked there."""
+    import math
+
+    from kfeditor.ui.span_axis import local_time_at, span_of, to_global
+    a, b = span_of(obj)
+    if (a, b) == (0.0, 1.0):
+        return te.pin_frame_range(obj, i)
+    rng = te.pin_time_range(obj, i)
+    if rng is None:
+        return None
+    N = obj.frames
+    lo = max(1, math.ceil(to_global(obj, rng[0]) * (N - 1) - 1e-9))
+    hi = min(N - 2, math.floor(to_global(obj, rng[1]) * (N - 1) + 1e-9))
+
+    def holds(k: int) -> bool:
+        g = k / (N - 1)
+        return a < g < b and te.pin_holds_at(obj, i, local_time_at(obj, g))
+    while lo <= hi and not holds(lo):
+        lo += 1
+    while hi >= lo and not holds(hi):
+        hi -= 1
+    return (lo, hi) if lo <= hi else None
 
 
 def unpin(win: "CurveWindow", i: int) -> EditResult:
@@ -155,6 +197,10 @@ def gui(win: "CurveWindow") -> None:
     """Draw the menu while it is open (call every frame inside the window)."""
     if not imgui.begin_popup(L.CTX_MENU):
         return
+    if imgui.is_key_pressed(imgui.Key.escape, False):
+        imgui.close_current_popup()
+        imgui.end_popup()
+        return
     menu = getattr(win, "menu", None) or {"index": None, "world": np.zeros(2), "pin_to": None, "why": ""}
     i = menu["index"]
     if i is not None and i >= len(win.curve().points):
@@ -182,14 +228,14 @@ def gui(win: "CurveWindow") -> None:
             if k is None and menu["why"]:
                 imgui.set_item_tooltip(menu["why"])
     else:
-        from kfeditor.ui.curve_window import MODE_KEYS
+        from kfeditor.ui.curve_window import MODE_KEYS, mode_name
         mode = MODE_KEYS[win.insert_mode]
-        if imgui.menu_item(f"Insert {win.noun} here ({mode}){L.CTX_INSERT}", "", False)[0]:
+        if imgui.menu_item(f"Insert {win.noun} here ({mode_name(win.kind, mode)}){L.CTX_INSERT}", "", False)[0]:
             r = win.insert(menu["world"], mode)
             win.app.end_gesture()
             if r:
                 win.selected = r.index
-                win.say_done(f"inserted {win.noun} {r.index} ({mode})", r)
+                win.say_done(f"inserted {win.noun} {r.index} ({mode_name(win.kind, mode)})", r)
     imgui.separator()
     if imgui.menu_item(L.CTX_FIT, "F", False)[0]:
         win.fit()

@@ -24,6 +24,7 @@ starts, its edits applied live, one undo step when it ends.
 """
 from __future__ import annotations
 
+import json
 import time
 from typing import TYPE_CHECKING, Callable, Iterable
 
@@ -34,6 +35,7 @@ from numpy.typing import ArrayLike
 from kfeditor.core import group_edits as ge
 from kfeditor.core import timed_edits as te
 from kfeditor.core.edits import EditResult
+from kfeditor.core.view import resolvable_max_scale
 from kfeditor.ui import canvas_labels, clipboard, context_menu, tools
 from kfeditor.ui import labels as L
 from kfeditor.ui import selection as sel
@@ -63,6 +65,15 @@ OPS = {
 }
 
 MODE_KEYS = {L.MODE_START: "start", L.MODE_END: "end", L.MODE_NEAREST: "nearest"}
+_MODE_LABELS = {v: k for k, v in MODE_KEYS.items()}
+
+
+def mode_name(kind: str, mode: str) -> str:
+    """An insert mode as the window's toolbar names it: the path's start /
+    end / nearest, the speed curve's after (0, 0) / before (1, 1) / by time."""
+    if kind == "speed" and mode in _MODE_LABELS:
+        return L.SPEED_MODE_NAMES[_MODE_LABELS[mode]].lower()
+    return mode
 
 
 class CurveWindow:
@@ -148,11 +159,14 @@ class CurveWindow:
     ERROR_SECONDS = 12.0
     """... and a refusal after this long (or at the next message)."""
 
-    def say(self, text: str, error: bool = False) -> None:
+    def say(self, text: str, error: bool = False, log: bool = True) -> None:
+        """``text`` in the status line (``log``: and in View > Messages; a
+        message both windows show is logged once by the app)."""
         self.status, self.status_is_error = text, error
         self._status_at = self.clock()
         # kept after the line gives way (View > Messages); a drag's messages as one entry
-        self.app.log.add(self.title, text, error, self.app.gesture_id if self.app.gesture is not None else None)
+        if log:
+            self.app.log.add(self.title, text, error, self.app.gesture_id if self.app.gesture is not None else None)
 
     def _expire_status(self) -> None:
         """Once a message has been up long enough, the hint returns."""
@@ -182,8 +196,9 @@ class CurveWindow:
     def insert(self, xy: ArrayLike, mode: str) -> EditResult:
         """Insert a point at ``xy`` (``mode``: start, end or nearest) as the
         first edit of a gesture: a drag that follows places it."""
-        self.app.begin_gesture(f"insert {self.noun} ({mode})")
-        r = self.edit(f"insert {self.noun}", self.insert_operation(mode, xy), refused=f"cannot insert ({mode})")
+        self.app.begin_gesture(f"insert {self.noun} ({mode_name(self.kind, mode)})")
+        r = self.edit(f"insert {self.noun}", self.insert_operation(mode, xy),
+                      refused=f"cannot insert ({mode_name(self.kind, mode)})")
         if not r.ok:
             self.app.end_gesture()
         return r
@@ -192,15 +207,21 @@ class CurveWindow:
         """The scene edit a click at ``xy`` makes in ``mode`` (also tried by the preview)."""
         op = OPS[self.kind]["insert"]
         p = np.array(xy, dtype=np.float64)
+        if self.kind == "path" and mode == "nearest":
+            # no segment yet: a click on an empty or one-keyframe path adds one whatever the mode
+            return lambda s: op(s, "end" if s.path.n_keyframes < 2 else mode, p)
         return lambda s: op(s, mode, p)
 
     def click_insert(self, xy: ArrayLike, mode: str) -> EditResult:
         """A click on empty canvas: insert there (one undo step) and select the new point."""
+        had = self.curve().n_keyframes if self.kind == "path" else None
         r = self.insert(xy, mode)
         self.app.end_gesture()
         if r.ok:
             self.selected = r.index
-            self.say_done(f"inserted {self.noun} {r.index} ({mode})", r)
+            shown = "end" if had == 1 and mode == "nearest" else mode      # see insert_operation
+            self.say_done(f"added keyframe {r.index}" if had == 0      # a first keyframe: no mode to speak of
+                          else f"inserted {self.noun} {r.index} ({mode_name(self.kind, shown)})", r)
             curve = self.curve()
             # A path's second keyframe places both virtual ones by reflection:
             # keep them in view, so they can be seen and dragged.
@@ -261,6 +282,16 @@ class CurveWindow:
         self._whole_curve_edit("reset", op, whole_message(self, "reset", from_file))
         self.fit()          # the restored points (virtual ones too) in view
 
+    def reset_tip(self) -> str:
+        """Reset's tooltip: where it goes back to (the file as last saved, or the start-up curve)."""
+        doc = self.app.doc
+        if doc.saved_objects.get(self.app.scene.key) is not None:
+            what = "keyframes" if self.kind == "path" else "speed curve"
+            who = (f" of {json.dumps(self.app.scene.name, ensure_ascii=False)}"
+                   if len(doc.scene.objects) > 1 else "")
+            return f"Back to the {what}{who} in {doc.display_name} as last saved"
+        return L.WHOLE_EDITS[self.kind]["reset"][0]
+
     def toggle_pin(self, i: int) -> None:
         """P on point / keyframe ``i``: unpin it, or pin it (see ``context_menu``)."""
         context_menu.toggle_pin(self, i)
@@ -286,7 +317,7 @@ class CurveWindow:
         flow(button_w(L.BTN_RESET))
         if imgui.button(f"{L.BTN_RESET}##{self.kind}"):
             self.reset()
-        imgui.set_item_tooltip(L.WHOLE_EDITS[self.kind]["reset"][0])
+        imgui.set_item_tooltip(self.reset_tip())
         flow(button_w(L.BTN_FIT))
         if imgui.button(f"{L.BTN_FIT}##{self.kind}"):
             self.fit()
@@ -302,11 +333,15 @@ class CurveWindow:
         avail = imgui.get_content_region_avail()
         self._expire_status()
         self._status_lines = self.status_lines(avail.x)
-        status_h = imgui.get_frame_height_with_spacing() + (len(self._status_lines) - 1) * imgui.get_text_line_height()
+        # One status row whatever the message: a longer message's first lines
+        # go over the canvas's bottom edge (status_line), so the canvas, and
+        # the fit, never depend on what is said.
+        status_h = imgui.get_frame_height_with_spacing()
         extra_h = self.below_canvas_height()
+        self.canvas.view.MAX_SCALE = self.zoom_limit()
         self.canvas.begin(avail.x, max(avail.y - status_h - extra_h, 16.0))
-        if self.canvas.needs_fit:
-            self.fit()
+        if self.canvas.needs_fit and not self.in_gesture():
+            self.fit()                      # a size change during a gesture fits after it
             self.canvas.needs_fit = False
         self.handle_input()
         self.paint()
@@ -314,6 +349,19 @@ class CurveWindow:
         if extra_h:
             self.below_canvas()
         self.status_line()
+
+    def in_gesture(self) -> bool:
+        """A drag, box selection, pan or held button is going on here."""
+        cv = self.canvas
+        return bool(self.drag is not None or self.pending is not None or self.box is not None
+                    or cv.left_down or cv.panning or cv.active)
+
+    def zoom_limit(self) -> float:
+        """The deepest zoom that float64 resolves for this curve and view
+        (:func:`~kfeditor.core.view.resolvable_max_scale`)."""
+        P = np.asarray(self.curve().points)
+        m = float(np.abs(P).max()) if len(P) else 0.0
+        return resolvable_max_scale(max(m, float(np.abs(self.canvas.view.center).max())))
 
     def below_canvas_height(self) -> float:
         """Pixels a panel under the canvas takes (the Speed Curve's velocity strip)."""
@@ -436,11 +484,12 @@ class CurveWindow:
         lines = getattr(self, "_status_lines", None) or self.status_lines(imgui.get_content_region_avail().x)
         text = lines[-1]
         col = imgui.ImVec4(0.80, 0.12, 0.12, 1.0) if self.status_is_error else imgui.ImVec4(0.35, 0.35, 0.38, 1.0)
-        for line in lines:
-            if self.status:
-                imgui.text_colored(col, line)
-            else:
-                imgui.text_disabled(line)
+        if len(lines) > 1:
+            self._status_overlay(lines[:-1], col)
+        if self.status:
+            imgui.text_colored(col, text)
+        else:
+            imgui.text_disabled(text)
         if " ".join(lines) != " ".join(full.split()):
             imgui.set_item_tooltip(full)           # what still did not fit shows on hover
         if self.canvas.hovered:
@@ -450,6 +499,19 @@ class CurveWindow:
             if x > imgui.calc_text_size(text).x + 40:     # only where it does not cover the message
                 imgui.same_line(x)
                 imgui.text_disabled(s)
+
+    def _status_overlay(self, lines: list[str], col: imgui.ImVec4) -> None:
+        """The first lines of a wrapped message, on an opaque band along the
+        canvas's bottom edge, just above the status row that shows its last."""
+        x0, _, x1, y1 = self.canvas.rect
+        lh = imgui.get_text_line_height()
+        top = y1 - len(lines) * lh - 4
+        dl = imgui.get_window_draw_list()
+        bg = imgui.get_style().color_(imgui.Col_.window_bg)
+        band = imgui.get_color_u32(imgui.ImVec4(bg.x, bg.y, bg.z, 0.94))
+        dl.add_rect_filled(imgui.ImVec2(x0, top), imgui.ImVec2(x1, y1), band)
+        for k, line in enumerate(lines):
+            dl.add_text(imgui.ImVec2(x0, top + 2 + k * lh), imgui.get_color_u32(col), line)
 
     hint = ""
 

@@ -47,22 +47,59 @@ def segments_polyline(curve: "Path | SpeedCurve", segs: list[int]) -> list[np.nd
     return [curve.evaluate(np.full(SAMPLES, k), u) for k in segs]
 
 
-def dashed(dl: imgui.ImDrawList, pts: np.ndarray, col: int, width: float = 2.0, px: float = 1.0) -> None:
+def dashed(dl: imgui.ImDrawList, pts: np.ndarray, col: int, width: float = 2.0,
+           clip: tuple[float, float, float, float] | None = None, px: float = 1.0) -> None:
     """A polyline (screen pixels) drawn as dashes of ``DASH_PX`` by arc length
-    (both times ``px``, the content scale)."""
+    (dash and width times ``px``, the content scale); with ``clip``
+    (``x0, y0, x1, y1``) only its parts inside that rectangle, so the cost
+    stays with what is on screen however far in the view zooms (a preview
+    segment can be millions of pixels long)."""
     pts = np.asarray(pts, dtype=np.float64)
-    if len(pts) < 2 or not np.isfinite(pts).all():
-        return
-    seg = np.diff(pts, axis=0)
-    run = np.concatenate([[0.0], np.cumsum(np.hypot(seg[:, 0], seg[:, 1]))])
     dash = DASH_PX * px
     width = width * px
-    marks = np.arange(0.0, run[-1] + dash, dash)
-    marks[-1] = min(marks[-1], run[-1])
-    xs, ys = np.interp(marks, run, pts[:, 0]), np.interp(marks, run, pts[:, 1])
-    for j in range(0, len(marks) - 1, 2):
-        dl.add_line(imgui.ImVec2(float(xs[j]), float(ys[j])), imgui.ImVec2(float(xs[j + 1]), float(ys[j + 1])),
-                    col, width)
+    if len(pts) < 2 or not np.isfinite(pts).all():
+        return
+    a, b = pts[:-1], pts[1:]
+    seg = b - a
+    length = np.hypot(seg[:, 0], seg[:, 1])
+    run = np.concatenate([[0.0], np.cumsum(length)])
+    t0, t1 = np.zeros(len(seg)), np.ones(len(seg))
+    if clip is not None:
+        t0, t1 = _clip_params(a, seg, clip)
+    i = np.flatnonzero((t1 > t0) & (length > 0.0))
+    if len(i) == 0:
+        return
+    # the dashes (every 2 dash of arc length, dash long) over each visible piece, all at once
+    r0, r1 = run[i] + t0[i] * length[i], run[i] + t1[i] * length[i]
+    first = np.floor(r0 / (2.0 * dash)).astype(np.int64)
+    count = np.floor(r1 / (2.0 * dash)).astype(np.int64) - first + 1
+    seg_of = np.repeat(np.arange(len(i)), count)
+    j = np.repeat(first, count) + np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
+    lo = np.maximum(j * (2.0 * dash), r0[seg_of])
+    hi = np.minimum(j * (2.0 * dash) + dash, r1[seg_of])
+    keep = hi > lo
+    k = i[seg_of[keep]]
+    q = ((lo[keep] - run[k]) / length[k])[:, None]
+    r = ((hi[keep] - run[k]) / length[k])[:, None]
+    starts, ends = (a[k] + q * seg[k]).tolist(), (a[k] + r * seg[k]).tolist()
+    for (sx, sy), (ex, ey) in zip(starts, ends):
+        dl.add_line(imgui.ImVec2(sx, sy), imgui.ImVec2(ex, ey), col, width)
+
+
+def _clip_params(a: np.ndarray, seg: np.ndarray, clip: tuple[float, float, float, float]
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """Parameters ``[t0, t1]`` of each line ``a + t seg`` (``t`` in [0, 1])
+    inside the rectangle (Liang-Barsky); ``t0 >= t1`` where none is."""
+    t0, t1 = np.zeros(len(a)), np.ones(len(a))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for axis, lo, hi in ((0, clip[0], clip[2]), (1, clip[1], clip[3])):
+            d, p = seg[:, axis], a[:, axis]
+            ta, tb = (lo - p) / d, (hi - p) / d
+            flat = d == 0.0
+            enter = np.where(flat, np.where((p >= lo) & (p <= hi), -np.inf, np.inf), np.minimum(ta, tb))
+            leave = np.where(flat, np.where((p >= lo) & (p <= hi), np.inf, -np.inf), np.maximum(ta, tb))
+            t0, t1 = np.maximum(t0, enter), np.minimum(t1, leave)
+    return t0, t1
 
 
 class InsertPreview:
@@ -113,7 +150,8 @@ class InsertPreview:
         r = win.insert_operation(mode, win.canvas.mouse_world)(trial)
         self.ok, self.point, self.polylines = r.ok, None, []
         if not r.ok:
-            self.reason = f"cannot insert ({mode}): {r.why}"      # said once, as the click would
+            from kfeditor.ui.curve_window import mode_name
+            self.reason = f"cannot insert ({mode_name(win.kind, mode)}): {r.why}"   # as the click would say it
             return
         self.reason = note
         curve = win.curve_of(trial)
@@ -124,6 +162,12 @@ class InsertPreview:
         segs = [k for k in range(i - 3, i + 1) if 0 <= k < S]
         self.polylines = segments_polyline(curve, segs)
 
+    def said(self, win: "CurveWindow") -> bool:
+        """The status line says this refusal already (the click was made):
+        the box at the cursor would say it a second time."""
+        return bool(win.status_is_error and win.status and self.reason
+                    and self.reason.split(": ", 1)[-1] in win.status)
+
     def draw(self, win: "CurveWindow", dl: imgui.ImDrawList) -> None:
         if self.key is None:
             return
@@ -131,14 +175,16 @@ class InsertPreview:
         if not self.ok:
             # A refusal is a quiet note beside the cursor (where it covers no
             # point or label; none where there is no such place), red only
-            # once a click was refused here.
+            # once a click was refused here; the reason is said once: once
+            # the status line says it, the note keeps only what was refused.
             if self.reason:
-                self.note_rect = draw_note(dl, cv.mouse_local + cv.origin, self.reason, cv.rect, obstacles(win),
+                text = self.reason.split(": ", 1)[0] if self.said(win) else self.reason
+                self.note_rect = draw_note(dl, cv.mouse_local + cv.origin, text, cv.rect, obstacles(win),
                                            error=self.clicked_here(), px=cv.px)
             return
         col = rgba32(style.SELECTED_COLOR, 0.75)
         for line in self.polylines:
-            dashed(dl, cv.to_screen(line), col, px=cv.px)
+            dashed(dl, cv.to_screen(line), col, clip=cv.rect, px=cv.px)
         if self.point is not None:
             p = cv.to_screen(self.point)
             r = 0.5 * (style.TEAPOT_SIZE_PX if win.kind == "path" else style.RING_SIZE_PX) * cv.px
@@ -169,7 +215,8 @@ NOTE_ERROR_COLOR = (0.75, 0.1, 0.1, 1.0)
 def obstacles(win: "CurveWindow") -> list[Rect]:
     """What a note must not cover (absolute screen rectangles, last frame's):
     every control point with its marker, the arrival labels, the HUD, the
-    grid's and axes' labels and the Speed Curve's keyframe numbers."""
+    grid's and axes' labels, the Speed Curve's keyframe numbers and a wrapped
+    status message's band."""
     cv = win.canvas
     out: list[Rect] = []
     P = np.asarray(win.curve().points)
@@ -191,6 +238,10 @@ def obstacles(win: "CurveWindow") -> list[Rect]:
     hud = getattr(win, "hud_rect", None)
     if hud is not None:
         out.append(tuple(hud))
+    lines = getattr(win, "_status_lines", None) or []
+    if len(lines) > 1:      # a wrapped message's band over the canvas's bottom edge (CurveWindow._status_overlay)
+        x0, _, x1, y1 = cv.rect
+        out.append((x0, y1 - (len(lines) - 1) * lh - 4, x1, y1))
     return out
 
 

@@ -175,6 +175,8 @@ LOOK_ANCHOR = "anchor##look"
 LOOK_ALONG = "turn along the path##look"
 LOOK_UPRIGHT = "keep upright##look"
 LOOK_OFFSET = "offset##look"
+BOTH_WINDOWS = "Keyframes + Speed Curve"          # the source of a message both windows show
+
 # -- many objects (issue 21) --------------------------------------------------------------
 OBJ_COMBO = "##object_combo"
 OBJ_ADD = "+ Empty##objects"

@@ -193,7 +193,7 @@ def whole_message(win: "CurveWindow", what: str, from_file: bool = False) -> str
     """What Clear / Reset say: what they did, naming the object in a scene of several."""
     base = L.WHOLE_EDITS[win.kind][what][1]
     if what == "reset" and from_file:
-        base = "reset to " + ("its keyframes" if win.kind == "path" else "its speed curve") + " in the saved file"
+        base = f"reset to {win.app.doc.display_name} as last saved"
     if len(win.app.doc.scene.objects) < 2:
         return base
     return f"{_q(win.app.scene.name)} {base} (only this object; the others are unchanged)"

@@ -278,6 +278,8 @@ def remove_selection(win: "CurveWindow") -> None:
     if r:
         win.reset_interaction()
         win.say(r.reason or f"removed {len(idx)} {win.noun}s")
+        if win.kind == "path" and win.curve().n_points == 0:
+            win.fit()                        # nothing left to keep in view: the empty view, as Clear shows it
 
 
 def select_all(win: "CurveWindow") -> None:
@@ -352,5 +354,8 @@ def hint(win: "CurveWindow") -> str:
         k = len(win.selection)
         what = (f"{k} selected: arrows nudge by 1 screen px (Shift: 10 px), Del removes, Ctrl+C copies, Esc clears · "
                 if k else "")
-        return f"{what}{tool} · Ctrl+A: all · Ctrl+V: paste · " + win.hint
+        # the window's general hint without what the tool text just said (a drag here box-selects)
+        said = ("click: insert", "shift/ctrl/alt+click", "drag: move")
+        rest = " · ".join(p for p in win.hint.split(" · ") if not p.lower().startswith(said))
+        return f"{what}{tool} · Ctrl+A: all · Ctrl+V: paste · " + rest
     return f"{tool} · {win.hint}"

@@ -73,13 +73,14 @@ def keys(win: "CurveWindow") -> None:
 
 def click_text(win: "CurveWindow") -> str:
     """What a click on empty canvas does in the current tool (the hint line)."""
-    from kfeditor.ui.curve_window import MODE_KEYS
+    from kfeditor.ui.curve_window import MODE_KEYS, mode_name
     if win.tool == SELECT:
         where = "the segment at its time" if win.kind == "speed" else "the nearest segment"
         return (f"click: deselect · drag: box select (Shift: add) · double-click: insert into {where}"
                 " · G: Add tool")
-    mode = MODE_KEYS[win.insert_mode]
-    return (f"click: insert ({mode}); Shift/Ctrl/Alt+click: start/end/nearest · drag: box select (Shift: add)"
+    mode = mode_name(win.kind, MODE_KEYS[win.insert_mode])
+    mods = "/".join(mode_name(win.kind, m) for m in ("start", "end", "nearest"))
+    return (f"click: insert ({mode}); Shift/Ctrl/Alt+click: {mods} · drag: box select (Shift: add)"
             " · V: Select tool")
 
 

@@ -169,17 +169,23 @@ class KeyframesWindow(CurveWindow):
             drawn = int(np.sum(path.subdivision_counts(self.canvas.view.px_per_unit))) if path.n_segments else 0
             self._hud_cache = (key, drawn)
         drawn = self._hud_cache[1]
+        r = self.painter.renderer
+        geo = r.geometry if r is not None else None
+        if geo is not None and geo.line is None and geo.lines_drawn:
+            drawn = geo.lines_drawn          # a deep zoom draws what is in view (CanvasKind.window)
         lines = [*active_lines(self.app),
                  f"path length {path.length:.1f}",
                  f"keyframes {path.n_keyframes}   curve segments {path.n_segments}   lines drawn {drawn}"]
         # the keyframe under the pointer (else the selected one): where it is
         i = self.hover if self.hover is not None else self.selected
+        if i is not None and path.n_keyframes == 1:
+            i = 1                    # one keyframe: its virtual ones lie on it and are not shown
         if i is not None and 0 <= i < path.n_points:
             x, y = path.points[i]
             what = "virtual keyframe" if i in (0, path.n_points - 1) else f"keyframe {i}"
             digits = max(1, min(6, int(np.ceil(-np.log10(max(1.0 / self.canvas.view.px_per_unit, 1e-9)))) + 1))
             lines.append(f"{what}: ({x:.{digits}f}, {y:.{digits}f})")
-        return [*lines, *timing_overlay.hud_lines(self.painter)]
+        return [*lines, *timing_overlay.hud_lines(self.painter, self.app.scene.frames, path.length)]
 
 
 def locked_reason(obj: "SceneObject") -> str:
@@ -439,6 +445,7 @@ class SpeedWindow(CurveWindow):
         self._playhead(dl, x, ax.handle)
         canvas_labels.draw_labels(dl, ax.labels)
         self.axis_label_rects = [lab.rect for lab in ax.labels]
+        self.axis_label_texts = [lab.text for lab in ax.labels]
         self.axis_handle_rect = ax.handle
 
     def _axes_layout(self, keep_off: list) -> "canvas_labels.SpeedAxes":

@@ -72,6 +72,7 @@ def test_recovery_holds_absolute_paths_made_relative_on_save(tmp_path):
     rec = json.loads(s.recovery.file.read_text())
     assert rec["scene"]["objects"][0]["sprite"]["image"] == str(tmp_path / "a" / "art" / "logo.png")
     assert doc.scene.objects[0].sprite.image == "art/logo.png"       # the document keeps its own
+    s.recovery.close()                     # the first editor is gone: its recovery file is offered
     s2, doc2, _, _, _ = make(tmp_path, offer_recovery=True)
     s2.restore_recovery()
     assert doc2.scene.objects[0].sprite.image == str(tmp_path / "a" / "art" / "logo.png")

@@ -232,7 +232,7 @@ def test_clear_and_reset_act_on_the_active_object_and_reset_goes_back_to_the_sav
         assert '"shadow"' in app.keyframes.status and "only this object" in app.keyframes.status
         ctx.item_click(f"//{L.KEYFRAMES_WINDOW}/{L.BTN_RESET}##path")
         assert np.array_equal(shadow.path.points, saved)           # as the file holds it, not the demo path
-        assert "saved file" in app.keyframes.status
+        assert "as last saved" in app.keyframes.status
         # a new object has no namesake in the file: the start-up path
         app.objects.add(True)
         ctx.item_click(f"//{L.KEYFRAMES_WINDOW}/{L.BTN_RESET}##path")
