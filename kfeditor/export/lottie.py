@@ -37,7 +37,11 @@ approximate that arc length (rlottie errs by ~0.4 % of a piece's length,
 hence the piece limit), so the result is player-dependent (rlottie: under
 1 px at 800x600 in the tests).
 Size grows with the path and speed-curve complexity, not with the frame
-count.  ``--orient`` uses Lottie's auto-orient (``ao``).
+count.  Turning: rotation keys at the position keys and between
+(:mod:`kfeditor.export.lottie_look`).  The keys stay arrays here too
+(:class:`BezierKeys` for the position, about 100 bytes a key;
+:class:`TimedKeys` for rotation and the mirroring's scale), written a
+block at a time, the same text as their dicts.
 
 Coordinates: scene units, y up, are mapped into the composition (``w x h``
 pixels, y down) by a *fit transform*::
@@ -75,6 +79,7 @@ from kfeditor.export.lottie_keys import (  # noqa: F401
     BezierKeys,
     Fit,
     FrameKeys,
+    TimedKeys,
     document_chunks,
     plain_document,
 )
@@ -206,7 +211,11 @@ def _bezier_motion(scene, fit: Fit, max_piece_px: float = BEZIER_PIECE_PX, tail:
     An object moving during a span ``[t_in, t_out]`` other than ``[0, 1]``
     gets its keys at the global frames of their local times, a hold key at
     frame 0 before ``t_in`` and one from ``t_out`` to the last frame (no
-    ``tail``: its orientation is given by rotation keys instead)."""
+    ``tail``: its orientation is given by rotation keys instead).
+
+    The keys are a :class:`BezierKeys` (one row of 11 floats a key, built
+    as the pieces come: neither the pieces nor key dicts are ever held
+    whole); its JSON is byte for byte that of the key dicts it stands for."""
     path, n = scene.path, int(scene.frames)
     t_in, t_out = getattr(scene, "span", (0.0, 1.0))
     whole = t_in == 0.0 and t_out == 1.0
@@ -221,21 +230,31 @@ def _bezier_motion(scene, fit: Fit, max_piece_px: float = BEZIER_PIECE_PX, tail:
     Q = bezier_from_coefficients(np.asarray(scene.speed.coefficients, dtype=np.float64))
     joins = cum[1:-1] / L
     max_dd = max_piece_px / fit.length_px(L)
-    pieces = []
-    for q in Q:
-        def y_of(u, q=q):
-            return cubic_value(q[:, 1], u)
-        us = [0.0] + [solve_monotone(y_of, c) for c in joins[(joins > q[0, 1]) & (joins < q[3, 1])]] + [1.0]
-        for ua, ub in zip(us[:-1], us[1:]):
-            if ub > ua:
-                pieces.extend(_ease_pieces(q, ua, ub, max_dd))
+
+    def pieces():
+        # one speed segment's pieces between two path joins at a time: the
+        # whole list of pieces is never held
+        for q in Q:
+            def y_of(u, q=q):
+                return cubic_value(q[:, 1], u)
+            inside = joins[(joins > q[0, 1]) & (joins < q[3, 1])]
+            us = [0.0] + [solve_monotone(y_of, c) for c in inside] + [1.0]
+            del inside
+            for ua, ub in zip(us[:-1], us[1:]):
+                if ub > ua:
+                    yield from _ease_pieces(q, ua, ub, max_dd)
 
     def locate(d):
         return int(np.clip(np.searchsorted(cum, d * L, side="right") - 1, 0, len(seg_len) - 1))
 
-    keys = []
+    # One row a key (BezierKeys: ~100 bytes each, not a key's dicts and
+    # lists), in a buffer that doubles as keys come.
+    F, H, P = BezierKeys.FULL, BezierKeys.HOLD, BezierKeys.PLAIN
+    rows = np.zeros((max(16, len(seg_len) + len(Q) + 2), 11))
+    kinds = np.full(len(rows), F, dtype=np.int8)
+    k = 0
     start = None
-    for ta, _tb, da, db, x1, y1, x2, y2 in pieces:
+    for ta, _tb, da, db, x1, y1, x2, y2 in pieces():
         i = locate(0.5 * (da + db))
         sa, sb = da * L, db * L
         if seg_len[i] > 0:
@@ -246,39 +265,46 @@ def _bezier_motion(scene, fit: Fit, max_piece_px: float = BEZIER_PIECE_PX, tail:
         sub = fit.to_px(split(ctrl[i], ua, ub))
         if start is None:
             start = sub[0]
-        key = {"t": frame_of(ta), "s": [float(start[0]), float(start[1]), 0.0]}
+        if k + 1 >= len(rows):
+            rows = np.concatenate([rows, np.zeros_like(rows)])
+            kinds = np.concatenate([kinds, np.full(len(kinds), F, dtype=np.int8)])
+        row = rows[k]
+        row[0], row[1], row[2] = frame_of(ta), float(start[0]), float(start[1])
         if db > da:
-            key.update({"i": {"x": [float(x2)], "y": [float(y2)]}, "o": {"x": [float(x1)], "y": [float(y1)]},
-                        "to": [float(sub[1, 0] - start[0]), float(sub[1, 1] - start[1]), 0.0],
-                        "ti": [float(sub[2, 0] - sub[3, 0]), float(sub[2, 1] - sub[3, 1]), 0.0]})
+            row[3:7] = (float(x2), float(y2), float(x1), float(y1))
+            row[7:11] = (float(sub[1, 0] - start[0]), float(sub[1, 1] - start[1]),
+                         float(sub[2, 0] - sub[3, 0]), float(sub[2, 1] - sub[3, 1]))
         else:
-            key["h"] = 1
-        keys.append(key)
+            kinds[k] = H
+        k += 1
         start = sub[3]
-    last = {"t": frame_of(1.0), "s": [float(start[0]), float(start[1]), 0.0]}
-    keys.append(last)
+    rows[k, :3] = (frame_of(1.0), float(start[0]), float(start[1]))
+    kinds[k] = P
+    rows, kinds = rows[:k + 1].copy(), kinds[:k + 1].copy()
     if not whole:
-        if keys[0]["t"] > 0.0:
-            keys.insert(0, {"t": 0.0, "s": list(keys[0]["s"]), "h": 1})
-        if last["t"] < n - 1:
-            last["h"] = 1
-            keys.append({"t": float(n - 1), "s": list(last["s"])})
+        if rows[0, 0] > 0.0:
+            rows = np.vstack([[0.0, rows[0, 1], rows[0, 2]] + [0.0] * 8, rows])
+            kinds = np.concatenate([[H], kinds]).astype(np.int8)
+        if rows[-1, 0] < n - 1:
+            kinds[-1] = H
+            rows = np.vstack([rows, [float(n - 1), rows[-1, 1], rows[-1, 2]] + [0.0] * 8])
+            kinds = np.concatenate([kinds, [P]]).astype(np.int8)
     elif tail:
         heading = -float(scene.angle_at([0.0])[0])
         step = 0.01 * np.array([math.cos(heading), math.sin(heading)])
-        first = keys[0]["s"]
-        keys.insert(0, {"t": -1.0, "s": [first[0] - float(step[0]), first[1] - float(step[1]), 0.0],
-                        "i": {"x": [1.0], "y": [1.0]}, "o": {"x": [0.0], "y": [0.0]},
-                        "to": [float(step[0] / 3), float(step[1] / 3), 0.0],
-                        "ti": [float(-step[0] / 3), float(-step[1] / 3), 0.0]})
+        first = rows[0, 1:3]
+        head = [-1.0, first[0] - float(step[0]), first[1] - float(step[1]), 1.0, 1.0, 0.0, 0.0,
+                float(step[0] / 3), float(step[1] / 3), float(-step[0] / 3), float(-step[1] / 3)]
         heading = -float(scene.angle_at([1.0])[0])   # radians on screen (y down)
         step = 0.01 * np.array([math.cos(heading), math.sin(heading)])
         # a (straight) spatial key: players auto-orient along path keys
-        last.update({"i": {"x": [1.0], "y": [1.0]}, "o": {"x": [0.0], "y": [0.0]},
-                     "to": [float(step[0] / 3), float(step[1] / 3), 0.0],
-                     "ti": [float(-step[0] / 3), float(-step[1] / 3), 0.0]})
-        keys.append({"t": float(n), "s": [float(start[0] + step[0]), float(start[1] + step[1]), 0.0]})
-    return {"a": 1, "k": keys}
+        kinds[-1] = F
+        rows[-1, 3:11] = (1.0, 1.0, 0.0, 0.0, float(step[0] / 3), float(step[1] / 3),
+                          float(-step[0] / 3), float(-step[1] / 3))
+        after = [float(n), float(start[0] + step[0]), float(start[1] + step[1])] + [0.0] * 8
+        rows = np.vstack([head, rows, after])
+        kinds = np.concatenate([[F], kinds, [P]]).astype(np.int8)
+    return {"a": 1, "k": BezierKeys(kinds, rows)}
 
 
 
@@ -320,7 +346,8 @@ def build_lottie(scene: Scene | SceneObject, *, width: int = 800, height: int = 
     one layer per object of ``objects`` (default the scene's visible ones;
     see :func:`lottie_objects`), the last drawn first.
 
-    With ``compact`` the per-frame key lists stay :class:`FrameKeys` arrays
+    With ``compact`` the key lists stay arrays (:class:`FrameKeys`,
+    :class:`BezierKeys`, :class:`TimedKeys`)
     (write the text with :func:`document_chunks`; :func:`deviation_report`
     and :func:`evaluate_property` read them as they are); otherwise every
     key is a plain dict, ready for ``json.dumps``.
@@ -408,7 +435,7 @@ def _object_layer(obj, index: int, fit: Fit, shape: str, k: float, orient: bool,
     turn = lottie_look.effective_orient(look, orient)
     if motion == "bezier" and obj.path.length > 0:
         p = _bezier_motion(obj, fit)
-        r, sc = lottie_look.bezier_orientation(obj, turn, np.array([kk["t"] for kk in p["k"]], dtype=np.float64))
+        r, sc = lottie_look.bezier_orientation(obj, turn, p["k"].values[:, 0])
     else:
         pos, heading = _frame_values(obj, fit, True)
         p = _frame_keys(pos, pad=1)

@@ -1,7 +1,9 @@
-"""Per-frame Lottie keys that stay arrays: :class:`FrameKeys` holds a
-property's one-linear-key-per-frame list as one float64 array (~8 bytes a
-value, not ~1 KB a key dict), :func:`document_chunks` writes a document
-holding such lists a block of keys at a time, byte for byte the JSON of
+"""Lottie keys that stay arrays: :class:`FrameKeys` holds a property's
+one-linear-key-per-frame list as one float64 array (~8 bytes a value, not
+~1 KB a key dict); ``--motion bezier`` keeps its position keys as a
+:class:`BezierKeys` and its rotation and mirroring keys as
+:class:`TimedKeys`.  :func:`document_chunks` writes a document holding
+such lists a block of keys at a time, byte for byte the JSON of
 :func:`plain_document`'s expanded form.  So the text of a million keys is
 never whole in memory.  :mod:`kfeditor.export.lottie` builds the documents,
 :mod:`kfeditor.export.lottie_replay` reads the arrays back as a player does.
@@ -186,6 +188,61 @@ class BezierKeys:
         yield "]"
 
 
+class TimedKeys:
+    """A property's keys at any frames, kept as arrays: key ``j`` at frame
+    ``t[j]`` holding ``values[j]``, every key but the last linear (``i``,
+    ``o`` as :class:`FrameKeys` writes them) or, where ``hold[j]``, a hold
+    key (``"h": 1``).  ``--motion bezier`` keeps its rotation keys (at the
+    position keys and where the interpolation needs more) and its
+    mirroring's scale keys (all hold) this way: about 40 bytes a key, not
+    ~1 KB of dicts and lists.
+
+    :meth:`key_dicts` is the plain form; :meth:`chunks` writes its JSON a
+    block at a time, the same characters as ``json.dumps`` of the dicts."""
+
+    def __init__(self, t: np.ndarray, values: np.ndarray, hold: np.ndarray | None = None) -> None:
+        self.t = np.asarray(t, dtype=np.float64).reshape(-1)
+        v = np.asarray(values, dtype=np.float64)
+        self.values = v.reshape(len(self.t), -1)
+        self.hold = (np.zeros(len(self.t), dtype=bool) if hold is None
+                     else np.asarray(hold, dtype=bool).reshape(-1))
+        if len(self.hold) != len(self.t) or not len(self.t):
+            raise ValueError("TimedKeys needs times (K,), values (K, D) and a hold flag per key, K >= 1")
+        if not (np.isfinite(self.t).all() and np.isfinite(self.values).all()):
+            raise ValueError("Out of range float values are not JSON compliant")
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    def key_dicts(self, start: int = 0, stop: int | None = None) -> list[dict]:
+        """Keys ``start .. stop - 1`` as Lottie keyframe dicts."""
+        last = len(self.t) - 1
+        out = []
+        rows = zip(range(start, last + 1), self.t[start:stop].tolist(), self.values[start:stop].tolist(),
+                   self.hold[start:stop].tolist())
+        for j, t, row, held in rows:
+            key = {"t": t, "s": row}
+            if j != last:
+                if held:
+                    key["h"] = 1
+                else:
+                    key["i"] = {"x": [1.0], "y": [1.0]}
+                    key["o"] = {"x": [0.0], "y": [0.0]}
+            out.append(key)
+        return out
+
+    def chunks(self, block: int = _DICT_BLOCK) -> Iterator[str]:
+        yield "["
+        for start in range(0, len(self), block):
+            text = json.dumps(self.key_dicts(start, start + block), separators=(",", ":"), allow_nan=False)
+            yield ("," if start else "") + text[1:-1]
+        yield "]"
+
+
+ARRAY_KEYS = (FrameKeys, BezierKeys, TimedKeys)
+"""The key lists kept as arrays (expanded by :func:`plain_document`)."""
+
+
 class _DictBlocks:
     """A long list of key dicts (``--motion bezier``) written as JSON a
     block at a time: the same characters as ``json.dumps`` of the list with
@@ -203,13 +260,13 @@ class _DictBlocks:
 
 
 def plain_document(doc: dict) -> dict:
-    """``doc`` with every :class:`FrameKeys` key list expanded into keyframe
+    """``doc`` with every array key list (:data:`ARRAY_KEYS`) expanded into keyframe
     dicts (a document ``json.dumps`` can write); ``doc`` is not changed."""
     if isinstance(doc, dict):
         return {k: plain_document(v) for k, v in doc.items()}
     if isinstance(doc, list):
         return [plain_document(v) for v in doc]
-    if isinstance(doc, (FrameKeys, BezierKeys)):
+    if isinstance(doc, ARRAY_KEYS):
         return doc.key_dicts()
     return doc
 
@@ -218,9 +275,9 @@ def document_chunks(doc: dict) -> Iterator[str]:
     """The compact JSON text of a Lottie document (a :func:`build_lottie`
     result, plain or compact) in pieces: the same characters as
     ``json.dumps(plain_document(doc), separators=(",", ":"),
-    allow_nan=False)``, with each :class:`FrameKeys` list written a block
+    allow_nan=False)``, with each array key list (:data:`ARRAY_KEYS`) written a block
     at a time, so the text of a million keys is never whole in memory."""
-    lists: dict[str, FrameKeys | BezierKeys | _DictBlocks] = {}
+    lists: dict[str, FrameKeys | BezierKeys | TimedKeys | _DictBlocks] = {}
     tag = secrets.token_hex(8)
 
     def placeholder(value) -> str:
@@ -239,7 +296,7 @@ def document_chunks(doc: dict) -> Iterator[str]:
                 return placeholder(_DictBlocks(node))        # long key lists: written a block at a time
             new = [skeleton(v) for v in node]
             return node if all(a is b for a, b in zip(new, node)) else new
-        if isinstance(node, (FrameKeys, BezierKeys)):
+        if isinstance(node, ARRAY_KEYS):
             return placeholder(node)
         return node
 

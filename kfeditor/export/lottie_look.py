@@ -20,7 +20,8 @@ interpolated through 0); where it switches between frames ``k`` and
 together.  Per frame with ``--motion frames``; with ``--motion bezier`` at
 the position keys, plus the frames where mirroring switches, plus frames
 where a key between would be more than :data:`ROTATION_TOL_DEG` off the
-trace.
+trace; those keys, and the scale's, are kept as
+:class:`~kfeditor.export.lottie_keys.TimedKeys` arrays.
 """
 from __future__ import annotations
 
@@ -39,6 +40,7 @@ from kfeditor.core.look import (
     orientation,
 )
 from kfeditor.export import teapot
+from kfeditor.export.lottie_keys import TimedKeys
 
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene
@@ -240,11 +242,10 @@ def scale_keys(times: np.ndarray, mirrored: np.ndarray) -> dict:
     m = np.asarray(mirrored, dtype=bool)
     if not m.size or (m == m[0]).all():
         return _static([-100.0 if m.size and m[0] else 100.0, 100.0, 100.0])
-    change = np.flatnonzero(m[1:] != m[:-1]) + 1
-    at = np.concatenate([[0], change])
-    keys = [{"t": float(times[j]), "s": [-100.0 if m[j] else 100.0, 100.0, 100.0], "h": 1} for j in at]
-    keys[-1].pop("h")
-    return {"a": 1, "k": keys}
+    at = np.concatenate([[0], np.flatnonzero(m[1:] != m[:-1]) + 1])
+    values = np.full((len(at), 3), 100.0)
+    values[m[at], 0] = -100.0
+    return {"a": 1, "k": TimedKeys(np.asarray(times, dtype=np.float64)[at], values, np.ones(len(at), dtype=bool))}
 
 
 def frame_orientation(angle: np.ndarray, orient: Orient) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -319,16 +320,7 @@ def bezier_orientation(scene: Scene, orient: Orient, key_frames: np.ndarray) -> 
     if len(t) == 1 or np.all(r == r[0]):
         r_prop = _static(float(r[0]))
     else:
-        r_keys = []
-        for j, (tj, rj) in enumerate(zip(t.tolist(), r.tolist())):
-            key = {"t": tj, "s": [rj]}
-            if j != len(t) - 1:
-                if hold[j]:
-                    key["h"] = 1
-                else:
-                    key.update({"i": {"x": [1.0], "y": [1.0]}, "o": {"x": [0.0], "y": [0.0]}})
-            r_keys.append(key)
-        r_prop = {"a": 1, "k": r_keys}
+        r_prop = {"a": 1, "k": TimedKeys(t, r[:, None], hold)}
     return r_prop, scale_keys(t, mir)
 
 

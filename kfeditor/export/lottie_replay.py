@@ -4,7 +4,8 @@ hold keys, spatial Beziers at constant speed, auto-orient's direction), and
 :func:`deviation_report` measures how far the written motion is from
 kfeditor's trace at every frame.  Written independently of the builder
 (:mod:`kfeditor.export.lottie`), from the document alone; a
-:class:`~kfeditor.export.lottie_keys.FrameKeys` list is read as its array.
+:class:`~kfeditor.export.lottie_keys.FrameKeys`, ``BezierKeys`` or
+``TimedKeys`` list is read as its arrays.
 """
 from __future__ import annotations
 
@@ -17,7 +18,7 @@ from numpy.typing import ArrayLike
 
 from kfeditor.core.look import DEFAULT_ORIENT, ObjectLook, Orient, orientation
 from kfeditor.export.bezier import cubic_derivatives, cubic_points, params_at_length_fraction, solve_ease
-from kfeditor.export.lottie_keys import FRAME_BLOCK, BezierKeys, Fit, FrameKeys
+from kfeditor.export.lottie_keys import FRAME_BLOCK, BezierKeys, Fit, FrameKeys, TimedKeys
 
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene, SceneObject
@@ -54,6 +55,8 @@ def _read_keys(prop) -> _Keys | np.ndarray:
         return _Keys(None, keys.values, keys.pad)
     if isinstance(keys, BezierKeys):
         return _bezier_keys(keys)
+    if isinstance(keys, TimedKeys):
+        return _timed_keys(keys)
     K = len(keys)
     t = np.array([float(kf["t"]) for kf in keys])
     try:         # lists of equal length (the usual case): no array per key
@@ -98,6 +101,18 @@ def _bezier_keys(keys: BezierKeys) -> _Keys:
     to[full], ti[full] = v[full][:, 7:9], v[full][:, 9:11]
     spatial = full & ((to != 0).any(axis=1) | (ti != 0).any(axis=1))
     return _Keys(v[:, 0].copy(), s, 0, hold, ease, spatial, to, ti)
+
+
+def _timed_keys(keys: TimedKeys) -> _Keys:
+    """:func:`_read_keys` of a :class:`TimedKeys` list (linear or hold keys,
+    never spatial), from its arrays."""
+    K = len(keys)
+    hold = keys.hold.copy()
+    hold[-1] = False                  # the last key has no "h"
+    ease = np.zeros((K, 4))
+    ease[:, 2:] = 1.0
+    return _Keys(keys.t.copy(), keys.values, 0, hold, ease, np.zeros(K, dtype=bool), np.zeros((K, 2)),
+                 np.zeros((K, 2)))
 
 
 def evaluate_property(prop: dict, frames: ArrayLike,

@@ -169,19 +169,10 @@ def test_export_memory_per_frame_is_bounded(tmp_path, capsys, monkeypatch):
     assert per_frame < 256, f"{per_frame:.0f} bytes a frame"
 
 
-@pytest.mark.xfail(strict=True, reason="the array keys of --motion bezier are being ported onto the span- and "
-                                        "rotation-aware key builder of scene version 2")
 def test_bezier_keys_stay_arrays_and_write_the_same_json():
     """Issue 17, item 2: ``--motion bezier`` keys are a BezierKeys array
     (about 100 bytes a key, not ~1.6 KB of dicts); its JSON, streamed, is
     the plain document's byte for byte, and the report reads the same keys."""
-    import json
-
-    from kfeditor.core.path import Path
-    from kfeditor.core.scene import Scene
-    from kfeditor.export import lottie as L
-    from kfeditor.export.lottie_keys import BezierKeys, document_chunks
-
     rng = np.random.default_rng(5)
     pts = np.cumsum(rng.normal(0, 20, (300, 2)), 0)
     for orient in (False, True):
@@ -189,7 +180,98 @@ def test_bezier_keys_stay_arrays_and_write_the_same_json():
         compact, fit = L.build_lottie(scene, motion="bezier", orient=orient, compact=True)
         plain, _ = L.build_lottie(scene, motion="bezier", orient=orient)
         keys = compact["layers"][0]["ks"]["p"]["k"]
-        assert isinstance(keys, BezierKeys) and len(keys) == len(plain["layers"][0]["ks"]["p"]["k"])
-        assert "".join(document_chunks(compact)) == json.dumps(plain, separators=(",", ":"), allow_nan=False)
+        assert isinstance(keys, L.BezierKeys) and len(keys) == len(plain["layers"][0]["ks"]["p"]["k"])
+        assert "".join(L.document_chunks(compact)) == json.dumps(plain, separators=(",", ":"), allow_nan=False)
         assert L.deviation_report(compact, fit, scene, orient) == L.deviation_report(plain, fit, scene, orient)
         assert keys.values.nbytes / len(keys) <= 100
+
+
+def _png(path, w: int = 40, h: int = 20):
+    from PIL import Image
+    a = np.zeros((h, w, 4), dtype=np.uint8)
+    a[..., 0], a[..., 3] = 200, 255
+    Image.fromarray(a, "RGBA").save(path)
+
+
+def _staggered_scene(frames: int) -> Scene:
+    """Objects with spans (hold keys at frame 0 and from t_out on), turning
+    sprites (an arrow with an offset, an image, a triangle turned upside
+    down, a square that never turns), a hidden one, an empty path, one that
+    stands still: every key builder of ``--motion bezier``."""
+    from kfeditor.core.look import Orient, Sprite
+    from kfeditor.core.scene import SceneObject
+    rng = np.random.default_rng(11)
+    walk = np.cumsum(rng.normal(0, 30, (80, 2)), 0)
+    objs = [
+        SceneObject("ball", Path([[-200, 0], [-150, 0], [0, 120], [150, 0], [200, 0]], 0.5), SpeedCurve(EASE_IN_OUT),
+                    span=(0.1, 0.6)),
+        SceneObject("ghost", Path([[900, 900], [950, 900], [1000, 950]]), visible=False),
+        SceneObject("walker", Path(walk, 0.5), SpeedCurve(DEMO_SPEED_POINTS), span=(0.35, 0.95)),
+        SceneObject("nothing", Path()),
+        SceneObject("still", Path([[0, -200], [10, -200], [20, -200]])),
+        SceneObject("loop", Path([[0, 0], [100, 0], [100, 100], [0, 100], [0, 0], [100, 0]], 0.5), span=(0.0, 0.7)),
+        SceneObject("late", Path(walk[:40] * 0.5, 0.0), span=(0.5, 1.0)),
+        SceneObject("plain", Path(walk[40:] * 0.7, 0.5)),
+    ]
+    objs[0].sprite, objs[0].orient = Sprite("arrow", size=30.0), Orient(True, True, 15.0)
+    objs[2].sprite = Sprite("image", image="logo.png", anchor=(0.25, 1.0), size=20.0)
+    objs[5].sprite, objs[5].orient = Sprite("triangle", color=(0.8, 0.1, 0.3)), Orient(True, False, -30.0)
+    objs[6].sprite, objs[6].orient = Sprite("square"), Orient(False, True, 10.0)
+    return Scene(objects=objs, frames=frames, fps=20.0)
+
+
+@pytest.mark.parametrize("frames", [40, 500])
+@pytest.mark.parametrize("orient", [False, True])
+@pytest.mark.parametrize("shape", ["teapot", "dot"])
+def test_bezier_keys_of_objects_with_spans_and_sprites_write_the_same_json(tmp_path, frames, orient, shape):
+    """The same for scene version 2: several objects moving during their
+    spans (hold keys before and after), each turning by its sprite's
+    orientation or ``--orient`` (rotation keys at the position keys and
+    between, mirroring's scale hold keys), an image sprite: every key list
+    of the layers stays an array (``BezierKeys`` for the position,
+    ``TimedKeys`` for rotation and scale) and the text is the plain
+    document's byte for byte."""
+    _png(tmp_path / "logo.png")
+    sc = _staggered_scene(frames)
+    compact, fit = L.build_lottie(sc, motion="bezier", orient=orient, shape=shape, compact=True,
+                                  base_dir=str(tmp_path))
+    plain, fit_p = L.build_lottie(sc, motion="bezier", orient=orient, shape=shape, base_dir=str(tmp_path))
+    assert fit == fit_p
+    assert "".join(L.document_chunks(compact)) == json.dumps(plain, separators=(",", ":"), allow_nan=False)
+    assert L.plain_document(compact) == plain
+    assert L.deviation_report(compact, fit, sc, orient) == L.deviation_report(plain, fit, sc, orient)
+    assert L.deviation_report(compact, fit, sc, orient, chunk=7) == L.deviation_report(plain, fit, sc, orient)
+    kinds = {"p": set(), "r": set(), "s": set()}
+    for lay, lay_p in zip(compact["layers"], plain["layers"]):
+        for prop in kinds:
+            keys, keys_p = lay["ks"][prop]["k"], lay_p["ks"][prop]["k"]
+            if lay["ks"][prop]["a"]:
+                assert not isinstance(keys, list) and len(keys) == len(keys_p), (lay["nm"], prop)
+                kinds[prop].add(type(keys).__name__)
+    # every kind of key list was written, and kept as arrays
+    assert kinds == {"p": {"BezierKeys"}, "r": {"TimedKeys"}, "s": {"TimedKeys"}}
+    by_name = {lay["nm"]: lay for lay in plain["layers"]}
+    ball = by_name["ball"]["ks"]["p"]["k"]          # span [0.1, 0.6]: hold keys at 0 and from 0.6 on
+    assert ball[0] == {"t": 0.0, "s": ball[1]["s"], "h": 1} and ball[-2]["h"] == 1
+    assert ball[1]["t"] == pytest.approx(0.1 * (frames - 1)) and ball[-2]["t"] == pytest.approx(0.6 * (frames - 1))
+    assert ball[-1] == {"t": float(frames - 1), "s": ball[-2]["s"]}
+
+
+@pytest.mark.parametrize("block", [1, 2, 5, 4096])
+def test_timed_keys_write_and_replay_as_their_dicts(block):
+    rng = np.random.default_rng(2)
+    t = np.cumsum(rng.uniform(0.01, 3.0, 12))
+    values = rng.normal(size=(12, 1)) * 1e3
+    values[3] = -0.0
+    hold = rng.uniform(size=12) < 0.4
+    hold[-1] = True                                    # the last key never holds
+    keys = L.TimedKeys(t, values, hold)
+    dicts = keys.key_dicts()
+    assert "".join(keys.chunks(block)) == json.dumps(dicts, separators=(",", ":"))
+    assert list(dicts[-1]) == ["t", "s"]
+    assert all(("h" in d) == bool(h) and ("i" in d) != bool(h) for d, h in zip(dicts[:-1], hold[:-1]))
+    f = np.concatenate([[-1.0, t[0], t[-1], t[-1] + 2.0], rng.uniform(t[0], t[-1], 300)])
+    assert np.array_equal(L.evaluate_property({"a": 1, "k": keys}, f),
+                          L.evaluate_property({"a": 1, "k": dicts}, f))
+    with pytest.raises(ValueError, match="not JSON compliant"):
+        L.TimedKeys([0.0, 1.0], [[0.0], [np.nan]])
