@@ -373,39 +373,31 @@ class Scene(TimelineFields):
             self._own_revision += 1
         return EditResult(True, f"moved {json.dumps(obj.name, ensure_ascii=False)} to {j}", j)
 
-    def set_span(self, index: int, span: Any) -> EditResult:
+    def _set_field(self, index: int, name: str, value: Any, what: str, locked_blocks: bool) -> EditResult:
+        """Set one declared field of object ``index``: refused (nothing
+        changed) for a bad index, a value the field refuses, or, when
+        ``locked_blocks``, a locked object."""
         i = self._index(index)
         if isinstance(i, EditResult):
             return i
         obj = self._objects[i]
-        if obj.locked:
+        if locked_blocks and obj.locked:
             return _locked(obj)
         try:
-            obj.span = span
+            setattr(obj, name, value)
         except ValueError as exc:
-            return EditResult.refused(f"span refused: {exc}")
+            return EditResult.refused(f"{what} refused: {exc}")
         return EditResult(True, "", i)
+
+    def set_span(self, index: int, span: Any) -> EditResult:
+        return self._set_field(index, "span", span, "span", locked_blocks=True)
 
     def set_visible(self, index: int, visible: bool) -> EditResult:
         """Hide or show an object (allowed while it is locked)."""
-        i = self._index(index)
-        if isinstance(i, EditResult):
-            return i
-        try:
-            self._objects[i].visible = visible
-        except ValueError as exc:
-            return EditResult.refused(str(exc))
-        return EditResult(True, "", i)
+        return self._set_field(index, "visible", visible, "visibility", locked_blocks=False)
 
     def set_locked(self, index: int, locked: bool) -> EditResult:
-        i = self._index(index)
-        if isinstance(i, EditResult):
-            return i
-        try:
-            self._objects[i].locked = locked
-        except ValueError as exc:
-            return EditResult.refused(str(exc))
-        return EditResult(True, "", i)
+        return self._set_field(index, "locked", locked, "lock", locked_blocks=False)
 
     # -- version 1's names, for a scene of one object ------------------------------
     @property
