@@ -93,7 +93,7 @@ def cycles(package: str) -> list[list[str]]:
     return found
 
 
-@pytest.mark.parametrize("package", ["kfeditor.core", "kfeditor.render", "kfeditor.export"])
+@pytest.mark.parametrize("package", ["kfeditor.core", "kfeditor.render", "kfeditor.export", "kfeditor.ui"])
 def test_no_import_cycle_inside_the_package(package):
     assert cycles(package) == [], f"import cycles in {package}: {cycles(package)}"
 

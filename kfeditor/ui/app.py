@@ -54,6 +54,7 @@ from kfeditor.ui.menus import menus, settle_modifiers, shortcuts
 from kfeditor.ui.message_log import MessageLog, log_window
 from kfeditor.ui.object_list import ObjectList
 from kfeditor.ui.popups import Popups
+from kfeditor.ui.protocols import CurveWin
 from kfeditor.ui.sessions import FileSession
 from kfeditor.ui.windows import CurveWindow, KeyframesWindow, SpeedWindow
 
@@ -142,7 +143,7 @@ class EditorApp:
         return (self.keyframes, self.speed)
 
     # -- edits and history -----------------------------------------------------
-    def edit(self, label: str, operation: Operation, *, window: CurveWindow | None = None,
+    def edit(self, label: str, operation: Operation, *, window: CurveWin | None = None,
              refused: str | None = None, defer_rows: bool = False) -> EditResult:
         """Apply ``operation(scene)``, the one way the scene changes.
 
@@ -179,7 +180,7 @@ class EditorApp:
         return result
 
     def edit_objects(self, label: str, operation: Callable[[Scene], EditResult], *,
-                     window: CurveWindow | None = None, refused: str | None = None,
+                     window: CurveWin | None = None, refused: str | None = None,
                      activate: bool = True) -> EditResult:
         """Apply ``operation(doc.scene)``, an edit of the whole scene (the
         object list: add, delete, rename, reorder, span, visible, locked):

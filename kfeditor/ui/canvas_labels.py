@@ -11,6 +11,7 @@ callable), so it is tested without a window; the windows draw the result.
 """
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Callable, Sequence
@@ -23,7 +24,9 @@ from kfeditor.render.geometry import grid_steps, nice_step
 if TYPE_CHECKING:
     from imgui_bundle import imgui
 
-    from kfeditor.ui.windows import KeyframesWindow
+    from kfeditor.core.scene import SceneObject
+    from kfeditor.ui.canvas import Canvas
+    from kfeditor.ui.protocols import App, KeyframesWin
 
 Rect = tuple[float, float, float, float]       # x0, y0, x1, y1 (screen pixels, y down)
 Measure = Callable[[str], float]               # text width in pixels
@@ -350,32 +353,31 @@ def draw_labels(dl: imgui.ImDrawList, labels: Sequence[TextLabel], color: tuple 
         dl.add_text(imgui.ImVec2(lab.x, lab.y), col, lab.text)
 
 
-def keyframes_overlays(win: KeyframesWindow, dl: imgui.ImDrawList, hud_lines: list[str]) -> Rect:
+def keyframes_overlays(win: KeyframesWin, dl: imgui.ImDrawList, hud_lines: list[str]) -> Rect:
     """The Keyframes canvas's text: the HUD clear of the points, the grid's
     coordinates, and on an empty path what to do.  Returns the HUD's rectangle."""
     from imgui_bundle import imgui
 
     from kfeditor.ui.canvas import rgba32
-    from kfeditor.ui.painter import hud
     cv = win.canvas
     path = win.curve()
     pts = cv.to_screen(path.points) if len(path.points) else np.zeros((0, 2))
-    state = win.__dict__.setdefault("_hud_state", {})
+    state = win._hud_state
     strips_key = (cv.view_key(), imgui.get_text_line_height())
-    cached = win.__dict__.get("_label_strips")
+    cached = win._label_strips
     if cached is None or cached[0] != strips_key:       # the view moved: the widest y label may have changed
-        cached = win.__dict__["_label_strips"] = (strips_key, grid_label_strips(
+        cached = win._label_strips = (strips_key, grid_label_strips(
             cv.view, lambda s: imgui.calc_text_size(s).x, imgui.get_text_line_height()))
     left, bottom = cached[1]
     x0, y0, x1, y1 = cv.rect
     hud_rect = hud(dl, cv, hud_lines, avoid=pts, state=state, inside=(x0 + left, y0, x1, y1 - bottom))
     key = (win.app.scene_key(), cv.view_key(), hud_rect)
-    cache = win.__dict__.get("_grid_labels")
+    cache = win._grid_labels
     if cache is None or cache[0] != key:
         lh = imgui.get_text_line_height()
         labels = grid_labels(cv.rect, cv.view, cv.origin, pts, lambda s: imgui.calc_text_size(s).x, lh,
                              keep_off=[hud_rect])
-        cache = win.__dict__["_grid_labels"] = (key, labels)
+        cache = win._grid_labels = (key, labels)
     win.grid_label_rects = [lab.rect for lab in cache[1]]
     draw_labels(dl, cache[1], (0.35, 0.35, 0.38, 1.0))
     if path.n_keyframes == 0:
@@ -389,3 +391,81 @@ def keyframes_overlays(win: KeyframesWindow, dl: imgui.ImDrawList, hud_lines: li
     else:
         win.empty_hint_shown = False
     return hud_rect
+
+
+# -- the HUD: a text box in the corner that covers fewest points -------------------
+
+def _wrap_lines(lines: list[str], max_w: float) -> list[str]:
+    """HUD lines narrower than ``max_w``: a wide line breaks at its
+    three-space separators (``"keyframes 5   segments 3"``)."""
+    from imgui_bundle import imgui
+
+    out = []
+    for line in lines:
+        if imgui.calc_text_size(line).x <= max_w or "   " not in line:
+            out.append(line)
+            continue
+        cur = ""
+        for part in line.split("   "):
+            trial = f"{cur}   {part}" if cur else part
+            if cur and imgui.calc_text_size(trial).x > max_w:
+                out.append(cur)
+                cur = part
+            else:
+                cur = trial
+        out.append(cur)
+    return out
+
+
+def hud(dl: imgui.ImDrawList, canvas: Canvas, lines: list[str], corner: str = "top-left",
+        avoid: np.ndarray | None = None, state: dict | None = None,
+        inside: tuple[float, float, float, float] | None = None,
+        avoid_rects: list | None = None) -> tuple[float, float, float, float]:
+    """Small text block with a translucent backing in a corner of the canvas;
+    returns its screen rectangle.
+
+    Lines wider than the canvas wrap.  With ``avoid`` (the points' absolute
+    screen positions) the box goes to the corner that covers fewest of them
+    (``corner`` first; ``state`` keeps the chosen corner between frames so it
+    does not hop), and where it still covers one it is drawn faint, so the
+    point shows through: the HUD is only drawn, never takes the mouse.
+    ``inside``: the part of the canvas its corners are in (clear of the tick
+    label strips); ``avoid_rects``: rectangles (tick labels) it avoids as it
+    avoids points."""
+    from imgui_bundle import imgui
+
+    from kfeditor.ui.canvas import rgba32
+    x0, y0, x1, y1 = box = tuple(inside) if inside is not None else canvas.rect
+    pad = 6.0
+    lines = _wrap_lines(lines, max(x1 - x0 - 16 - 2 * pad, 40.0))
+    sizes = [imgui.calc_text_size(s) for s in lines]
+    w = max((s.x for s in sizes), default=0.0) + 2 * pad
+    lh = imgui.get_text_line_height_with_spacing()
+    h = lh * len(lines) + 2 * pad - (lh - imgui.get_text_line_height())
+    current = state.get("corner") if state is not None else None
+    if avoid_rects:
+        avoid = np.concatenate([np.zeros((0, 2)) if avoid is None else np.asarray(avoid, np.float64).reshape(-1, 2),
+                                rect_samples(avoid_rects)])
+    where, covered = hud_corner(box, (w, h), avoid, corner, current)
+    if state is not None:
+        state["corner"] = where
+    px, py, _, _ = corner_rect(box, (w, h), where)
+    back, text_alpha = (0.78, 1.0) if covered == 0 else (0.35, 0.6)
+    dl.add_rect_filled(imgui.ImVec2(px, py), imgui.ImVec2(px + w, py + h), rgba32((1, 1, 1, back)), 4.0)
+    col = rgba32((0.1, 0.1, 0.12, text_alpha))
+    for i, s in enumerate(lines):
+        dl.add_text(imgui.ImVec2(px + pad, py + pad + i * lh), col, s)
+    return (px, py, px + w, py + h)
+
+
+def object_label(obj: SceneObject) -> str:
+    """An object's name as the editor says it, with "hidden" / "locked"."""
+    flags = [w for w, on in (("hidden", not obj.visible), ("locked", obj.locked)) if on]
+    return json.dumps(obj.name, ensure_ascii=False) + (f" ({', '.join(flags)})" if flags else "")
+
+
+def active_lines(app: App) -> list[str]:
+    """The HUD's first line naming the active object, in a scene of several."""
+    if len(app.doc.scene.objects) < 2:
+        return []
+    return [f"object {object_label(app.scene)}"]

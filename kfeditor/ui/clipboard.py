@@ -27,9 +27,10 @@ from imgui_bundle import imgui
 
 from kfeditor.core import group_edits as ge
 from kfeditor.core.scene import Scene, SceneError
+from kfeditor.ui.object_list import parse_objects
 
 if TYPE_CHECKING:
-    from kfeditor.ui.curve_window import CurveWindow
+    from kfeditor.ui.protocols import CurveWin
 
 FORMAT = "kfeditor-scene"
 FRAGMENT = {"path": "keyframes", "speed": "speed points"}
@@ -87,7 +88,7 @@ def parse(text: str, kind: str) -> tuple[np.ndarray | None, str]:
     return np.array(pts), ""
 
 
-def copy(win: "CurveWindow") -> str | None:
+def copy(win: CurveWin) -> str | None:
     """Ctrl+C: the selection's editable points onto the clipboard."""
     P = win.curve().points
     m = len(P)
@@ -103,11 +104,10 @@ def copy(win: "CurveWindow") -> str | None:
     return text
 
 
-def paste(win: "CurveWindow", text: str | None = None) -> bool:
+def paste(win: CurveWin, text: str | None = None) -> bool:
     """Ctrl+V: paste what the clipboard (or ``text``) holds; one undo step."""
     if text is None:
         text = imgui.get_clipboard_text() or ""
-    from kfeditor.ui.object_list import parse_objects
     objs, why = parse_objects(text)
     if objs is not None:                     # whole objects ("fragment": "objects") paste anywhere
         return bool(win.app.objects.paste(text))

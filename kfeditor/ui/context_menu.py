@@ -31,10 +31,12 @@ from kfeditor.core import timed_edits as te
 from kfeditor.core.edits import EditResult
 from kfeditor.core.presets import PRESETS, preset_points
 from kfeditor.ui import labels as L
+from kfeditor.ui.labels import MODE_KEYS, mode_name
+from kfeditor.ui.selection import remove_selection
 
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene
-    from kfeditor.ui.curve_window import CurveWindow
+    from kfeditor.ui.protocols import CurveWin
 
 
 def pin_candidate(scene: "Scene", j: int) -> tuple[int | None, str]:
@@ -55,12 +57,12 @@ def pin_candidate(scene: "Scene", j: int) -> tuple[int | None, str]:
     return (i, "") if r.ok else (None, r.reason)
 
 
-def _refusal(win: "CurveWindow", r: EditResult, what: str, more: str = "") -> None:
+def _refusal(win: CurveWin, r: EditResult, what: str, more: str = "") -> None:
     """``what: why``, the why said once (``EditResult.why``), then ``more``."""
     win.say(f"{what}: {r.why or r.reason}{more}", error=True)
 
 
-def _edit_and_say(win: "CurveWindow", label: str, op: Callable[["Scene"], EditResult], what: str,
+def _edit_and_say(win: CurveWin, label: str, op: Callable[["Scene"], EditResult], what: str,
                   done: Callable[[], str]) -> EditResult:
     """Run ``op`` as the undoable edit ``label``; say ``done()`` (built after
     the edit) when it is applied, the refusal prefixed with ``what`` when not.
@@ -73,7 +75,7 @@ def _edit_and_say(win: "CurveWindow", label: str, op: Callable[["Scene"], EditRe
     return r
 
 
-def span_time(win: "CurveWindow", t: float, what: str) -> tuple[float | None, EditResult | None]:
+def span_time(win: CurveWin, t: float, what: str) -> tuple[float | None, EditResult | None]:
     """Global time ``t`` as the active object's local pin time
     (``span_axis.pin_time``), or the refusal, said in the window."""
     from kfeditor.ui.span_axis import pin_time
@@ -83,7 +85,7 @@ def span_time(win: "CurveWindow", t: float, what: str) -> tuple[float | None, Ed
     return local, refused
 
 
-def pin_point(win: "CurveWindow", j: int, i: int | None = None) -> EditResult:
+def pin_point(win: CurveWin, j: int, i: int | None = None) -> EditResult:
     """Pin speed point ``j`` (to keyframe ``i``, default the candidate)."""
     scene = win.app.scene
     if i is None:
@@ -96,7 +98,7 @@ def pin_point(win: "CurveWindow", j: int, i: int | None = None) -> EditResult:
                                  f"the object reaches it at t = {scene.speed.points[j, 0]:.4g}")
 
 
-def pin_keyframe_now(win: "CurveWindow", i: int) -> EditResult:
+def pin_keyframe_now(win: CurveWin, i: int) -> EditResult:
     """Pin keyframe ``i`` at the current time (``timed_edits.pin_at_time``);
     a refusal also names the frames where the pin would hold."""
     g = win.app.time
@@ -148,26 +150,26 @@ def pin_frames(obj: "Scene", i: int) -> tuple[int, int] | None:
     return (lo, hi) if lo <= hi else None
 
 
-def unpin(win: "CurveWindow", i: int) -> EditResult:
+def unpin(win: CurveWin, i: int) -> EditResult:
     """Remove the pin on keyframe / point ``i`` of the window's curve."""
     where = {"keyframe": i} if win.kind == "path" else {"point": i}
     return _edit_and_say(win, "unpin", lambda s: te.unpin(s, **where), f"cannot unpin {win.noun} {i}",
                          lambda: f"unpinned {win.noun} {i}")
 
 
-def is_pinned(win: "CurveWindow", i: int) -> bool:
+def is_pinned(win: CurveWin, i: int) -> bool:
     pins = win.app.scene.pins
     return (pn.pin_of_keyframe(pins, i) if win.kind == "path" else pn.pin_of_point(pins, i)) is not None
 
 
-def toggle_pin(win: "CurveWindow", i: int) -> EditResult:
+def toggle_pin(win: CurveWin, i: int) -> EditResult:
     """The P key: unpin a pinned point / keyframe, pin an unpinned one."""
     if is_pinned(win, i):
         return unpin(win, i)
     return pin_keyframe_now(win, i) if win.kind == "path" else pin_point(win, i)
 
 
-def apply_preset(win: "CurveWindow", name: str) -> EditResult:
+def apply_preset(win: CurveWin, name: str) -> EditResult:
     """Replace the speed curve by preset ``name``: one undo step; the pins go."""
     points = preset_points(name)
     win.end_drag()
@@ -182,7 +184,7 @@ def apply_preset(win: "CurveWindow", name: str) -> EditResult:
 # -- the menu ----------------------------------------------------------------------------
 
 
-def open_at(win: "CurveWindow", index: int | None, world: ArrayLike) -> None:
+def open_at(win: CurveWin, index: int | None, world: ArrayLike) -> None:
     """Open the menu of ``win`` for point ``index`` (None: the canvas at ``world``)."""
     menu = {"index": index, "world": np.array(world, dtype=np.float64), "pin_to": None, "why": ""}
     if index is not None and win.kind == "speed" and not is_pinned(win, index):
@@ -193,7 +195,7 @@ def open_at(win: "CurveWindow", index: int | None, world: ArrayLike) -> None:
     imgui.open_popup(L.CTX_MENU)
 
 
-def gui(win: "CurveWindow") -> None:
+def gui(win: CurveWin) -> None:
     """Draw the menu while it is open (call every frame inside the window)."""
     if not imgui.begin_popup(L.CTX_MENU):
         return
@@ -210,7 +212,6 @@ def gui(win: "CurveWindow") -> None:
         k = len(win.selection) if i in win.selection else 1
         if imgui.menu_item(L.CTX_REMOVE if k == 1 else f"Remove {k} {win.noun}s{L.CTX_REMOVE[6:]}", "Del",
                            False)[0]:
-            from kfeditor.ui.selection import remove_selection
             remove_selection(win) if k > 1 else win.remove(i)
         if is_pinned(win, i):
             if win.kind == "path" and imgui.menu_item(f"Move pin to current time{L.CTX_PIN_NOW}", "", False)[0]:
@@ -228,7 +229,6 @@ def gui(win: "CurveWindow") -> None:
             if k is None and menu["why"]:
                 imgui.set_item_tooltip(menu["why"])
     else:
-        from kfeditor.ui.curve_window import MODE_KEYS, mode_name
         mode = MODE_KEYS[win.insert_mode]
         if imgui.menu_item(f"Insert {win.noun} here ({mode_name(win.kind, mode)}){L.CTX_INSERT}", "", False)[0]:
             r = win.insert(menu["world"], mode)

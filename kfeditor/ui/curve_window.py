@@ -41,7 +41,9 @@ from kfeditor.ui import labels as L
 from kfeditor.ui import selection as sel
 from kfeditor.ui.canvas import Canvas
 from kfeditor.ui.insert_preview import InsertPreview
+from kfeditor.ui.labels import MODE_KEYS, mode_name
 from kfeditor.ui.numeric_entry import NumericFields
+from kfeditor.ui.object_list import reset_operation, whole_message
 from kfeditor.ui.painter import Painter
 from kfeditor.ui.toolbar import button_w, fit_text, flow, radio_w, text_w, wrap_text
 
@@ -49,7 +51,7 @@ if TYPE_CHECKING:
     from kfeditor.core.path import Path
     from kfeditor.core.scene import Scene
     from kfeditor.core.speed import SpeedCurve
-    from kfeditor.ui.app import EditorApp
+    from kfeditor.ui.protocols import App
 
 HIT_RADIUS_PX = 10.0
 
@@ -64,18 +66,6 @@ OPS = {
               "clear": te.clear_speed, "reset": te.reset_speed},
 }
 
-MODE_KEYS = {L.MODE_START: "start", L.MODE_END: "end", L.MODE_NEAREST: "nearest"}
-_MODE_LABELS = {v: k for k, v in MODE_KEYS.items()}
-
-
-def mode_name(kind: str, mode: str) -> str:
-    """An insert mode as the window's toolbar names it: the path's start /
-    end / nearest, the speed curve's after (0, 0) / before (1, 1) / by time."""
-    if kind == "speed" and mode in _MODE_LABELS:
-        return L.SPEED_MODE_NAMES[_MODE_LABELS[mode]].lower()
-    return mode
-
-
 class CurveWindow:
     """What both windows share: toolbar insert mode, selection, hover,
     the drag gesture, the status line."""
@@ -85,7 +75,7 @@ class CurveWindow:
     canvas_id = ""
     hit_radius_px = HIT_RADIUS_PX
 
-    def __init__(self, app: "EditorApp"):
+    def __init__(self, app: App):
         self.app = app
         self.canvas = Canvas(self.canvas_id, uniform=(self.kind == "path"))
         self.painter = Painter(self.kind, app.compositor, on_error=app.report_exception)
@@ -270,14 +260,12 @@ class CurveWindow:
 
     def clear(self) -> None:
         """Clear the active object's curve (only that object's: said so in a scene of several)."""
-        from kfeditor.ui.object_list import whole_message
         self._whole_curve_edit("clear", OPS[self.kind]["clear"], whole_message(self, "clear"))
         self.fit()
 
     def reset(self) -> None:
         """The active object's curve as the file last saved holds it (that
         object matched by name), else the start-up one (``object_list.reset_operation``)."""
-        from kfeditor.ui.object_list import reset_operation, whole_message
         op, from_file = reset_operation(self)
         self._whole_curve_edit("reset", op, whole_message(self, "reset", from_file))
         self.fit()          # the restored points (virtual ones too) in view

@@ -28,7 +28,7 @@ from kfeditor.ui.popups import ERROR_TEXT, opaque_popup_style
 if TYPE_CHECKING:
     from kfeditor.render.export_job import ExportJob
     from kfeditor.render.renderer import CanvasRenderer
-    from kfeditor.ui.app import EditorApp
+    from kfeditor.ui.protocols import App
 
 #: (label, output kind, extension or "" for a folder)
 FORMATS = (("GIF animation (.gif)", "gif", ".gif"),
@@ -44,7 +44,7 @@ STEP_BUDGET_S = 0.03                # drawing per GUI frame while exporting
 class ExportDialog:
     """The dialog's choices and the running job of one ``EditorApp``."""
 
-    def __init__(self, app: EditorApp) -> None:
+    def __init__(self, app: App) -> None:
         self.app = app
         self.format = 0
         self.path = ""

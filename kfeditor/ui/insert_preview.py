@@ -23,10 +23,11 @@ from imgui_bundle import imgui
 from kfeditor.core.path import Path
 from kfeditor.render import style
 from kfeditor.ui.canvas import rgba32
+from kfeditor.ui.labels import mode_name
 
 if TYPE_CHECKING:
     from kfeditor.core.speed import SpeedCurve
-    from kfeditor.ui.curve_window import CurveWindow
+    from kfeditor.ui.protocols import CurveWin
 
 PIN_CHECK_MAX_POINTS = 2000
 SAMPLES = 24
@@ -123,13 +124,13 @@ class InsertPreview:
         self.reason = ""
         self.note_rect = None
 
-    def wanted(self, win: "CurveWindow") -> bool:
+    def wanted(self, win: CurveWin) -> bool:
         cv = win.canvas
         return bool(win.tool == "add" and cv.hovered and win.hover is None and win.drag is None and win.box is None
                     and not cv.panning and not imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id)
                     and not win.preview_blocked())
 
-    def update(self, win: "CurveWindow") -> None:
+    def update(self, win: CurveWin) -> None:
         if not self.wanted(win):
             self.clear()
             return
@@ -150,7 +151,6 @@ class InsertPreview:
         r = win.insert_operation(mode, win.canvas.mouse_world)(trial)
         self.ok, self.point, self.polylines = r.ok, None, []
         if not r.ok:
-            from kfeditor.ui.curve_window import mode_name
             self.reason = f"cannot insert ({mode_name(win.kind, mode)}): {r.why}"   # as the click would say it
             return
         self.reason = note
@@ -162,13 +162,13 @@ class InsertPreview:
         segs = [k for k in range(i - 3, i + 1) if 0 <= k < S]
         self.polylines = segments_polyline(curve, segs)
 
-    def said(self, win: "CurveWindow") -> bool:
+    def said(self, win: CurveWin) -> bool:
         """The status line says this refusal already (the click was made):
         the box at the cursor would say it a second time."""
         return bool(win.status_is_error and win.status and self.reason
                     and self.reason.split(": ", 1)[-1] in win.status)
 
-    def draw(self, win: "CurveWindow", dl: imgui.ImDrawList) -> None:
+    def draw(self, win: CurveWin, dl: imgui.ImDrawList) -> None:
         if self.key is None:
             return
         cv = win.canvas
@@ -212,7 +212,7 @@ NOTE_COLOR = (0.38, 0.38, 0.42, 1.0)
 NOTE_ERROR_COLOR = (0.75, 0.1, 0.1, 1.0)
 
 
-def obstacles(win: "CurveWindow") -> list[Rect]:
+def obstacles(win: CurveWin) -> list[Rect]:
     """What a note must not cover (absolute screen rectangles, last frame's):
     every control point with its marker, the arrival labels, the HUD, the
     grid's and axes' labels, the Speed Curve's keyframe numbers and a wrapped

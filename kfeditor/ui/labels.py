@@ -190,3 +190,15 @@ OBJ_DOWN = "Down##objects"
 OBJ_COPY = "Copy##objects"
 OBJ_PASTE = "Paste##objects"
 OBJ_RENAME_FIELD = "##rename_object"
+
+# The toolbar's insert modes as the edits name them, and as a window says them.
+MODE_KEYS = {MODE_START: "start", MODE_END: "end", MODE_NEAREST: "nearest"}
+_MODE_LABELS = {v: k for k, v in MODE_KEYS.items()}
+
+
+def mode_name(kind: str, mode: str) -> str:
+    """An insert mode as the window's toolbar names it: the path's start /
+    end / nearest, the speed curve's after (0, 0) / before (1, 1) / by time."""
+    if kind == "speed" and mode in _MODE_LABELS:
+        return SPEED_MODE_NAMES[_MODE_LABELS[mode]].lower()
+    return mode

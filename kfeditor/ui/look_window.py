@@ -24,7 +24,7 @@ from kfeditor.core.look import ImageError, Orient, Sprite
 from kfeditor.ui import labels as L
 
 if TYPE_CHECKING:
-    from kfeditor.ui.app import EditorApp
+    from kfeditor.ui.protocols import App
 
 IMAGE_EXTENSIONS = (".png", ".jpg", ".jpeg")
 PREVIEW_PX = 160.0
@@ -41,7 +41,7 @@ class LookWindow:
         self.last_error = ""
 
     # -- edits -------------------------------------------------------------------
-    def apply(self, app: EditorApp, label: str, sprite: Sprite | None = None,
+    def apply(self, app: App, label: str, sprite: Sprite | None = None,
               orient: Orient | None = None) -> EditResult:
         """Set the object's sprite and/or orient as the undo step ``label``."""
         obj = app.scene
@@ -61,14 +61,14 @@ class LookWindow:
         self.last_error = "" if r else r.reason
         return r
 
-    def choose_image(self, app: EditorApp) -> None:
+    def choose_image(self, app: App) -> None:
         """Open the file dialog on PNG and JPEG files; the chosen file becomes the sprite's image."""
         s = app.scene.sprite
         current = look.resolve_image(s.image, app.doc.image_base) if s.kind == "image" and s.image else None
         start = os.path.dirname(current) if current else app.doc.image_base
         app.file_dialog.open("open", lambda path: self.set_image(app, path), start, extensions=IMAGE_EXTENSIONS)
 
-    def set_image(self, app: EditorApp, path: str) -> EditResult:
+    def set_image(self, app: App, path: str) -> EditResult:
         """The sprite shows the image at ``path`` (its header checked first);
         stored relative to the scene's folder when there is one."""
         try:
@@ -83,7 +83,7 @@ class LookWindow:
         return self.apply(app, "choose an image", Sprite("image", s.size, s.color, value, anchor))
 
     # -- the window --------------------------------------------------------------
-    def gui(self, app: EditorApp) -> None:
+    def gui(self, app: App) -> None:
         if not self.open:
             return
         vp = imgui.get_main_viewport()
@@ -112,7 +112,7 @@ class LookWindow:
             self._drafts.pop(key, None)
         return False
 
-    def _body(self, app: EditorApp) -> None:
+    def _body(self, app: App) -> None:
         obj = app.scene
         s, o = obj.sprite, obj.orient
         imgui.push_item_width(220)
@@ -189,7 +189,7 @@ class LookWindow:
             imgui.text_wrapped(self.last_error)
         imgui.pop_item_width()
 
-    def _preview(self, app: EditorApp, s: Sprite) -> None:
+    def _preview(self, app: App, s: Sprite) -> None:
         """The image, at most PREVIEW_PX on its larger side, with its anchor:
         a click on it moves the anchor there."""
         path = os.path.abspath(look.resolve_image(s.image, app.doc.image_base))

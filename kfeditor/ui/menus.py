@@ -10,7 +10,7 @@ from kfeditor.ui import labels as L
 from kfeditor.ui.timebar import frame_keys
 
 if TYPE_CHECKING:
-    from kfeditor.ui.app import EditorApp
+    from kfeditor.ui.protocols import App
 
 
 _MODIFIER_KEYS = {imgui.Key.left_ctrl, imgui.Key.right_ctrl, imgui.Key.left_shift, imgui.Key.right_shift,
@@ -19,7 +19,7 @@ _KEYS = tuple(k for k in (imgui.Key(v) for v in range(int(imgui.Key.named_key_be
               if k not in _MODIFIER_KEYS)
 
 
-def settle_modifiers(app: "EditorApp") -> None:
+def settle_modifiers(app: App) -> None:
     """A shortcut typed quickly (``xdotool key ctrl+z``: Ctrl down, Z down,
     Z up, Ctrl up within a few milliseconds) reaches ImGui's trickled input
     queue split over frames, and the frame in which Z goes down can be the
@@ -41,7 +41,7 @@ def settle_modifiers(app: "EditorApp") -> None:
         io.key_alt = True
 
 
-def shortcuts(app: "EditorApp") -> None:
+def shortcuts(app: App) -> None:
     io = imgui.get_io()
     _claim_tab(io)
     # Not while typing, and not behind a modal (the unsaved-changes
@@ -86,7 +86,7 @@ def _item(label: str, shortcut: str = "", enabled: bool = True) -> bool:
     return imgui.menu_item(label, shortcut, False, enabled)[0]
 
 
-def menus(app: "EditorApp") -> None:
+def menus(app: App) -> None:
     doc = app.doc
     if imgui.begin_menu(L.MENU_FILE):
         if _item(L.MENU_NEW, "Ctrl+N"):

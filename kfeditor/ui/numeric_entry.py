@@ -29,10 +29,11 @@ from kfeditor.core import group_edits as ge
 from kfeditor.core import pins as pn
 from kfeditor.core import timed_edits as te
 from kfeditor.ui import labels as L
+from kfeditor.ui.context_menu import pin_frames, span_time
 from kfeditor.ui.toolbar import flow, text_w
 
 if TYPE_CHECKING:
-    from kfeditor.ui.curve_window import CurveWindow
+    from kfeditor.ui.protocols import CurveWin
 
 FIELDS = {"path": ("x", "y", "frame"), "speed": ("time", "distance")}
 RELATIVE = re.compile(r"^\s*(\+=?|-=)\s*(\S.*)$")
@@ -67,7 +68,7 @@ class NumericFields:
         self._times_key = None
         self._times: np.ndarray = np.zeros(0)
 
-    def arrival_frame(self, win: "CurveWindow", i: int) -> float | None:
+    def arrival_frame(self, win: CurveWin, i: int) -> float | None:
         """Arrival frame ``T * (N - 1)`` of control point ``i`` (None: virtual)."""
         scene = win.app.scene
         n = scene.path.n_points
@@ -80,14 +81,14 @@ class NumericFields:
             return None
         return float(self._times[i - 1]) * (scene.frames - 1)
 
-    def values(self, win: "CurveWindow", i: int) -> dict[str, float | None]:
+    def values(self, win: CurveWin, i: int) -> dict[str, float | None]:
         p = win.curve().points[i]
         if win.kind == "path":
             return {"x": float(p[0]), "y": float(p[1]), "frame": self.arrival_frame(win, i)}
         from kfeditor.ui.span_axis import to_global
         return {"time": to_global(win.app.scene, float(p[0])), "distance": float(p[1])}   # time: global
 
-    def read_only(self, win: "CurveWindow", i: int | None, name: str, value: float | None) -> bool:
+    def read_only(self, win: CurveWin, i: int | None, name: str, value: float | None) -> bool:
         if i is None or value is None:
             return True
         if win.kind == "speed":
@@ -97,7 +98,7 @@ class NumericFields:
             return name == "distance" and pn.pin_of_point(win.app.scene.pins, i) is not None
         return False
 
-    def apply_text(self, win: "CurveWindow", i: int, name: str, text: str) -> bool:
+    def apply_text(self, win: CurveWin, i: int, name: str, text: str) -> bool:
         """Apply what was typed into field ``name`` (a value or ``+10``)."""
         try:
             v, relative = parse_entry(text)
@@ -106,7 +107,7 @@ class NumericFields:
             return False
         return self.apply(win, i, name, v, relative=relative)
 
-    def apply(self, win: "CurveWindow", i: int, name: str, value: float, relative: bool = False) -> bool:
+    def apply(self, win: CurveWin, i: int, name: str, value: float, relative: bool = False) -> bool:
         """Apply a typed value (``relative``: a change of every selected
         point): one undo step, or a refusal with the reason."""
         scene = win.app.scene
@@ -143,12 +144,11 @@ class NumericFields:
         return bool(r)
 
     @staticmethod
-    def _apply_frame(win: "CurveWindow", i: int, v: float) -> bool:
+    def _apply_frame(win: CurveWin, i: int, v: float) -> bool:
         """Pin keyframe ``i`` at frame ``v`` of the timeline (global time; the
         pin is stored in the object's local time); where it cannot hold
         there, at the nearest frame where it can, saying why and which
         frames hold."""
-        from kfeditor.ui.context_menu import pin_frames, span_time
         from kfeditor.ui.span_axis import local_time_at
         scene = win.app.scene
         N = scene.frames
@@ -178,7 +178,7 @@ class NumericFields:
         return bool(r)
 
     @staticmethod
-    def _apply_speed(win: "CurveWindow", i: int, name: str, axis: int, p: np.ndarray) -> bool:
+    def _apply_speed(win: CurveWin, i: int, name: str, axis: int, p: np.ndarray) -> bool:
         """Set a speed point's time or distance; where that would break the
         curve, the nearest valid value on the way there (as a drag stops),
         saying so."""
@@ -202,13 +202,13 @@ class NumericFields:
         return True
 
     @staticmethod
-    def group(win: "CurveWindow", i: int) -> list[int]:
+    def group(win: CurveWin, i: int) -> list[int]:
         """The points a typed coordinate moves: the primary ``i`` first, then
         the rest of the selection."""
         m = len(win.curve().points)
         return [i, *sorted(j for j in win.selection if j != i and 0 <= j < m)]
 
-    def _apply_group(self, win: "CurveWindow", group: list[int], name: str, axis: int, v: float | None,
+    def _apply_group(self, win: CurveWin, group: list[int], name: str, axis: int, v: float | None,
                      delta: float | None = None) -> bool:
         """Move ``group`` by what takes its first point's coordinate ``axis``
         to ``v``; that point lands on ``v`` exactly (``p + (v - p)`` may not).
@@ -241,7 +241,7 @@ class NumericFields:
         return bool(r)
 
     @staticmethod
-    def which(win: "CurveWindow") -> str:
+    def which(win: CurveWin) -> str:
         """What the toolbar writes before the fields: the point they edit
         ("keyframe 4 of 3 selected"), or "" with nothing selected."""
         i, k = win.selected, len(win.selection)
@@ -249,7 +249,7 @@ class NumericFields:
             return ""
         return f"{win.noun} {i}" + (f" of {k} selected" if k > 1 else "")
 
-    def gui(self, win: "CurveWindow") -> None:
+    def gui(self, win: CurveWin) -> None:
         """The fields, on the toolbar (disabled while nothing is selected)."""
         i = win.selected
         if i is not None and i >= len(win.curve().points):

@@ -30,7 +30,7 @@ from kfeditor.ui.canvas import rgba32
 
 if TYPE_CHECKING:
     from kfeditor.core.scene_object import SceneObject
-    from kfeditor.ui.windows import KeyframesWindow
+    from kfeditor.ui.protocols import KeyframesWin
 
 STEP_PX = 2.5               #: screen points of a dimmed path are about this far apart
 PICK_PX = 6.0               #: a click this close to another object's path or keyframe makes it active
@@ -54,7 +54,7 @@ class OtherObjects:
         self._discs_key = None
         self._disc_world: list[tuple[str, np.ndarray]] = []
 
-    def underlay(self, win: "KeyframesWindow") -> Underlay | None:
+    def underlay(self, win: KeyframesWin) -> Underlay | None:
         """The dimmed paths for the renderer (None: none to draw)."""
         app = win.app
         active = app.scene
@@ -83,7 +83,7 @@ class OtherObjects:
         self.tessellations += 1
         return line
 
-    def screen_points(self, win: "KeyframesWindow", obj: "SceneObject") -> tuple[np.ndarray, list]:
+    def screen_points(self, win: KeyframesWin, obj: "SceneObject") -> tuple[np.ndarray, list]:
         """``(local pixel points (M, 2), the same as absolute ImVec2s)`` of ``obj``'s path."""
         cv = win.canvas
         key = (obj.revision, cv.view_key(), float(cv.origin[0]), float(cv.origin[1]))
@@ -109,7 +109,7 @@ class OtherObjects:
                 del cache[uid]
 
     # -- drawing ------------------------------------------------------------------------
-    def paint(self, win: "KeyframesWindow", dl: imgui.ImDrawList) -> None:
+    def paint(self, win: KeyframesWin, dl: imgui.ImDrawList) -> None:
         """The dimmed objects, their discs at the current time, the hidden active one's outline."""
         app = win.app
         objs = app.doc.scene.objects
@@ -159,7 +159,7 @@ class OtherObjects:
                 dl.add_line(imgui.ImVec2(*map(float, pts[k])), imgui.ImVec2(*map(float, pts[k + 1])), col, 2.0)
 
     # -- picking --------------------------------------------------------------------------------
-    def pick(self, win: "KeyframesWindow", local: np.ndarray) -> int | None:
+    def pick(self, win: KeyframesWin, local: np.ndarray) -> int | None:
         """Index of the topmost visible inactive object whose path or
         keyframe is within :data:`PICK_PX` of ``local`` (canvas pixels)."""
         app = win.app

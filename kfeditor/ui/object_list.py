@@ -44,8 +44,7 @@ from kfeditor.ui import labels as L
 from kfeditor.ui.toolbar import button_w, flow
 
 if TYPE_CHECKING:
-    from kfeditor.ui.app import EditorApp
-    from kfeditor.ui.curve_window import CurveWindow
+    from kfeditor.ui.protocols import App, CurveWin
 
 FORMAT = "kfeditor-scene"
 FRAGMENT = "objects"
@@ -157,7 +156,7 @@ def paste_operation(objs: list[SceneObject], at: int | None = None) -> Operation
 
 # -- Clear and Reset of the active object -------------------------------------------------------
 
-def reset_operation(win: "CurveWindow") -> tuple[Operation, bool]:
+def reset_operation(win: CurveWin) -> tuple[Operation, bool]:
     """Reset of ``win``'s curve of the active object: the object's curve as
     the file last saved holds it (matched by name; its pins too, where the
     other curve is also as saved), else the start-up curve; and whether it
@@ -189,7 +188,7 @@ def reset_operation(win: "CurveWindow") -> tuple[Operation, bool]:
     return op, True
 
 
-def whole_message(win: "CurveWindow", what: str, from_file: bool = False) -> str:
+def whole_message(win: CurveWin, what: str, from_file: bool = False) -> str:
     """What Clear / Reset say: what they did, naming the object in a scene of several."""
     base = L.WHOLE_EDITS[win.kind][what][1]
     if what == "reset" and from_file:
@@ -206,7 +205,7 @@ class ObjectList:
 
     title = L.KEYFRAMES_WINDOW        # (its messages go to that window's status line and log)
 
-    def __init__(self, app: "EditorApp"):
+    def __init__(self, app: App):
         self.app = app
         self.renaming: int | None = None      # the row whose name is being typed
         self.rename_text = ""

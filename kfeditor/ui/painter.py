@@ -21,7 +21,6 @@ from __future__ import annotations
 import time
 from typing import TYPE_CHECKING, Callable
 
-import numpy as np
 from imgui_bundle import imgui
 
 from kfeditor.core.look import DEFAULT_ORIENT, DEFAULT_SPRITE, ObjectLook
@@ -29,7 +28,6 @@ from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 from kfeditor.render.ring_sprite import RingSprites
 from kfeditor.render.timing_marks import TimingOptions
-from kfeditor.ui import canvas_labels
 from kfeditor.ui import timing_overlay as tov
 from kfeditor.ui.canvas import Canvas, rgba32
 from kfeditor.ui.compositor import Blit, Compositor
@@ -219,61 +217,5 @@ class Painter:
             pass
 
 
-# -- overlays (always the draw list) -------------------------------------------
+# -- overlays (always the draw list): the HUD box is canvas_labels.hud ------------
 
-def _wrap_lines(lines: list[str], max_w: float) -> list[str]:
-    """HUD lines narrower than ``max_w``: a wide line breaks at its
-    three-space separators (``"keyframes 5   segments 3"``)."""
-    out = []
-    for line in lines:
-        if imgui.calc_text_size(line).x <= max_w or "   " not in line:
-            out.append(line)
-            continue
-        cur = ""
-        for part in line.split("   "):
-            trial = f"{cur}   {part}" if cur else part
-            if cur and imgui.calc_text_size(trial).x > max_w:
-                out.append(cur)
-                cur = part
-            else:
-                cur = trial
-        out.append(cur)
-    return out
-
-
-def hud(dl: imgui.ImDrawList, canvas: Canvas, lines: list[str], corner: str = "top-left",
-        avoid: np.ndarray | None = None, state: dict | None = None,
-        inside: tuple[float, float, float, float] | None = None,
-        avoid_rects: list | None = None) -> tuple[float, float, float, float]:
-    """Small text block with a translucent backing in a corner of the canvas;
-    returns its screen rectangle.
-
-    Lines wider than the canvas wrap.  With ``avoid`` (the points' absolute
-    screen positions) the box goes to the corner that covers fewest of them
-    (``corner`` first; ``state`` keeps the chosen corner between frames so it
-    does not hop), and where it still covers one it is drawn faint, so the
-    point shows through: the HUD is only drawn, never takes the mouse.
-    ``inside``: the part of the canvas its corners are in (clear of the tick
-    label strips); ``avoid_rects``: rectangles (tick labels) it avoids as it
-    avoids points."""
-    x0, y0, x1, y1 = box = tuple(inside) if inside is not None else canvas.rect
-    pad = 6.0
-    lines = _wrap_lines(lines, max(x1 - x0 - 16 - 2 * pad, 40.0))
-    sizes = [imgui.calc_text_size(s) for s in lines]
-    w = max((s.x for s in sizes), default=0.0) + 2 * pad
-    lh = imgui.get_text_line_height_with_spacing()
-    h = lh * len(lines) + 2 * pad - (lh - imgui.get_text_line_height())
-    current = state.get("corner") if state is not None else None
-    if avoid_rects:
-        avoid = np.concatenate([np.zeros((0, 2)) if avoid is None else np.asarray(avoid, np.float64).reshape(-1, 2),
-                                canvas_labels.rect_samples(avoid_rects)])
-    where, covered = canvas_labels.hud_corner(box, (w, h), avoid, corner, current)
-    if state is not None:
-        state["corner"] = where
-    px, py, _, _ = canvas_labels.corner_rect(box, (w, h), where)
-    back, text_alpha = (0.78, 1.0) if covered == 0 else (0.35, 0.6)
-    dl.add_rect_filled(imgui.ImVec2(px, py), imgui.ImVec2(px + w, py + h), rgba32((1, 1, 1, back)), 4.0)
-    col = rgba32((0.1, 0.1, 0.12, text_alpha))
-    for i, s in enumerate(lines):
-        dl.add_text(imgui.ImVec2(px + pad, py + pad + i * lh), col, s)
-    return (px, py, px + w, py + h)

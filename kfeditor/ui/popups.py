@@ -17,7 +17,7 @@ from imgui_bundle import imgui
 from kfeditor.ui import labels as L
 
 if TYPE_CHECKING:
-    from kfeditor.ui.app import EditorApp
+    from kfeditor.ui.protocols import App
 
 BUTTON = (110, 0)
 DIM_BACKDROP = (0.0, 0.0, 0.0, 0.45)     # over everything behind a modal, the blitted canvases too
@@ -76,7 +76,7 @@ def _button(label: str) -> bool:
 class Popups:
     """Draws the pop-ups of one ``EditorApp`` (and its file dialog)."""
 
-    def __init__(self, app: "EditorApp"):
+    def __init__(self, app: App):
         self.app = app
 
     def pending(self) -> str | None:

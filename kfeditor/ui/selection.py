@@ -23,11 +23,11 @@ from kfeditor.core import group_edits as ge
 from kfeditor.render import style
 from kfeditor.render.ring_sprite import ring_origin
 from kfeditor.ui import labels as L
-from kfeditor.ui import snapping
+from kfeditor.ui import snapping, tools
 from kfeditor.ui.canvas import rgba32
 
 if TYPE_CHECKING:
-    from kfeditor.ui.curve_window import CurveWindow
+    from kfeditor.ui.protocols import CurveWin
 
 CLICK_SLOP_PX = 4.0
 """A press on empty canvas that moves less than this is a click (deselect / insert), farther a box."""
@@ -35,7 +35,7 @@ MAX_RINGS = 4000
 """Selection rings drawn as overlays at most (thinned to one per 2-pixel cell first)."""
 
 
-def selectable(win: "CurveWindow") -> np.ndarray:
+def selectable(win: CurveWin) -> np.ndarray:
     """Indices a box or Ctrl+A may select: every control point of the path;
     on the speed curve all but the fixed (0, 0) and (1, 1)."""
     m = len(win.curve().points)
@@ -45,21 +45,21 @@ def selectable(win: "CurveWindow") -> np.ndarray:
     return idx
 
 
-def set_selection(win: "CurveWindow", indices: Iterable[int], primary: int | None = None) -> None:
+def set_selection(win: CurveWin, indices: Iterable[int], primary: int | None = None) -> None:
     win.selection = {int(i) for i in indices}
     if primary is None or primary not in win.selection:
         primary = max(win.selection) if win.selection else None
     win.primary = primary
 
 
-def remember(win: "CurveWindow") -> tuple[int, list[int], int | None, np.ndarray]:
+def remember(win: CurveWin) -> tuple[int, list[int], int | None, np.ndarray]:
     """What :func:`restore` needs to keep the selection over an undo / redo."""
     P = np.asarray(win.curve().points)
     idx = sorted(i for i in win.selection if i < len(P))
     return len(P), idx, win.primary, P[idx].copy()
 
 
-def restore(win: "CurveWindow", kept: tuple[int, list[int], int | None, np.ndarray]) -> None:
+def restore(win: CurveWin, kept: tuple[int, list[int], int | None, np.ndarray]) -> None:
     """The selection after an undo / redo, where its points still exist: the
     same indices when the curve kept its number of points (the edit moved
     them), else the points found at the same coordinates."""
@@ -79,14 +79,14 @@ def restore(win: "CurveWindow", kept: tuple[int, list[int], int | None, np.ndarr
     set_selection(win, chosen, new_primary)
 
 
-def prune(win: "CurveWindow") -> None:
+def prune(win: CurveWin) -> None:
     """Drop indices the curve no longer has (an undo, a removal elsewhere)."""
     m = len(win.curve().points)
     if any(i >= m for i in win.selection):
         set_selection(win, [i for i in win.selection if i < m], win.primary)
 
 
-def describe(win: "CurveWindow", i: int) -> str:
+def describe(win: CurveWin, i: int) -> str:
     m = len(win.curve().points)
     if win.kind == "path" and i in (0, m - 1):
         return (f"virtual keyframe {i}: drag to shape the end of the path (virtual keyframes cannot be removed;"
@@ -99,7 +99,7 @@ def describe(win: "CurveWindow", i: int) -> str:
             " right-click for more")
 
 
-def press_point(win: "CurveWindow", i: int, toggle: bool) -> None:
+def press_point(win: CurveWin, i: int, toggle: bool) -> None:
     """A left press on point ``i``: toggle it (Shift), or select it (keeping
     a selection it belongs to) and start dragging the selection."""
     if toggle:
@@ -121,7 +121,7 @@ def press_point(win: "CurveWindow", i: int, toggle: bool) -> None:
     win.say(describe(win, i))
 
 
-def box_indices(win: "CurveWindow", a: ArrayLike, b: ArrayLike) -> np.ndarray:
+def box_indices(win: CurveWin, a: ArrayLike, b: ArrayLike) -> np.ndarray:
     """Selectable points inside the screen box with corners ``a``, ``b`` (canvas pixels)."""
     P = win.curve().points
     idx = selectable(win)
@@ -133,7 +133,7 @@ def box_indices(win: "CurveWindow", a: ArrayLike, b: ArrayLike) -> np.ndarray:
     return idx[inside]
 
 
-def track_press_on_canvas(win: "CurveWindow") -> None:
+def track_press_on_canvas(win: CurveWin) -> None:
     """After a press on empty canvas (``win.pending``): past ``CLICK_SLOP_PX``
     it becomes a box; on release the box selects, a click inserts."""
     p = win.pending
@@ -162,7 +162,7 @@ def track_press_on_canvas(win: "CurveWindow") -> None:
     win.click_insert(p["world"], p["mode"])
 
 
-def draw_box(win: "CurveWindow", dl: imgui.ImDrawList) -> None:
+def draw_box(win: CurveWin, dl: imgui.ImDrawList) -> None:
     if win.box is None or "end" not in win.box:
         return
     o = win.canvas.origin
@@ -172,7 +172,7 @@ def draw_box(win: "CurveWindow", dl: imgui.ImDrawList) -> None:
     dl.add_rect(imgui.ImVec2(*lo), imgui.ImVec2(*hi), rgba32(style.SELECTED_COLOR, 0.8), thickness=win.canvas.px)
 
 
-def draw_rings(win: "CurveWindow", dl: imgui.ImDrawList) -> int:
+def draw_rings(win: CurveWin, dl: imgui.ImDrawList) -> int:
     """Rings around the selected points other than the primary one (the
     renderer rings that one), visible ones only, one per 2-pixel cell.
     Returns how many were drawn."""
@@ -214,19 +214,19 @@ def draw_rings(win: "CurveWindow", dl: imgui.ImDrawList) -> int:
 # -- edits of the selection ------------------------------------------------------------
 
 
-def _sorted(win: "CurveWindow") -> list[int]:
+def _sorted(win: CurveWin) -> list[int]:
     return sorted(win.selection)
 
 
-def _precision(win: "CurveWindow") -> float:
+def _precision(win: CurveWin) -> float:
     return 1.0 / float(max(win.canvas.view.scale))
 
 
-def _group_drag_op(win: "CurveWindow"):
+def _group_drag_op(win: CurveWin):
     return ge.drag_keyframes if win.kind == "path" else ge.drag_speed_points
 
 
-def group_drag_to(win: "CurveWindow", anchor: int, target: ArrayLike) -> None:
+def group_drag_to(win: CurveWin, anchor: int, target: ArrayLike) -> None:
     """Drag the selection so point ``anchor`` goes to ``target`` (as far as it may)."""
     idx, prec = _sorted(win), _precision(win)
     off = np.asarray(target, dtype=np.float64) - win.curve().points[anchor]
@@ -245,7 +245,7 @@ def group_drag_to(win: "CurveWindow", anchor: int, target: ArrayLike) -> None:
         win.say(f"{len(idx)} {win.noun}s moved ({win.noun} {anchor} at {p[0]:.4g}, {p[1]:.4g})")
 
 
-def nudge(win: "CurveWindow", dx_px: float, dy_px: float) -> None:
+def nudge(win: CurveWin, dx_px: float, dy_px: float) -> None:
     """Move the selection by a screen offset (y up), one undo step,
     stopped at the last valid offset like a drag."""
     idx, prec = _sorted(win), _precision(win)
@@ -264,7 +264,7 @@ def nudge(win: "CurveWindow", dx_px: float, dy_px: float) -> None:
                 f" ({units:.3g} {'units' if win.kind == 'path' else 'in ' + ('time' if dx_px else 'distance')})")
 
 
-def remove_selection(win: "CurveWindow") -> None:
+def remove_selection(win: CurveWin) -> None:
     """Delete: the selection as one undo step (one point: the window's own remove)."""
     idx = _sorted(win)
     if not idx:
@@ -282,12 +282,12 @@ def remove_selection(win: "CurveWindow") -> None:
             win.fit()                        # nothing left to keep in view: the empty view, as Clear shows it
 
 
-def select_all(win: "CurveWindow") -> None:
+def select_all(win: CurveWin) -> None:
     set_selection(win, selectable(win), win.primary)
     win.say(f"{len(win.selection)} {win.noun}s selected")
 
 
-def keys(win: "CurveWindow") -> None:
+def keys(win: CurveWin) -> None:
     """Ctrl+A, Esc, arrows (nudge; with nothing selected they step frames,
     see ``timebar.frame_keys``), Delete -- for the window the keys go to."""
     io = imgui.get_io()
@@ -310,7 +310,7 @@ def keys(win: "CurveWindow") -> None:
 # -- the window's per-frame parts ---------------------------------------------------------
 
 
-def drag_step(win: "CurveWindow") -> None:
+def drag_step(win: CurveWin) -> None:
     """One frame of a held drag: the grabbed point follows the mouse
     (snapped when snapping is on), the rest of the selection with it."""
     i, off = win.drag
@@ -330,7 +330,7 @@ def drag_step(win: "CurveWindow") -> None:
         win.drag_to(i, target)
 
 
-def paint_overlays(win: "CurveWindow") -> None:
+def paint_overlays(win: CurveWin) -> None:
     """Over the picture: the other selected points' rings, the rubber band,
     snapping guides and the insert preview."""
     dl = imgui.get_window_draw_list()
@@ -344,11 +344,10 @@ def paint_overlays(win: "CurveWindow") -> None:
     dl.pop_clip_rect()
 
 
-def hint(win: "CurveWindow") -> str:
+def hint(win: CurveWin) -> str:
     """What the mouse and keys do where the pointer is."""
     if win.hover is not None and win.hover < len(win.curve().points):
         return describe(win, win.hover) + " · Shift+click: add / remove · Ctrl+drag: snap"
-    from kfeditor.ui import tools
     tool = f"{L.TOOL_NAMES[win.tool]} tool: {tools.click_text(win)}"
     if win.canvas.hovered:
         k = len(win.selection)

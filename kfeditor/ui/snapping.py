@@ -20,7 +20,7 @@ from kfeditor.render.geometry import grid_steps
 from kfeditor.ui.canvas import rgba32
 
 if TYPE_CHECKING:
-    from kfeditor.ui.curve_window import CurveWindow
+    from kfeditor.ui.protocols import CurveWin
 
 SNAP_PX = 6.0
 MIN_FRAME_PX = 3.0
@@ -29,12 +29,12 @@ Guide = tuple[int, float, np.ndarray]
 """``(axis, value, the other point)``: a line x = value (axis 0) or y = value (axis 1)."""
 
 
-def active(win: "CurveWindow") -> bool:
+def active(win: CurveWin) -> bool:
     """Snapping applies now: the toggle is on, or Ctrl is held."""
     return bool(win.snap_on or imgui.get_io().key_ctrl)
 
 
-def snap(win: "CurveWindow", xy: ArrayLike, exclude: set[int]) -> tuple[np.ndarray, list[Guide]]:
+def snap(win: CurveWin, xy: ArrayLike, exclude: set[int]) -> tuple[np.ndarray, list[Guide]]:
     """``xy`` snapped per axis (see the module doc) and the guides to draw."""
     p = np.array(xy, dtype=np.float64).reshape(2)
     view = win.canvas.view
@@ -65,7 +65,7 @@ def snap(win: "CurveWindow", xy: ArrayLike, exclude: set[int]) -> tuple[np.ndarr
     return p, guides
 
 
-def draw_guides(win: "CurveWindow", dl: imgui.ImDrawList, guides: list[Guide], at: ArrayLike) -> None:
+def draw_guides(win: CurveWin, dl: imgui.ImDrawList, guides: list[Guide], at: ArrayLike) -> None:
     """Dashed-looking thin lines from the snapped point ``at`` to the points it lines up with."""
     col = rgba32(style.SELECTED_COLOR, 0.7)
     a = win.canvas.to_screen(np.asarray(at, dtype=np.float64))

@@ -29,8 +29,7 @@ from kfeditor.ui.toolbar import flow, text_w
 
 if TYPE_CHECKING:
     from kfeditor.core.scene import Scene
-    from kfeditor.ui.app import EditorApp
-    from kfeditor.ui.windows import SpeedWindow
+    from kfeditor.ui.protocols import App, SpeedWin
 
 UNITS = ("normalized", "frames", "seconds")
 MAX_FRAMES = 10_000_000
@@ -101,7 +100,7 @@ def time_ticks(unit: str, frames: int, fps: float, px_per_t: float, lo: float = 
 # -- scrubbing and frame keys ----------------------------------------------------------
 
 
-def scrub(app: "EditorApp", t: float) -> None:
+def scrub(app: App, t: float) -> None:
     """Scrub to ``t``: the nearest whole frame, or exactly ``t`` with Alt held."""
     if imgui.get_io().key_alt:
         app.scrub(t)
@@ -110,13 +109,13 @@ def scrub(app: "EditorApp", t: float) -> None:
         app.playback.seek_frame(int(round(min(max(float(t), 0.0), 1.0) * (pb.frames - 1))))
 
 
-def step_frames(app: "EditorApp", n: int) -> None:
+def step_frames(app: App, n: int) -> None:
     """``n`` frames on (negative: back) from the shown one, clamped to the timeline."""
     pb = app.playback
     pb.seek_frame(pb.frame + int(n))
 
 
-def frame_keys(app: "EditorApp") -> None:
+def frame_keys(app: App) -> None:
     """PageUp / PageDown, Left / Right (nothing selected), Home / End."""
     io = imgui.get_io()
     if io.want_text_input or io.key_ctrl:
@@ -144,14 +143,14 @@ class TimeFields:
         self.frames_text: int | None = None     # typed, not applied yet
         self.fps_text: float | None = None
 
-    def _apply(self, win: "SpeedWindow", name: str, value) -> None:
+    def _apply(self, win: SpeedWin, name: str, value) -> None:
         scene = win.app.scene
         if value != getattr(scene, name):
             r = win.app.edit(name, scene_setting(name, value), window=win, refused=f"cannot set {name}")
             if r:
                 win.say(f"{name} {value:g}: the animation lasts {seconds_of(1.0, scene.frames, scene.fps):.3f} s")
 
-    def gui(self, win: "SpeedWindow") -> None:
+    def gui(self, win: SpeedWin) -> None:
         scene = win.app.scene
         sp = imgui.get_style().item_spacing.x
         frames_w = imgui.calc_text_size("0000000").x + 2 * imgui.get_frame_height() + 24
@@ -198,7 +197,7 @@ class TimeFields:
         imgui.set_item_tooltip("Current frame and time / duration ((frames - 1) / fps seconds)")
 
 
-def units_combo(win: "SpeedWindow") -> None:
+def units_combo(win: SpeedWin) -> None:
     w = imgui.calc_text_size("normalized").x + 36
     flow(text_w("Axis") + imgui.get_style().item_spacing.x + w)
     imgui.text("Axis")
@@ -212,27 +211,26 @@ def units_combo(win: "SpeedWindow") -> None:
     imgui.set_item_tooltip("Label the time axis in normalized time, frames or seconds")
 
 
-def velocity_at_playhead(win: "SpeedWindow") -> float:
+def velocity_at_playhead(win: SpeedWin) -> float:
     """The object's speed now (units/s), cached by scene and time."""
     app = win.app
     key = (app.scene_key(), app.time)
-    cache = getattr(win, "_velocity_now", None)
+    cache = win._velocity_now
     if cache is None or cache[0] != key:
         v = float(app.scene.velocity_at(np.array([app.time]))[0])
         cache = win._velocity_now = (key, v)
     return cache[1]
 
 
-def hud_lines(win: "SpeedWindow") -> list[str]:
+def hud_lines(win: SpeedWin) -> list[str]:
     app = win.app
     scene, t = app.scene, app.time
     v = velocity_at_playhead(win)
     vs = "inf" if math.isinf(v) else f"{v:.1f}"
-    from kfeditor.ui.windows import active_lines
     a, b = scene.span
     tau = float(scene.local_time([t])[0])
     local = [] if (a, b) == (0.0, 1.0) else [f"local time {tau:.3f}   span [{a:.4g}, {b:.4g}]"]
-    return [*active_lines(app),
+    return [*canvas_labels.active_lines(app),
             f"time {t:.3f}   {frame_label(t, scene.frames)}   {seconds_of(t, scene.frames, scene.fps):.3f} s",
             *local,
             f"distance {scene.speed.distance(tau):.3f}   velocity {vs} units/s",

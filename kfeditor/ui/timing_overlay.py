@@ -26,7 +26,7 @@ from kfeditor.ui.canvas import rgba32
 from kfeditor.ui.toolbar import flow, text_w
 
 if TYPE_CHECKING:
-    from kfeditor.ui.painter import Painter
+    from kfeditor.ui.protocols import PainterLike
 
 LABEL_MIN_GAP_PX = 12.0      # a keyframe closer than this to another on screen gets no label
 MAX_LABELS = 200             # more keyframes than this on screen: no labels at all
@@ -103,7 +103,7 @@ def guide_numbers(kt: KeyframeTiming, view: Ortho2D, min_gap_px: float) -> list[
     return [(int(kt.index[k]), float(y[k]), bool(kt.pinned[k])) for k in keep]
 
 
-def hud_lines(painter: Painter, frames: int | None = None, path_length: float | None = None) -> list[str]:
+def hud_lines(painter: PainterLike, frames: int | None = None, path_length: float | None = None) -> list[str]:
     """What the Keyframes HUD says about the dots and ghosts (empty when off).
     With ``frames`` and ``path_length``: a path of length 0 (one keyframe)
     has every frame in one place, and a step beyond the timeline is said as
@@ -145,7 +145,7 @@ def draw_guide_numbers(dl: imgui.ImDrawList, origin: tuple[float, float],
         dl.add_text(imgui.ImVec2(ox + 4, oy + y - lh - 1), rgba32(col), str(i))
 
 
-def timing_toolbar(painter: Painter) -> None:
+def timing_toolbar(painter: PainterLike) -> None:
     """The Keyframes toolbar's toggles: frame dots, ghosts and their step, arrival labels."""
     t = painter.timing
     flow(text_w("|"))

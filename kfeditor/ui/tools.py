@@ -21,35 +21,36 @@ from typing import TYPE_CHECKING
 from imgui_bundle import imgui
 
 from kfeditor.ui import labels as L
+from kfeditor.ui.labels import MODE_KEYS, mode_name
 from kfeditor.ui.toolbar import button_w, flow
 
 if TYPE_CHECKING:
-    from kfeditor.ui.curve_window import CurveWindow
+    from kfeditor.ui.protocols import CurveWin
 
 SELECT, ADD = "select", "add"
 KEYS = {SELECT: imgui.Key.v, ADD: imgui.Key.g}
 ON_COLOR = imgui.ImVec4(0.20, 0.45, 0.85, 1.0)
 
 
-def editable_count(win: "CurveWindow") -> int:
+def editable_count(win: CurveWin) -> int:
     """Keyframes the user placed (path) / points of the speed curve's
     segments ((0, 0) and (1, 1) included): what a Select would select."""
     return max(len(win.curve().points) - 2, 0)
 
 
-def default_tool(win: "CurveWindow") -> str:
+def default_tool(win: CurveWin) -> str:
     """Add while the curve has fewer than two keyframes, else Select."""
     return ADD if editable_count(win) < 2 else SELECT
 
 
-def follow_curve(win: "CurveWindow") -> None:
+def follow_curve(win: CurveWin) -> None:
     """Once a curve has fewer than two keyframes (Clear, a removal, an
     undo), the tool is Add: there is nothing to select but a click adds."""
     if win.tool != ADD and editable_count(win) < 2:
         win.tool = ADD
 
 
-def choose(win: "CurveWindow", tool: str) -> None:
+def choose(win: CurveWin, tool: str) -> None:
     """The toolbar button or key V / G."""
     if tool == SELECT and editable_count(win) < 2:
         win.say(f"Add stays the tool while there are fewer than two {win.noun}s: click to add one", error=True)
@@ -61,7 +62,7 @@ def choose(win: "CurveWindow", tool: str) -> None:
     win.say(f"{L.TOOL_NAMES[tool]} tool: {click_text(win)}")
 
 
-def keys(win: "CurveWindow") -> None:
+def keys(win: CurveWin) -> None:
     """V: Select, G: Add (without Ctrl; P stays pin / unpin)."""
     io = imgui.get_io()
     if io.key_ctrl or io.key_alt:
@@ -71,9 +72,8 @@ def keys(win: "CurveWindow") -> None:
             choose(win, tool)
 
 
-def click_text(win: "CurveWindow") -> str:
+def click_text(win: CurveWin) -> str:
     """What a click on empty canvas does in the current tool (the hint line)."""
-    from kfeditor.ui.curve_window import MODE_KEYS, mode_name
     if win.tool == SELECT:
         where = "the segment at its time" if win.kind == "speed" else "the nearest segment"
         return (f"click: deselect · drag: box select (Shift: add) · double-click: insert into {where}"
@@ -84,7 +84,7 @@ def click_text(win: "CurveWindow") -> str:
             " · V: Select tool")
 
 
-def toolbar(win: "CurveWindow", first_on_line: bool = True) -> None:
+def toolbar(win: CurveWin, first_on_line: bool = True) -> None:
     """The two tool buttons, the current one lit."""
     for k, tool in enumerate((SELECT, ADD)):
         label = L.TOOL_BUTTON[tool].format(kind=win.kind)

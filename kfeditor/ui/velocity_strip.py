@@ -27,14 +27,14 @@ from kfeditor.ui.canvas import rgba32
 from kfeditor.ui.span_axis import to_global, to_local
 
 if TYPE_CHECKING:
-    from kfeditor.ui.windows import SpeedWindow
+    from kfeditor.ui.protocols import SpeedWin
 
 HEIGHT_PX = 96.0
 PAD_PX = 6.0
 INF_COLOR = (0.85, 0.15, 0.12, 1.0)
 
 
-def sample_columns(win: "SpeedWindow") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def sample_columns(win: SpeedWin) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(screen xs, times, velocities)``: one sample per pixel column of
     the canvas where the time is in [0, 1] (the column's centre)."""
     cv = win.canvas
@@ -66,7 +66,7 @@ class VelocityStrip:
         self.vmax = 1.0
         self.samples_computed = 0          # how often the samples were recomputed (tests, bench)
 
-    def update(self, win: "SpeedWindow") -> None:
+    def update(self, win: SpeedWin) -> None:
         key = (win.app.scene_key(), win.canvas.view_key(), float(win.canvas.origin[0]))
         if key == self._key:
             return
@@ -77,7 +77,7 @@ class VelocityStrip:
         self.vmax = nice_step(top * 1.05) if top > 0 else 1.0
         self.samples_computed += 1
 
-    def gui(self, win: "SpeedWindow") -> None:
+    def gui(self, win: SpeedWin) -> None:
         """Lay out the strip at the cursor (full canvas width) and draw it."""
         cv = win.canvas
         app = win.app

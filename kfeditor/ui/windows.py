@@ -38,7 +38,6 @@ from kfeditor.ui import span_axis as sa
 from kfeditor.ui.canvas import rgba32
 from kfeditor.ui.curve_window import HIT_RADIUS_PX, CurveWindow
 from kfeditor.ui.object_canvas import OtherObjects
-from kfeditor.ui.painter import hud
 from kfeditor.ui.timebar import scene_setting
 from kfeditor.ui.toolbar import button_w, flow, text_w
 from kfeditor.ui.velocity_strip import HEIGHT_PX as VELOCITY_STRIP_PX
@@ -49,7 +48,7 @@ if TYPE_CHECKING:
     from kfeditor.core.scene import Scene
     from kfeditor.core.scene_object import SceneObject
     from kfeditor.core.speed import SpeedCurve
-    from kfeditor.ui.app import EditorApp
+    from kfeditor.ui.protocols import App
 
 __all__ = ["CurveWindow", "KeyframesWindow", "SpeedWindow", "scene_setting", "speed_fit_box"]
 
@@ -74,19 +73,6 @@ def speed_fit_box(points: ArrayLike) -> tuple[float, float, float, float]:
     return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
 
 
-def object_label(obj: "SceneObject") -> str:
-    """An object's name as the editor says it, with "hidden" / "locked"."""
-    flags = [w for w, on in (("hidden", not obj.visible), ("locked", obj.locked)) if on]
-    return json.dumps(obj.name, ensure_ascii=False) + (f" ({', '.join(flags)})" if flags else "")
-
-
-def active_lines(app: "EditorApp") -> list[str]:
-    """The HUD's first line naming the active object, in a scene of several."""
-    if len(app.doc.scene.objects) < 2:
-        return []
-    return [f"object {object_label(app.scene)}"]
-
-
 class KeyframesWindow(CurveWindow):
     title = L.KEYFRAMES_WINDOW
     kind = "path"
@@ -96,9 +82,15 @@ class KeyframesWindow(CurveWindow):
             " · P: pin at the current time · right-click: menu · wheel: zoom · right/middle drag: pan · F: fit"
             " · PgUp/PgDn, ←/→: frame · Home/End")
 
-    def __init__(self, app: "EditorApp"):
+    def __init__(self, app: App):
         super().__init__(app)
         self.others = OtherObjects()        # the scene's other objects, dimmed (issue 21)
+        # The canvas's text (canvas_labels.keyframes_overlays) keeps these between frames:
+        self._hud_state: dict = {}              # the HUD's corner
+        self._label_strips: tuple | None = None  # (view key, the tick label strips' widths)
+        self._grid_labels: tuple | None = None   # (scene, view and HUD key, the grid labels placed)
+        self.grid_label_rects: list = []        # the grid labels drawn last frame (the insert preview avoids them)
+        self.empty_hint_shown = False           # the empty path's "what to do" line was drawn
 
     def curve_of(self, scene: "Scene") -> "Path":
         return scene.path
@@ -115,7 +107,7 @@ class KeyframesWindow(CurveWindow):
         if k is None:
             return False
         self.app.set_active(k)
-        self.say(f"editing {object_label(self.app.scene)}")
+        self.say(f"editing {canvas_labels.object_label(self.app.scene)}")
         return True
 
     def marker_radius(self, i: int) -> float:
@@ -173,7 +165,7 @@ class KeyframesWindow(CurveWindow):
         geo = r.geometry if r is not None else None
         if geo is not None and geo.line is None and geo.lines_drawn:
             drawn = geo.lines_drawn          # a deep zoom draws what is in view (CanvasKind.window)
-        lines = [*active_lines(self.app),
+        lines = [*canvas_labels.active_lines(self.app),
                  f"path length {path.length:.1f}",
                  f"keyframes {path.n_keyframes}   curve segments {path.n_segments}   lines drawn {drawn}"]
         # the keyframe under the pointer (else the selected one): where it is
@@ -225,7 +217,7 @@ class SpeedWindow(CurveWindow):
             " · drag the blue line or under the time axis: scrub (Alt: between frames)"
             " · PgUp/PgDn (Shift: 10), ←/→: frame · Home/End · Space: play · F: fit")
 
-    def __init__(self, app: "EditorApp"):
+    def __init__(self, app: App):
         super().__init__(app)
         self.scrubbing = False
         self.time_units = "normalized"      # how the time axis is labelled (timebar.UNITS)
@@ -237,6 +229,7 @@ class SpeedWindow(CurveWindow):
         self.span_drag: dict | None = None      # a span handle being dragged (``span_press``)
         self.span_fields = SpanFields()
         self._free_labels: tuple = (None, [])   # the axis labels with no HUD (which the HUD keeps off)
+        self._velocity_now: tuple | None = None  # (scene and time key, velocity) for the HUD (timebar)
 
     # -- the span on the global axis (issue 21; span_axis) ----------------------------
     def painted_scene(self) -> sa.LocalClock:
@@ -429,7 +422,7 @@ class SpeedWindow(CurveWindow):
         if self._free_labels[0] != key:        # worked out again only when the view or the axis changes
             self._free_labels = (key, [lab.rect for lab in self._axes_layout([]).labels])
         labels = self._free_labels[1]
-        self.hud_rect = hud(dl, cv, timebar.hud_lines(self), corner="top-right",
+        self.hud_rect = canvas_labels.hud(dl, cv, timebar.hud_lines(self), corner="top-right",
                             avoid=cv.to_screen(self.curve().points), state=self._hud_state, avoid_rects=labels)
         self.axes(dl)                           # the playhead and both axes' labels (clear of the HUD)
         dl.pop_clip_rect()
