@@ -108,3 +108,63 @@ def test_the_finder_sees_lazy_and_type_only_imports(tmp_path, monkeypatch):
     mods = {module_name(p): p for p in (tmp_path / "kfeditor").rglob("*.py")}
     monkeypatch.setattr(__import__(__name__, fromlist=["x"]), "MODULES", mods)
     assert cycles("kfeditor.zz") == [["kfeditor.zz.a", "kfeditor.zz.b"]]
+
+
+# The UI's cycle is broken by kfeditor/ui/protocols.py: helpers annotate with
+# a protocol instead of importing the concrete class.  mypy is not gated on
+# the UI, so this keeps each protocol honest: every member it lists exists on
+# the class it stands for (a class attribute, method or property, or an
+# attribute the class or a base sets on ``self``).
+PROTOCOL_OF = {
+    "App": "kfeditor.ui.app.EditorApp",
+    "CurveWin": "kfeditor.ui.curve_window.CurveWindow",
+    "KeyframesWin": "kfeditor.ui.windows.KeyframesWindow",
+    "SpeedWin": "kfeditor.ui.windows.SpeedWindow",
+    "PainterLike": "kfeditor.ui.painter.Painter",
+    "PreviewLike": "kfeditor.ui.insert_preview.InsertPreview",
+    "FileDialogLike": "kfeditor.ui.file_dialog.FileDialog",
+    "ExportDialogLike": "kfeditor.ui.export_dialog.ExportDialog",
+    "LookWindowLike": "kfeditor.ui.look_window.LookWindow",
+    "ObjectBarLike": "kfeditor.ui.object_list.ObjectList",
+}
+
+
+def members_of(cls: type) -> set[str]:
+    """``cls``'s class-level names and every ``self.X`` its methods (and its
+    bases' methods) assign."""
+    import inspect
+    import textwrap
+
+    out = set(dir(cls))
+    for klass in cls.__mro__:
+        if klass.__module__.startswith("kfeditor"):
+            tree = ast.parse(textwrap.dedent(inspect.getsource(klass)))
+            for node in ast.walk(tree):
+                if (isinstance(node, ast.Attribute) and isinstance(node.ctx, ast.Store)
+                        and isinstance(node.value, ast.Name) and node.value.id == "self"):
+                    out.add(node.attr)
+    return out
+
+
+@pytest.mark.parametrize("protocol", sorted(PROTOCOL_OF))
+def test_each_ui_protocol_lists_only_what_its_class_has(protocol):
+    import importlib
+    import typing
+
+    from kfeditor.ui import protocols
+
+    mod, _, name = PROTOCOL_OF[protocol].rpartition(".")
+    cls = getattr(importlib.import_module(mod), name)
+    wanted = typing._get_protocol_attrs(getattr(protocols, protocol))
+    missing = sorted(wanted - members_of(cls))
+    assert not missing, f"protocols.{protocol} lists what {PROTOCOL_OF[protocol]} lacks: {missing}"
+
+
+def test_every_protocol_is_checked():
+    import typing
+
+    from kfeditor.ui import protocols
+
+    declared = {n for n, v in vars(protocols).items()
+                if isinstance(v, type) and typing.Protocol in v.__mro__ and v.__module__ == protocols.__name__}
+    assert declared == set(PROTOCOL_OF)

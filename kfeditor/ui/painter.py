@@ -7,8 +7,8 @@ again (an idle frame composes nothing: ``render_calls`` counts the pictures
 it actually made).  A docked canvas's picture goes to the app's
 ``Compositor`` (blitted behind the GUI); a floating one, which may overlap
 another window, is an ImGui image in its own z-order.  Hover and selection
-rings are part of the picture; the HUD, the timeline and all text are
-overlays on the window draw list.
+rings are part of the picture; the HUD (``canvas_labels.hud``), the
+timeline and all text are overlays on the window draw list.
 
 There is no second renderer: hello_imgui's window is an OpenGL 3.3 core
 context (its default on every desktop), which is all ``CanvasRenderer``
@@ -215,7 +215,4 @@ class Painter:
             self.rings.release()
         except Exception:  # noqa: BLE001 - likewise
             pass
-
-
-# -- overlays (always the draw list): the HUD box is canvas_labels.hud ------------
 
