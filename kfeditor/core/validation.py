@@ -483,6 +483,7 @@ def _structure(doc: dict, version: int, problems: list[Problem], fast: dict,
     """Layer 1 for a whole document of ``version``: the published schema,
     point lists checked by numpy; the objects that :func:`_plain_object`
     cannot pass alone are checked by the schema's ``object``, located."""
+    validator = _get_validator(f"v{version}", models)    # (also makes the point validator _fast_points uses)
     point_errors: list = []
     stand_in = _fast_points(doc, (), problems, point_errors, fast) if version == 1 else dict(doc)
     if version == 2 and isinstance(doc.get("objects"), (list, tuple)):
@@ -496,7 +497,6 @@ def _structure(doc: dict, version: int, problems: list[Problem], fast: dict,
                 if not _plain_object(o):
                     point_errors.extend((("objects", i), e)
                                         for e in itertools.islice(object_validator.iter_errors(o), MAX_REPORTED + 1))
-    validator = _get_validator(f"v{version}", models)
     n_objects = len(doc["objects"]) if version == 2 and isinstance(doc.get("objects"), (list, tuple)) else 0
     cap = (MAX_REPORTED + 1) * (1 + n_objects)        # every object's problems are reported
     errors = point_errors + [((), e) for e in itertools.islice(validator.iter_errors(stand_in), cap)]

@@ -481,3 +481,19 @@ def test_check_reports_the_problems_of_every_object():
     bad = [obj(f"o{k}", span=[0.5, 0.1]) for k in range(60)]
     found = problems(doc(*bad))
     assert [loc for loc, _ in found] == [f"objects[{k}].span" for k in range(60)]
+
+
+@pytest.mark.parametrize("version", [1, 2])
+def test_a_bad_point_in_the_first_file_a_process_checks_is_located(tmp_path, version):
+    """The point validator is made before the first point list is checked
+    (a fresh process once exited 1 here, an internal error)."""
+    import subprocess
+    import sys
+    pts = [[0, 0], [1, "x"], [2, 2]]
+    data = ({"format": "kfeditor-scene", "version": 1, "path": {"points": pts}} if version == 1 else
+            {"format": "kfeditor-scene", "version": 2, "objects": [{"name": "a", "path": {"points": pts}}]})
+    f = tmp_path / "s.json"
+    f.write_text(json.dumps(data))
+    r = subprocess.run([sys.executable, "-m", "kfeditor", "check", str(f)], capture_output=True, text=True)
+    where = "path.points[1][1]" if version == 1 else "objects[0].path.points[1][1]"
+    assert r.returncode == 2 and f"{f}: {where}: must be a number" in r.stdout, r.stdout + r.stderr

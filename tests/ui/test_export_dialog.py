@@ -48,8 +48,7 @@ def test_export_a_transparent_gif_of_the_object(tmp_path):
         seen["running"] = d.job is not None
         if d.job is not None:
             seen["progress"] = d.job.progress
-            screenshot(ctx, "export_dialog_running")
-            seen["still_running"] = d.job is not None
+            screenshot(ctx, "export_dialog_running")    # (it may finish meanwhile: the CPUs are shared)
         for _ in range(400):
             if d.job is None:
                 break
@@ -66,7 +65,7 @@ def test_export_a_transparent_gif_of_the_object(tmp_path):
     app = run_app(body, tmp_path, scene=scene, filename=DEMO)
     assert not app.exceptions
     assert seen["mp4_error"].startswith("--background transparent: MP4")
-    assert seen["running"] and 0 <= seen.get("progress", 0) < 1 and seen["still_running"]
+    assert seen["running"] and 0 <= seen.get("progress", 0) < 1
     assert seen["result"].startswith(f"exported 90 frames (480x360) to {out}") and seen["status"] == seen["result"]
     assert seen["closed"]
     # the same bytes as the command line with the same choices
