@@ -2,11 +2,12 @@
 format refused with the pin's location, save/load identity, the trace."""
 from __future__ import annotations
 
+import itertools
 import json
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
 from kfeditor.cli import main
@@ -123,19 +124,39 @@ def test_the_published_schema_declares_every_field():
             assert holder[key] == f.schema, f.name
 
 
+KEYFRAME_SETS = [c for r in (1, 2, 3) for c in itertools.combinations(range(2, 6), r)]
+
+
+@st.composite
+def pinned_cases(draw):
+    """One to three pins, each keyframe ``i`` (of 2 .. 5, at distance
+    ``(i - 1) / 5``) held at a time within 0.05 of that distance: distinct,
+    increasing times by construction (the distances are 0.2 apart), and a
+    speed curve that never folds back (a single pin holds from 0.128 to
+    0.872 on this path, and the steps between pins keep their slopes
+    between 2/3 and 2), so every example reaches the check."""
+    keys = draw(st.sampled_from(KEYFRAME_SETS))
+    offsets = draw(st.lists(st.floats(-0.05, 0.05), min_size=len(keys), max_size=len(keys)))
+    return [(i, (i - 1) / 5 + o) for i, o in zip(keys, offsets)]
+
+
 @settings(max_examples=25, deadline=None)
-@given(st.lists(st.tuples(st.integers(2, 5), st.floats(0.05, 0.95)), min_size=1, max_size=3, unique_by=lambda p: p[0]))
+@given(pinned_cases())
 def test_pins_loaded_from_a_file_hold(pins):
-    pins = sorted(pins)
-    times = sorted(t for _, t in pins)
-    if len(set(times)) < len(times):
-        return
+    times = [t for _, t in pins]
+    assert times == sorted(set(times))
     speed = [[-0.25, -0.25], [0, 0]] + [[t, 0.5] for t in times] + [[1, 1], [1.25, 1.25]]
     raw = [{"keyframe": i, "point": 2 + n} for n, (i, _) in enumerate(pins)]
-    try:
-        s = Scene.from_dict(doc(raw, speed=speed))
-    except SceneError as err:
-        assert "speed.pins[" in str(err)     # a refusal names a pin
-        return
+    s = Scene.from_dict(doc(raw, speed=speed))
+    event("reached the check")      # --hypothesis-show-statistics: every example
     for (i, _), t in zip(pins, times):
         np.testing.assert_allclose(s.sample([t])[0], s.path.points[i], atol=1e-9 * s.path_length)
+
+
+def test_a_pin_that_folds_the_speed_curve_back_is_refused_by_name():
+    # keyframe 2 (distance 0.2) at time 0.05: the first segment would have
+    # to run back in time to get there from the origin's tangent
+    speed = [[-0.25, -0.25], [0, 0], [0.05, 0.5], [1, 1], [1.25, 1.25]]
+    with pytest.raises(SceneError) as err:
+        Scene.from_dict(doc([{"keyframe": 2, "point": 2}], speed=speed))
+    assert "speed.pins[0]" in str(err.value) and "folds back in time" in str(err.value)
