@@ -4,6 +4,8 @@ test's tables (only the segment polynomials, themselves checked against
 the closed-form Catmull-Rom matrix)."""
 import numpy as np
 
+from tests.tolerances import REAL_ROOT_IMAG
+
 _X, _W = np.polynomial.legendre.leggauss(16)
 _X = (_X + 1) / 2
 _W = _W / 2
@@ -26,7 +28,7 @@ def _kinks(C):
     if not np.any(q):
         return []
     r = np.roots(np.trim_zeros(q, "f"))
-    return sorted(float(x.real) for x in r if abs(x.imag) < 1e-9 and 0 < x.real < 1)
+    return sorted(float(x.real) for x in r if abs(x.imag) < REAL_ROOT_IMAG and 0 < x.real < 1)
 
 
 def arc(C, u0, u1, pieces=256):

@@ -16,6 +16,7 @@ from hypothesis import strategies as st
 
 from kfeditor.core import arc_rows as ar
 from kfeditor.core import catmull_rom as cr
+from tests.tolerances import ARC_ROW, REAL_ROOT_IMAG
 
 XG, WG = np.polynomial.legendre.leggauss(20)
 GRADE = 2.0 ** -np.arange(1, 55)
@@ -28,7 +29,7 @@ def reference_lengths(C: np.ndarray, uniform: int = 64) -> np.ndarray:
         sq = sum(np.polymul([d3[j], d2[j], d1[j]], [d3[j], d2[j], d1[j]]) for j in range(2))
         dq = np.polyder(sq)
         roots = np.roots(dq) if np.any(dq != 0) else np.zeros(0)
-        roots = np.sort(roots[np.abs(roots.imag) < 1e-9].real)
+        roots = np.sort(roots[np.abs(roots.imag) < REAL_ROOT_IMAG].real)
         cuts = np.concatenate([[0.0], roots[(roots > 0) & (roots < 1)], [1.0]])
         total = 0.0
         for a, b in zip(cuts[:-1], cuts[1:]):
@@ -46,7 +47,7 @@ def _check(P: np.ndarray, alpha: float) -> tuple[float, float]:
     C = cr.segment_coefficients(P, alpha)
     ref = reference_lengths(C)
     assert np.all(np.isfinite(ref))
-    tol = 1e-10 * max(float(ref.sum()), 1e-300)
+    tol = ARC_ROW * max(float(ref.sum()), 1e-300)
     assert np.abs(reference_lengths(C, 128) - ref).max() <= 1e-3 * tol      # the reference has converged
     segs = np.arange(len(C))
     lengths = ar.build_lengths(C, segs, tol)

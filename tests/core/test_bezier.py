@@ -6,6 +6,7 @@ import pytest
 
 from kfeditor.core import bezier as B
 from kfeditor.core import catmull_rom as cr
+from tests.tolerances import ROUND_OFF, ULPS
 
 U = np.linspace(0.013, 0.987, 23)     # never exactly at an end or a join
 
@@ -16,10 +17,10 @@ def _random_cubics(n=5, seed=3):
 
 def test_bernstein_is_a_partition_of_unity_with_the_binomial_weights():
     b = np.array(B.bernstein(U))
-    assert np.allclose(b.sum(axis=0), 1.0, rtol=0, atol=1e-15)
+    assert np.allclose(b.sum(axis=0), 1.0, rtol=0, atol=ULPS)
     assert (b > 0).all()
     u = 0.3
-    assert B.bernstein(u) == pytest.approx((0.7 ** 3, 3 * 0.49 * 0.3, 3 * 0.7 * 0.09, 0.027), rel=1e-15)
+    assert B.bernstein(u) == pytest.approx((0.7 ** 3, 3 * 0.49 * 0.3, 3 * 0.7 * 0.09, 0.027), rel=ULPS)
 
 
 def test_points_values_and_derivatives_agree():
@@ -39,7 +40,7 @@ def test_split_is_the_same_curve_on_the_sub_interval():
     sub = B.split(c, ua, ub)
     s = np.linspace(0.05, 0.95, 11)
     assert np.allclose(B.cubic_points(sub[None], s)[0], B.cubic_points(c[None], ua + s * (ub - ua))[0],
-                       rtol=0, atol=1e-12)
+                       rtol=0, atol=ROUND_OFF)
 
 
 def test_power_basis_conversion_is_exact_on_a_catmull_rom_path():

@@ -6,6 +6,7 @@ import pytest
 from kfeditor.core.curve import Curve
 from kfeditor.core.path import Path
 from kfeditor.core.speed import SpeedCurve
+from tests.tolerances import ROUND_OFF
 
 PATH_POINTS = [[-40.0, 5.0], [0.0, 0.0], [30.0, 20.0], [70.0, -10.0], [90.0, 40.0], [120.0, 45.0]]
 SPEED_POINTS = [[-0.3, -0.2], [0.0, 0.0], [0.4, 0.25], [1.0, 1.0], [1.3, 1.2]]
@@ -31,8 +32,8 @@ def test_every_member_behaves_as_documented(curve):
     assert C.shape == (S, 4, 2)
     # each segment starts and ends at its interpolated control points
     k = np.arange(S)
-    assert np.allclose(curve.evaluate(k, np.zeros(S)), P[1:-2], atol=1e-12)
-    assert np.allclose(curve.evaluate(k, np.ones(S)), P[2:-1], atol=1e-12)
+    assert np.allclose(curve.evaluate(k, np.zeros(S)), P[1:-2], atol=ROUND_OFF)
+    assert np.allclose(curve.evaluate(k, np.ones(S)), P[2:-1], atol=ROUND_OFF)
     assert np.allclose(curve.evaluate(0, [0.3]), C[0, 0] + 0.3 * C[0, 1] + 0.09 * C[0, 2] + 0.027 * C[0, 3])
     ppu = 40.0 if isinstance(curve, SpeedCurve) else 2.0
     counts = curve.subdivision_counts(ppu)

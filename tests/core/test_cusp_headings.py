@@ -20,6 +20,7 @@ from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.stationary import CUSP_WINDOW
 from kfeditor.export import lottie as L
 from tests.render.golden_cases import SCENES
+from tests.tolerances import ANGLE, EXPORT_FRAMES_DEG
 
 ATOL = 1e-12
 NEAR = 1e-8     # just outside the window the tangent is tiny (~1e-2 for 1e-9 L): its rounding leaves ~1e-12 rad
@@ -88,7 +89,7 @@ def test_golden_cusp_scene_at_its_singular_time():
                        arriving)
     # Leaving, the path runs back along (-400, -500), mirrored about the
     # same point: just after the window it heads that way.
-    assert abs(scene.path.angle_at_distance([0.5 + 1e-9])[0] - math.atan2(-500.0, -400.0)) < 1e-6
+    assert abs(scene.path.angle_at_distance([0.5 + 1e-9])[0] - math.atan2(-500.0, -400.0)) < ANGLE
     # The trace (what dump writes) says the same at the frame on the cusp.
     scene.frames = 3
     frames = scene.trace()["objects"][0]["frames"]
@@ -185,12 +186,12 @@ def test_lottie_orient_turns_the_same_way_at_a_reversal(theta):
     turning = ObjectLook(orient=Orient(upright=False))
     doc, fit = L.build_lottie(scene, orient=True, shape="dot", look=turning)
     r = np.array([k["s"][0] for k in doc["layers"][0]["ks"]["r"]["k"]])
-    assert np.abs(np.diff(r) - np.array([0.0, 0.0, -180.0, 0.0])).max() < 1e-9, r
+    assert np.abs(np.diff(r) - np.array([0.0, 0.0, -180.0, 0.0])).max() < EXPORT_FRAMES_DEG, r
     rep = L.deviation_report(doc, fit, scene, orient=True, look=turning)
-    assert rep["max_angle_deviation_deg"] <= 1e-9
+    assert rep["max_angle_deviation_deg"] <= EXPORT_FRAMES_DEG
     doc, fit = L.build_lottie(scene, shape="dot")          # upright: the same on every machine too
     rep = L.deviation_report(doc, fit, scene)
-    assert rep["max_angle_deviation_deg"] <= 1e-9 and rep["mirror_mismatches"] == 0
+    assert rep["max_angle_deviation_deg"] <= EXPORT_FRAMES_DEG and rep["mirror_mismatches"] == 0
 
 
 @pytest.mark.parametrize("alpha", [0.0, 0.5, 1.0])

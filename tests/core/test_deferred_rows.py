@@ -9,6 +9,7 @@ from kfeditor.core import arc_rows as ar
 from kfeditor.core import catmull_rom as cr
 from kfeditor.core import group_edits as ge
 from kfeditor.core.path import DEFER_MIN, Path
+from tests.tolerances import ANGLE, ARC_ROW, DISTANCE
 
 
 def wavy(n: int) -> np.ndarray:
@@ -34,7 +35,7 @@ def row_lengths(C: np.ndarray, segs: np.ndarray, tol: float) -> np.ndarray:
 def test_lengths_alone_agree_with_the_rows_near_near_cusps(alpha):
     path, _ = spiky(alpha)
     C = path.coefficients
-    tol = 1e-10 * path.length
+    tol = ARC_ROW * path.length
     segs = np.arange(len(C))
     diff = np.abs(ar.build_lengths(C, segs, tol) - row_lengths(C, segs, tol))
     assert diff.max() <= 0.1 * tol
@@ -53,7 +54,7 @@ def test_lengths_alone_agree_with_the_rows_on_random_paths():
         if trial % 5 == 0:
             P[rng.integers(0, m, m // 3)] = P[1]      # coincident points
         C = cr.segment_coefficients(P, float(rng.choice([0.0, 0.5, 1.0])))
-        tol = 1e-10 * max(float(np.sum(np.hypot(*np.diff(P, axis=0).T))), 1e-300)
+        tol = ARC_ROW * max(float(np.sum(np.hypot(*np.diff(P, axis=0).T))), 1e-300)
         segs = np.arange(len(C))
         worst = max(worst, float(np.abs(ar.build_lengths(C, segs, tol) - row_lengths(C, segs, tol)).max()) / tol)
     assert worst <= 0.1
@@ -63,7 +64,7 @@ def test_the_difference_test_alone_would_miss_a_near_cusp():
     """What TAIL_FACTOR is for: with it off, one segment's length is far off."""
     path, _ = spiky()
     C = path.coefficients
-    tol = 1e-10 * path.length
+    tol = ARC_ROW * path.length
     segs = np.arange(len(C))
     exact = row_lengths(C, segs, tol)
     saved = ar.TAIL_FACTOR
@@ -98,7 +99,7 @@ def test_a_deferred_group_move_answers_like_the_full_table():
     d = np.random.default_rng(1).random(5000)
     assert np.abs(lazy.position_at_distance(d) - eager.position_at_distance(d)).max() <= tol
     ang = lazy.angle_at_distance(d) - eager.angle_at_distance(d)
-    assert np.abs(np.angle(np.exp(1j * ang))).max() <= 1e-6
+    assert np.abs(np.angle(np.exp(1j * ang))).max() <= ANGLE
     lazy.settle()
     assert lazy.arc_table.n_pending == 0 and not lazy.defer_rows
     # every segment has its rows' own length again (measured ones are within a tenth of tol)
@@ -141,7 +142,7 @@ def test_a_deferred_table_finds_the_cusps():
     pe, de = eager.arc_table.stationary_points()
     pl, dl = lazy.arc_table.stationary_points()
     assert len(pe) == len(pl) and len(pe) > 0
-    assert np.abs(pe - pl).max() <= eager.arc_table.tol and np.allclose(de, dl, atol=1e-9)
+    assert np.abs(pe - pl).max() <= eager.arc_table.tol and np.allclose(de, dl, atol=DISTANCE)
 
 
 def test_deferral_is_for_big_edits_only_and_off_by_default():
@@ -220,7 +221,7 @@ def test_no_arc_length_moves_under_a_query_so_cusp_headings_hold():
             p.move_many(moved, p.points[moved] + off)
         a_lazy = lazy.angle_at_distance(timing.keyframe_distances(lazy))[cusps - 1]
         a_eager = eager.angle_at_distance(timing.keyframe_distances(eager))[cusps - 1]
-        assert np.abs(np.angle(np.exp(1j * (a_lazy - a_eager)))).max() <= 1e-6
+        assert np.abs(np.angle(np.exp(1j * (a_lazy - a_eager)))).max() <= ANGLE
 
 
 def test_a_query_on_a_deferred_table_moves_no_length():

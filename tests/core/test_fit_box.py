@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from kfeditor.core.view import Ortho2D, fit_box, margins_ltrb
+from tests.tolerances import COORD_ROUND_OFF
 
 
 def test_margins_are_one_number_or_four():
@@ -22,7 +23,7 @@ def test_per_side_margins_put_the_box_inside_them():
     s = v.world_to_screen(np.array([[0.0, 0.0], [4.0, 2.0]]))
     # room 400 x 200 px: the box (4 x 2) fills it exactly, 100 px per unit
     assert v.scale[0] == v.scale[1] == 100.0
-    assert np.allclose(s, [[10.0, 260.0], [410.0, 60.0]], rtol=0, atol=1e-9)
+    assert np.allclose(s, [[10.0, 260.0], [410.0, 60.0]], rtol=0, atol=COORD_ROUND_OFF)
 
 
 def test_equal_margins_give_the_box_centre_exactly():

@@ -5,6 +5,7 @@ import numpy as np
 
 from kfeditor.core import arc_rows
 from kfeditor.core.path import Path
+from tests.tolerances import ARC_ROW, ROUND_OFF
 
 
 def spiky_path() -> Path:
@@ -34,7 +35,7 @@ def test_chunked_fit_gives_the_same_rows(monkeypatch):
     assert tol2 == tol
     assert np.array_equal(whole["seg"], chunked["seg"]) and np.array_equal(whole["ua"], chunked["ua"])
     for k in ("length", "coef", "ucoef"):
-        np.testing.assert_allclose(chunked[k], whole[k], rtol=1e-12, atol=1e-12 * tol / 1e-10)
+        np.testing.assert_allclose(chunked[k], whole[k], rtol=ROUND_OFF, atol=ROUND_OFF * tol / ARC_ROW)
 
 
 def test_chunks_are_balanced(monkeypatch):

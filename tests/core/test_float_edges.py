@@ -13,6 +13,16 @@ from kfeditor.core.path import Path
 from kfeditor.core.point_input import project_on_chords
 from kfeditor.core.scene import Scene
 from kfeditor.core.speed import SpeedCurve
+from tests.tolerances import (
+    ANGLE,
+    DISTANCE_STATED,
+    POSITION,
+    POSITION_TIGHT,
+    ROUND_OFF,
+    TINY_REL,
+    TINY_SUBNORMAL_REL,
+    ULPS,
+)
 
 BASE = np.array(DEFAULT_PATH_POINTS, dtype=np.float64)
 EASE = [[-0.2, 1.0], [0.0, 0.0], [1.0, 1.0], [1.2, 0.0]]
@@ -32,13 +42,13 @@ def test_norm_xy_does_not_underflow_and_matches_sqrt_in_the_normal_range():
     x = np.array([3e-200, 0.0, 5e-324, 3.0, 1e-150, 123.456])
     y = np.array([4e-200, 0.0, 0.0, 4.0, 1e-150, -7.5])
     got = cr.norm_xy(x, y)
-    assert got[0] == pytest.approx(5e-200, rel=1e-15)
+    assert got[0] == pytest.approx(5e-200, rel=ULPS)
     assert got[1] == 0.0 and got[2] == 5e-324
-    assert got[4] == pytest.approx(math.sqrt(2) * 1e-150, rel=1e-15)
+    assert got[4] == pytest.approx(math.sqrt(2) * 1e-150, rel=ULPS)
     # where the squares are ordinary floats: bit for bit the plain formula
     assert got[3] == 5.0 and got[5] == math.sqrt(123.456 ** 2 + 7.5 ** 2)
     assert cr.norms(np.stack([x, y], axis=-1)).tolist() == got.tolist()
-    assert float(cr.norm_xy(3e-200, 4e-200)) == pytest.approx(5e-200, rel=1e-15)
+    assert float(cr.norm_xy(3e-200, 4e-200)) == pytest.approx(5e-200, rel=ULPS)
 
 
 # -- tiny scales ------------------------------------------------------------
@@ -64,13 +74,13 @@ def test_a_scaled_scene_moves_like_the_original(alpha, scale):
     L0, L = ref.path_length, tiny.path_length
     assert L > 0
     # the coordinates themselves carry less precision in the subnormal range
-    rel = 1e-9 if scale >= 1e-300 else 1e-6
+    rel = TINY_REL if scale >= 1e-300 else TINY_SUBNORMAL_REL
     assert L == pytest.approx(scale * L0, rel=rel)
     got = tiny.sample(TIMES) / scale
-    assert np.abs(got - ref.sample(TIMES)).max() <= max(1e-6, rel) * L0
+    assert np.abs(got - ref.sample(TIMES)).max() <= max(POSITION, rel) * L0
     diff = np.angle(np.exp(1j * (tiny.angle_at(TIMES) - ref.angle_at(TIMES))))
-    assert np.abs(diff).max() < 1e-6
-    np.testing.assert_allclose(tiny.distance_at(TIMES), ref.distance_at(TIMES), rtol=0, atol=1e-15)
+    assert np.abs(diff).max() < ANGLE
+    np.testing.assert_allclose(tiny.distance_at(TIMES), ref.distance_at(TIMES), rtol=0, atol=DISTANCE_STATED)
     for _k, _t, d, xy, ang, vel in tiny.trace_chunks(frames=257):
         assert np.isfinite(xy).all() and np.isfinite(ang).all() and np.isfinite(d).all() and not np.isnan(vel).any()
     np.testing.assert_allclose(tiny.path.segment_lengths / scale, ref.path.segment_lengths, rtol=rel)
@@ -94,16 +104,16 @@ def test_edits_of_a_tiny_path_rebuild_consistently():
     assert path.length > 0
     path.move(3, BASE[3] * s + [7e-311, -2e-311])
     fresh = Path(path.points.copy(), 0.5)
-    assert path.length == pytest.approx(fresh.length, rel=1e-12)
+    assert path.length == pytest.approx(fresh.length, rel=ROUND_OFF)
     path.move(3, [250.0, 40.0])            # one point far away: ordinary size now
     fresh = Path(path.points.copy(), 0.5)
-    assert path.length == pytest.approx(fresh.length, rel=1e-12) and path.length > 200
+    assert path.length == pytest.approx(fresh.length, rel=ROUND_OFF) and path.length > 200
     d = np.array([0.1, 0.37, 0.62, 0.9])
     np.testing.assert_allclose(path.position_at_distance(d), fresh.position_at_distance(d),
-                               rtol=0, atol=1e-9 * fresh.length)
+                               rtol=0, atol=POSITION_TIGHT * fresh.length)
     path.move(3, BASE[3] * s)                 # and back to tiny
     back = Path(BASE * s, 0.5)
-    assert path.length == pytest.approx(back.length, rel=1e-12)
+    assert path.length == pytest.approx(back.length, rel=ROUND_OFF)
 
 
 def test_subnormal_chord_inside_an_ordinary_path_stays_finite():
@@ -121,7 +131,7 @@ def test_hit_testing_works_on_tiny_chords():
     A = np.array([[0.0, 0.0], [0.0, 0.0]])
     B = np.array([[1e-170, 0.0], [0.0, 0.0]])       # a tiny chord, and a zero one
     i, dist = project_on_chords(A, B, np.array([4e-171, 1e-171]))
-    assert i == 0 and dist == pytest.approx(1e-171, rel=1e-12)
+    assert i == 0 and dist == pytest.approx(1e-171, rel=ROUND_OFF)
     s = 1e-170
     path = Path(BASE * s)
     assert path.nearest_point_index(BASE[2] * s + [1e-172, 0], radius=1e-171) == 2
@@ -160,8 +170,8 @@ def test_positions_and_length_are_continuous_as_a_point_moves_onto_its_neighbour
         gap = max(abs(sc.path_length - L0), float(np.abs(sc.sample(TIMES) - xy0).max()))
         gaps.append(gap)
         # bounded by the size of the term that vanishes at coincidence
-        assert gap <= 50.0 * eps ** (1.0 - alpha) * L0 + 1e-9 * L0, (eps, gap)
-    assert gaps[-1] <= 1e-9 * L0
+        assert gap <= 50.0 * eps ** (1.0 - alpha) * L0 + POSITION_TIGHT * L0, (eps, gap)
+    assert gaps[-1] <= POSITION_TIGHT * L0
     assert gaps[0] > gaps[-1]
 
 
@@ -174,7 +184,7 @@ def test_chordal_has_no_limit_and_coincidence_follows_the_convention():
     values = limits + [at.path_length]
     assert min(abs(a - b) for i, a in enumerate(values) for b in values[i + 1:]) > 1e-3
     # the limits themselves are well defined (converged at 1e-150)
-    assert _moved(1.0, (0, 1), 1e-100).path_length == pytest.approx(limits[1], rel=1e-12)
+    assert _moved(1.0, (0, 1), 1e-100).path_length == pytest.approx(limits[1], rel=ROUND_OFF)
     C = at.path.coefficients
     # segment 1 runs P[2] -> P[3] (length 0), segment 0 ends at P[2], segment 2 starts at P[3]
     assert np.all(C[1, 1:] == 0.0)

@@ -12,6 +12,7 @@ from kfeditor.core.path import Path
 from kfeditor.core.scene import Scene
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.speed_validity import invalid_segments
+from tests.tolerances import POSITION_TIGHT
 
 XS = np.arange(-1, 9) * 100.0
 
@@ -32,7 +33,8 @@ def test_group_move_and_pins_follow():
     assert r.ok, r.reason
     assert np.allclose(sc.path.points[[2, 3], 1], 60.0)
     S = sc.speed.points
-    np.testing.assert_allclose(sc.sample([S[sc.pins[0].point, 0]])[0], sc.path.points[5], atol=1e-9 * sc.path_length)
+    np.testing.assert_allclose(sc.sample([S[sc.pins[0].point, 0]])[0], sc.path.points[5],
+                               atol=POSITION_TIGHT * sc.path_length)
 
 
 def test_group_drag_stops_where_a_pin_would_break_and_refusal_changes_nothing():

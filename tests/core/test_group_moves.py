@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from kfeditor.core.path import Path, _merge_ranges
+from tests.tolerances import POSITION_TIGHT, ROUND_OFF
 
 
 def walk(n, seed):
@@ -35,10 +36,10 @@ def test_group_move_matches_a_fresh_build(pattern):
     Q = P.copy()
     Q[idx] = new
     fresh = Path(Q, 0.5)
-    np.testing.assert_allclose(path.segment_lengths, fresh.segment_lengths, rtol=1e-12)
+    np.testing.assert_allclose(path.segment_lengths, fresh.segment_lengths, rtol=ROUND_OFF)
     d = np.linspace(0, 1, 2001)
     np.testing.assert_allclose(path.position_at_distance(d), fresh.position_at_distance(d),
-                               atol=1e-9 * fresh.length)
+                               atol=POSITION_TIGHT * fresh.length)
 
 
 def test_group_move_refuses_bad_input_and_changes_nothing():
@@ -59,4 +60,4 @@ def test_successive_group_moves_accumulate_ranges():
     Q = P.copy()
     Q[[10, 200]] += 3.0
     Q[120] -= 2.0
-    np.testing.assert_allclose(path.segment_lengths, Path(Q).segment_lengths, rtol=1e-12)
+    np.testing.assert_allclose(path.segment_lengths, Path(Q).segment_lengths, rtol=ROUND_OFF)

@@ -6,6 +6,7 @@ import pytest
 
 from kfeditor.core.path import Path
 from kfeditor.core.scene import Scene
+from tests.tolerances import ANGLE, HEADING_TANGENT_MIN
 
 from .reference import seg_lengths, tangent_at_arclength
 
@@ -25,9 +26,9 @@ def test_angle_within_1e_6_where_the_path_moves(alpha, seed):
     checked = 0
     for di, a in zip(d, got):
         tan = tangent_at_arclength(C, lengths, di * L)
-        if np.hypot(*tan) < 1e-3 * L:
+        if np.hypot(*tan) < HEADING_TANGENT_MIN * L:
             continue
         want = np.arctan2(tan[1], tan[0])
-        assert abs(np.angle(np.exp(1j * (a - want)))) <= 1e-6
+        assert abs(np.angle(np.exp(1j * (a - want)))) <= ANGLE
         checked += 1
     assert checked >= 15

@@ -26,6 +26,7 @@ from kfeditor.core.look import (
     sprite_problems,
     sprite_to_json,
 )
+from tests.tolerances import ROUND_OFF, ULPS
 
 LOC = "objects[2].sprite"
 
@@ -176,8 +177,8 @@ def test_orientation_default_right_and_left():
     a = _deg([0, 30, 89, -60, 135, -135, 180, -179])
     rot, mir = orientation(a)
     assert mir.tolist() == [False, False, False, False, True, True, True, True]
-    np.testing.assert_allclose(rot[:4], a[:4], atol=1e-15)
-    np.testing.assert_allclose(rot[4:], _deg([-45, 45, 0, 1]), atol=1e-12)
+    np.testing.assert_allclose(rot[:4], a[:4], atol=ULPS)
+    np.testing.assert_allclose(rot[4:], _deg([-45, 45, 0, 1]), atol=ROUND_OFF)
 
 
 def test_orientation_vertical_is_never_mirrored():
@@ -204,7 +205,7 @@ def test_orientation_offset_added_after_mirroring():
     assert mir.tolist() == [True, False]
     np.testing.assert_allclose(rot, _deg([170 - 180 + 45, 55]))
     rot, _ = orientation(_deg([170.0]), Orient(offset=200))      # -10 + 200 = 190 -> -170
-    np.testing.assert_allclose(rot, _deg([-170]), atol=1e-12)
+    np.testing.assert_allclose(rot, _deg([-170]), atol=ROUND_OFF)
 
 
 def test_rotation_range_is_half_open():
@@ -237,7 +238,7 @@ def test_matrix_matches_rotation_and_todays_teapot():
         want = np.array([[math.cos(rot[0]), -math.sin(rot[0])], [math.sin(rot[0]), math.cos(rot[0])]])
         if mir[0]:
             want = want @ np.diag([-1.0, 1.0])
-        np.testing.assert_allclose(orientation_matrix(a, Orient(offset=20)), want, atol=1e-12)
+        np.testing.assert_allclose(orientation_matrix(a, Orient(offset=20)), want, atol=ROUND_OFF)
     assert np.array_equal(orientation_matrix(float("nan")), np.eye(2))
 
 

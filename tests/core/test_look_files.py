@@ -15,6 +15,7 @@ from kfeditor.core.errors import SceneError
 from kfeditor.core.look import DEFAULT_ORIENT, DEFAULT_SPRITE, Orient, Sprite, orientation
 from kfeditor.core.scene import Scene, load_scene
 from kfeditor.core.validation import schema
+from tests.tolerances import ROUND_OFF
 
 PATH = {"points": [[0, 0], [100, 0], [200, 100], [100, 200], [0, 100], [-100, 100]]}
 
@@ -152,7 +153,7 @@ def test_trace_has_rotation_and_mirrored(tmp_path):
             assert any(mir) and not all(mir)      # the path heads left for a while
             for f in frames:                       # rotation = angle, or angle - pi mirrored (wrapped)
                 want = f["angle"] - (math.pi if f["mirrored"] else 0.0)
-                assert abs(math.remainder(f["rotation"] - want, 2 * math.pi)) < 1e-12
+                assert abs(math.remainder(f["rotation"] - want, 2 * math.pi)) < ROUND_OFF
 
 
 def test_trace_nulls_without_a_position(tmp_path):

@@ -7,6 +7,7 @@ import numpy as np
 
 from kfeditor.core import arc_rows as A
 from kfeditor.core.path import Path
+from tests.tolerances import ROUND_OFF
 
 
 def walk(n, seed=3, turn=0.35):
@@ -27,11 +28,11 @@ def test_chunked_build_equals_one_build(monkeypatch):
     assert chunked.arc_table.n_rows == whole.arc_table.n_rows
     d = np.linspace(0.0013, 0.9987, 997)
     np.testing.assert_allclose(chunked.position_at_distance(d), whole.position_at_distance(d),
-                               rtol=0, atol=1e-12 * L_whole)
+                               rtol=0, atol=ROUND_OFF * L_whole)
     # an edit's partial rebuild (few segments) still works on the chunked table
     chunked.move(1500, P[1500] + [3.0, -2.0])
     fresh = Path(chunked.points.copy())
-    assert abs(chunked.length - fresh.length) <= 1e-12 * fresh.length
+    assert abs(chunked.length - fresh.length) <= ROUND_OFF * fresh.length
 
 
 def test_arc_table_build_peak_memory_is_bounded():

@@ -20,6 +20,7 @@ from kfeditor.core.history import History
 from kfeditor.core.path import Path
 from kfeditor.core.scene import MAX_OBJECTS, Scene, SceneObject, load_scene
 from kfeditor.core.speed import SpeedCurve
+from tests.tolerances import POSITION_TIGHT, ROUND_OFF, ULPS
 
 ROOT = FsPath(__file__).resolve().parents[2]
 V1 = ROOT / "tests" / "data" / "v1"
@@ -362,15 +363,15 @@ def test_span_trace_against_a_reference(span):
     tau = reference_local(t, *span)
     got = np.array([[f["time"], f["distance"], f["x"], f["y"], f["velocity"]] for f in tr["frames"]])
     np.testing.assert_array_equal(got[:, 0], t)
-    np.testing.assert_allclose(got[:, 1], ref.distance_at(tau), rtol=0, atol=1e-12)
-    np.testing.assert_allclose(got[:, 2:4], ref.sample(tau), rtol=0, atol=1e-9 * ref.path_length)
+    np.testing.assert_allclose(got[:, 1], ref.distance_at(tau), rtol=0, atol=ROUND_OFF)
+    np.testing.assert_allclose(got[:, 2:4], ref.sample(tau), rtol=0, atol=POSITION_TIGHT * ref.path_length)
     a, b = span
     inside = (t >= a) & (t <= b)
     v_local = ref.velocity_at(tau, frames=frames, fps=fps)
-    np.testing.assert_allclose(got[inside, 4], v_local[inside] / (b - a), rtol=1e-12)
+    np.testing.assert_allclose(got[inside, 4], v_local[inside] / (b - a), rtol=ROUND_OFF)
     assert np.all(got[~inside, 4] == 0.0)
     kt = np.array(tr["keyframe_times"])
-    np.testing.assert_allclose(kt, (1 - ref.keyframe_times()) * a + ref.keyframe_times() * b, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(kt, (1 - ref.keyframe_times()) * a + ref.keyframe_times() * b, rtol=0, atol=ULPS)
     assert kt[0] == a and kt[-1] == b
     assert tr["span"] == [a, b]
 
@@ -379,9 +380,9 @@ def test_pins_are_local_and_a_pinned_keyframe_arrives_at_its_global_time():
     s = Scene.from_dict(doc(obj("o", SHADOW, speed={"points": EASE, "pins": [{"keyframe": 2, "point": 2}]},
                                 span=[0.2, 0.6])))
     o = s.objects[0]
-    assert o.keyframe_local_times()[1] == pytest.approx(0.5, abs=1e-12)
-    assert o.keyframe_times()[1] == pytest.approx(0.4, abs=1e-12)
-    np.testing.assert_allclose(o.sample([0.4])[0], o.path.points[2], atol=1e-9 * o.path_length)
+    assert o.keyframe_local_times()[1] == pytest.approx(0.5, abs=ROUND_OFF)
+    assert o.keyframe_times()[1] == pytest.approx(0.4, abs=ROUND_OFF)
+    np.testing.assert_allclose(o.sample([0.4])[0], o.path.points[2], atol=POSITION_TIGHT * o.path_length)
 
 
 def test_dump_objects_by_name(tmp_path, capsys):

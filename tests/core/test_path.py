@@ -8,6 +8,7 @@ import pytest
 from kfeditor.core import catmull_rom as cr
 from kfeditor.core.path import Path
 from tests.core import reference as ref
+from tests.tolerances import ARC_ROW, COORD_ROUND_OFF, HEADING_FINITE_DIFF, POSITION_TIGHT, ROUND_OFF
 
 
 def rng_for(name: str) -> np.random.Generator:
@@ -30,7 +31,7 @@ def test_uniform_matches_closed_form_matrix():
         G = P[k:k + 4]
         for u in np.linspace(0, 1, 9):
             expected = np.array([1, u, u * u, u ** 3]) @ M @ G
-            assert np.allclose(cr.evaluate(C[k], np.array([u]))[0], expected, atol=1e-12)
+            assert np.allclose(cr.evaluate(C[k], np.array([u]))[0], expected, atol=ROUND_OFF)
 
 
 @pytest.mark.parametrize("alpha", [0.0, 0.25, 0.5, 1.0])
@@ -46,7 +47,7 @@ def test_interpolates_keyframes_and_bezier_is_exact(alpha):
         b = B[k]
         bez = ((1 - u) ** 3)[:, None] * b[0] + (3 * (1 - u) ** 2 * u)[:, None] * b[1] \
             + (3 * (1 - u) * u ** 2)[:, None] * b[2] + (u ** 3)[:, None] * b[3]
-        assert np.allclose(bez, cr.evaluate(C[k], u), atol=1e-9)
+        assert np.allclose(bez, cr.evaluate(C[k], u), atol=COORD_ROUND_OFF)
 
 
 def test_centripetal_matches_barry_goldman_pyramid():
@@ -65,31 +66,31 @@ def test_centripetal_matches_barry_goldman_pyramid():
         B1 = (t[2] - tt) / (t[2] - t[0]) * A1 + (tt - t[0]) / (t[2] - t[0]) * A2
         B2 = (t[3] - tt) / (t[3] - t[1]) * A2 + (tt - t[1]) / (t[3] - t[1]) * A3
         Cp = (t[2] - tt) / (t[2] - t[1]) * B1 + (tt - t[1]) / (t[2] - t[1]) * B2
-        assert np.allclose(cr.evaluate(C[0], np.array([u]))[0], Cp, atol=1e-9)
+        assert np.allclose(cr.evaluate(C[0], np.array([u]))[0], Cp, atol=COORD_ROUND_OFF)
 
 
 def test_straight_line_exact_length_and_positions():
     P = np.array([[-1.0, 0.0], [0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [3.0, 0.0]])
     path = Path(P)
-    assert path.length == pytest.approx(2.0, abs=1e-12)
+    assert path.length == pytest.approx(2.0, abs=ROUND_OFF)
     d = np.linspace(0, 1, 101)
     pos = path.position_at_distance(d)
     assert np.allclose(pos[:, 0], 2.0 * d, atol=1e-10)
-    assert np.allclose(pos[:, 1], 0.0, atol=1e-12)
+    assert np.allclose(pos[:, 1], 0.0, atol=ROUND_OFF)
     # Unequal spacing: still on the line, still arc-length exact (not u).
     # Tangents within Fritsch-Carlson's bound, so each segment is monotone.
     P2 = np.array([[-1.0, -1.0], [0.0, 0.0], [1.0, 1.0], [2.5, 2.5], [4.0, 4.0]])
     path2 = Path(P2)
-    assert path2.length == pytest.approx(2.5 * math.sqrt(2), rel=1e-12)
+    assert path2.length == pytest.approx(2.5 * math.sqrt(2), rel=ROUND_OFF)
     pos2 = path2.position_at_distance(d)
-    assert np.allclose(pos2, np.stack([2.5 * d, 2.5 * d], 1), atol=1e-9)
+    assert np.allclose(pos2, np.stack([2.5 * d, 2.5 * d], 1), atol=COORD_ROUND_OFF)
 
 
-def _check_against_reference(path, n_queries=60, rel=1e-9, rng=None):
+def _check_against_reference(path, n_queries=60, rel=POSITION_TIGHT, rng=None):
     C = path.coefficients
     lengths = ref.seg_lengths(C)
     L = lengths.sum()
-    assert path.length == pytest.approx(L, rel=1e-11, abs=1e-12)
+    assert path.length == pytest.approx(L, rel=1e-11, abs=ROUND_OFF)
     rng = rng if rng is not None else rng_for("reference queries")
     s = np.concatenate([[0.0, L], rng.uniform(0, L, n_queries)])
     got = path.position_at_arclength(s)
@@ -148,8 +149,8 @@ def test_one_and_two_keyframes_and_empty():
     assert np.array_equal(one.position_at_distance([0, 0.5, 1]), [[3, 4]] * 3)
     assert np.array_equal(one.angle_at_distance([0.3]), [0.0])
     two = Path([[-1.0, 0.0], [0.0, 0.0], [5.0, 0.0], [6.0, 0.0]])
-    assert two.length == pytest.approx(5.0, rel=1e-12)
-    assert np.allclose(two.position_at_distance([0.5]), [[2.5, 0.0]], atol=1e-9)
+    assert two.length == pytest.approx(5.0, rel=ROUND_OFF)
+    assert np.allclose(two.position_at_distance([0.5]), [[2.5, 0.0]], atol=COORD_ROUND_OFF)
     assert np.allclose(two.angle_at_distance([0.5]), [0.0])
     with pytest.raises(ValueError):
         Path([[0, 0], [1, 1]])
@@ -171,7 +172,7 @@ def test_ten_thousand_keyframes_accuracy():
     ks = [0, 1234, 5000, 9998]
     for k in ks:
         Lk = ref.arc(C[k], 0, 1)
-        assert cum[k + 1] - cum[k] == pytest.approx(Lk, rel=1e-10, abs=1e-9)
+        assert cum[k + 1] - cum[k] == pytest.approx(Lk, rel=ARC_ROW, abs=COORD_ROUND_OFF)
         for frac in (0.1, 0.5, 0.93):
             s = cum[k] + frac * Lk
             lo, hi = 0.0, 1.0
@@ -179,7 +180,7 @@ def test_ten_thousand_keyframes_accuracy():
                 mid = (lo + hi) / 2
                 lo, hi = (mid, hi) if ref.arc(C[k], 0, mid, 64) < frac * Lk else (lo, mid)
             exact = cr.evaluate(C[k], np.array([lo]))[0]
-            assert np.linalg.norm(path.position_at_arclength([s])[0] - exact) <= 1e-9 * L
+            assert np.linalg.norm(path.position_at_arclength([s])[0] - exact) <= POSITION_TIGHT * L
 
 
 def test_angle_is_tangent_heading():
@@ -191,7 +192,7 @@ def test_angle_is_tangent_heading():
     a = path.position_at_distance(d - eps)
     b = path.position_at_distance(d + eps)
     fd = np.arctan2(b[:, 1] - a[:, 1], b[:, 0] - a[:, 0])
-    assert np.allclose(np.angle(np.exp(1j * (ang - fd))), 0, atol=1e-4)
+    assert np.allclose(np.angle(np.exp(1j * (ang - fd))), 0, atol=HEADING_FINITE_DIFF)
 
 
 def test_tighter_tolerance_is_never_worse():
@@ -236,8 +237,8 @@ def test_incremental_move_equals_fresh_build():
     got = path.position_at_distance(d)
     assert path.full_rebuilds == full_before and path.partial_rebuilds >= 1
     fresh = Path(path.points.copy())
-    assert fresh.length == pytest.approx(path.length, rel=1e-12)
-    assert np.abs(fresh.position_at_distance(d) - got).max() <= 1e-9 * path.length
+    assert fresh.length == pytest.approx(path.length, rel=ROUND_OFF)
+    assert np.abs(fresh.position_at_distance(d) - got).max() <= POSITION_TIGHT * path.length
 
 
 def test_points_view_is_read_only():

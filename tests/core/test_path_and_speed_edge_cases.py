@@ -9,6 +9,7 @@ from kfeditor.core import catmull_rom as cr
 from kfeditor.core.path import Path
 from kfeditor.core.scene import Scene
 from kfeditor.core.speed import SpeedCurve
+from tests.tolerances import ANGLE_TIGHT, POSITION_TIGHT, ROUND_OFF, ULPS
 
 from .reference import exact_distance
 
@@ -16,7 +17,7 @@ from .reference import exact_distance
 def test_heading_is_exact_at_the_ends_and_accurate_inside():
     p = Path([[0, 0], [1, 1], [2, 0], [3, 1]])
     a = p.angle_at_distance([0.0, 1.0])
-    assert a[0] == 0.0 and abs(a[1]) < 1e-15
+    assert a[0] == 0.0 and abs(a[1]) < ULPS
     rng = np.random.default_rng(4)
     P = np.cumsum(rng.normal(0, 30, (30, 2)), 0)
     path = Path(P)
@@ -26,7 +27,7 @@ def test_heading_is_exact_at_the_ends_and_accurate_inside():
     d = cum[1:-1] / path.length
     got = path.angle_at_distance(d)
     exact = [np.arctan2(*cr.derivative(C[k + 1], np.array([0.0]))[0][::-1]) for k in range(len(d))]
-    assert np.allclose(np.angle(np.exp(1j * (got - exact))), 0, atol=1e-9)
+    assert np.allclose(np.angle(np.exp(1j * (got - exact))), 0, atol=ANGLE_TIGHT)
 
 
 def test_heading_where_the_cubic_stops_at_a_coincident_point():
@@ -43,7 +44,7 @@ def test_accuracy_holds_after_edits_shrink_the_path():
     fresh = Path(p.points.copy())
     d = np.linspace(0, 1, 101)
     err = np.abs(p.position_at_distance(d) - fresh.position_at_distance(d)).max()
-    assert err <= 1e-9 * p.length
+    assert err <= POSITION_TIGHT * p.length
 
 
 def test_nan_times_give_nan_not_an_index_error():
@@ -57,8 +58,8 @@ def test_precision_where_the_time_slope_vanishes_at_an_end():
     sc = SpeedCurve([[1, -0.2], [0, 0], [1, 1], [0, 1.2]])   # x'(0) = x'(1) = 0
     for t in (1 - 2 ** -53, 1 - 1e-12, 2 ** -40, 1e-9):
         exact = float(exact_distance(sc.points, t))
-        assert abs(sc.distance_at([t])[0] - exact) <= 1e-12, t
-        assert abs(sc.distance(t) - exact) <= 1e-12, t
+        assert abs(sc.distance_at([t])[0] - exact) <= ROUND_OFF, t
+        assert abs(sc.distance(t) - exact) <= ROUND_OFF, t
 
 
 def test_malformed_points_are_refused():
@@ -81,8 +82,8 @@ def test_precision_where_the_time_slope_vanishes_inside_a_segment():
     got = sc.distance_at(ts)
     for t, d in zip(ts, got):
         exact = float(exact_distance(sc.points, t))
-        assert abs(d - exact) <= 1e-12
-        assert abs(sc.distance(t) - exact) <= 1e-12
+        assert abs(d - exact) <= ROUND_OFF
+        assert abs(sc.distance(t) - exact) <= ROUND_OFF
     assert np.all(np.diff(got) >= 0)
 
 

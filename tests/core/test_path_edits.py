@@ -5,6 +5,7 @@ from hypothesis import strategies as st
 
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS
 from kfeditor.core.path import Path
+from tests.tolerances import POSITION_TIGHT
 
 
 def test_grow_from_empty_reflects_virtuals_at_two():
@@ -89,7 +90,7 @@ def test_random_edits_keep_derived_data_consistent(ops):
         assert p.n_points == 0 or p.n_points >= 3
         _ = p.length  # interleave queries so incremental rebuilds are exercised
     fresh = Path(p.points.copy(), p.alpha)
-    assert abs(fresh.length - p.length) <= 1e-9 * max(1.0, p.length)
+    assert abs(fresh.length - p.length) <= POSITION_TIGHT * max(1.0, p.length)
     d = np.linspace(0, 1, 33)
     if p.n_points:
         assert np.allclose(fresh.position_at_distance(d), p.position_at_distance(d), atol=1e-8 * max(1, p.length))

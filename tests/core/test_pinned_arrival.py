@@ -12,6 +12,7 @@ from kfeditor.core import scene_json, timing
 from kfeditor.core import timed_edits as te
 from kfeditor.core.pins import Pin
 from kfeditor.core.scene import Scene
+from tests.tolerances import ROUND_OFF
 
 FRAMES = 48
 FRAME = 40
@@ -79,7 +80,7 @@ def test_unpinned_keyframes_still_solved():
     solved = timing.arrival_times(s.speed, timing.keyframe_distances(s.path))
     keep = np.arange(len(t)) != 2
     assert np.array_equal(t[keep], solved[keep])
-    assert abs(solved[2] - t[2]) < 1e-12          # the solve itself was close, only not exact
+    assert abs(solved[2] - t[2]) < ROUND_OFF          # the solve itself was close, only not exact
 
 
 def test_keyframe_beside_a_zero_length_stretch_arrives_with_the_pinned_one():

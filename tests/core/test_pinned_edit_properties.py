@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from kfeditor.core import timed_edits as te
 from kfeditor.core.scene import Scene
 from kfeditor.core.speed_validity import invalid_segments
+from tests.tolerances import POSITION_TIGHT
 
 coord = st.floats(-400, 400, allow_nan=False)
 edit = st.one_of(
@@ -61,7 +62,7 @@ def check(sc):
     L = sc.path_length
     for p in sc.pins:
         assert 2 <= p.keyframe <= sc.path.n_points - 3 and 2 <= p.point <= len(S) - 3
-        np.testing.assert_allclose(sc.sample([S[p.point, 0]])[0], sc.path.points[p.keyframe], atol=1e-9 * L)
+        np.testing.assert_allclose(sc.sample([S[p.point, 0]])[0], sc.path.points[p.keyframe], atol=POSITION_TIGHT * L)
     # the pins are in time order and the distances strictly increase along them
     pts = [p.point for p in sc.pins]
     assert pts == sorted(pts)

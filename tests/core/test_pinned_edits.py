@@ -10,6 +10,7 @@ from kfeditor.core.path import Path
 from kfeditor.core.pins import Pin
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.speed_validity import invalid_segments
+from tests.tolerances import HEAL, POSITION_TIGHT
 
 
 def straight_scene(n_key=6):
@@ -36,8 +37,8 @@ def test_pin_at_time_inserts_a_point_at_the_keyframe_distance():
     assert r.ok, r.reason
     assert sc.pins == (Pin(3, 2),)
     assert sc.speed.points[2, 0] == 0.3
-    assert sc.speed.points[2, 1] == pytest.approx(0.4, abs=1e-12)
-    assert np.allclose(position_at_time(sc, 0.3), sc.path.points[3], atol=1e-9 * sc.path.length)
+    assert sc.speed.points[2, 1] == pytest.approx(0.4, abs=HEAL)
+    assert np.allclose(position_at_time(sc, 0.3), sc.path.points[3], atol=POSITION_TIGHT * sc.path.length)
 
 
 def test_moving_the_path_keeps_the_pinned_keyframe_at_its_time():
@@ -47,7 +48,7 @@ def test_moving_the_path_keeps_the_pinned_keyframe_at_its_time():
         r = te.move_keyframe(sc, 2, xy)
         assert r.ok, r.reason
         assert not invalid_segments(sc.speed.points)
-        assert np.allclose(position_at_time(sc, 0.3), sc.path.points[3], atol=1e-9 * sc.path.length)
+        assert np.allclose(position_at_time(sc, 0.3), sc.path.points[3], atol=POSITION_TIGHT * sc.path.length)
 
 
 def test_insert_and_remove_shift_the_pins():
@@ -55,7 +56,7 @@ def test_insert_and_remove_shift_the_pins():
     assert te.pin_at_time(sc, 3, 0.3).ok
     assert te.insert_keyframe(sc, "start", (-250.0, 0.0)).ok
     assert sc.pins == (Pin(4, 2),)
-    assert np.allclose(position_at_time(sc, 0.3), sc.path.points[4], atol=1e-9 * sc.path.length)
+    assert np.allclose(position_at_time(sc, 0.3), sc.path.points[4], atol=POSITION_TIGHT * sc.path.length)
     assert te.insert_speed_point(sc, "start", (0.15, 0.3)).ok
     assert sc.pins == (Pin(4, 3),)
     r = te.remove_speed_point(sc, 2)

@@ -16,6 +16,7 @@ from kfeditor.core.fields import fields_of, schema_slot
 from kfeditor.core.pins import Pin
 from kfeditor.core.scene import Scene, SceneObject, load_scene
 from kfeditor.core.validation import schema
+from tests.tolerances import HEAL, POSITION_TIGHT, ULPS
 
 XS = np.arange(-1, 7) * 100.0     # P[1..6] at x = 0 .. 500 on a line: d_i = (i - 1) / 5
 
@@ -38,9 +39,9 @@ def problems_of(d, tmp_path, capsys):
 def test_stale_distance_is_healed_on_load():
     s = Scene.from_dict(doc([{"keyframe": 3, "point": 2}]))
     assert s.pins == (Pin(3, 2),)
-    assert s.speed.points[2, 1] == pytest.approx(0.4, abs=1e-12)     # stored 0.123
+    assert s.speed.points[2, 1] == pytest.approx(0.4, abs=HEAL)     # stored 0.123
     assert s.keyframe_times()[2] == 0.3                              # P[3] is reached at S[2].x exactly
-    np.testing.assert_allclose(s.sample([0.3])[0], [200.0, 0.0], atol=1e-9 * s.path_length)
+    np.testing.assert_allclose(s.sample([0.3])[0], [200.0, 0.0], atol=POSITION_TIGHT * s.path_length)
 
 
 def test_save_load_is_the_identity_and_empty_pins_are_not_written(tmp_path):
@@ -112,7 +113,7 @@ def test_the_trace_has_keyframe_times_and_velocity():
     assert tr["keyframe_times"][2] == 0.3 and tr["keyframe_times"][0] == 0.0 and tr["keyframe_times"][-1] == 1.0
     v = np.array([f["velocity"] for f in tr["frames"]])
     t = np.array([f["time"] for f in tr["frames"]])
-    np.testing.assert_allclose(v, s.velocity_at(t, frames=11), rtol=1e-15)
+    np.testing.assert_allclose(v, s.velocity_at(t, frames=11), rtol=ULPS)
     assert np.all(v > 0)
 
 
@@ -150,7 +151,7 @@ def test_pins_loaded_from_a_file_hold(pins):
     s = Scene.from_dict(doc(raw, speed=speed))
     event("reached the check")      # --hypothesis-show-statistics: every example
     for (i, _), t in zip(pins, times):
-        np.testing.assert_allclose(s.sample([t])[0], s.path.points[i], atol=1e-9 * s.path_length)
+        np.testing.assert_allclose(s.sample([t])[0], s.path.points[i], atol=POSITION_TIGHT * s.path_length)
 
 
 def test_a_pin_that_folds_the_speed_curve_back_is_refused_by_name():

@@ -20,6 +20,7 @@ from kfeditor.core.path import Path
 from kfeditor.core.scene import Scene, load_scene
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.speed_validity import problems as speed_problems
+from tests.tolerances import ROUND_OFF
 
 ASSETS = FsPath(__file__).resolve().parents[2] / "assets" / "scenes"
 LINE = [[-1.0, 0.0], [0.0, 0.0], [10.0, 0.0], [11.0, 0.0]]  # uniform CR: x(u) stays monotone, length 10
@@ -38,11 +39,11 @@ def test_public_api(tmp_path):
     line_scene().save(f)
     scene = kfeditor.load_scene(str(f))
     assert isinstance(scene, kfeditor.Scene)
-    assert scene.path_length == pytest.approx(10.0, abs=1e-12)
+    assert scene.path_length == pytest.approx(10.0, abs=ROUND_OFF)
     t = np.linspace(0, 1, 11)
-    np.testing.assert_allclose(scene.distance_at(t), t, atol=1e-12)   # default speed: distance == time
+    np.testing.assert_allclose(scene.distance_at(t), t, atol=ROUND_OFF)   # default speed: distance == time
     np.testing.assert_allclose(scene.sample(t), np.c_[10 * t, 0 * t], atol=1e-8)
-    np.testing.assert_allclose(scene.angle_at(t), 0.0, atol=1e-12)
+    np.testing.assert_allclose(scene.angle_at(t), 0.0, atol=ROUND_OFF)
     scene.save(tmp_path / "copy.json")
     assert load_scene(tmp_path / "copy.json").to_dict() == scene.to_dict()  # PathLike works too
 
@@ -156,8 +157,8 @@ def test_trace_frames_and_format():
     fr = tr["frames"]
     assert [f["frame"] for f in fr] == [0, 1, 2, 3, 4]
     assert [f["time"] for f in fr] == [k / 4 for k in range(5)]
-    assert fr[-1]["time"] == 1.0 and fr[-1]["distance"] == pytest.approx(1.0, abs=1e-12)
-    assert fr[2]["x"] == pytest.approx(5.0, abs=1e-8) and fr[2]["angle"] == pytest.approx(0.0, abs=1e-12)
+    assert fr[-1]["time"] == 1.0 and fr[-1]["distance"] == pytest.approx(1.0, abs=ROUND_OFF)
+    assert fr[2]["x"] == pytest.approx(5.0, abs=1e-8) and fr[2]["angle"] == pytest.approx(0.0, abs=ROUND_OFF)
     assert list(fr[0]) == ["frame", "time", "distance", "x", "y", "angle", "velocity", "rotation", "mirrored"]
     assert len(s.trace(frames=7)["objects"][0]["frames"]) == 7
     with pytest.raises(ValueError):

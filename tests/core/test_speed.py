@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 from kfeditor.core.defaults import DEFAULT_SPEED_POINTS, DEMO_SPEED_POINTS
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.speed_validity import problems
+from tests.tolerances import DISTANCE_STATED, ROUND_OFF
 
 from .reference import exact_distance
 
@@ -79,14 +80,14 @@ def test_distance_accuracy(pts):
     for ti, di in zip(t, d):
         exact = float(exact_distance(sc.points, ti))
         assert abs(di - exact) <= 2e-14
-        assert abs(sc.distance(float(ti)) - exact) <= 1e-15
+        assert abs(sc.distance(float(ti)) - exact) <= DISTANCE_STATED
     assert np.array_equal(sc.distance_at([0.0, 1.0]), [0.0, 1.0])
 
 
 def test_identity_curve_and_scalar_cursor():
     sc = SpeedCurve()
     t = np.linspace(0, 1, 1001)
-    assert np.abs(sc.distance_at(t) - t).max() < 1e-12
+    assert np.abs(sc.distance_at(t) - t).max() < ROUND_OFF
     demo = SpeedCurve(DEMO_SPEED_POINTS)
     vec = demo.distance_at(t)
     scal = np.array([demo.distance(x) for x in t])           # increasing: cursor path

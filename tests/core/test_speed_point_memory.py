@@ -9,6 +9,7 @@ import numpy as np
 from kfeditor.core import speed_solve, timing
 from kfeditor.core.scene import Scene
 from kfeditor.core.speed import SpeedCurve
+from tests.tolerances import DISTANCE_STATED
 
 
 def many_points(n: int) -> np.ndarray:
@@ -25,7 +26,7 @@ def test_blocked_inverse_table_equals_one_solve(monkeypatch):
     want = whole.distance_at(t)
     monkeypatch.setattr(speed_solve, "_TABLE_BLOCK", 256)
     blocked = SpeedCurve(S)
-    np.testing.assert_allclose(blocked.distance_at(t), want, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(blocked.distance_at(t), want, rtol=0, atol=DISTANCE_STATED)
 
 
 def test_arrival_times_are_unchanged_by_the_node_columns(monkeypatch):

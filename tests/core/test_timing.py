@@ -14,6 +14,17 @@ from kfeditor.core.path import Path
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.speed_validity import invalid_segments
 from kfeditor.core.timing import arrival_times, keyframe_distances, keyframe_times, velocity
+from tests.tolerances import (
+    DISTANCE_STATED,
+    FINITE_DIFF_REL,
+    KEYFRAME_DISTANCE,
+    KEYFRAME_RESIDUAL,
+    KEYFRAME_SLOPE_MIN,
+    KEYFRAME_TIME,
+    RESIDUAL_SLOPE_MAX,
+    ROUND_OFF,
+    ULPS,
+)
 
 from .reference import dev, ev, exact_distance, exact_poly, exact_root, seg_lengths
 
@@ -74,7 +85,7 @@ def test_reference_matches_the_code_polynomials():
     C = SpeedCurve(S).coefficients
     for k in range(len(S) - 3):
         for j in range(2):
-            assert np.allclose([float(v) for v in exact_poly(S, k, j)], C[k, :, j], rtol=0, atol=1e-15)
+            assert np.allclose([float(v) for v in exact_poly(S, k, j)], C[k, :, j], rtol=0, atol=ULPS)
 
 
 # -- keyframe distances --------------------------------------------------------------------
@@ -105,7 +116,7 @@ def test_keyframe_distances_match_quadrature(P, alpha):
     assert d.shape == (path.n_keyframes,)
     assert d[0] == 0.0 and d[-1] == 1.0
     assert np.all(np.diff(d) >= 0)
-    assert np.abs(d - ref).max() <= 1e-9
+    assert np.abs(d - ref).max() <= KEYFRAME_DISTANCE
     # Keyframes joined by a zero-length segment share one distance, hence
     # one arrival time, exactly.
     same = np.flatnonzero(lengths == 0.0)
@@ -159,16 +170,16 @@ def test_arrival_times_against_exact(index):
         t_exact, slope = exact_arrival(S, di)
         residual = abs(float(exact_distance(S, ti) - Fraction(float(di))))
         err = abs(float(Fraction(float(ti)) - t_exact))
-        if slope <= 1e3:
-            assert residual <= 1e-12, (di, ti, residual)
+        if slope <= RESIDUAL_SLOPE_MAX:
+            assert residual <= KEYFRAME_RESIDUAL, (di, ti, residual)
         else:
             # Nearly vertical: rounding t to a float moves the distance by
             # slope * ulp; t is then as close to the exact time as a float gets.
-            assert residual <= 1e-12 or err <= 4 * _ulp(ti), (di, ti, residual, err)
-        if slope >= 1e-3:
-            assert err <= 1e-9, (di, ti, err, slope)
-        _WORST["residual"] = max(_WORST["residual"], residual if slope <= 1e3 else 0.0)
-        _WORST["time"] = max(_WORST["time"], err if slope >= 1e-3 else 0.0)
+            assert residual <= KEYFRAME_RESIDUAL or err <= 4 * _ulp(ti), (di, ti, residual, err)
+        if slope >= KEYFRAME_SLOPE_MIN:
+            assert err <= KEYFRAME_TIME, (di, ti, err, slope)
+        _WORST["residual"] = max(_WORST["residual"], residual if slope <= RESIDUAL_SLOPE_MAX else 0.0)
+        _WORST["time"] = max(_WORST["time"], err if slope >= KEYFRAME_SLOPE_MIN else 0.0)
     # A control point's distance gives its time exactly.
     assert np.array_equal(arrival_times(speed, S[1:-1, 1]), S[1:-1, 0])
     print(f"max |distance(t_i) - d_i| = {_WORST['residual']:.2e} (slope <= 1e3), "
@@ -183,7 +194,7 @@ def test_order_nan_and_clipping():
     assert np.array_equal(arrival_times(speed, d)[p], arrival_times(speed, d[p]))
     out = arrival_times(speed, [np.nan, -0.5, 1.5, 0.5])
     assert np.isnan(out[0]) and out[1] == 0.0 and out[2] == 1.0
-    assert abs(speed.distance_at(out[3:])[0] - 0.5) <= 1e-15
+    assert abs(speed.distance_at(out[3:])[0] - 0.5) <= DISTANCE_STATED
 
 
 def test_large_path_residuals():
@@ -193,7 +204,7 @@ def test_large_path_residuals():
         d = keyframe_distances(path)
         t = keyframe_times(path, speed)
         assert np.array_equal(t, arrival_times(speed, d))
-        assert np.abs(speed.distance_at(t) - d).max() <= 1e-12
+        assert np.abs(speed.distance_at(t) - d).max() <= KEYFRAME_RESIDUAL
         assert np.all(np.diff(t) >= 0)
 
 
@@ -206,8 +217,8 @@ def test_locate_is_where_distance_at_evaluates():
         t = np.concatenate([np.random.default_rng(1).random(500), speed.points[1:-1, 0]])
         k, u = speed.locate(t)
         xy = speed.evaluate(k, u)
-        assert np.abs(xy[:, 0] - t).max() <= 1e-12       # distance_at's own solve tolerance
-        assert np.abs(xy[:, 1] - speed.distance_at(t)).max() <= 1e-15
+        assert np.abs(xy[:, 0] - t).max() <= ROUND_OFF       # distance_at's own solve tolerance
+        assert np.abs(xy[:, 1] - speed.distance_at(t)).max() <= DISTANCE_STATED
         knots = speed.points[1:-1, 0]
         kk, uk = speed.locate(knots)
         # At a knot: the segment starting there (the last one at t == 1), u exact.
@@ -243,7 +254,7 @@ def test_velocity_is_infinite_where_time_stands_still():
     # x = 3u^2 - 2u^3, y = u: distance' = 1 / (6 u (1 - u)).
     for t, vi in zip([0.5, 0.25], v[2:]):
         u = float(bisect(exact_poly(VERTICAL_ENDS, 0, 0), Fraction(t)))
-        assert vi == pytest.approx(SCALE / (6 * u * (1 - u)), rel=1e-12)
+        assert vi == pytest.approx(SCALE / (6 * u * (1 - u)), rel=ROUND_OFF)
     v = velocity(L, SpeedCurve(VERTICAL_MIDDLE), [0.5, 0.5 + 1e-6, 0.5 - 1e-3], FRAMES, FPS)
     assert v[0] == math.inf                     # x(1/2) == 1/2 exactly, x'(1/2) == 0 < y'
     for t, vi in zip([0.5 + 1e-6, 0.5 - 1e-3], v[1:]):
@@ -261,7 +272,7 @@ def test_velocity_is_infinite_where_time_stands_still():
 def test_velocity_limit_where_both_derivatives_vanish(S, t, limit):
     speed = SpeedCurve(S)
     assert invalid_segments(np.array(S, float)) == []
-    assert velocity(L, speed, [t], FRAMES, FPS)[0] == pytest.approx(limit * SCALE, rel=1e-15)
+    assert velocity(L, speed, [t], FRAMES, FPS)[0] == pytest.approx(limit * SCALE, rel=ULPS)
     # The limit is the limit: finite differences of the exact distance nearby.
     h = 1e-13                      # the slope drifts like sqrt(h) off an end
     a, b = (max(t - h, 0.0), t) if t > 0.5 else (t, t + h)
@@ -272,7 +283,7 @@ def test_velocity_limit_where_both_derivatives_vanish(S, t, limit):
 def test_velocity_on_a_common_double_root_stays_exact_nearby():
     speed = SpeedCurve(CUSP_MIDDLE)
     t = 0.0625 + np.array([-1e-9, -1e-12, 1e-15, 1e-6, 0.01, -0.05])
-    assert np.abs(velocity(L, speed, t, FRAMES, FPS) / SCALE - 0.5).max() <= 1e-12
+    assert np.abs(velocity(L, speed, t, FRAMES, FPS) / SCALE - 0.5).max() <= ROUND_OFF
 
 
 @pytest.mark.parametrize("index", range(len(CURVES)))
@@ -294,7 +305,7 @@ def test_velocity_against_finite_differences(index):
         _, slope = exact_arrival(S, float(D(t)))
         if slope > 1e3:
             continue                                             # near vertical: no finite difference
-        assert abs(vi / SCALE - fd) <= 1e-7 * max(1.0, abs(fd)), (t, vi / SCALE, fd)
+        assert abs(vi / SCALE - fd) <= FINITE_DIFF_REL * max(1.0, abs(fd)), (t, vi / SCALE, fd)
 
 
 def test_velocity_edges_and_bad_input():

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from kfeditor.core.view import Ortho2D
+from tests.tolerances import COORD_ROUND_OFF
 
 
 def test_center_maps_to_the_middle_and_y_points_up_on_screen_down():
@@ -17,7 +18,7 @@ def test_screen_to_world_inverts_world_to_screen_for_arrays():
     v = Ortho2D(640, 480, center=(-3.5, 7.25), scale=(1.7, 0.3))
     p = np.random.default_rng(1).uniform(-500, 500, (50, 2))
     assert v.world_to_screen(p).shape == (50, 2)
-    assert np.allclose(v.screen_to_world(v.world_to_screen(p)), p, rtol=0, atol=1e-9)
+    assert np.allclose(v.screen_to_world(v.world_to_screen(p)), p, rtol=0, atol=COORD_ROUND_OFF)
 
 
 def test_world_bounds_and_projection_agree():

@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 
 from kfeditor.core.path import Path
 from kfeditor.export import bezier as B
+from tests.tolerances import COORD_ROUND_OFF, ROUND_OFF
 
 from .reference import barry_goldman, bezier_eval, hermite_bezier, reference_beziers
 
@@ -26,7 +27,7 @@ def test_textbook_formulations_agree(alpha, seed):
     P = _random_points(seed, 4)
     ctrl = hermite_bezier(*P, alpha)
     want = barry_goldman(*P, alpha, U)
-    assert np.allclose(bezier_eval(ctrl, U), want, rtol=0, atol=1e-9 * np.abs(P).max())
+    assert np.allclose(bezier_eval(ctrl, U), want, rtol=0, atol=COORD_ROUND_OFF * np.abs(P).max())
 
 
 @pytest.mark.parametrize("alpha", ALPHAS)
@@ -47,7 +48,7 @@ def test_core_bezier_segments_match_splines_package(alpha):
     ctrl = Path(P, alpha).bezier_segments()
     for k, c in enumerate(ctrl):
         t = g[k + 1] + U * (g[k + 2] - g[k + 1])
-        assert np.allclose(bezier_eval(c, U), spl.evaluate(t), rtol=0, atol=1e-9 * np.abs(P).max())
+        assert np.allclose(bezier_eval(c, U), spl.evaluate(t), rtol=0, atol=COORD_ROUND_OFF * np.abs(P).max())
 
 
 DEGENERATE = {
@@ -67,10 +68,10 @@ def test_bezier_segments_equal_core_evaluation(name, alpha):
     ctrl = p.bezier_segments()
     assert np.isfinite(ctrl).all()
     for k, c in enumerate(ctrl):
-        assert np.allclose(bezier_eval(c, U), p.evaluate(k, U), rtol=0, atol=1e-9)
+        assert np.allclose(bezier_eval(c, U), p.evaluate(k, U), rtol=0, atol=COORD_ROUND_OFF)
     # consecutive segments join exactly at the keyframes
     P = np.asarray(DEGENERATE[name], dtype=np.float64)
-    assert np.array_equal(ctrl[:, 0], P[1:-2]) and np.allclose(ctrl[:, 3], P[2:-1], rtol=0, atol=1e-12)
+    assert np.array_equal(ctrl[:, 0], P[1:-2]) and np.allclose(ctrl[:, 3], P[2:-1], rtol=0, atol=ROUND_OFF)
 
 
 @settings(max_examples=40, deadline=None)
@@ -80,7 +81,7 @@ def test_bezier_segments_equal_core_evaluation_property(pts, alpha):
     p = Path(np.asarray(pts, dtype=np.float64) * 7.5, alpha)
     ctrl = p.bezier_segments()
     for k, c in enumerate(ctrl):
-        assert np.allclose(bezier_eval(c, U), p.evaluate(k, U), rtol=0, atol=1e-9)
+        assert np.allclose(bezier_eval(c, U), p.evaluate(k, U), rtol=0, atol=COORD_ROUND_OFF)
 
 
 # -- kfeditor.export.bezier helpers ------------------------------------------
@@ -110,7 +111,7 @@ def test_solve_ease_linear_and_known_curve():
     assert np.allclose(B.solve_ease(0, 0, 1, 1, x), x, atol=1e-14)
     # symmetric ease: y(1 - x) = 1 - y(x)
     y = B.solve_ease(0.42, 0.0, 0.58, 1.0, x)
-    assert np.allclose(y + y[::-1], 1.0, atol=1e-12)
+    assert np.allclose(y + y[::-1], 1.0, atol=ROUND_OFF)
     assert np.all(np.diff(y) >= 0)
 
 

@@ -10,6 +10,7 @@ import pytest
 
 from kfeditor.cli import main
 from kfeditor.core.scene import Scene
+from tests.tolerances import COORD_ROUND_OFF, EXPORT_FRAMES_DEG, EXPORT_FRAMES_PX, POSITION_TIGHT
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
@@ -61,13 +62,13 @@ def test_report_file(scene_file, tmp_path, capsys):
     r = json.loads(rep.read_text())
     assert r["format"] == "kfeditor-lottie-report" and r["frames"] == 40
     assert r["fit"]["width"] == 640 and r["fit"]["height"] == 360
-    assert r["max_deviation"] < 1e-9 * r["path_length"] and r["max_deviation_px"] < 1e-9
-    assert r["max_angle_deviation_deg"] < 1e-9
+    assert r["max_deviation"] < POSITION_TIGHT * r["path_length"] and r["max_deviation_px"] < EXPORT_FRAMES_PX
+    assert r["max_angle_deviation_deg"] < EXPORT_FRAMES_DEG
     assert r["keyframes"] == 80 and r["bytes"] == out.stat().st_size
     out2, rep2 = tmp_path / "walk.svg", tmp_path / "svg-report.json"
     assert run("export", scene_file, "-o", out2, "--report", rep2) == 0
     r2 = json.loads(rep2.read_text())
-    assert r2["format"] == "kfeditor-svg-report" and r2["max_bezier_deviation"] < 1e-9
+    assert r2["format"] == "kfeditor-svg-report" and r2["max_bezier_deviation"] < COORD_ROUND_OFF
 
 
 def test_bezier_motion_option(scene_file, tmp_path, capsys):

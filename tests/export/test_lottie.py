@@ -13,6 +13,7 @@ from kfeditor.core.scene import Scene
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.export import lottie as L
 from kfeditor.export import lottie_look, teapot
+from tests.tolerances import COORD_ROUND_OFF, EXPORT_FRAMES_DEG, EXPORT_FRAMES_PX, POSITION_TIGHT, ROUND_OFF, ULPS
 
 EASE_IN_OUT = [[-0.2, 1.0], [0.0, 0.0], [1.0, 1.0], [1.2, 0.0]]
 LOOP = [[0, 0], [100, 0], [100, 100], [0, 100], [0, 0], [100, 0], [100, 100]]
@@ -58,7 +59,7 @@ def test_document_structure():
     r = layer["ks"]["r"]
     assert r["a"] == 1 and [k["t"] for k in r["k"]] == list(range(30))
     want = -np.degrees(sc.angle_at(np.arange(30) / 29))
-    assert np.allclose([k["s"][0] for k in r["k"]], want, atol=1e-9)
+    assert np.allclose([k["s"][0] for k in r["k"]], want, atol=COORD_ROUND_OFF)
     assert layer["ks"]["s"] == {"a": 0, "k": [100.0, 100.0, 100.0]}     # heading right: never mirrored
     assert layer["ao"] == 0
     names = [g["nm"] for g in layer["shapes"]]
@@ -80,7 +81,7 @@ def test_fit_keeps_path_and_object_inside():
     # y flips: higher scene y is higher on screen (smaller Y)
     a, b = fit.to_px(np.array([[0.0, 0.0], [0.0, 10.0]]))
     assert b[1] < a[1] and a[0] == b[0]
-    assert np.allclose(fit.to_scene(fit.to_px(sc.path.points)), sc.path.points, atol=1e-12)
+    assert np.allclose(fit.to_scene(fit.to_px(sc.path.points)), sc.path.points, atol=ROUND_OFF)
 
 
 @pytest.mark.parametrize("name", sorted(SCENES))
@@ -88,9 +89,9 @@ def test_deviation_report_is_tiny(name):
     sc = SCENES[name]()
     doc, fit = L.build_lottie(sc, orient=True)
     rep = L.deviation_report(doc, fit, sc, orient=True)
-    assert rep["max_deviation"] <= 1e-9 * max(sc.path_length, 1.0)
-    assert rep["max_deviation_px"] <= 1e-9 * 800
-    assert rep["max_angle_deviation_deg"] <= 1e-9
+    assert rep["max_deviation"] <= POSITION_TIGHT * max(sc.path_length, 1.0)
+    assert rep["max_deviation_px"] <= EXPORT_FRAMES_PX * 800
+    assert rep["max_angle_deviation_deg"] <= EXPORT_FRAMES_DEG
 
 
 def test_orientation_keys_are_unwrapped():
@@ -120,12 +121,12 @@ def test_one_keyframe_and_empty_path():
     one = Scene(Path([[0, 0], [5, 7], [9, 9]]), frames=10)
     doc, fit = L.build_lottie(one, width=400, height=300)
     p = doc["layers"][0]["ks"]["p"]
-    assert p["a"] == 0 and np.allclose(p["k"][:2], fit.to_px(np.array([5.0, 7.0])), atol=1e-12)
+    assert p["a"] == 0 and np.allclose(p["k"][:2], fit.to_px(np.array([5.0, 7.0])), atol=ROUND_OFF)
     lone = Scene(Path([[5, 7], [5, 7], [5, 7]]), frames=3)   # everything at one point
     doc1, fit1 = L.build_lottie(lone, width=400, height=300)
     assert fit1.scale == 1.0 and doc1["layers"][0]["ks"]["p"]["k"][:2] == [200.0, 150.0]
     rep = L.deviation_report(doc, fit, one, orient=False)
-    assert rep["max_deviation"] <= 1e-15 and rep["max_angle_deviation_deg"] == 0.0
+    assert rep["max_deviation"] <= ULPS and rep["max_angle_deviation_deg"] == 0.0
     empty = Scene(Path(), frames=10)
     doc, fit = L.build_lottie(empty)
     assert doc["layers"] == [] and doc["op"] == 10
@@ -142,11 +143,11 @@ def test_evaluator_semantics():
     assert np.allclose(got, [[0, 0], [0, 0], [2.5, 5], [10, 20], [10, 20], [0, 0], [0, 0]])
     ease = {"a": 1, "k": [{"t": 0, "s": [0], "o": {"x": 0.42, "y": 0}, "i": {"x": 0.58, "y": 1}},
                           {"t": 1, "s": [100]}]}
-    assert L.evaluate_property(ease, [0.5])[0, 0] == pytest.approx(50.0, abs=1e-9)
+    assert L.evaluate_property(ease, [0.5])[0, 0] == pytest.approx(50.0, abs=COORD_ROUND_OFF)
     # spatial tangents: a straight line with uneven handles still moves at constant speed
     sp = {"a": 1, "k": [{"t": 0, "s": [0, 0, 0], "to": [1, 0, 0], "ti": [-80, 0, 0],
                          "i": {"x": 1, "y": 1}, "o": {"x": 0, "y": 0}}, {"t": 4, "s": [100, 0, 0]}]}
-    assert np.allclose(L.evaluate_property(sp, [0, 1, 2, 3, 4])[:, 0], [0, 25, 50, 75, 100], atol=1e-9)
+    assert np.allclose(L.evaluate_property(sp, [0, 1, 2, 3, 4])[:, 0], [0, 25, 50, 75, 100], atol=COORD_ROUND_OFF)
     assert L.evaluate_property({"a": 0, "k": 7}, [1, 2]).tolist() == [[7.0], [7.0]]
 
 

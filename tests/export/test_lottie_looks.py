@@ -16,6 +16,7 @@ from kfeditor.core.scene import Scene
 from kfeditor.export import lottie as L
 from kfeditor.export import lottie_look
 from kfeditor.export.lottie_replay import evaluate_property
+from tests.tolerances import EXPORT_FRAMES_DEG, ROUND_OFF
 
 LOOP = [[0, -100], [0, -100], [100, 0], [0, 100], [-100, 0], [0, -100], [0, -100]]
 
@@ -122,7 +123,7 @@ def test_rotation_and_mirroring_replay_the_trace(motion, orient):
     sc = _scene(frames=90)
     doc, fit = L.build_lottie(sc, motion=motion, look=ObjectLook(Sprite("arrow"), orient))
     rep = L.deviation_report(doc, fit, sc, look=ObjectLook(Sprite("arrow"), orient))
-    tol = 1e-9 if motion == "frames" else lottie_look.ROTATION_TOL_DEG + 1e-9
+    tol = EXPORT_FRAMES_DEG if motion == "frames" else lottie_look.ROTATION_TOL_DEG + EXPORT_FRAMES_DEG
     assert rep["max_angle_deviation_deg"] <= tol and rep["mirror_mismatches"] == 0
     ks = doc["layers"][0]["ks"]
     f = np.arange(sc.frames, dtype=np.float64)
@@ -145,14 +146,14 @@ def test_force_along_path_is_orient_option():
     fixed = ObjectLook(Sprite("arrow"), Orient(along_path=False, offset=10.0))
     doc, fit = L.build_lottie(sc, look=fixed)
     r = doc["layers"][0]["ks"]["r"]
-    assert r["a"] == 0 and r["k"] == pytest.approx(-10.0, abs=1e-12)
+    assert r["a"] == 0 and r["k"] == pytest.approx(-10.0, abs=ROUND_OFF)
     doc, fit = L.build_lottie(sc, look=fixed, orient=True)
     assert doc["layers"][0]["ks"]["r"]["a"] == 1
     rep = L.deviation_report(doc, fit, sc, orient=True, look=fixed)
-    assert rep["max_angle_deviation_deg"] < 1e-9 and rep["mirror_mismatches"] == 0
+    assert rep["max_angle_deviation_deg"] < EXPORT_FRAMES_DEG and rep["mirror_mismatches"] == 0
     rot, _ = _trace_orientation(sc, Orient(True, True, 10.0))
     got = np.array([k["s"][0] for k in doc["layers"][0]["ks"]["r"]["k"]])
-    assert np.allclose(np.mod(-got - np.degrees(rot) + 180, 360) - 180, 0, atol=1e-9)
+    assert np.allclose(np.mod(-got - np.degrees(rot) + 180, 360) - 180, 0, atol=EXPORT_FRAMES_DEG)
 
 
 def test_a_v1_scene_now_turns_and_mirrors_its_teapot():
@@ -161,7 +162,7 @@ def test_a_v1_scene_now_turns_and_mirrors_its_teapot():
     ks = doc["layers"][0]["ks"]
     assert ks["r"]["a"] == 1 and ks["s"]["a"] == 1
     rep = L.deviation_report(doc, fit, sc)
-    assert rep["max_angle_deviation_deg"] < 1e-9 and rep["mirror_mismatches"] == 0
+    assert rep["max_angle_deviation_deg"] < EXPORT_FRAMES_DEG and rep["mirror_mismatches"] == 0
 
 
 def test_sized_sprite_stays_inside_the_composition():

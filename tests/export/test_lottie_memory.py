@@ -15,6 +15,7 @@ from kfeditor.core.path import Path
 from kfeditor.core.scene import Scene, load_scene
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.export import lottie as L
+from tests.tolerances import EXPORT_FRAMES_DEG, POSITION_TIGHT, ROUND_OFF
 
 CUSP = [[0, 0], [10, 0], [0, 0], [10, 0], [0, 0]]
 EASE_IN_OUT = [[-0.2, 1.0], [0.0, 0.0], [1.0, 1.0], [1.2, 0.0]]
@@ -123,10 +124,10 @@ def test_pinned_scene_exports_the_dump_positions(tmp_path, capsys):
     assert [k["t"] for k in keys] == list(range(97))
     got = fit.to_scene(np.array([k["s"][:2] for k in keys]))
     want = np.array([[fr["x"], fr["y"]] for fr in tr["frames"]])
-    assert np.max(np.linalg.norm(got - want, axis=1)) < 1e-9 * r["path_length"]
+    assert np.max(np.linalg.norm(got - want, axis=1)) < POSITION_TIGHT * r["path_length"]
     # the pin holds (keyframe 3, the third interpolated one, at speed point 3's time)
-    assert tr["keyframe_times"][2] == pytest.approx(0.65, abs=1e-12)
-    assert r["max_deviation"] < 1e-9 * r["path_length"] and r["max_angle_deviation_deg"] < 1e-9
+    assert tr["keyframe_times"][2] == pytest.approx(0.65, abs=ROUND_OFF)
+    assert r["max_deviation"] < POSITION_TIGHT * r["path_length"] and r["max_angle_deviation_deg"] < EXPORT_FRAMES_DEG
 
 
 def _export_peak(tmp_path, frames: int, monkeypatch) -> int:

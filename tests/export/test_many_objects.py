@@ -17,6 +17,7 @@ from kfeditor.core.scene import Scene, SceneObject, load_scene
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.export import lottie as L
 from kfeditor.export.svg import svg_document
+from tests.tolerances import COORD_ROUND_OFF
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 NS = {"s": "http://www.w3.org/2000/svg"}
@@ -199,7 +200,7 @@ def test_export_svg_and_report_per_object(scene_file, tmp_path):
     r = json.loads(rep.read_text())
     assert r["version"] == 2 and [o["name"] for o in r["objects"]] == ["ball", ODD_NAME, "still"]
     assert [o["index"] for o in r["objects"]] == [0, 2, 4]
-    assert r["max_bezier_deviation"] < 1e-9 and r["objects"][2]["segments"] == 0
+    assert r["max_bezier_deviation"] < COORD_ROUND_OFF and r["objects"][2]["segments"] == 0
 
 
 def test_export_lottie_with_objects_named(scene_file, tmp_path, capsys):

@@ -8,6 +8,7 @@ import pytest
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS
 from kfeditor.core.path import Path
 from kfeditor.export.svg import max_bezier_deviation, path_data, svg_document
+from tests.tolerances import COORD_ROUND_OFF, ROUND_OFF
 
 svgpathtools = pytest.importorskip("svgpathtools")
 NS = {"s": "http://www.w3.org/2000/svg"}
@@ -42,12 +43,12 @@ def test_svgpathtools_length_matches_path_length(name, alpha):
     assert len(parsed) == p.n_segments
     L = p.length
     got = sum(seg.length(error=1e-13) for seg in parsed)
-    assert got == pytest.approx(L, rel=1e-6, abs=1e-12 * max(1.0, np.abs(p.points).max()))
+    assert got == pytest.approx(L, rel=1e-6, abs=ROUND_OFF * max(1.0, np.abs(p.points).max()))
     # the start and every segment end are the keyframes
     P = p.points
     assert parsed[0].start == complex(*P[1])
     for k, seg in enumerate(parsed):
-        assert abs(seg.end - complex(*P[k + 2])) <= 1e-12 * max(1.0, np.abs(P).max())
+        assert abs(seg.end - complex(*P[k + 2])) <= ROUND_OFF * max(1.0, np.abs(P).max())
 
 
 @pytest.mark.parametrize("alpha", (0.0, 0.5, 1.0))
@@ -57,7 +58,7 @@ def test_written_numbers_round_trip_exactly(alpha):
     ctrl = p.bezier_segments()
     want = [*ctrl[0, 0]] + [v for c in ctrl for v in c[1:].ravel()]
     assert nums == [float(v) for v in want]            # repr: bit-exact
-    assert max_bezier_deviation(p) < 1e-9 * np.abs(p.points).max()
+    assert max_bezier_deviation(p) < COORD_ROUND_OFF * np.abs(p.points).max()
 
 
 def test_svgpathtools_points_match_core_evaluation():
@@ -82,7 +83,7 @@ def test_markers_and_view_box():
     for r, q in zip(rects, (P[0], P[-1])):
         cx = float(r.get("x")) + float(r.get("width")) / 2
         cy = float(r.get("y")) + float(r.get("height")) / 2
-        assert math.isclose(cx, q[0], abs_tol=1e-9) and math.isclose(cy, q[1], abs_tol=1e-9)
+        assert math.isclose(cx, q[0], abs_tol=COORD_ROUND_OFF) and math.isclose(cy, q[1], abs_tol=COORD_ROUND_OFF)
     # the markers are the object's, beside its path; no transform anywhere
     assert root.find("s:g[@id='obj-0']/s:path[@id='obj-0-path']", NS) is not None
     assert root.find("s:g[@id='obj-0']/s:g[@id='obj-0-markers']//s:circle", NS) is not None

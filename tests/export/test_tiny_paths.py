@@ -15,6 +15,7 @@ from kfeditor.core.scene import Scene
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.export import lottie as L
 from kfeditor.export import lottie_look, svg
+from tests.tolerances import COORD_ROUND_OFF, POSITION, POSITION_TIGHT, TINY_REL
 
 BASE = np.array(DEFAULT_PATH_POINTS, dtype=np.float64)
 SCALES = [1e-170, 1e-300, 1e-310, 1e-318]
@@ -36,19 +37,19 @@ def test_svg_of_a_tiny_path_is_finite_and_keeps_the_aspect(scale):
     width, height = _attrs(text, "width")[0], _attrs(text, "height")[0]
     assert width == pytest.approx(1000.0) and 0 < height <= 1000.0
     vb = [float(v) for v in re.search(r'viewBox="([^"]*)"', text).group(1).split()]
-    assert height / width == pytest.approx(vb[3] / vb[2], rel=1e-9)
+    assert height / width == pytest.approx(vb[3] / vb[2], rel=TINY_REL)
     for name in ("stroke-width", "r"):
         assert all(v > 0 and math.isfinite(v) for v in _attrs(text, name))
     # the Beziers as written match the core's evaluation (relative to the size)
     # (plus a few steps of the subnormal grid, 5e-324 each)
-    assert svg.max_bezier_deviation(path) <= 1e-9 * path.length + 1e-322
+    assert svg.max_bezier_deviation(path) <= POSITION_TIGHT * path.length + 1e-322
 
 
 def test_display_size_is_unchanged_for_ordinary_drawings():
     assert svg.display_size(300.0, 200.0) == (300.0, 200.0)
     assert svg.display_size(8000.0, 2000.0) == (1000.0, 250.0)
     w, h = svg.display_size(1e-310, 5e-311)           # subnormal: would be inf with 1000 / big
-    assert w == 1000.0 and h == pytest.approx(500.0, rel=1e-9)
+    assert w == 1000.0 and h == pytest.approx(500.0, rel=TINY_REL)
 
 
 @pytest.mark.parametrize("motion", ["frames", "bezier"])
@@ -80,7 +81,7 @@ def test_fit_of_an_ordinary_path_has_no_exponent():
     _doc, fit = L.build_lottie(scene, shape="dot")
     assert fit.exp2 == 0 and "scale_exp2" not in fit.as_dict()
     xy = scene.sample([0.3])
-    np.testing.assert_allclose(fit.to_scene(fit.to_px(xy)), xy, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(fit.to_scene(fit.to_px(xy)), xy, rtol=0, atol=COORD_ROUND_OFF)
 
 
 def test_fit_round_trip_for_a_subnormal_path():
@@ -88,5 +89,5 @@ def test_fit_round_trip_for_a_subnormal_path():
     _doc, fit = L.build_lottie(scene, shape="dot")
     xy = scene.sample(np.array([0.2, 0.7]))
     back = fit.to_scene(fit.to_px(xy))
-    assert np.abs(back - xy).max() <= 1e-6 * scene.path_length
+    assert np.abs(back - xy).max() <= POSITION * scene.path_length
     assert fit.length_px(scene.path_length) > 100

@@ -7,6 +7,7 @@ import pytest
 from kfeditor.render.canvas_kinds import object_rotation as _rotation
 from kfeditor.render.geometry import grid_steps, nice_step, stroke_strip
 from kfeditor.render.geometry import merge_rects as _merge_rects
+from tests.tolerances import COORD_ROUND_OFF, ROUND_OFF
 
 
 def test_straight_line_has_the_width_in_pixels():
@@ -74,7 +75,7 @@ def test_grid_steps_majors_are_nice():
         assert step * scale >= 24 - 1e-9
         major = step * every
         mant = major / 10 ** math.floor(math.log10(major) + 1e-12)
-        assert min(abs(mant - m) for m in (1, 2, 5, 10)) < 1e-9
+        assert min(abs(mant - m) for m in (1, 2, 5, 10)) < COORD_ROUND_OFF
 
 
 def test_merge_rects():
@@ -98,7 +99,7 @@ def test_vertical_heading_is_never_mirrored_whatever_the_rounding(sign):
     mats = [_rotation(np.nextafter(up, up + k)) for k in (-1.0, 0.0, 1.0)]
     mats += [_rotation(np.nextafter(np.nextafter(up, 9.0), 9.0)), _rotation(np.nextafter(np.nextafter(up, -9.0), -9.0))]
     for m in mats:
-        assert np.allclose(m, mats[0], atol=1e-12)
+        assert np.allclose(m, mats[0], atol=ROUND_OFF)
         assert np.linalg.det(m) > 0           # a rotation, not mirrored
     # Clearly to the left of vertical it is mirrored (upright), as before.
     assert np.linalg.det(_rotation(up + sign * 1e-6)) < 0

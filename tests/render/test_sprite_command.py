@@ -8,6 +8,7 @@ import pytest
 from PIL import Image
 
 from kfeditor.cli import main
+from tests.tolerances import EXPORT_FRAMES_DEG, ROUND_OFF
 
 PATH = {"points": [[0, 0], [100, 0], [200, 100], [300, 0], [400, 0]]}
 
@@ -76,7 +77,7 @@ def test_export_embeds_the_image_and_turns_as_the_trace(tmp_path, capsys):
     assert doc["assets"][0]["p"].startswith("data:image/jpeg;base64,")
     assert doc["layers"][0]["ty"] == 0
     r = json.loads(rep.read_text())
-    assert r["max_angle_deviation_deg"] < 1e-9 and r["mirror_mismatches"] == 0
+    assert r["max_angle_deviation_deg"] < EXPORT_FRAMES_DEG and r["mirror_mismatches"] == 0
 
 
 def test_export_orient_forces_along_path(tmp_path, capsys):
@@ -85,7 +86,7 @@ def test_export_orient_forces_along_path(tmp_path, capsys):
     assert main(["export", str(p), "-o", str(still)]) == 0
     assert main(["export", str(p), "-o", str(turning), "--orient"]) == 0
     r = json.loads(still.read_text())["layers"][0]["ks"]["r"]
-    assert r["a"] == 0 and r["k"] == pytest.approx(-30.0, abs=1e-12)
+    assert r["a"] == 0 and r["k"] == pytest.approx(-30.0, abs=ROUND_OFF)
     assert json.loads(turning.read_text())["layers"][0]["ks"]["r"]["a"] == 1
 
 

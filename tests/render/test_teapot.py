@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 
 from kfeditor.render.teapot import load_teapot, marker_mesh, tessellate
+from tests.tolerances import COORD_ROUND_OFF
 
 
 def test_counts_and_indices():
@@ -36,7 +37,7 @@ def test_tessellation_normals_finite_and_unit():
     pos, nrm, tris = tessellate(v, p, 6)
     assert pos.shape == (32 * 49, 3) and nrm.shape == pos.shape
     assert np.isfinite(nrm).all()
-    assert np.allclose(np.linalg.norm(nrm, axis=1), 1.0, atol=1e-9)
+    assert np.allclose(np.linalg.norm(nrm, axis=1), 1.0, atol=COORD_ROUND_OFF)
     assert tris.max() < len(pos)
 
 
@@ -45,7 +46,7 @@ def test_degenerate_poles_get_vertical_normals(pole):
     # The lid knob and the bottom centre collapse a whole patch edge to a point.
     v, p = load_teapot()
     pos, nrm, _ = tessellate(v, p, 8)
-    at = np.linalg.norm(pos - np.array(pole), axis=1) < 1e-9
+    at = np.linalg.norm(pos - np.array(pole), axis=1) < COORD_ROUND_OFF
     assert at.sum() >= 4
     assert (np.abs(nrm[at, 2]) > 0.99).all()
 

@@ -9,6 +9,7 @@ from kfeditor.core.view import Ortho2D
 from kfeditor.render.geometry import grid_steps
 from kfeditor.ui import canvas_labels as cl
 from kfeditor.ui import timebar
+from tests.tolerances import COORD_ROUND_OFF
 
 LH = 13.0
 
@@ -76,7 +77,7 @@ def test_grid_labels_sit_on_grid_lines_and_keep_off_points():
     for a, b in itertools.combinations([lab.rect for lab in labels], 2):
         assert not cl.overlaps(a, b)
     for lab in labels:
-        assert abs(float(lab.text) / minor - round(float(lab.text) / minor)) < 1e-9
+        assert abs(float(lab.text) / minor - round(float(lab.text) / minor)) < COORD_ROUND_OFF
         x0, y0, x1, y1 = lab.rect
         d = np.hypot(np.clip(pts[:, 0], x0, x1) - pts[:, 0], np.clip(pts[:, 1], y0, y1) - pts[:, 1])
         assert d.min() >= cl.POINT_CLEAR_PX

@@ -8,6 +8,7 @@ from PIL import Image
 from kfeditor.core import catmull_rom as cr
 from kfeditor.core.view import MAX_SCALE, MIN_SCALE, resolvable_max_scale
 from kfeditor.render import style
+from tests.tolerances import COORD_ROUND_OFF
 from tests.ui.harness import ARTIFACTS, key, move_to, needs_display, run_app, screenshot
 
 pytestmark = needs_display
@@ -80,7 +81,7 @@ def test_zoom_in_240_clicks_and_out_stays_bounded(tmp_path):
     assert path_like(seen["centre_at"]), "the path is not drawn where it passes at the deepest zoom"
     assert not path_like(seen["corner_at"])
     assert seen["in_rss"] < 50 and seen["out_rss"] < 50, seen
-    assert abs(seen["fit_scale"] - seen["fit0"]) < 1e-9 * seen["fit0"]
+    assert abs(seen["fit_scale"] - seen["fit0"]) < COORD_ROUND_OFF * seen["fit0"]
 
 
 def test_zoom_limit_follows_the_scene_magnitude():
@@ -110,7 +111,7 @@ def test_insert_preview_dashes_only_what_is_on_the_canvas():
     dl = _Lines()
     dashed(dl, np.array([[0.0, 0.0], [120.0, 0.0]]), 0)
     assert [round(a[0], 9) for a, _ in dl.lines] == [0.0, 12.0, 24.0, 36.0, 48.0, 60.0, 72.0, 84.0, 96.0, 108.0]
-    assert all(abs(b[0] - a[0] - DASH_PX) < 1e-9 for a, b in dl.lines)
+    assert all(abs(b[0] - a[0] - DASH_PX) < COORD_ROUND_OFF for a, b in dl.lines)
 
 
 def test_speed_canvas_zoomed_to_the_clamp_stays_bounded(tmp_path):

@@ -11,6 +11,7 @@ from kfeditor.render.geometry import grid_steps
 from kfeditor.ui import labels as L
 from kfeditor.ui.clipboard import fragment_text
 from kfeditor.ui.numeric_entry import field_id
+from tests.tolerances import COORD_ROUND_OFF
 from tests.ui.harness import click, key, move_to, needs_display, run_app, screenshot, world_tolerance
 
 pytestmark = needs_display
@@ -127,7 +128,7 @@ def test_snapping_to_another_keyframe_to_the_grid_and_to_frames(tmp_path):
         Q = app.scene.path.points[2]
         assert Q[0] == P[4, 0]                                   # exactly keyframe 4's x
         step = grid_steps(float(w.canvas.view.scale[1]))[0]
-        assert abs(Q[1] / step - round(Q[1] / step)) < 1e-9      # y on the drawn grid
+        assert abs(Q[1] / step - round(Q[1] / step)) < COORD_ROUND_OFF      # y on the drawn grid
         ctx.item_click(f"{KW}/{L.SNAP_TOGGLE.format(kind='path')}")
         assert not w.snap_on
         # speed curve, Ctrl held while dragging: time snaps to a frame time
@@ -142,7 +143,7 @@ def test_snapping_to_another_keyframe_to_the_grid_and_to_frames(tmp_path):
         ctx.mouse_up(0)
         ctx.yield_()
         t = app.scene.speed.points[2, 0]
-        assert t != S[2, 0] and abs(t * 20 - round(t * 20)) < 1e-9
+        assert t != S[2, 0] and abs(t * 20 - round(t * 20)) < COORD_ROUND_OFF
         assert app.scene.path.n_points == len(P)                 # Ctrl+drag on a point inserts nothing
     run_app(body, tmp_path, scene=scene)
 

@@ -9,6 +9,7 @@ from imgui_bundle import imgui
 from kfeditor.ui import clipboard
 from kfeditor.ui import labels as L
 from kfeditor.ui.numeric_entry import field_id, parse_entry
+from tests.tolerances import COORD_ROUND_OFF
 from tests.ui.harness import click, key, move_to, needs_display, run_app, screenshot, world_tolerance
 
 KW = f"//{L.KEYFRAMES_WINDOW}"
@@ -40,17 +41,17 @@ def test_fields_name_their_keyframe_and_take_relative_moves(tmp_path):
         ctx.item_input_value(f"{KW}/{field_id('path', 'x')}", "+10")
         ctx.yield_(2)
         Q = app.scene.path.points
-        assert np.allclose(Q[2:5, 0], P[2:5, 0] + 10.0, atol=1e-9) and np.array_equal(Q[2:5, 1], P[2:5, 1])
+        assert np.allclose(Q[2:5, 0], P[2:5, 0] + 10.0, atol=COORD_ROUND_OFF) and np.array_equal(Q[2:5, 1], P[2:5, 1])
         assert np.array_equal(Q[[1, 5]], P[[1, 5]])             # only the selection moved
         assert "by +10 in x" in w.status
         ctx.item_input_value(f"{KW}/{field_id('path', 'y')}", "-=5")
         ctx.yield_(2)
         Q = app.scene.path.points
-        assert np.allclose(Q[2:5, 1], P[2:5, 1] - 5.0, atol=1e-9)
+        assert np.allclose(Q[2:5, 1], P[2:5, 1] - 5.0, atol=COORD_ROUND_OFF)
         ctx.item_input_value(f"{KW}/{field_id('path', 'x')}", "-3")    # a value: the primary goes there
         ctx.yield_(2)
         Q2 = app.scene.path.points
-        assert Q2[4, 0] == -3.0 and np.allclose(Q2[2:4, 0] - Q[2:4, 0], -3.0 - Q[4, 0], atol=1e-9)
+        assert Q2[4, 0] == -3.0 and np.allclose(Q2[2:4, 0] - Q[2:4, 0], -3.0 - Q[4, 0], atol=COORD_ROUND_OFF)
         ctx.item_input_value(f"{KW}/{field_id('path', 'x')}", "ten")
         ctx.yield_(2)
         assert w.status_is_error and "not a number" in w.status

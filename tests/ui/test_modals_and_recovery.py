@@ -4,6 +4,7 @@ from imgui_bundle import imgui
 
 from kfeditor.ui import labels as L
 from kfeditor.ui.document import RecoveryStore
+from tests.tolerances import COORD_ROUND_OFF
 from tests.ui.harness import click, needs_display, run_app
 
 pytestmark = needs_display
@@ -93,7 +94,7 @@ def test_f_fits_the_canvas_under_the_mouse(tmp_path):
         ctx.yield_(2)
         ctx.key_press(imgui.Key.f)        # F fits (Home goes to the first frame)
         ctx.yield_(2)
-        out["ok"] = bool(abs(app.keyframes.canvas.view.scale[0] - fitted[0]) < 1e-9 * fitted[0])
+        out["ok"] = bool(abs(app.keyframes.canvas.view.scale[0] - fitted[0]) < COORD_ROUND_OFF * fitted[0])
         out["dbg"] = (fitted.tolist(), app.keyframes.canvas.view.scale.tolist(), app.keyframes.canvas.hovered)
         out["n"] = app.scene.path.n_keyframes
 

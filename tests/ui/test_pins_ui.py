@@ -9,6 +9,7 @@ from kfeditor.core import pins as pn
 from kfeditor.core import timed_edits as te
 from kfeditor.core.scene import Scene
 from kfeditor.ui import labels as L
+from tests.tolerances import KEYFRAME_TIME, POSITION_TIGHT
 from tests.ui.harness import context_click, drag, key, move_to, needs_display, run_app, screenshot
 
 pytestmark = needs_display
@@ -40,19 +41,19 @@ def test_a_pinned_keyframe_stays_at_its_time_while_the_path_is_dragged(tmp_path)
         drag(ctx, w, a, a + (0.0, 120 * px), steps=8)
         moved_px = float(np.hypot(*(scene.path.points[2] - a))) / px
         assert moved_px >= 100 or "the pin of keyframe 3" in w.status
-        assert scene.pins[0].keyframe == 3 and pin_error(scene) < 1e-9
+        assert scene.pins[0].keyframe == 3 and pin_error(scene) < POSITION_TIGHT
         screenshot(ctx, "pins_drag_held")
         # much further: the curve cannot hold the pin; the drag stops and says which pin
         b = np.array(scene.path.points[2])
         drag(ctx, w, b, b + (0.0, 500 * px), steps=10)
         assert "the pin of keyframe 3" in w.status and w.status_is_error
-        assert pin_error(scene) < 1e-9 and len(scene.pins) == 1
+        assert pin_error(scene) < POSITION_TIGHT and len(scene.pins) == 1
         assert float(np.hypot(*(scene.path.points[2] - b))) / px < 480     # stopped short
         screenshot(ctx, "pins_drag_stopped")
         assert app.doc.history.position >= 1
         while app.doc.history.can_undo:
             key(ctx, imgui.Key.mod_ctrl | imgui.Key.z)
-        assert np.array_equal(scene.path.points, p0) and scene.pins == pins0 and pin_error(scene) < 1e-9
+        assert np.array_equal(scene.path.points, p0) and scene.pins == pins0 and pin_error(scene) < POSITION_TIGHT
 
     app = run_app(body, tmp_path, scene=pinned_scene())
     assert not app.exceptions
@@ -91,7 +92,7 @@ def test_pin_and_unpin_from_the_menu_and_the_p_key(tmp_path):
         context_click(ctx, kw, scene.path.points[3], L.CTX_PIN_NOW)
         assert len(scene.pins) == 1 and scene.pins[0].keyframe == 3
         assert scene.speed.n_points == n_speed + 1
-        assert abs(scene.keyframe_times()[2] - t) < 1e-9 and pin_error(scene) < 1e-9
+        assert abs(scene.keyframe_times()[2] - t) < KEYFRAME_TIME and pin_error(scene) < POSITION_TIGHT
         screenshot(ctx, "pins_keyframe_pinned_now")
         # the first keyframe cannot be pinned: the refusal says why
         context_click(ctx, kw, scene.path.points[1], L.CTX_PIN_NOW)
@@ -124,7 +125,7 @@ def test_edits_that_remove_pins_say_so_and_undo_brings_them_back(tmp_path):
         assert scene.path.n_points == n - 1 and scene.pins == () and "1 pin removed" in kw.status
         screenshot(ctx, "pins_removed_status")
         key(ctx, imgui.Key.mod_ctrl | imgui.Key.z)
-        assert scene.path.n_points == n and scene.pins == pins0 and pin_error(scene) < 1e-9
+        assert scene.path.n_points == n and scene.pins == pins0 and pin_error(scene) < POSITION_TIGHT
         # removing the pinned speed point too
         j = scene.pins[0].point
         context_click(ctx, sw, scene.speed.points[j], L.CTX_REMOVE)
@@ -135,7 +136,7 @@ def test_edits_that_remove_pins_say_so_and_undo_brings_them_back(tmp_path):
         p = np.array(scene.speed.points[j])
         drag(ctx, sw, p, p + (0.05, 0.1), steps=4)
         q = scene.speed.points[j]
-        assert q[1] == p[1] and abs(q[0] - p[0] - 0.05) < 0.01 and pin_error(scene) < 1e-9
+        assert q[1] == p[1] and abs(q[0] - p[0] - 0.05) < 0.01 and pin_error(scene) < POSITION_TIGHT
 
     app = run_app(body, tmp_path, scene=pinned_scene())
     assert not app.exceptions

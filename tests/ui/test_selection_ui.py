@@ -6,6 +6,7 @@ from imgui_bundle import imgui
 
 from kfeditor.core.scene import Scene
 from kfeditor.ui import labels as L
+from tests.tolerances import COORD_ROUND_OFF, POSITION_TIGHT, ROUND_OFF
 from tests.ui.harness import click, context_click, key, move_to, needs_display, run_app, screenshot, world_tolerance
 
 pytestmark = needs_display
@@ -146,11 +147,11 @@ def test_arrow_nudge_and_frame_steps_without_a_selection(tmp_path):
         px = 1.0 / float(w.canvas.view.scale[0])
         key(ctx, imgui.Key.right_arrow)
         Q = app.scene.path.points
-        assert np.allclose(Q[[3, 4]] - P[[3, 4]], (px, 0.0), atol=1e-9)
+        assert np.allclose(Q[[3, 4]] - P[[3, 4]], (px, 0.0), atol=COORD_ROUND_OFF)
         assert app.playback.frame == f0 + 1              # the arrows nudged, the frame stayed
         key(ctx, imgui.Key.mod_shift | imgui.Key.up_arrow)
         Q = app.scene.path.points
-        assert np.allclose(Q[[3, 4]] - P[[3, 4]], (px, 10 * px), atol=1e-9)
+        assert np.allclose(Q[[3, 4]] - P[[3, 4]], (px, 10 * px), atol=COORD_ROUND_OFF)
         assert app.doc.history.position == 2             # one step per nudge
     run_app(body, tmp_path)
 
@@ -165,7 +166,7 @@ def test_speed_nudge_is_clamped_like_a_drag(tmp_path):
         ctx.yield_()
         Q = app.scene.speed.points
         assert Q[2, 1] > S[2, 1] and Q[2, 1] <= S[3, 1] + 1e-9
-        assert abs(Q[2, 0] - S[2, 0]) < 1e-12
+        assert abs(Q[2, 0] - S[2, 0]) < ROUND_OFF
         assert "stopped" in w.status or "cannot nudge" in w.status
     run_app(body, tmp_path)
 
@@ -227,7 +228,7 @@ def test_big_group_drag_defers_arc_rows_and_settles_on_release(tmp_path):
         assert np.allclose(Q[group] - P[group], Q[group[10]] - P[group[10]]) and Q[group[10], 1] > P[group[10], 1]
         assert app.scene.path.arc_table.n_pending == 0 and not app.scene.path.defer_rows
         fresh = Scene.from_dict({"format": "kfeditor-scene", "version": 1, "path": {"points": Q.tolist()}})
-        assert abs(app.scene.path_length - fresh.path_length) <= 1e-9 * fresh.path_length
+        assert abs(app.scene.path_length - fresh.path_length) <= POSITION_TIGHT * fresh.path_length
         assert app.doc.history.position == 1
     run_app(body, tmp_path, scene=scene)
     assert max(seen["pending"]) > 0                       # the frames of the drag deferred rows

@@ -7,6 +7,7 @@ from imgui_bundle import imgui
 from kfeditor.core import timed_edits as te
 from kfeditor.ui import labels as L
 from kfeditor.ui import span_axis as sa
+from tests.tolerances import ROUND_OFF, ULPS
 from tests.ui.harness import key, needs_display, run_app, screenshot
 from tests.ui.objects_scene import three_objects
 
@@ -23,7 +24,7 @@ def test_span_handle_drag_moves_the_pinned_keyframe_with_it(tmp_path):
         ctx.yield_(3)
         assert w.painted_scene().obj is shadow
         t3 = float(shadow.keyframe_times()[2])
-        assert abs(t3 - 0.5) < 1e-12
+        assert abs(t3 - 0.5) < ROUND_OFF
         # drag the t_in handle (in the strip under the time axis) right by about 0.1 of the timeline
         y = float(w.canvas.to_screen((0.0, 0.0))[1]) + 14.0
         x0 = w.handle_x(0)
@@ -40,7 +41,7 @@ def test_span_handle_drag_moves_the_pinned_keyframe_with_it(tmp_path):
         assert abs(w.handle_x(0) - (x0 + 0.1 * px_per_t)) < 0.02 * px_per_t      # the axis stayed put
         # the pin is local: the pinned keyframe moved with the span in global time
         tau = shadow.speed.points[shadow.pins[0].point, 0]
-        assert abs(float(shadow.keyframe_times()[2]) - ((1 - tau) * a + tau * b)) < 1e-12
+        assert abs(float(shadow.keyframe_times()[2]) - ((1 - tau) * a + tau * b)) < ROUND_OFF
         assert float(shadow.keyframe_times()[2]) > 0.5 + 0.02
         assert "span" in w.status
         screenshot(ctx, "spans_handle_dragged")
@@ -61,9 +62,9 @@ def test_pins_are_converted_to_local_time_and_refused_outside_the_span(tmp_path)
         sw = app.speed
         j = 2                                               # the demo curve's (0.35, 0.3)
         sw.selected = j
-        assert abs(sw.numeric.values(sw, j)["time"] - (0.25 + 0.5 * shadow.speed.points[j, 0])) < 1e-15
+        assert abs(sw.numeric.values(sw, j)["time"] - (0.25 + 0.5 * shadow.speed.points[j, 0])) < ULPS
         assert sw.numeric.apply(sw, j, "time", 0.43), sw.status
-        assert abs(shadow.speed.points[j, 0] - 0.36) < 1e-12                # (0.43 - 0.25) / 0.5
+        assert abs(shadow.speed.points[j, 0] - 0.36) < ROUND_OFF                # (0.43 - 0.25) / 0.5
         app.scrub(0.1)                                      # before its span
         ctx.yield_()
         from kfeditor.ui import context_menu

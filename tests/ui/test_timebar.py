@@ -2,13 +2,14 @@
 import numpy as np
 
 from kfeditor.ui import timebar
+from tests.tolerances import ULPS
 
 
 def test_frame_labels_show_a_fraction_only_between_frames():
     assert timebar.frame_label(40 / 119, 120) == "f40"
     assert timebar.frame_label(40.25 / 119, 120) == "f40.25"
     assert timebar.format_time(0.5, "seconds", 121, 60.0) == "1.000 s"
-    assert abs(timebar.seconds_of(1.0, 61, 24.0) - 2.5) < 1e-15
+    assert abs(timebar.seconds_of(1.0, 61, 24.0) - 2.5) < ULPS
 
 
 def test_time_ticks_are_whole_units_and_far_enough_apart():

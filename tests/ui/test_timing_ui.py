@@ -9,6 +9,7 @@ from kfeditor.core.presets import PRESETS
 from kfeditor.core.scene import Scene
 from kfeditor.ui import labels as L
 from kfeditor.ui import timebar
+from tests.tolerances import COORD_ROUND_OFF, ROUND_OFF
 from tests.ui.harness import click, context_click, key, move_to, needs_display, run_app, screenshot
 
 pytestmark = needs_display
@@ -23,7 +24,7 @@ def test_velocity_strip_shares_the_time_axis_and_follows_zoom(tmp_path):
         # one sample per pixel column, at the canvas's own time of that column
         t_canvas = w.canvas.to_world(np.column_stack([strip.xs, np.zeros_like(strip.xs)]))[:, 0]
         assert np.array_equal(strip.times, t_canvas) and np.all(np.diff(strip.xs) == 1.0)
-        assert np.allclose(strip.v, app.scene.velocity_at(strip.times), rtol=1e-12)
+        assert np.allclose(strip.v, app.scene.velocity_at(strip.times), rtol=ROUND_OFF)
         # the HUD's current velocity is the scene's
         app.playback.seek_frame(30)
         ctx.yield_()
@@ -138,7 +139,7 @@ def test_frame_keys_and_snapped_scrubbing(tmp_path):
         ctx.mouse_up(0)
         ctx.yield_()
         f = app.time * last
-        assert abs(f - round(f)) < 1e-9 and abs(f - 40.4) <= 1.0
+        assert abs(f - round(f)) < COORD_ROUND_OFF and abs(f - 40.4) <= 1.0
         assert f"f{round(f)}" in timebar.hud_lines(w)[0]
         # Alt held: free, between frames
         ctx.key_down(imgui.Key.mod_alt)

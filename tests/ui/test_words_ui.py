@@ -8,6 +8,7 @@ from kfeditor.core import pins as pn
 from kfeditor.core.scene import Scene
 from kfeditor.ui import labels as L
 from kfeditor.ui.numeric_entry import field_id
+from tests.tolerances import COORD_ROUND_OFF
 from tests.ui.harness import click, move_to, needs_display, run_app, screenshot
 
 pytestmark = needs_display
@@ -76,7 +77,7 @@ def test_typed_frame_that_cannot_hold_pins_at_the_nearest_frame_that_does(tmp_pa
     run_app(body, tmp_path, scene=scene)
     from kfeditor.core import timed_edits as te
     lo, hi = te.pin_frame_range(scene, 3)
-    assert seen["pinned_at"] is not None and abs(seen["pinned_at"] - hi) < 1e-9     # the nearest to 40
+    assert seen["pinned_at"] is not None and abs(seen["pinned_at"] - hi) < COORD_ROUND_OFF     # the nearest to 40
     assert f"frames {lo} to {hi}" in seen["status"] and f"pinned at frame {hi}" in seen["status"]
     assert seen["status"].count("cannot") <= 1 and seen["steps"] == 1              # the pin: one undo step
 
