@@ -39,3 +39,7 @@ COORD_ROUND_OFF = 1e-9       # an absolute difference of coordinates or values o
 ROUND_OFF = 1e-12            # a value of order 1 a few float operations from exact (thousands of ulps of room)
 ULPS = 1e-15                 # a value of order 1 off by a handful of ulps at most (the same sums in another order)
 REAL_ROOT_IMAG = 1e-9        # reference root finding: a polynomial root counts as real below this imaginary part
+BEZIER_MOTION_PX = 1e-5      # px: Lottie --motion bezier replayed by the exact player (export/lottie_replay.py);
+#                              the docs promise nothing ("player-dependent"), this pins the fit's own accuracy
+ROW_REMEASURE = 1e-7         # times the arc rows' tol: a segment's rows measured twice (deferred, then eager)
+#                              by the same quadrature agree to rounding, far inside the rows' own tolerance

@@ -9,7 +9,7 @@ from kfeditor.core import arc_rows as ar
 from kfeditor.core import catmull_rom as cr
 from kfeditor.core import group_edits as ge
 from kfeditor.core.path import DEFER_MIN, Path
-from tests.tolerances import ANGLE, ARC_ROW, DISTANCE
+from tests.tolerances import ANGLE, ARC_ROW, DISTANCE, ROW_REMEASURE
 
 
 def wavy(n: int) -> np.ndarray:
@@ -103,7 +103,7 @@ def test_a_deferred_group_move_answers_like_the_full_table():
     lazy.settle()
     assert lazy.arc_table.n_pending == 0 and not lazy.defer_rows
     # every segment has its rows' own length again (measured ones are within a tenth of tol)
-    assert np.abs(lazy.segment_lengths - eager.segment_lengths).max() <= 1e-7 * tol
+    assert np.abs(lazy.segment_lengths - eager.segment_lengths).max() <= ROW_REMEASURE * tol
     assert np.abs(lazy.position_at_distance(d) - eager.position_at_distance(d)).max() <= tol
 
 
@@ -118,7 +118,7 @@ def test_settle_moves_the_revision_on_when_it_changed_the_table():
     lazy.settle()
     assert lazy.revision == r + 1
     after = lazy.cumulative_lengths
-    assert np.abs(after - eager.cumulative_lengths).max() <= 1e-7 * eager.arc_table.tol
+    assert np.abs(after - eager.cumulative_lengths).max() <= ROW_REMEASURE * eager.arc_table.tol
     assert not np.array_equal(before, after)                 # (what a stale cache would have kept)
     r = lazy.revision
     lazy.settle()                                            # nothing left to complete

@@ -66,8 +66,8 @@ def test_fit_shows_the_box_inside_the_margin():
     v = Ortho2D(500, 300)
     v.fit(-10.0, -5.0, 30.0, 15.0, margin_px=50.0, uniform=True)
     s = v.world_to_screen(np.array([[-10.0, -5.0], [30.0, 15.0]]))
-    assert s[:, 0].min() >= 50.0 - 1e-9 and s[:, 0].max() <= 450.0 + 1e-9
-    assert s[:, 1].min() >= 50.0 - 1e-9 and s[:, 1].max() <= 250.0 + 1e-9
+    assert s[:, 0].min() >= 50.0 - COORD_ROUND_OFF and s[:, 0].max() <= 450.0 + COORD_ROUND_OFF
+    assert s[:, 1].min() >= 50.0 - COORD_ROUND_OFF and s[:, 1].max() <= 250.0 + COORD_ROUND_OFF
     assert v.scale[0] == v.scale[1] == pytest.approx(10.0)     # height limits: 200 px / 20 units
     assert np.allclose(v.center, (10.0, 5.0))
 

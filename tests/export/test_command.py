@@ -10,7 +10,7 @@ import pytest
 
 from kfeditor.cli import main
 from kfeditor.core.scene import Scene
-from tests.tolerances import COORD_ROUND_OFF, EXPORT_FRAMES_DEG, EXPORT_FRAMES_PX, POSITION_TIGHT
+from tests.tolerances import BEZIER_MOTION_PX, COORD_ROUND_OFF, EXPORT_FRAMES_DEG, EXPORT_FRAMES_PX, POSITION_TIGHT
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
@@ -77,7 +77,7 @@ def test_bezier_motion_option(scene_file, tmp_path, capsys):
     doc = json.loads(out.read_text())
     assert doc["layers"][0]["ao"] == 0 and doc["layers"][0]["ks"]["r"]["a"] == 1   # keyed, not auto-orient
     r = json.loads(rep.read_text())
-    assert r["encoding"].startswith("spatial Bezier") and r["max_deviation_px"] < 1e-5
+    assert r["encoding"].startswith("spatial Bezier") and r["max_deviation_px"] < BEZIER_MOTION_PX
     assert "lottie: 40 frames" in capsys.readouterr().err
 
 

@@ -13,7 +13,15 @@ from kfeditor.core.scene import Scene
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.export import lottie as L
 from kfeditor.export import lottie_look, teapot
-from tests.tolerances import COORD_ROUND_OFF, EXPORT_FRAMES_DEG, EXPORT_FRAMES_PX, POSITION_TIGHT, ROUND_OFF, ULPS
+from tests.tolerances import (
+    BEZIER_MOTION_PX,
+    COORD_ROUND_OFF,
+    EXPORT_FRAMES_DEG,
+    EXPORT_FRAMES_PX,
+    POSITION_TIGHT,
+    ROUND_OFF,
+    ULPS,
+)
 
 EASE_IN_OUT = [[-0.2, 1.0], [0.0, 0.0], [1.0, 1.0], [1.2, 0.0]]
 LOOP = [[0, 0], [100, 0], [100, 100], [0, 100], [0, 0], [100, 0], [100, 100]]
@@ -240,8 +248,8 @@ def test_bezier_motion_matches_trace_for_an_exact_player(name):
     assert layer["ao"] == 0                                       # rotation keyed, no auto-orient
     rep = L.deviation_report(doc, fit, sc, orient=True)
     assert rep["encoding"].startswith("spatial Bezier")
-    assert rep["max_deviation_px"] < 1e-5
-    assert rep["max_angle_deviation_deg"] <= lottie_look.ROTATION_TOL_DEG + 1e-9
+    assert rep["max_deviation_px"] < BEZIER_MOTION_PX
+    assert rep["max_angle_deviation_deg"] <= lottie_look.ROTATION_TOL_DEG + EXPORT_FRAMES_DEG
     assert rep["mirror_mismatches"] == 0
     assert "frames_without_direction" not in rep
     keys = layer["ks"]["p"]["k"]
@@ -262,7 +270,7 @@ def test_bezier_keys_do_not_grow_with_frames():
     assert len(b["layers"][0]["ks"]["r"]["k"]) < 3 * len(a["layers"][0]["ks"]["r"]["k"]) < 300   # rotation too
     per_frame, _ = L.build_lottie(long_, motion="frames")
     assert len(json.dumps(b)) * 50 < len(json.dumps(per_frame))
-    assert L.deviation_report(b, fit, long_, orient=False)["max_deviation_px"] < 1e-5
+    assert L.deviation_report(b, fit, long_, orient=False)["max_deviation_px"] < BEZIER_MOTION_PX
 
 
 def test_bezier_motion_with_coincident_keyframes():
@@ -270,7 +278,7 @@ def test_bezier_motion_with_coincident_keyframes():
     for alpha in (0.0, 0.5):
         sc = make_scene(pts, alpha=alpha, speed=EASE_IN_OUT, frames=40)
         doc, fit = L.build_lottie(sc, motion="bezier")
-        assert L.deviation_report(doc, fit, sc, orient=False)["max_deviation_px"] < 1e-5
+        assert L.deviation_report(doc, fit, sc, orient=False)["max_deviation_px"] < BEZIER_MOTION_PX
 
 
 @pytest.mark.parametrize("name", ("demo", "loop-chordal", "cusp", "random-100"))

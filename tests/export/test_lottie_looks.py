@@ -16,7 +16,7 @@ from kfeditor.core.scene import Scene
 from kfeditor.export import lottie as L
 from kfeditor.export import lottie_look
 from kfeditor.export.lottie_replay import evaluate_property
-from tests.tolerances import EXPORT_FRAMES_DEG, ROUND_OFF
+from tests.tolerances import COORD_ROUND_OFF, EXPORT_FRAMES_DEG, ROUND_OFF
 
 LOOP = [[0, -100], [0, -100], [100, 0], [0, 100], [-100, 0], [0, -100], [0, -100]]
 
@@ -62,7 +62,7 @@ def test_teapot_keeps_its_pieces_and_takes_a_colour():
     doc, _ = L.build_lottie(_scene())
     layer = doc["layers"][0]
     lo, hi = _outline_extent(layer)
-    assert max(hi - lo) <= 50.0 + 1e-9                      # the silhouette's larger side (tight)
+    assert max(hi - lo) <= 50.0 + COORD_ROUND_OFF                      # the silhouette's larger side (tight)
     assert max(hi - lo) > 49.0
     doc, _ = L.build_lottie(_scene(), look=ObjectLook(Sprite("teapot", color=(1.0, 0.0, 0.0))))
     fills = _fills(doc["layers"][0])

@@ -17,7 +17,7 @@ from kfeditor.core.scene import Scene, SceneObject, load_scene
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.export import lottie as L
 from kfeditor.export.svg import svg_document
-from tests.tolerances import COORD_ROUND_OFF
+from tests.tolerances import BEZIER_MOTION_PX, COORD_ROUND_OFF, EXPORT_FRAMES_DEG, EXPORT_FRAMES_PX
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 NS = {"s": "http://www.w3.org/2000/svg"}
@@ -130,15 +130,16 @@ def test_lottie_replayed_against_each_objects_trace(motion, orient):
     frames = np.arange(sc.frames, dtype=np.float64)
     for lay in doc["layers"]:
         got = L.evaluate_property(lay["ks"]["p"], frames)[:, :2]
-        assert np.abs(got - want[lay["nm"]]).max() < (1e-9 if motion == "frames" else 1e-5), lay["nm"]
+        tol = EXPORT_FRAMES_PX if motion == "frames" else BEZIER_MOTION_PX
+        assert np.abs(got - want[lay["nm"]]).max() < tol, lay["nm"]
     rep = L.deviation_report(doc, fit, sc, orient=orient)
     assert [o["name"] for o in rep["objects"]] == ["ball", ODD_NAME, "still"]    # drawing order
     assert [o["layer"] for o in rep["objects"]] == [2, 1, 0]
-    assert rep["max_deviation_px"] < 1e-5 and rep["worst_object"] in ("ball", ODD_NAME, "still")
+    assert rep["max_deviation_px"] < BEZIER_MOTION_PX and rep["worst_object"] in ("ball", ODD_NAME, "still")
     # rotation keyed from each object's trace (a key a frame; bezier: at the position keys and where
     # 0.5 deg would be missed), mirroring as hold keys of the x scale (SPEC section 7)
     from kfeditor.export.lottie_look import ROTATION_TOL_DEG
-    assert rep["max_angle_deviation_deg"] < (1e-6 if motion == "frames" else ROTATION_TOL_DEG + 1e-9)
+    assert rep["max_angle_deviation_deg"] < (1e-6 if motion == "frames" else ROTATION_TOL_DEG + EXPORT_FRAMES_DEG)
     assert rep["mirror_mismatches"] == 0
 
 

@@ -165,7 +165,7 @@ def test_speed_nudge_is_clamped_like_a_drag(tmp_path):
             ctx.key_press(imgui.Key.mod_shift | imgui.Key.up_arrow)
         ctx.yield_()
         Q = app.scene.speed.points
-        assert Q[2, 1] > S[2, 1] and Q[2, 1] <= S[3, 1] + 1e-9
+        assert Q[2, 1] > S[2, 1] and Q[2, 1] <= S[3, 1] + COORD_ROUND_OFF
         assert abs(Q[2, 0] - S[2, 0]) < ROUND_OFF
         assert "stopped" in w.status or "cannot nudge" in w.status
     run_app(body, tmp_path)
