@@ -17,6 +17,7 @@ KEYFRAME_RESIDUAL = 1e-12    # keyframe time, residual: abs(distance(t_i) - d_i)
 RESIDUAL_SLOPE_MAX = 1e3     # ... stated "about 1e-15 where distance' <= 1e3" (steeper: the float t decides)
 KEYFRAME_TIME = 1e-9         # keyframe time, error: within 1e-9 of the exact time where distance' >= 1e-3
 KEYFRAME_SLOPE_MIN = 1e-3    # ... the slope from which that keyframe-time promise holds
+VELOCITY = 1e-6             # velocity: within 1e-6 of the largest velocity in the trace
 FINITE_DIFF_REL = 1e-7       # velocity: "tests assert 1e-7 relative against Richardson finite differences"
 ANGLE = 1e-6                 # heading: within 1e-6 rad where abs(p'(u)) >= 1e-3 L
 HEADING_TANGENT_MIN = 1e-3   # ... the tangent size (times L) from which the heading promise holds
@@ -24,8 +25,10 @@ HEADING_FINITE_DIFF = 1e-4   # heading: "the finite-difference test asserts 1e-4
 ARC_ROW = 1e-10              # arc-length rows accepted at tol = 1e-10 L (the "Arc length" section)
 DISTANCE_STATED = 1e-15      # SpeedCurve distance: "within about 1e-15 of the exact value" (as stated by the code)
 HEAL = 1e-12                 # a pin's stored distance within 1e-12 of d_i is kept (docs/scene-format.md, pins)
-TINY_REL = 1e-9              # tiny paths move like a scaled copy: lengths to 1e-9 relative (README)
-TINY_SUBNORMAL_REL = 1e-6    # ... and 1e-6 relative for subnormal coordinates (README)
+TINY_REL = 1e-9              # tiny paths move like a scaled copy: lengths to 1e-9 relative (as stated)
+TINY_SUBNORMAL_REL = 1e-6    # ... and 1e-6 relative for subnormal coordinates (as stated)
+# The cusp window (1e-12 L, "heading at a cusp") is the code's own kfeditor.core.stationary.CUSP_WINDOW, which
+# the cusp tests import; tests/test_tolerances.py checks that it and the numbers above are what the docs say.
 
 # --- test margins: tighter than promised, on purpose ------------------------
 POSITION_TIGHT = 1e-9        # times L: positions whose computation is exact algebra on the arc rows (rows
