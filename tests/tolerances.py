@@ -41,6 +41,8 @@ COORD_ROUND_OFF = 1e-9       # an absolute difference of coordinates or values o
 #                              ways by float algebra alone (no approximation): rounding with room to spare
 ROUND_OFF = 1e-12            # a value of order 1 a few float operations from exact (thousands of ulps of room)
 ULPS = 1e-15                 # a value of order 1 off by a handful of ulps at most (the same sums in another order)
+TENS_OF_ULPS = 1e-14         # a value of order 1 within about 45 ulps (ulp(1) = 2.2e-16): a short chain of roundings
+HUNDREDS_OF_ULPS = 1e-13     # ... within about 450 ulps: a cubic evaluated two ways, or vector vs scalar code
 REAL_ROOT_IMAG = 1e-9        # reference root finding: a polynomial root counts as real below this imaginary part
 BEZIER_MOTION_PX = 1e-5      # px: Lottie --motion bezier replayed by the exact player (export/lottie_replay.py);
 #                              the docs promise nothing ("player-dependent"), this pins the fit's own accuracy

@@ -6,7 +6,7 @@ import pytest
 
 from kfeditor.core import bezier as B
 from kfeditor.core import catmull_rom as cr
-from tests.tolerances import ROUND_OFF, ULPS
+from tests.tolerances import HUNDREDS_OF_ULPS, ROUND_OFF, TENS_OF_ULPS, ULPS
 
 U = np.linspace(0.013, 0.987, 23)     # never exactly at an end or a join
 
@@ -49,8 +49,8 @@ def test_power_basis_conversion_is_exact_on_a_catmull_rom_path():
     ctrl = B.bezier_from_coefficients(C)
     for k in range(len(C)):
         want = cr.evaluate(C[k], U)
-        assert np.allclose(B.cubic_points(ctrl[k:k + 1], U)[0], want, rtol=0, atol=1e-13)
-    assert np.array_equal(ctrl[:, 0], P[1:-2]) and np.allclose(ctrl[:, 3], P[2:-1], rtol=0, atol=1e-14)
+        assert np.allclose(B.cubic_points(ctrl[k:k + 1], U)[0], want, rtol=0, atol=HUNDREDS_OF_ULPS)
+    assert np.array_equal(ctrl[:, 0], P[1:-2]) and np.allclose(ctrl[:, 3], P[2:-1], rtol=0, atol=TENS_OF_ULPS)
 
 
 def test_export_uses_the_core_primitives():

@@ -20,7 +20,7 @@ from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.stationary import CUSP_WINDOW
 from kfeditor.export import lottie as L
 from tests.render.golden_cases import SCENES
-from tests.tolerances import ANGLE, EXPORT_FRAMES_DEG
+from tests.tolerances import ANGLE, EXPORT_FRAMES_DEG, TENS_OF_ULPS
 
 ATOL = 1e-12
 NEAR = 1e-8     # just outside the window the tangent is tiny (~1e-2 for 1e-9 L): its rounding leaves ~1e-12 rad
@@ -58,7 +58,7 @@ def angle_close(got, want, tol=ATOL):
 def test_straight_back_and_forth_arrives_at_0_and_leaves_at_pi():
     path = line_back_and_forth(0.0)
     # The cusp is at exactly half the length (the path is symmetric).
-    assert path.cumulative_lengths[1] == pytest.approx(path.length / 2, rel=1e-14)
+    assert path.cumulative_lengths[1] == pytest.approx(path.length / 2, rel=TENS_OF_ULPS)
     at = path.angle_at_distance(np.concatenate([ulps_around(0.5), window_around(0.5)]))
     assert np.abs(at).max() <= ATOL, at                   # arriving: +x
     before = path.angle_at_distance([0.1, 0.3, 0.5 - 1e-9])
@@ -101,7 +101,7 @@ def test_cusp_inside_a_segment():
     # inside segment 0, where the path turns back (y is 0 throughout).
     path = Path([[-1.0, 0.0], [0.0, 0.0], [1.0, 0.0], [-2.0, 0.0], [-3.0, 0.0]])
     u = (2.0 + math.sqrt(10.0)) / 6.0
-    assert abs(1 + 4 * u - 6 * u * u) < 1e-14
+    assert abs(1 + 4 * u - 6 * u * u) < TENS_OF_ULPS
     x_turn = u + 2 * u * u - 2 * u ** 3                  # x(u*), the arc length to the turn
     d = x_turn / path.length
     pos, _ = path.arc_table.stationary_points()

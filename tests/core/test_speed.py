@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from kfeditor.core.defaults import DEFAULT_SPEED_POINTS, DEMO_SPEED_POINTS
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.speed_validity import problems
-from tests.tolerances import DISTANCE_STATED, ROUND_OFF
+from tests.tolerances import DISTANCE_STATED, HUNDREDS_OF_ULPS, ROUND_OFF
 
 from .reference import exact_distance
 
@@ -92,8 +92,8 @@ def test_identity_curve_and_scalar_cursor():
     vec = demo.distance_at(t)
     scal = np.array([demo.distance(x) for x in t])           # increasing: cursor path
     back = np.array([demo.distance(x) for x in t[::-1]])     # decreasing: search path
-    assert np.abs(vec - scal).max() < 1e-13
-    assert np.abs(vec[::-1] - back).max() < 1e-13
+    assert np.abs(vec - scal).max() < HUNDREDS_OF_ULPS
+    assert np.abs(vec[::-1] - back).max() < HUNDREDS_OF_ULPS
 
 
 def test_monotonic_output():

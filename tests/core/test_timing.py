@@ -23,6 +23,7 @@ from tests.tolerances import (
     KEYFRAME_TIME,
     RESIDUAL_SLOPE_MAX,
     ROUND_OFF,
+    TENS_OF_ULPS,
     ULPS,
 )
 
@@ -315,7 +316,7 @@ def test_velocity_edges_and_bad_input():
     assert np.isnan(out[0])
     assert out[1] == 0.0 and out[2] == 0.0 and out[3] == 0.0      # the ease-in-out stands still at its ends
     # At u = 1/2: x = 0.6 u + 1.2 u^2 - 0.8 u^3 = 1/2, x' = 1.2; y = 3u^2 - 2u^3, y' = 1.5.
-    assert out[4] == pytest.approx(SCALE * 1.5 / 1.2, rel=1e-14)
+    assert out[4] == pytest.approx(SCALE * 1.5 / 1.2, rel=TENS_OF_ULPS)
     for frames, fps, msg in [(1, 30.0, "frames"), (2.5, 30.0, "frames"), (True, 30.0, "frames"),
                              (10, 0.0, "fps"), (10, math.nan, "fps")]:
         with pytest.raises(ValueError, match=msg):

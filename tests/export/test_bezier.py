@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from kfeditor.core.path import Path
 from kfeditor.export import bezier as B
-from tests.tolerances import COORD_ROUND_OFF, ROUND_OFF
+from tests.tolerances import COORD_ROUND_OFF, HUNDREDS_OF_ULPS, ROUND_OFF, TENS_OF_ULPS
 
 from .reference import barry_goldman, bezier_eval, hermite_bezier, reference_beziers
 
@@ -92,11 +92,11 @@ def test_cubic_points_and_lengths_closed_forms():
     # The quadrature weights are summed by BLAS (speed @ w), in an order that
     # differs between OpenBLAS kernels: measured 3 +- 6e-16 relative
     # (SkylakeX, Haswell, Sandybridge, ...).  1e-14 leaves room for others.
-    assert B.cubic_lengths(line)[0] == pytest.approx(3.0, rel=1e-14)
+    assert B.cubic_lengths(line)[0] == pytest.approx(3.0, rel=TENS_OF_ULPS)
     # y = x^2 on [0, 1] as a cubic: controls (0,0), (1/3,0), (2/3,1/3), (1,1)
     par = np.array([[[0, 0], [1 / 3, 0], [2 / 3, 1 / 3], [1, 1]]])
     exact = (2 * np.sqrt(5) + np.arcsinh(2)) / 4
-    assert B.cubic_lengths(par)[0] == pytest.approx(exact, rel=1e-13)
+    assert B.cubic_lengths(par)[0] == pytest.approx(exact, rel=HUNDREDS_OF_ULPS)
     assert np.allclose(B.cubic_points(par, U)[0, :, 1], U ** 2)
 
 
@@ -108,7 +108,7 @@ def test_cubic_lengths_match_core_path_lengths():
 
 def test_solve_ease_linear_and_known_curve():
     x = np.linspace(0, 1, 101)
-    assert np.allclose(B.solve_ease(0, 0, 1, 1, x), x, atol=1e-14)
+    assert np.allclose(B.solve_ease(0, 0, 1, 1, x), x, atol=TENS_OF_ULPS)
     # symmetric ease: y(1 - x) = 1 - y(x)
     y = B.solve_ease(0.42, 0.0, 0.58, 1.0, x)
     assert np.allclose(y + y[::-1], 1.0, atol=ROUND_OFF)
