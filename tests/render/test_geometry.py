@@ -72,7 +72,7 @@ def test_nice_step():
 def test_grid_steps_majors_are_nice():
     for scale in (0.01, 0.3, 1.0, 7.0, 600.0):
         step, every = grid_steps(scale)
-        assert step * scale >= 24 - 1e-9
+        assert step * scale >= 24 - COORD_ROUND_OFF
         major = step * every
         mant = major / 10 ** math.floor(math.log10(major) + 1e-12)
         assert min(abs(mant - m) for m in (1, 2, 5, 10)) < COORD_ROUND_OFF

@@ -9,6 +9,7 @@ from imgui_bundle import imgui
 from kfeditor.core.path import Path
 from kfeditor.core.scene import Scene
 from kfeditor.ui import canvas_labels
+from tests.tolerances import COORD_ROUND_OFF
 from tests.ui.harness import click, key, needs_display, run_app, screenshot
 
 pytestmark = needs_display
@@ -70,5 +71,5 @@ def test_speed_hud_covers_no_axis_label_and_keyframe_numbers_thin_out(tmp_path):
 
     run_app(body, tmp_path, scene=scene)
     assert seen["numbers"] >= 5
-    assert seen["closest"] >= seen["lh"] + 2 - 1e-9, seen
+    assert seen["closest"] >= seen["lh"] + 2 - COORD_ROUND_OFF, seen
     assert seen["covered"] == []

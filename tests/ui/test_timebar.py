@@ -2,7 +2,7 @@
 import numpy as np
 
 from kfeditor.ui import timebar
-from tests.tolerances import ULPS
+from tests.tolerances import COORD_ROUND_OFF, ULPS
 
 
 def test_frame_labels_show_a_fraction_only_between_frames():
@@ -19,7 +19,7 @@ def test_time_ticks_are_whole_units_and_far_enough_apart():
         ticks = timebar.time_ticks(unit, frames, fps, px_per_t)
         t = np.array([v for v, _ in ticks])
         assert len(t) >= 2 and t[0] == 0.0 and np.all((t >= 0) & (t <= 1))
-        assert np.all(np.diff(t) * px_per_t >= 48.0 - 1e-9)
+        assert np.all(np.diff(t) * px_per_t >= 48.0 - COORD_ROUND_OFF)
         per_t = {"frames": frames - 1, "seconds": (frames - 1) / fps}.get(unit, 1.0)
         for v, label in ticks:
             value = float(label.rstrip("s"))
