@@ -3,7 +3,7 @@
 positions (the "measured" column of docs/mathematics.md, "Accuracy").
 
 For seeded random paths (uniform, centripetal and chordal; smooth and with
-near-coincident keyframes) it compares ``Path.position_at_distance`` with
+near-coincident keyframes) it compares ``MotionPath.position_at_distance`` with
 an independent reference (tests/core/reference.py: dense composite
 Gauss-Legendre quadrature split at the speed minima, and bisection on it),
 and prints the largest error as a fraction of the path length.
@@ -22,7 +22,7 @@ ROOT = FsPath(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from kfeditor.core import catmull_rom as cr  # noqa: E402
-from kfeditor.core.path import Path  # noqa: E402
+from kfeditor.core.path import MotionPath  # noqa: E402
 from tests.core import reference as ref  # noqa: E402
 
 
@@ -42,7 +42,7 @@ def measure(paths: int, samples: int, seed: int) -> list[tuple[str, float, float
             worst = 0.0
             for _ in range(paths):
                 pts = random_points(rng, int(rng.integers(5, 9)), kind)
-                path = Path(pts, alpha=alpha)
+                path = MotionPath(pts, alpha=alpha)
                 C = cr.segment_coefficients(pts, alpha)
                 lengths = ref.seg_lengths(C)
                 L = float(lengths.sum())

@@ -23,7 +23,7 @@ sys.path.insert(0, str(ROOT))
 
 from kfeditor.core import catmull_rom as cr  # noqa: E402
 from kfeditor.core.defaults import DEMO_SPEED_POINTS  # noqa: E402
-from kfeditor.core.path import Path as KPath  # noqa: E402
+from kfeditor.core.path import MotionPath as KPath  # noqa: E402
 from kfeditor.core.speed import SpeedCurve  # noqa: E402
 
 

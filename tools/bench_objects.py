@@ -19,7 +19,7 @@ import time
 
 import numpy as np
 
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import Scene, SceneObject
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.ui.app import EditorApp
@@ -42,7 +42,7 @@ def wavy_points(n: int, k: int = 0, count: int = 1) -> np.ndarray:
 def objects_scene(count: int, n: int, only: int | None = None) -> Scene:
     """``count`` objects of ``n`` keyframes (or, with ``only``, just object ``only`` of them)."""
     ks = range(count) if only is None else [only]
-    return Scene(objects=[SceneObject(f"object {k}", Path(wavy_points(n, k, count)), SpeedCurve(SPEED))
+    return Scene(objects=[SceneObject(f"object {k}", MotionPath(wavy_points(n, k, count)), SpeedCurve(SPEED))
                           for k in ks])
 
 
@@ -60,8 +60,8 @@ def objects_rows(frames: int, warmup: int, data_dir: str, run_app, circle_drag, 
             app.set_active(active)
         return app
 
-    one_big, _ = run_app(app_of(Scene(objects=[SceneObject("big", Path(wavy_points(10_000)), SpeedCurve(SPEED))])),
-                         frames, warmup)
+    big = SceneObject("big", MotionPath(wavy_points(10_000)), SpeedCurve(SPEED))
+    one_big, _ = run_app(app_of(Scene(objects=[big])), frames, warmup)
     many_app = app_of(objects_scene(50, 200))
     many, _ = run_app(many_app, frames, warmup)
     drawn = many_app.keyframes.others.drawn

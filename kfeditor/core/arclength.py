@@ -237,7 +237,7 @@ class ArcTable:
     def complete(self) -> bool:
         """Fit the rows of every segment still holding a placeholder or a
         measured length, with the rows' own lengths: the table an edit
-        without deferral would have made (:meth:`Path.settle`).  Returns
+        without deferral would have made (:meth:`MotionPath.settle`).  Returns
         whether there was any (lengths may then have moved, by up to a
         tenth of the tolerance)."""
         if self._measured is None and self._pending is None:

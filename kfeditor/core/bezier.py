@@ -3,7 +3,7 @@ derivatives, de Casteljau subdivision and the power-basis conversion.
 
 Pure array functions, float64, vectorized.  Control points are ``(..., 4,
 D)`` arrays ``[B0, B1, B2, B3]``; ``u`` is the Bezier parameter in ``[0, 1]``.
-The core uses the conversion (``Path.bezier_segments``); export builds its
+The core uses the conversion (``MotionPath.bezier_segments``); export builds its
 lengths, easing and arc-length helpers on the rest
 (:mod:`kfeditor.export.bezier`).
 """

@@ -1,5 +1,5 @@
 """The ``Curve`` protocol: what the renderer and the exporters may use of a
-Catmull-Rom curve, whether it is the motion :class:`~kfeditor.core.path.Path`
+Catmull-Rom curve, whether it is the motion :class:`~kfeditor.core.path.MotionPath`
 or the :class:`~kfeditor.core.speed.SpeedCurve` (like kurbo's ``ParamCurve``:
 one capability, written down once, instead of duck typing).
 

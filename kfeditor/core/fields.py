@@ -9,7 +9,7 @@ setters and undo snapshots all read this list, so a new setting is one entry
 here (see docs/architecture.md, "Adding a field").
 
 The curves themselves (``path.points``, ``path.alpha``, ``speed.points``)
-are owned by :class:`~kfeditor.core.path.Path` and
+are owned by :class:`~kfeditor.core.path.MotionPath` and
 :class:`~kfeditor.core.speed.SpeedCurve`; the fields here are the values
 the :class:`~kfeditor.core.scene.Scene` holds beside them.  A field whose
 validity depends on the curves (``speed.pins``) declares a ``cross_check``

@@ -1,6 +1,6 @@
 """The motion path: a Catmull-Rom spline through 2D keyframes.
 
-:class:`Path` is a thin, validating, revision-stamped wrapper over the array
+:class:`MotionPath` is a thin, validating, revision-stamped wrapper over the array
 functions of :mod:`kfeditor.core.catmull_rom` and the arc-length table of
 :mod:`kfeditor.core.arclength`.  Derived data (segment coefficients, the
 arc-length table) is rebuilt lazily when ``built_for != revision``; moving
@@ -65,7 +65,7 @@ def _alpha_number(alpha: object) -> float:
     except OverflowError:
         raise ValueError("alpha must be in [0, 1], not an integer too large for a float") from None
 
-class Path:
+class MotionPath:
     """Control points ``P`` ``(n, 2)`` (``n == 0`` or ``n >= 3``) and ``alpha``.
 
     ``P[0]``/``P[n-1]`` are virtual keyframes.  Accuracy: positions from
@@ -128,8 +128,8 @@ class Path:
         """The interpolated keyframes ``P[1..n-2]``."""
         return self.points[1:-1] if len(self._P) else self.points
 
-    def copy(self) -> "Path":
-        return Path(self._P.copy(), self._alpha)
+    def copy(self) -> "MotionPath":
+        return MotionPath(self._P.copy(), self._alpha)
 
     # -- derived data ----------------------------------------------------------
     def _ensure(self):
@@ -315,7 +315,7 @@ class Path:
     def set_points(self, points: ArrayLike, alpha: float | None = None) -> EditResult:
         """Replace everything (undo, load).  Validates first."""
         try:
-            new = Path(points, self._alpha if alpha is None else alpha)
+            new = MotionPath(points, self._alpha if alpha is None else alpha)
         except ValueError as exc:
             return EditResult.refused(str(exc))
         self._P, self._alpha = new._P, new._alpha
@@ -448,3 +448,7 @@ class Path:
         self._alpha = 0.0
         self._changed(None)
         return EditResult(True)
+
+
+Path = MotionPath
+"""The name before 0.2 (it collided with :class:`pathlib.Path`); kept for old imports."""

@@ -25,7 +25,7 @@ import numpy as np
 from kfeditor.core.errors import Problem
 
 if TYPE_CHECKING:
-    from kfeditor.core.path import Path
+    from kfeditor.core.path import MotionPath
 
 
 @dataclass(frozen=True, order=True)
@@ -75,7 +75,7 @@ def distances_from_lengths(segment_lengths: np.ndarray, keyframes: np.ndarray) -
     return np.clip(d, 0.0, 1.0)
 
 
-def pinned_distances(path: Path, pins: Pins) -> np.ndarray:
+def pinned_distances(path: MotionPath, pins: Pins) -> np.ndarray:
     """``d_i`` of every pinned keyframe, in pin order."""
     if not pins:
         return np.zeros(0)

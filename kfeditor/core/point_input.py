@@ -4,7 +4,7 @@ Every coordinate of a scene lies within ``[-COORD_LIMIT, COORD_LIMIT]``;
 :func:`_as_point` turns an edit's ``xy`` into a checked ``(2,)`` point (or
 None, refused with :data:`BAD_POINT`), and :func:`project_on_chords` finds
 the segment an "insert into the nearest segment" goes into.  Shared by
-:class:`~kfeditor.core.path.Path`, :class:`~kfeditor.core.speed.SpeedCurve`
+:class:`~kfeditor.core.path.MotionPath`, :class:`~kfeditor.core.speed.SpeedCurve`
 and the pinned edits of :mod:`kfeditor.core.timed_edits`.
 """
 from __future__ import annotations

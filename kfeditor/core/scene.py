@@ -1,6 +1,6 @@
 """The scene model: a path, a speed curve, the pins and the animation settings.
 
-:class:`Scene` holds the curves (:class:`~kfeditor.core.path.Path`,
+:class:`Scene` holds the curves (:class:`~kfeditor.core.path.MotionPath`,
 :class:`~kfeditor.core.speed.SpeedCurve`) and the values declared in
 :mod:`kfeditor.core.fields` (``pins``, ``frames``, ``fps``, ``loop``), each an
 attribute that validates what it is given.  Reading a file is
@@ -38,7 +38,7 @@ from kfeditor.core.jsonread import (  # noqa: F401  (re-exported: the file limit
     read_json_document,
 )
 from kfeditor.core.output import open_output
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.scene_object import ObjectState, SceneObject, as_times, unique_name
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.validation import (  # noqa: F401  (re-exported)
@@ -91,7 +91,7 @@ class Scene(TimelineFields):
     changes, so caches can compare it.
     """
 
-    def __init__(self, path: Path | None = None, speed: SpeedCurve | None = None, *,
+    def __init__(self, path: MotionPath | None = None, speed: SpeedCurve | None = None, *,
                  objects: Iterable[SceneObject] | None = None, extra: dict | None = None, **values: Any):
         self._own_revision = 0
         self._revision = 0
@@ -141,7 +141,7 @@ class Scene(TimelineFields):
     @classmethod
     def default(cls) -> "Scene":
         """The built-in demo scene (the editor's start-up scene)."""
-        return cls(Path(DEFAULT_PATH_POINTS), SpeedCurve(DEMO_SPEED_POINTS))
+        return cls(MotionPath(DEFAULT_PATH_POINTS), SpeedCurve(DEMO_SPEED_POINTS))
 
     @classmethod
     def from_dict(cls, data: Any, source: str | None = None, *, _clean: bool | None = None) -> "Scene":
@@ -162,7 +162,7 @@ class Scene(TimelineFields):
             path = op.get("path_object")
             try:
                 if path is None:
-                    path = Path(op["path"][0], alpha=op["path"][1])
+                    path = MotionPath(op["path"][0], alpha=op["path"][1])
             except ValueError as exc:
                 built.append(Problem(pre + "path", str(exc)))
             try:
@@ -401,11 +401,11 @@ class Scene(TimelineFields):
 
     # -- version 1's names, for a scene of one object ------------------------------
     @property
-    def path(self) -> Path:
+    def path(self) -> MotionPath:
         return self._only("path").path
 
     @path.setter
-    def path(self, value: Path) -> None:
+    def path(self, value: MotionPath) -> None:
         self._only("path").path = value
 
     @property

@@ -32,7 +32,7 @@ from kfeditor.core import timing
 from kfeditor.core.defaults import DEFAULT_ANIMATION, DEFAULT_SPEED_POINTS
 from kfeditor.core.fields import Field, check_frames, fields_of, name_key
 from kfeditor.core.jsonread import _describe
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.speed import SpeedCurve
 
 
@@ -152,7 +152,7 @@ def global_times(tau: np.ndarray, span: tuple[float, float]) -> np.ndarray:
 
 
 class SceneObject:
-    """An animated object: ``path`` (:class:`Path`), ``speed``
+    """An animated object: ``path`` (:class:`MotionPath`), ``speed``
     (:class:`SpeedCurve`), ``pins`` (tuple of :class:`~kfeditor.core.pins.Pin`
     sorted by keyframe), and the declared fields ``name`` (str), ``span``
     (``(t_in, t_out)`` floats), ``visible`` and ``locked`` (bool).  Setting
@@ -170,7 +170,7 @@ class SceneObject:
     sprite = fl.sprite_field()
     orient = fl.orient_field()
 
-    def __init__(self, name: str = "object", path: Path | None = None, speed: SpeedCurve | None = None, *,
+    def __init__(self, name: str = "object", path: MotionPath | None = None, speed: SpeedCurve | None = None, *,
                  timeline: Timeline | None = None, **values: Any):
         self.uid = next(_uids)
         self._own_revision = 0
@@ -178,7 +178,7 @@ class SceneObject:
         self._revision_key: tuple | None = None
         self._values: dict = {}
         self.timeline = timeline
-        self.path = path if path is not None else Path()
+        self.path = path if path is not None else MotionPath()
         self.speed = speed if speed is not None else SpeedCurve(DEFAULT_SPEED_POINTS)
         declared = {f.name for f in fields_of(SceneObject)}
         unknown = set(values) - declared
@@ -221,12 +221,12 @@ class SceneObject:
 
     # -- the curves ------------------------------------------------------------------------
     @property
-    def path(self) -> Path:
+    def path(self) -> MotionPath:
         return self._path
 
     @path.setter
-    def path(self, value: Path) -> None:
-        if not isinstance(value, Path):
+    def path(self, value: MotionPath) -> None:
+        if not isinstance(value, MotionPath):
             raise TypeError(f"path must be a Path, not {type(value).__name__}")
         self._path = value
         self._own_revision += 1

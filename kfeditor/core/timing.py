@@ -28,7 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from kfeditor.core.chunks import for_each_chunk
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.speed_solve import bracketed_newton
 from kfeditor.core.speed_validity import _power_coefficients
@@ -46,7 +46,7 @@ _SLOW_SLOPE = 1e-3     # x'(u) / (segment duration) below this: exact velocity
 # -- keyframe distances ----------------------------------------------------------------
 
 
-def keyframe_distances(path: Path) -> np.ndarray:
+def keyframe_distances(path: MotionPath) -> np.ndarray:
     """Normalized arc length ``d_i`` of every interpolated keyframe
     ``P[1..n-2]``: ``(K,)`` float64, ``K = n - 2``, non-decreasing in
     ``[0, 1]``.
@@ -266,7 +266,7 @@ def _solve_safeguarded(taylor: np.ndarray, k: np.ndarray, target: np.ndarray, u:
     return bracketed_newton(residual, u)
 
 
-def keyframe_times(path: Path, speed: SpeedCurve, pins: Iterable[Pin] = ()) -> np.ndarray:
+def keyframe_times(path: MotionPath, speed: SpeedCurve, pins: Iterable[Pin] = ()) -> np.ndarray:
     """Arrival time of every interpolated keyframe, in order: ``(K,)``
     normalized times (docs/mathematics.md, "Keyframe times").  The first keyframe
     arrives at exactly 0 and the last at exactly 1; on a path of length 0

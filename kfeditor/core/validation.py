@@ -40,7 +40,7 @@ from kfeditor.core.jsonread import (
     format_location,
     plain_json,
 )
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.point_input import COORD_LIMIT
 from kfeditor.core.scene_object import SceneObject
 from kfeditor.core.speed_validity import problems as speed_problems
@@ -264,7 +264,7 @@ def _section(problem: Problem) -> str:
 def _held_pins(S: np.ndarray, path_parts, pins_raw, problems: list[Problem], pre: str = ""):
     """Check the pins against the path and heal the pinned distances.
     Returns (speed points to check, the built path, the pins sorted)."""
-    path = Path(path_parts[0], alpha=path_parts[1])
+    path = MotionPath(path_parts[0], alpha=path_parts[1])
     pins = tuple(pn.Pin(int(p["keyframe"]), int(p["point"])) for p in pins_raw)
     names = [f"{pre}speed.pins[{k}]" for k in range(len(pins))]
     probs = pn.structure_problems(pins, path.n_points, len(S), path.length, names)
@@ -460,7 +460,7 @@ def _plain_object(o) -> bool:
     path = o.get("path", {})
     if type(path) is not dict or not path.keys() <= {"alpha", "points"}:
         return False
-    if ("alpha" in path and not _unit_number(path["alpha"])) or \
+    if ("alpha" in path and not _unit_number(path["alpha"])) or\
             ("points" in path and not (type(path["points"]) is list and len(path["points"]) not in (1, 2))):
         return False
     speed = o.get("speed", {})

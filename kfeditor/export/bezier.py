@@ -21,7 +21,7 @@ from kfeditor.core.bezier import bernstein, cubic_derivatives, cubic_points, spl
 from kfeditor.core.catmull_rom import norms  # hypot-safe lengths (tiny paths)
 
 if TYPE_CHECKING:
-    from kfeditor.core.path import Path
+    from kfeditor.core.path import MotionPath
 
 __all__ = ["cubic_derivatives", "cubic_lengths", "cubic_points", "params_at_length_fraction", "path_bounds",
            "points_at_length_fraction", "solve_ease", "solve_monotone", "split"]
@@ -124,7 +124,7 @@ def solve_monotone(values: Callable[[float], float], target: float, lo: float = 
     return hi
 
 
-def path_bounds(path: Path) -> tuple[float, float, float, float]:
+def path_bounds(path: MotionPath) -> tuple[float, float, float, float]:
     """Bounding box (scene units) of the virtual keyframes and every Bezier
     control point of the path (which contain the curve)."""
     pts = [np.asarray(path.points, dtype=np.float64).reshape(-1, 2)]

@@ -39,10 +39,10 @@ from kfeditor.core.view import fit_box
 from kfeditor.export.bezier import path_bounds
 
 if TYPE_CHECKING:
-    from kfeditor.core.path import Path
+    from kfeditor.core.path import MotionPath
     from kfeditor.core.scene import Scene, SceneObject
 
-Source = Union["Path", "SceneObject", "Scene", Sequence["SceneObject"]]
+Source = Union["MotionPath", "SceneObject", "Scene", Sequence["SceneObject"]]
 
 
 def num(v: float) -> str:
@@ -51,9 +51,9 @@ def num(v: float) -> str:
     return "0.0" if r == "-0.0" else r
 
 
-def path_data(path: Path) -> str:
+def path_data(path: MotionPath) -> str:
     """The ``d`` attribute: ``M`` to the first keyframe then one ``C`` per
-    segment with ``Path.bezier_segments()``'s control points.  ``""`` for
+    segment with ``MotionPath.bezier_segments()``'s control points.  ``""`` for
     an empty path."""
     if path.n_points == 0:
         return ""
@@ -67,7 +67,7 @@ def path_data(path: Path) -> str:
     return " ".join(out)
 
 
-def view_box(path: Path | Sequence[Path], pad_fraction: float = 0.05) -> tuple[float, float, float, float]:
+def view_box(path: MotionPath | Sequence[MotionPath], pad_fraction: float = 0.05) -> tuple[float, float, float, float]:
     """``(x, y, w, h)``: bounds of the control points (virtual keyframes
     included) and all Bezier control points of ``path`` (or of every path
     of a list), plus a margin of ``pad_fraction`` of the larger side (50
@@ -100,7 +100,7 @@ def display_size(vw: float, vh: float) -> tuple[float, float]:
     return 1000.0 * (vw / big), 1000.0 * (vh / big)
 
 
-def svg_objects(source: Source) -> list[tuple[int, str, Path]]:
+def svg_objects(source: Source) -> list[tuple[int, str, MotionPath]]:
     """``(index in objects, name, path)`` of what an SVG of ``source`` draws:
     a ``Scene``'s visible objects, a list of objects, one object, or a bare
     ``Path`` (one object ``"object"`` at index 0); objects with an empty
@@ -119,7 +119,7 @@ def svg_objects(source: Source) -> list[tuple[int, str, Path]]:
 def svg_document(source: Source, title: str = "kfeditor path") -> str:
     """The SVG text for ``source``: a ``Scene`` (its visible objects), a list
     of objects (``export --object``), one ``SceneObject``, or a
-    ``kfeditor.core.path.Path`` (as one object ``"object"``, index 0)."""
+    ``kfeditor.core.path.MotionPath`` (as one object ``"object"``, index 0)."""
     items = svg_objects(source)
     vx, vy, vw, vh = view_box([p for _, _, p in items])
     big = max(vw, vh)
@@ -144,7 +144,7 @@ def svg_document(source: Source, title: str = "kfeditor path") -> str:
     return "\n".join(lines) + "\n"
 
 
-def _object_group(k: int, name: str, path: Path, stroke: float, radius: float, unit: float) -> list[str]:
+def _object_group(k: int, name: str, path: MotionPath, stroke: float, radius: float, unit: float) -> list[str]:
     """The lines of one object's ``<g id="obj-K">``: its path, then its markers."""
     o = f"obj-{k}"
     lines = [f'  <g id="{o}" data-name={quoteattr(name)}>',
@@ -174,10 +174,10 @@ def _object_group(k: int, name: str, path: Path, stroke: float, radius: float, u
     return lines
 
 
-def max_bezier_deviation(path: Path, samples_per_segment: int = 64, d: str | None = None) -> float:
+def max_bezier_deviation(path: MotionPath, samples_per_segment: int = 64, d: str | None = None) -> float:
     """Largest distance (scene units) between the Beziers as written in
     ``d`` (parsed back from the text; built here when not given) and
-    ``Path.evaluate`` at the same parameters: checks the conversion and the
+    ``MotionPath.evaluate`` at the same parameters: checks the conversion and the
     number formatting.  Parsed with numpy and compared in blocks of
     segments, so memory stays small for long paths."""
     if path.n_segments == 0:

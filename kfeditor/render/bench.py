@@ -178,8 +178,8 @@ def bench_sprite_objects(n_objects: int = 6, frames: int = 120, size: tuple[int,
             base = scene_with_keyframes(12, seed=i + 1)
             pts = np.array(base.objects[0].path.points) + (0.0, 120.0 * i)
             for name in objs:
-                from kfeditor.core.path import Path
-                o = SceneObject(f"o{i}", Path(pts))
+                from kfeditor.core.path import MotionPath
+                o = SceneObject(f"o{i}", MotionPath(pts))
                 if name == "sprites":
                     kind = kinds[i % len(kinds)]
                     o.sprite = Sprite(kind, image=png) if kind == "image" else Sprite(kind)

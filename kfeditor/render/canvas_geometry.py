@@ -201,7 +201,7 @@ def splice_curve_strip(old: CanvasGeometry, curve: Curve, scale: Scale, px_per_u
     runs: upload just those), None when the whole ``geometry.vertices`` must
     be uploaded (one memcpy; the cost was the tessellation, not the bytes).
     Returns ``(old, [])`` when no point moved (a new revision of the same
-    points: :meth:`~kfeditor.core.path.Path.settle`).
+    points: :meth:`~kfeditor.core.path.MotionPath.settle`).
     Returns None (nothing to splice) when not applicable: other point count
     or alpha, an end or handle involved, duplicate points, an untracked curve
     strip."""

@@ -1,5 +1,5 @@
 """One object per canvas kind: everything in which the Keyframes canvas (a
-:class:`~kfeditor.core.path.Path`) and the Speed Curve canvas (a
+:class:`~kfeditor.core.path.MotionPath`) and the Speed Curve canvas (a
 :class:`~kfeditor.core.speed.SpeedCurve`) differ, behind one small interface
 (:class:`CanvasKind`) that the GL renderer calls without asking which kind
 it has.  Pure numpy, no GL: a kind says *what* to draw (arrays, styles, the
@@ -30,7 +30,7 @@ import numpy as np
 
 from kfeditor.core import catmull_rom as cr
 from kfeditor.core.curve import Curve
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
@@ -230,10 +230,10 @@ class PathCanvas(CanvasKind):
                                            style.VIRTUAL_BORDER),)
         self.line = LineStyle(style.PATH_COLOR, style.PATH_WIDTH_PX * self.px)
 
-    def curve_of(self, scene: Scene | Path) -> Path:
+    def curve_of(self, scene: Scene | MotionPath) -> MotionPath:
         return scene if isinstance(scene, Curve) else scene.path
 
-    def build(self, curve: Path, view: Ortho2D, previous: CanvasGeometry,
+    def build(self, curve: MotionPath, view: Ortho2D, previous: CanvasGeometry,
               window: ViewWindow | None = None) -> CanvasGeometry:
         if window is not None:
             # Vertices relative to the window's centre: float32 then keeps
@@ -256,7 +256,7 @@ class PathCanvas(CanvasKind):
                               style.FEATHER_PX * self.px, style.MITER_LIMIT, track_line=True,
                               dedup_px=style.MARKER_DEDUP_PX * self.px, alpha=curve.alpha)
 
-    def build_many(self, curves: list[Path], view: Ortho2D) -> CanvasGeometry:
+    def build_many(self, curves: list[MotionPath], view: Ortho2D) -> CanvasGeometry:
         """One build of several paths (several objects, drawing order) around
         one origin, the centre of all their points: each path's geometry is
         one of the result's ``parts`` (:func:`merge_geometries`)."""
@@ -268,7 +268,7 @@ class PathCanvas(CanvasKind):
                                 alpha=c.alpha) for c in curves]
         return merge_geometries(parts, origin)
 
-    def update_in_place(self, old: CanvasGeometry, curve: Path, view: Ortho2D
+    def update_in_place(self, old: CanvasGeometry, curve: MotionPath, view: Ortho2D
                         ) -> tuple[CanvasGeometry, list[tuple[int, np.ndarray]] | None] | None:
         return splice_curve_strip(old, curve, _scale(view), view.px_per_unit, self.line, style.FEATHER_PX * self.px,
                                   style.MITER_LIMIT, dedup_px=style.MARKER_DEDUP_PX * self.px, alpha=curve.alpha)
@@ -286,14 +286,14 @@ class PathCanvas(CanvasKind):
     def ring_style(self, virtual: bool) -> tuple[float, int]:
         return super().ring_style(virtual) if virtual else ((style.TEAPOT_SIZE_PX + 10.0) * self.px, CIRCLE)
 
-    def time_item(self, scene: Scene | Path, curve: Path, time: float) -> ObjectPose | None:
+    def time_item(self, scene: Scene | MotionPath, curve: MotionPath, time: float) -> ObjectPose | None:
         pos, angle = self.object_pose(scene, curve, time)
         if pos is None:
             return None
         return ObjectPose(pos, object_rotation(angle) if style.OBJECT_FOLLOWS_HEADING else np.eye(2), angle)
 
     @staticmethod
-    def object_pose(scene: Scene | Path, curve: Path, time: float) -> tuple[np.ndarray | None, float]:
+    def object_pose(scene: Scene | MotionPath, curve: MotionPath, time: float) -> tuple[np.ndarray | None, float]:
         """World position and heading (radians) of the animated object at
         normalized time ``time`` (clamped to [0, 1]); ``(None, 0.0)`` when
         not finite.  When ``scene`` is the bare ``Path``, time is the distance."""

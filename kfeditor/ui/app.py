@@ -153,7 +153,7 @@ class EditorApp:
         ``"<refused>: <reason>"`` (``refused`` defaults to "cannot <label>").
 
         ``defer_rows`` (a frame of a group drag): the path's arc-table rows
-        may wait for queries (``Path.defer_rows``), unless the scene has pins,
+        may wait for queries (``MotionPath.defer_rows``), unless the scene has pins,
         which are checked against complete lengths; any other edit (a pin
         set mid-drag, a typed value) completes the table first."""
         obj = self.scene

@@ -48,7 +48,7 @@ from kfeditor.ui.painter import Painter
 from kfeditor.ui.toolbar import button_w, fit_text, flow, radio_w, text_w, wrap_text
 
 if TYPE_CHECKING:
-    from kfeditor.core.path import Path
+    from kfeditor.core.path import MotionPath
     from kfeditor.core.scene import Scene
     from kfeditor.core.speed import SpeedCurve
     from kfeditor.ui.protocols import App
@@ -101,14 +101,14 @@ class CurveWindow:
         self.menu: dict | None = None     # what the open context menu is about (context_menu)
 
     # -- what the subclass provides -------------------------------------------
-    def curve_of(self, scene: "Scene") -> "Path | SpeedCurve":
+    def curve_of(self, scene: "Scene") -> "MotionPath | SpeedCurve":
         """The curve of ``scene`` this window edits."""
         raise NotImplementedError
 
     def fit(self) -> None:
         raise NotImplementedError
 
-    def curve(self) -> "Path | SpeedCurve":
+    def curve(self) -> "MotionPath | SpeedCurve":
         return self.curve_of(self.app.scene)
 
     def edit(self, label: str, change: Callable[["Scene"], EditResult], refused: str | None = None,

@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from imgui_bundle import imgui
 
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.render import style
 from kfeditor.ui.canvas import rgba32
 from kfeditor.ui.labels import mode_name
@@ -34,16 +34,16 @@ SAMPLES = 24
 DASH_PX = 6.0
 
 
-def segments_polyline(curve: "Path | SpeedCurve", segs: list[int]) -> list[np.ndarray]:
+def segments_polyline(curve: "MotionPath | SpeedCurve", segs: list[int]) -> list[np.ndarray]:
     """World polylines of segments ``segs`` of ``curve`` (segment k uses
     points k..k+3); a path's are evaluated on a local sub-path (its
     coefficient table is not rebuilt for a preview)."""
     if not segs:
         return []
     u = np.linspace(0.0, 1.0, SAMPLES)
-    if isinstance(curve, Path):
+    if isinstance(curve, MotionPath):
         k0, k1 = min(segs), max(segs)
-        sub = Path(np.asarray(curve.points)[k0:k1 + 4], alpha=curve.alpha)
+        sub = MotionPath(np.asarray(curve.points)[k0:k1 + 4], alpha=curve.alpha)
         return [sub.evaluate(np.full(SAMPLES, k - k0), u) for k in segs]
     return [curve.evaluate(np.full(SAMPLES, k), u) for k in segs]
 

@@ -36,7 +36,7 @@ from kfeditor.core.edits import EditResult
 from kfeditor.core.errors import SceneError
 from kfeditor.core.fields import name_key
 from kfeditor.core.look import absolute_image, relative_image, with_image
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import MAX_OBJECTS, Scene, SceneObject
 from kfeditor.core.scene_json import object_dict
 from kfeditor.core.scene_object import unique_name
@@ -69,7 +69,7 @@ def add_operation(with_path: bool, at: int | None = None) -> Operation:
         obj = SceneObject("object")
         if with_path:
             k = len(scene.objects)
-            obj.path = Path(np.array(SHORT_PATH) + np.array([0.0, -40.0 * (k % 6)]))
+            obj.path = MotionPath(np.array(SHORT_PATH) + np.array([0.0, -40.0 * (k % 6)]))
         return scene.add_object(obj, index=None if at is None else at + 1)
     return op
 

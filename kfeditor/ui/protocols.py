@@ -25,7 +25,7 @@ if TYPE_CHECKING:
     from numpy.typing import ArrayLike
 
     from kfeditor.core.edits import EditResult
-    from kfeditor.core.path import Path
+    from kfeditor.core.path import MotionPath
     from kfeditor.core.playback import Playback
     from kfeditor.core.scene import Scene, SceneObject
     from kfeditor.core.speed import SpeedCurve
@@ -102,9 +102,9 @@ class CurveWin(Protocol):
     @selected.setter
     def selected(self, i: int | None) -> None: ...
 
-    def curve(self) -> Path | SpeedCurve: ...
+    def curve(self) -> MotionPath | SpeedCurve: ...
 
-    def curve_of(self, scene: Scene) -> Path | SpeedCurve: ...
+    def curve_of(self, scene: Scene) -> MotionPath | SpeedCurve: ...
 
     def fit(self) -> None: ...
 

@@ -44,7 +44,7 @@ from kfeditor.ui.velocity_strip import HEIGHT_PX as VELOCITY_STRIP_PX
 from kfeditor.ui.velocity_strip import VelocityStrip
 
 if TYPE_CHECKING:
-    from kfeditor.core.path import Path
+    from kfeditor.core.path import MotionPath
     from kfeditor.core.scene import Scene
     from kfeditor.core.scene_object import SceneObject
     from kfeditor.core.speed import SpeedCurve
@@ -92,7 +92,7 @@ class KeyframesWindow(CurveWindow):
         self.grid_label_rects: list = []        # the grid labels drawn last frame (the insert preview avoids them)
         self.empty_hint_shown = False           # the empty path's "what to do" line was drawn
 
-    def curve_of(self, scene: "Scene") -> "Path":
+    def curve_of(self, scene: "Scene") -> "MotionPath":
         return scene.path
 
     def handle_press_special(self) -> bool:

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from kfeditor.core.curve import Curve
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.speed import SpeedCurve
 from tests.tolerances import ROUND_OFF
 
@@ -13,7 +13,7 @@ SPEED_POINTS = [[-0.3, -0.2], [0.0, 0.0], [0.4, 0.25], [1.0, 1.0], [1.3, 1.2]]
 
 
 def curves():
-    return [Path(PATH_POINTS, alpha=0.5), SpeedCurve(SPEED_POINTS)]
+    return [MotionPath(PATH_POINTS, alpha=0.5), SpeedCurve(SPEED_POINTS)]
 
 
 @pytest.mark.parametrize("curve", curves(), ids=["path", "speed"])

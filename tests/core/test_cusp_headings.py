@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pytest
 
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import Scene, load_scene
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.stationary import CUSP_WINDOW
@@ -46,7 +46,7 @@ def line_back_and_forth(theta, r=100.0):
     """Out along heading ``theta`` from the origin to ``r`` and straight back:
     the tangent at the far keyframe is (P3 - P1) / 2 = 0, at distance 0.5."""
     e = np.array([math.cos(theta), math.sin(theta)])
-    return Path([-r * e, 0 * e, r * e, 0 * e, -r * e])
+    return MotionPath([-r * e, 0 * e, r * e, 0 * e, -r * e])
 
 
 def angle_close(got, want, tol=ATOL):
@@ -99,7 +99,7 @@ def test_golden_cusp_scene_at_its_singular_time():
 def test_cusp_inside_a_segment():
     # Collinear along x: x'(u) = 1 + 4u - 6u^2 vanishes at u* = (2 + sqrt 10) / 6
     # inside segment 0, where the path turns back (y is 0 throughout).
-    path = Path([[-1.0, 0.0], [0.0, 0.0], [1.0, 0.0], [-2.0, 0.0], [-3.0, 0.0]])
+    path = MotionPath([[-1.0, 0.0], [0.0, 0.0], [1.0, 0.0], [-2.0, 0.0], [-3.0, 0.0]])
     u = (2.0 + math.sqrt(10.0)) / 6.0
     assert abs(1 + 4 * u - 6 * u * u) < TENS_OF_ULPS
     x_turn = u + 2 * u * u - 2 * u ** 3                  # x(u*), the arc length to the turn
@@ -114,7 +114,7 @@ def test_cusp_inside_a_segment():
 def test_cusp_at_the_start_takes_the_leaving_direction():
     # P0 == P2: the tangent at P1 (distance 0) is (P2 - P0) / 2 = 0.  Leaving,
     # p(u) ~ P1 + a2 u^2 with a2 = 3 (P2 - P1) - m2 = (200, -25).
-    path = Path([[100.0, 0.0], [0.0, 0.0], [100.0, 0.0], [200.0, 50.0]])
+    path = MotionPath([[100.0, 0.0], [0.0, 0.0], [100.0, 0.0], [200.0, 50.0]])
     leaving = math.atan2(-25.0, 200.0)
     d = np.concatenate([[0.0, 5e-324, 1e-300], ulps_around(0.0)[1:], np.array([0.5, 0.9]) * CUSP_WINDOW])
     assert angle_close(path.angle_at_distance(d), leaving)
@@ -126,7 +126,7 @@ def test_cusp_at_the_start_takes_the_leaving_direction():
 def test_cusp_at_the_end_takes_the_arriving_direction():
     # P3 == P1: the tangent at P2 (distance 1) vanishes; p''(1) = 2 m1 + 6 (P1 - P2)
     # with m1 = (P2 - P0) / 2 = (100, 15): (-400, 30), arriving along (400, -30).
-    path = Path([[-100.0, -30.0], [0.0, 0.0], [100.0, 0.0], [0.0, 0.0]])
+    path = MotionPath([[-100.0, -30.0], [0.0, 0.0], [100.0, 0.0], [0.0, 0.0]])
     arriving = math.atan2(-30.0, 400.0)
     d = np.concatenate([ulps_around(1.0), 1.0 - np.array([0.5, 0.9]) * CUSP_WINDOW])
     assert angle_close(path.angle_at_distance(d), arriving)
@@ -138,7 +138,7 @@ def test_coincident_keyframe_turn_arrives_from_the_previous_segment():
     # the segment before (along +x), not the one leaving (along -x).
     pts = [[-100.0, 0.0], [0.0, 0.0], [100.0, 0.0], [100.0, 0.0], [0.0, 0.0], [-100.0, 0.0]]
     for alpha in (0.5, 1.0):
-        path = Path(pts, alpha)
+        path = MotionPath(pts, alpha)
         seg = path.segment_lengths
         assert seg[1] == 0.0
         d = path.cumulative_lengths[1] / path.length
@@ -148,7 +148,7 @@ def test_coincident_keyframe_turn_arrives_from_the_previous_segment():
 
 def test_a_smooth_path_has_no_stationary_points():
     k = np.arange(12, dtype=np.float64)
-    path = Path(np.stack([k * 30.0, 20.0 * np.sin(k)], axis=1))
+    path = MotionPath(np.stack([k * 30.0, 20.0 * np.sin(k)], axis=1))
     assert len(path.arc_table.stationary_points()[0]) == 0
 
 
@@ -206,7 +206,7 @@ def test_random_turn_backs_arrive_the_way_they_came(alpha):
         P = np.cumsum(rng.normal(0, 30, (9, 2)), axis=0)
         j = int(rng.integers(2, 6))
         P[j + 1] = P[j - 1]
-        path = Path(P, alpha)
+        path = MotionPath(P, alpha)
         d = path.cumulative_lengths[j - 1] / path.length
         got = path.angle_at_distance(np.concatenate([ulps_around(d), window_around(d)]))
         assert np.all(got == got[0]), got

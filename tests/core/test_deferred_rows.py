@@ -1,4 +1,4 @@
-"""Deferred arc-table rows (``Path.defer_rows``, ``ArcTable.update_segment_set(defer=True)``):
+"""Deferred arc-table rows (``MotionPath.defer_rows``, ``ArcTable.update_segment_set(defer=True)``):
 an edit measures the lengths it changed (``build_lengths``) and fits rows only
 where a query lands; every answer stays within the table's tolerance, and
 settling gives the complete table."""
@@ -8,7 +8,7 @@ import pytest
 from kfeditor.core import arc_rows as ar
 from kfeditor.core import catmull_rom as cr
 from kfeditor.core import group_edits as ge
-from kfeditor.core.path import DEFER_MIN, Path
+from kfeditor.core.path import DEFER_MIN, MotionPath
 from tests.tolerances import ANGLE, ARC_ROW, DISTANCE, ROW_REMEASURE
 
 
@@ -17,13 +17,13 @@ def wavy(n: int) -> np.ndarray:
     return np.stack([np.linspace(-600, 600, n + 2), 200 * np.sin(t) + 40 * np.sin(7.3 * t)], axis=1)
 
 
-def spiky(alpha: float = 0.0, n: int = 2000, lift=(-5.0, 40.0)) -> tuple[Path, np.ndarray]:
+def spiky(alpha: float = 0.0, n: int = 2000, lift=(-5.0, 40.0)) -> tuple[MotionPath, np.ndarray]:
     """Every 10th keyframe lifted far off neighbours 0.6 apart: a near-cusp
     (the speed dips almost to 0) next to each, the hard case for lengths."""
     P = wavy(n)
     idx = np.arange(5, n - 3, 10)
     P[idx] += lift
-    return Path(P, alpha), idx
+    return MotionPath(P, alpha), idx
 
 
 def row_lengths(C: np.ndarray, segs: np.ndarray, tol: float) -> np.ndarray:
@@ -123,7 +123,7 @@ def test_settle_moves_the_revision_on_when_it_changed_the_table():
     r = lazy.revision
     lazy.settle()                                            # nothing left to complete
     assert lazy.revision == r
-    plain = Path(eager.points)
+    plain = MotionPath(eager.points)
     assert plain.length > 0
     plain.settle()                                           # a path that never deferred
     assert plain.revision == 0
@@ -132,7 +132,7 @@ def test_settle_moves_the_revision_on_when_it_changed_the_table():
 def test_a_deferred_table_finds_the_cusps():
     P = np.array([[0, 0], [0, 0], [10, 0], [20, 0], [10, 0], [10, 10], [10, 20], [20, 20], [20, 20]] * 30, float)
     P += np.repeat(np.arange(30)[:, None] * [0.0, 40.0], 9, axis=0)
-    eager, lazy = Path(P), Path(P)
+    eager, lazy = MotionPath(P), MotionPath(P)
     assert eager.length > 0 and lazy.length > 0       # tables built before the edits
     lazy.defer_rows = True
     idx = np.arange(2, len(P) - 3, 6)                  # separate ranges, >= DEFER_MIN segments
@@ -213,7 +213,7 @@ def test_no_arc_length_moves_under_a_query_so_cusp_headings_hold():
         P[k + 1] = P[k] + (-3.0, 0.0)
     moved = np.unique(np.concatenate([idx, cusps - 1, cusps, cusps + 1]))
     for trial in range(6):
-        eager, lazy = Path(P), Path(P)
+        eager, lazy = MotionPath(P), MotionPath(P)
         assert eager.length > 0 and lazy.length > 0
         lazy.defer_rows = True
         off = np.random.default_rng(trial).normal(size=2) * (1.0, 3.0)
@@ -232,7 +232,7 @@ def test_a_query_on_a_deferred_table_moves_no_length():
     # 1e-12 L window.  Rows with their own lengths move them thousands of ulps.
     from kfeditor.core import timing
     eager, lazy, idx = _pair()
-    other = Path(lazy.points)
+    other = MotionPath(lazy.points)
     assert other.length > 0
     other.defer_rows = True
     for p in (eager, lazy, other):

@@ -4,17 +4,17 @@ the same rows as one call."""
 import numpy as np
 
 from kfeditor.core import arc_rows
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from tests.tolerances import ARC_ROW, ROUND_OFF
 
 
-def spiky_path() -> Path:
+def spiky_path() -> MotionPath:
     # 600 keyframes 0.7 apart, every 10th pulled 40 units off the line: the
     # near-cusps need many rows per segment (several split levels)
     x = np.arange(602) * 0.7
     y = np.sin(x / 20.0) * 30.0
     y[2:600:10] += 40.0
-    return Path(np.stack([x, y], axis=1))
+    return MotionPath(np.stack([x, y], axis=1))
 
 
 def test_chunked_fit_gives_the_same_rows(monkeypatch):

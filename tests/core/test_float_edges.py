@@ -9,7 +9,7 @@ import pytest
 
 from kfeditor.core import catmull_rom as cr
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.point_input import project_on_chords
 from kfeditor.core.scene import Scene
 from kfeditor.core.speed import SpeedCurve
@@ -33,7 +33,7 @@ TIMES = np.array([0.0, 0.137, 0.291, 0.4443, 0.6071, 0.7719, 0.913, 1.0])
 def _chordal_near(eps, direction=(0.0, 1.0)):
     """A chordal path whose second keyframe sits ``eps`` from the first."""
     d = np.asarray(direction, dtype=np.float64)
-    return Path([[0, 0], [0, 0], list(d * eps), [100, 0], [200, 0], [200, 0]], 1.0)
+    return MotionPath([[0, 0], [0, 0], list(d * eps), [100, 0], [200, 0], [200, 0]], 1.0)
 
 
 # -- norms ----------------------------------------------------------------
@@ -69,8 +69,8 @@ def test_chordal_point_1e_170_from_its_neighbour_has_the_exact_length():
 @pytest.mark.parametrize("scale", [1e-170, 1e-300, 1e-310, 2.0 ** -1040])
 def test_a_scaled_scene_moves_like_the_original(alpha, scale):
     """Keyframes 1e-170 apart gave path_length 0; subnormal ones crashed."""
-    ref = Scene(Path(BASE, alpha), SpeedCurve(EASE))
-    tiny = Scene(Path(BASE * scale, alpha), SpeedCurve(EASE))
+    ref = Scene(MotionPath(BASE, alpha), SpeedCurve(EASE))
+    tiny = Scene(MotionPath(BASE * scale, alpha), SpeedCurve(EASE))
     L0, L = ref.path_length, tiny.path_length
     assert L > 0
     # the coordinates themselves carry less precision in the subnormal range
@@ -91,8 +91,8 @@ def test_power_of_two_scale_gives_exactly_scaled_lengths():
     """A tiny path is measured scaled up by a power of two: exact, so a path
     scaled by 2**-700 has exactly 2**-700 times the length."""
     for alpha in (0.0, 0.5):
-        a = Path(BASE, alpha).length
-        b = Path(BASE * 2.0 ** -700, alpha).length
+        a = MotionPath(BASE, alpha).length
+        b = MotionPath(BASE * 2.0 ** -700, alpha).length
         assert b == math.ldexp(a, -700)
 
 
@@ -100,24 +100,24 @@ def test_edits_of_a_tiny_path_rebuild_consistently():
     """Partial rebuilds (a drag) on a tiny path, and a drag that makes it
     ordinary-sized again, agree with a path built from scratch."""
     s = 1e-310
-    path = Path(BASE * s, 0.5)
+    path = MotionPath(BASE * s, 0.5)
     assert path.length > 0
     path.move(3, BASE[3] * s + [7e-311, -2e-311])
-    fresh = Path(path.points.copy(), 0.5)
+    fresh = MotionPath(path.points.copy(), 0.5)
     assert path.length == pytest.approx(fresh.length, rel=ROUND_OFF)
     path.move(3, [250.0, 40.0])            # one point far away: ordinary size now
-    fresh = Path(path.points.copy(), 0.5)
+    fresh = MotionPath(path.points.copy(), 0.5)
     assert path.length == pytest.approx(fresh.length, rel=ROUND_OFF) and path.length > 200
     d = np.array([0.1, 0.37, 0.62, 0.9])
     np.testing.assert_allclose(path.position_at_distance(d), fresh.position_at_distance(d),
                                rtol=0, atol=POSITION_TIGHT * fresh.length)
     path.move(3, BASE[3] * s)                 # and back to tiny
-    back = Path(BASE * s, 0.5)
+    back = MotionPath(BASE * s, 0.5)
     assert path.length == pytest.approx(back.length, rel=ROUND_OFF)
 
 
 def test_subnormal_chord_inside_an_ordinary_path_stays_finite():
-    p = Path([[0, 0], [0, 0], [0, 1e-310], [100, 0], [200, 0], [200, 0]], 1.0)
+    p = MotionPath([[0, 0], [0, 0], [0, 1e-310], [100, 0], [200, 0], [200, 0]], 1.0)
     assert p.length == pytest.approx(210.2031171666, rel=1e-10)
     s = np.array([0.0, 3e-311, 1e-310, 2e-310, 1.0, 50.0, p.length])
     pos = p.position_at_arclength(s)
@@ -133,7 +133,7 @@ def test_hit_testing_works_on_tiny_chords():
     i, dist = project_on_chords(A, B, np.array([4e-171, 1e-171]))
     assert i == 0 and dist == pytest.approx(1e-171, rel=ROUND_OFF)
     s = 1e-170
-    path = Path(BASE * s)
+    path = MotionPath(BASE * s)
     assert path.nearest_point_index(BASE[2] * s + [1e-172, 0], radius=1e-171) == 2
     assert path.nearest_point_index(BASE[2] * s + [1e-170, 0], radius=1e-171) is None
     # insert into the segment between keyframes 2 and 3 of the tiny path
@@ -152,7 +152,7 @@ P_NEAR = np.array([[-200.0, -90.0], [-80.0, -60.0], [0.0, 0.0], [90.0, -80.0], [
 def _moved(alpha, direction, eps):
     P = P_NEAR.copy()
     P[3] = P[2] + np.asarray(direction, dtype=np.float64) * eps
-    return Scene(Path(P, alpha), SpeedCurve(EASE))
+    return Scene(MotionPath(P, alpha), SpeedCurve(EASE))
 
 
 @pytest.mark.parametrize("alpha", [0.0, 0.5, 0.9])

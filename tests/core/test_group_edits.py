@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from kfeditor.core import group_edits as ge
 from kfeditor.core import timed_edits as te
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import Scene
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.speed_validity import invalid_segments
@@ -18,7 +18,7 @@ XS = np.arange(-1, 9) * 100.0
 
 
 def line_scene():
-    return Scene(Path(np.column_stack([XS, np.zeros_like(XS)])))
+    return Scene(MotionPath(np.column_stack([XS, np.zeros_like(XS)])))
 
 
 def snap(sc):
@@ -123,7 +123,7 @@ def test_random_group_edits_keep_the_speed_curve_valid(edits):
     for e in edits:
         before = snap(sc)
         if e[0] in ("move", "nudge"):
-            r = ge.drag_speed_points(sc, e[1], (e[2], e[3]), precision=1e-4) if e[0] == "move" \
+            r = ge.drag_speed_points(sc, e[1], (e[2], e[3]), precision=1e-4) if e[0] == "move"\
                 else ge.move_speed_points(sc, e[1], (e[2], e[3]))
         elif e[0] == "paste":
             r = ge.paste_speed_points(sc, e[1])

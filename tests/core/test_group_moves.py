@@ -3,7 +3,7 @@ rebuild (several ranges at once), with the same result as a fresh build."""
 import numpy as np
 import pytest
 
-from kfeditor.core.path import Path, _merge_ranges
+from kfeditor.core.path import MotionPath, _merge_ranges
 from tests.tolerances import POSITION_TIGHT, ROUND_OFF
 
 
@@ -20,7 +20,7 @@ def test_ranges_merge_sorted_and_clipped():
 @pytest.mark.parametrize("pattern", ["scattered", "contiguous", "ends", "far"])
 def test_group_move_matches_a_fresh_build(pattern):
     P = walk(400, 1)
-    path = Path(P, 0.5)
+    path = MotionPath(P, 0.5)
     _ = path.length
     rng = np.random.default_rng(2)
     idx = {"scattered": rng.choice(400, 60, replace=False),
@@ -35,7 +35,7 @@ def test_group_move_matches_a_fresh_build(pattern):
     assert path.full_rebuilds == before and path.partial_rebuilds >= 1   # no full rebuild
     Q = P.copy()
     Q[idx] = new
-    fresh = Path(Q, 0.5)
+    fresh = MotionPath(Q, 0.5)
     np.testing.assert_allclose(path.segment_lengths, fresh.segment_lengths, rtol=ROUND_OFF)
     d = np.linspace(0, 1, 2001)
     np.testing.assert_allclose(path.position_at_distance(d), fresh.position_at_distance(d),
@@ -43,7 +43,7 @@ def test_group_move_matches_a_fresh_build(pattern):
 
 
 def test_group_move_refuses_bad_input_and_changes_nothing():
-    path = Path(walk(10, 3))
+    path = MotionPath(walk(10, 3))
     P = path.points.copy()
     assert not path.move_many([2, 20], [[0, 0], [1, 1]]).ok
     assert not path.move_many([2], [[np.nan, 0]]).ok
@@ -53,11 +53,11 @@ def test_group_move_refuses_bad_input_and_changes_nothing():
 
 def test_successive_group_moves_accumulate_ranges():
     P = walk(300, 4)
-    path = Path(P)
+    path = MotionPath(P)
     _ = path.length
     path.move_many([10, 200], P[[10, 200]] + 3.0)
     path.move_many([120], P[[120]] - 2.0)        # before any query: the ranges add up
     Q = P.copy()
     Q[[10, 200]] += 3.0
     Q[120] -= 2.0
-    np.testing.assert_allclose(path.segment_lengths, Path(Q).segment_lengths, rtol=ROUND_OFF)
+    np.testing.assert_allclose(path.segment_lengths, MotionPath(Q).segment_lengths, rtol=ROUND_OFF)

@@ -4,7 +4,7 @@ direction wherever the path's speed |P'(u)| is at least 1e-3 of its length
 import numpy as np
 import pytest
 
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import Scene
 from tests.tolerances import ANGLE, HEADING_TANGENT_MIN
 
@@ -16,7 +16,7 @@ from .reference import seg_lengths, tangent_at_arclength
 def test_angle_within_1e_6_where_the_path_moves(alpha, seed):
     rng = np.random.default_rng(seed)
     P = np.cumsum(rng.normal(0, 100, (9, 2)), axis=0)
-    scene = Scene(Path(P, alpha))
+    scene = Scene(MotionPath(P, alpha))
     C = scene.path.coefficients
     lengths = seg_lengths(C)
     L = lengths.sum()

@@ -6,7 +6,7 @@ import tracemalloc
 import numpy as np
 
 from kfeditor.core import arc_rows as A
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from tests.tolerances import ROUND_OFF
 
 
@@ -19,11 +19,11 @@ def walk(n, seed=3, turn=0.35):
 
 def test_chunked_build_equals_one_build(monkeypatch):
     P = walk(3000)
-    whole = Path(P)
+    whole = MotionPath(P)
     monkeypatch.setattr(A, "BUILD_CHUNK", 10 ** 9)
     L_whole = whole.length
     monkeypatch.setattr(A, "BUILD_CHUNK", 256)
-    chunked = Path(P)
+    chunked = MotionPath(P)
     assert chunked.length == L_whole          # same tolerance, same rows
     assert chunked.arc_table.n_rows == whole.arc_table.n_rows
     d = np.linspace(0.0013, 0.9987, 997)
@@ -31,7 +31,7 @@ def test_chunked_build_equals_one_build(monkeypatch):
                                rtol=0, atol=ROUND_OFF * L_whole)
     # an edit's partial rebuild (few segments) still works on the chunked table
     chunked.move(1500, P[1500] + [3.0, -2.0])
-    fresh = Path(chunked.points.copy())
+    fresh = MotionPath(chunked.points.copy())
     assert abs(chunked.length - fresh.length) <= ROUND_OFF * fresh.length
 
 
@@ -41,7 +41,7 @@ def test_arc_table_build_peak_memory_is_bounded():
     P = walk(40002)
     tracemalloc.start()
     try:
-        path = Path(P)
+        path = MotionPath(P)
         assert path.length > 0
         _cur, peak = tracemalloc.get_traced_memory()
     finally:

@@ -17,7 +17,7 @@ from hypothesis import strategies as st
 import kfeditor
 from kfeditor.cli import main
 from kfeditor.core.history import History
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import MAX_OBJECTS, Scene, SceneObject, load_scene
 from kfeditor.core.speed import SpeedCurve
 from tests.tolerances import POSITION_TIGHT, ROUND_OFF, ULPS
@@ -270,7 +270,7 @@ def test_undo_of_object_edits_restores_exactly_and_keeps_instances():
     ball, shadow = s.objects
     s.delete_object(0)
     h.commit(s.snapshot(), "delete")
-    s.add_object(SceneObject("new", Path([[0, 0], [1, 1], [2, 0]])))
+    s.add_object(SceneObject("new", MotionPath([[0, 0], [1, 1], [2, 0]])))
     h.commit(s.snapshot(), "add")
     s.restore(h.undo())
     s.restore(h.undo())
@@ -416,7 +416,7 @@ def test_velocity_at_the_span_ends_is_the_limit_from_inside():
 
 
 def test_a_detached_object_uses_the_default_timeline():
-    o = SceneObject("o", Path([[0, 0], [0, 0], [1, 0], [1, 0]]), SpeedCurve(EASE))
+    o = SceneObject("o", MotionPath([[0, 0], [0, 0], [1, 0], [1, 0]]), SpeedCurve(EASE))
     assert (o.frames, o.fps, o.loop) == (120, 60.0, "loop")
     assert o.velocity_at([0.5]).shape == (1,)
 
@@ -434,7 +434,7 @@ def test_one_problem_is_one_line(data, location):
 
 
 def test_a_refused_number_is_said_once_where_it_is():
-    text = '{"format": "kfeditor-scene", "version": 2, "animation": {"frames": 1e400},' \
+    text = '{"format": "kfeditor-scene", "version": 2, "animation": {"frames": 1e400},'\
            ' "objects": [{"name": "a", "span": [0, 1e400]}]}'
     from kfeditor.core.jsonread import parse_json_bytes
     data, clean = parse_json_bytes(text.encode())

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from kfeditor.core import catmull_rom as cr
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from tests.core import reference as ref
 from tests.tolerances import ARC_ROW, COORD_ROUND_OFF, HEADING_FINITE_DIFF, POSITION_TIGHT, ROUND_OFF
 
@@ -37,7 +37,7 @@ def test_uniform_matches_closed_form_matrix():
 @pytest.mark.parametrize("alpha", [0.0, 0.25, 0.5, 1.0])
 def test_interpolates_keyframes_and_bezier_is_exact(alpha):
     P = walk(12, rng_for("test_interpolates_keyframes_and_bezier_is_exact"))
-    path = Path(P, alpha)
+    path = MotionPath(P, alpha)
     C = path.coefficients
     assert np.allclose(path.evaluate(np.arange(len(C)), np.zeros(len(C))), P[1:-2])
     assert np.allclose(path.evaluate(np.arange(len(C)), np.ones(len(C))), P[2:-1])
@@ -45,7 +45,7 @@ def test_interpolates_keyframes_and_bezier_is_exact(alpha):
     u = np.linspace(0, 1, 11)
     for k in range(len(C)):
         b = B[k]
-        bez = ((1 - u) ** 3)[:, None] * b[0] + (3 * (1 - u) ** 2 * u)[:, None] * b[1] \
+        bez = ((1 - u) ** 3)[:, None] * b[0] + (3 * (1 - u) ** 2 * u)[:, None] * b[1]\
             + (3 * (1 - u) * u ** 2)[:, None] * b[2] + (u ** 3)[:, None] * b[3]
         assert np.allclose(bez, cr.evaluate(C[k], u), atol=COORD_ROUND_OFF)
 
@@ -71,7 +71,7 @@ def test_centripetal_matches_barry_goldman_pyramid():
 
 def test_straight_line_exact_length_and_positions():
     P = np.array([[-1.0, 0.0], [0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [3.0, 0.0]])
-    path = Path(P)
+    path = MotionPath(P)
     assert path.length == pytest.approx(2.0, abs=ROUND_OFF)
     d = np.linspace(0, 1, 101)
     pos = path.position_at_distance(d)
@@ -80,7 +80,7 @@ def test_straight_line_exact_length_and_positions():
     # Unequal spacing: still on the line, still arc-length exact (not u).
     # Tangents within Fritsch-Carlson's bound, so each segment is monotone.
     P2 = np.array([[-1.0, -1.0], [0.0, 0.0], [1.0, 1.0], [2.5, 2.5], [4.0, 4.0]])
-    path2 = Path(P2)
+    path2 = MotionPath(P2)
     assert path2.length == pytest.approx(2.5 * math.sqrt(2), rel=ROUND_OFF)
     pos2 = path2.position_at_distance(d)
     assert np.allclose(pos2, np.stack([2.5 * d, 2.5 * d], 1), atol=COORD_ROUND_OFF)
@@ -103,18 +103,18 @@ def _check_against_reference(path, n_queries=60, rel=POSITION_TIGHT, rng=None):
 
 @pytest.mark.parametrize("alpha", [0.0, 0.5, 1.0, 0.3])
 def test_random_walk_against_dense_quadrature(alpha):
-    _check_against_reference(Path(walk(20, rng_for("test_random_walk_against_dense_quadrature")), alpha))
+    _check_against_reference(MotionPath(walk(20, rng_for("test_random_walk_against_dense_quadrature")), alpha))
 
 
 def test_loops():
     # Wild random points: uniform Catmull-Rom loops between them.
-    _check_against_reference(Path(rng_for("loops").uniform(-500, 500, (12, 2))))
+    _check_against_reference(MotionPath(rng_for("loops").uniform(-500, 500, (12, 2))))
 
 
 def test_cusp_collinear_reversal():
     # x'(u) = 0 inside segment 0 with y == 0: a true cusp (speed 0).
     P = np.array([[-1.0, 0.0], [0.0, 0.0], [1.0, 0.0], [-2.0, 0.0], [-3.0, 0.0]])
-    path = Path(P)
+    path = MotionPath(P)
     C = path.coefficients
     sp = ref.seg_speed(C[0], np.linspace(0, 1, 2001))
     assert sp.min() < 1e-2
@@ -124,14 +124,14 @@ def test_cusp_collinear_reversal():
 def test_cusp_2d():
     # A symmetric 2D cusp: P0 == P3 makes both derivative components vanish together.
     P = np.array([[0.0, 0.0], [-1.0, 1.0], [1.0, 1.0], [0.0, 0.0], [0.0, -1.0]])
-    path = Path(P)
+    path = MotionPath(P)
     _check_against_reference(path)
 
 
 @pytest.mark.parametrize("alpha", [0.0, 0.5, 1.0])
 def test_coincident_points_stay_finite(alpha):
     P = np.array([[0.0, 0.0], [0.0, 0.0], [10.0, 0.0], [10.0, 0.0], [10.0, 0.0], [20.0, 5.0], [20.0, 5.0]])
-    path = Path(P, alpha)
+    path = MotionPath(P, alpha)
     assert np.all(np.isfinite(path.coefficients))
     assert math.isfinite(path.length)
     pos = path.position_at_distance(np.linspace(0, 1, 50))
@@ -141,30 +141,30 @@ def test_coincident_points_stay_finite(alpha):
 
 
 def test_one_and_two_keyframes_and_empty():
-    empty = Path()
+    empty = MotionPath()
     assert empty.length == 0.0 and empty.n_keyframes == 0
     assert np.all(np.isnan(empty.position_at_distance([0.0, 0.5])))
-    one = Path([[3.0, 4.0]] * 3)
+    one = MotionPath([[3.0, 4.0]] * 3)
     assert one.length == 0.0 and one.n_keyframes == 1
     assert np.array_equal(one.position_at_distance([0, 0.5, 1]), [[3, 4]] * 3)
     assert np.array_equal(one.angle_at_distance([0.3]), [0.0])
-    two = Path([[-1.0, 0.0], [0.0, 0.0], [5.0, 0.0], [6.0, 0.0]])
+    two = MotionPath([[-1.0, 0.0], [0.0, 0.0], [5.0, 0.0], [6.0, 0.0]])
     assert two.length == pytest.approx(5.0, rel=ROUND_OFF)
     assert np.allclose(two.position_at_distance([0.5]), [[2.5, 0.0]], atol=COORD_ROUND_OFF)
     assert np.allclose(two.angle_at_distance([0.5]), [0.0])
     with pytest.raises(ValueError):
-        Path([[0, 0], [1, 1]])
+        MotionPath([[0, 0], [1, 1]])
 
 
 def test_ends_are_exact():
     P = walk(30, rng_for("test_ends_are_exact"))
-    path = Path(P, 0.5)
+    path = MotionPath(P, 0.5)
     e = path.position_at_distance([0.0, 1.0])
     assert np.array_equal(e[0], P[1]) and np.array_equal(e[1], P[-2])
 
 
 def test_ten_thousand_keyframes_accuracy():
-    path = Path(walk(10_002, np.random.default_rng(7)))
+    path = MotionPath(walk(10_002, np.random.default_rng(7)))
     C = path.coefficients
     L = path.length
     # Reference on a handful of segments only (the reference is slow).
@@ -185,7 +185,7 @@ def test_ten_thousand_keyframes_accuracy():
 
 def test_angle_is_tangent_heading():
     P = walk(10, rng_for("test_angle_is_tangent_heading"))
-    path = Path(P)
+    path = MotionPath(P)
     d = np.linspace(0.01, 0.99, 25)
     ang = path.angle_at_distance(d)
     eps = 1e-7
@@ -215,20 +215,20 @@ def test_tighter_tolerance_is_never_worse():
 
 def test_subdivision_counts_formula_and_cap():
     P = np.array([[0.0, 0.0], [10.0, 0.0], [20.0, 0.0], [26.0, 0.0], [30.0, 0.0]])
-    path = Path(P)
+    path = MotionPath(P)
     counts = path.subdivision_counts(2.0)
     # (|K0K1| + 4|K1K2| + |K2K3|) / 6 in pixels at 2 px/unit.
     assert list(counts) == [math.ceil((20 + 80 + 12) / 6), math.ceil((20 + 48 + 8) / 6)]
     assert path.subdivision_counts(1e-6).tolist() == [1, 1]
     assert path.subdivision_counts(1e9).max() <= 512
-    big = Path(walk(10_002, rng_for("test_subdivision_counts_formula_and_cap")))
+    big = MotionPath(walk(10_002, rng_for("test_subdivision_counts_formula_and_cap")))
     assert big.subdivision_counts(1e9).sum() <= 1_000_000
     assert len(path.polyline(2.0)) == counts.sum() + 1
 
 
 def test_incremental_move_equals_fresh_build():
     P = walk(2_000, np.random.default_rng(3))
-    path = Path(P)
+    path = MotionPath(P)
     _ = path.length
     full_before = path.full_rebuilds
     path.move(1000, P[1000] + [5.0, -3.0])
@@ -236,13 +236,13 @@ def test_incremental_move_equals_fresh_build():
     d = np.random.default_rng(1).random(2000)
     got = path.position_at_distance(d)
     assert path.full_rebuilds == full_before and path.partial_rebuilds >= 1
-    fresh = Path(path.points.copy())
+    fresh = MotionPath(path.points.copy())
     assert fresh.length == pytest.approx(path.length, rel=ROUND_OFF)
     assert np.abs(fresh.position_at_distance(d) - got).max() <= POSITION_TIGHT * path.length
 
 
 def test_points_view_is_read_only():
-    path = Path(walk(5, rng_for("test_points_view_is_read_only")))
+    path = MotionPath(walk(5, rng_for("test_points_view_is_read_only")))
     with pytest.raises(ValueError):
         path.points[0, 0] = 1.0
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from kfeditor.core import catmull_rom as cr
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import Scene
 from kfeditor.core.speed import SpeedCurve
 from tests.tolerances import ANGLE_TIGHT, POSITION_TIGHT, ROUND_OFF, ULPS
@@ -15,12 +15,12 @@ from .reference import exact_distance
 
 
 def test_heading_is_exact_at_the_ends_and_accurate_inside():
-    p = Path([[0, 0], [1, 1], [2, 0], [3, 1]])
+    p = MotionPath([[0, 0], [1, 1], [2, 0], [3, 1]])
     a = p.angle_at_distance([0.0, 1.0])
     assert a[0] == 0.0 and abs(a[1]) < ULPS
     rng = np.random.default_rng(4)
     P = np.cumsum(rng.normal(0, 30, (30, 2)), 0)
-    path = Path(P)
+    path = MotionPath(P)
     C = path.coefficients
     # Headings at the keyframes themselves (row ends): exact tangent of the cubic.
     cum = path.cumulative_lengths
@@ -32,16 +32,16 @@ def test_heading_is_exact_at_the_ends_and_accurate_inside():
 
 def test_heading_where_the_cubic_stops_at_a_coincident_point():
     for pts in ([(0, -1), (0, 0), (0, 1), (0, 1), (0, 2)], [(0, -1), (0, 0), (0, 0), (0, 1), (0, 2)]):
-        angles = [f["angle"] for f in Scene(Path(pts, 0.5)).trace(3)["objects"][0]["frames"]]
+        angles = [f["angle"] for f in Scene(MotionPath(pts, 0.5)).trace(3)["objects"][0]["frames"]]
         assert np.allclose(angles, np.pi / 2), (pts, angles)
 
 
 def test_accuracy_holds_after_edits_shrink_the_path():
-    p = Path([(-1e6, 0), (0, 0), (1e6, 0), (2e6, 0)])
+    p = MotionPath([(-1e6, 0), (0, 0), (1e6, 0), (2e6, 0)])
     _ = p.length
     for i, xy in [(0, (-1, 3)), (1, (0, 0)), (2, (1, 0)), (3, (0, -3))]:
         p.move(i, xy)
-    fresh = Path(p.points.copy())
+    fresh = MotionPath(p.points.copy())
     d = np.linspace(0, 1, 101)
     err = np.abs(p.position_at_distance(d) - fresh.position_at_distance(d)).max()
     assert err <= POSITION_TIGHT * p.length
@@ -64,14 +64,14 @@ def test_precision_where_the_time_slope_vanishes_at_an_end():
 
 def test_malformed_points_are_refused():
     with pytest.raises(ValueError):
-        Path([[0, 0, 0], [1, 1, 1]])
+        MotionPath([[0, 0, 0], [1, 1, 1]])
     with pytest.raises(ValueError):
-        Path([[0, 0], [5e7, 0], [1, 1]])
-    assert Path([]).n_points == 0
+        MotionPath([[0, 0], [5e7, 0], [1, 1]])
+    assert MotionPath([]).n_points == 0
 
 
 def test_second_keyframe_may_coincide_with_the_first():
-    p = Path([[2, 2]] * 3)
+    p = MotionPath([[2, 2]] * 3)
     assert p.insert_end([2, 2]).ok and p.n_keyframes == 2 and p.length == 0.0
 
 

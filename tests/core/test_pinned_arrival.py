@@ -87,10 +87,10 @@ def test_keyframe_beside_a_zero_length_stretch_arrives_with_the_pinned_one():
     """A keyframe at a pinned keyframe's distance (four coincident control
     points make a segment of length 0) arrives at the same time: the list
     stays non-decreasing."""
-    from kfeditor.core.path import Path
+    from kfeditor.core.path import MotionPath
     from kfeditor.core.speed import SpeedCurve
     P = np.array(Scene.default().path.points)
-    path = Path(np.insert(P, 5, [P[4]] * 3, axis=0))        # P[4] .. P[7] coincide
+    path = MotionPath(np.insert(P, 5, [P[4]] * 3, axis=0))        # P[4] .. P[7] coincide
     d = timing.keyframe_distances(path)
     assert d[4] == d[5]                                     # keyframes 5 and 6
     speed = SpeedCurve([[-0.3, 0.0], [0.0, 0.0], [0.6, float(d[5])], [1.0, 1.0], [1.3, 1.0]])

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from kfeditor.core import timed_edits as te
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.pins import Pin
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.speed_validity import invalid_segments
@@ -16,7 +16,7 @@ from tests.tolerances import HEAL, POSITION_TIGHT
 def straight_scene(n_key=6):
     xs = np.arange(-1, n_key + 1) * 100.0
     P = np.column_stack([xs, np.zeros_like(xs)])
-    return SimpleNamespace(path=Path(P), speed=SpeedCurve(), pins=())
+    return SimpleNamespace(path=MotionPath(P), speed=SpeedCurve(), pins=())
 
 
 def position_at_time(sc, t):

@@ -177,10 +177,10 @@ def test_velocity_fps_numbers_still_work():
 
 @pytest.mark.parametrize("alpha", ["0.5", True, None, [0.5]])
 def test_path_alpha_must_be_a_number(alpha):
-    from kfeditor.core.path import Path
+    from kfeditor.core.path import MotionPath
     with pytest.raises(ValueError, match="alpha must be a number"):
-        Path(alpha=alpha)
-    assert not Path().set_alpha(alpha).ok
+        MotionPath(alpha=alpha)
+    assert not MotionPath().set_alpha(alpha).ok
 
 
 # -- item 18: read-only targets are refused (also for root) -----------------------------------

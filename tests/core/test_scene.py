@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 import kfeditor
 from kfeditor.core import scene as scene_mod
 from kfeditor.core.defaults import DEFAULT_SPEED_POINTS, LOOP_MODES
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import Scene, load_scene
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.speed_validity import problems as speed_problems
@@ -27,7 +27,7 @@ LINE = [[-1.0, 0.0], [0.0, 0.0], [10.0, 0.0], [11.0, 0.0]]  # uniform CR: x(u) s
 
 
 def line_scene(**kw) -> Scene:
-    return Scene(Path(LINE), SpeedCurve(DEFAULT_SPEED_POINTS), **kw)
+    return Scene(MotionPath(LINE), SpeedCurve(DEFAULT_SPEED_POINTS), **kw)
 
 
 # -- the public API ----------------------------------------------------------
@@ -64,7 +64,7 @@ def test_empty_and_one_keyframe():
     empty = Scene()
     assert empty.path_length == 0.0
     assert np.isnan(empty.sample([0.0, 1.0])).all()
-    one = Scene(Path([[0, 0], [3, 4], [6, 8]]))
+    one = Scene(MotionPath([[0, 0], [3, 4], [6, 8]]))
     np.testing.assert_array_equal(one.sample([0, 0.5, 1]), [[3, 4]] * 3)
     np.testing.assert_array_equal(one.angle_at([0, 0.5]), [0, 0])
 
@@ -170,12 +170,12 @@ def test_trace_empty_and_one_keyframe():
     assert tr["keyframes"] == 0 and tr["path_length"] == 0.0
     assert all(f["x"] is None and f["y"] is None and f["angle"] is None for f in tr["frames"])
     assert [f["distance"] for f in tr["frames"]] == pytest.approx([0, 0.5, 1])
-    tr = Scene(Path([[0, 0], [3, 4], [9, 9]]), frames=3).trace()["objects"][0]
+    tr = Scene(MotionPath([[0, 0], [3, 4], [9, 9]]), frames=3).trace()["objects"][0]
     assert tr["keyframes"] == 1
     assert all((f["x"], f["y"], f["angle"]) == (3.0, 4.0, 0) for f in tr["frames"])
 
 
-@pytest.mark.parametrize("scene", [Scene.default(), Scene(frames=4), Scene(Path([[0, 0], [3, 4], [9, 9]]))],
+@pytest.mark.parametrize("scene", [Scene.default(), Scene(frames=4), Scene(MotionPath([[0, 0], [3, 4], [9, 9]]))],
                          ids=["demo", "empty", "one"])
 def test_write_trace_equals_trace(scene):
     buf = io.StringIO()
@@ -320,7 +320,7 @@ def speed_points(draw):
     return pts
 
 
-json_leaf = st.none() | st.booleans() | st.integers(-10**20, 10**20) | \
+json_leaf = st.none() | st.booleans() | st.integers(-10**20, 10**20) |\
     st.floats(allow_nan=False, allow_infinity=False) | st.text(max_size=8)
 json_value = st.recursive(json_leaf, lambda inner: st.lists(inner, max_size=3) |
                           st.dictionaries(st.text(max_size=5), inner, max_size=3), max_leaves=8)
@@ -333,7 +333,7 @@ def scenes(draw):
     alpha = draw(st.sampled_from([0.0, 0.5, 1.0]) | st.floats(0, 1))
     extra = draw(st.dictionaries(st.text(min_size=1, max_size=6).filter(lambda k: k not in scene_mod.KNOWN_KEYS),
                                  json_value, max_size=3))
-    return Scene(Path(pts, alpha=alpha), SpeedCurve(draw(speed_points())),
+    return Scene(MotionPath(pts, alpha=alpha), SpeedCurve(draw(speed_points())),
                  frames=draw(st.integers(2, 10_000_000)),
                  fps=draw(st.floats(min_value=0, max_value=1000, exclude_min=True)),
                  loop=draw(st.sampled_from(LOOP_MODES)), extra=extra)

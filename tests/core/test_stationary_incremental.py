@@ -3,7 +3,7 @@ fresh screen finds: an edit rescreens only the segments it touched."""
 import numpy as np
 import pytest
 
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.stationary import screen_segments
 
 
@@ -13,7 +13,7 @@ def test_incremental_screen_equals_a_fresh_one(alpha):
     P = np.cumsum(rng.normal(0, 50, (60, 2)), axis=0)
     P[10] = P[11]                  # a doubled keyframe
     P[20] = P[22]                  # a turn-back
-    path = Path(P, alpha)
+    path = MotionPath(P, alpha)
     _ = path.length
     path.arc_table.stationary_points()           # the screen exists from here on
     for step in range(8):

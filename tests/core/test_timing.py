@@ -10,7 +10,7 @@ import pytest
 
 from kfeditor.core import catmull_rom as cr
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS, DEFAULT_SPEED_POINTS, DEMO_SPEED_POINTS
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.speed_validity import invalid_segments
 from kfeditor.core.timing import arrival_times, keyframe_distances, keyframe_times, velocity
@@ -77,7 +77,7 @@ def random_valid_curves(n, seed):
 
 CURVES = [np.array(c, dtype=float) for c in
           (DEFAULT_SPEED_POINTS, DEMO_SPEED_POINTS, EASE, VERTICAL_ENDS, VERTICAL_MIDDLE, CUSP_MIDDLE,
-           FLAT_MIDDLE, CUBIC_START)] \
+           FLAT_MIDDLE, CUBIC_START)]\
     + random_valid_curves(14, seed=9)
 
 
@@ -110,7 +110,7 @@ def _paths():
 
 @pytest.mark.parametrize("P, alpha", _paths())
 def test_keyframe_distances_match_quadrature(P, alpha):
-    path = Path(P, alpha)
+    path = MotionPath(P, alpha)
     d = keyframe_distances(path)
     lengths = seg_lengths(cr.segment_coefficients(P, alpha))
     ref = np.concatenate([[0.0], np.cumsum(lengths)]) / lengths.sum()
@@ -128,15 +128,15 @@ def test_keyframe_distances_match_quadrature(P, alpha):
 
 def test_edge_cases():
     speed = SpeedCurve(EASE)
-    empty = Path()
+    empty = MotionPath()
     assert keyframe_distances(empty).shape == (0,) and keyframe_times(empty, speed).shape == (0,)
-    one = Path([[1, 2], [3, 4], [5, 6]])
+    one = MotionPath([[1, 2], [3, 4], [5, 6]])
     assert keyframe_distances(one).tolist() == [0.0]
     assert keyframe_times(one, speed).tolist() == [0.0]
-    same = Path([[3, 3]] * 6)                     # four keyframes on one spot: length 0
+    same = MotionPath([[3, 3]] * 6)                     # four keyframes on one spot: length 0
     assert same.length == 0.0
     assert keyframe_times(same, speed).tolist() == [0.0] * 4
-    two = Path([[-1, 0], [0, 0], [10, 0], [11, 0]])
+    two = MotionPath([[-1, 0], [0, 0], [10, 0], [11, 0]])
     assert keyframe_times(two, speed).tolist() == [0.0, 1.0]
     assert arrival_times(speed, []).shape == (0,)
 
@@ -144,7 +144,7 @@ def test_edge_cases():
 def test_first_and_last_exactly():
     P = walk(30, 8, 0.5)
     for S in CURVES:
-        t = keyframe_times(Path(P), SpeedCurve(S))
+        t = keyframe_times(MotionPath(P), SpeedCurve(S))
         assert t[0] == 0.0 and t[-1] == 1.0
         assert arrival_times(SpeedCurve(S), [0.0, 1.0]).tolist() == [0.0, 1.0]
 
@@ -199,7 +199,7 @@ def test_order_nan_and_clipping():
 
 
 def test_large_path_residuals():
-    path = Path(walk(10_002, 2, 0.35))
+    path = MotionPath(walk(10_002, 2, 0.35))
     for S in (DEMO_SPEED_POINTS, EASE, CUBIC_START, CURVES[11]):
         speed = SpeedCurve(S)
         d = keyframe_distances(path)

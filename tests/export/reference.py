@@ -9,7 +9,7 @@ Two formulations written from the textbook, separately from the core:
   Hermite form with non-uniform tangents (the formula in the brief).
 
 They agree for non-degenerate input (tested), and either is compared with
-``Path.bezier_segments()`` / ``Path.evaluate``.
+``MotionPath.bezier_segments()`` / ``MotionPath.evaluate``.
 """
 from __future__ import annotations
 

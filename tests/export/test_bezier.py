@@ -1,5 +1,5 @@
 """The exact Catmull-Rom -> cubic Bezier conversion the SVG export relies on
-(``Path.bezier_segments()``), checked against two textbook formulations
+(``MotionPath.bezier_segments()``), checked against two textbook formulations
 written here, the third-party ``splines`` package, and the core's own
 evaluation; plus the pure helpers in ``kfeditor.export.bezier``."""
 import numpy as np
@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.export import bezier as B
 from tests.tolerances import COORD_ROUND_OFF, HUNDREDS_OF_ULPS, ROUND_OFF, TENS_OF_ULPS
 
@@ -34,7 +34,7 @@ def test_textbook_formulations_agree(alpha, seed):
 @pytest.mark.parametrize("seed", range(5))
 def test_core_bezier_segments_match_reference(alpha, seed):
     P = _random_points(seed)
-    got = Path(P, alpha).bezier_segments()
+    got = MotionPath(P, alpha).bezier_segments()
     assert got.shape == (len(P) - 3, 4, 2)
     assert np.allclose(got, reference_beziers(P, alpha), rtol=0, atol=1e-10 * np.abs(P).max())
 
@@ -45,7 +45,7 @@ def test_core_bezier_segments_match_splines_package(alpha):
     P = _random_points(11, 9)
     spl = splines.CatmullRom(P, alpha=alpha)  # its interior segments are ours
     g = np.asarray(spl.grid, dtype=np.float64)
-    ctrl = Path(P, alpha).bezier_segments()
+    ctrl = MotionPath(P, alpha).bezier_segments()
     for k, c in enumerate(ctrl):
         t = g[k + 1] + U * (g[k + 2] - g[k + 1])
         assert np.allclose(bezier_eval(c, U), spl.evaluate(t), rtol=0, atol=COORD_ROUND_OFF * np.abs(P).max())
@@ -64,7 +64,7 @@ DEGENERATE = {
 @pytest.mark.parametrize("alpha", ALPHAS)
 @pytest.mark.parametrize("name", sorted(DEGENERATE))
 def test_bezier_segments_equal_core_evaluation(name, alpha):
-    p = Path(DEGENERATE[name], alpha)
+    p = MotionPath(DEGENERATE[name], alpha)
     ctrl = p.bezier_segments()
     assert np.isfinite(ctrl).all()
     for k, c in enumerate(ctrl):
@@ -78,7 +78,7 @@ def test_bezier_segments_equal_core_evaluation(name, alpha):
 @given(st.lists(st.tuples(st.integers(-50, 50), st.integers(-50, 50)), min_size=4, max_size=9),
        st.sampled_from(ALPHAS))
 def test_bezier_segments_equal_core_evaluation_property(pts, alpha):
-    p = Path(np.asarray(pts, dtype=np.float64) * 7.5, alpha)
+    p = MotionPath(np.asarray(pts, dtype=np.float64) * 7.5, alpha)
     ctrl = p.bezier_segments()
     for k, c in enumerate(ctrl):
         assert np.allclose(bezier_eval(c, U), p.evaluate(k, U), rtol=0, atol=COORD_ROUND_OFF)
@@ -102,7 +102,7 @@ def test_cubic_points_and_lengths_closed_forms():
 
 def test_cubic_lengths_match_core_path_lengths():
     for alpha in ALPHAS:
-        p = Path(_random_points(3), alpha)
+        p = MotionPath(_random_points(3), alpha)
         assert np.allclose(B.cubic_lengths(p.bezier_segments()), p.segment_lengths, rtol=1e-9, atol=0)
 
 

@@ -8,7 +8,7 @@ import pytest
 
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS, DEMO_SPEED_POINTS
 from kfeditor.core.look import ObjectLook, Orient
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import Scene
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.export import lottie as L
@@ -29,7 +29,7 @@ CUSP = [[0, 0], [10, 0], [0, 0], [10, 0], [0, 0]]
 
 
 def make_scene(points=DEFAULT_PATH_POINTS, alpha=0.0, speed=DEMO_SPEED_POINTS, frames=48, fps=24.0):
-    return Scene(Path(points, alpha), SpeedCurve(speed), frames=frames, fps=fps)
+    return Scene(MotionPath(points, alpha), SpeedCurve(speed), frames=frames, fps=fps)
 
 
 SCENES = {
@@ -126,16 +126,16 @@ def test_orientation_keys_are_unwrapped():
 
 
 def test_one_keyframe_and_empty_path():
-    one = Scene(Path([[0, 0], [5, 7], [9, 9]]), frames=10)
+    one = Scene(MotionPath([[0, 0], [5, 7], [9, 9]]), frames=10)
     doc, fit = L.build_lottie(one, width=400, height=300)
     p = doc["layers"][0]["ks"]["p"]
     assert p["a"] == 0 and np.allclose(p["k"][:2], fit.to_px(np.array([5.0, 7.0])), atol=ROUND_OFF)
-    lone = Scene(Path([[5, 7], [5, 7], [5, 7]]), frames=3)   # everything at one point
+    lone = Scene(MotionPath([[5, 7], [5, 7], [5, 7]]), frames=3)   # everything at one point
     doc1, fit1 = L.build_lottie(lone, width=400, height=300)
     assert fit1.scale == 1.0 and doc1["layers"][0]["ks"]["p"]["k"][:2] == [200.0, 150.0]
     rep = L.deviation_report(doc, fit, one, orient=False)
     assert rep["max_deviation"] <= ULPS and rep["max_angle_deviation_deg"] == 0.0
-    empty = Scene(Path(), frames=10)
+    empty = Scene(MotionPath(), frames=10)
     doc, fit = L.build_lottie(empty)
     assert doc["layers"] == [] and doc["op"] == 10
     assert L.deviation_report(doc, fit, empty, orient=True)["worst_frame"] is None
@@ -226,7 +226,7 @@ def test_rlottie_orientation_follows_trace_angle():
 
 
 def test_rlottie_empty_path_renders_nothing():
-    doc, _ = L.build_lottie(Scene(Path(), frames=5), width=64, height=48)
+    doc, _ = L.build_lottie(Scene(MotionPath(), frames=5), width=64, height=48)
     assert render(doc, 2)[..., 3].max() == 0
 
 

@@ -11,7 +11,7 @@ import pytest
 from PIL import Image
 
 from kfeditor.core.look import ImageError, ObjectLook, Orient, Sprite, orientation
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import Scene
 from kfeditor.export import lottie as L
 from kfeditor.export import lottie_look
@@ -22,7 +22,7 @@ LOOP = [[0, -100], [0, -100], [100, 0], [0, 100], [-100, 0], [0, -100], [0, -100
 
 
 def _scene(points=LOOP, frames=61):
-    return Scene(Path(points), frames=frames)
+    return Scene(MotionPath(points), frames=frames)
 
 
 def _outline_extent(layer):
@@ -242,7 +242,7 @@ def test_one_image_file_shown_by_several_objects_is_embedded_once(tmp_path):
     _png(tmp_path / "logo.png")
     objs = []
     for i, size in enumerate((None, 30.0, 60.0)):
-        o = SceneObject(f"o{i}", Path([[0, 10 * i], [10, 10 * i], [20, 10 * i + 5], [30, 10 * i]]))
+        o = SceneObject(f"o{i}", MotionPath([[0, 10 * i], [10, 10 * i], [20, 10 * i + 5], [30, 10 * i]]))
         o.sprite = Sprite("image", size=size, image="logo.png")
         objs.append(o)
     sc = Scene(objects=objs)

@@ -11,7 +11,7 @@ import pytest
 from kfeditor.cli import main
 from kfeditor.core import scene as scene_module
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS, DEMO_SPEED_POINTS
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import Scene, load_scene
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.export import lottie as L
@@ -36,12 +36,12 @@ def _scenes(tmp_path):
     pinned = tmp_path / "pinned.json"
     pinned.write_text(json.dumps(_pinned_doc()))
     return {
-        "demo": Scene(Path(DEFAULT_PATH_POINTS, 0.0), SpeedCurve(DEMO_SPEED_POINTS), frames=48, fps=24.0),
-        "ease": Scene(Path(DEFAULT_PATH_POINTS, 0.5), SpeedCurve(EASE_IN_OUT), frames=33, fps=30.0),
-        "cusp": Scene(Path(CUSP, 0.0), SpeedCurve(DEMO_SPEED_POINTS), frames=20, fps=24.0),
-        "two-frames": Scene(Path(DEFAULT_PATH_POINTS, 0.0), SpeedCurve(DEMO_SPEED_POINTS), frames=2),
-        "one-keyframe": Scene(Path([[5.0, 5.0]] * 3, 0.0), SpeedCurve(DEMO_SPEED_POINTS), frames=10),
-        "empty": Scene(Path(), frames=5),
+        "demo": Scene(MotionPath(DEFAULT_PATH_POINTS, 0.0), SpeedCurve(DEMO_SPEED_POINTS), frames=48, fps=24.0),
+        "ease": Scene(MotionPath(DEFAULT_PATH_POINTS, 0.5), SpeedCurve(EASE_IN_OUT), frames=33, fps=30.0),
+        "cusp": Scene(MotionPath(CUSP, 0.0), SpeedCurve(DEMO_SPEED_POINTS), frames=20, fps=24.0),
+        "two-frames": Scene(MotionPath(DEFAULT_PATH_POINTS, 0.0), SpeedCurve(DEMO_SPEED_POINTS), frames=2),
+        "one-keyframe": Scene(MotionPath([[5.0, 5.0]] * 3, 0.0), SpeedCurve(DEMO_SPEED_POINTS), frames=10),
+        "empty": Scene(MotionPath(), frames=5),
         "pinned": load_scene(str(pinned)),
     }
 
@@ -60,7 +60,7 @@ def test_streamed_text_is_the_plain_documents_json(tmp_path, motion, orient):
 
 
 def test_compact_document_keeps_arrays_not_dicts():
-    sc = Scene(Path(DEFAULT_PATH_POINTS, 0.0), SpeedCurve(DEMO_SPEED_POINTS), frames=50)
+    sc = Scene(MotionPath(DEFAULT_PATH_POINTS, 0.0), SpeedCurve(DEMO_SPEED_POINTS), frames=50)
     doc, _ = L.build_lottie(sc, orient=True, compact=True)
     ks = doc["layers"][0]["ks"]
     for prop, width in ((ks["p"], 2), (ks["r"], 1)):
@@ -134,7 +134,7 @@ def _export_peak(tmp_path, frames: int, monkeypatch) -> int:
     """Peak traced bytes of ``export --orient --report`` once the scene is
     read (the reader's read buffer, up to the 64 MiB file limit, is a fixed
     cost that would hide everything else from a peak)."""
-    sc = Scene(Path(DEFAULT_PATH_POINTS, 0.0), SpeedCurve(DEMO_SPEED_POINTS), frames=frames, fps=60.0)
+    sc = Scene(MotionPath(DEFAULT_PATH_POINTS, 0.0), SpeedCurve(DEMO_SPEED_POINTS), frames=frames, fps=60.0)
     scene = tmp_path / f"s{frames}.json"
     sc.save(str(scene))
     out, rep = tmp_path / f"a{frames}.json", tmp_path / f"r{frames}.json"
@@ -177,7 +177,7 @@ def test_bezier_keys_stay_arrays_and_write_the_same_json():
     rng = np.random.default_rng(5)
     pts = np.cumsum(rng.normal(0, 20, (300, 2)), 0)
     for orient in (False, True):
-        scene = Scene(Path(pts, 0.5), frames=90)
+        scene = Scene(MotionPath(pts, 0.5), frames=90)
         compact, fit = L.build_lottie(scene, motion="bezier", orient=orient, compact=True)
         plain, _ = L.build_lottie(scene, motion="bezier", orient=orient)
         keys = compact["layers"][0]["ks"]["p"]["k"]
@@ -204,15 +204,16 @@ def _staggered_scene(frames: int) -> Scene:
     rng = np.random.default_rng(11)
     walk = np.cumsum(rng.normal(0, 30, (80, 2)), 0)
     objs = [
-        SceneObject("ball", Path([[-200, 0], [-150, 0], [0, 120], [150, 0], [200, 0]], 0.5), SpeedCurve(EASE_IN_OUT),
-                    span=(0.1, 0.6)),
-        SceneObject("ghost", Path([[900, 900], [950, 900], [1000, 950]]), visible=False),
-        SceneObject("walker", Path(walk, 0.5), SpeedCurve(DEMO_SPEED_POINTS), span=(0.35, 0.95)),
-        SceneObject("nothing", Path()),
-        SceneObject("still", Path([[0, -200], [10, -200], [20, -200]])),
-        SceneObject("loop", Path([[0, 0], [100, 0], [100, 100], [0, 100], [0, 0], [100, 0]], 0.5), span=(0.0, 0.7)),
-        SceneObject("late", Path(walk[:40] * 0.5, 0.0), span=(0.5, 1.0)),
-        SceneObject("plain", Path(walk[40:] * 0.7, 0.5)),
+        SceneObject("ball", MotionPath([[-200, 0], [-150, 0], [0, 120], [150, 0], [200, 0]], 0.5),
+                    SpeedCurve(EASE_IN_OUT), span=(0.1, 0.6)),
+        SceneObject("ghost", MotionPath([[900, 900], [950, 900], [1000, 950]]), visible=False),
+        SceneObject("walker", MotionPath(walk, 0.5), SpeedCurve(DEMO_SPEED_POINTS), span=(0.35, 0.95)),
+        SceneObject("nothing", MotionPath()),
+        SceneObject("still", MotionPath([[0, -200], [10, -200], [20, -200]])),
+        SceneObject("loop", MotionPath([[0, 0], [100, 0], [100, 100], [0, 100], [0, 0], [100, 0]], 0.5),
+                    span=(0.0, 0.7)),
+        SceneObject("late", MotionPath(walk[:40] * 0.5, 0.0), span=(0.5, 1.0)),
+        SceneObject("plain", MotionPath(walk[40:] * 0.7, 0.5)),
     ]
     objs[0].sprite, objs[0].orient = Sprite("arrow", size=30.0), Orient(True, True, 15.0)
     objs[2].sprite = Sprite("image", image="logo.png", anchor=(0.25, 1.0), size=20.0)

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from kfeditor.cli import main
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import Scene, SceneObject, load_scene
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.export import lottie as L
@@ -29,13 +29,13 @@ def scene():
     """Staggered objects: a hidden one (index 1), one with an empty path
     (index 3), a one-keyframe one (index 4), a name to escape."""
     objs = [
-        SceneObject("ball", Path([[-200, 0], [-150, 0], [0, 120], [150, 0], [200, 0]], 0.5), SpeedCurve(EASE),
+        SceneObject("ball", MotionPath([[-200, 0], [-150, 0], [0, 120], [150, 0], [200, 0]], 0.5), SpeedCurve(EASE),
                     span=(0.1, 0.6)),
-        SceneObject("ghost", Path([[900, 900], [950, 900], [1000, 950], [1050, 900]]), visible=False),
-        SceneObject(ODD_NAME, Path([[-200, -100], [-150, -100], [0, -40], [150, -100], [200, -100]]),
+        SceneObject("ghost", MotionPath([[900, 900], [950, 900], [1000, 950], [1050, 900]]), visible=False),
+        SceneObject(ODD_NAME, MotionPath([[-200, -100], [-150, -100], [0, -40], [150, -100], [200, -100]]),
                     span=(0.35, 0.95)),
-        SceneObject("nothing", Path()),
-        SceneObject("still", Path([[0, -200], [10, -200], [20, -200]])),
+        SceneObject("nothing", MotionPath()),
+        SceneObject("still", MotionPath([[0, -200], [10, -200], [20, -200]])),
     ]
     return Scene(objects=objs, frames=40, fps=20.0)
 
@@ -77,7 +77,7 @@ def test_svg_view_box_covers_the_drawn_objects_only():
         pts = np.asarray(obj.path.points).reshape(-1, 2)
         if not len(pts):
             continue
-        inside = (pts[:, 0] > vx).all() and (pts[:, 0] < vx + vw).all() and (pts[:, 1] > vy).all() \
+        inside = (pts[:, 0] > vx).all() and (pts[:, 0] < vx + vw).all() and (pts[:, 1] > vy).all()\
             and (pts[:, 1] < vy + vh).all()
         assert inside == obj.visible, obj.name
 
@@ -93,8 +93,8 @@ def test_svg_of_named_objects_and_of_none():
 
 
 def test_objects_of_no_scene_take_their_place_in_the_list():
-    a = SceneObject("a", Path([[0, 0], [1, 0], [2, 1], [3, 0]]))
-    b = SceneObject("b", Path([[0, 5], [1, 5], [2, 6], [3, 5]]))
+    a = SceneObject("a", MotionPath([[0, 0], [1, 0], [2, 1], [3, 0]]))
+    b = SceneObject("b", MotionPath([[0, 5], [1, 5], [2, 6], [3, 5]]))
     root = parse(svg_document([a, b]))
     assert [g.get("id") for g in root.findall("s:g", NS)] == ["obj-0", "obj-1"]
     doc, _ = L.build_lottie(a, objects=[a, b])

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.export.svg import max_bezier_deviation, path_data, svg_document
 from tests.tolerances import COORD_ROUND_OFF, ROUND_OFF
 
@@ -34,7 +34,7 @@ def _parse(text):
 @pytest.mark.parametrize("alpha", (0.0, 0.5, 1.0))
 @pytest.mark.parametrize("name", sorted(CASES))
 def test_svgpathtools_length_matches_path_length(name, alpha):
-    p = Path(CASES[name], alpha)
+    p = MotionPath(CASES[name], alpha)
     root = _parse(svg_document(p))
     paths = root.findall(".//s:path", NS)
     assert len(paths) == 1
@@ -53,7 +53,7 @@ def test_svgpathtools_length_matches_path_length(name, alpha):
 
 @pytest.mark.parametrize("alpha", (0.0, 0.5, 1.0))
 def test_written_numbers_round_trip_exactly(alpha):
-    p = Path(CASES["random"], alpha)
+    p = MotionPath(CASES["random"], alpha)
     nums = [float(t) for t in path_data(p).replace("M", " ").replace("C", " ").split()]
     ctrl = p.bezier_segments()
     want = [*ctrl[0, 0]] + [v for c in ctrl for v in c[1:].ravel()]
@@ -62,7 +62,7 @@ def test_written_numbers_round_trip_exactly(alpha):
 
 
 def test_svgpathtools_points_match_core_evaluation():
-    p = Path(CASES["loop"], 0.5)
+    p = MotionPath(CASES["loop"], 0.5)
     parsed = svgpathtools.parse_path(path_data(p))
     u = np.linspace(0, 1, 17)
     for k, seg in enumerate(parsed):
@@ -71,7 +71,7 @@ def test_svgpathtools_points_match_core_evaluation():
 
 
 def test_markers_and_view_box():
-    p = Path(DEFAULT_PATH_POINTS, 0.0)
+    p = MotionPath(DEFAULT_PATH_POINTS, 0.0)
     root = _parse(svg_document(p))
     kf = root.find(".//s:g[@id='obj-0-keyframes']", NS)
     virt = root.find(".//s:g[@id='obj-0-virtual-keyframes']", NS)
@@ -97,7 +97,7 @@ def test_markers_and_view_box():
 
 
 def test_empty_path_gives_valid_svg_without_path():
-    root = _parse(svg_document(Path()))
+    root = _parse(svg_document(MotionPath()))
     assert root.findall(".//s:path", NS) == []
     assert root.findall(".//s:circle", NS) == [] and root.findall(".//s:rect", NS) == []
     vx, vy, vw, vh = map(float, root.get("viewBox").split())
@@ -105,7 +105,7 @@ def test_empty_path_gives_valid_svg_without_path():
 
 
 def test_one_keyframe_gives_degenerate_path():
-    p = Path([[0, 0], [12.5, -3.25], [20, 0]])
+    p = MotionPath([[0, 0], [12.5, -3.25], [20, 0]])
     root = _parse(svg_document(p))
     d = root.find(".//s:path", NS).get("d")
     assert d == "M 12.5 -3.25"
@@ -115,5 +115,5 @@ def test_one_keyframe_gives_degenerate_path():
 
 
 def test_title_is_escaped():
-    text = svg_document(Path(DEFAULT_PATH_POINTS), title='a<b & "c"')
+    text = svg_document(MotionPath(DEFAULT_PATH_POINTS), title='a<b & "c"')
     assert _parse(text).find("s:title", NS).text == 'a<b & "c"'

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS, DEMO_SPEED_POINTS
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import Scene
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.export import lottie as L
@@ -22,7 +22,7 @@ SCALES = [1e-170, 1e-300, 1e-310, 1e-318]
 
 
 def _scene(scale, alpha=0.5, frames=40):
-    return Scene(Path(BASE * scale, alpha), SpeedCurve(DEMO_SPEED_POINTS), frames=frames, fps=24.0)
+    return Scene(MotionPath(BASE * scale, alpha), SpeedCurve(DEMO_SPEED_POINTS), frames=frames, fps=24.0)
 
 
 def _attrs(text, name):

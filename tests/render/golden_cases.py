@@ -40,7 +40,7 @@ def _thousand():
 def _many():
     """Three staggered objects, a hidden fourth far away (left out of the
     fit), drawn at a time when each is somewhere else along its span."""
-    from kfeditor.core.path import Path
+    from kfeditor.core.path import MotionPath as Path
     from kfeditor.core.scene import SceneObject
     scene = _scene_file("three-dots")
     far = SceneObject("far", Path([[5000, 5000], [5100, 5000], [5200, 5100], [5300, 5000]]), visible=False)

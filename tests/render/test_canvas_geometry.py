@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import Scene
 from kfeditor.core.speed import SpeedCurve
 from kfeditor.core.view import Ortho2D
@@ -38,7 +38,7 @@ def test_geometry_modules_do_not_load_gl():
 
 def dense_path(n=400):
     t = np.arange(n + 2) / (n + 1) * 6 * np.pi
-    return Path(np.stack([np.linspace(-300, 300, n + 2), 120 * np.sin(t)], axis=1))
+    return MotionPath(np.stack([np.linspace(-300, 300, n + 2), 120 * np.sin(t)], axis=1))
 
 
 def view_for(w=360, h=240, scale=(0.55, 0.55)):
@@ -159,7 +159,7 @@ def test_path_origin_is_kept_while_inside_the_points():
     assert path.move(10, path.points[10] + (40.0, 30.0)).ok
     b = kind.build(path, view, a)
     assert np.array_equal(b.origin, a.origin)
-    far = Path(np.array(path.points) + (1e5, 0.0))
+    far = MotionPath(np.array(path.points) + (1e5, 0.0))
     c = kind.build(far, view, b)
     assert c.origin[0] > 9e4
     # relative coordinates: the instance positions are the points minus the origin
@@ -213,7 +213,7 @@ def test_changed_rect_of_a_group_is_the_union_or_a_full_redraw():
     for p in np.concatenate([p0[idx], np.array(path.points)[idx], new.line[new.line_starts[178]:new.line_starts[220]]]):
         sx, sy = view.world_to_screen(p)
         assert r[0] + 5 <= sx <= r[2] - 5 and r[1] + 5 <= h - sy <= r[3] - 5     # every moved pixel inside
-    two = Path(p0)
+    two = MotionPath(p0)
     g2 = kind.build(two, view, CanvasGeometry())
     assert two.move_many([20, 380], p0[[20, 380]] + 1.0).ok     # far apart: the union is most of the canvas
     assert kind.changed_rect(g2, kind.update_in_place(g2, two, view)[0], view, w, h, (40, 30)) is None

@@ -9,7 +9,7 @@ import pytest
 from PIL import Image
 
 from kfeditor.cli import main
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import Scene, SceneObject, load_scene
 from kfeditor.render import headless
 from kfeditor.render.canvas_geometry import CanvasGeometry
@@ -27,7 +27,7 @@ def three():
 
 def with_hidden():
     sc = three()
-    far = SceneObject("far", Path([[5000, 5000], [5100, 5000], [5200, 5100], [5300, 5000]]), visible=False)
+    far = SceneObject("far", MotionPath([[5000, 5000], [5100, 5000], [5200, 5100], [5300, 5000]]), visible=False)
     assert sc.add_object(far, index=1).ok           # hidden, in the middle of the drawing order
     return sc
 
@@ -58,16 +58,16 @@ def test_named_hidden_object_is_drawn_and_fitted(gl):
 
 def test_no_objects_is_the_grid_of_an_empty_path(gl):
     none = headless.render_frame(Scene(objects=[]), 320, 240, time=0.5)
-    empty = headless.render_frame(Scene(Path()), 320, 240, time=0.5)
+    empty = headless.render_frame(Scene(MotionPath()), 320, 240, time=0.5)
     assert np.array_equal(none, empty)
-    only_hidden = Scene(objects=[SceneObject("h", Path(BOX), visible=False)])
+    only_hidden = Scene(objects=[SceneObject("h", MotionPath(BOX), visible=False)])
     assert np.array_equal(headless.render_frame(only_hidden, 320, 240, time=0.5), empty)
 
 
 def test_layers_draw_one_object_as_the_single_path_does(gl):
     """The list path (an object plus an empty one) draws what the one-object
     path draws, bit for bit (the same origin, draws and keyframes over the teapot)."""
-    sc = Scene(objects=[SceneObject("a", Path(BOX)), SceneObject("empty", Path())])
+    sc = Scene(objects=[SceneObject("a", MotionPath(BOX)), SceneObject("empty", MotionPath())])
     a, empty = sc.objects
     view = headless.fit_view([a], 400, 240)
     single = headless.render_frame(a, 400, 240, time=0.3, view=view)

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS, DEMO_SPEED_POINTS
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import Scene, SceneObject
 from kfeditor.core.speed import SpeedCurve
 
@@ -13,8 +13,8 @@ def three_objects() -> Scene:
     """"ball" (the demo path), "shadow" (below it, span [0.25, 0.75]) and
     "bird" (above, locked), all visible and unlocked but the bird."""
     base = np.array(DEFAULT_PATH_POINTS)
-    ball = SceneObject("ball", Path(base), SpeedCurve(DEMO_SPEED_POINTS))
-    shadow = SceneObject("shadow", Path(base * (0.8, 0.5) + (0.0, -200.0)), SpeedCurve(DEMO_SPEED_POINTS),
+    ball = SceneObject("ball", MotionPath(base), SpeedCurve(DEMO_SPEED_POINTS))
+    shadow = SceneObject("shadow", MotionPath(base * (0.8, 0.5) + (0.0, -200.0)), SpeedCurve(DEMO_SPEED_POINTS),
                          span=(0.25, 0.75))
-    bird = SceneObject("bird", Path(base * (0.6, -0.4) + (0.0, 200.0)), locked=True)
+    bird = SceneObject("bird", MotionPath(base * (0.6, -0.4) + (0.0, 200.0)), locked=True)
     return Scene(objects=[ball, shadow, bird])

@@ -6,7 +6,7 @@ overlapping (about 35 keyframes wrote "35" over "34")."""
 import numpy as np
 from imgui_bundle import imgui
 
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import Scene
 from kfeditor.ui import canvas_labels
 from tests.tolerances import COORD_ROUND_OFF
@@ -54,7 +54,7 @@ def test_the_keyframes_hud_moves_off_the_points_and_covers_no_tick_label(tmp_pat
 def test_speed_hud_covers_no_axis_label_and_keyframe_numbers_thin_out(tmp_path):
     k = np.arange(42, dtype=np.float64)
     pts = np.stack([k * 12.0, 40.0 * np.sin(k / 3.0)], axis=1)        # 40 keyframes
-    scene = Scene(path=Path(pts))
+    scene = Scene(path=MotionPath(pts))
     seen = {}
 
     def body(ctx, app):

@@ -5,7 +5,7 @@ import json
 
 import numpy as np
 
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import MAX_OBJECTS, Scene, SceneObject
 from kfeditor.ui.document import Document
 from kfeditor.ui.object_list import add_operation, objects_text, parse_objects, paste_operation
@@ -99,7 +99,7 @@ def test_saved_objects_follow_the_last_save(tmp_path):
     f = tmp_path / "s.json"
     doc = Document(three_objects(), str(f))
     assert set(doc.saved_objects) == {"ball", "shadow", "bird"}
-    doc.scene.object("ball").path = Path(np.array([[0, 0], [1, 1], [2, 0], [3, 1.0]]))
+    doc.scene.object("ball").path = MotionPath(np.array([[0, 0], [1, 1], [2, 0], [3, 1.0]]))
     doc.save()
     assert np.array_equal(doc.saved_objects["ball"].path_points, doc.scene.object("ball").path.points)
 
@@ -110,7 +110,8 @@ def test_copied_objects_name_their_images_absolutely_and_paste_relative_to_the_s
     from kfeditor.core.look import Sprite
     from kfeditor.ui.object_list import _images_for
     src = tmp_path / "a" / "b"
-    obj = SceneObject("logo", Path([[0, 0], [0, 0], [10, 0], [10, 0]]), sprite=Sprite("image", image="img/logo.png"))
+    obj = SceneObject("logo", MotionPath([[0, 0], [0, 0], [10, 0], [10, 0]]),
+                      sprite=Sprite("image", image="img/logo.png"))
     scene = Scene(objects=[obj])
     text = objects_text(scene.objects, scene, str(src))
     assert json.loads(text)["objects"][0]["sprite"]["image"] == str(src / "img" / "logo.png")

@@ -9,7 +9,7 @@ import numpy as np
 from imgui_bundle import imgui
 
 from kfeditor.core import timed_edits as te
-from kfeditor.core.path import Path
+from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import Scene
 from kfeditor.ui import labels as L
 from kfeditor.ui import tools
@@ -69,7 +69,7 @@ def test_select_tool_clicks_deselect_double_click_inserts_nearest(tmp_path):
         assert len(Q) == n + 1
         i = int(np.argmin(np.hypot(*(Q - target).T)))
         assert np.allclose(Q[i], target, atol=world_tolerance(w)) and w.selection == {i}
-        trial = Scene(path=Path(P))                        # the nearest segment's insert, worked out directly
+        trial = Scene(path=MotionPath(P))                        # the nearest segment's insert, worked out directly
         assert te.insert_keyframe(trial, "nearest", Q[i]).index == i
         screenshot(ctx, "tools_select_double_click")
         key(ctx, imgui.Key.g)
@@ -119,7 +119,7 @@ def test_add_is_the_tool_below_two_keyframes(tmp_path):
         ctx.yield_(2)
         assert app.scene.path.n_points == 0 and w.tool == tools.ADD      # nothing to select: Add again
         screenshot(ctx, "tools_empty_path_add")
-    run_app(body, tmp_path, scene=Scene(path=Path(np.zeros((0, 2)))))
+    run_app(body, tmp_path, scene=Scene(path=MotionPath(np.zeros((0, 2)))))
 
 
 def beside_curve(w, after):
