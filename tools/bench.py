@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """kfeditor benchmarks: medians and ratios measured in one run.
 
-    .venv/bin/python tools/bench.py            # core (issue 2) + render + ui where available
+    .venv/bin/python tools/bench.py            # core + render + ui where available
     .venv/bin/python tools/bench.py core       # one section: core|timing|pins|objects|memory|reader|render|ui
 
 Times are medians of repeated runs; every speed target is a ratio to a
@@ -108,7 +108,7 @@ def reference_positions(P, s_queries):
 
 
 def bench_core(quick=False):
-    tab = Table("core (issue 2)")
+    tab = Table("core")
     N = 1_000_000
     rng = np.random.default_rng(0)
     a, b, c = rng.random(N), rng.random(N), rng.random(N)
@@ -203,7 +203,7 @@ def bench_timing(quick=False):
     keyframe against the per-element time of numpy a*b+c (1M elements)."""
     from kfeditor.core.defaults import DEFAULT_SPEED_POINTS
     from kfeditor.core.timing import keyframe_times
-    tab = Table("keyframe times (issue 9)")
+    tab = Table("keyframe times")
     N = 1_000_000
     rng = np.random.default_rng(0)
     a, b, c = rng.random(N), rng.random(N), rng.random(N)
@@ -227,7 +227,7 @@ def bench_pins(quick=False):
     against the same drag without pins, free and held at a pin's limit."""
     from kfeditor.core import timed_edits as te
     from kfeditor.core.scene import Scene
-    tab = Table("pinned drags (issue 9)")
+    tab = Table("pinned drags")
     n_key = 10_000
 
     def make(pins: int) -> Scene:
@@ -276,7 +276,7 @@ def bench_pins(quick=False):
     return tab
 
 
-# -- many objects (issue 20) -------------------------------------------------------------
+# -- many objects -------------------------------------------------------------
 
 def objects_doc(objects: int, keyframes: int, frames: int, seed: int = 11) -> dict:
     """A version 2 scene document of ``objects`` objects of ``keyframes``
@@ -323,7 +323,7 @@ def bench_objects(quick=False):
     import tempfile
 
     from kfeditor.core.scene import Scene, load_scene
-    tab = Table("many objects (issue 20)")
+    tab = Table("many objects")
     one, many = objects_doc(1, 10_000, 50_000), objects_doc(50, 200, 1_000)
 
     def traced(doc):
@@ -351,11 +351,11 @@ def bench_objects(quick=False):
     return tab
 
 
-# -- memory (issue 7, item 8) ----------------------------------------------------------
+# -- memory ----------------------------------------------------------
 
 MEMORY_BOUND_PER_FRAME = 1024       # bytes of peak memory a frame may add, beyond a fixed base
 MEMORY_BOUND_PER_KEYFRAME = 2048    # bytes a keyframe may add
-MEMORY_BOUND_PER_SPEED_POINT = 2048  # bytes a speed-curve point may add (issue 17, item 3)
+MEMORY_BOUND_PER_SPEED_POINT = 2048  # bytes a speed-curve point may add
 
 
 def _memory_scene(path, keyframes: int, frames: int, objects: int = 1, speed_points: int = 0) -> None:
@@ -419,7 +419,7 @@ def bench_memory(quick=False):
     frame / keyframe / speed point between the two sizes is checked against
     the issues' bounds (1 KB / 2 KB / 2 KB).  The base (interpreter, numpy,
     the first sizes) is what the 10k run costs.  Then the same for a scene
-    of 50 objects (issue 20): the keyframes shared among them, 1k and 10k
+    of 50 objects: the keyframes shared among them, 1k and 10k
     frames (50 trace rows a frame: the bound is per frame of each object,
     1 KB)."""
     import tempfile
@@ -548,7 +548,7 @@ def bench_reader(quick=False):
     same bytes (each in a fresh process, medians of 3): time and peak memory
     ratios, bounded by issue 17, item 1."""
     import tempfile
-    tab = Table("check of a big accepted file vs json.loads (issue 17, item 1)")
+    tab = Table("check of a big accepted file vs json.loads")
     repeat = 1 if quick else 3
     with tempfile.TemporaryDirectory(prefix="kf-reader-") as tmp:
         for what, f in _reader_files(Path(tmp), quick).items():

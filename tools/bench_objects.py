@@ -1,4 +1,4 @@
-"""Many-object rows of ``tools/bench_ui.py`` (issue 21, "Speed"), each a
+"""Many-object rows of ``tools/bench_ui.py``, each a
 ratio of two scenarios measured in the same run, with one fixed Keyframes
 view (the box every scene here fits in):
 

@@ -1,4 +1,4 @@
-"""Selection rows of ``tools/bench_ui.py`` (issue 10, "Speed"): box-selecting
+"""Selection rows of ``tools/bench_ui.py``: box-selecting
 all of a big path, dragging 1,000 selected contiguous keyframes and 1,000
 scattered over the path, as ratios to the single-keyframe drag of the same
 run.  Imported by ``bench_ui.main`` (run that, not this).

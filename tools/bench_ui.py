@@ -1,5 +1,5 @@
 #!/usr/bin/env python
-"""Editor frame-time bench (issue 3, "Speed").  Run it under Xvfb:
+"""Editor frame-time bench.  Run it under Xvfb:
 
     LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s "-screen 0 1600x1000x24" .venv/bin/python tools/bench_ui.py
 
@@ -424,7 +424,7 @@ def selection_only(n: int, frames: int, warmup: int, data_dir: str) -> int:
 
 
 def objects_only(frames: int, warmup: int, data_dir: str) -> int:
-    """``--objects-only``: the many-object rows (issue 21) against the host of the same run."""
+    """``--objects-only``: the many-object rows against the host of the same run."""
     from bench_objects import objects_rows
     host, _ = run_app(empty_host_app(data_dir), frames, warmup)
     rows = [("empty editor host (baseline)", med_ms(host), 1.0, ""),
@@ -446,7 +446,7 @@ def main(argv=None) -> int:
     ap.add_argument("--zoom-only", action="store_true", help="only the deep-zoom rows (fit, both clamps)")
     ap.add_argument("--zoom-case", type=int, default=None, help=argparse.SUPPRESS)   # one zoom_case process
     ap.add_argument("--objects-only", action="store_true",
-                    help="only the host and the many-object rows (issue 21; their ratios need one run)")
+                    help="only the host and the many-object rows")
     args = ap.parse_args(argv)
     import tempfile
     data_dir = tempfile.mkdtemp(prefix="kfeditor-bench-")

@@ -6,7 +6,7 @@ Each render runs as its own process (``python -m kfeditor render``, the
 demo scene with ``animation.frames`` set); its peak resident size comes from
 ``os.wait4`` (ru_maxrss of that process alone; ffmpeg, a separate process,
 is measured the same way through its own rusage only when it is the child,
-so it is not counted here).  The bound (issue 7 item 8): beyond a fixed base,
+so it is not counted here).  The bound: beyond a fixed base,
 peak memory grows by at most 1 KB per frame, so the growth between the two
 counts divided by the difference in frames must stay under 1024 bytes.
 Exits 1 when a kind exceeds it.  Needs an OpenGL context (a display, Xvfb

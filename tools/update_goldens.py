@@ -4,7 +4,7 @@
     xvfb-run -a tools/update_goldens.py                # every case
     xvfb-run -a tools/update_goldens.py path_loop      # just these
     xvfb-run -a tools/update_goldens.py editor_window  # the whole editor window (tests/ui)
-    xvfb-run -a tools/update_goldens.py editor_window_objects  # ... with three objects (issue 21)
+    xvfb-run -a tools/update_goldens.py editor_window_objects  # ... with three objects
 
 Look at the new images (and the git diff) before committing them.
 """

@@ -39,7 +39,7 @@ def drawn_option(scene: Scene, names: list[str] | None, command: str) -> list[Sc
 
 def check_command(args: argparse.Namespace) -> int:
     try:
-        check_images(load_scene(args.scene), args.scene)     # image headers only (SPEC section 7)
+        check_images(load_scene(args.scene), args.scene)     # image headers only (docs/looks.md)
     except SceneError as exc:
         # The report goes to stdout (it is check's output) and, like every
         # input problem (docs/cli.md, exit codes), to stderr -- once only when both

@@ -1,4 +1,4 @@
-"""How an object looks (SPEC section 7): its sprite and its orientation.
+"""How an object looks (docs/looks.md): its sprite and its orientation.
 
 ``Sprite`` (``kind``, ``size``, ``color``, ``image``, ``anchor``) and
 ``Orient`` (``along_path``, ``upright``, ``offset``) are frozen values; the
@@ -140,7 +140,7 @@ def _sprite_value_problems(s: Sprite, loc: str) -> list[Problem]:
 
 
 def sprite_problems(value: object, loc: str) -> list[Problem]:
-    """Every rule of SPEC section 7 that the JSON value of a ``sprite`` key
+    """Every rule of docs/looks.md that the JSON value of a ``sprite`` key
     breaks, each located under ``loc`` (``objects[2].sprite`` ->
     ``objects[2].sprite.color``); ``[]`` when it is valid.  Reads no file
     (the image's header is :func:`image_header`'s job)."""
@@ -335,7 +335,7 @@ def unwrapped_rotation(angle: ArrayLike, orient: Orient = DEFAULT_ORIENT) -> tup
 
 def orientation(angle: ArrayLike, orient: Orient = DEFAULT_ORIENT) -> tuple[np.ndarray, np.ndarray]:
     """The drawn ``(rotation, mirrored)`` at headings ``angle`` (radians,
-    any shape; SPEC section 7).
+    any shape; docs/looks.md).
 
     ``rotation`` (radians, in ``(-pi, pi]``): with ``orient.along_path``,
     ``angle`` plus the offset, or where mirrored ``angle - pi`` plus the

@@ -532,7 +532,7 @@ def _v2_rules(doc: dict, problems: list[Problem]) -> None:
 
 
 def _look_rules(objs, problems: list[Problem]) -> None:
-    """SPEC section 7's rules of each object's ``sprite`` and ``orient``
+    """docs/looks.md's rules of each object's ``sprite`` and ``orient``
     (:mod:`kfeditor.core.look`), located at their keys.  They cover every
     rule of the keys' schema too, in plainer words, so the schema's
     problems under those keys give way to them."""

@@ -91,7 +91,7 @@ def export_command(args: argparse.Namespace) -> int:
             raise UsageError(f"--report {report_file}: same file as the output or the scene")
         report = check_output(report_file, inputs=[args.scene], what="--report ")
     scene = load_scene(args.scene)
-    check_images(scene, args.scene)               # image headers, before anything reads them (SPEC section 7)
+    check_images(scene, args.scene)               # image headers, before anything reads them (docs/looks.md)
     from kfeditor.core.commands import drawn_option
     objects = drawn_option(scene, getattr(args, "objects", None), "export")
     name = os.path.splitext(os.path.basename(args.scene))[0]

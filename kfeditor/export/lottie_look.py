@@ -1,4 +1,4 @@
-"""How the Lottie object looks and turns (SPEC section 7).
+"""How the Lottie object looks and turns (docs/looks.md).
 
 Looks: the teapot silhouette, circles, squares, triangles and arrows become
 the shape items of a shape layer (``ty 4``), drawn in the composition's

@@ -154,7 +154,7 @@ def bench_sprite_objects(n_objects: int = 6, frames: int = 120, size: tuple[int,
                          kinds: tuple[str, ...] = SPRITE_KINDS, warmup: int = 5) -> dict:
     """Drawing and reading back ``frames`` frames with ``--show objects`` of
     ``n_objects`` objects drawn as ``kinds`` (cycled; the image a 512 x 512
-    PNG) against the same objects as teapots (issue 22's targets: six kinds
+    PNG) against the same objects as teapots (the targets: six kinds
     <= 1.3x six teapots; 50 images <= 1.3x 50 teapots), median per frame,
     each variant first in turn; and the image uploads and decodes."""
     import os

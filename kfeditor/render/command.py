@@ -276,7 +276,7 @@ def render_command(args: argparse.Namespace) -> int:
         raise UsageError("--time / --frame select one frame and apply to .png output only")
     target = _check_writable(out, kind, args.scene)
     scene = load_scene(args.scene)
-    check_images(scene, args.scene)               # image headers, before any decoding (SPEC section 7)
+    check_images(scene, args.scene)               # image headers, before any decoding (docs/looks.md)
     from kfeditor.core.commands import drawn_option
     objects = drawn_option(scene, getattr(args, "objects", None), "render")
     from kfeditor.core.scene import display_name

@@ -1,4 +1,4 @@
-"""The animated object's sprite (SPEC section 7) on GL: circles, squares,
+"""The animated object's sprite (docs/looks.md) on GL: circles, squares,
 triangles, arrows, images, and the crossed box of a missing image, as
 instanced quads of one program (a signed distance per kind, antialiased
 in the fragment shader at one sample per pixel; images are textures with

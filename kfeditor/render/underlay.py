@@ -1,4 +1,4 @@
-"""Lines drawn under a canvas's curve, in its static layer (issue 21: the
+"""Lines drawn under a canvas's curve, in its static layer (the
 editor's other objects, dimmed).
 
 The caller hands :class:`CanvasRenderer` an :class:`Underlay`: world-space

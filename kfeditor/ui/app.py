@@ -35,7 +35,7 @@ from kfeditor.core.allocator import keep_large_blocks
 from kfeditor.core.edits import EditResult
 from kfeditor.core.playback import Playback
 from kfeditor.core.scene import Scene, SceneObject, load_scene
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui import selection, tools
 from kfeditor.ui.compositor import Compositor
 from kfeditor.ui.desktop import (
@@ -79,7 +79,7 @@ class EditorApp:
         self.compositor = Compositor()
         self.keyframes = KeyframesWindow(self)
         self.speed = SpeedWindow(self)
-        self.objects = ObjectList(self)     # the object bar of the Keyframes window (issue 21)
+        self.objects = ObjectList(self)     # the object bar of the Keyframes window
         self.file_dialog = FileDialog()
         self.session = FileSession(self.doc, RecoveryStore(data_dir), RecentFiles(data_dir),
                                    choose_file=self.file_dialog.open, on_replace=self._after_replace,

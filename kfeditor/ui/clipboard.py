@@ -1,4 +1,4 @@
-"""Copy / paste of a selection through the system clipboard (issue 10 item 5).
+"""Copy / paste of a selection through the system clipboard.
 
 Ctrl+C puts the selection on the clipboard as scene JSON: a fragment
 

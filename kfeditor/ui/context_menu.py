@@ -30,8 +30,8 @@ from kfeditor.core import pins as pn
 from kfeditor.core import timed_edits as te
 from kfeditor.core.edits import EditResult
 from kfeditor.core.presets import PRESETS, preset_points
-from kfeditor.ui import labels as L
-from kfeditor.ui.labels import MODE_KEYS, mode_name
+from kfeditor.ui import imgui_ids as L
+from kfeditor.ui.imgui_ids import MODE_KEYS, mode_name
 from kfeditor.ui.selection import remove_selection
 
 if TYPE_CHECKING:

@@ -36,12 +36,12 @@ from kfeditor.core import group_edits as ge
 from kfeditor.core import timed_edits as te
 from kfeditor.core.edits import EditResult
 from kfeditor.core.view import resolvable_max_scale
-from kfeditor.ui import canvas_labels, clipboard, context_menu, tools
-from kfeditor.ui import labels as L
+from kfeditor.ui import canvas_text, clipboard, context_menu, tools
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui import selection as sel
 from kfeditor.ui.canvas import Canvas
+from kfeditor.ui.imgui_ids import MODE_KEYS, mode_name
 from kfeditor.ui.insert_preview import InsertPreview
-from kfeditor.ui.labels import MODE_KEYS, mode_name
 from kfeditor.ui.numeric_entry import NumericFields
 from kfeditor.ui.object_list import reset_operation, whole_message
 from kfeditor.ui.painter import Painter
@@ -482,7 +482,7 @@ class CurveWindow:
             imgui.set_item_tooltip(full)           # what still did not fit shows on hover
         if self.canvas.hovered:
             w = self.canvas.mouse_world
-            s = canvas_labels.readout(w, self.canvas.view)     # one pixel changes the last digit
+            s = canvas_text.readout(w, self.canvas.view)     # one pixel changes the last digit
             x = imgui.get_window_width() - imgui.calc_text_size(s).x - 16
             if x > imgui.calc_text_size(text).x + 40:     # only where it does not cover the message
                 imgui.same_line(x)

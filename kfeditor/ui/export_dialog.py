@@ -22,7 +22,7 @@ from imgui_bundle import imgui
 from kfeditor.core.errors import SceneError, UsageError
 from kfeditor.core.look import ObjectLook
 from kfeditor.render.look import LAYERS, Look
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.popups import ERROR_TEXT, opaque_popup_style
 
 if TYPE_CHECKING:

@@ -14,7 +14,7 @@ from typing import Callable
 
 from imgui_bundle import imgui
 
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.popups import ERROR_TEXT, opaque_popup_style
 
 

@@ -1,4 +1,4 @@
-"""Where a click would insert, before the click (issue 10 item 6).
+"""Where a click would insert, before the click.
 
 Hovering empty canvas shows a ghost point where a click inserts and the
 segments the insert would change, dashed; where the insert would be
@@ -23,7 +23,7 @@ from imgui_bundle import imgui
 from kfeditor.core.path import MotionPath
 from kfeditor.render import style
 from kfeditor.ui.canvas import rgba32
-from kfeditor.ui.labels import mode_name
+from kfeditor.ui.imgui_ids import mode_name
 
 if TYPE_CHECKING:
     from kfeditor.core.speed import SpeedCurve

@@ -21,7 +21,7 @@ from imgui_bundle import imgui
 from kfeditor.core import look
 from kfeditor.core.edits import EditResult
 from kfeditor.core.look import ImageError, Orient, Sprite
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 
 if TYPE_CHECKING:
     from kfeditor.ui.protocols import App

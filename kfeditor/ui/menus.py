@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING
 
 from imgui_bundle import imgui
 
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.timebar import frame_keys
 
 if TYPE_CHECKING:
@@ -65,7 +65,7 @@ def shortcuts(app: App) -> None:
     elif not ctrl and imgui.is_key_pressed(imgui.Key.space, False) and not imgui.is_any_item_active():
         app.toggle_play()
     elif not ctrl and imgui.is_key_pressed(imgui.Key.tab, False) and not imgui.is_any_item_active():
-        app.cycle_active(-1 if io.key_shift else 1)       # the next / previous object (issue 21)
+        app.cycle_active(-1 if io.key_shift else 1)       # the next / previous object
     else:
         frame_keys(app)
 
@@ -75,7 +75,7 @@ NO_OWNER = 0xFFFFFFFF              # ImGuiKeyOwner_NoOwner
 
 
 def _claim_tab(io) -> None:
-    """Tab cycles the active object (issue 21): while no text is typed the
+    """Tab cycles the active object: while no text is typed the
     editor owns the key, so ImGui's own tabbing (which would put the focus
     into the first text field of the window) leaves it alone; while a field
     is typed in, Tab goes from field to field as usual."""

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 from imgui_bundle import imgui
 
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 
 ERROR_COLOR = (0.95, 0.42, 0.40, 1.0)     # light red: readable on the window's dark background
 

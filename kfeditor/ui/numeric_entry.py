@@ -1,4 +1,4 @@
-"""Typed values for the selected point (issue 10 item 3), in each window's toolbar.
+"""Typed values for the selected point, in each window's toolbar.
 
 Keyframes window: x, y and the keyframe's arrival frame -- typing a frame
 pins the keyframe there (``timed_edits.pin_at_time``: creates or moves its
@@ -12,7 +12,7 @@ it moves the primary, as dragging the primary would: one group edit, all
 or nothing.  A typed frame pins the primary keyframe only.  Which point the
 fields show is written before them ("keyframe 4 of 3 selected").
 
-A relative entry (issue 16 item 4): ``+10`` (or ``+=10``, ``-=10``) moves
+A relative entry: ``+10`` (or ``+=10``, ``-=10``) moves
 every selected point by that many units along the field's axis (a frame:
 the primary keyframe's arrival by that many frames); a plain number, also
 a negative one, is the value itself.
@@ -28,14 +28,14 @@ from imgui_bundle import imgui
 from kfeditor.core import group_edits as ge
 from kfeditor.core import pins as pn
 from kfeditor.core import timed_edits as te
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.context_menu import pin_frames, span_time
 from kfeditor.ui.toolbar import flow, text_w
 
 if TYPE_CHECKING:
     from kfeditor.ui.protocols import CurveWin
 
-FIELDS = {"path": ("x", "y", "frame"), "speed": ("time", "distance")}
+ENTRY_FIELDS = {"path": ("x", "y", "frame"), "speed": ("time", "distance")}
 RELATIVE = re.compile(r"^\s*(\+=?|-=)\s*(\S.*)$")
 
 
@@ -254,7 +254,7 @@ class NumericFields:
         i = win.selected
         if i is not None and i >= len(win.curve().points):
             i = None
-        vals = self.values(win, i) if i is not None else dict.fromkeys(FIELDS[win.kind])
+        vals = self.values(win, i) if i is not None else dict.fromkeys(ENTRY_FIELDS[win.kind])
         sp = imgui.get_style().item_spacing.x
         w = imgui.calc_text_size("-00000.000").x + 12
         if i is not None:                     # which point the fields edit
@@ -264,7 +264,7 @@ class NumericFields:
             imgui.text_disabled(which)
             imgui.set_item_tooltip("The fields show this point (the one last clicked); type +10 or -=10 to move"
                                    + (" every selected point" if k > 1 else " it") + " by that much")
-        for name in FIELDS[win.kind]:
+        for name in ENTRY_FIELDS[win.kind]:
             value = vals[name]
             flow(text_w(name) + sp + w)
             imgui.text_disabled(name) if i is None else imgui.text(name)

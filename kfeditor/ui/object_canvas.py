@@ -1,12 +1,13 @@
-"""The other objects on the Keyframes canvas (issue 21, item 2).
+"""The other objects on the Keyframes canvas.
 
 The canvas picture (``render.renderer.CanvasRenderer``) is the active
 object's, in full: path, keyframes, selection, frame dots, labels, ghosts.
 Every other *visible* object is drawn dimmed: its path thinner and lighter,
 no keyframes, and its object as a small disc where it is at the current
 time, so all of them move together during playback, scrubbing and frame
-stepping.  A hidden active object is drawn as a dashed outline (SPEC
-section 6: drawn only while it is active, and still editable).
+stepping.  A hidden active object is drawn as a dashed outline
+(docs/scene-format.md, "Objects": drawn only while it is active, and
+still editable).
 
 Cost: the dimmed paths are the renderer's *underlay*
 (``render.underlay``): tessellated once per (revision, zoom), drawn into

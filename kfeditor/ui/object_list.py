@@ -1,4 +1,4 @@
-"""The object bar (issue 21): the first line of the Keyframes window's
+"""The object bar: the first line of the Keyframes window's
 toolbar names the active object and opens the list of all of them, in
 drawing order (the top first), the active one highlighted; from there
 add, duplicate, delete, rename inline, reorder, hide / show (the eye) and
@@ -40,7 +40,7 @@ from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import MAX_OBJECTS, Scene, SceneObject
 from kfeditor.core.scene_json import object_dict
 from kfeditor.core.scene_object import unique_name
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.toolbar import button_w, flow
 
 if TYPE_CHECKING:

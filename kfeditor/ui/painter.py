@@ -7,7 +7,7 @@ again (an idle frame composes nothing: ``render_calls`` counts the pictures
 it actually made).  A docked canvas's picture goes to the app's
 ``Compositor`` (blitted behind the GUI); a floating one, which may overlap
 another window, is an ImGui image in its own z-order.  Hover and selection
-rings are part of the picture; the HUD (``canvas_labels.hud``), the
+rings are part of the picture; the HUD (``canvas_text.hud``), the
 timeline and all text are overlays on the window draw list.
 
 There is no second renderer: hello_imgui's window is an OpenGL 3.3 core
@@ -153,7 +153,7 @@ class Painter:
             self._renderer.timing = self.timing
             self._renderer.strip_alpha = self.strip_alpha
             self._renderer.underlay = self.underlay
-            if self.kind == "path":         # the object in its own look (SPEC section 7)
+            if self.kind == "path":         # the object in its own look (docs/looks.md)
                 self._renderer.object_look = ObjectLook(getattr(scene, "sprite", DEFAULT_SPRITE),
                                            getattr(scene, "orient", DEFAULT_ORIENT), self.image_base)
             return self._renderer.render(scene, view, w, h, time=float(t), selected=selected, hover=hover)

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 from imgui_bundle import imgui
 
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 
 if TYPE_CHECKING:
     from kfeditor.ui.protocols import App

@@ -1,4 +1,4 @@
-"""Selections in both editor windows (issue 10 items 1-2).
+"""Selections in both editor windows.
 
 A window keeps ``selection`` (a set of control-point indices) and
 ``primary`` (the point last clicked: the renderer rings it, the numeric
@@ -22,7 +22,7 @@ from numpy.typing import ArrayLike
 from kfeditor.core import group_edits as ge
 from kfeditor.render import style
 from kfeditor.render.ring_sprite import ring_origin
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui import snapping, tools
 from kfeditor.ui.canvas import rgba32
 

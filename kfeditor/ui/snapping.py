@@ -1,4 +1,4 @@
-"""Snapping while dragging (issue 10 item 4): on the toolbar's Snap toggle,
+"""Snapping while dragging: on the toolbar's Snap toggle,
 or while Ctrl is held during a drag.
 
 Each axis snaps on its own, first to another point's x or y within

@@ -1,5 +1,5 @@
-"""The Speed Curve window's time axis with spans (issue 21, item 3; SPEC
-section 6).
+"""The Speed Curve window's time axis with spans (docs/scene-format.md,
+"Objects": local and global time).
 
 The active object's speed curve lives in its *local* time ``tau`` and the
 canvas's world x stays that local time, so every editing rule of the

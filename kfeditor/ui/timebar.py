@@ -23,8 +23,8 @@ from imgui_bundle import imgui
 
 from kfeditor.core.edits import EditResult
 from kfeditor.render.geometry import nice_step
-from kfeditor.ui import canvas_labels
-from kfeditor.ui import labels as L
+from kfeditor.ui import canvas_text
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.toolbar import flow, text_w
 
 if TYPE_CHECKING:
@@ -84,7 +84,7 @@ def time_ticks(unit: str, frames: int, fps: float, px_per_t: float, lo: float = 
     out = []
     for k in range(k0, min(k1, k0 + 400) + 1):
         v = k * step
-        text = canvas_labels.fmt(v, step)     # as many decimals as the step needs (0.0001 apart at 1000x)
+        text = canvas_text.fmt(v, step)     # as many decimals as the step needs (0.0001 apart at 1000x)
         label = text if unit != "seconds" else f"{text}s"
         out.append((min(v / per_t, 1.0), label))
     if hi >= 1.0 and (not out or out[-1][0] < 1.0):
@@ -92,7 +92,7 @@ def time_ticks(unit: str, frames: int, fps: float, px_per_t: float, lo: float = 
         # rounded to a tenth of the step), the step's last ticks making room for it
         while len(out) > 1 and (1.0 - out[-1][0]) * px_per_t < min_px:
             out.pop()
-        text = canvas_labels.fmt(per_t, step if float(per_t / step).is_integer() else step / 10)
+        text = canvas_text.fmt(per_t, step if float(per_t / step).is_integer() else step / 10)
         out.append((1.0, text if unit != "seconds" else f"{text}s"))
     return out
 
@@ -230,7 +230,7 @@ def hud_lines(win: SpeedWin) -> list[str]:
     a, b = scene.span
     tau = float(scene.local_time([t])[0])
     local = [] if (a, b) == (0.0, 1.0) else [f"local time {tau:.3f}   span [{a:.4g}, {b:.4g}]"]
-    return [*canvas_labels.active_lines(app),
+    return [*canvas_text.active_lines(app),
             f"time {t:.3f}   {frame_label(t, scene.frames)}   {seconds_of(t, scene.frames, scene.fps):.3f} s",
             *local,
             f"distance {scene.speed.distance(tau):.3f}   velocity {vs} units/s",

@@ -21,7 +21,7 @@ from imgui_bundle import imgui
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 from kfeditor.render.timing_marks import KeyframeTiming, TimingOptions, ordinal
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.canvas import rgba32
 from kfeditor.ui.toolbar import flow, text_w
 

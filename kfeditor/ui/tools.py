@@ -20,8 +20,8 @@ from typing import TYPE_CHECKING
 
 from imgui_bundle import imgui
 
-from kfeditor.ui import labels as L
-from kfeditor.ui.labels import MODE_KEYS, mode_name
+from kfeditor.ui import imgui_ids as L
+from kfeditor.ui.imgui_ids import MODE_KEYS, mode_name
 from kfeditor.ui.toolbar import button_w, flow
 
 if TYPE_CHECKING:

@@ -21,7 +21,7 @@ from imgui_bundle import imgui
 
 from kfeditor.render import style
 from kfeditor.render.geometry import nice_step
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui import timebar
 from kfeditor.ui.canvas import rgba32
 from kfeditor.ui.span_axis import to_global, to_local

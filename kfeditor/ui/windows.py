@@ -32,8 +32,8 @@ from kfeditor.core import timed_edits as te
 from kfeditor.core.defaults import LOOP_MODES
 from kfeditor.core.edits import EditResult
 from kfeditor.render import style
-from kfeditor.ui import canvas_labels, context_menu, timebar, timing_overlay, tools
-from kfeditor.ui import labels as L
+from kfeditor.ui import canvas_text, context_menu, timebar, timing_overlay, tools
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui import span_axis as sa
 from kfeditor.ui.canvas import rgba32
 from kfeditor.ui.curve_window import HIT_RADIUS_PX, CurveWindow
@@ -84,8 +84,8 @@ class KeyframesWindow(CurveWindow):
 
     def __init__(self, app: App):
         super().__init__(app)
-        self.others = OtherObjects()        # the scene's other objects, dimmed (issue 21)
-        # The canvas's text (canvas_labels.keyframes_overlays) keeps these between frames:
+        self.others = OtherObjects()        # the scene's other objects, dimmed
+        # The canvas's text (canvas_text.keyframes_overlays) keeps these between frames:
         self._hud_state: dict = {}              # the HUD's corner
         self._label_strips: tuple | None = None  # (view key, the tick label strips' widths)
         self._grid_labels: tuple | None = None   # (scene, view and HUD key, the grid labels placed)
@@ -107,7 +107,7 @@ class KeyframesWindow(CurveWindow):
         if k is None:
             return False
         self.app.set_active(k)
-        self.say(f"editing {canvas_labels.object_label(self.app.scene)}")
+        self.say(f"editing {canvas_text.object_label(self.app.scene)}")
         return True
 
     def marker_radius(self, i: int) -> float:
@@ -124,7 +124,7 @@ class KeyframesWindow(CurveWindow):
         self.canvas.fit_points(pts, margin_px=(style.FIT_MARGIN_PX + 10) * self.canvas.px, min_extent=200.0)
 
     def toolbar(self) -> None:
-        self.app.objects.bar()                  # the active object, the list of all (issue 21)
+        self.app.objects.bar()                  # the active object, the list of all
         self.toolbar_edit_tools()
         flow(text_w("|"))
         imgui.text_disabled("|")
@@ -151,7 +151,7 @@ class KeyframesWindow(CurveWindow):
         dl.push_clip_rect(imgui.ImVec2(*self.canvas.rect[:2]), imgui.ImVec2(*self.canvas.rect[2:]), True)
         self.others.paint(self, dl)                      # the other objects, dimmed, moving with the time
         # the HUD clear of the points, grid coordinates, "click to add a keyframe"
-        self.hud_rect = canvas_labels.keyframes_overlays(self, dl, self.hud_lines())
+        self.hud_rect = canvas_text.keyframes_overlays(self, dl, self.hud_lines())
         dl.pop_clip_rect()
 
     def hud_lines(self) -> list[str]:
@@ -165,7 +165,7 @@ class KeyframesWindow(CurveWindow):
         geo = r.geometry if r is not None else None
         if geo is not None and geo.line is None and geo.lines_drawn:
             drawn = geo.lines_drawn          # a deep zoom draws what is in view (CanvasKind.window)
-        lines = [*canvas_labels.active_lines(self.app),
+        lines = [*canvas_text.active_lines(self.app),
                  f"path length {path.length:.1f}",
                  f"keyframes {path.n_keyframes}   curve segments {path.n_segments}   lines drawn {drawn}"]
         # the keyframe under the pointer (else the selected one): where it is
@@ -231,7 +231,7 @@ class SpeedWindow(CurveWindow):
         self._free_labels: tuple = (None, [])   # the axis labels with no HUD (which the HUD keeps off)
         self._velocity_now: tuple | None = None  # (scene and time key, velocity) for the HUD (timebar)
 
-    # -- the span on the global axis (issue 21; span_axis) ----------------------------
+    # -- the span on the global axis ----------------------------
     def painted_scene(self) -> sa.LocalClock:
         obj = self.app.scene
         if self._clock is None or self._clock.obj is not obj:
@@ -422,26 +422,26 @@ class SpeedWindow(CurveWindow):
         if self._free_labels[0] != key:        # worked out again only when the view or the axis changes
             self._free_labels = (key, [lab.rect for lab in self._axes_layout([]).labels])
         labels = self._free_labels[1]
-        self.hud_rect = canvas_labels.hud(dl, cv, timebar.hud_lines(self), corner="top-right",
+        self.hud_rect = canvas_text.hud(dl, cv, timebar.hud_lines(self), corner="top-right",
                             avoid=cv.to_screen(self.curve().points), state=self._hud_state, avoid_rects=labels)
         self.axes(dl)                           # the playhead and both axes' labels (clear of the HUD)
         dl.pop_clip_rect()
 
     def axes(self, dl: imgui.ImDrawList) -> None:
         """The playhead, then tick labels along both unit-box edges and the axis
-        names (``canvas_labels.speed_axes``: nice steps, none overlapping, the
+        names (``canvas_text.speed_axes``: nice steps, none overlapping, the
         playhead's handle kept clear), on chips so they read over the playhead."""
         x = self.timeline_x()
         ax = self._axes_layout([getattr(self, "hud_rect", (0, 0, 0, 0))])
         if self.shows_span():
             self._span_marks(dl, ax.handle)
         self._playhead(dl, x, ax.handle)
-        canvas_labels.draw_labels(dl, ax.labels)
+        canvas_text.draw_labels(dl, ax.labels)
         self.axis_label_rects = [lab.rect for lab in ax.labels]
         self.axis_label_texts = [lab.text for lab in ax.labels]
         self.axis_handle_rect = ax.handle
 
-    def _axes_layout(self, keep_off: list) -> "canvas_labels.SpeedAxes":
+    def _axes_layout(self, keep_off: list) -> "canvas_text.SpeedAxes":
         """Where the tick labels and the playhead's handle go (``keep_off``: rectangles they avoid)."""
         cv = self.canvas
         sc = self.app.scene
@@ -451,7 +451,7 @@ class SpeedWindow(CurveWindow):
                  timebar.time_ticks(self.time_units, sc.frames, sc.fps, cv.view.scale[0] / (b - a),
                                     sa.to_global(sc, xmin), sa.to_global(sc, xmax))]
         name = "time" if self.time_units == "normalized" else f"time ({self.time_units})"
-        return canvas_labels.speed_axes(cv.rect, cv.view, cv.origin, ticks, name, self.timeline_x(),
+        return canvas_text.speed_axes(cv.rect, cv.view, cv.origin, ticks, name, self.timeline_x(),
                                         lambda s: imgui.calc_text_size(s).x, imgui.get_text_line_height(),
                                         keep_off=keep_off)
 

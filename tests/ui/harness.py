@@ -89,7 +89,7 @@ def key(ctx, chord) -> None:
 
 def context_click(ctx, window, xy, item) -> None:
     """Right-click at ``xy`` (world) and choose ``item`` (a label from
-    ``kfeditor.ui.labels``) in the context menu that opens."""
+    ``kfeditor.ui.imgui_ids``) in the context menu that opens."""
     click(ctx, window, xy, button=1)
     ctx.item_click(f"//$FOCUSED/{item}")
     ctx.yield_()

@@ -6,7 +6,7 @@ import numpy as np
 
 from kfeditor.core.edits import EditResult
 from kfeditor.core.scene import Scene
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.app import EditorApp
 from kfeditor.ui.windows import scene_setting
 from tests.ui.harness import click, drag, needs_display, run_app

@@ -7,7 +7,7 @@ import pytest
 
 from kfeditor.core.view import Ortho2D
 from kfeditor.render.geometry import grid_steps
-from kfeditor.ui import canvas_labels as cl
+from kfeditor.ui import canvas_text as cl
 from kfeditor.ui import timebar
 from tests.tolerances import COORD_ROUND_OFF
 

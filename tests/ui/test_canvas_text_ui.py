@@ -7,7 +7,7 @@ import numpy as np
 from imgui_bundle import imgui
 
 from kfeditor.core.scene import load_scene
-from kfeditor.ui import canvas_labels as cl
+from kfeditor.ui import canvas_text as cl
 from kfeditor.ui.desktop import min_window_width
 from tests.render.golden_cases import SCENES
 from tests.ui.harness import click, needs_display, run_app, screenshot

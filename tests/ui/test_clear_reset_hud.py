@@ -4,7 +4,7 @@ insert modes are named for what they do there."""
 import numpy as np
 
 from kfeditor.core.defaults import DEFAULT_SPEED_POINTS, DEMO_SPEED_POINTS
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from tests.ui.harness import move_to, needs_display, run_app, screenshot
 
 pytestmark = needs_display

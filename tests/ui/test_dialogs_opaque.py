@@ -5,7 +5,7 @@ import numpy as np
 from imgui_bundle import imgui
 from PIL import Image
 
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.popups import WRAP_PX
 from tests.ui.harness import ARTIFACTS, needs_display, run_app, screenshot
 

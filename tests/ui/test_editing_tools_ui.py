@@ -8,7 +8,7 @@ from imgui_bundle import imgui
 from kfeditor.core import pins as pn
 from kfeditor.core.scene import Scene
 from kfeditor.render.geometry import grid_steps
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.clipboard import fragment_text
 from kfeditor.ui.numeric_entry import field_id
 from tests.tolerances import COORD_ROUND_OFF

@@ -8,7 +8,7 @@ import numpy as np
 from PIL import Image, ImageSequence
 
 from kfeditor.core.scene import load_scene
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from tests.ui.harness import needs_display, run_app, screenshot
 
 pytestmark = needs_display

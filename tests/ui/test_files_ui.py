@@ -4,7 +4,7 @@ import json
 import numpy as np
 
 from kfeditor.core.scene import Scene, load_scene
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from tests.ui.harness import click, needs_display, run_app, screenshot
 
 pytestmark = needs_display

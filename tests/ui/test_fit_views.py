@@ -3,7 +3,7 @@ so a new user can see and drag them; the speed view still frames [0,1]^2."""
 import numpy as np
 
 from kfeditor.render import style
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.windows import SPEED_MARGIN_PX, speed_fit_box
 from tests.ui.harness import drag, needs_display, run_app, screenshot, to_screen
 

@@ -5,7 +5,7 @@ from imgui_bundle import imgui
 
 from kfeditor.render import style
 from kfeditor.render.timing_marks import frame_dot_size
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from tests.ui.harness import move_to, needs_display, run_app, screenshot
 
 KW = f"//{L.KEYFRAMES_WINDOW}"

@@ -7,7 +7,7 @@ import pytest
 from imgui_bundle import imgui
 
 from kfeditor.ui import clipboard
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.numeric_entry import field_id, parse_entry
 from tests.tolerances import COORD_ROUND_OFF
 from tests.ui.harness import click, key, move_to, needs_display, run_app, screenshot, world_tolerance

@@ -8,7 +8,7 @@ from imgui_bundle import imgui
 
 from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import Scene
-from kfeditor.ui import canvas_labels
+from kfeditor.ui import canvas_text
 from tests.tolerances import COORD_ROUND_OFF
 from tests.ui.harness import click, key, needs_display, run_app, screenshot
 
@@ -22,7 +22,7 @@ def overlaps(a, b) -> bool:
 def all_grid_labels(w):
     """Every grid label that would be written with no HUD at all."""
     cv = w.canvas
-    return canvas_labels.grid_labels(cv.rect, cv.view, cv.origin, cv.to_screen(w.curve().points),
+    return canvas_text.grid_labels(cv.rect, cv.view, cv.origin, cv.to_screen(w.curve().points),
                                      lambda s: imgui.calc_text_size(s).x, imgui.get_text_line_height())
 
 

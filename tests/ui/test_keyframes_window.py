@@ -3,7 +3,7 @@ import numpy as np
 from imgui_bundle import imgui
 
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from tests.ui.harness import click, context_click, drag, key, needs_display, run_app, screenshot, world_tolerance
 
 pytestmark = needs_display

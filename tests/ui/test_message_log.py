@@ -2,7 +2,7 @@
 pop-ups said is kept after the line gives way to the hint."""
 from imgui_bundle import imgui
 
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.message_log import MessageLog
 from tests.ui.harness import click, key, needs_display, run_app, screenshot
 

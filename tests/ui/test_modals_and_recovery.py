@@ -2,7 +2,7 @@
 or undone work must not come back from the recovery file."""
 from imgui_bundle import imgui
 
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.document import RecoveryStore
 from tests.tolerances import COORD_ROUND_OFF
 from tests.ui.harness import click, needs_display, run_app

@@ -6,7 +6,7 @@ import numpy as np
 from imgui_bundle import imgui
 
 from kfeditor.core.scene import Scene, load_scene
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui import tools
 from tests.ui.harness import click, key, needs_display, run_app, screenshot
 from tests.ui.objects_scene import three_objects

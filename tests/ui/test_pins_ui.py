@@ -8,7 +8,7 @@ from imgui_bundle import imgui
 from kfeditor.core import pins as pn
 from kfeditor.core import timed_edits as te
 from kfeditor.core.scene import Scene
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from tests.tolerances import KEYFRAME_TIME, POSITION_TIGHT
 from tests.ui.harness import context_click, drag, key, move_to, needs_display, run_app, screenshot
 

@@ -2,7 +2,7 @@
 import numpy as np
 from imgui_bundle import imgui
 
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from tests.ui.harness import drag, key, move_to, needs_display, run_app, screenshot
 
 pytestmark = needs_display

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from kfeditor.core.scene import Scene
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.document import LEGACY_RECOVERY, RecoveryStore
 from tests.ui.harness import needs_display, run_app, screenshot
 

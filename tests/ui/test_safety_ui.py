@@ -6,7 +6,7 @@ import numpy as np
 
 from kfeditor.core.scene import Scene
 from kfeditor.ui import document
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.document import RecoveryStore
 from tests.ui.harness import click, needs_display, run_app, screenshot
 

@@ -5,7 +5,7 @@ import numpy as np
 from imgui_bundle import imgui
 
 from kfeditor.core.scene import Scene
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from tests.tolerances import COORD_ROUND_OFF, POSITION_TIGHT, ROUND_OFF
 from tests.ui.harness import click, context_click, key, move_to, needs_display, run_app, screenshot, world_tolerance
 

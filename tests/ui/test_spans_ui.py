@@ -5,7 +5,7 @@ import numpy as np
 from imgui_bundle import imgui
 
 from kfeditor.core import timed_edits as te
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui import span_axis as sa
 from tests.tolerances import ROUND_OFF, ULPS
 from tests.ui.harness import key, needs_display, run_app, screenshot

@@ -7,7 +7,7 @@ frame numbers computed here from ``scene.keyframe_times()``."""
 import numpy as np
 
 from kfeditor.core.scene import Scene
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from tests.ui.harness import needs_display, run_app, screenshot
 
 pytestmark = needs_display

@@ -7,7 +7,7 @@ from imgui_bundle import imgui
 from kfeditor.core import timed_edits as te
 from kfeditor.core.presets import PRESETS
 from kfeditor.core.scene import Scene
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui import timebar
 from tests.tolerances import COORD_ROUND_OFF, ROUND_OFF
 from tests.ui.harness import click, context_click, key, move_to, needs_display, run_app, screenshot

@@ -2,7 +2,7 @@
 status line too long for the window is shortened with "..." (full text in
 a tooltip)."""
 
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from tests.ui.harness import needs_display, run_app, screenshot
 
 pytestmark = needs_display

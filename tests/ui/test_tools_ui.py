@@ -11,7 +11,7 @@ from imgui_bundle import imgui
 from kfeditor.core import timed_edits as te
 from kfeditor.core.path import MotionPath
 from kfeditor.core.scene import Scene
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui import tools
 from tests.ui.harness import click, key, move_to, needs_display, run_app, screenshot, world_tolerance
 

@@ -6,7 +6,7 @@ import numpy as np
 
 from kfeditor.core import pins as pn
 from kfeditor.core.scene import Scene
-from kfeditor.ui import labels as L
+from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.numeric_entry import field_id
 from tests.tolerances import COORD_ROUND_OFF
 from tests.ui.harness import click, move_to, needs_display, run_app, screenshot

@@ -125,7 +125,7 @@ CHK_ARRIVALS = "Times##path_times"
 CHK_GHOSTS = "Ghosts##path_ghosts"
 GHOST_STEP_INPUT = "##ghost_step"
 
-# -- tools (issue 16): Select (V) and Add (G), per window ---------------------
+# -- tools: Select (V) and Add (G), per window ---------------------
 TOOL_NAMES = {"select": "Select", "add": "Add"}
 TOOL_BUTTON = {"select": "Select (V)##tool_select_{kind}", "add": "Add (G)##tool_add_{kind}"}
 TOOL_TIPS = {
@@ -139,7 +139,7 @@ TOOL_TIPS = {
                      " after (0, 0) / before (1, 1) / by time)"},
 }
 
-# -- editing (issue 10): numeric fields, snap toggle -------------------------
+# -- editing: numeric fields, snap toggle -------------------------
 NUM_FIELD = "##num_{kind}_{name}"   # numeric_entry.field_id(kind, name)
 SNAP_TOGGLE = "Snap##snap_{kind}"
 
@@ -177,7 +177,7 @@ LOOK_UPRIGHT = "keep upright##look"
 LOOK_OFFSET = "offset##look"
 BOTH_WINDOWS = "Keyframes + Speed Curve"          # the source of a message both windows show
 
-# -- many objects (issue 21) --------------------------------------------------------------
+# -- many objects --------------------------------------------------------------
 OBJ_COMBO = "##object_combo"
 OBJ_ADD = "+ Empty##objects"
 OBJ_ADD_PATH = "+ Object##objects"
