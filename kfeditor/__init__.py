@@ -15,8 +15,8 @@ __version__ = "0.2.0"
 
 
 def __getattr__(name):
-    # Lazy, so `import kfeditor.core.path` does not pull in scene/jsonschema.
+    # Lazy, so `import kfeditor.core.curves.path` does not pull in scene/jsonschema.
     if name in ("Scene", "SceneObject", "load_scene"):
-        from kfeditor.core import scene
+        from kfeditor.core.scene import model as scene
         return getattr(scene, name)
     raise AttributeError(name)

@@ -214,10 +214,10 @@ def _run(argv: list[str]) -> int:
     if args.command is None:
         args = build_parser().parse_args(["edit"])
     if args.command == "check":
-        from kfeditor.core.commands import check_command
+        from kfeditor.commands import check_command
         return check_command(args)
     if args.command == "dump":
-        from kfeditor.core.commands import dump_command
+        from kfeditor.commands import dump_command
         return dump_command(args)
     if args.command == "render":
         from kfeditor.render.command import render_command

@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING
 from kfeditor.core.errors import UsageError
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
 
 UPDATE_ENV = "KFEDITOR_UPDATE_GOLDENS"
 """Set to ``1`` to write goldens that are missing instead of failing."""
@@ -60,8 +60,8 @@ def assert_frame_matches(scene: str | os.PathLike | Scene, golden: str | os.Path
     ``KFEDITOR_UPDATE_GOLDENS=1``, which writes it from this render and
     passes.  ``ValueError`` for bad arguments (an unreadable golden, a
     frame out of range, a bad size or tolerance)."""
-    from kfeditor.core.scene import Scene, display_name, load_scene
-    from kfeditor.core.size import parse_size
+    from kfeditor.core.output.size import parse_size
+    from kfeditor.core.scene.model import Scene, display_name, load_scene
 
     try:
         if isinstance(scene, Scene):
@@ -91,7 +91,7 @@ def assert_frame_matches(scene: str | os.PathLike | Scene, golden: str | os.Path
         parent = os.path.dirname(golden)
         if parent:
             os.makedirs(parent, exist_ok=True)
-        from kfeditor.core.output import open_output
+        from kfeditor.core.output.files import open_output
         with open_output(golden) as fh:
             save_png(img, fh, PNG_COMPRESS_LEVEL, alpha=look.transparent)
         return

@@ -70,3 +70,61 @@ def test_the_checker_finds_violations(tmp_path):
         "kfeditor/export/c.py:3 imports PIL.Image",
         "kfeditor/ui/d.py:1 imports kfeditor.cli",
     ]
+
+
+#: the rooms of kfeditor/core in order: a module imports only from its own
+#: room, earlier rooms and the root (``kfeditor.core`` and its plain modules)
+CORE_ROOMS = ["curves", "timing", "output", "scene", "editing"]
+
+
+def _core_imports(path: Path):
+    """``_imports``, with ``from kfeditor.core import x`` as ``kfeditor.core.x``."""
+    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.module == "kfeditor.core" and node.level == 0:
+            for a in node.names:
+                yield f"kfeditor.core.{a.name}", node.lineno
+    yield from _imports(path)
+
+
+def room_problems(pkg: Path) -> list[str]:
+    """Every import in ``pkg/core`` that reaches into a later room, as ``file:line imports mod``."""
+    core = pkg / "core"
+    problems = []
+    for f in sorted(core.rglob("*.py")):
+        part = f.relative_to(core).parts
+        mine = CORE_ROOMS.index(part[0]) if len(part) > 1 else -1     # -1: the root
+        for mod, line in _core_imports(f):
+            top = mod.split(".")
+            if top[:2] != ["kfeditor", "core"] or len(top) < 3:
+                continue
+            if top[2] in CORE_ROOMS and CORE_ROOMS.index(top[2]) > mine:
+                problems.append(f"{f.relative_to(pkg.parent)}:{line} imports {mod}")
+            elif top[2] not in CORE_ROOMS and not (core / f"{top[2]}.py").exists():
+                problems.append(f"{f.relative_to(pkg.parent)}:{line} imports {mod} (no such root module)")
+    return problems
+
+
+def test_core_rooms():
+    assert sorted(p.name for p in (PKG / "core").iterdir() if (p / "__init__.py").exists()) == sorted(CORE_ROOMS)
+    problems = room_problems(PKG)
+    assert not problems, "\n".join(problems)
+
+
+def test_the_room_checker_finds_violations(tmp_path):
+    core = tmp_path / "kfeditor" / "core"
+    for room in CORE_ROOMS:
+        (core / room).mkdir(parents=True)
+    (core / "errors.py").write_text("from kfeditor.core.curves import path\n")
+    (core / "curves" / "path.py").write_text("from kfeditor.core.errors import E\n"
+                                             "from kfeditor.core.timing import speed\n")
+    (core / "timing" / "speed.py").write_text("from kfeditor.core.curves.path import P\n")
+    (core / "scene" / "model.py").write_text("from kfeditor.core.output.files import f\n"
+                                             "from kfeditor.core import gone, scene\n"
+                                             "import kfeditor.core.editing.history\n")
+    assert room_problems(tmp_path / "kfeditor") == [
+        "kfeditor/core/curves/path.py:2 imports kfeditor.core.timing",
+        "kfeditor/core/errors.py:1 imports kfeditor.core.curves",
+        "kfeditor/core/scene/model.py:2 imports kfeditor.core.gone (no such root module)",
+        "kfeditor/core/scene/model.py:3 imports kfeditor.core.editing.history",
+    ]

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from kfeditor.cli import build_parser, main
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene.model import Scene
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -34,7 +34,7 @@ DEMO = ROOT / "assets" / "scenes" / "demo.json"
 # A few frames of the real editor in the installed package, then exit.
 EDITOR_SMOKE = """
 import sys
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene.model import Scene
 from kfeditor.ui.app import EditorApp
 from imgui_bundle import immapp
 app = EditorApp(Scene.default(), None, data_dir=sys.argv[1], offer_recovery=False)

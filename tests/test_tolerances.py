@@ -7,9 +7,9 @@ import pathlib
 
 import pytest
 
-from kfeditor.core.arc_rows import DEFAULT_RELATIVE_TOL
-from kfeditor.core.pins import HEAL_TOLERANCE
-from kfeditor.core.stationary import CUSP_WINDOW
+from kfeditor.core.curves.arc_rows import DEFAULT_RELATIVE_TOL
+from kfeditor.core.curves.stationary import CUSP_WINDOW
+from kfeditor.core.timing.pins import HEAL_TOLERANCE
 from tests import tolerances as tol
 
 DOCS = pathlib.Path(__file__).resolve().parents[1] / "docs"

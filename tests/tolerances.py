@@ -27,7 +27,7 @@ DISTANCE_STATED = 1e-15      # SpeedCurve distance: "within about 1e-15 of the e
 HEAL = 1e-12                 # a pin's stored distance within 1e-12 of d_i is kept (docs/scene-format.md, pins)
 TINY_REL = 1e-9              # tiny paths move like a scaled copy: lengths to 1e-9 relative (as stated)
 TINY_SUBNORMAL_REL = 1e-6    # ... and 1e-6 relative for subnormal coordinates (as stated)
-# The cusp window (1e-12 L, "heading at a cusp") is the code's own kfeditor.core.stationary.CUSP_WINDOW, which
+# The cusp window (1e-12 L, "heading at a cusp") is the code's own kfeditor.core.curves.stationary.CUSP_WINDOW, which
 # the cusp tests import; tests/test_tolerances.py checks that it and the numbers above are what the docs say.
 
 # --- test margins: tighter than promised, on purpose ------------------------

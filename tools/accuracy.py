@@ -21,8 +21,8 @@ import numpy as np
 ROOT = FsPath(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from kfeditor.core import catmull_rom as cr  # noqa: E402
-from kfeditor.core.path import MotionPath  # noqa: E402
+from kfeditor.core.curves import catmull_rom as cr  # noqa: E402
+from kfeditor.core.curves.path import MotionPath  # noqa: E402
 from tests.core import reference as ref  # noqa: E402
 
 

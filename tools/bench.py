@@ -21,10 +21,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from kfeditor.core import catmull_rom as cr  # noqa: E402
+from kfeditor.core.curves import catmull_rom as cr  # noqa: E402
+from kfeditor.core.curves.path import MotionPath as KPath  # noqa: E402
 from kfeditor.core.defaults import DEMO_SPEED_POINTS  # noqa: E402
-from kfeditor.core.path import MotionPath as KPath  # noqa: E402
-from kfeditor.core.speed import SpeedCurve  # noqa: E402
+from kfeditor.core.timing.speed import SpeedCurve  # noqa: E402
 
 
 def median_time(fn, repeat=7, warmup=1):
@@ -202,7 +202,7 @@ def bench_timing(quick=False):
     """Issue 9: keyframe arrival times on a 10,000-keyframe path, per
     keyframe against the per-element time of numpy a*b+c (1M elements)."""
     from kfeditor.core.defaults import DEFAULT_SPEED_POINTS
-    from kfeditor.core.timing import keyframe_times
+    from kfeditor.core.timing.arrivals import keyframe_times
     tab = Table("keyframe times")
     N = 1_000_000
     rng = np.random.default_rng(0)
@@ -225,8 +225,8 @@ def bench_timing(quick=False):
 def bench_pins(quick=False):
     """Issue 9: dragging a keyframe of a 10,000-keyframe path with 100 pins
     against the same drag without pins, free and held at a pin's limit."""
-    from kfeditor.core import timed_edits as te
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.editing import timed_edits as te
+    from kfeditor.core.scene.model import Scene
     tab = Table("pinned drags")
     n_key = 10_000
 
@@ -322,7 +322,7 @@ def bench_objects(quick=False):
     import json
     import tempfile
 
-    from kfeditor.core.scene import Scene, load_scene
+    from kfeditor.core.scene.model import Scene, load_scene
     tab = Table("many objects")
     one, many = objects_doc(1, 10_000, 50_000), objects_doc(50, 200, 1_000)
 

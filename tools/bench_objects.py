@@ -19,9 +19,9 @@ import time
 
 import numpy as np
 
-from kfeditor.core.path import MotionPath
-from kfeditor.core.scene import Scene, SceneObject
-from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.curves.path import MotionPath
+from kfeditor.core.scene.model import Scene, SceneObject
+from kfeditor.core.timing.speed import SpeedCurve
 from kfeditor.ui.app import EditorApp
 
 BOX = (-650.0, -300.0, 650.0, 300.0)      #: the fixed Keyframes view (world units)

@@ -21,7 +21,7 @@ import time
 import numpy as np
 from imgui_bundle import imgui
 
-from kfeditor.core import arclength
+from kfeditor.core.curves import arclength
 from kfeditor.ui.app import EditorApp
 
 

@@ -59,7 +59,7 @@ os.environ.setdefault("LIBGL_ALWAYS_SOFTWARE", "1")
 import numpy as np  # noqa: E402
 from imgui_bundle import hello_imgui, imgui, immapp  # noqa: E402
 
-from kfeditor.core.scene import Scene  # noqa: E402
+from kfeditor.core.scene.model import Scene  # noqa: E402
 from kfeditor.ui.app import EditorApp  # noqa: E402
 
 WINDOW = (1500, 860)

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from kfeditor.core.bezier import cubic_points  # noqa: E402
+from kfeditor.core.curves.bezier import cubic_points  # noqa: E402
 from kfeditor.export import teapot  # noqa: E402
 
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Write every declared field's JSON Schema (the ``Field`` declarations of
-``Scene`` and ``SceneObject``, kfeditor/core/fields.py) into the published
+``Scene`` and ``SceneObject``, kfeditor/core/scene/fields.py) into the published
 schema, kfeditor/data/scene.schema.json: a scene field at
 ``$defs.<section>.properties.<key>`` (``animation.frames``), an object field
 at ``$defs.object.properties...`` (``span``; ``speed.pins`` inside
@@ -15,9 +15,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from kfeditor.core.fields import fields_of, schema_slot  # noqa: E402
-from kfeditor.core.scene import Scene, SceneObject  # noqa: E402
-from kfeditor.core.validation import generated_schema  # noqa: E402
+from kfeditor.core.scene.fields import fields_of, schema_slot  # noqa: E402
+from kfeditor.core.scene.model import Scene, SceneObject  # noqa: E402
+from kfeditor.core.scene.validation import generated_schema  # noqa: E402
 
 SCHEMA = ROOT / "kfeditor" / "data" / "scene.schema.json"
 

@@ -4,7 +4,7 @@ Bezier), the CSS/Lottie easing solve, the bounds of a path's Beziers.
 
 The Bezier primitives themselves (Bernstein basis, evaluation, derivatives,
 de Casteljau split, power-basis conversion) live in
-:mod:`kfeditor.core.bezier`; ``cubic_points``, ``cubic_derivatives`` and
+:mod:`kfeditor.core.curves.bezier`; ``cubic_points``, ``cubic_derivatives`` and
 ``split`` are importable from here too.  Control points are ``(..., 4, 2)``
 arrays ``[B0, B1, B2, B3]``; ``u`` is the Bezier parameter in ``[0, 1]``.
 Everything is float64 and vectorized.
@@ -17,11 +17,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from kfeditor.core.bezier import bernstein, cubic_derivatives, cubic_points, split
-from kfeditor.core.catmull_rom import norms  # hypot-safe lengths (tiny paths)
+from kfeditor.core.curves.bezier import bernstein, cubic_derivatives, cubic_points, split
+from kfeditor.core.curves.catmull_rom import norms  # hypot-safe lengths (tiny paths)
 
 if TYPE_CHECKING:
-    from kfeditor.core.path import MotionPath
+    from kfeditor.core.curves.path import MotionPath
 
 __all__ = ["cubic_derivatives", "cubic_lengths", "cubic_points", "params_at_length_fraction", "path_bounds",
            "points_at_length_fraction", "solve_ease", "solve_monotone", "split"]

@@ -7,7 +7,7 @@ hidden or not.  The report is per object.
 
 The format comes from ``--format`` or else the output's extension
 (``.svg``; ``.json`` for Lottie JSON).  Outputs are written through
-``kfeditor.core.output`` (atomic for files; ``-``, ``/dev/stdout``,
+``kfeditor.core.output.files`` (atomic for files; ``-``, ``/dev/stdout``,
 devices and FIFOs in place; never onto the input scene).  For
 Lottie a one-line deviation summary goes to stderr and ``--report FILE``
 writes it as JSON; for SVG the report gives the largest distance between
@@ -23,9 +23,9 @@ import sys
 from collections.abc import Callable, Iterable
 
 from kfeditor.core.errors import UsageError
-from kfeditor.core.look import check_images, scene_folder
-from kfeditor.core.output import check_output, open_output, same_file, write_output, writer_error
-from kfeditor.core.output import parse_size as _parse_size
+from kfeditor.core.output.files import check_output, open_output, same_file, write_output, writer_error
+from kfeditor.core.output.files import parse_size as _parse_size
+from kfeditor.core.scene.look import check_images, scene_folder
 
 EXTENSIONS = {".svg": "svg", ".json": "lottie"}
 
@@ -52,7 +52,7 @@ def format_for(output: str, explicit: str | None) -> str:
 
 
 def parse_size(text: str | None) -> tuple[int, int]:
-    """``--size WxH`` (the one parser, ``kfeditor.core.output.parse_size``:
+    """``--size WxH`` (the one parser, ``kfeditor.core.output.files.parse_size``:
     1 to 8192 px per side, at most 16 Mpx), 800x600 when absent."""
     return _parse_size(text, (800, 600))
 
@@ -73,7 +73,7 @@ def _summary(rep: dict) -> str:
 
 
 def export_command(args: argparse.Namespace) -> int:
-    from kfeditor.core.scene import load_scene
+    from kfeditor.core.scene.model import load_scene
 
     # Refuse unwritable or clobbering destinations before any work.
     target = check_output(args.output, inputs=[args.scene])
@@ -92,7 +92,7 @@ def export_command(args: argparse.Namespace) -> int:
         report = check_output(report_file, inputs=[args.scene], what="--report ")
     scene = load_scene(args.scene)
     check_images(scene, args.scene)               # image headers, before anything reads them (docs/looks.md)
-    from kfeditor.core.commands import drawn_option
+    from kfeditor.core.scene.trace import drawn_option
     objects = drawn_option(scene, getattr(args, "objects", None), "export")
     name = os.path.splitext(os.path.basename(args.scene))[0]
 

@@ -66,8 +66,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from kfeditor.core.bezier import bezier_from_coefficients, cubic_value
-from kfeditor.core.look import ObjectLook
+from kfeditor.core.curves.bezier import bezier_from_coefficients, cubic_value
+from kfeditor.core.scene.look import ObjectLook
 from kfeditor.core.view import fit_box
 from kfeditor.export import lottie_look, teapot
 from kfeditor.export.bezier import params_at_length_fraction, path_bounds, solve_monotone, split
@@ -87,7 +87,7 @@ from kfeditor.export.lottie_look import HALF_TURN_TIE, unwrap_headings  # noqa: 
 from kfeditor.export.lottie_replay import deviation_report, evaluate_property  # noqa: F401
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene, SceneObject
+    from kfeditor.core.scene.model import Scene, SceneObject
 
 LOTTIE_VERSION = "5.7.4"
 MAX_FRAME_KEYS = 1_000_000          # one keyframe per frame: keep files sane
@@ -331,7 +331,7 @@ def lottie_objects(scene: Scene | SceneObject, objects: Sequence[SceneObject] | 
     a scene's visible ones, or the one object) with a non-empty path."""
     if objects is None:
         if hasattr(scene, "objects"):
-            from kfeditor.core.trace import drawn
+            from kfeditor.core.scene.trace import drawn
             objects = drawn(scene)
         else:
             objects = [scene]
@@ -355,7 +355,7 @@ def build_lottie(scene: Scene | SceneObject, *, width: int = 800, height: int = 
     Each object is drawn as its sprite and turns by its ``orient``
     (:mod:`kfeditor.export.lottie_look`; images found in ``base_dir``, the
     scene file's folder; an image's header is checked before its bytes are
-    read, :class:`~kfeditor.core.look.ImageError` otherwise), or every one
+    read, :class:`~kfeditor.core.scene.look.ImageError` otherwise), or every one
     as ``look`` when given.  ``orient`` (``export --orient``) forces
     ``along_path``.  ``shape="dot"`` replaces the sprites by small discs
     (for tests).  ``motion`` is ``"frames"`` (one key per frame, exact at
@@ -403,7 +403,7 @@ def build_lottie(scene: Scene | SceneObject, *, width: int = 800, height: int = 
     fit = fit_transform((bb[:, 0].min(), bb[:, 1].min(), bb[:, 2].max(), bb[:, 3].max()), width, height,
                         margin_px + MARGIN_PX)
     k = shape_scale(width, height)
-    from kfeditor.core.trace import object_index
+    from kfeditor.core.scene.trace import object_index
     for j in reversed(range(len(objs))):        # Lottie: the topmost layer first
         lk = looks[j]
         f = lk.image_file() if shape != "dot" else None

@@ -7,10 +7,10 @@ only ever +-100 %); an image becomes an image asset embedded as a data URI
 (the file's bytes, base64: nothing decodes it here) inside a precomposition
 asset scaled to the sprite's size, shown by a precomp layer (``ty 0``).
 Size: ``sprite.size`` scene units times the fit's scale, or
-:data:`~kfeditor.core.look.SCREEN_SIZE_PX` px (a content scale of 1).
+:data:`~kfeditor.core.scene.look.SCREEN_SIZE_PX` px (a content scale of 1).
 
 Turning: the layer's rotation ``r`` is keyed from the trace's ``rotation``
-(:func:`kfeditor.core.look.orientation`), never the player's auto-orient
+(:func:`kfeditor.core.scene.look.orientation`), never the player's auto-orient
 (which cannot hold still outside a span): ``r = -degrees(rotation)``
 (Lottie turns clockwise on screen, y down), unwrapped so consecutive keys
 never differ by a full turn.  Mirroring is the layer's x scale, -100 %
@@ -31,7 +31,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from kfeditor.core.look import (
+from kfeditor.core.scene.look import (
     SCREEN_SIZE_PX,
     ObjectLook,
     Orient,
@@ -43,7 +43,7 @@ from kfeditor.export import teapot
 from kfeditor.export.lottie_keys import TimedKeys
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
     from kfeditor.export.lottie_keys import Fit
 
 ROTATION_TOL_DEG = 0.5          # bezier motion: rotation keys added until interpolation is this close
@@ -160,8 +160,8 @@ def shape_items(sprite: Sprite, px: float) -> tuple[list[dict], tuple[float, flo
 
 def image_data(path: str) -> tuple[str, int, int, str]:
     """``(kind, width, height, data URI)`` of an image file: the header
-    checked first (:func:`kfeditor.core.look.image_header`, which raises
-    :class:`~kfeditor.core.look.ImageError`), then its bytes as base64."""
+    checked first (:func:`kfeditor.core.scene.look.image_header`, which raises
+    :class:`~kfeditor.core.scene.look.ImageError`), then its bytes as base64."""
     kind, w, h = image_header(path)
     with open(path, "rb") as f:
         data = f.read()

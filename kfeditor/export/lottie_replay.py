@@ -16,12 +16,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from kfeditor.core.look import DEFAULT_ORIENT, ObjectLook, Orient, orientation
+from kfeditor.core.scene.look import DEFAULT_ORIENT, ObjectLook, Orient, orientation
 from kfeditor.export.bezier import cubic_derivatives, cubic_points, params_at_length_fraction, solve_ease
 from kfeditor.export.lottie_keys import FRAME_BLOCK, BezierKeys, Fit, FrameKeys, TimedKeys
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene, SceneObject
+    from kfeditor.core.scene.model import Scene, SceneObject
 
 
 def _ease_value(e, key):
@@ -199,7 +199,7 @@ def deviation_report(doc: dict, fit: Fit, scene: Scene | SceneObject, orient: bo
     ``0 .. N-1`` against ``object.sample`` at the frame times, in scene units
     and in composition px; the largest angle between the layer's rotation
     and the trace's (``-degrees(rotation)`` of
-    :func:`kfeditor.core.look.orientation` for the object's ``orient``, or
+    :func:`kfeditor.core.scene.look.orientation` for the object's ``orient``, or
     ``look``'s when given; ``orient`` forces ``along_path`` as ``export
     --orient`` does; auto-orient is measured by its direction of motion)
     and ``mirror_mismatches``, the frames whose x scale disagrees with the

@@ -34,13 +34,13 @@ from xml.sax.saxutils import escape, quoteattr
 
 import numpy as np
 
-from kfeditor.core.bezier import cubic_points
+from kfeditor.core.curves.bezier import cubic_points
 from kfeditor.core.view import fit_box
 from kfeditor.export.bezier import path_bounds
 
 if TYPE_CHECKING:
-    from kfeditor.core.path import MotionPath
-    from kfeditor.core.scene import Scene, SceneObject
+    from kfeditor.core.curves.path import MotionPath
+    from kfeditor.core.scene.model import Scene, SceneObject
 
 Source = Union["MotionPath", "SceneObject", "Scene", Sequence["SceneObject"]]
 
@@ -108,7 +108,7 @@ def svg_objects(source: Source) -> list[tuple[int, str, MotionPath]]:
     if hasattr(source, "n_points"):                   # a Path
         items = [(0, "object", source)]
     else:
-        from kfeditor.core.trace import drawn, object_index
+        from kfeditor.core.scene.trace import drawn, object_index
         if hasattr(source, "objects"):                # a Scene
             source = drawn(source)
         objs = [source] if hasattr(source, "span") else list(source)
@@ -119,7 +119,7 @@ def svg_objects(source: Source) -> list[tuple[int, str, MotionPath]]:
 def svg_document(source: Source, title: str = "kfeditor path") -> str:
     """The SVG text for ``source``: a ``Scene`` (its visible objects), a list
     of objects (``export --object``), one ``SceneObject``, or a
-    ``kfeditor.core.path.MotionPath`` (as one object ``"object"``, index 0)."""
+    ``kfeditor.core.curves.path.MotionPath`` (as one object ``"object"``, index 0)."""
     items = svg_objects(source)
     vx, vy, vw, vh = view_box([p for _, _, p in items])
     big = max(vw, vh)

@@ -24,12 +24,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
 
 
 def scene_with_keyframes(n: int, seed: int = 1) -> Scene:
     """A scene whose path has ``n`` interpolated keyframes on a wandering curve."""
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
 
     rng = np.random.default_rng(seed)
     k = np.arange(n + 2, dtype=np.float64)
@@ -116,8 +116,8 @@ def bench_sprites(frames: int = 120, size: tuple[int, int] = (800, 600), warmup:
 
     from PIL import Image
 
-    from kfeditor.core.look import ObjectLook, Sprite
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.look import ObjectLook, Sprite
+    from kfeditor.core.scene.model import Scene
     from kfeditor.render import headless
 
     scene = Scene.default()
@@ -162,8 +162,8 @@ def bench_sprite_objects(n_objects: int = 6, frames: int = 120, size: tuple[int,
 
     from PIL import Image
 
-    from kfeditor.core.look import Sprite
-    from kfeditor.core.scene import SceneObject
+    from kfeditor.core.scene.look import Sprite
+    from kfeditor.core.scene.model import SceneObject
     from kfeditor.render import headless
     from kfeditor.render.look import Look
 
@@ -178,7 +178,7 @@ def bench_sprite_objects(n_objects: int = 6, frames: int = 120, size: tuple[int,
             base = scene_with_keyframes(12, seed=i + 1)
             pts = np.array(base.objects[0].path.points) + (0.0, 120.0 * i)
             for name in objs:
-                from kfeditor.core.path import MotionPath
+                from kfeditor.core.curves.path import MotionPath
                 o = SceneObject(f"o{i}", MotionPath(pts))
                 if name == "sprites":
                     kind = kinds[i % len(kinds)]

@@ -26,8 +26,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from kfeditor.core.catmull_rom import visible_polyline
-from kfeditor.core.curve import Curve
+from kfeditor.core.curves.catmull_rom import visible_polyline
+from kfeditor.core.curves.curve import Curve
 from kfeditor.core.ranges import concat_ranges
 from kfeditor.core.view import Ortho2D
 from kfeditor.render.geometry import STRIP_FLOATS, Rect, stroke_strip, topmost_per_cell, touched_segments
@@ -102,7 +102,7 @@ def build_geometry(curve: Curve, scale: Scale, px_per_unit: float, origin: np.nd
     ``track_line`` keeps what :func:`splice_curve_strip` and
     :func:`changed_rect` need (for curves of 4+ points).  ``window`` (a
     world box, at a deep zoom): the polyline is fine only where it may be in
-    that box (:func:`~kfeditor.core.catmull_rom.visible_polyline`), and the
+    that box (:func:`~kfeditor.core.curves.catmull_rom.visible_polyline`), and the
     curve strip is not tracked (an edit rebuilds it, which costs what is on
     screen)."""
     geo = CanvasGeometry(origin=np.asarray(origin, np.float64).copy(), alpha=float(alpha))
@@ -201,7 +201,7 @@ def splice_curve_strip(old: CanvasGeometry, curve: Curve, scale: Scale, px_per_u
     runs: upload just those), None when the whole ``geometry.vertices`` must
     be uploaded (one memcpy; the cost was the tessellation, not the bytes).
     Returns ``(old, [])`` when no point moved (a new revision of the same
-    points: :meth:`~kfeditor.core.path.MotionPath.settle`).
+    points: :meth:`~kfeditor.core.curves.path.MotionPath.settle`).
     Returns None (nothing to splice) when not applicable: other point count
     or alpha, an end or handle involved, duplicate points, an untracked curve
     strip."""

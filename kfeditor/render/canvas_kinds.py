@@ -1,6 +1,6 @@
 """One object per canvas kind: everything in which the Keyframes canvas (a
-:class:`~kfeditor.core.path.MotionPath`) and the Speed Curve canvas (a
-:class:`~kfeditor.core.speed.SpeedCurve`) differ, behind one small interface
+:class:`~kfeditor.core.curves.path.MotionPath`) and the Speed Curve canvas (a
+:class:`~kfeditor.core.timing.speed.SpeedCurve`) differ, behind one small interface
 (:class:`CanvasKind`) that the GL renderer calls without asking which kind
 it has.  Pure numpy, no GL: a kind says *what* to draw (arrays, styles, the
 per-frame items), :mod:`kfeditor.render.renderer` draws it.
@@ -28,10 +28,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from kfeditor.core import catmull_rom as cr
-from kfeditor.core.curve import Curve
-from kfeditor.core.path import MotionPath
-from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.curves import catmull_rom as cr
+from kfeditor.core.curves.curve import Curve
+from kfeditor.core.curves.path import MotionPath
+from kfeditor.core.timing.speed import SpeedCurve
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 from kfeditor.render.canvas_geometry import (
@@ -46,7 +46,7 @@ from kfeditor.render.canvas_geometry import (
 from kfeditor.render.geometry import Rect, bounds_of
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
 
 SQUARE, CIRCLE = 0, 1          # marker shapes (the marker shader's ``u_shape``)
 NO_FILL = (0.0, 0.0, 0.0, 0.0)
@@ -83,7 +83,7 @@ class ObjectPose:
     """The animated object (blue teapot) at ``world``, turned by the 2x2
     ``rotation``; ``angle`` is the path's heading there (radians), from
     which an object with another orientation is turned
-    (:func:`kfeditor.core.look.orientation_matrix`)."""
+    (:func:`kfeditor.core.scene.look.orientation_matrix`)."""
 
     world: np.ndarray
     rotation: np.ndarray
@@ -164,7 +164,7 @@ class CanvasKind:
     def window(self, curve: Curve, view: Ortho2D) -> ViewWindow | None:
         """Where the view is zoomed in so far that drawing the whole curve
         would cost more than what is on screen
-        (:func:`~kfeditor.core.catmull_rom.needs_window`): the part of the
+        (:func:`~kfeditor.core.curves.catmull_rom.needs_window`): the part of the
         world to tessellate, three view tiles each way around the view, on a
         grid of view-sized tiles (a pan inside a tile rebuilds nothing).
         None at ordinary zooms: the whole curve, built once per scale."""

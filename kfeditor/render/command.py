@@ -18,8 +18,8 @@ Output by ``OUT``:
                 or a path ending in ``/`` or with no extension
 
 Sizes are capped at ``MAX_SIDE`` pixels per side and ``MAX_PIXELS`` in all
-(``kfeditor.core.size.parse_size``, shared with ``export``).  Output goes
-through ``kfeditor.core.output``: nothing half-written is ever left at
+(``kfeditor.core.output.size.parse_size``, shared with ``export``).  Output goes
+through ``kfeditor.core.output.files``: nothing half-written is ever left at
 ``OUT`` (a temporary name in the same folder, renamed into place; a folder
 of frames is filled in a temporary folder first; the last of two concurrent
 renders wins, whole); a FIFO or device named ``*.png`` / ``*.gif`` is
@@ -49,8 +49,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from kfeditor.core.errors import UsageError
-from kfeditor.core.look import check_images, scene_folder
-from kfeditor.core.output import (  # noqa: F401  (MAX_PIXELS, MAX_SIDE re-exported: the size limits)
+from kfeditor.core.output.files import (  # noqa: F401  (MAX_PIXELS, MAX_SIDE re-exported: the size limits)
     MAX_PIXELS,
     MAX_SIDE,
     Target,
@@ -60,6 +59,7 @@ from kfeditor.core.output import (  # noqa: F401  (MAX_PIXELS, MAX_SIDE re-expor
     parse_size,
     writer_error,
 )
+from kfeditor.core.scene.look import check_images, scene_folder
 from kfeditor.render.look import DEFAULT_LOOK, Look, parse_background, parse_show
 
 # The writers moved to kfeditor.render.writers; the names below that the
@@ -83,7 +83,7 @@ DEFAULT_SIZE = (800, 600)
 EXIT_DIFFERS = 3
 """``render --expect``: the render differs from the golden."""
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
     from kfeditor.render.compare import Expectation
 
 
@@ -211,7 +211,7 @@ def render_to(scene: Scene, out: Target | str, kind: str, size: tuple[int, int],
     is checked against as it is drawn, before any encoding (its verdict is
     the caller's to read); ``objects``: the objects to draw (default the
     scene's visible ones), each in its own look (sprite and orientation,
-    :mod:`kfeditor.core.look`; images found in ``image_base``)."""
+    :mod:`kfeditor.core.scene.look`; images found in ``image_base``)."""
     from kfeditor.render.headless import drawn_objects, fit_view, render_frames
 
     look = DEFAULT_LOOK if look is None else look
@@ -262,7 +262,7 @@ def render_command(args: argparse.Namespace) -> int:
     """Entry point from ``kfeditor.cli``.  Bad input raises ``UsageError`` /
     ``SceneError`` (exit 2); a missing GL context prints how to run headless
     (exit 1)."""
-    from kfeditor.core.scene import load_scene
+    from kfeditor.core.scene.model import load_scene
 
     out = str(args.output)
     if not out:
@@ -277,9 +277,9 @@ def render_command(args: argparse.Namespace) -> int:
     target = _check_writable(out, kind, args.scene)
     scene = load_scene(args.scene)
     check_images(scene, args.scene)               # image headers, before any decoding (docs/looks.md)
-    from kfeditor.core.commands import drawn_option
+    from kfeditor.core.scene.trace import drawn_option
     objects = drawn_option(scene, getattr(args, "objects", None), "render")
-    from kfeditor.core.scene import display_name
+    from kfeditor.core.scene.model import display_name
     check_fps(kind, scene.fps, display_name(args.scene))
     t = _frame_time(args, scene)
     n = 1 if not multi else int(scene.frames)

@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING, Callable
 import numpy as np
 from OpenGL import GL
 
-from kfeditor.core.look import orientation_matrix
+from kfeditor.core.scene.look import orientation_matrix
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 from kfeditor.render.canvas_kinds import CanvasKind, MarkerStyle, ObjectPose, Spot
@@ -31,8 +31,8 @@ from kfeditor.render.markers import MarkerPainter, object_box
 from kfeditor.render.sprites import ObjectLook, SpriteItem, SpritePainter, size_px
 
 if TYPE_CHECKING:
-    from kfeditor.core.curve import Curve
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.curves.curve import Curve
+    from kfeditor.core.scene.model import Scene
     from kfeditor.render.canvas_geometry import CanvasGeometry
 
 Item = tuple[Callable[[np.ndarray, int, int], None], Rect]

@@ -23,12 +23,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from kfeditor.core.errors import UsageError
-from kfeditor.core.look import ObjectLook
-from kfeditor.core.output import parse_size, writer_error
+from kfeditor.core.output.files import parse_size, writer_error
+from kfeditor.core.scene.look import ObjectLook
 from kfeditor.render.look import Look
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
     from kfeditor.render.renderer import CanvasRenderer
 
 _END = object()
@@ -52,12 +52,12 @@ class ExportJob:
     :attr:`error` holds the message if writing failed, :attr:`cancelled`
     tells whether :meth:`cancel` stopped it (either way nothing is left at
     ``out``).  ``object_look``: the object's sprite and orientation
-    (:mod:`kfeditor.core.look`; default today's teapot)."""
+    (:mod:`kfeditor.core.scene.look`; default today's teapot)."""
 
     def __init__(self, scene: Scene, out: str, size: tuple[int, int], look: Look | None = None,
                  time: float = 0.0, scene_file: str | None = None, renderer: CanvasRenderer | None = None,
                  object_look: ObjectLook | None = None) -> None:
-        from kfeditor.core.scene import display_name
+        from kfeditor.core.scene.model import display_name
         from kfeditor.render.command import _check_writable, check_fps, check_look, frame_size, output_kind
         from kfeditor.render.headless import fit_view, render_frames
 

@@ -15,7 +15,7 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
-from kfeditor.core.catmull_rom import norms
+from kfeditor.core.curves.catmull_rom import norms
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Union
 
 import numpy as np
 
-from kfeditor.core.look import ObjectLook
+from kfeditor.core.scene.look import ObjectLook
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 from kfeditor.render.geometry import bounds_of
@@ -20,7 +20,7 @@ from kfeditor.render.look import DEFAULT_LOOK, Look, unpremultiply
 from kfeditor.render.timing_marks import TimingOptions
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene, SceneObject
+    from kfeditor.core.scene.model import Scene, SceneObject
     from kfeditor.render.renderer import CanvasRenderer
 
 Drawable = Union["Scene", "SceneObject", Sequence["SceneObject"]]
@@ -63,7 +63,7 @@ def drawn_objects(scene: Drawable) -> list[SceneObject]:
     if isinstance(scene, (list, tuple)):
         return list(scene)
     if hasattr(scene, "objects"):
-        from kfeditor.core.trace import drawn
+        from kfeditor.core.scene.trace import drawn
         return drawn(scene)
     return [scene]
 

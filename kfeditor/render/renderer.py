@@ -65,8 +65,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from OpenGL import GL
 
-from kfeditor.core.curve import Curve
-from kfeditor.core.look import DEFAULT_ORIENT, DEFAULT_SPRITE, ObjectLook
+from kfeditor.core.curves.curve import Curve
+from kfeditor.core.scene.look import DEFAULT_ORIENT, DEFAULT_SPRITE, ObjectLook
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import draw_order, shaders, style
 from kfeditor.render.canvas_geometry import CanvasGeometry
@@ -92,7 +92,7 @@ from kfeditor.render.timing_marks import Overlay, TimingMarks, TimingOptions, fr
 from kfeditor.render.underlay import Underlay, UnderlayStrips, underlay_key
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
 
 KINDS = tuple(_KIND_CLASSES)
 __all__ = ["CanvasRenderer", "KINDS", "grid_steps"]

@@ -9,13 +9,13 @@ for bit, when size and colour are the defaults).
 A sprite's local frame: +x forward (the heading when turned along the
 path), y up, the larger side of its bounding box 1 unit; it is drawn with
 ``matrix @ local * size_px`` pixels from its position, ``matrix`` the
-orientation (:func:`kfeditor.core.look.orientation_matrix`) and
+orientation (:func:`kfeditor.core.scene.look.orientation_matrix`) and
 ``size_px`` the sprite's size in scene units times the view's scale, or
-:data:`~kfeditor.core.look.SCREEN_SIZE_PX` times the content scale.
+:data:`~kfeditor.core.scene.look.SCREEN_SIZE_PX` times the content scale.
 
 Consecutive items that share a texture (none for shapes) are one
 instanced draw call; images are decoded (Pillow, only after
-:func:`~kfeditor.core.look.image_header` accepted the file) and uploaded
+:func:`~kfeditor.core.scene.look.image_header` accepted the file) and uploaded
 once per file (:class:`ImageCache`, ``uploads`` / ``decodes`` counters),
 whatever the number of objects showing them.
 """
@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from OpenGL import GL
 
-from kfeditor.core.look import (  # noqa: F401 (ObjectLook, DEFAULT_OBJECT_LOOK: re-exported for the renderer's callers)
+from kfeditor.core.scene.look import (  # noqa: F401 (ObjectLook, DEFAULT_OBJECT_LOOK: re-exported for the renderer's callers)
     DEFAULT_OBJECT_LOOK,
     SCREEN_SIZE_PX,
     ImageError,
@@ -199,8 +199,8 @@ class ImageCache:
 def decode_image(path: str) -> np.ndarray:
     """The image at ``path`` as ``(H, W, 4)`` uint8 straight RGBA, top row
     first, decoded with Pillow (call only after
-    :func:`~kfeditor.core.look.image_header` accepted the file).
-    :class:`~kfeditor.core.look.ImageError` when Pillow cannot decode it."""
+    :func:`~kfeditor.core.scene.look.image_header` accepted the file).
+    :class:`~kfeditor.core.scene.look.ImageError` when Pillow cannot decode it."""
     from PIL import Image, ImageOps
     try:
         with Image.open(path) as im:

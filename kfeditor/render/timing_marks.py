@@ -27,8 +27,8 @@ from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 
 if TYPE_CHECKING:
-    from kfeditor.core.curve import Curve
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.curves.curve import Curve
+    from kfeditor.core.scene.model import Scene
 
 DOT_SPACING_PX = 2.0        # frame dots: at most one per this many pixels of path, on average
 MAX_DOTS = 50_000           # and never more than this (a deep zoom on a long path)

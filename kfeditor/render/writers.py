@@ -6,7 +6,7 @@ Frames are streamed: GIF frames are encoded and written one at a time (only
 the previous frame is kept, to store what changed), MP4 frames are piped to
 ffmpeg, which dies with its parent (``PR_SET_PDEATHSIG``), PNG-folder frames
 are encoded on a small thread pool.  Every file goes through
-``kfeditor.core.output`` (nothing half-written is left at the target).
+``kfeditor.core.output.files`` (nothing half-written is left at the target).
 Output bytes are deterministic for the same scene on the same machine (PNG
 without timestamps, GIF with a per-frame adaptive palette, MP4 with
 bitexact flags).  Each writer takes ``timed(fn, *args)``, which calls
@@ -26,10 +26,10 @@ from typing import IO, TYPE_CHECKING, Any
 import numpy as np
 
 from kfeditor.core.errors import UsageError
-from kfeditor.core.output import Target, open_output, output_folder, output_path
+from kfeditor.core.output.files import Target, open_output, output_folder, output_path
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
 
 PNG_COMPRESS_LEVEL = 6           # zlib level for single PNGs
 SEQ_COMPRESS_LEVEL = 1           # PNG sequences: much faster, ~1.5x larger files

@@ -33,8 +33,8 @@ from imgui_bundle import hello_imgui, imgui, immapp
 
 from kfeditor.core.allocator import keep_large_blocks
 from kfeditor.core.edits import EditResult
-from kfeditor.core.playback import Playback
-from kfeditor.core.scene import Scene, SceneObject, load_scene
+from kfeditor.core.scene.model import Scene, SceneObject, load_scene
+from kfeditor.core.scene.playback import Playback
 from kfeditor.ui import imgui_ids as L
 from kfeditor.ui import selection, tools
 from kfeditor.ui.compositor import Compositor

@@ -24,7 +24,7 @@ from kfeditor.render.geometry import grid_steps, nice_step
 if TYPE_CHECKING:
     from imgui_bundle import imgui
 
-    from kfeditor.core.scene import SceneObject
+    from kfeditor.core.scene.model import SceneObject
     from kfeditor.ui.canvas import Canvas
     from kfeditor.ui.protocols import App, KeyframesWin
 

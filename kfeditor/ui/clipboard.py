@@ -25,8 +25,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from imgui_bundle import imgui
 
-from kfeditor.core import group_edits as ge
-from kfeditor.core.scene import Scene, SceneError
+from kfeditor.core.editing import group_edits as ge
+from kfeditor.core.scene.model import Scene, SceneError
 from kfeditor.ui.object_list import parse_objects
 
 if TYPE_CHECKING:

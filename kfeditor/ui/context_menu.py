@@ -14,7 +14,7 @@ Pinning (docs/scene-format.md, "Pins"):
   inserts the speed point, or moves the one already pinned).
 
 P does the same from the keyboard on the hovered or selected point.  Every
-change is a :mod:`kfeditor.core.timed_edits` operation through the window's
+change is a :mod:`kfeditor.core.editing.timed_edits` operation through the window's
 ``edit`` (one undo step); a refusal shows its reason in the status line.
 """
 from __future__ import annotations
@@ -26,16 +26,16 @@ import numpy as np
 from imgui_bundle import imgui
 from numpy.typing import ArrayLike
 
-from kfeditor.core import pins as pn
-from kfeditor.core import timed_edits as te
+from kfeditor.core.editing import timed_edits as te
 from kfeditor.core.edits import EditResult
-from kfeditor.core.presets import PRESETS, preset_points
+from kfeditor.core.timing import pins as pn
+from kfeditor.core.timing.presets import PRESETS, preset_points
 from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.imgui_ids import MODE_KEYS, mode_name
 from kfeditor.ui.selection import remove_selection
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
     from kfeditor.ui.protocols import CurveWin
 
 

@@ -17,7 +17,7 @@ values for the selected point (``numeric_entry``).
 
 Neither window changes the scene itself: every edit is an operation handed
 to ``EditorApp.edit``, which applies it and records the undo step.  The
-operations are :mod:`kfeditor.core.timed_edits`, so every pin holds; an
+operations are :mod:`kfeditor.core.editing.timed_edits`, so every pin holds; an
 edit that removed pins says how many in the status line.  A drag
 (or typing in the frames field) is one gesture: ``begin_gesture`` when it
 starts, its edits applied live, one undo step when it ends.
@@ -32,8 +32,8 @@ import numpy as np
 from imgui_bundle import imgui
 from numpy.typing import ArrayLike
 
-from kfeditor.core import group_edits as ge
-from kfeditor.core import timed_edits as te
+from kfeditor.core.editing import group_edits as ge
+from kfeditor.core.editing import timed_edits as te
 from kfeditor.core.edits import EditResult
 from kfeditor.core.view import resolvable_max_scale
 from kfeditor.ui import canvas_text, clipboard, context_menu, tools
@@ -48,9 +48,9 @@ from kfeditor.ui.painter import Painter
 from kfeditor.ui.toolbar import button_w, fit_text, flow, radio_w, text_w, wrap_text
 
 if TYPE_CHECKING:
-    from kfeditor.core.path import MotionPath
-    from kfeditor.core.scene import Scene
-    from kfeditor.core.speed import SpeedCurve
+    from kfeditor.core.curves.path import MotionPath
+    from kfeditor.core.scene.model import Scene
+    from kfeditor.core.timing.speed import SpeedCurve
     from kfeditor.ui.protocols import App
 
 HIT_RADIUS_PX = 10.0
@@ -113,7 +113,7 @@ class CurveWindow:
 
     def edit(self, label: str, change: Callable[["Scene"], EditResult], refused: str | None = None,
              report: bool = True, defer_rows: bool = False) -> EditResult:
-        """``change(scene)`` (a :mod:`~kfeditor.core.timed_edits` operation)
+        """``change(scene)`` (a :mod:`~kfeditor.core.editing.timed_edits` operation)
         as an edit of the app; refusals are said here when ``report``, and
         so are the pins an applied edit removed (``defer_rows``: ``App.edit``)."""
         r = self.app.edit(label, change, window=self if report else None, refused=refused, defer_rows=defer_rows)

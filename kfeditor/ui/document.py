@@ -17,11 +17,11 @@ from pathlib import Path as FsPath
 
 import platformdirs
 
-from kfeditor.core import tempfiles
-from kfeditor.core.history import History
-from kfeditor.core.look import images_absolute, images_for_save, scene_folder
-from kfeditor.core.output import open_output
-from kfeditor.core.scene import Scene, SceneObject, SceneState
+from kfeditor.core.editing.history import History
+from kfeditor.core.output import tempfiles
+from kfeditor.core.output.files import open_output
+from kfeditor.core.scene.look import images_absolute, images_for_save, scene_folder
+from kfeditor.core.scene.model import Scene, SceneObject, SceneState
 
 RECOVERY_DELAY_S = 3.0
 """Seconds of unsaved changes after which the recovery file is written."""
@@ -46,7 +46,7 @@ def user_data_dir() -> FsPath:
 
 
 def _atomic_write_json(path: FsPath, data) -> None:
-    """Write ``data`` as JSON through ``kfeditor.core.output`` (atomic,
+    """Write ``data`` as JSON through ``kfeditor.core.output.files`` (atomic,
     fsynced, the usual permissions; a crashed writer's temporary file is
     removed by the next write)."""
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -80,7 +80,7 @@ class RecoveryStore:
     killed with ``kill -9`` loses it with the process).  :meth:`offers`
     lists the files of editors that are gone: nobody holds their lock, and
     the pid and start time in the name (the liveness check of
-    :mod:`kfeditor.core.tempfiles`) name no running process, or name this
+    :mod:`kfeditor.core.output.tempfiles`) name no running process, or name this
     one (a store of this process that was closed).  A live editor's work is
     never offered, nor deleted by another editor."""
 

@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING
 from imgui_bundle import imgui
 
 from kfeditor.core.errors import SceneError, UsageError
-from kfeditor.core.look import ObjectLook
+from kfeditor.core.scene.look import ObjectLook
 from kfeditor.render.look import LAYERS, Look
 from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.popups import ERROR_TEXT, opaque_popup_style

@@ -20,13 +20,13 @@ from typing import TYPE_CHECKING
 import numpy as np
 from imgui_bundle import imgui
 
-from kfeditor.core.path import MotionPath
+from kfeditor.core.curves.path import MotionPath
 from kfeditor.render import style
 from kfeditor.ui.canvas import rgba32
 from kfeditor.ui.imgui_ids import mode_name
 
 if TYPE_CHECKING:
-    from kfeditor.core.speed import SpeedCurve
+    from kfeditor.core.timing.speed import SpeedCurve
     from kfeditor.ui.protocols import CurveWin
 
 PIN_CHECK_MAX_POINTS = 2000

@@ -18,9 +18,9 @@ from typing import TYPE_CHECKING
 
 from imgui_bundle import imgui
 
-from kfeditor.core import look
 from kfeditor.core.edits import EditResult
-from kfeditor.core.look import ImageError, Orient, Sprite
+from kfeditor.core.scene import look
+from kfeditor.core.scene.look import ImageError, Orient, Sprite
 from kfeditor.ui import imgui_ids as L
 
 if TYPE_CHECKING:

@@ -25,9 +25,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 from imgui_bundle import imgui
 
-from kfeditor.core import group_edits as ge
-from kfeditor.core import pins as pn
-from kfeditor.core import timed_edits as te
+from kfeditor.core.editing import group_edits as ge
+from kfeditor.core.editing import timed_edits as te
+from kfeditor.core.timing import pins as pn
 from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.context_menu import pin_frames, span_time
 from kfeditor.ui.toolbar import flow, text_w

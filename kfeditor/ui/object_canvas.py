@@ -30,7 +30,7 @@ from kfeditor.render.underlay import Underlay
 from kfeditor.ui.canvas import rgba32
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene_object import SceneObject
+    from kfeditor.core.scene.scene_object import SceneObject
     from kfeditor.ui.protocols import KeyframesWin
 
 STEP_PX = 2.5               #: screen points of a dimmed path are about this far apart

@@ -32,14 +32,14 @@ from typing import TYPE_CHECKING, Callable, Iterable
 import numpy as np
 from imgui_bundle import imgui
 
+from kfeditor.core.curves.path import MotionPath
 from kfeditor.core.edits import EditResult
 from kfeditor.core.errors import SceneError
-from kfeditor.core.fields import name_key
-from kfeditor.core.look import absolute_image, relative_image, with_image
-from kfeditor.core.path import MotionPath
-from kfeditor.core.scene import MAX_OBJECTS, Scene, SceneObject
-from kfeditor.core.scene_json import object_dict
-from kfeditor.core.scene_object import unique_name
+from kfeditor.core.scene.fields import name_key
+from kfeditor.core.scene.look import absolute_image, relative_image, with_image
+from kfeditor.core.scene.model import MAX_OBJECTS, Scene, SceneObject
+from kfeditor.core.scene.scene_json import object_dict
+from kfeditor.core.scene.scene_object import unique_name
 from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.toolbar import button_w, flow
 
@@ -161,7 +161,7 @@ def reset_operation(win: CurveWin) -> tuple[Operation, bool]:
     the file last saved holds it (matched by name; its pins too, where the
     other curve is also as saved), else the start-up curve; and whether it
     comes from the file."""
-    from kfeditor.core import timed_edits as te
+    from kfeditor.core.editing import timed_edits as te
     obj = win.app.scene
     saved = win.app.doc.saved_objects.get(obj.key)
     if saved is None:

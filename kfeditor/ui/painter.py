@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Callable
 
 from imgui_bundle import imgui
 
-from kfeditor.core.look import DEFAULT_ORIENT, DEFAULT_SPRITE, ObjectLook
+from kfeditor.core.scene.look import DEFAULT_ORIENT, DEFAULT_SPRITE, ObjectLook
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 from kfeditor.render.ring_sprite import RingSprites
@@ -33,7 +33,7 @@ from kfeditor.ui.canvas import Canvas, rgba32
 from kfeditor.ui.compositor import Blit, Compositor
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
     from kfeditor.render.renderer import CanvasRenderer
 
 

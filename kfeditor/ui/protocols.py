@@ -24,11 +24,11 @@ if TYPE_CHECKING:
     from imgui_bundle import hello_imgui, imgui
     from numpy.typing import ArrayLike
 
+    from kfeditor.core.curves.path import MotionPath
     from kfeditor.core.edits import EditResult
-    from kfeditor.core.path import MotionPath
-    from kfeditor.core.playback import Playback
-    from kfeditor.core.scene import Scene, SceneObject
-    from kfeditor.core.speed import SpeedCurve
+    from kfeditor.core.scene.model import Scene, SceneObject
+    from kfeditor.core.scene.playback import Playback
+    from kfeditor.core.timing.speed import SpeedCurve
     from kfeditor.render.timing_marks import TimingOptions
     from kfeditor.ui.canvas import Canvas
     from kfeditor.ui.compositor import Compositor

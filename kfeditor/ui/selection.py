@@ -8,7 +8,7 @@ click on empty canvas (the mouse moved less than ``CLICK_SLOP_PX``)
 deselects in the Select tool and inserts in the Add tool (``tools``).
 Dragging a selected point moves the whole selection, arrows nudge it by
 screen pixels (1, Shift: 10), Delete removes it -- each one undo step through
-:mod:`kfeditor.core.group_edits` (speed curve: all or nothing, drags stop
+:mod:`kfeditor.core.editing.group_edits` (speed curve: all or nothing, drags stop
 at the last valid offset).
 """
 from __future__ import annotations
@@ -19,7 +19,7 @@ import numpy as np
 from imgui_bundle import imgui
 from numpy.typing import ArrayLike
 
-from kfeditor.core import group_edits as ge
+from kfeditor.core.editing import group_edits as ge
 from kfeditor.render import style
 from kfeditor.render.ring_sprite import ring_origin
 from kfeditor.ui import imgui_ids as L

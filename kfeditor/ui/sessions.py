@@ -15,8 +15,8 @@ import sys
 from typing import Callable
 
 from kfeditor.core.errors import SceneError
-from kfeditor.core.look import image_problems
-from kfeditor.core.scene import Scene, load_scene
+from kfeditor.core.scene.look import image_problems
+from kfeditor.core.scene.model import Scene, load_scene
 from kfeditor.ui.document import Document, RecentFiles, RecoveryOffer, RecoveryStore
 
 NEW_SCENE = {"format": "kfeditor-scene", "version": 2}

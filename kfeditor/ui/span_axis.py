@@ -24,10 +24,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from kfeditor.core.edits import EditResult
-from kfeditor.core.scene_object import global_times
+from kfeditor.core.scene.scene_object import global_times
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene_object import SceneObject
+    from kfeditor.core.scene.scene_object import SceneObject
     from kfeditor.core.view import Ortho2D
 
 SEARCH_ULPS = 64        #: doubles tried on each side of the first guess

@@ -28,7 +28,7 @@ from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.toolbar import flow, text_w
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
     from kfeditor.ui.protocols import App, SpeedWin
 
 UNITS = ("normalized", "frames", "seconds")

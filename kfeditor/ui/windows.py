@@ -28,8 +28,8 @@ import numpy as np
 from imgui_bundle import imgui
 from numpy.typing import ArrayLike
 
-from kfeditor.core import timed_edits as te
 from kfeditor.core.defaults import LOOP_MODES
+from kfeditor.core.editing import timed_edits as te
 from kfeditor.core.edits import EditResult
 from kfeditor.render import style
 from kfeditor.ui import canvas_text, context_menu, timebar, timing_overlay, tools
@@ -44,10 +44,10 @@ from kfeditor.ui.velocity_strip import HEIGHT_PX as VELOCITY_STRIP_PX
 from kfeditor.ui.velocity_strip import VelocityStrip
 
 if TYPE_CHECKING:
-    from kfeditor.core.path import MotionPath
-    from kfeditor.core.scene import Scene
-    from kfeditor.core.scene_object import SceneObject
-    from kfeditor.core.speed import SpeedCurve
+    from kfeditor.core.curves.path import MotionPath
+    from kfeditor.core.scene.model import Scene
+    from kfeditor.core.scene.scene_object import SceneObject
+    from kfeditor.core.timing.speed import SpeedCurve
     from kfeditor.ui.protocols import App
 
 __all__ = ["CurveWindow", "KeyframesWindow", "SpeedWindow", "scene_setting", "speed_fit_box"]

@@ -14,7 +14,7 @@ import pytest
 
 import kfeditor
 from kfeditor.core.errors import SceneError
-from kfeditor.core.scene import Scene, display_name
+from kfeditor.core.scene.model import Scene, display_name
 
 REPO = FsPath(__file__).resolve().parents[2]
 

@@ -14,8 +14,8 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from kfeditor.core import arc_rows as ar
-from kfeditor.core import catmull_rom as cr
+from kfeditor.core.curves import arc_rows as ar
+from kfeditor.core.curves import catmull_rom as cr
 from tests.tolerances import ARC_ROW, REAL_ROOT_IMAG
 
 XG, WG = np.polynomial.legendre.leggauss(20)

@@ -1,11 +1,11 @@
-"""kfeditor.core.bezier, the one home of the cubic Bezier primitives: the
+"""kfeditor.core.curves.bezier, the one home of the cubic Bezier primitives: the
 Bernstein basis, evaluation, derivatives, de Casteljau split and the
 power-basis conversion agree with each other and with the power basis."""
 import numpy as np
 import pytest
 
-from kfeditor.core import bezier as B
-from kfeditor.core import catmull_rom as cr
+from kfeditor.core.curves import bezier as B
+from kfeditor.core.curves import catmull_rom as cr
 from tests.tolerances import HUNDREDS_OF_ULPS, ROUND_OFF, TENS_OF_ULPS, ULPS
 
 U = np.linspace(0.013, 0.987, 23)     # never exactly at an end or a join

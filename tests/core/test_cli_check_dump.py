@@ -12,7 +12,7 @@ from pathlib import Path as FsPath
 import pytest
 
 from kfeditor.cli import main
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene.model import Scene
 
 REPO = FsPath(__file__).resolve().parents[2]
 DEMO = REPO / "assets" / "scenes" / "demo.json"

@@ -3,9 +3,9 @@ exporters use, and every member means the same on both."""
 import numpy as np
 import pytest
 
-from kfeditor.core.curve import Curve
-from kfeditor.core.path import MotionPath
-from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.curves.curve import Curve
+from kfeditor.core.curves.path import MotionPath
+from kfeditor.core.timing.speed import SpeedCurve
 from tests.tolerances import ROUND_OFF
 
 PATH_POINTS = [[-40.0, 5.0], [0.0, 0.0], [30.0, 20.0], [70.0, -10.0], [90.0, 40.0], [120.0, 45.0]]
@@ -57,7 +57,7 @@ def test_revision_counts_edits(curve):
 
 
 def test_a_scene_or_a_partial_curve_is_not_a_curve():
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
 
     class NoPolyline:
         revision = 0

@@ -14,10 +14,10 @@ import math
 import numpy as np
 import pytest
 
-from kfeditor.core.path import MotionPath
-from kfeditor.core.scene import Scene, load_scene
-from kfeditor.core.speed import SpeedCurve
-from kfeditor.core.stationary import CUSP_WINDOW
+from kfeditor.core.curves.path import MotionPath
+from kfeditor.core.curves.stationary import CUSP_WINDOW
+from kfeditor.core.scene.model import Scene, load_scene
+from kfeditor.core.timing.speed import SpeedCurve
 from kfeditor.export import lottie as L
 from tests.render.golden_cases import SCENES
 from tests.tolerances import ANGLE, EXPORT_FRAMES_DEG, TENS_OF_ULPS
@@ -181,7 +181,7 @@ def test_lottie_orient_turns_the_same_way_at_a_reversal(theta):
     # rotation keys (r = -degrees(angle)) hold the arriving heading there and
     # then turn by +180 degrees in scene angle: r drops by 180.
     # (Not upright, so the reversal is a turn; upright, a heading to the left is mirrored instead.)
-    from kfeditor.core.look import ObjectLook, Orient
+    from kfeditor.core.scene.look import ObjectLook, Orient
     scene = Scene(line_back_and_forth(theta), SpeedCurve(LINEAR), frames=5)
     turning = ObjectLook(orient=Orient(upright=False))
     doc, fit = L.build_lottie(scene, orient=True, shape="dot", look=turning)

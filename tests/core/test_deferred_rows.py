@@ -5,10 +5,10 @@ settling gives the complete table."""
 import numpy as np
 import pytest
 
-from kfeditor.core import arc_rows as ar
-from kfeditor.core import catmull_rom as cr
-from kfeditor.core import group_edits as ge
-from kfeditor.core.path import DEFER_MIN, MotionPath
+from kfeditor.core.curves import arc_rows as ar
+from kfeditor.core.curves import catmull_rom as cr
+from kfeditor.core.curves.path import DEFER_MIN, MotionPath
+from kfeditor.core.editing import group_edits as ge
 from tests.tolerances import ANGLE, ARC_ROW, DISTANCE, ROW_REMEASURE
 
 
@@ -166,7 +166,7 @@ def test_deferral_is_for_big_edits_only_and_off_by_default():
 
 def test_group_edit_core_with_deferral_stays_within_tolerance():
     """ge.move_keyframes under deferral: the same points, lengths within tolerance."""
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
     pts = spiky()[0].points.tolist()
     doc = {"format": "kfeditor-scene", "version": 1, "path": {"points": pts}}
     a, b = Scene.from_dict(doc), Scene.from_dict(doc)
@@ -204,7 +204,7 @@ def test_no_arc_length_moves_under_a_query_so_cusp_headings_hold():
     the headings of the complete table (rows fitted inside the query keep
     their segment's measured length; otherwise queries computed from the
     old lengths miss the 1e-12 L cusp window and turn round)."""
-    from kfeditor.core import timing
+    from kfeditor.core.timing import arrivals as timing
     base, idx = spiky(0.0, 2000)
     P = np.array(base.points)
     cusps = idx[150:] + 3
@@ -230,7 +230,7 @@ def test_a_query_on_a_deferred_table_moves_no_length():
     # measured length, so lengths (and the distances the query was computed
     # from) move by rounding only, a few ulps: far inside the cusp rule's
     # 1e-12 L window.  Rows with their own lengths move them thousands of ulps.
-    from kfeditor.core import timing
+    from kfeditor.core.timing import arrivals as timing
     eager, lazy, idx = _pair()
     other = MotionPath(lazy.points)
     assert other.length > 0

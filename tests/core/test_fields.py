@@ -12,12 +12,12 @@ from pathlib import Path as FsPath
 
 import pytest
 
-from kfeditor.core import fields, validation
+from kfeditor.core.editing.history import History
 from kfeditor.core.errors import SceneError
-from kfeditor.core.fields import Field, fields_of, schema_slot
-from kfeditor.core.history import History
-from kfeditor.core.playback import Timeline
-from kfeditor.core.scene import Scene, SceneObject, load_scene
+from kfeditor.core.scene import fields, validation
+from kfeditor.core.scene.fields import Field, fields_of, schema_slot
+from kfeditor.core.scene.model import Scene, SceneObject, load_scene
+from kfeditor.core.scene.playback import Timeline
 
 ROOT = FsPath(__file__).resolve().parents[2]
 SCENE_FIELDS = [("Scene", f) for f in fields_of(Scene)]

@@ -3,8 +3,8 @@ rows (a group move of scattered keyframes) is fitted a chunk at a time, with
 the same rows as one call."""
 import numpy as np
 
-from kfeditor.core import arc_rows
-from kfeditor.core.path import MotionPath
+from kfeditor.core.curves import arc_rows
+from kfeditor.core.curves.path import MotionPath
 from tests.tolerances import ARC_ROW, ROUND_OFF
 
 

@@ -1,18 +1,18 @@
 """Numbers at the edges of float64 (issue 7, item 7): chords and speeds far
 below 1e-154 (whose squares underflow), subnormal-sized paths, and the
 behaviour as a control point moves onto its neighbour (SPEC section 1, "At
-a cusp", last sentence; the convention is in kfeditor/core/catmull_rom.py)."""
+a cusp", last sentence; the convention is in kfeditor/core/curves/catmull_rom.py)."""
 import math
 
 import numpy as np
 import pytest
 
-from kfeditor.core import catmull_rom as cr
+from kfeditor.core.curves import catmull_rom as cr
+from kfeditor.core.curves.path import MotionPath
+from kfeditor.core.curves.point_input import project_on_chords
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS
-from kfeditor.core.path import MotionPath
-from kfeditor.core.point_input import project_on_chords
-from kfeditor.core.scene import Scene
-from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.scene.model import Scene
+from kfeditor.core.timing.speed import SpeedCurve
 from tests.tolerances import (
     ANGLE,
     DISTANCE_STATED,

@@ -6,12 +6,12 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from kfeditor.core import group_edits as ge
-from kfeditor.core import timed_edits as te
-from kfeditor.core.path import MotionPath
-from kfeditor.core.scene import Scene
-from kfeditor.core.speed import SpeedCurve
-from kfeditor.core.speed_validity import invalid_segments
+from kfeditor.core.curves.path import MotionPath
+from kfeditor.core.editing import group_edits as ge
+from kfeditor.core.editing import timed_edits as te
+from kfeditor.core.scene.model import Scene
+from kfeditor.core.timing.speed import SpeedCurve
+from kfeditor.core.timing.speed_validity import invalid_segments
 from tests.tolerances import POSITION_TIGHT
 
 XS = np.arange(-1, 9) * 100.0

@@ -3,7 +3,7 @@ rebuild (several ranges at once), with the same result as a fresh build."""
 import numpy as np
 import pytest
 
-from kfeditor.core.path import MotionPath, _merge_ranges
+from kfeditor.core.curves.path import MotionPath, _merge_ranges
 from tests.tolerances import POSITION_TIGHT, ROUND_OFF
 
 

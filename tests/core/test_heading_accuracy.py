@@ -4,8 +4,8 @@ direction wherever the path's speed |P'(u)| is at least 1e-3 of its length
 import numpy as np
 import pytest
 
-from kfeditor.core.path import MotionPath
-from kfeditor.core.scene import Scene
+from kfeditor.core.curves.path import MotionPath
+from kfeditor.core.scene.model import Scene
 from tests.tolerances import ANGLE, HEADING_TANGENT_MIN
 
 from .reference import seg_lengths, tangent_at_arclength

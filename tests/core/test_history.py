@@ -2,7 +2,7 @@
 from hypothesis import given
 from hypothesis import strategies as st
 
-from kfeditor.core.history import History
+from kfeditor.core.editing.history import History
 
 
 def test_starts_with_one_state_and_nothing_to_undo():

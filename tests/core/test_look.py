@@ -1,4 +1,4 @@
-"""kfeditor.core.look: sprites and orientation (SPEC section 7): the key
+"""kfeditor.core.scene.look: sprites and orientation (SPEC section 7): the key
 rules with their locations, the JSON form, the drawn rotation and
 mirroring, and the image header check (standard library, before decoding)."""
 import math
@@ -8,8 +8,8 @@ import zlib
 import numpy as np
 import pytest
 
-from kfeditor.core import look
-from kfeditor.core.look import (
+from kfeditor.core.scene import look
+from kfeditor.core.scene.look import (
     DEFAULT_ORIENT,
     DEFAULT_SPRITE,
     ImageError,
@@ -338,7 +338,7 @@ def test_image_problem_resolves_relative_paths(tmp_path):
 
 
 def test_image_paths_follow_save_as(tmp_path):
-    from kfeditor.core.look import absolute_image, rebase_image, relative_image, with_image
+    from kfeditor.core.scene.look import absolute_image, rebase_image, relative_image, with_image
     old, new = tmp_path / "a" / "scenes", tmp_path / "b"
     assert rebase_image("logo.png", old, new) == "../a/scenes/logo.png"
     assert rebase_image("../art/logo.png", old, tmp_path / "a") == "art/logo.png"
@@ -355,8 +355,8 @@ def test_image_paths_follow_save_as(tmp_path):
 
 
 def test_save_as_and_recovery_rewrite_copies(tmp_path):
-    from kfeditor.core.look import images_absolute, images_for_save
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.look import images_absolute, images_for_save
+    from kfeditor.core.scene.model import Scene
     s = Scene.default()
     s.objects[0].sprite = Sprite("image", image="art/logo.png")
     rev = s.objects[0].revision

@@ -12,9 +12,9 @@ import pytest
 
 from kfeditor.cli import main
 from kfeditor.core.errors import SceneError
-from kfeditor.core.look import DEFAULT_ORIENT, DEFAULT_SPRITE, Orient, Sprite, orientation
-from kfeditor.core.scene import Scene, load_scene
-from kfeditor.core.validation import schema
+from kfeditor.core.scene.look import DEFAULT_ORIENT, DEFAULT_SPRITE, Orient, Sprite, orientation
+from kfeditor.core.scene.model import Scene, load_scene
+from kfeditor.core.scene.validation import schema
 from tests.tolerances import ROUND_OFF
 
 PATH = {"points": [[0, 0], [100, 0], [200, 100], [100, 200], [0, 100], [-100, 100]]}
@@ -180,7 +180,7 @@ def test_check_reads_image_headers_relative_to_the_scene(tmp_path, capsys):
 
 
 def test_loading_and_dump_never_read_images(tmp_path, capsys, monkeypatch):
-    from kfeditor.core import look
+    from kfeditor.core.scene import look
     p = _write(tmp_path, _doc(sprite={"kind": "image", "image": "nowhere.png"}))
     calls = []
     monkeypatch.setattr(look, "image_header", lambda *a: calls.append(a))

@@ -5,8 +5,8 @@ import tracemalloc
 
 import numpy as np
 
-from kfeditor.core import arc_rows as A
-from kfeditor.core.path import MotionPath
+from kfeditor.core.curves import arc_rows as A
+from kfeditor.core.curves.path import MotionPath
 from tests.tolerances import ROUND_OFF
 
 

@@ -16,10 +16,10 @@ from hypothesis import strategies as st
 
 import kfeditor
 from kfeditor.cli import main
-from kfeditor.core.history import History
-from kfeditor.core.path import MotionPath
-from kfeditor.core.scene import MAX_OBJECTS, Scene, SceneObject, load_scene
-from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.curves.path import MotionPath
+from kfeditor.core.editing.history import History
+from kfeditor.core.scene.model import MAX_OBJECTS, Scene, SceneObject, load_scene
+from kfeditor.core.timing.speed import SpeedCurve
 from tests.tolerances import POSITION_TIGHT, ROUND_OFF, ULPS
 
 ROOT = FsPath(__file__).resolve().parents[2]

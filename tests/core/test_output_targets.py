@@ -1,5 +1,5 @@
 """Output targets a careful tool respects (issue 7 items 5 and 6): one
-writer (kfeditor.core.output) for every command, devices and FIFOs written
+writer (kfeditor.core.output.files) for every command, devices and FIFOs written
 in place, never onto the input, a trailing '/' means a folder, short
 temporary names, temporaries of dead writers cleaned up (never a live
 one's), ffmpeg dies with its parent, concurrent writes end whole."""
@@ -19,9 +19,10 @@ from pathlib import Path as FsPath
 import pytest
 
 from kfeditor.cli import main
-from kfeditor.core import output, tempfiles
 from kfeditor.core.errors import UsageError
-from kfeditor.core.output import (
+from kfeditor.core.output import files as output
+from kfeditor.core.output import tempfiles
+from kfeditor.core.output.files import (
     MAX_PIXELS,
     MAX_SIDE,
     NEW_FILE_MODE,
@@ -32,7 +33,7 @@ from kfeditor.core.output import (
     sweep_stale_temps,
     temp_name,
 )
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene.model import Scene
 
 REPO = FsPath(__file__).resolve().parents[2]
 DEMO = REPO / "assets" / "scenes" / "demo.json"
@@ -224,7 +225,7 @@ def test_new_files_get_the_usual_mode(tmp_path):
 
 WRITER = textwrap.dedent("""
     import sys, time
-    from kfeditor.core.output import open_output, output_folder
+    from kfeditor.core.output.files import open_output, output_folder
     target, kind = sys.argv[1], sys.argv[2]
     if kind == "file":
         with open_output(target) as f:
@@ -337,7 +338,7 @@ def _running(pid):
 
 CONCURRENT = textwrap.dedent("""
     import sys, time
-    from kfeditor.core.output import open_output
+    from kfeditor.core.output.files import open_output
     target, byte = sys.argv[1], sys.argv[2].encode()
     with open_output(target) as f:
         for _ in range(50):

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from kfeditor.core import catmull_rom as cr
-from kfeditor.core.path import MotionPath
+from kfeditor.core.curves import catmull_rom as cr
+from kfeditor.core.curves.path import MotionPath
 from tests.core import reference as ref
 from tests.tolerances import ARC_ROW, COORD_ROUND_OFF, HEADING_FINITE_DIFF, POSITION_TIGHT, ROUND_OFF
 
@@ -197,7 +197,7 @@ def test_angle_is_tangent_heading():
 
 def test_tighter_tolerance_is_never_worse():
     """Metamorphic: the arc table's error bound holds as it is tightened."""
-    from kfeditor.core.arclength import ArcTable
+    from kfeditor.core.curves.arclength import ArcTable
     P = walk(8, rng_for("test_tighter_tolerance_is_never_worse"))
     C = cr.segment_coefficients(P, 0.0)
     lengths = ref.seg_lengths(C)

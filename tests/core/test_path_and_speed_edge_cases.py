@@ -5,10 +5,10 @@ time slope vanishes at an end, malformed point arrays."""
 import numpy as np
 import pytest
 
-from kfeditor.core import catmull_rom as cr
-from kfeditor.core.path import MotionPath
-from kfeditor.core.scene import Scene
-from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.curves import catmull_rom as cr
+from kfeditor.core.curves.path import MotionPath
+from kfeditor.core.scene.model import Scene
+from kfeditor.core.timing.speed import SpeedCurve
 from tests.tolerances import ANGLE_TIGHT, POSITION_TIGHT, ROUND_OFF, ULPS
 
 from .reference import exact_distance

@@ -3,8 +3,8 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from kfeditor.core.curves.path import MotionPath
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS
-from kfeditor.core.path import MotionPath
 from tests.tolerances import POSITION_TIGHT
 
 

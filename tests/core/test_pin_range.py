@@ -1,7 +1,7 @@
 """Where a pin could hold (issue 15 item 10), and refusals said once (item 7)."""
-from kfeditor.core import timed_edits as te
+from kfeditor.core.editing import timed_edits as te
 from kfeditor.core.edits import EditResult
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene.model import Scene
 
 
 def demo48() -> Scene:

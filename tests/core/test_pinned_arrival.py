@@ -8,10 +8,11 @@ import json
 import numpy as np
 import pytest
 
-from kfeditor.core import scene_json, timing
-from kfeditor.core import timed_edits as te
-from kfeditor.core.pins import Pin
-from kfeditor.core.scene import Scene
+from kfeditor.core.editing import timed_edits as te
+from kfeditor.core.scene import scene_json
+from kfeditor.core.scene.model import Scene
+from kfeditor.core.timing import arrivals as timing
+from kfeditor.core.timing.pins import Pin
 from tests.tolerances import ROUND_OFF
 
 FRAMES = 48
@@ -87,8 +88,8 @@ def test_keyframe_beside_a_zero_length_stretch_arrives_with_the_pinned_one():
     """A keyframe at a pinned keyframe's distance (four coincident control
     points make a segment of length 0) arrives at the same time: the list
     stays non-decreasing."""
-    from kfeditor.core.path import MotionPath
-    from kfeditor.core.speed import SpeedCurve
+    from kfeditor.core.curves.path import MotionPath
+    from kfeditor.core.timing.speed import SpeedCurve
     P = np.array(Scene.default().path.points)
     path = MotionPath(np.insert(P, 5, [P[4]] * 3, axis=0))        # P[4] .. P[7] coincide
     d = timing.keyframe_distances(path)

@@ -7,9 +7,9 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from kfeditor.core import timed_edits as te
-from kfeditor.core.scene import Scene
-from kfeditor.core.speed_validity import invalid_segments
+from kfeditor.core.editing import timed_edits as te
+from kfeditor.core.scene.model import Scene
+from kfeditor.core.timing.speed_validity import invalid_segments
 from tests.tolerances import POSITION_TIGHT
 
 coord = st.floats(-400, 400, allow_nan=False)
@@ -81,6 +81,6 @@ def test_random_edits_keep_pins(edits, tmp_path_factory):
         check(sc)
     f = tmp_path_factory.mktemp("p") / "s.json"
     sc.save(f)
-    from kfeditor.core.scene import load_scene
+    from kfeditor.core.scene.model import load_scene
     back = load_scene(f)
     assert snapshot(back) == snapshot(sc)

@@ -5,11 +5,11 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from kfeditor.core import timed_edits as te
-from kfeditor.core.path import MotionPath
-from kfeditor.core.pins import Pin
-from kfeditor.core.speed import SpeedCurve
-from kfeditor.core.speed_validity import invalid_segments
+from kfeditor.core.curves.path import MotionPath
+from kfeditor.core.editing import timed_edits as te
+from kfeditor.core.timing.pins import Pin
+from kfeditor.core.timing.speed import SpeedCurve
+from kfeditor.core.timing.speed_validity import invalid_segments
 from tests.tolerances import HEAL, POSITION_TIGHT
 
 

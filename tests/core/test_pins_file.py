@@ -12,10 +12,10 @@ from hypothesis import strategies as st
 
 from kfeditor.cli import main
 from kfeditor.core.errors import SceneError
-from kfeditor.core.fields import fields_of, schema_slot
-from kfeditor.core.pins import Pin
-from kfeditor.core.scene import Scene, SceneObject, load_scene
-from kfeditor.core.validation import schema
+from kfeditor.core.scene.fields import fields_of, schema_slot
+from kfeditor.core.scene.model import Scene, SceneObject, load_scene
+from kfeditor.core.scene.validation import schema
+from kfeditor.core.timing.pins import Pin
 from tests.tolerances import HEAL, POSITION_TIGHT, ULPS
 
 XS = np.arange(-1, 7) * 100.0     # P[1..6] at x = 0 .. 500 on a line: d_i = (i - 1) / 5

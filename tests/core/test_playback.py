@@ -1,7 +1,7 @@
 """The playback clock: whole frames at fps, loop modes, scrubbing."""
 import pytest
 
-from kfeditor.core.playback import Playback, Timeline
+from kfeditor.core.scene.playback import Playback, Timeline
 
 
 def frames_seen(pb, n):
@@ -129,7 +129,7 @@ def test_rejects_bad_settings(bad):
 
 
 def test_the_clock_reads_the_scene_it_plays():
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
     scene = Scene.default()
     scene.frames, scene.fps, scene.loop = 5, 10.0, "once"
     pb = Playback(scene)

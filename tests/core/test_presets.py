@@ -2,11 +2,11 @@
 import numpy as np
 import pytest
 
-from kfeditor.core import timed_edits as te
-from kfeditor.core.presets import PRESETS, preset_points
-from kfeditor.core.scene import Scene
-from kfeditor.core.speed import SpeedCurve
-from kfeditor.core.speed_validity import invalid_segments
+from kfeditor.core.editing import timed_edits as te
+from kfeditor.core.scene.model import Scene
+from kfeditor.core.timing.presets import PRESETS, preset_points
+from kfeditor.core.timing.speed import SpeedCurve
+from kfeditor.core.timing.speed_validity import invalid_segments
 
 
 def slope(sc: SpeedCurve, t: float, h: float = 1e-4) -> float:

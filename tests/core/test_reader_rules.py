@@ -13,7 +13,7 @@ import pytest
 from kfeditor.cli import main
 from kfeditor.core import jsonread
 from kfeditor.core.errors import SceneError
-from kfeditor.core.scene import Scene, load_scene
+from kfeditor.core.scene.model import Scene, load_scene
 
 
 def scene_text(**extra) -> str:
@@ -177,7 +177,7 @@ def test_velocity_fps_numbers_still_work():
 
 @pytest.mark.parametrize("alpha", ["0.5", True, None, [0.5]])
 def test_path_alpha_must_be_a_number(alpha):
-    from kfeditor.core.path import MotionPath
+    from kfeditor.core.curves.path import MotionPath
     with pytest.raises(ValueError, match="alpha must be a number"):
         MotionPath(alpha=alpha)
     assert not MotionPath().set_alpha(alpha).ok

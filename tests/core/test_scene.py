@@ -14,12 +14,12 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 import kfeditor
-from kfeditor.core import scene as scene_mod
+from kfeditor.core.curves.path import MotionPath
 from kfeditor.core.defaults import DEFAULT_SPEED_POINTS, LOOP_MODES
-from kfeditor.core.path import MotionPath
-from kfeditor.core.scene import Scene, load_scene
-from kfeditor.core.speed import SpeedCurve
-from kfeditor.core.speed_validity import problems as speed_problems
+from kfeditor.core.scene import model as scene_mod
+from kfeditor.core.scene.model import Scene, load_scene
+from kfeditor.core.timing.speed import SpeedCurve
+from kfeditor.core.timing.speed_validity import problems as speed_problems
 from tests.tolerances import ROUND_OFF
 
 ASSETS = FsPath(__file__).resolve().parents[2] / "assets" / "scenes"
@@ -188,7 +188,7 @@ def test_write_trace_equals_trace(scene):
 def test_write_trace_chunks_join(monkeypatch):
     s = Scene.default()
     buf = io.StringIO()
-    from kfeditor.core import trace
+    from kfeditor.core.scene import trace
     orig = trace.object_chunks
     monkeypatch.setattr(trace, "object_chunks", lambda obj, frames=None, chunk=None: orig(obj, frames, chunk=7))
     s.write_trace(buf, frames=50)

@@ -12,8 +12,8 @@ import pytest
 import kfeditor
 from kfeditor.cli import main
 from kfeditor.core import jsonread
-from kfeditor.core import scene as scene_mod
 from kfeditor.core.errors import SceneError
+from kfeditor.core.scene import model as scene_mod
 
 
 def good(**over):

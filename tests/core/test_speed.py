@@ -7,8 +7,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from kfeditor.core.defaults import DEFAULT_SPEED_POINTS, DEMO_SPEED_POINTS
-from kfeditor.core.speed import SpeedCurve
-from kfeditor.core.speed_validity import problems
+from kfeditor.core.timing.speed import SpeedCurve
+from kfeditor.core.timing.speed_validity import problems
 from tests.tolerances import DISTANCE_STATED, HUNDREDS_OF_ULPS, ROUND_OFF
 
 from .reference import exact_distance

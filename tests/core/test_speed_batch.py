@@ -7,8 +7,8 @@ import pytest
 
 from kfeditor.core.defaults import DEFAULT_SPEED_POINTS, DEMO_SPEED_POINTS
 from kfeditor.core.errors import SceneError
-from kfeditor.core.scene import Scene
-from kfeditor.core.speed_validity import problems, surely_valid
+from kfeditor.core.scene.model import Scene
+from kfeditor.core.timing.speed_validity import problems, surely_valid
 
 
 def random_curves(rng, n):
@@ -59,7 +59,7 @@ def test_plain_object_only_passes_what_the_schema_passes():
     """validation._plain_object spares jsonschema for ordinary objects (whose
     point lists _fast_points has already checked and replaced by stand-ins):
     it must never pass an object the published schema refuses."""
-    from kfeditor.core import validation as V
+    from kfeditor.core.scene import validation as V
     rng = np.random.default_rng(5)
     validator = V._get_validator("object")
     base = {"name": "ball", "path": {"alpha": 0.5, "points": [[0, 0]] * 4},

@@ -6,9 +6,10 @@ import tracemalloc
 
 import numpy as np
 
-from kfeditor.core import speed_solve, timing
-from kfeditor.core.scene import Scene
-from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.scene.model import Scene
+from kfeditor.core.timing import arrivals as timing
+from kfeditor.core.timing import speed_solve
+from kfeditor.core.timing.speed import SpeedCurve
 from tests.tolerances import DISTANCE_STATED
 
 

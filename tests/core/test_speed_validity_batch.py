@@ -4,7 +4,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from kfeditor.core.speed_validity import invalid_segments, segment_valid
+from kfeditor.core.timing.speed_validity import invalid_segments, segment_valid
 
 
 def _reference(S):

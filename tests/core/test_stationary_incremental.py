@@ -3,8 +3,8 @@ fresh screen finds: an edit rescreens only the segments it touched."""
 import numpy as np
 import pytest
 
-from kfeditor.core.path import MotionPath
-from kfeditor.core.stationary import screen_segments
+from kfeditor.core.curves.path import MotionPath
+from kfeditor.core.curves.stationary import screen_segments
 
 
 @pytest.mark.parametrize("alpha", [0.0, 0.5, 1.0])

@@ -8,12 +8,12 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from kfeditor.core import catmull_rom as cr
+from kfeditor.core.curves import catmull_rom as cr
+from kfeditor.core.curves.path import MotionPath
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS, DEFAULT_SPEED_POINTS, DEMO_SPEED_POINTS
-from kfeditor.core.path import MotionPath
-from kfeditor.core.speed import SpeedCurve
-from kfeditor.core.speed_validity import invalid_segments
-from kfeditor.core.timing import arrival_times, keyframe_distances, keyframe_times, velocity
+from kfeditor.core.timing.arrivals import arrival_times, keyframe_distances, keyframe_times, velocity
+from kfeditor.core.timing.speed import SpeedCurve
+from kfeditor.core.timing.speed_validity import invalid_segments
 from tests.tolerances import (
     DISTANCE_STATED,
     FINITE_DIFF_REL,

@@ -3,8 +3,8 @@ sets the cost; inside the view the polyline is as fine as at an ordinary zoom.""
 import numpy as np
 import pytest
 
-from kfeditor.core import catmull_rom as cr
-from kfeditor.core.scene import Scene
+from kfeditor.core.curves import catmull_rom as cr
+from kfeditor.core.scene.model import Scene
 
 
 def wavy(n):
@@ -24,7 +24,7 @@ def inside(p, win):
 @pytest.mark.parametrize("points", [Scene.default().path.points, wavy(1000)], ids=["demo", "1000"])
 @pytest.mark.parametrize("scale", [1e3, 1e5, 1e6])
 def test_points_follow_the_visible_length_and_stay_fine(points, scale):
-    from kfeditor.core.path import MotionPath
+    from kfeditor.core.curves.path import MotionPath
     path = MotionPath(points)
     C = path.coefficients
     c = cr.evaluate(C[len(C) // 2], np.array([0.37]))[0]       # the view centred on the path
@@ -56,7 +56,7 @@ def test_ordinary_zoom_needs_no_window():
 
 
 def test_off_screen_segments_are_one_chord_each():
-    from kfeditor.core.path import MotionPath
+    from kfeditor.core.curves.path import MotionPath
     C = MotionPath(wavy(1000)).coefficients
     pl = cr.visible_polyline(C, (1e6, 1e6), (1e4, 1e4, 1e4 + 1, 1e4 + 1))   # far from the path
     assert len(pl) == len(C) + 1

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from kfeditor.core.path import MotionPath
+from kfeditor.core.curves.path import MotionPath
 from kfeditor.export import bezier as B
 from tests.tolerances import COORD_ROUND_OFF, HUNDREDS_OF_ULPS, ROUND_OFF, TENS_OF_ULPS
 

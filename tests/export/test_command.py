@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from kfeditor.cli import main
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene.model import Scene
 from tests.tolerances import BEZIER_MOTION_PX, COORD_ROUND_OFF, EXPORT_FRAMES_DEG, EXPORT_FRAMES_PX, POSITION_TIGHT
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -169,7 +169,7 @@ def test_missing_scene(tmp_path, capsys):
 def test_failed_write_leaves_old_file_and_no_temp(scene_file, tmp_path, monkeypatch, capsys, out_name):
     out = tmp_path / out_name
     out.write_text("previous content")
-    import kfeditor.core.output as files
+    import kfeditor.core.output.files as files
 
     def broken_fsync(fd):
         raise OSError(28, "No space left on device")
@@ -212,7 +212,7 @@ def test_dotlottie_extension_is_refused_with_a_reason(tmp_path):
     from kfeditor.cli import main
     out = tmp_path / "walk.lottie"
     scene = tmp_path / "s.json"
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
     Scene.default().save(scene)
     assert main(["export", str(scene), "-o", str(out)]) == 2
     assert not out.exists()

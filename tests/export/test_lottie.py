@@ -6,11 +6,11 @@ import math
 import numpy as np
 import pytest
 
+from kfeditor.core.curves.path import MotionPath
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS, DEMO_SPEED_POINTS
-from kfeditor.core.look import ObjectLook, Orient
-from kfeditor.core.path import MotionPath
-from kfeditor.core.scene import Scene
-from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.scene.look import ObjectLook, Orient
+from kfeditor.core.scene.model import Scene
+from kfeditor.core.timing.speed import SpeedCurve
 from kfeditor.export import lottie as L
 from kfeditor.export import lottie_look, teapot
 from tests.tolerances import (
@@ -80,7 +80,7 @@ def test_fit_keeps_path_and_object_inside():
     doc, fit = L.build_lottie(sc, width=800, height=600)
     ctrl = sc.path.bezier_segments().reshape(-1, 2)
     px = fit.to_px(np.concatenate([ctrl, sc.path.points]))
-    from kfeditor.core.look import DEFAULT_SPRITE
+    from kfeditor.core.scene.look import DEFAULT_SPRITE
     from kfeditor.export import lottie_look
     r = lottie_look.radius(DEFAULT_SPRITE) * 50.0        # the teapot, 50 px wide, about its centroid
     assert 25.0 < r < 35.0

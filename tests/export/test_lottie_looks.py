@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from kfeditor.core.look import ImageError, ObjectLook, Orient, Sprite, orientation
-from kfeditor.core.path import MotionPath
-from kfeditor.core.scene import Scene
+from kfeditor.core.curves.path import MotionPath
+from kfeditor.core.scene.look import ImageError, ObjectLook, Orient, Sprite, orientation
+from kfeditor.core.scene.model import Scene
 from kfeditor.export import lottie as L
 from kfeditor.export import lottie_look
 from kfeditor.export.lottie_replay import evaluate_property
@@ -238,7 +238,7 @@ def test_rlottie_draws_the_embedded_image(tmp_path):
 
 
 def test_one_image_file_shown_by_several_objects_is_embedded_once(tmp_path):
-    from kfeditor.core.scene import SceneObject
+    from kfeditor.core.scene.model import SceneObject
     _png(tmp_path / "logo.png")
     objs = []
     for i, size in enumerate((None, 30.0, 60.0)):

@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 from kfeditor.cli import main
-from kfeditor.core import scene as scene_module
+from kfeditor.core.curves.path import MotionPath
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS, DEMO_SPEED_POINTS
-from kfeditor.core.path import MotionPath
-from kfeditor.core.scene import Scene, load_scene
-from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.scene import model as scene_module
+from kfeditor.core.scene.model import Scene, load_scene
+from kfeditor.core.timing.speed import SpeedCurve
 from kfeditor.export import lottie as L
 from tests.tolerances import EXPORT_FRAMES_DEG, POSITION_TIGHT, ROUND_OFF
 
@@ -199,8 +199,8 @@ def _staggered_scene(frames: int) -> Scene:
     sprites (an arrow with an offset, an image, a triangle turned upside
     down, a square that never turns), a hidden one, an empty path, one that
     stands still: every key builder of ``--motion bezier``."""
-    from kfeditor.core.look import Orient, Sprite
-    from kfeditor.core.scene import SceneObject
+    from kfeditor.core.scene.look import Orient, Sprite
+    from kfeditor.core.scene.model import SceneObject
     rng = np.random.default_rng(11)
     walk = np.cumsum(rng.normal(0, 30, (80, 2)), 0)
     objs = [

@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 from kfeditor.cli import main
-from kfeditor.core.path import MotionPath
-from kfeditor.core.scene import Scene, SceneObject, load_scene
-from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.curves.path import MotionPath
+from kfeditor.core.scene.model import Scene, SceneObject, load_scene
+from kfeditor.core.timing.speed import SpeedCurve
 from kfeditor.export import lottie as L
 from kfeditor.export.svg import svg_document
 from tests.tolerances import BEZIER_MOTION_PX, COORD_ROUND_OFF, EXPORT_FRAMES_DEG, EXPORT_FRAMES_PX

@@ -5,8 +5,8 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
+from kfeditor.core.curves.path import MotionPath
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS
-from kfeditor.core.path import MotionPath
 from kfeditor.export.svg import max_bezier_deviation, path_data, svg_document
 from tests.tolerances import COORD_ROUND_OFF, ROUND_OFF
 

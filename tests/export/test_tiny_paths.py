@@ -9,10 +9,10 @@ import re
 import numpy as np
 import pytest
 
+from kfeditor.core.curves.path import MotionPath
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS, DEMO_SPEED_POINTS
-from kfeditor.core.path import MotionPath
-from kfeditor.core.scene import Scene
-from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.scene.model import Scene
+from kfeditor.core.timing.speed import SpeedCurve
 from kfeditor.export import lottie as L
 from kfeditor.export import lottie_look, svg
 from tests.tolerances import COORD_ROUND_OFF, POSITION, POSITION_TIGHT, TINY_REL

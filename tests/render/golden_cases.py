@@ -23,12 +23,12 @@ SPEED_CURVES = {"linear": LINEAR, "ease_in_out": EASE_IN_OUT, "demo": DEMO, "eas
 
 
 def _scene_file(name):
-    from kfeditor.core.scene import load_scene
+    from kfeditor.core.scene.model import load_scene
     return load_scene(str(SCENES / f"{name}.json"))
 
 
 def _thousand():
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
     k = np.arange(1002, dtype=np.float64)
     a = k / 1001 * 6 * np.pi
     r = 40 + 0.25 * k
@@ -40,8 +40,8 @@ def _thousand():
 def _many():
     """Three staggered objects, a hidden fourth far away (left out of the
     fit), drawn at a time when each is somewhere else along its span."""
-    from kfeditor.core.path import MotionPath as Path
-    from kfeditor.core.scene import SceneObject
+    from kfeditor.core.curves.path import MotionPath as Path
+    from kfeditor.core.scene.model import SceneObject
     scene = _scene_file("three-dots")
     far = SceneObject("far", Path([[5000, 5000], [5100, 5000], [5200, 5100], [5300, 5000]]), visible=False)
     scene.add_object(far)
@@ -74,7 +74,7 @@ def path_cases():
 
 
 def _objects(objs):
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
     return Scene(objects=objs)
 
 
@@ -146,12 +146,12 @@ IMAGES = ROOT / "assets" / "images"
 
 
 def _look(kind="teapot", orient=None, **kw):
-    from kfeditor.core.look import ObjectLook, Orient, Sprite
+    from kfeditor.core.scene.look import ObjectLook, Orient, Sprite
     return ObjectLook(Sprite(kind, **kw), orient or Orient(), str(IMAGES))
 
 
 def _orient(**kw):
-    from kfeditor.core.look import Orient
+    from kfeditor.core.scene.look import Orient
     return Orient(**kw)
 
 
@@ -251,7 +251,7 @@ def render_case(name):
         factory, (w, h), t = pc[name]
         return headless.render_frame(factory(), w, h, time=t)
     points, (w, h), t = sc[name]
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
     scene = _with_speed(Scene.default(), points)
     r = speed_renderer()
     r.render(scene, speed_view(w, h), w, h, time=t)

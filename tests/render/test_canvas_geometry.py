@@ -7,9 +7,9 @@ import sys
 import numpy as np
 import pytest
 
-from kfeditor.core.path import MotionPath
-from kfeditor.core.scene import Scene
-from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.curves.path import MotionPath
+from kfeditor.core.scene.model import Scene
+from kfeditor.core.timing.speed import SpeedCurve
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 from kfeditor.render.canvas_geometry import CanvasGeometry, changed_rect, marker_instances

@@ -148,7 +148,7 @@ def test_unwritable_directory(tmp_path, scene_file, capsys):
 
 @pytest.mark.parametrize("name", ["out.png", "out.gif", "out.mp4", "frames/"])
 def test_failure_mid_render_leaves_nothing(gl, tmp_path, scene_file, monkeypatch, name):
-    from kfeditor.core.scene import load_scene
+    from kfeditor.core.scene.model import load_scene
     from kfeditor.render import command, headless
 
     real = headless.render_frames

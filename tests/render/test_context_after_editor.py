@@ -7,7 +7,7 @@ import os
 import numpy as np
 import pytest
 
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene.model import Scene
 
 
 @pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="opens an editor window: needs a display "

@@ -6,7 +6,7 @@ import pytest
 
 import kfeditor.data
 from kfeditor.cli import main
-from kfeditor.core import validation
+from kfeditor.core.scene import validation
 from kfeditor.render import headless, teapot
 
 from .golden_cases import SCENES

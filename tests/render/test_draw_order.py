@@ -3,7 +3,7 @@ blue teapot and the fixed (0, 0) under the speed window's time dot are drawn
 on top of it; the fixed points look different from the free ones."""
 import numpy as np
 
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene.model import Scene
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 from kfeditor.render.renderer import CanvasRenderer

@@ -7,7 +7,7 @@ import pytest
 
 from kfeditor.cli import main
 from kfeditor.core.errors import UsageError
-from kfeditor.core.scene import load_scene
+from kfeditor.core.scene.model import load_scene
 from kfeditor.render.export_job import ExportJob
 from kfeditor.render.look import Look
 

@@ -7,7 +7,7 @@ from kfeditor.render import style
 def test_dots_are_over_the_path_and_under_the_keyframes(gl):
     """A keyframe's centre looks the same with and without frame dots (the
     teapot is over them); a dot away from the keyframes is drawn over the path."""
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
     from kfeditor.render import headless
     from kfeditor.render.timing_marks import TimingOptions
     scene = Scene.default()

@@ -78,7 +78,7 @@ def test_golden(gl, name):
 
 
 def test_speed_cases_are_distinct_valid_curves():
-    from kfeditor.core.speed import SpeedCurve
+    from kfeditor.core.timing.speed import SpeedCurve
 
     from .golden_cases import SPEED_CURVES
     for name, pts in SPEED_CURVES.items():

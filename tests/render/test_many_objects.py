@@ -9,8 +9,8 @@ import pytest
 from PIL import Image
 
 from kfeditor.cli import main
-from kfeditor.core.path import MotionPath
-from kfeditor.core.scene import Scene, SceneObject, load_scene
+from kfeditor.core.curves.path import MotionPath
+from kfeditor.core.scene.model import Scene, SceneObject, load_scene
 from kfeditor.render import headless
 from kfeditor.render.canvas_geometry import CanvasGeometry
 from kfeditor.render.canvas_kinds import PathCanvas

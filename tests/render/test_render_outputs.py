@@ -7,7 +7,7 @@ import pytest
 from PIL import Image
 
 from kfeditor.cli import main
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene.model import Scene
 from kfeditor.render.command import gif_delay_ms
 
 

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from OpenGL import GL
 
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene.model import Scene
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import style
 from kfeditor.render.headless import fit_view

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from kfeditor.core.look import DEFAULT_COLOR, Orient, Sprite
-from kfeditor.core.scene import load_scene
+from kfeditor.core.scene.look import DEFAULT_COLOR, Orient, Sprite
+from kfeditor.core.scene.model import load_scene
 from kfeditor.core.view import Ortho2D
 from kfeditor.render import headless
 from kfeditor.render.sprites import ObjectLook, SpriteItem, image_box
@@ -27,7 +27,7 @@ def _demo():
 
 def _straight(direction=(1.0, 0.0)):
     """A straight path through the origin: heading ``direction`` everywhere, the object at (0, 0) at t=0.5."""
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
     s = Scene.default()
     d = np.asarray(direction, np.float64) / np.hypot(*direction)
     s.path.set_points([(-200 * d).tolist(), (-100 * d).tolist(), (100 * d).tolist(), (200 * d).tolist()])

@@ -48,7 +48,7 @@ def test_importing_it_imports_no_gl():
 
 
 def test_matches_what_render_writes(gl, scene_file, tmp_path):
-    from kfeditor.core.scene import load_scene
+    from kfeditor.core.scene.model import load_scene
     golden = tmp_path / "g.png"
     render_golden(scene_file, golden, "--frame", "2")
     assert_frame_matches(scene_file, golden, frame=2, size=(160, 120))

@@ -5,7 +5,7 @@ as a full redraw."""
 import numpy as np
 import pytest
 
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene.model import Scene
 from kfeditor.core.view import Ortho2D
 from kfeditor.render.timing_marks import (
     TimingMarks,

@@ -3,10 +3,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from kfeditor.core.curves.path import MotionPath
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS, DEMO_SPEED_POINTS
-from kfeditor.core.path import MotionPath
-from kfeditor.core.scene import Scene, SceneObject
-from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.scene.model import Scene, SceneObject
+from kfeditor.core.timing.speed import SpeedCurve
 
 
 def three_objects() -> Scene:

@@ -5,7 +5,7 @@ renderer, in the real window."""
 import numpy as np
 
 from kfeditor.core.edits import EditResult
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene.model import Scene
 from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.app import EditorApp
 from kfeditor.ui.windows import scene_setting
@@ -135,7 +135,7 @@ def test_a_save_in_the_middle_of_a_group_drag_stays_saved_after_the_release(tmp_
     # Ctrl+S while a group drag still holds the mouse: releasing it completes
     # the deferred arc table (Path.settle), which must not make the saved
     # document dirty again or add an undo step that changes nothing.
-    from kfeditor.core import group_edits as ge
+    from kfeditor.core.editing import group_edits as ge
     n = 1000
     t = np.linspace(0, 12 * np.pi, n + 2)
     scene = Scene.default()

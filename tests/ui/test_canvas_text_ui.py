@@ -6,7 +6,7 @@ import itertools
 import numpy as np
 from imgui_bundle import imgui
 
-from kfeditor.core.scene import load_scene
+from kfeditor.core.scene.model import load_scene
 from kfeditor.ui import canvas_text as cl
 from kfeditor.ui.desktop import min_window_width
 from tests.render.golden_cases import SCENES

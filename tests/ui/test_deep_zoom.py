@@ -5,7 +5,7 @@ import numpy as np
 from imgui_bundle import imgui
 from PIL import Image
 
-from kfeditor.core import catmull_rom as cr
+from kfeditor.core.curves import catmull_rom as cr
 from kfeditor.core.view import MAX_SCALE, MIN_SCALE, resolvable_max_scale
 from kfeditor.render import style
 from tests.tolerances import COORD_ROUND_OFF

@@ -5,8 +5,8 @@ import json
 import numpy as np
 from imgui_bundle import imgui
 
-from kfeditor.core import pins as pn
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene.model import Scene
+from kfeditor.core.timing import pins as pn
 from kfeditor.render.geometry import grid_steps
 from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.clipboard import fragment_text
@@ -252,7 +252,7 @@ def test_speed_nearest_inserts_by_time(tmp_path):
     def body(ctx, app):
         sw = app.speed
         S = np.array(app.scene.speed.points)
-        from kfeditor.core import group_edits as ge
+        from kfeditor.core.editing import group_edits as ge
         xy = np.array([0.2, 0.1])
         trial, by_time = app.scene.copy(), app.scene.copy()
         assert sw.insert_operation("nearest", xy)(trial).ok and ge.insert_speed_point_by_time(by_time, xy).ok

@@ -7,7 +7,7 @@ import sys
 import numpy as np
 from PIL import Image, ImageSequence
 
-from kfeditor.core.scene import load_scene
+from kfeditor.core.scene.model import load_scene
 from kfeditor.ui import imgui_ids as L
 from tests.ui.harness import needs_display, run_app, screenshot
 

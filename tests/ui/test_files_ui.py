@@ -3,7 +3,7 @@ import json
 
 import numpy as np
 
-from kfeditor.core.scene import Scene, load_scene
+from kfeditor.core.scene.model import Scene, load_scene
 from kfeditor.ui import imgui_ids as L
 from tests.ui.harness import click, needs_display, run_app, screenshot
 

@@ -6,8 +6,8 @@ overlapping (about 35 keyframes wrote "35" over "34")."""
 import numpy as np
 from imgui_bundle import imgui
 
-from kfeditor.core.path import MotionPath
-from kfeditor.core.scene import Scene
+from kfeditor.core.curves.path import MotionPath
+from kfeditor.core.scene.model import Scene
 from kfeditor.ui import canvas_text
 from tests.tolerances import COORD_ROUND_OFF
 from tests.ui.harness import click, key, needs_display, run_app, screenshot

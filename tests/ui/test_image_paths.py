@@ -5,7 +5,7 @@ theirs), the recovery file holds absolute paths, made relative again on
 save.  No window needed (kfeditor.ui.sessions imports no imgui)."""
 import json
 
-from kfeditor.core.look import Sprite
+from kfeditor.core.scene.look import Sprite
 
 from .test_sessions import make
 

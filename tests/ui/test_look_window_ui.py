@@ -5,7 +5,7 @@ import numpy as np
 from imgui_bundle import imgui
 from PIL import Image
 
-from kfeditor.core.look import DEFAULT_ORIENT, DEFAULT_SPRITE, Sprite
+from kfeditor.core.scene.look import DEFAULT_ORIENT, DEFAULT_SPRITE, Sprite
 from kfeditor.ui import imgui_ids as L
 from tests.ui.harness import key, needs_display, run_app, screenshot
 

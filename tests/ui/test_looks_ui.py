@@ -6,7 +6,7 @@ import json
 import numpy as np
 from PIL import Image
 
-from kfeditor.core.scene import load_scene
+from kfeditor.core.scene.model import load_scene
 from tests.ui.harness import needs_display, run_app, screenshot
 
 pytestmark = needs_display

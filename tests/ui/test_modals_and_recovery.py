@@ -55,7 +55,7 @@ def test_undo_back_to_clean_clears_the_recovery_file(tmp_path):
 def test_quit_and_discard_leaves_no_recovery_file(tmp_path):
     # The exit path itself (no window needed): Discard -> _exit_now, then
     # hello_imgui's before_exit.
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
     from kfeditor.ui.app import EditorApp
     app = EditorApp(Scene.default(), data_dir=str(tmp_path / "data"), offer_recovery=False)
     app.scene.path.move(1, (5.0, 5.0))
@@ -69,7 +69,7 @@ def test_quit_and_discard_leaves_no_recovery_file(tmp_path):
 
 
 def test_quitting_at_the_recovery_question_keeps_the_recovery_file(tmp_path):
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
     from kfeditor.ui.app import EditorApp
     store = RecoveryStore(str(tmp_path / "data"))
     store.write(Scene.default(), None)

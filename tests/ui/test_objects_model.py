@@ -5,8 +5,8 @@ import json
 
 import numpy as np
 
-from kfeditor.core.path import MotionPath
-from kfeditor.core.scene import MAX_OBJECTS, Scene, SceneObject
+from kfeditor.core.curves.path import MotionPath
+from kfeditor.core.scene.model import MAX_OBJECTS, Scene, SceneObject
 from kfeditor.ui.document import Document
 from kfeditor.ui.object_list import add_operation, objects_text, parse_objects, paste_operation
 from tests.ui.objects_scene import three_objects
@@ -107,7 +107,7 @@ def test_saved_objects_follow_the_last_save(tmp_path):
 def test_copied_objects_name_their_images_absolutely_and_paste_relative_to_the_scene(tmp_path):
     """SPEC section 7: the clipboard holds absolute image paths, made relative
     again where the objects land (or on save, for a scene of no folder)."""
-    from kfeditor.core.look import Sprite
+    from kfeditor.core.scene.look import Sprite
     from kfeditor.ui.object_list import _images_for
     src = tmp_path / "a" / "b"
     obj = SceneObject("logo", MotionPath([[0, 0], [0, 0], [10, 0], [10, 0]]),

@@ -5,7 +5,7 @@ import json
 import numpy as np
 from imgui_bundle import imgui
 
-from kfeditor.core.scene import Scene, load_scene
+from kfeditor.core.scene.model import Scene, load_scene
 from kfeditor.ui import imgui_ids as L
 from kfeditor.ui import tools
 from tests.ui.harness import click, key, needs_display, run_app, screenshot

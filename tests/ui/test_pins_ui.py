@@ -5,9 +5,9 @@ removed pins back."""
 import numpy as np
 from imgui_bundle import imgui
 
-from kfeditor.core import pins as pn
-from kfeditor.core import timed_edits as te
-from kfeditor.core.scene import Scene
+from kfeditor.core.editing import timed_edits as te
+from kfeditor.core.scene.model import Scene
+from kfeditor.core.timing import pins as pn
 from kfeditor.ui import imgui_ids as L
 from tests.tolerances import KEYFRAME_TIME, POSITION_TIGHT
 from tests.ui.harness import context_click, drag, key, move_to, needs_display, run_app, screenshot

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from imgui_bundle import immapp
 
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene.model import Scene
 from kfeditor.ui.app import EditorApp
 from tests.ui.harness import needs_display
 

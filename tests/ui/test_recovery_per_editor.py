@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene.model import Scene
 from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.document import LEGACY_RECOVERY, RecoveryStore
 from tests.ui.harness import needs_display, run_app, screenshot
@@ -20,7 +20,7 @@ ROOT = Path(__file__).resolve().parents[2]
 
 CHILD = """
 import sys, time
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene.model import Scene
 from kfeditor.ui.document import RecoveryStore
 store = RecoveryStore(sys.argv[1])
 s = Scene.default()

@@ -4,7 +4,7 @@ import time
 
 import numpy as np
 
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene.model import Scene
 from kfeditor.ui import document
 from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.document import RecoveryStore

@@ -4,7 +4,7 @@ canvas still inserts."""
 import numpy as np
 from imgui_bundle import imgui
 
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene.model import Scene
 from kfeditor.ui import imgui_ids as L
 from tests.tolerances import COORD_ROUND_OFF, POSITION_TIGHT, ROUND_OFF
 from tests.ui.harness import click, context_click, key, move_to, needs_display, run_app, screenshot, world_tolerance
@@ -115,7 +115,7 @@ def test_speed_group_removal_refusal_changes_nothing(tmp_path):
     # each point alone could go, the two together leave a curve that overshoots
     pts = [[-0.3, 0.0], [0.0, 0.0], [0.24, 0.15], [0.3, 0.48], [0.63, 0.81], [0.8, 0.96], [1.0, 1.0], [1.3, 1.0]]
     assert scene.speed.set_points(pts).ok
-    from kfeditor.core import group_edits as ge
+    from kfeditor.core.editing import group_edits as ge
     refused = ge.remove_speed_points(scene.copy(), [2, 4])
     assert not refused.ok                                   # precondition: the core refuses this pair
 
@@ -237,7 +237,7 @@ def test_big_group_drag_defers_arc_rows_and_settles_on_release(tmp_path):
 def test_an_edit_during_a_group_drag_completes_the_table_and_pins_stop_deferral(tmp_path):
     """A pin set mid-drag (P) is computed on complete lengths, and the rest
     of the drag does not defer while the scene has pins."""
-    from kfeditor.core import timed_edits as te
+    from kfeditor.core.editing import timed_edits as te
     n = 400
     scene = sine_scene(n)
     seen = {}

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from kfeditor.core.scene import Scene, load_scene
+from kfeditor.core.scene.model import Scene, load_scene
 from kfeditor.ui import document
 from kfeditor.ui.document import Document, RecentFiles, RecoveryStore
 from kfeditor.ui.sessions import FileSession

@@ -4,7 +4,7 @@ global time, pins are set in local time, outside the span refused."""
 import numpy as np
 from imgui_bundle import imgui
 
-from kfeditor.core import timed_edits as te
+from kfeditor.core.editing import timed_edits as te
 from kfeditor.ui import imgui_ids as L
 from kfeditor.ui import span_axis as sa
 from tests.tolerances import ROUND_OFF, ULPS

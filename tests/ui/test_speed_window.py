@@ -2,7 +2,7 @@
 import numpy as np
 from imgui_bundle import imgui
 
-from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.timing.speed import SpeedCurve
 from kfeditor.ui import imgui_ids as L
 from tests.ui.harness import click, context_click, drag, key, needs_display, run_app, screenshot, world_tolerance
 

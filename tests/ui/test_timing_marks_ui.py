@@ -6,7 +6,7 @@ steps, the label texts of the last frame), and the label texts against
 frame numbers computed here from ``scene.keyframe_times()``."""
 import numpy as np
 
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene.model import Scene
 from kfeditor.ui import imgui_ids as L
 from tests.ui.harness import needs_display, run_app, screenshot
 

@@ -4,9 +4,9 @@ scrubbing, the context menu, easing presets."""
 import numpy as np
 from imgui_bundle import imgui
 
-from kfeditor.core import timed_edits as te
-from kfeditor.core.presets import PRESETS
-from kfeditor.core.scene import Scene
+from kfeditor.core.editing import timed_edits as te
+from kfeditor.core.scene.model import Scene
+from kfeditor.core.timing.presets import PRESETS
 from kfeditor.ui import imgui_ids as L
 from kfeditor.ui import timebar
 from tests.tolerances import COORD_ROUND_OFF, ROUND_OFF

@@ -8,9 +8,9 @@ fewer than two keyframes; from two on a window starts in Select."""
 import numpy as np
 from imgui_bundle import imgui
 
-from kfeditor.core import timed_edits as te
-from kfeditor.core.path import MotionPath
-from kfeditor.core.scene import Scene
+from kfeditor.core.curves.path import MotionPath
+from kfeditor.core.editing import timed_edits as te
+from kfeditor.core.scene.model import Scene
 from kfeditor.ui import imgui_ids as L
 from kfeditor.ui import tools
 from tests.ui.harness import click, key, move_to, needs_display, run_app, screenshot, world_tolerance

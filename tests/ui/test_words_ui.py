@@ -4,8 +4,8 @@ name, and not again at the cursor; a typed value that cannot hold is set to
 the nearest one that does, and the editor says so."""
 import numpy as np
 
-from kfeditor.core import pins as pn
-from kfeditor.core.scene import Scene
+from kfeditor.core.scene.model import Scene
+from kfeditor.core.timing import pins as pn
 from kfeditor.ui import imgui_ids as L
 from kfeditor.ui.numeric_entry import field_id
 from tests.tolerances import COORD_ROUND_OFF
@@ -75,7 +75,7 @@ def test_typed_frame_that_cannot_hold_pins_at_the_nearest_frame_that_does(tmp_pa
         screenshot(ctx, "words_pin_clamped")
 
     run_app(body, tmp_path, scene=scene)
-    from kfeditor.core import timed_edits as te
+    from kfeditor.core.editing import timed_edits as te
     lo, hi = te.pin_frame_range(scene, 3)
     assert seen["pinned_at"] is not None and abs(seen["pinned_at"] - hi) < COORD_ROUND_OFF     # the nearest to 40
     assert f"frames {lo} to {hi}" in seen["status"] and f"pinned at frame {hi}" in seen["status"]
@@ -154,7 +154,7 @@ def test_an_undo_is_logged_once(tmp_path):
 
 
 def test_reset_returns_to_the_file_as_last_saved(tmp_path):
-    from kfeditor.core.scene import load_scene
+    from kfeditor.core.scene.model import load_scene
     src = tmp_path / "mine.json"
     s = Scene.default()
     assert s.path.move(3, (10.0, 250.0)) and s.speed.move(2, (0.3, 0.2))
@@ -255,7 +255,7 @@ def test_pin_now_refusal_names_the_frames_that_hold(tmp_path):
         seen["ok"], seen["status"], seen["pins"] = bool(r), w.status, app.scene.pins
 
     run_app(body, tmp_path, scene=scene)
-    from kfeditor.core import timed_edits as te
+    from kfeditor.core.editing import timed_edits as te
     lo, hi = te.pin_frame_range(scene, 3)
     assert not seen["ok"] and seen["pins"] == ()
     assert seen["status"].startswith("cannot pin keyframe 3 at frame 40: the curve from")

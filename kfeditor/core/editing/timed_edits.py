@@ -22,14 +22,14 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from kfeditor.core import catmull_rom as cr
-from kfeditor.core import pins as pn
+from kfeditor.core.curves import catmull_rom as cr
+from kfeditor.core.curves.point_input import BAD_POINT, _as_point
 from kfeditor.core.edits import EditResult
-from kfeditor.core.point_input import BAD_POINT, _as_point
-from kfeditor.core.speed_validity import _segment_reason, invalid_segments
+from kfeditor.core.timing import pins as pn
+from kfeditor.core.timing.speed_validity import _segment_reason, invalid_segments
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
 
 
 def _with_removed(r: EditResult, removed: int) -> EditResult:

@@ -1,8 +1,8 @@
 """Catmull-Rom segments as cubic polynomials: pure array functions.
 
 Every function here takes and returns numpy arrays and never mutates its
-input.  The classes in :mod:`kfeditor.core.path` and
-:mod:`kfeditor.core.speed` are thin, validating wrappers over these.
+input.  The classes in :mod:`kfeditor.core.curves.path` and
+:mod:`kfeditor.core.timing.speed` are thin, validating wrappers over these.
 
 A segment is stored in the power basis: ``C[k] = (a, b, c, d)``, each a
 2-vector, with ``p(u) = a + b u + c u^2 + d u^3`` for ``u`` in ``[0, 1]``.

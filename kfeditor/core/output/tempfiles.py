@@ -6,7 +6,7 @@ A temporary file or folder is named ``.kf-<pid>-<start>-<8 hex>.tmp`` (or
 whatever the target's name.  The writer holds an ``flock`` on it while it
 writes.  :func:`sweep_stale_temps` removes temporaries whose writer is gone
 (no such pid, or a pid reused by a younger process, and no lock held) and
-never one of a live writer; :mod:`kfeditor.core.output` runs it before every
+never one of a live writer; :mod:`kfeditor.core.output.files` runs it before every
 write into a folder.
 """
 from __future__ import annotations

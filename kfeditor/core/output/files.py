@@ -30,10 +30,10 @@ This module does the writing (:func:`open_output`, :func:`write_output`,
 :func:`output_path`, :func:`output_folder`) and the permissions.  The jobs
 around it live in their own modules, and their names are re-exported here
 so that one import gives the whole output API:
-:mod:`kfeditor.core.targets` (what a name stands for, :func:`check_output`,
+:mod:`kfeditor.core.output.targets` (what a name stands for, :func:`check_output`,
 the one up-front writability check that refuses to write onto an input
-file), :mod:`kfeditor.core.tempfiles` (temporary names, writer liveness,
-clean-up of stale temporaries) and :mod:`kfeditor.core.size`
+file), :mod:`kfeditor.core.output.tempfiles` (temporary names, writer liveness,
+clean-up of stale temporaries) and :mod:`kfeditor.core.output.size`
 (:func:`parse_size`, the one ``--size WxH`` parser).
 """
 from __future__ import annotations
@@ -51,8 +51,8 @@ from kfeditor.core.errors import UsageError
 
 # The output API in one import: commands and tests import these names from
 # here; they live in the modules that do each job.
-from kfeditor.core.size import MAX_PIXELS, MAX_SIDE, SIZE_LIMIT_TEXT, parse_size  # noqa: F401
-from kfeditor.core.targets import (  # noqa: F401
+from kfeditor.core.output.size import MAX_PIXELS, MAX_SIDE, SIZE_LIMIT_TEXT, parse_size  # noqa: F401
+from kfeditor.core.output.targets import (  # noqa: F401
     Target,
     check_output,
     is_read_only,
@@ -61,7 +61,7 @@ from kfeditor.core.targets import (  # noqa: F401
     resolve,
     same_file,
 )
-from kfeditor.core.tempfiles import (  # noqa: F401
+from kfeditor.core.output.tempfiles import (  # noqa: F401
     is_temp_name,
     new_temp_file,
     new_temp_folder,

@@ -6,7 +6,7 @@ normalized arc length, so the object reaches keyframe ``i`` at time
 ``S[j].x`` whatever the path looks like.  This module holds the rules
 (:func:`problems`), the remapping of indices when points are inserted or
 removed, and the *healing* step that writes every pinned distance back into
-the speed points; :mod:`kfeditor.core.timed_edits` applies edits to a
+the speed points; :mod:`kfeditor.core.editing.timed_edits` applies edits to a
 scene with its pins held.
 
 Rules (docs/scene-format.md, "Pins"): ``2 <= i <= n-3`` and
@@ -25,7 +25,7 @@ import numpy as np
 from kfeditor.core.errors import Problem
 
 if TYPE_CHECKING:
-    from kfeditor.core.path import MotionPath
+    from kfeditor.core.curves.path import MotionPath
 
 
 @dataclass(frozen=True, order=True)

@@ -4,8 +4,8 @@ Every coordinate of a scene lies within ``[-COORD_LIMIT, COORD_LIMIT]``;
 :func:`_as_point` turns an edit's ``xy`` into a checked ``(2,)`` point (or
 None, refused with :data:`BAD_POINT`), and :func:`project_on_chords` finds
 the segment an "insert into the nearest segment" goes into.  Shared by
-:class:`~kfeditor.core.path.MotionPath`, :class:`~kfeditor.core.speed.SpeedCurve`
-and the pinned edits of :mod:`kfeditor.core.timed_edits`.
+:class:`~kfeditor.core.curves.path.MotionPath`, :class:`~kfeditor.core.timing.speed.SpeedCurve`
+and the pinned edits of :mod:`kfeditor.core.editing.timed_edits`.
 """
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from kfeditor.core import catmull_rom as cr
+from kfeditor.core.curves import catmull_rom as cr
 
 COORD_LIMIT = 1e7
 """Every coordinate lies within [-1e7, 1e7] (docs/scene-format.md)."""

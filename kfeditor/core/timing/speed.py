@@ -7,8 +7,8 @@ curve is the uniform Catmull-Rom spline through them (as a path with
 
 :class:`SpeedCurve` is the validating, revision-stamped model of that curve
 with its edits; every point list it holds passes the exact monotonicity
-test of :mod:`kfeditor.core.speed_validity`, and its time -> distance
-queries are solved by :class:`kfeditor.core.speed_solve.TimeSolver` (one
+test of :mod:`kfeditor.core.timing.speed_validity`, and its time -> distance
+queries are solved by :class:`kfeditor.core.timing.speed_solve.TimeSolver` (one
 per revision).
 """
 from __future__ import annotations
@@ -16,12 +16,12 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from kfeditor.core import catmull_rom as cr
+from kfeditor.core.curves import catmull_rom as cr
+from kfeditor.core.curves.point_input import BAD_POINT, _as_point, project_on_chords
 from kfeditor.core.defaults import DEFAULT_SPEED_POINTS, DEMO_SPEED_POINTS
 from kfeditor.core.edits import EditResult
-from kfeditor.core.point_input import BAD_POINT, _as_point, project_on_chords
-from kfeditor.core.speed_solve import TimeSolver
-from kfeditor.core.speed_validity import _segment_reason, invalid_segments, problems
+from kfeditor.core.timing.speed_solve import TimeSolver
+from kfeditor.core.timing.speed_validity import _segment_reason, invalid_segments, problems
 
 
 class SpeedCurve:

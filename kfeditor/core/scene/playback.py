@@ -26,7 +26,7 @@ from __future__ import annotations
 import math
 from typing import Protocol
 
-from kfeditor.core.fields import TimelineFields
+from kfeditor.core.scene.fields import TimelineFields
 
 
 class TimelineSettings(Protocol):
@@ -44,7 +44,7 @@ class TimelineSettings(Protocol):
 
 class Timeline(TimelineFields):
     """Stand-alone timeline settings, declared and checked exactly as the
-    scene's (the same :class:`~kfeditor.core.fields.Field` declarations)."""
+    scene's (the same :class:`~kfeditor.core.scene.fields.Field` declarations)."""
 
     def __init__(self, frames: int = 120, fps: float = 60.0, loop: str = "loop"):
         self._values: dict = {}

@@ -1,8 +1,8 @@
 """The motion path: a Catmull-Rom spline through 2D keyframes.
 
 :class:`MotionPath` is a thin, validating, revision-stamped wrapper over the array
-functions of :mod:`kfeditor.core.catmull_rom` and the arc-length table of
-:mod:`kfeditor.core.arclength`.  Derived data (segment coefficients, the
+functions of :mod:`kfeditor.core.curves.catmull_rom` and the arc-length table of
+:mod:`kfeditor.core.curves.arclength`.  Derived data (segment coefficients, the
 arc-length table) is rebuilt lazily when ``built_for != revision``; moving
 one keyframe rebuilds only the (at most four) segments that use it.
 """
@@ -13,12 +13,12 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike
 
-from kfeditor.core import catmull_rom as cr
-from kfeditor.core.arclength import ArcTable
-from kfeditor.core.bezier import bezier_from_coefficients
+from kfeditor.core.curves import catmull_rom as cr
+from kfeditor.core.curves.arclength import ArcTable
+from kfeditor.core.curves.bezier import bezier_from_coefficients
+from kfeditor.core.curves.point_input import BAD_POINT, COORD_LIMIT, _as_point, project_on_chords
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS
 from kfeditor.core.edits import EditResult
-from kfeditor.core.point_input import BAD_POINT, COORD_LIMIT, _as_point, project_on_chords
 from kfeditor.core.ranges import concat_ranges
 
 TINY_PATH = 2.0 ** -600
@@ -70,7 +70,7 @@ class MotionPath:
 
     ``P[0]``/``P[n-1]`` are virtual keyframes.  Accuracy: positions from
     :meth:`position_at_distance` are within ``1e-10 * length`` (relative
-    tolerance of the arc table, see :mod:`kfeditor.core.arclength`).
+    tolerance of the arc table, see :mod:`kfeditor.core.curves.arclength`).
     """
 
     def __init__(self, points: ArrayLike = (), alpha: float = 0.0):
@@ -285,7 +285,7 @@ class MotionPath:
         At a cusp (where the tangent vanishes) the heading is the direction
         of travel arriving there, at distance 0 the direction leaving; a
         distance within ``1e-12`` (of the path length) of a cusp counts as
-        the cusp (docs/mathematics.md, see :mod:`kfeditor.core.stationary`).  A
+        the cusp (docs/mathematics.md, see :mod:`kfeditor.core.curves.stationary`).  A
         zero ``dy`` is taken as ``+0``, so travel along ``-x`` is ``pi``
         whatever sign rounding gave that zero."""
         d = np.atleast_1d(np.asarray(d, dtype=np.float64))

@@ -7,7 +7,7 @@ one formatter.  Floats are written with ``repr`` (full precision); where a
 value does not exist (an empty path's position, an infinite velocity) the
 trace has ``null``.  Each frame also says how the object is drawn there:
 ``rotation`` (radians, in ``(-pi, pi]``) and ``mirrored``
-(:func:`kfeditor.core.look.orientation` of its ``angle`` and the object's
+(:func:`kfeditor.core.scene.look.orientation` of its ``angle`` and the object's
 ``orient``), both ``null`` where ``x`` is.
 """
 from __future__ import annotations
@@ -16,9 +16,10 @@ import io
 import json
 from typing import Iterable, Iterator, Protocol, TextIO
 
-from kfeditor.core.fields import check_frames
-from kfeditor.core.look import orientation
-from kfeditor.core.scene_object import SceneObject
+from kfeditor.core.errors import UsageError
+from kfeditor.core.scene.fields import check_frames
+from kfeditor.core.scene.look import orientation
+from kfeditor.core.scene.scene_object import SceneObject
 
 
 class TracedScene(Protocol):
@@ -146,3 +147,13 @@ def trace(scene: TracedScene, frames: int | None = None, names: Iterable[str] | 
     buf = io.StringIO()
     write_trace(scene, buf, frames, names)
     return json.loads(buf.getvalue())
+
+
+def drawn_option(scene: TracedScene, names: list[str] | None, command: str) -> list[SceneObject]:
+    """The objects ``render`` / ``export`` draw: the visible ones, or those
+    ``--object`` names (hidden ones too); an unknown name is bad input
+    (``UsageError``, exit 2) listing the known names."""
+    try:
+        return drawn(scene, names)
+    except KeyError as exc:
+        raise UsageError(f"kfeditor {command}: --object: {exc.args[0]}") from None

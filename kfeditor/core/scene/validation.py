@@ -8,10 +8,10 @@ location such as ``speed.points[3]`` or ``speed.pins[0].keyframe``:
    per item);
 2. semantics the schema cannot say: the speed curve is monotonic,
    ``S[1] == (0, 0)``, ``S[m-2] == (1, 1)``, and the pins' rules
-   (:mod:`kfeditor.core.pins`), checked on the curve with every pinned
+   (:mod:`kfeditor.core.timing.pins`), checked on the curve with every pinned
    distance held.
 
-Nothing here builds a :class:`~kfeditor.core.scene.Scene`; it returns the
+Nothing here builds a :class:`~kfeditor.core.scene.model.Scene`; it returns the
 values one is built from.
 """
 from __future__ import annotations
@@ -24,11 +24,10 @@ from typing import Any
 import numpy as np
 
 from kfeditor import data as _data
-from kfeditor.core import look
-from kfeditor.core import pins as pn
+from kfeditor.core.curves.path import MotionPath
+from kfeditor.core.curves.point_input import COORD_LIMIT
 from kfeditor.core.defaults import DEFAULT_SPEED_POINTS
 from kfeditor.core.errors import Problem
-from kfeditor.core.fields import TimelineFields, fields_of, name_key, name_problem, schema_slot
 from kfeditor.core.jsonread import (
     MAX_DEPTH,
     MAX_REPORTED,
@@ -40,11 +39,12 @@ from kfeditor.core.jsonread import (
     format_location,
     plain_json,
 )
-from kfeditor.core.path import MotionPath
-from kfeditor.core.point_input import COORD_LIMIT
-from kfeditor.core.scene_object import SceneObject
-from kfeditor.core.speed_validity import problems as speed_problems
-from kfeditor.core.speed_validity import surely_valid
+from kfeditor.core.scene import look
+from kfeditor.core.scene.fields import TimelineFields, fields_of, name_key, name_problem, schema_slot
+from kfeditor.core.scene.scene_object import SceneObject
+from kfeditor.core.timing import pins as pn
+from kfeditor.core.timing.speed_validity import problems as speed_problems
+from kfeditor.core.timing.speed_validity import surely_valid
 
 FORMAT = "kfeditor-scene"
 VERSION = 2                         #: the version kfeditor writes
@@ -64,7 +64,7 @@ def schema() -> dict:
 
 def generated_schema(scene_model: type = TimelineFields, object_model: type = SceneObject) -> dict:
     """The published schema with every declared field's own schema put in
-    its place (:func:`~kfeditor.core.fields.schema_slot`): what kfeditor
+    its place (:func:`~kfeditor.core.scene.fields.schema_slot`): what kfeditor
     validates with, so declaring a field is all a new key needs.  The file
     ``kfeditor/data/scene.schema.json`` is this, written by
     ``tools/update_schema.py`` (a test keeps the two equal)."""
@@ -353,7 +353,7 @@ def _curve_parts(holder: dict, where: tuple, broken: set, fast: dict, problems: 
 def _valid_speeds(objects: list, fast: dict) -> set[int]:
     """Indices of the objects whose speed points (numpy-read, no pins) are
     certainly valid, found for all objects in one vectorized pass
-    (:func:`~kfeditor.core.speed_validity.surely_valid`); the others are
+    (:func:`~kfeditor.core.timing.speed_validity.surely_valid`); the others are
     checked one by one, with their messages."""
     idx, curves = [], []
     for i, o in enumerate(objects):
@@ -533,7 +533,7 @@ def _v2_rules(doc: dict, problems: list[Problem]) -> None:
 
 def _look_rules(objs, problems: list[Problem]) -> None:
     """docs/looks.md's rules of each object's ``sprite`` and ``orient``
-    (:mod:`kfeditor.core.look`), located at their keys.  They cover every
+    (:mod:`kfeditor.core.scene.look`), located at their keys.  They cover every
     rule of the keys' schema too, in plainer words, so the schema's
     problems under those keys give way to them."""
     for i, o in enumerate(objs):

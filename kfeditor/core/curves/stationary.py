@@ -7,7 +7,7 @@ larger ones.  :func:`find_stationary_points` finds those points exactly
 from the cubics' derivatives (a parameter where both components of
 ``p'(u)`` vanish, within ``STATIONARY_REL`` of the derivative's scale) and
 returns, for each, its arc-length position and that limit direction
-(:meth:`ArcTable.stationary_points <kfeditor.core.arclength.ArcTable.stationary_points>`
+(:meth:`ArcTable.stationary_points <kfeditor.core.curves.arclength.ArcTable.stationary_points>`
 caches them).  :func:`apply_cusp_rule` gives a query within
 ``CUSP_WINDOW * length`` of one the stored direction, so whether rounding
 puts a query (say ``0.5 * L``) a few ulps before or after the point no
@@ -19,12 +19,12 @@ from typing import Protocol
 
 import numpy as np
 
-from kfeditor.core import catmull_rom as cr
+from kfeditor.core.curves import catmull_rom as cr
 
 
 class ArcTable(Protocol):
     """What this module reads of an arc-length table
-    (:class:`kfeditor.core.arclength.ArcTable`, which imports this module):
+    (:class:`kfeditor.core.curves.arclength.ArcTable`, which imports this module):
     the segments' power-basis coefficients ``C`` ``(S, 4, 2)``, their
     ``segment_lengths`` and ``cumulative`` lengths, the total ``length``,
     the fitted ``rows`` (their ``ua`` column) with each segment's first row

@@ -13,7 +13,7 @@ the span::
 With the default span ``[0, 1]`` both maps are the identity bit for bit, so
 a version 1 scene moves exactly as it did.
 
-An object belongs to at most one :class:`~kfeditor.core.scene.Scene`, its
+An object belongs to at most one :class:`~kfeditor.core.scene.model.Scene`, its
 ``timeline``: ``frames``, ``fps`` and ``loop`` are read from (and set on)
 it, and a name must be unique in it.  A detached object (no timeline) uses
 the default animation settings.
@@ -27,13 +27,13 @@ from typing import Any, Iterator, Protocol
 import numpy as np
 from numpy.typing import ArrayLike
 
-from kfeditor.core import fields as fl
-from kfeditor.core import timing
+from kfeditor.core.curves.path import MotionPath
 from kfeditor.core.defaults import DEFAULT_ANIMATION, DEFAULT_SPEED_POINTS
-from kfeditor.core.fields import Field, check_frames, fields_of, name_key
 from kfeditor.core.jsonread import _describe
-from kfeditor.core.path import MotionPath
-from kfeditor.core.speed import SpeedCurve
+from kfeditor.core.scene import fields as fl
+from kfeditor.core.scene.fields import Field, check_frames, fields_of, name_key
+from kfeditor.core.timing import arrivals as timing
+from kfeditor.core.timing.speed import SpeedCurve
 
 
 class Timeline(Protocol):
@@ -153,7 +153,7 @@ def global_times(tau: np.ndarray, span: tuple[float, float]) -> np.ndarray:
 
 class SceneObject:
     """An animated object: ``path`` (:class:`MotionPath`), ``speed``
-    (:class:`SpeedCurve`), ``pins`` (tuple of :class:`~kfeditor.core.pins.Pin`
+    (:class:`SpeedCurve`), ``pins`` (tuple of :class:`~kfeditor.core.timing.pins.Pin`
     sorted by keyframe), and the declared fields ``name`` (str), ``span``
     (``(t_in, t_out)`` floats), ``visible`` and ``locked`` (bool).  Setting
     any attribute validates it (``ValueError``).

@@ -1,13 +1,13 @@
 """The scene model: a path, a speed curve, the pins and the animation settings.
 
-:class:`Scene` holds the curves (:class:`~kfeditor.core.path.MotionPath`,
-:class:`~kfeditor.core.speed.SpeedCurve`) and the values declared in
-:mod:`kfeditor.core.fields` (``pins``, ``frames``, ``fps``, ``loop``), each an
+:class:`Scene` holds the curves (:class:`~kfeditor.core.curves.path.MotionPath`,
+:class:`~kfeditor.core.timing.speed.SpeedCurve`) and the values declared in
+:mod:`kfeditor.core.scene.fields` (``pins``, ``frames``, ``fps``, ``loop``), each an
 attribute that validates what it is given.  Reading a file is
-:mod:`kfeditor.core.jsonread`, checking it :mod:`kfeditor.core.validation`,
-the file text :mod:`kfeditor.core.scene_json`, the motion trace
-:mod:`kfeditor.core.trace`; edits that hold the pins are
-:mod:`kfeditor.core.timed_edits`.  The file format: docs/scene-format.md.
+:mod:`kfeditor.core.jsonread`, checking it :mod:`kfeditor.core.scene.validation`,
+the file text :mod:`kfeditor.core.scene.scene_json`, the motion trace
+:mod:`kfeditor.core.scene.trace`; edits that hold the pins are
+:mod:`kfeditor.core.editing.timed_edits`.  The file format: docs/scene-format.md.
 """
 from __future__ import annotations
 
@@ -21,13 +21,10 @@ from typing import IO, Any, Iterable, Iterator, TextIO
 import numpy as np
 from numpy.typing import ArrayLike
 
-from kfeditor.core import fields as fl
-from kfeditor.core import pins as pn
-from kfeditor.core import scene_json, trace
+from kfeditor.core.curves.path import MotionPath
 from kfeditor.core.defaults import DEFAULT_PATH_POINTS, DEMO_SPEED_POINTS
 from kfeditor.core.edits import EditResult
 from kfeditor.core.errors import Problem, SceneError
-from kfeditor.core.fields import MAX_FPS, MAX_FRAMES, MIN_FRAMES, TimelineFields, check_frames, fields_of, name_key
 from kfeditor.core.jsonread import (  # noqa: F401  (re-exported: the file limits)
     MAX_DEPTH,
     MAX_FILE_BYTES,
@@ -37,11 +34,20 @@ from kfeditor.core.jsonread import (  # noqa: F401  (re-exported: the file limit
     parse_json_bytes,
     read_json_document,
 )
-from kfeditor.core.output import open_output
-from kfeditor.core.path import MotionPath
-from kfeditor.core.scene_object import ObjectState, SceneObject, as_times, unique_name
-from kfeditor.core.speed import SpeedCurve
-from kfeditor.core.validation import (  # noqa: F401  (re-exported)
+from kfeditor.core.output.files import open_output
+from kfeditor.core.scene import fields as fl
+from kfeditor.core.scene import scene_json, trace
+from kfeditor.core.scene.fields import (
+    MAX_FPS,
+    MAX_FRAMES,
+    MIN_FRAMES,
+    TimelineFields,
+    check_frames,
+    fields_of,
+    name_key,
+)
+from kfeditor.core.scene.scene_object import ObjectState, SceneObject, as_times, unique_name
+from kfeditor.core.scene.validation import (  # noqa: F401  (re-exported)
     COORD_LIMIT,
     FORMAT,
     KNOWN_KEYS,
@@ -49,6 +55,8 @@ from kfeditor.core.validation import (  # noqa: F401  (re-exported)
     schema,
     validate_document,
 )
+from kfeditor.core.timing import pins as pn
+from kfeditor.core.timing.speed import SpeedCurve
 
 __all__ = ["Scene", "SceneState", "SceneObject", "load_scene", "MIN_FRAMES", "MAX_FRAMES", "MAX_FPS",
            "MAX_OBJECTS"]
@@ -474,7 +482,7 @@ class Scene(TimelineFields):
         n = self.frames if frames is None else check_frames(frames)
         return np.arange(n, dtype=np.float64) / (n - 1)
 
-    # -- the trace (kfeditor.core.trace) ------------------------------------------
+    # -- the trace (kfeditor.core.scene.trace) ------------------------------------------
     def trace(self, frames: int | None = None, names: Iterable[str] | None = None) -> dict:
         """The motion trace (docs/trace.md) as a dict; for millions of frames use
         :meth:`write_trace`."""

@@ -1,7 +1,7 @@
 """Undo / redo as a list of whole-state snapshots.
 
 Pure Python: the history never looks inside a state.  The editor hands it an
-immutable snapshot (``kfeditor.core.scene.SceneState``) after every
+immutable snapshot (``kfeditor.core.scene.model.SceneState``) after every
 completed gesture, and gets one back on undo / redo to restore.
 
 Snapshot-based rather than command-based because every core edit is already

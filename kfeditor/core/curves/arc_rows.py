@@ -17,13 +17,13 @@ default) positions are accurate to about ``1e-10`` of the path length,
 well inside the promised ``1e-6`` (docs/mathematics.md, "Accuracy").
 
 :func:`build_rows` is pure numpy over the segment coefficients; the table
-that indexes and queries the rows is :class:`kfeditor.core.arclength.ArcTable`.
+that indexes and queries the rows is :class:`kfeditor.core.curves.arclength.ArcTable`.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from kfeditor.core import catmull_rom as cr
+from kfeditor.core.curves import catmull_rom as cr
 
 DEG = 7                      # polynomial degree of x(sigma), y(sigma) per row
 _NODES = (1.0 - np.cos(np.pi * np.arange(DEG + 1) / DEG)) / 2.0         # Chebyshev-Lobatto in [0, 1]

@@ -22,19 +22,9 @@ import argparse
 import sys
 
 from kfeditor.core.errors import SceneError, UsageError
-from kfeditor.core.look import check_images
-from kfeditor.core.scene import MAX_FRAMES, MIN_FRAMES, Scene, SceneObject, load_scene
-from kfeditor.core.trace import check_rows, drawn, selected
-
-
-def drawn_option(scene: Scene, names: list[str] | None, command: str) -> list[SceneObject]:
-    """The objects ``render`` / ``export`` draw: the visible ones, or those
-    ``--object`` names (hidden ones too); an unknown name is bad input
-    (``UsageError``, exit 2) listing the known names."""
-    try:
-        return drawn(scene, names)
-    except KeyError as exc:
-        raise UsageError(f"kfeditor {command}: --object: {exc.args[0]}") from None
+from kfeditor.core.scene.look import check_images
+from kfeditor.core.scene.model import MAX_FRAMES, MIN_FRAMES, load_scene
+from kfeditor.core.scene.trace import check_rows, drawn_option, selected  # noqa: F401  (drawn_option: old path)
 
 
 def check_command(args: argparse.Namespace) -> int:
@@ -55,7 +45,7 @@ def check_command(args: argparse.Namespace) -> int:
 def _say(text: str) -> None:
     """``check``'s output line(s) on stdout; a failed write (``> /dev/full``)
     is a one-line UsageError naming standard output (exit 2)."""
-    from kfeditor.core.output import writer_error
+    from kfeditor.core.output.files import writer_error
     try:
         print(text, flush=True)
     except BrokenPipeError:
@@ -70,7 +60,7 @@ def dump_command(args: argparse.Namespace) -> int:
         raise UsageError(f"kfeditor dump: --frames must be an integer in [{MIN_FRAMES}, {MAX_FRAMES}], "
                          f"not {frames}")
     output = args.output
-    from kfeditor.core.output import check_output, open_output, writer_error
+    from kfeditor.core.output.files import check_output, open_output, writer_error
     # Checked before the scene is read: a bad -o (a folder, a name ending in
     # /, the input scene itself through any link) writes nothing.
     target = check_output("-" if output is None else output, inputs=[args.scene])

@@ -2,13 +2,13 @@
 
 Each preset is a complete set of speed control points (virtual ends
 included, ``S[1] == (0, 0)`` and ``S[m-2] == (1, 1)``), valid by the same
-exact test every speed curve passes (:func:`kfeditor.core.speed_validity.invalid_segments`,
+exact test every speed curve passes (:func:`kfeditor.core.timing.speed_validity.invalid_segments`,
 checked in ``tests/core/test_presets.py``).  The ease comes from the
 virtual points: a Catmull-Rom tangent at ``(0, 0)`` is ``(S[2] - S[0]) / 2``,
 so a virtual point level with ``S[2]`` starts the motion at zero speed.
 
 Applying one replaces the speed curve's points, so it removes the pins
-(:func:`kfeditor.core.timed_edits.set_speed_points`).
+(:func:`kfeditor.core.editing.timed_edits.set_speed_points`).
 """
 from __future__ import annotations
 

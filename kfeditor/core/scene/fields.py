@@ -9,9 +9,9 @@ setters and undo snapshots all read this list, so a new setting is one entry
 here (see docs/architecture.md, "Adding a field").
 
 The curves themselves (``path.points``, ``path.alpha``, ``speed.points``)
-are owned by :class:`~kfeditor.core.path.MotionPath` and
-:class:`~kfeditor.core.speed.SpeedCurve`; the fields here are the values
-the :class:`~kfeditor.core.scene.Scene` holds beside them.  A field whose
+are owned by :class:`~kfeditor.core.curves.path.MotionPath` and
+:class:`~kfeditor.core.timing.speed.SpeedCurve`; the fields here are the values
+the :class:`~kfeditor.core.scene.model.Scene` holds beside them.  A field whose
 validity depends on the curves (``speed.pins``) declares a ``cross_check``
 run once the curves are built.
 """
@@ -24,11 +24,11 @@ from typing import Any, Callable, Generic, TypeVar, overload
 
 import numpy as np
 
-from kfeditor.core import look
-from kfeditor.core import pins as pn
 from kfeditor.core.defaults import DEFAULT_ANIMATION, LOOP_MODES
 from kfeditor.core.jsonread import _describe
-from kfeditor.core.speed_validity import invalid_segments
+from kfeditor.core.scene import look
+from kfeditor.core.timing import pins as pn
+from kfeditor.core.timing.speed_validity import invalid_segments
 
 T = TypeVar("T")
 
@@ -411,21 +411,21 @@ def locked_field() -> Field[bool]:
 
 
 def check_sprite(value: object) -> "look.Sprite":
-    """A :class:`~kfeditor.core.look.Sprite`, or its JSON form (a dict), as a Sprite."""
+    """A :class:`~kfeditor.core.scene.look.Sprite`, or its JSON form (a dict), as a Sprite."""
     if isinstance(value, look.Sprite):
         return value
     if isinstance(value, dict):
         return look.sprite_from_json(value)
-    raise ValueError(f"a sprite is a kfeditor.core.look.Sprite or its JSON object, not {_describe(value)}")
+    raise ValueError(f"a sprite is a kfeditor.core.scene.look.Sprite or its JSON object, not {_describe(value)}")
 
 
 def check_orient(value: object) -> "look.Orient":
-    """An :class:`~kfeditor.core.look.Orient`, or its JSON form (a dict), as an Orient."""
+    """An :class:`~kfeditor.core.scene.look.Orient`, or its JSON form (a dict), as an Orient."""
     if isinstance(value, look.Orient):
         return value
     if isinstance(value, dict):
         return look.orient_from_json(value)
-    raise ValueError(f"an orient is a kfeditor.core.look.Orient or its JSON object, not {_describe(value)}")
+    raise ValueError(f"an orient is a kfeditor.core.scene.look.Orient or its JSON object, not {_describe(value)}")
 
 
 def _read_look(parse: Callable, problems: Callable, default: Any) -> Callable[[Any], Any]:
@@ -441,7 +441,7 @@ def sprite_field() -> Field["look.Sprite"]:
     return Field(("sprite",), look.DEFAULT_SPRITE, check_sprite, look.SPRITE_SCHEMA,
                  write=look.sprite_to_json, read=_read_look(look.sprite_from_json, look.sprite_problems,
                                                             look.DEFAULT_SPRITE),
-                 omit_default=True, doc="what the object is drawn as (kfeditor.core.look.Sprite)",
+                 omit_default=True, doc="what the object is drawn as (kfeditor.core.scene.look.Sprite)",
                  label="Sprite", widget="sprite",
                  example={"kind": "circle", "size": 20.0, "color": "#e03030"}, bad="circle")
 
@@ -450,7 +450,7 @@ def orient_field() -> Field["look.Orient"]:
     return Field(("orient",), look.DEFAULT_ORIENT, check_orient, look.ORIENT_SCHEMA,
                  write=look.orient_to_json, read=_read_look(look.orient_from_json, look.orient_problems,
                                                             look.DEFAULT_ORIENT),
-                 omit_default=True, doc="how the sprite turns along the path (kfeditor.core.look.Orient)",
+                 omit_default=True, doc="how the sprite turns along the path (kfeditor.core.scene.look.Orient)",
                  label="Orientation", widget="orient",
                  example={"along_path": True, "upright": False, "offset": 30.0}, bad="upright")
 
@@ -480,8 +480,8 @@ def loop_field() -> Field[str]:
 
 class TimelineFields:
     """The shared timeline's declared fields (``frames``, ``fps``,
-    ``loop``), a base of :class:`~kfeditor.core.scene.Scene` and of the
-    playback clock's stand-alone :class:`~kfeditor.core.playback.Timeline`,
+    ``loop``), a base of :class:`~kfeditor.core.scene.model.Scene` and of the
+    playback clock's stand-alone :class:`~kfeditor.core.scene.playback.Timeline`,
     so both check them alike.  Keeps values in ``_values``."""
 
     frames: Field[int] = frames_field()

@@ -2,12 +2,12 @@
 rebuilding the segments an edit touched.
 
 :class:`ArcTable` keeps the rows of every segment (fitted by
-:func:`kfeditor.core.arc_rows.build_rows`, accurate to about ``1e-10`` of the
+:func:`kfeditor.core.curves.arc_rows.build_rows`, accurate to about ``1e-10`` of the
 path length) and can rebuild a range of segments alone (an edit touches at
 most four), splicing them into the table.  Queries map arc length to a row
 through a uniform bucket grid (amortized O(1), no binary search for almost
 every query), then evaluate one small polynomial: no per-query root
-finding.  Tangents at a cusp follow the rule of :mod:`kfeditor.core.stationary`.
+finding.  Tangents at a cusp follow the rule of :mod:`kfeditor.core.curves.stationary`.
 
 Everything here is pure numpy.
 """
@@ -16,11 +16,11 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from kfeditor.core import catmull_rom as cr
-from kfeditor.core.arc_rows import DEFAULT_RELATIVE_TOL, DEG, build_lengths, build_rows
-from kfeditor.core.chunks import for_each_chunk
+from kfeditor.core.curves import catmull_rom as cr
+from kfeditor.core.curves.arc_rows import DEFAULT_RELATIVE_TOL, DEG, build_lengths, build_rows
+from kfeditor.core.curves.chunks import for_each_chunk
+from kfeditor.core.curves.stationary import apply_cusp_rule, find_stationary_points, screen_segments
 from kfeditor.core.ranges import concat_ranges
-from kfeditor.core.stationary import apply_cusp_rule, find_stationary_points, screen_segments
 
 _CHUNK = 1 << 15             # queries per vectorized chunk (fits the CPU cache)
 

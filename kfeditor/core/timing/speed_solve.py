@@ -10,7 +10,7 @@ and :meth:`TimeSolver.locate` start from a per-segment table of ``x(u)``'s
 inverse, take two Newton steps and redo the rare unconverged queries with
 the safeguarded solve.  Where the time slope vanishes inside a segment the
 root is bisected with the residual computed exactly (rational arithmetic).
-:class:`kfeditor.core.speed.SpeedCurve` builds one solver per revision.
+:class:`kfeditor.core.timing.speed.SpeedCurve` builds one solver per revision.
 """
 from __future__ import annotations
 
@@ -21,9 +21,9 @@ from fractions import Fraction
 import numpy as np
 from numpy.typing import ArrayLike
 
-from kfeditor.core import catmull_rom as cr
-from kfeditor.core.chunks import for_each_chunk
-from kfeditor.core.speed_validity import _power_coefficients
+from kfeditor.core.curves import catmull_rom as cr
+from kfeditor.core.curves.chunks import for_each_chunk
+from kfeditor.core.timing.speed_validity import _power_coefficients
 
 _TABLE = 64        # inverse-table intervals per segment
 _TABLE_BLOCK = 2048  # segments whose table is solved at once (bounds the solve's temporaries)
@@ -37,7 +37,7 @@ def bracketed_newton(residual: Callable[[np.ndarray], tuple[np.ndarray, np.ndarr
     200 steps.  ``residual(u)`` returns ``(f(u), f'(u))``; the caller picks
     how ``f`` is evaluated (e.g. about the nearer knot).  Serves
     :meth:`TimeSolver._solve_safeguarded` (time to ``u``) and
-    :func:`kfeditor.core.timing._solve_safeguarded` (distance to ``u``)."""
+    :func:`kfeditor.core.timing.arrivals._solve_safeguarded` (distance to ``u``)."""
     lo = np.zeros_like(u)
     hi = np.ones_like(u)
     for _ in range(200):
@@ -90,7 +90,7 @@ class TimeSolver:
         return k
 
     def distance(self, t: float) -> float:
-        """:meth:`SpeedCurve.distance <kfeditor.core.speed.SpeedCurve.distance>`."""
+        """:meth:`SpeedCurve.distance <kfeditor.core.timing.speed.SpeedCurve.distance>`."""
         t = float(t)
         if math.isnan(t):
             return math.nan
@@ -134,7 +134,7 @@ class TimeSolver:
         return min(max(((yd * u + yc) * u + yb) * u + ya, 0.0), 1.0)
 
     def distance_at(self, ts: ArrayLike) -> np.ndarray:
-        """:meth:`SpeedCurve.distance_at <kfeditor.core.speed.SpeedCurve.distance_at>`."""
+        """:meth:`SpeedCurve.distance_at <kfeditor.core.timing.speed.SpeedCurve.distance_at>`."""
         return self._solve(ts, distance=True, location=False)[0]
 
     def _solve(self, ts: ArrayLike, distance: bool, location: bool) -> tuple:
@@ -249,7 +249,7 @@ class TimeSolver:
         return self._exact[k]
 
     def locate(self, ts: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-        """:meth:`SpeedCurve.locate <kfeditor.core.speed.SpeedCurve.locate>`."""
+        """:meth:`SpeedCurve.locate <kfeditor.core.timing.speed.SpeedCurve.locate>`."""
         return self._solve(ts, distance=False, location=True)[1:]
 
     def distance_and_locate(self, ts: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

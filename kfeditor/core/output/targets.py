@@ -7,7 +7,7 @@ folder (by its real path, symlinks followed), or a target written in place
 it before any work, so a bad ``-o`` is a one-line exit 2, and it refuses to
 write onto an input file (``dump t.json -o t.json``), through symlinks and
 hard links too (:func:`same_file`).  The writing itself is
-:mod:`kfeditor.core.output`.
+:mod:`kfeditor.core.output.files`.
 """
 from __future__ import annotations
 
@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from typing import Iterable
 
 from kfeditor.core.errors import UsageError
-from kfeditor.core.tempfiles import new_temp_file
+from kfeditor.core.output.tempfiles import new_temp_file
 
 _STD_FDS = {"-": 1, "/dev/stdout": 1, "/dev/stderr": 2, "/dev/stdin": 0}
 _FD_RE = re.compile(r"/(?:dev/fd|proc/self/fd)/([0-9]{1,6})")

@@ -27,14 +27,14 @@ from typing import TYPE_CHECKING, Iterable
 import numpy as np
 from numpy.typing import ArrayLike
 
-from kfeditor.core.chunks import for_each_chunk
-from kfeditor.core.path import MotionPath
-from kfeditor.core.speed import SpeedCurve
-from kfeditor.core.speed_solve import bracketed_newton
-from kfeditor.core.speed_validity import _power_coefficients
+from kfeditor.core.curves.chunks import for_each_chunk
+from kfeditor.core.curves.path import MotionPath
+from kfeditor.core.timing.speed import SpeedCurve
+from kfeditor.core.timing.speed_solve import bracketed_newton
+from kfeditor.core.timing.speed_validity import _power_coefficients
 
 if TYPE_CHECKING:
-    from kfeditor.core.pins import Pin
+    from kfeditor.core.timing.pins import Pin
 
 _TABLE = 64            # forward samples of y per segment, for the first guess
 _NEWTON = 2            # unguarded Newton steps before the convergence check
@@ -54,7 +54,7 @@ def keyframe_distances(path: MotionPath) -> np.ndarray:
     The first is exactly 0 and the last exactly 1; on a path of length 0
     (one keyframe, or all of them coincident) every ``d_i`` is 0; an empty
     path gives ``(0,)``.  Accuracy: that of the arc table's segment lengths
-    (about ``1e-10`` of the path length, see :mod:`kfeditor.core.arclength`).
+    (about ``1e-10`` of the path length, see :mod:`kfeditor.core.curves.arclength`).
     """
     K = path.n_keyframes
     table = path.arc_table
@@ -252,7 +252,7 @@ def _interval_of(y: np.ndarray, d: np.ndarray) -> np.ndarray:
 def _solve_safeguarded(taylor: np.ndarray, k: np.ndarray, target: np.ndarray, u: np.ndarray) -> np.ndarray:
     """Solve ``q_k(u) = target`` on ``[0, 1]`` for a non-decreasing cubic
     ``q_k`` (coefficients from :func:`_knot_taylor`): Newton kept inside a
-    bisection bracket (:func:`kfeditor.core.speed_solve.bracketed_newton`),
+    bisection bracket (:func:`kfeditor.core.timing.speed_solve.bracketed_newton`),
     the residual about the nearer knot.  Any start ``u``."""
     c0 = taylor[:, 2 * k]
     c1 = taylor[:, 2 * k + 1]
@@ -273,11 +273,11 @@ def keyframe_times(path: MotionPath, speed: SpeedCurve, pins: Iterable[Pin] = ()
     every keyframe arrives at 0; an empty path gives ``(0,)``.  Accuracy as
     :func:`arrival_times`.
 
-    A keyframe pinned by one of ``pins`` (:class:`~kfeditor.core.pins.Pin`,
+    A keyframe pinned by one of ``pins`` (:class:`~kfeditor.core.timing.pins.Pin`,
     control-point indices) arrives at its pinned point's time exactly: the
     solve is not asked, because the pinned distance it would be asked about
     (healed from the segment lengths, or kept within
-    :data:`~kfeditor.core.pins.HEAL_TOLERANCE` on load) and the arc table's
+    :data:`~kfeditor.core.timing.pins.HEAL_TOLERANCE` on load) and the arc table's
     ``d_i`` may differ in the last bits, and so would the solved time."""
     d = keyframe_distances(path)
     if len(d) == 0 or not d[-1] > 0.0:

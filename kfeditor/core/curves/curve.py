@@ -1,6 +1,6 @@
 """The ``Curve`` protocol: what the renderer and the exporters may use of a
-Catmull-Rom curve, whether it is the motion :class:`~kfeditor.core.path.MotionPath`
-or the :class:`~kfeditor.core.speed.SpeedCurve` (like kurbo's ``ParamCurve``:
+Catmull-Rom curve, whether it is the motion :class:`~kfeditor.core.curves.path.MotionPath`
+or the :class:`~kfeditor.core.timing.speed.SpeedCurve` (like kurbo's ``ParamCurve``:
 one capability, written down once, instead of duck typing).
 
 Both curves are control points ``(n, 2)`` whose first and last are virtual,

@@ -15,9 +15,9 @@ from typing import Any
 
 import numpy as np
 
-from kfeditor.core.fields import fields_of
-from kfeditor.core.scene_object import SceneObject
-from kfeditor.core.validation import FORMAT, KNOWN_KEYS, VERSION
+from kfeditor.core.scene.fields import fields_of
+from kfeditor.core.scene.scene_object import SceneObject
+from kfeditor.core.scene.validation import FORMAT, KNOWN_KEYS, VERSION
 
 #: lists written one item per line, by their key path inside an object
 _ROWS = {("path", "points"), ("speed", "points")} | {f.where for f in fields_of(SceneObject) if f.rows}
@@ -46,7 +46,7 @@ def object_dict(obj: SceneObject) -> dict:
 
 
 def scene_dict(scene: Any) -> dict:
-    """The scene (a :class:`~kfeditor.core.scene.Scene`) as plain JSON data
+    """The scene (a :class:`~kfeditor.core.scene.model.Scene`) as plain JSON data
     (version 2), keys in file order."""
     d: dict = {"format": FORMAT, "version": VERSION, "animation": {}}
     for f in fields_of(type(scene)):

@@ -1,6 +1,6 @@
 """Edits of a selection: several points moved, removed or pasted as one edit.
 
-Like :mod:`kfeditor.core.timed_edits` (whose rules they share), every
+Like :mod:`kfeditor.core.editing.timed_edits` (whose rules they share), every
 function takes a scene and returns an :class:`EditResult`; a refusal changes
 nothing.  A group is all or nothing: a speed-curve group move or removal is
 refused as a whole when the curve would break monotonicity, and a group
@@ -15,13 +15,13 @@ from typing import TYPE_CHECKING, Sequence
 import numpy as np
 from numpy.typing import ArrayLike
 
-from kfeditor.core import pins as pn
-from kfeditor.core import timed_edits as te
+from kfeditor.core.editing import timed_edits as te
 from kfeditor.core.edits import EditResult
-from kfeditor.core.speed_validity import _segment_reason, invalid_segments
+from kfeditor.core.timing import pins as pn
+from kfeditor.core.timing.speed_validity import _segment_reason, invalid_segments
 
 if TYPE_CHECKING:
-    from kfeditor.core.scene import Scene
+    from kfeditor.core.scene.model import Scene
 
 
 def _indices(indices: Sequence[int] | np.ndarray) -> np.ndarray:
