@@ -22,6 +22,7 @@ import numpy as np
 from imgui_bundle import imgui
 
 from kfeditor.core.edits import EditResult
+from kfeditor.core.scene.fields import Field, TimelineFields, fields_of
 from kfeditor.render.geometry import nice_step
 from kfeditor.ui import canvas_text
 from kfeditor.ui import imgui_ids as L
@@ -136,58 +137,73 @@ def frame_keys(app: App) -> None:
 # -- the toolbar part ------------------------------------------------------------------
 
 
-class TimeFields:
-    """Frames and fps fields whose value applies when the edit ends."""
+class FieldEntry:
+    """One declared field of the timeline as a toolbar control: its
+    :class:`~kfeditor.core.scene.fields.Field` says the kind (``widget``:
+    ``"int"`` or ``"float"``), the label, the step of the - / + buttons,
+    the range (its schema) and the tooltip, so a new field needs no widget
+    of its own.  A typed value applies when the edit ends (Enter, the focus
+    leaving, or a - / + click), as one undoable edit; a value the field
+    refuses is said in the status line."""
 
-    def __init__(self) -> None:
-        self.frames_text: int | None = None     # typed, not applied yet
-        self.fps_text: float | None = None
+    def __init__(self, field: Field) -> None:
+        self.field = field
+        self.typed: float | None = None          # typed, not applied yet
 
-    def _apply(self, win: SpeedWin, name: str, value) -> None:
+    def _width(self) -> float:
+        if self.field.widget == "int":
+            return imgui.calc_text_size("0000000").x + 2 * imgui.get_frame_height() + 24
+        return imgui.calc_text_size("000.000").x + 16
+
+    def _apply(self, win: SpeedWin, value: float) -> None:
         scene = win.app.scene
+        name = self.field.name
         if value != getattr(scene, name):
             r = win.app.edit(name, scene_setting(name, value), window=win, refused=f"cannot set {name}")
             if r:
                 win.say(f"{name} {value:g}: the animation lasts {seconds_of(1.0, scene.frames, scene.fps):.3f} s")
 
     def gui(self, win: SpeedWin) -> None:
-        scene = win.app.scene
-        sp = imgui.get_style().item_spacing.x
-        frames_w = imgui.calc_text_size("0000000").x + 2 * imgui.get_frame_height() + 24
-        flow(text_w("Frames") + sp + frames_w)
-        imgui.text("Frames")
+        f = self.field
+        w = self._width()
+        flow(text_w(f.label) + imgui.get_style().item_spacing.x + w)
+        imgui.text(f.label)
         imgui.same_line()
-        imgui.set_next_item_width(frames_w)
-        shown = self.frames_text if self.frames_text is not None else int(scene.frames)
-        changed, n = imgui.input_int(L.FRAMES_INPUT, shown, 1, 10)
+        imgui.set_next_item_width(w)
+        shown = self.typed if self.typed is not None else getattr(win.app.scene, f.name)
+        if f.widget == "int":
+            step = int(f.step or 1)
+            changed, v = imgui.input_int(f"##{f.name}", int(shown), step, 10 * step)
+            lo, hi = f.schema.get("minimum", -math.inf), f.schema.get("maximum", math.inf)
+            v = int(min(max(v, lo), hi))
+        else:
+            changed, v = imgui.input_double(f"##{f.name}", float(shown), 0.0, 0.0, "%g")
+            v = float(v)
         typing = imgui.is_item_active()
         if changed:
-            self.frames_text = int(min(max(n, 2), MAX_FRAMES))
+            self.typed = v
             if not typing:                       # the - / + buttons: the edit ended with the click
-                self._apply(win, "frames", self.frames_text)
-                self.frames_text = None
-        if imgui.is_item_deactivated_after_edit() and self.frames_text is not None:
-            self._apply(win, "frames", self.frames_text)
-            self.frames_text = None
+                self._apply(win, v)
+                self.typed = None
+        if imgui.is_item_deactivated_after_edit() and self.typed is not None:
+            self._apply(win, self.typed)
+            self.typed = None
         elif not typing and not changed:
-            self.frames_text = None
-        imgui.set_item_tooltip("Frames per timeline (applied on Enter): fewer frames, faster motion")
+            self.typed = None
+        imgui.set_item_tooltip(f.tooltip[:1].upper() + f.tooltip[1:])
 
-        fps_w = imgui.calc_text_size("000.000").x + 16
-        flow(text_w("fps") + sp + fps_w)
-        imgui.text("fps")
-        imgui.same_line()
-        imgui.set_next_item_width(fps_w)
-        shown_fps = self.fps_text if self.fps_text is not None else float(scene.fps)
-        changed, v = imgui.input_double(L.FPS_INPUT, shown_fps, 0.0, 0.0, "%g")
-        if changed:
-            self.fps_text = float(v)
-        if imgui.is_item_deactivated_after_edit() and self.fps_text is not None:
-            self._apply(win, "fps", self.fps_text)
-            self.fps_text = None
-        elif not imgui.is_item_active():
-            self.fps_text = None
-        imgui.set_item_tooltip("Frames per second (applied on Enter); pins keep their share of the timeline")
+
+class TimeFields:
+    """The timeline's declared numeric fields (frames, fps), one
+    :class:`FieldEntry` each, then the current frame and time."""
+
+    def __init__(self) -> None:
+        self.entries = [FieldEntry(f) for f in fields_of(TimelineFields) if f.widget in ("int", "float")]
+
+    def gui(self, win: SpeedWin) -> None:
+        scene = win.app.scene
+        for entry in self.entries:
+            entry.gui(win)
 
         pb = win.app.playback
         now, total = seconds_of(win.app.time, scene.frames, scene.fps), seconds_of(1.0, scene.frames, scene.fps)

@@ -32,3 +32,23 @@ def test_time_ticks_are_whole_units_and_far_enough_apart():
     # a zoomed-in frames axis never labels fractions of a frame
     ticks = timebar.time_ticks("frames", 10, 60.0, 100_000.0, 0.2, 0.5)
     assert [label for _, label in ticks] == ["2", "3", "4"]
+
+
+def test_the_time_bar_draws_every_declared_numeric_timeline_field(monkeypatch):
+    """Issue 18 item 1: the time bar's fields come from the declarations
+    (a field declared on the timeline gets its control with nothing else
+    written for it)."""
+    from kfeditor.core.scene import fields as fl
+    from kfeditor.ui.timebar import TimeFields
+    assert [e.field.name for e in TimeFields().entries] == ["frames", "fps"]
+    extra = fl.Field(("animation", "hold"), 0.0, fl.check_fps, {"type": "number"}, label="Hold", widget="float",
+                     step=0.5, tooltip="seconds the last frame is held")
+    monkeypatch.setattr(fl.TimelineFields, "hold", extra, raising=False)
+    extra.__set_name__(fl.TimelineFields, "hold")
+    try:
+        entries = TimeFields().entries
+        assert [e.field.name for e in entries] == ["frames", "fps", "hold"]
+        assert entries[2].field.label == "Hold" and entries[2].field.widget == "float"
+    finally:
+        monkeypatch.undo()
+        fl._FIELDS.clear()

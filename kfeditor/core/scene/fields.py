@@ -461,7 +461,8 @@ def frames_field() -> Field[int]:
     return Field(("animation", "frames"), DEFAULT_ANIMATION["frames"], check_frames,
                  {"type": "integer", "minimum": MIN_FRAMES, "maximum": MAX_FRAMES}, read=int,
                  doc="frame k is at t = k / (frames - 1)", label="Frames", widget="int", step=1,
-                 tooltip="frames in the timeline (frame k at t = k / (frames - 1)); applies on Enter",
+                 tooltip="frames per timeline, frame k at t = k / (frames - 1) (applied on Enter): "
+                         "fewer frames, faster motion",
                  example=48, bad=1)
 
 
@@ -469,7 +470,8 @@ def fps_field() -> Field[float]:
     return Field(("animation", "fps"), float(DEFAULT_ANIMATION["fps"]), check_fps,
                  {"type": "number", "exclusiveMinimum": 0, "maximum": MAX_FPS}, write=float, read=float,
                  doc="playback rate", label="fps", widget="float", step=1.0,
-                 tooltip="playback rate in frames per second; applies on Enter", example=24.0, bad=0)
+                 tooltip="frames per second (applied on Enter); pins keep their share of the timeline",
+                 example=24.0, bad=0)
 
 
 def loop_field() -> Field[str]:
