@@ -34,7 +34,7 @@ from kfeditor.core.jsonread import (  # noqa: F401  (re-exported: the file limit
     parse_json_bytes,
     read_json_document,
 )
-from kfeditor.core.output.files import open_output
+from kfeditor.core.output import open_output
 from kfeditor.core.scene import fields as fl
 from kfeditor.core.scene import scene_json, trace
 from kfeditor.core.scene.fields import (
@@ -336,13 +336,22 @@ class Scene(TimelineFields):
         return EditResult(True, f"duplicated {json.dumps(src.name, ensure_ascii=False)} as "
                                 f"{json.dumps(copy.name, ensure_ascii=False)}", i + 1)
 
-    def delete_object(self, index: int) -> EditResult:
+    def _editable(self, index: int, locked_blocks: bool = True) -> tuple[int, SceneObject] | EditResult:
+        """``(i, object)`` for an edit of object ``index``, or the refusal of
+        a bad index (and, with ``locked_blocks``, of a locked object)."""
         i = self._index(index)
         if isinstance(i, EditResult):
             return i
         obj = self._objects[i]
-        if obj.locked:
+        if locked_blocks and obj.locked:
             return _locked(obj)
+        return i, obj
+
+    def delete_object(self, index: int) -> EditResult:
+        found = self._editable(index)
+        if isinstance(found, EditResult):
+            return found
+        i, obj = found
         del self._objects[i]
         obj.timeline = None
         self._retired[obj.uid] = obj
@@ -350,12 +359,10 @@ class Scene(TimelineFields):
         return EditResult(True, f"deleted {json.dumps(obj.name, ensure_ascii=False)}", i)
 
     def rename_object(self, index: int, name: str) -> EditResult:
-        i = self._index(index)
-        if isinstance(i, EditResult):
-            return i
-        obj = self._objects[i]
-        if obj.locked:
-            return _locked(obj)
+        found = self._editable(index)
+        if isinstance(found, EditResult):
+            return found
+        i, obj = found
         if name == obj.name:
             return EditResult(True, "", i)
         try:
@@ -385,12 +392,10 @@ class Scene(TimelineFields):
         """Set one declared field of object ``index``: refused (nothing
         changed) for a bad index, a value the field refuses, or, when
         ``locked_blocks``, a locked object."""
-        i = self._index(index)
-        if isinstance(i, EditResult):
-            return i
-        obj = self._objects[i]
-        if locked_blocks and obj.locked:
-            return _locked(obj)
+        found = self._editable(index, locked_blocks)
+        if isinstance(found, EditResult):
+            return found
+        i, obj = found
         try:
             setattr(obj, name, value)
         except ValueError as exc:
