@@ -45,7 +45,7 @@ def check_command(args: argparse.Namespace) -> int:
 def _say(text: str) -> None:
     """``check``'s output line(s) on stdout; a failed write (``> /dev/full``)
     is a one-line UsageError naming standard output (exit 2)."""
-    from kfeditor.core.output.files import writer_error
+    from kfeditor.core.output import writer_error
     try:
         print(text, flush=True)
     except BrokenPipeError:
@@ -60,7 +60,7 @@ def dump_command(args: argparse.Namespace) -> int:
         raise UsageError(f"kfeditor dump: --frames must be an integer in [{MIN_FRAMES}, {MAX_FRAMES}], "
                          f"not {frames}")
     output = args.output
-    from kfeditor.core.output.files import check_output, open_output, writer_error
+    from kfeditor.core.output import check_output, open_output, writer_error
     # Checked before the scene is read: a bad -o (a folder, a name ending in
     # /, the input scene itself through any link) writes nothing.
     target = check_output("-" if output is None else output, inputs=[args.scene])

@@ -91,7 +91,7 @@ def assert_frame_matches(scene: str | os.PathLike | Scene, golden: str | os.Path
         parent = os.path.dirname(golden)
         if parent:
             os.makedirs(parent, exist_ok=True)
-        from kfeditor.core.output.files import open_output
+        from kfeditor.core.output import open_output
         with open_output(golden) as fh:
             save_png(img, fh, PNG_COMPRESS_LEVEL, alpha=look.transparent)
         return

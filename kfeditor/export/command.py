@@ -23,8 +23,8 @@ import sys
 from collections.abc import Callable, Iterable
 
 from kfeditor.core.errors import UsageError
-from kfeditor.core.output.files import check_output, open_output, same_file, write_output, writer_error
-from kfeditor.core.output.files import parse_size as _parse_size
+from kfeditor.core.output import check_output, open_output, same_file, write_output, writer_error
+from kfeditor.core.output import parse_size as _parse_size
 from kfeditor.core.scene.look import check_images, scene_folder
 
 EXTENSIONS = {".svg": "svg", ".json": "lottie"}

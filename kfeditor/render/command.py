@@ -49,7 +49,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from kfeditor.core.errors import UsageError
-from kfeditor.core.output.files import (  # noqa: F401  (MAX_PIXELS, MAX_SIDE re-exported: the size limits)
+from kfeditor.core.output import (  # noqa: F401  (MAX_PIXELS, MAX_SIDE re-exported: the size limits)
     MAX_PIXELS,
     MAX_SIDE,
     Target,

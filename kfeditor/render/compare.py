@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from kfeditor.core.errors import UsageError
-from kfeditor.core.output.files import Target, check_output, open_output, output_folder
+from kfeditor.core.output import Target, check_output, open_output, output_folder
 
 FRAME_FILE = re.compile(r"frame_([0-9]+)\.png")
 """A frame of a PNG sequence (as ``kfeditor render`` names them)."""

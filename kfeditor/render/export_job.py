@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from kfeditor.core.errors import UsageError
-from kfeditor.core.output.files import parse_size, writer_error
+from kfeditor.core.output import parse_size, writer_error
 from kfeditor.core.scene.look import ObjectLook
 from kfeditor.render.look import Look
 

@@ -26,7 +26,7 @@ from typing import IO, TYPE_CHECKING, Any
 import numpy as np
 
 from kfeditor.core.errors import UsageError
-from kfeditor.core.output.files import Target, open_output, output_folder, output_path
+from kfeditor.core.output import Target, open_output, output_folder, output_path
 
 if TYPE_CHECKING:
     from kfeditor.core.scene.model import Scene

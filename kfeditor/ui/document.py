@@ -18,8 +18,7 @@ from pathlib import Path as FsPath
 import platformdirs
 
 from kfeditor.core.editing.history import History
-from kfeditor.core.output import tempfiles
-from kfeditor.core.output.files import open_output
+from kfeditor.core.output import open_output, tempfiles
 from kfeditor.core.scene.look import images_absolute, images_for_save, scene_folder
 from kfeditor.core.scene.model import Scene, SceneObject, SceneState
 

@@ -20,9 +20,7 @@ import pytest
 
 from kfeditor.cli import main
 from kfeditor.core.errors import UsageError
-from kfeditor.core.output import files as output
-from kfeditor.core.output import tempfiles
-from kfeditor.core.output.files import (
+from kfeditor.core.output import (
     MAX_PIXELS,
     MAX_SIDE,
     NEW_FILE_MODE,
@@ -32,7 +30,9 @@ from kfeditor.core.output.files import (
     parse_size,
     sweep_stale_temps,
     temp_name,
+    tempfiles,
 )
+from kfeditor.core.output import files as output
 from kfeditor.core.scene.model import Scene
 
 REPO = FsPath(__file__).resolve().parents[2]
@@ -225,7 +225,7 @@ def test_new_files_get_the_usual_mode(tmp_path):
 
 WRITER = textwrap.dedent("""
     import sys, time
-    from kfeditor.core.output.files import open_output, output_folder
+    from kfeditor.core.output import open_output, output_folder
     target, kind = sys.argv[1], sys.argv[2]
     if kind == "file":
         with open_output(target) as f:
@@ -338,7 +338,7 @@ def _running(pid):
 
 CONCURRENT = textwrap.dedent("""
     import sys, time
-    from kfeditor.core.output.files import open_output
+    from kfeditor.core.output import open_output
     target, byte = sys.argv[1], sys.argv[2].encode()
     with open_output(target) as f:
         for _ in range(50):

@@ -41,7 +41,7 @@ def test_sequence_blocked_by_a_folder_leaves_the_folder_as_it_was(scene_file, tm
 
 def test_commit_checks_every_name_before_the_first_move(tmp_path):
     """The folder commit itself (a folder appearing while frames are drawn)."""
-    from kfeditor.core.output.files import output_folder
+    from kfeditor.core.output import output_folder
     seq = tmp_path / "seq"
     seq.mkdir()
     (seq / "a.png").write_bytes(b"old")

@@ -48,26 +48,8 @@ import sys
 from typing import IO, Iterator, Pattern
 
 from kfeditor.core.errors import UsageError
-
-# The output API in one import: commands and tests import these names from
-# here; they live in the modules that do each job.
-from kfeditor.core.output.size import MAX_PIXELS, MAX_SIDE, SIZE_LIMIT_TEXT, parse_size  # noqa: F401
-from kfeditor.core.output.targets import (  # noqa: F401
-    Target,
-    check_output,
-    is_read_only,
-    names_a_descriptor,
-    names_a_folder,
-    resolve,
-    same_file,
-)
-from kfeditor.core.output.tempfiles import (  # noqa: F401
-    is_temp_name,
-    new_temp_file,
-    new_temp_folder,
-    sweep_stale_temps,
-    temp_name,
-)
+from kfeditor.core.output.targets import Target, is_read_only, resolve
+from kfeditor.core.output.tempfiles import new_temp_file, new_temp_folder, sweep_stale_temps
 
 try:  # POSIX: commits into one folder are serialised by an flock on its parent
     import fcntl
