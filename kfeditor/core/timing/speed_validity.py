@@ -87,21 +87,7 @@ def invalid_segments(S: np.ndarray, ks: Iterable[int] | None = None) -> list[int
     # same float operations, so the answer is identical; only the
     # near-boundary ones go through the exact per-segment test.
     S = np.asarray(S, dtype=np.float64)
-    q = np.stack([S[ks + r] for r in range(4)])            # (4, K, 2)
-    m1 = (q[2] - q[0]) / 2
-    m2 = (q[3] - q[1]) / 2
-    c = 3 * (q[2] - q[1]) - 2 * m1 - m2
-    d = 2 * (q[1] - q[2]) + m1 + m2
-    A, B, C = 3 * d, 2 * c, m1
-    scale = np.maximum(np.maximum(np.abs(A), np.abs(B)), np.maximum(np.abs(C), 1e-300))
-    margin = 1e-9 * scale
-    end = A + B + C
-    no_dip = (A <= 0) | ~((0 < -B) & (-B < 2 * A)) | (4 * A * C - B * B > margin * scale * 8)
-    # A*u^2 + B*u + C >= C + min(B, 0) + min(A, 0) on [0, 1]: also clear when
-    # the quadratic is nearly linear (A and B rounding noise of a straight run).
-    floor_ok = C + np.minimum(B, 0) + np.minimum(A, 0) > margin
-    clear_ok = (((C > margin) & (end > margin) & no_dip) | floor_ok).all(axis=1)
-    clear_bad = ((C < -margin) | (end < -margin)).any(axis=1)
+    clear_ok, clear_bad = _clear_cases(S, ks)
     out = [int(k) for k in ks[clear_bad & ~clear_ok]]
     out += [int(k) for k in ks[~clear_ok & ~clear_bad] if not segment_valid(S, int(k))]
     return sorted(out)
@@ -125,17 +111,19 @@ def surely_valid(curves: list[np.ndarray]) -> np.ndarray:
     seg_counts = sizes - 3
     ks = np.concatenate([np.arange(st, st + c) for st, c in zip(starts, seg_counts)])   # first point of each
     with np.errstate(all="ignore"):          # (a non-finite curve is not ok whatever its segments say)
-        clear_ok = _clear_ok(S, ks)
+        clear_ok = _clear_cases(S, ks)[0]
     seg_starts = np.cumsum(seg_counts) - seg_counts
     segs_ok = np.logical_and.reduceat(clear_ok, seg_starts)
     ok[use] = fixed & finite & segs_ok
     return ok
 
 
-def _clear_ok(S: np.ndarray, ks: np.ndarray) -> np.ndarray:
-    """Per segment starting at point ``ks``: one of the clear valid cases of
-    :func:`invalid_segments` (the same float operations)."""
-    q = np.stack([S[ks + r] for r in range(4)])            # (4, K, 2), as in invalid_segments
+def _clear_cases(S: np.ndarray, ks: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per segment starting at point ``ks``: whether it is one of the clear
+    valid cases of :func:`segment_valid`'s test, and whether it is clearly
+    invalid (both False: near a boundary, for the exact per-segment test).
+    The very same float operations as ``_coord_ok``, vectorized."""
+    q = np.stack([S[ks + r] for r in range(4)])            # (4, K, 2)
     m1 = (q[2] - q[0]) / 2
     m2 = (q[3] - q[1]) / 2
     c = 3 * (q[2] - q[1]) - 2 * m1 - m2
@@ -145,8 +133,12 @@ def _clear_ok(S: np.ndarray, ks: np.ndarray) -> np.ndarray:
     margin = 1e-9 * scale
     end = A + B + C
     no_dip = (A <= 0) | ~((0 < -B) & (-B < 2 * A)) | (4 * A * C - B * B > margin * scale * 8)
+    # A*u^2 + B*u + C >= C + min(B, 0) + min(A, 0) on [0, 1]: also clear when
+    # the quadratic is nearly linear (A and B rounding noise of a straight run).
     floor_ok = C + np.minimum(B, 0) + np.minimum(A, 0) > margin
-    return (((C > margin) & (end > margin) & no_dip) | floor_ok).all(axis=1)
+    clear_ok = (((C > margin) & (end > margin) & no_dip) | floor_ok).all(axis=1)
+    clear_bad = ((C < -margin) | (end < -margin)).any(axis=1)
+    return clear_ok, clear_bad
 
 
 def problems(points: ArrayLike) -> list[Problem]:
