@@ -14,7 +14,7 @@ import json
 import math
 import re
 import secrets
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -142,6 +142,17 @@ class FrameKeys:
 _DICT_BLOCK = 4096
 
 
+def _json_blocks(count: int, dicts: Callable[[int, int], list], block: int) -> Iterator[str]:
+    """The JSON array of ``count`` items, ``dicts(start, stop)`` giving the
+    items of each block: the same characters as ``json.dumps`` of the whole
+    list with compact separators, never the whole text at once."""
+    yield "["
+    for start in range(0, count, block):
+        text = json.dumps(dicts(start, start + block), separators=(",", ":"), allow_nan=False)
+        yield ("," if start else "") + text[1:-1]
+    yield "]"
+
+
 class BezierKeys:
     """The position keys of ``--motion bezier`` kept as arrays (about 100
     bytes a key, not the ~1.6 KB of a key's dicts and lists).  Key ``j`` is
@@ -181,11 +192,7 @@ class BezierKeys:
         return out
 
     def chunks(self, block: int = _DICT_BLOCK) -> Iterator[str]:
-        yield "["
-        for start in range(0, len(self), block):
-            text = json.dumps(self.key_dicts(start, start + block), separators=(",", ":"), allow_nan=False)
-            yield ("," if start else "") + text[1:-1]
-        yield "]"
+        return _json_blocks(len(self), self.key_dicts, block)
 
 
 class TimedKeys:
@@ -232,11 +239,7 @@ class TimedKeys:
         return out
 
     def chunks(self, block: int = _DICT_BLOCK) -> Iterator[str]:
-        yield "["
-        for start in range(0, len(self), block):
-            text = json.dumps(self.key_dicts(start, start + block), separators=(",", ":"), allow_nan=False)
-            yield ("," if start else "") + text[1:-1]
-        yield "]"
+        return _json_blocks(len(self), self.key_dicts, block)
 
 
 ARRAY_KEYS = (FrameKeys, BezierKeys, TimedKeys)
@@ -252,11 +255,7 @@ class _DictBlocks:
         self.items = items
 
     def chunks(self, block: int = _DICT_BLOCK) -> Iterator[str]:
-        yield "["
-        for start in range(0, len(self.items), block):
-            text = json.dumps(self.items[start:start + block], separators=(",", ":"), allow_nan=False)
-            yield ("," if start else "") + text[1:-1]
-        yield "]"
+        return _json_blocks(len(self.items), lambda a, b: self.items[a:b], block)
 
 
 def plain_document(doc: dict) -> dict:
